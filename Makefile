@@ -1,0 +1,32 @@
+# Two entry points for a fresh machine: `make run` and `make test`. Both create .venv and install the
+# pinned dependencies first (idempotent: a second run installs nothing new).
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: run test setup lint typecheck benchmark openapi clean
+
+$(STAMP): requirements.txt requirements-dev.txt pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q -r requirements-dev.txt
+	$(BIN)/python -m pip install -q --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/oraclenet up
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -p no:cacheprovider
+
+lint: $(STAMP)
+	$(BIN)/ruff check oraclenet tests
+
+typecheck: $(STAMP)
+	$(BIN)/mypy oraclenet
+
+clean:
+	rm -rf $(VENV) .pytest_cache .mypy_cache

@@ -1,0 +1,216 @@
+"""The paper's Table I for one environment: plan time, success and path-length ratios of OracleNet
+against A* (rewired) and RRT*, over random continuous queries, all in one run on one machine."""
+
+from __future__ import annotations
+
+import io
+import os
+import platform
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from oraclenet.environment import Environment
+from oraclenet.planning import PlanOptions, PlanResult
+
+Array = NDArray[np.float64]
+
+# The paper's Table I: mean (std) seconds and ratios, per environment.
+PAPER_TABLE1: dict[str, dict[str, str]] = {
+    "simple1": {"astar": "0.08 (0.06)", "rrtstar": "1.98 (3.68)", "oraclenet": "0.13 (0.18)", "r_astar": "0.97 (0.08)", "r_rrtstar": "0.84 (0.16)"},
+    "simple2": {"astar": "0.09 (0.07)", "rrtstar": "1.23 (1.76)", "oraclenet": "0.24 (0.18)", "r_astar": "0.96 (0.03)", "r_rrtstar": "0.86 (0.11)"},
+    "simple3": {"astar": "0.07 (0.06)", "rrtstar": "0.93 (2.9)", "oraclenet": "0.16 (0.19)", "r_astar": "0.96 (0.04)", "r_rrtstar": "0.86 (0.10)"},
+    "simple4": {"astar": "0.08 (0.05)", "rrtstar": "1.53 (2.43)", "oraclenet": "0.18 (0.20)", "r_astar": "0.98 (0.05)", "r_rrtstar": "0.87 (0.12)"},
+    "difficult1": {"astar": "0.07 (0.05)", "rrtstar": "2.69 (3.54)", "oraclenet": "0.18 (0.10)", "r_astar": "0.97 (0.07)", "r_rrtstar": "0.87 (0.10)"},
+    "difficult2": {"astar": "0.07 (0.05)", "rrtstar": "3.67 (6.31)", "oraclenet": "0.18 (0.12)", "r_astar": "0.99 (0.05)", "r_rrtstar": "0.88 (0.12)"},
+    "difficult3": {"astar": "0.09 (0.06)", "rrtstar": "5.17 (11.57)", "oraclenet": "0.17 (0.12)", "r_astar": "0.96 (0.22)", "r_rrtstar": "0.87 (0.12)"},
+    "difficult4": {"astar": "0.05 (0.04)", "rrtstar": "8.79 (12.81)", "oraclenet": "0.18 (0.09)", "r_astar": "0.96 (0.17)", "r_rrtstar": "0.89 (0.11)"},
+}
+
+
+def machine() -> str:
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return f"{cpu}, {cores} cores, Python {platform.python_version()}"
+
+
+def random_queries(env: Environment, n: int, rng: np.random.Generator) -> list[tuple[Array, Array]]:
+    """`n` pairs of valid continuous configurations, each pair distinct."""
+    out: list[tuple[Array, Array]] = []
+    space, checker = env.checker.space, env.checker
+    while len(out) < n:
+        s, g = space.sample(rng), space.sample(rng)
+        if checker.is_valid(s) and checker.is_valid(g) and space.distance(s, g) > 1e-6:
+            out.append((s, g))
+    return out
+
+
+def _summary(values: list[float]) -> dict[str, float] | None:
+    if not values:
+        return None
+    v = np.asarray(values)
+    return {
+        "mean": float(v.mean()),
+        "std": float(v.std()),
+        "median": float(np.median(v)),
+        "p99": float(np.percentile(v, 99)),
+        "min": float(v.min()),
+        "max": float(v.max()),
+    }
+
+
+def run_benchmark(
+    env: Environment,
+    queries: int,
+    rrtstar_queries: int | None = None,
+    seed: int = 0,
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Returns the table row and the raw per-query records (for figures)."""
+    rng = np.random.default_rng(seed)
+    pairs = random_queries(env, queries, rng)
+    n_rrt = queries if rrtstar_queries is None else min(queries, rrtstar_queries)
+    env.grid  # built before timing: the grid is the A* planner's precomputed map, as in the paper
+    oraclenet, astar, rrtstar = env.planner("oraclenet"), env.planner("astar"), env.planner("rrtstar")
+    records: dict[str, list[PlanResult | None]] = {"oraclenet": [], "norepair": [], "astar": [], "rrtstar": []}
+    for i, (s, g) in enumerate(pairs):
+        records["oraclenet"].append(oraclenet.plan(s, g, PlanOptions(seed=i)))
+        records["norepair"].append(oraclenet.plan(s, g, PlanOptions(seed=i, repair=False, fallback=False)))
+        records["astar"].append(astar.plan(s, g))
+        records["rrtstar"].append(rrtstar.plan(s, g, PlanOptions(seed=i + 1)) if i < n_rrt else None)
+        if progress is not None:
+            progress(i + 1, queries)
+
+    on = records["oraclenet"]
+    ok = [r for r in on if r is not None and r.success]
+
+    def times(name: str) -> dict[str, float] | None:
+        return _summary([r.timings["total_s"] for r in records[name] if r is not None and r.success])
+
+    def ratio(name: str) -> dict[str, float] | None:
+        rs = [
+            a.length / b.length
+            for a, b in zip(on, records[name])
+            if a is not None and b is not None and a.success and b.success and b.length > 0
+        ]
+        if not rs:
+            return None
+        return {"mean": float(np.mean(rs)), "std": float(np.std(rs)), "n": len(rs)}
+
+    row: dict[str, Any] = {
+        "environment": env.spec.name,
+        "spec_hash": env.spec.spec_hash(),
+        "queries": queries,
+        "rrtstar_queries": n_rrt,
+        "success_rate": len(ok) / queries,
+        "neural_success_rate": sum(1 for r in on if r is not None and r.stats.neural_success) / queries,
+        "no_repair_success_rate": sum(1 for r in records["norepair"] if r is not None and r.success) / queries,
+        "fallback_rate": sum(1 for r in on if r is not None and r.stats.fallback) / queries,
+        "astar_success_rate": sum(1 for r in records["astar"] if r is not None and r.success) / queries,
+        "rrtstar_success_rate": sum(1 for r in records["rrtstar"] if r is not None and r.success) / max(1, n_rrt),
+        "time_s": {"oraclenet": times("oraclenet"), "astar": times("astar"), "rrtstar": times("rrtstar")},
+        "length_ratio": {"astar": ratio("astar"), "rrtstar": ratio("rrtstar")},
+        "repairs_mean": float(np.mean([r.stats.repairs for r in ok])) if ok else None,
+        "steps_mean": float(np.mean([r.stats.steps for r in ok])) if ok else None,
+        "collision_checks_mean": float(np.mean([r.stats.collision_checks for r in ok])) if ok else None,
+        "network": env.model.config.to_dict() if env.model else None,
+        "rrtstar_budget_s": env.spec.planner.rrtstar_time_s,
+        "machine": machine(),
+        "date": time.strftime("%Y-%m-%d"),
+    }
+    return row, {"pairs": pairs, "records": records}
+
+
+def _fmt(summary: dict[str, float] | None, key: str = "mean", digits: int = 3) -> str:
+    if not summary:
+        return "–"
+    return f"{summary[key]:.{digits}f} ({summary['std']:.{digits}f})"
+
+
+def markdown_table(rows: list[dict[str, Any]]) -> str:
+    """This project's figures beside the paper's, row by row, with each target checked."""
+    lines = [
+        "| Environment | A* (s) | RRT* (s) | OracleNet (s) | OracleNet median / p99 (s) | OracleNet / A* | OracleNet / RRT* "
+        "| success | neural (no fallback) | no repair | fallback | targets missed |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        t, lr = r["time_s"], r["length_ratio"]
+        on = t["oraclenet"] or {}
+        misses = []
+        if r["success_rate"] < 1.0:
+            misses.append("success < 100%")
+        if r["neural_success_rate"] < 0.97:
+            misses.append("neural < 97%")
+        if lr["astar"] and lr["astar"]["mean"] > 1.0:
+            misses.append("/A* > 1.00")
+        if lr["rrtstar"] and lr["rrtstar"]["mean"] > 0.90:
+            misses.append("/RRT* > 0.90")
+        if on and on["median"] > 0.020:
+            misses.append("median > 20 ms")
+        if on and on["p99"] > 3 * on["median"]:
+            misses.append(f"p99 = {on['p99'] / on['median']:.1f} × median")
+        lines.append(
+            f"| {r['environment']} | {_fmt(t['astar'])} | {_fmt(t['rrtstar'])} | {_fmt(t['oraclenet'], digits=4)} "
+            f"| {on.get('median', 0):.4f} / {on.get('p99', 0):.4f} | {_fmt(lr['astar'])} | {_fmt(lr['rrtstar'])} "
+            f"| {r['success_rate']:.1%} | {r['neural_success_rate']:.1%} | {r['no_repair_success_rate']:.1%} "
+            f"| {r['fallback_rate']:.1%} | {', '.join(misses) or 'none'} |"
+        )
+        paper = PAPER_TABLE1.get(r["environment"])
+        if paper:
+            lines.append(
+                f"| *paper* | *{paper['astar']}* | *{paper['rrtstar']}* | *{paper['oraclenet']}* | | "
+                f"*{paper['r_astar']}* | *{paper['r_rrtstar']}* | | | | | |"
+            )
+    return "\n".join(lines) + "\n"
+
+
+def figures(env: Environment, raw: dict[str, Any], examples: int = 3) -> dict[str, bytes]:
+    """The paper's Fig. 3 (example paths of each planner) and Fig. 6 (histogram of plan times)."""
+    import matplotlib.pyplot as plt
+
+    from oraclenet.render import draw_environment, draw_path, draw_query
+
+    out: dict[str, bytes] = {}
+    recs = raw["records"]
+    fig, axes = plt.subplots(1, examples, figsize=(4 * examples, 4), dpi=100)
+    shown = [i for i, r in enumerate(recs["rrtstar"]) if r is not None and r.success][:examples]
+    for ax, i in zip(np.atleast_1d(axes), shown):
+        draw_environment(ax, env.checker.scene, env.checker.space)
+        for name in ("astar", "rrtstar", "oraclenet"):
+            r = recs[name][i]
+            if r is not None and r.success:
+                draw_path(ax, r.path, f"{name} ({r.length:.1f})", style=name)
+        draw_query(ax, *raw["pairs"][i])
+        ax.legend(fontsize=6, loc="upper right")
+    fig.suptitle(f"{env.spec.name}: example paths (OracleNet rewired, A* rewired, RRT*)", fontsize=9)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight")
+    plt.close(fig)
+    out["paths"] = buf.getvalue()
+
+    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
+    for name in ("oraclenet", "astar", "rrtstar"):
+        ts = [r.timings["total_s"] * 1e3 for r in recs[name] if r is not None and r.success]
+        if ts:
+            ax.hist(ts, bins=np.logspace(-1.5, 3.5, 60), alpha=0.6, label=name)
+    ax.set_xscale("log")
+    ax.set_xlabel("plan time (ms)")
+    ax.set_ylabel("queries")
+    ax.legend(fontsize=8)
+    ax.set_title(f"{env.spec.name}: plan time distribution", fontsize=9)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight")
+    plt.close(fig)
+    out["times"] = buf.getvalue()
+    return out

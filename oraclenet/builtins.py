@@ -1,0 +1,34 @@
+"""The environments shipped with the package: the paper's eight 2D maps (and, later, the arms)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from oraclenet.errors import SpecError
+from oraclenet.spec import EnvironmentSpec, load_spec
+
+ENV_DIR = Path(__file__).parent / "envs"
+
+
+def builtin_names() -> list[str]:
+    return sorted(p.stem for p in ENV_DIR.glob("*.yaml"))
+
+
+def is_builtin(name: str) -> bool:
+    return name in builtin_names()
+
+
+def builtin_spec(name: str) -> EnvironmentSpec:
+    if not is_builtin(name):
+        raise KeyError(name)
+    return load_spec(ENV_DIR / f"{name}.yaml")
+
+
+def resolve_spec(name_or_path: str) -> EnvironmentSpec:
+    """A built-in by name, or a spec file by path (what the CLI's ENV argument accepts)."""
+    if is_builtin(name_or_path):
+        return builtin_spec(name_or_path)
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml", ".json") or path.exists():
+        return load_spec(path)
+    raise SpecError(f"{name_or_path!r} is neither a built-in environment ({', '.join(builtin_names())}) nor a spec file")

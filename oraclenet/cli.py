@@ -1,0 +1,277 @@
+"""The `oraclenet` command line: dataset, train, plan, benchmark, envs (and the service's up/worker)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shlex
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from oraclenet.errors import OracleNetError
+
+DEFAULT_DATA = os.environ.get("ORACLENET_DATA_DIR", "data")
+DEFAULT_MODELS = os.environ.get("ORACLENET_MODELS_DIR", "models")
+
+
+class ProgressBar:
+    """One self-rewriting line on stderr: bar, percentage, epoch, loss, ETA."""
+
+    def __init__(self, stream: Any = sys.stderr, width: int = 28) -> None:
+        self.stream = stream
+        self.width = width
+        self.tty = hasattr(stream, "isatty") and stream.isatty()
+        self._last = 0.0
+
+    def __call__(self, p: Any) -> None:
+        now = time.monotonic()
+        final = p.val_loss is not None or p.fraction >= 1.0
+        if not final and now - self._last < 0.5:
+            return
+        self._last = now
+        filled = int(round(self.width * min(1.0, p.fraction)))
+        bar = "#" * filled + "." * (self.width - filled)
+        parts = [f"{p.stage:8s} [{bar}] {p.fraction:6.1%}"]
+        if p.epoch is not None:
+            parts.append(f"epoch {p.epoch}/{p.epochs}")
+        if p.loss is not None:
+            parts.append(f"loss {p.loss:.5f}")
+        if p.val_loss is not None:
+            parts.append(f"val {p.val_loss:.5f}")
+        if p.eta_s is not None:
+            parts.append(f"ETA {int(p.eta_s) // 60}m{int(p.eta_s) % 60:02d}s")
+        if p.message and p.epoch is None:
+            parts.append(p.message)
+        line = "  ".join(parts)
+        if self.tty:
+            self.stream.write("\r" + line.ljust(110) + ("\n" if p.val_loss is not None else ""))
+        elif final:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+
+def _point(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",")]
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of numbers") from e
+
+
+def _dataset_path(data_dir: str, env: str) -> Path:
+    return Path(data_dir) / env / "dataset.npz"
+
+
+def cmd_envs(args: argparse.Namespace) -> int:
+    from oraclenet.builtins import builtin_names, builtin_spec
+    from oraclenet.store import ModelStore
+
+    store = ModelStore(args.models_dir)
+    for name in builtin_names():
+        spec = builtin_spec(name)
+        trained = "trained" if store.active_version(name) else "untrained"
+        print(f"{name:12s} {spec.robot.kind:6s} dof={spec.dof}  {trained:9s}  {spec.description}")
+    return 0
+
+
+def cmd_dataset(args: argparse.Namespace) -> int:
+    from oraclenet.builtins import resolve_spec
+    from oraclenet.dataset import generate_dataset, save_dataset
+
+    spec = resolve_spec(args.env)
+    dataset = generate_dataset(spec, progress=ProgressBar(), paths=args.paths)
+    path = _dataset_path(args.data_dir, spec.name)
+    save_dataset(dataset, path)
+    t = dataset.meta["timings"]
+    print(
+        f"{spec.name}: {dataset.meta['paths']} oracle paths -> {path}  "
+        f"(grid {t['grid_s']:.1f} s, oracle {t['oracle_s']:.1f} s, shorten+resample {t['postprocess_s']:.1f} s)"
+    )
+    return 0
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    import torch
+
+    from oraclenet import checkpoint
+    from oraclenet.builtins import resolve_spec
+    from oraclenet.dataset import generate_dataset, load_dataset, save_dataset
+    from oraclenet.store import ModelStore
+    from oraclenet.training import train
+
+    spec = resolve_spec(args.env)
+    if args.threads:
+        torch.set_num_threads(args.threads)
+    path = _dataset_path(args.data_dir, spec.name)
+    if path.exists():
+        dataset = load_dataset(path, spec)
+    else:
+        print(f"no dataset at {path}: generating it first", file=sys.stderr)
+        dataset = generate_dataset(spec, progress=ProgressBar())
+        save_dataset(dataset, path)
+    outcome = train(spec, dataset, progress=ProgressBar())
+    command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
+    data = checkpoint.to_dict(spec, outcome, {"command": command, "dataset": dataset.meta})
+    version = ModelStore(args.models_dir).save(spec.name, data, {"command": command, "dataset": dataset.meta})
+    m = outcome.metrics
+    print(
+        f"{spec.name}: model {version} (best val loss {m['best_val_loss']:.5f} at epoch {m['best_epoch']}, "
+        f"{m['epochs_run']} epochs, {m['train_time_s']:.0f} s, stopped by {m['stopped']})"
+    )
+    return 0
+
+
+def load_environment(env_arg: str, models_dir: str, need_model: bool = True) -> Any:
+    from oraclenet import checkpoint
+    from oraclenet.builtins import resolve_spec
+    from oraclenet.environment import Environment
+    from oraclenet.store import ModelStore
+
+    spec = resolve_spec(env_arg)
+    model = None
+    store = ModelStore(models_dir)
+    if need_model or store.active_version(spec.name):
+        model = checkpoint.load(store.active_path(spec.name), spec)
+    return Environment(spec, model)
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from oraclenet.planning import PlanOptions
+    from oraclenet.render import environment_png
+
+    env = load_environment(args.env, args.models_dir, need_model=args.planner == "oraclenet")
+    options = PlanOptions(
+        bidirectional=not args.unidirectional, repair=not args.no_repair, rewire=not args.no_rewire,
+        fallback=not args.no_fallback, max_steps=args.max_steps, seed=args.seed,
+    )
+    result = env.planner(args.planner).plan(args.start, args.goal, options)
+    if args.png:
+        png = environment_png(
+            env.checker.scene, env.checker.space, f"{env.spec.name}: {result.planner}, length {result.length:.2f}",
+            [(result.planner, result.path)], (args.start, args.goal),
+        )
+        Path(args.png).write_bytes(png)
+    if args.json:
+        print(json.dumps(result.to_dict()))
+    else:
+        status = "success" if result.success else "FAILED"
+        print(
+            f"{status}: {result.planner}, {len(result.path)} waypoints, length {result.length:.3f}, "
+            f"{result.timings['total_s'] * 1e3:.2f} ms, {result.stats.steps} steps, {result.stats.repairs} repairs"
+            + (f" ({result.message})" if result.message else "")
+        )
+        for p in result.path:
+            print("  " + ", ".join(f"{v:.4f}" for v in p))
+    return 0 if result.success else 1
+
+
+def _upsert_rows(path: Path, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    existing: list[dict[str, Any]] = json.loads(path.read_text()) if path.exists() else []
+    by_name = {r["environment"]: r for r in existing}
+    for r in rows:
+        by_name[r["environment"]] = r
+    order = [r["environment"] for r in existing] + [r["environment"] for r in rows]
+    seen: list[str] = []
+    for n in order:
+        if n not in seen:
+            seen.append(n)
+    return [by_name[n] for n in seen]
+
+
+def cmd_benchmark(args: argparse.Namespace) -> int:
+    from oraclenet import atomic
+    from oraclenet.benchmark import figures, machine, markdown_table, run_benchmark
+
+    out = Path(args.out)
+    rows = []
+    for env_arg in args.env:
+        env = load_environment(env_arg, args.models_dir)
+        bar = ProgressBar()
+        from oraclenet.progress import Progress
+
+        row, raw = run_benchmark(
+            env, args.queries, args.rrtstar_queries, args.seed,
+            progress=lambda i, n: bar(Progress("bench", i / n, f"{env.spec.name} {i}/{n}")),
+        )
+        rows.append(row)
+        name = env.spec.name
+        atomic.write_text(out / "runs" / f"{name}.json", json.dumps(row, indent=2) + "\n")
+        atomic.write_text(out / "runs" / f"{name}.md", markdown_table([row]))
+        for kind, png in figures(env, raw).items():
+            atomic.write_bytes(out / "figures" / f"{name}-{kind}.png", png)
+        print(markdown_table([row]))
+    table = out / f"{args.table}.json"
+    merged = _upsert_rows(table, rows)
+    atomic.write_text(table, json.dumps(merged, indent=2) + "\n")
+    header = (
+        f"# {args.table}: OracleNet against A* and RRT*\n\n"
+        f"Measured with `oraclenet benchmark` on {machine()}. Times are mean (std) seconds per plan; ratios are "
+        "mean (std) of per-query path-length ratios (below 1: OracleNet is shorter). *paper* rows are the "
+        "paper's figures (a Titan Xp GPU machine, Keras). RRT* ran on the first `rrtstar_queries` queries of "
+        "each row with the budget `rrtstar_budget_s` (see the JSON).\n\n"
+    )
+    atomic.write_text(out / f"{args.table}.md", header + markdown_table(merged))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="oraclenet", description=__doc__)
+    parser.add_argument("--data-dir", default=DEFAULT_DATA, help="where datasets are kept (default: %(default)s)")
+    parser.add_argument("--models-dir", default=DEFAULT_MODELS, help="the model store (default: %(default)s)")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("envs", help="list the built-in environments")
+    p.set_defaults(func=cmd_envs)
+
+    p = sub.add_parser("dataset", help="generate the oracle dataset of an environment")
+    p.add_argument("env", help="a built-in name or a spec file")
+    p.add_argument("--paths", type=int, default=None, help="number of paths (default: the spec's)")
+    p.set_defaults(func=cmd_dataset)
+
+    p = sub.add_parser("train", help="train the environment's model (generates the dataset if missing)")
+    p.add_argument("env")
+    p.add_argument("--threads", type=int, default=0, help="torch threads (default: torch's choice)")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("plan", help="plan one path")
+    p.add_argument("env")
+    p.add_argument("--start", type=_point, required=True, help="comma-separated configuration")
+    p.add_argument("--goal", type=_point, required=True)
+    p.add_argument("--planner", choices=["oraclenet", "astar", "rrtstar", "rrtconnect"], default="oraclenet")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--png", help="draw the environment and the path to this file")
+    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--max-steps", type=int, default=None)
+    p.add_argument("--unidirectional", action="store_true")
+    p.add_argument("--no-repair", action="store_true")
+    p.add_argument("--no-rewire", action="store_true")
+    p.add_argument("--no-fallback", action="store_true")
+    p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("benchmark", help="the paper's Table I columns over random queries")
+    p.add_argument("env", nargs="+")
+    p.add_argument("--queries", type=int, default=1000)
+    p.add_argument("--rrtstar-queries", type=int, default=100, help="run RRT* on the first N queries")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", default="benchmarks")
+    p.add_argument("--table", default="table1", help="name of the merged table under --out")
+    p.set_defaults(func=cmd_benchmark)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser().parse_args(argv)
+    args.argv = argv  # recorded with what it makes (e.g. the training command in a checkpoint)
+    try:
+        return int(args.func(args))
+    except OracleNetError as e:
+        print(f"error [{e.code}]: {e.message}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+

@@ -1,0 +1,84 @@
+"""Validity of configurations and straight motions, against one scene, with FCL geometry built once."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from oraclenet.robots import RobotModel, robot_model
+from oraclenet.scene import Scene
+from oraclenet.space import ConfigurationSpace
+from oraclenet.spec import EnvironmentSpec
+
+
+class CollisionChecker:
+    """`is_valid`, `are_valid` and `segment_is_free` for one robot in one scene.
+
+    A configuration is valid when it lies within the bounds and the robot touches no obstacle.
+    `checks` counts FCL queries, so planners can report how much checking they did.
+    """
+
+    def __init__(self, space: ConfigurationSpace, scene: Scene, robot: RobotModel, resolution: float) -> None:
+        if robot.dof != space.dof:
+            raise ValueError(f"robot has {robot.dof} DOF but the c-space has {space.dof}")
+        self.space = space
+        self.scene = scene
+        self.robot = robot
+        self.resolution = resolution
+        self.checks = 0
+
+    @classmethod
+    def from_spec(cls, spec: EnvironmentSpec) -> CollisionChecker:
+        return cls(ConfigurationSpace(spec.bounds), Scene(spec), robot_model(spec), spec.collision.resolution)
+
+    def is_valid(self, q: ArrayLike) -> bool:
+        q = np.asarray(q, dtype=np.float64)
+        if q.shape != (self.space.dof,) or not np.all(np.isfinite(q)) or not self.space.contains(q):
+            return False
+        if self.scene.is_empty:
+            return True
+        self.checks += 1
+        return not self.robot.collides(self.scene.manager, q)
+
+    def are_valid(self, qs: ArrayLike) -> NDArray[np.bool_]:
+        qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.space.dof)
+        ok = np.all(np.isfinite(qs), axis=1) & self.space.contains(qs)
+        if self.scene.is_empty:
+            return ok
+        manager = self.scene.manager
+        for i in np.flatnonzero(ok):
+            ok[i] = not self.robot.collides(manager, qs[i])
+        self.checks += int(ok.size)
+        return ok
+
+    def segment_is_free(self, a: ArrayLike, b: ArrayLike) -> bool:
+        """Whether the straight motion a → b is valid throughout (exactly where the robot can sweep,
+        else at every `resolution` step, both ends included)."""
+        a = np.asarray(a, dtype=np.float64)
+        b = np.asarray(b, dtype=np.float64)
+        if not (self.is_valid(a) and self.is_valid(b)):
+            return False
+        return self.motion_is_free(a, b)
+
+    def motion_is_free(self, a: ArrayLike, b: ArrayLike) -> bool:
+        """`segment_is_free` for ends already known valid: the check rewiring a valid path needs."""
+        a = np.asarray(a, dtype=np.float64)
+        b = np.asarray(b, dtype=np.float64)
+        if self.scene.is_empty:
+            return True  # the bounds are convex: both ends inside means the whole segment is
+        self.checks += 1
+        swept = self.robot.sweep_collides(self.scene.manager, a, b)
+        if swept is not None:
+            return not swept
+        return bool(np.all(self.are_valid(self.space.interpolate(a, b, self.resolution)[1:-1])))
+
+    def segments_are_free(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.bool_]:
+        a = np.asarray(a, dtype=np.float64).reshape(-1, self.space.dof)
+        b = np.asarray(b, dtype=np.float64).reshape(-1, self.space.dof)
+        return np.array([self.segment_is_free(x, y) for x, y in zip(a, b)], dtype=bool)
+
+    def path_is_free(self, path: ArrayLike) -> bool:
+        p = np.asarray(path, dtype=np.float64)
+        if len(p) == 1:
+            return self.is_valid(p[0])
+        return all(self.segment_is_free(x, y) for x, y in zip(p[:-1], p[1:]))

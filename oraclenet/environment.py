@@ -1,0 +1,46 @@
+"""A loaded environment: its spec, collision checker, oracle grid (built on first use) and planners."""
+
+from __future__ import annotations
+
+from oraclenet.checkpoint import Checkpoint
+from oraclenet.collision import CollisionChecker
+from oraclenet.errors import ModelNotTrained
+from oraclenet.grid import GridGraph, build_grid
+from oraclenet.planning import AStarPlanner, OmplPlanner, OracleNetPlanner, Planner
+from oraclenet.spec import EnvironmentSpec
+
+
+class Environment:
+    """Not thread-safe (FCL objects move on every check): use one per thread."""
+
+    def __init__(self, spec: EnvironmentSpec, model: Checkpoint | None = None) -> None:
+        self.spec = spec
+        self.checker = CollisionChecker.from_spec(spec)
+        self.model = model
+        self._grid: GridGraph | None = None
+        self._planners: dict[str, Planner] = {}
+
+    @property
+    def grid(self) -> GridGraph:
+        if self._grid is None:
+            self._grid = build_grid(self.checker, self.spec.oracle.nodes_per_axis, self.spec.oracle.connectivity)
+        return self._grid
+
+    def planner(self, name: str) -> Planner:
+        if name not in self._planners:
+            self._planners[name] = self._make(name)
+        return self._planners[name]
+
+    def _make(self, name: str) -> Planner:
+        settings = self.spec.planner
+        if name == "oraclenet":
+            if self.model is None:
+                raise ModelNotTrained(f"environment {self.spec.name!r} has no trained model")
+            return OracleNetPlanner(self.model.policy(), self.checker, settings)
+        if name == "astar":
+            return AStarPlanner(self.grid, self.checker)
+        if name == "rrtstar":
+            return OmplPlanner(self.checker, "rrtstar", settings.rrtstar_time_s)
+        if name == "rrtconnect":
+            return OmplPlanner(self.checker, "rrtconnect", settings.fallback_time_s)
+        raise ValueError(f"unknown planner {name!r}")

@@ -1,0 +1,12 @@
+name: difficult2
+description: "Difficult 2: three non-convex U and L shaped traps whose mouths face different ways."
+bounds: [[0, 100], [0, 100]]
+obstacles:
+  - type: polygon   # a U opening upwards
+    vertices: [[10, 15], [45, 15], [45, 45], [38, 45], [38, 22], [17, 22], [17, 45], [10, 45]]
+  - type: polygon   # a U opening to the left
+    vertices: [[55, 10], [90, 10], [90, 45], [55, 45], [55, 38], [83, 38], [83, 17], [55, 17]]
+  - type: polygon   # an L
+    vertices: [[15, 60], [22, 60], [22, 83], [50, 83], [50, 90], [15, 90]]
+  - type: polygon   # a U opening downwards
+    vertices: [[58, 58], [92, 58], [92, 90], [85, 90], [85, 65], [65, 65], [65, 90], [58, 90]]

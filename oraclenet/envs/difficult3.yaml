@@ -1,0 +1,10 @@
+name: difficult3
+description: "Difficult 3: four walls with narrow gaps (6 units) at alternating ends: a switchback maze."
+bounds: [[0, 100], [0, 100]]
+obstacles:
+  - {type: box, size: [94, 4, 2], pose: {xyz: [47, 20, 0]}}
+  - {type: box, size: [94, 4, 2], pose: {xyz: [53, 40, 0]}}
+  - {type: box, size: [94, 4, 2], pose: {xyz: [47, 60, 0]}}
+  - {type: box, size: [94, 4, 2], pose: {xyz: [53, 80, 0]}}
+  - {type: cylinder, radius: 4, pose: {xyz: [30, 50, 0]}}
+  - {type: cylinder, radius: 4, pose: {xyz: [70, 30, 0]}}

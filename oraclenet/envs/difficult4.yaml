@@ -1,0 +1,10 @@
+name: difficult4
+description: "Difficult 4: nested non-convex rooms: an outer C and an inner C with openings on opposite sides, and doors 6 units wide."
+bounds: [[0, 100], [0, 100]]
+obstacles:
+  - type: polygon   # outer C, opening on the right
+    vertices: [[15, 15], [85, 15], [85, 21], [21, 21], [21, 79], [85, 79], [85, 85], [15, 85]]
+  - type: polygon   # inner C, opening on the left
+    vertices: [[30, 30], [70, 30], [70, 70], [30, 70], [30, 64], [64, 64], [64, 36], [30, 36]]
+  - {type: box, size: [4, 20, 2], pose: {xyz: [78, 50, 0]}}
+  - {type: box, size: [12, 4, 2], pose: {xyz: [92, 50, 0]}}

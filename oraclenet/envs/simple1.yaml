@@ -1,0 +1,8 @@
+name: simple1
+description: "Simple 1: four convex boxes, widely spaced."
+bounds: [[0, 100], [0, 100]]
+obstacles:
+  - {type: box, size: [20, 20, 2], pose: {xyz: [25, 25, 0]}}
+  - {type: box, size: [15, 25, 2], pose: {xyz: [72, 28, 0]}}
+  - {type: box, size: [25, 15, 2], pose: {xyz: [28, 75, 0]}}
+  - {type: box, size: [18, 18, 2], pose: {xyz: [75, 75, 0]}}

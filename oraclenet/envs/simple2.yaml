@@ -1,0 +1,9 @@
+name: simple2
+description: "Simple 2: five discs (cylinders seen from above), widely spaced."
+bounds: [[0, 100], [0, 100]]
+obstacles:
+  - {type: cylinder, radius: 12, pose: {xyz: [50, 50, 0]}}
+  - {type: cylinder, radius: 9, pose: {xyz: [20, 22, 0]}}
+  - {type: cylinder, radius: 9, pose: {xyz: [80, 20, 0]}}
+  - {type: cylinder, radius: 9, pose: {xyz: [22, 80, 0]}}
+  - {type: cylinder, radius: 9, pose: {xyz: [78, 80, 0]}}

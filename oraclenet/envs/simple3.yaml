@@ -1,0 +1,9 @@
+name: simple3
+description: "Simple 3: a mix of boxes, discs and a convex polygon, widely spaced."
+bounds: [[0, 100], [0, 100]]
+obstacles:
+  - {type: box, size: [30, 10, 2], pose: {xyz: [30, 20, 0]}}
+  - {type: cylinder, radius: 10, pose: {xyz: [75, 35, 0]}}
+  - {type: polygon, vertices: [[20, 55], [40, 50], [45, 70], [28, 80]]}
+  - {type: box, size: [10, 30, 2], pose: {xyz: [70, 75, 0]}}
+  - {type: cylinder, radius: 6, pose: {xyz: [50, 45, 0]}}

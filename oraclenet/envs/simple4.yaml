@@ -1,0 +1,9 @@
+name: simple4
+description: "Simple 4: five rotated boxes, widely spaced."
+bounds: [[0, 100], [0, 100]]
+obstacles:
+  - {type: box, size: [25, 8, 2], pose: {xyz: [25, 30, 0], rpy: [0, 0, 0.785]}}
+  - {type: box, size: [25, 8, 2], pose: {xyz: [75, 30, 0], rpy: [0, 0, -0.785]}}
+  - {type: box, size: [14, 14, 2], pose: {xyz: [50, 55, 0], rpy: [0, 0, 0.4]}}
+  - {type: box, size: [30, 8, 2], pose: {xyz: [25, 80, 0], rpy: [0, 0, -0.3]}}
+  - {type: box, size: [8, 25, 2], pose: {xyz: [80, 78, 0], rpy: [0, 0, 0.3]}}

@@ -1,0 +1,122 @@
+"""The oracle: optimal paths on the c-space grid.
+
+`astar` answers one query, as the paper's oracle does. `shortest_paths` answers many at once with
+Dijkstra from every distinct source (scipy.sparse.csgraph, in C): on the same graph with the same
+edge weights it returns paths exactly as short, far faster.
+"""
+
+from __future__ import annotations
+
+import heapq
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+from oraclenet.grid import GridGraph
+
+IntArray = NDArray[np.int64]
+
+
+def sample_node_pairs(graph: GridGraph, n: int, rng: np.random.Generator) -> IntArray:
+    """`n` distinct unordered pairs of distinct free nodes that a path joins, drawn uniformly.
+
+    Pairs in different connected components are redrawn: no path joins them.
+    """
+    free_nodes = np.flatnonzero(graph.free)
+    if len(free_nodes) < 2:
+        raise ValueError("the grid has fewer than two free nodes")
+    _, labels = connected_components(graph.adjacency, directed=False)
+    sizes = np.bincount(labels[free_nodes])
+    reachable_pairs = int(np.sum(sizes * (sizes - 1) // 2))
+    if reachable_pairs < n:
+        raise ValueError(f"only {reachable_pairs} connected node pairs exist, {n} asked for")
+    chosen: set[tuple[int, int]] = set()
+    out: list[tuple[int, int]] = []
+    while len(out) < n:
+        k = 2 * (n - len(out)) + 16
+        a = rng.choice(free_nodes, size=k)
+        b = rng.choice(free_nodes, size=k)
+        for u, v in zip(a.tolist(), b.tolist()):
+            if u == v or labels[u] != labels[v]:
+                continue
+            key = (u, v) if u < v else (v, u)
+            if key in chosen:
+                continue
+            chosen.add(key)
+            out.append((u, v))
+            if len(out) == n:
+                break
+    return np.asarray(out, dtype=np.int64)
+
+
+def shortest_paths(
+    graph: GridGraph,
+    pairs: IntArray,
+    progress: Callable[[float], None] | None = None,
+    chunk_bytes: int = 256 << 20,
+) -> list[IntArray]:
+    """The optimal node path for every (source, target) pair, in the order given."""
+    order = np.argsort(pairs[:, 0], kind="stable")
+    sources, first = np.unique(pairs[order, 0], return_index=True)
+    chunk = max(1, chunk_bytes // (12 * graph.size))
+    paths: list[IntArray | None] = [None] * len(pairs)
+    bounds = np.r_[first, len(order)]
+    for start in range(0, len(sources), chunk):
+        block = sources[start : start + chunk]
+        _, predecessors = dijkstra(graph.adjacency, directed=False, indices=block, return_predecessors=True)
+        for row, s in enumerate(range(start, start + len(block))):
+            pred = predecessors[row]
+            for p in order[bounds[s] : bounds[s + 1]]:
+                node = int(pairs[p, 1])
+                walk = [node]
+                while node != pairs[p, 0]:
+                    node = int(pred[node])
+                    if node < 0:
+                        raise ValueError(f"pair {p} is not connected")
+                    walk.append(node)
+                paths[p] = np.asarray(walk[::-1], dtype=np.int64)
+        if progress is not None:
+            progress(min(1.0, (start + len(block)) / len(sources)))
+    return [p for p in paths if p is not None]
+
+
+def astar(graph: GridGraph, source: int, target: int) -> IntArray | None:
+    """A* with the straight-line heuristic (admissible and consistent: edges weigh their length)."""
+    indptr, indices, weights = graph.adjacency.indptr, graph.adjacency.indices, graph.adjacency.data
+    goal = graph.coordinates(target)
+    spacing, lo, shape = graph.spacing, graph.lo, graph.shape
+
+    def h(node: int) -> float:
+        idx = np.array(np.unravel_index(node, shape))
+        return float(np.linalg.norm(lo + (idx + 0.5) * spacing - goal))
+
+    g = {source: 0.0}
+    parent = {source: source}
+    heap = [(h(source), 0.0, source)]
+    closed: set[int] = set()
+    while heap:
+        _, cost, node = heapq.heappop(heap)
+        if node == target:
+            walk = [node]
+            while node != source:
+                node = parent[node]
+                walk.append(node)
+            return np.asarray(walk[::-1], dtype=np.int64)
+        if node in closed:
+            continue
+        closed.add(node)
+        for j in range(indptr[node], indptr[node + 1]):
+            nxt = int(indices[j])
+            new = cost + float(weights[j])
+            if new < g.get(nxt, np.inf):
+                g[nxt] = new
+                parent[nxt] = node
+                heapq.heappush(heap, (new + h(nxt), new, nxt))
+    return None
+
+
+def node_path_length(graph: GridGraph, path: IntArray) -> float:
+    pts = graph.coordinates(path)
+    return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))

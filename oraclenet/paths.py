@@ -1,0 +1,73 @@
+"""Operations on waypoint paths: rewiring (shortcuts) and fixed-step resampling."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from oraclenet.space import ConfigurationSpace
+
+Array = NDArray[np.float64]
+SegmentCheck = Callable[[Array, Array], bool]
+
+
+def rewire(path: Array, segment_is_free: SegmentCheck, bisect: bool = False) -> Array:
+    """Drop every node a straight free segment can skip: from each kept node, jump to the farthest
+    node it reaches directly.
+
+    `bisect` finds that node by binary search, which assumes visibility along the path is monotone
+    (true for near-optimal paths, where it makes shortening thousands of oracle paths cheap); the
+    default tries candidates from the far end inwards and is exact. Consecutive nodes of a valid path
+    are joined by free segments, so either way the result is valid whenever the input was.
+    """
+    n = len(path)
+    if n <= 2:
+        return path.copy()
+    kept = [0]
+    i = 0
+    while i < n - 1:
+        if bisect:
+            j = i + 1
+            if segment_is_free(path[i], path[n - 1]):
+                j = n - 1
+            else:
+                lo, hi = i + 1, n - 2  # lo: known reachable; hi: highest candidate left
+                while lo < hi:
+                    mid = (lo + hi + 1) // 2
+                    if segment_is_free(path[i], path[mid]):
+                        lo = mid
+                    else:
+                        hi = mid - 1
+                j = lo
+        else:
+            j = i + 1
+            for candidate in range(n - 1, i + 1, -1):
+                if segment_is_free(path[i], path[candidate]):
+                    j = candidate
+                    break
+        kept.append(j)
+        i = j
+    return path[kept]
+
+
+def resample(path: Array, step: float, space: ConfigurationSpace) -> Array:
+    """Points every `step` of arc length along the path, plus its end: steps of equal length, which
+    the network learns far better than a grid's mix of 1 and √2 moves."""
+    if len(path) < 2:
+        return path.copy()
+    seg = space.distance(path[:-1], path[1:])
+    arc = np.r_[0.0, np.cumsum(seg)]
+    total = float(arc[-1])
+    if total <= step:
+        return path[[0, -1]].copy()
+    s = np.arange(0.0, total, step)
+    if total - s[-1] < 1e-9:
+        s = s[:-1]
+    s = np.r_[s, total]
+    k = np.clip(np.searchsorted(arc, s, side="right") - 1, 0, len(seg) - 1)
+    t = np.where(seg[k] > 0, (s - arc[k]) / np.where(seg[k] > 0, seg[k], 1.0), 0.0)
+    out = path[k] + t[:, None] * space.difference(path[k], path[k + 1])
+    out[-1] = path[-1]
+    return out

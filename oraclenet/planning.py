@@ -1,0 +1,300 @@
+"""Planners behind one interface: OracleNet (the paper's Algorithm 1, bidirectional), A* on the oracle's
+grid, and OMPL's RRT* and RRT-Connect. Each takes a validated query and returns a `PlanResult`.
+
+A planner holds a `CollisionChecker`, whose FCL objects are moved for every check: use one planner
+per thread.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from oraclenet.collision import CollisionChecker
+from oraclenet.errors import QueryError
+from oraclenet.grid import GridGraph
+from oraclenet.network import NumpyPolicy
+from oraclenet.ompl_planners import ompl_plan
+from oraclenet.oracle import astar
+from oraclenet.paths import rewire
+from oraclenet.spec import PlannerSettings
+
+Array = NDArray[np.float64]
+PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
+
+
+@dataclass(frozen=True)
+class PlanOptions:
+    bidirectional: bool = True
+    repair: bool = True
+    rewire: bool = True
+    fallback: bool = True
+    max_steps: int | None = None  # None: the environment's setting
+    seed: int | None = None
+    timeout_s: float | None = None  # a soft budget for the whole plan, checked between steps
+
+
+@dataclass
+class PlanStats:
+    steps: int = 0  # network steps (each advances every branch once)
+    repairs: int = 0
+    collision_checks: int = 0
+    waypoints_before_rewire: int = 0
+    neural_success: bool = False  # the network's rollout (with repair) joined start and goal
+    fallback: bool = False  # the path came from the fallback planner
+    timed_out: bool = False
+
+
+@dataclass
+class PlanResult:
+    path: Array
+    success: bool
+    length: float
+    planner: str
+    stats: PlanStats = field(default_factory=PlanStats)
+    timings: dict[str, float] = field(default_factory=dict)
+    message: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "path": self.path.tolist(),
+            "success": self.success,
+            "length": self.length,
+            "planner": self.planner,
+            "stats": asdict(self.stats),
+            "timings": self.timings,
+            "message": self.message,
+        }
+
+
+class Planner(Protocol):
+    name: str
+
+    def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult: ...
+
+
+def validate_query(checker: CollisionChecker, start: ArrayLike, goal: ArrayLike) -> tuple[Array, Array]:
+    """Return start and goal as arrays, or raise `QueryError` naming which one is wrong and how."""
+    out = []
+    space = checker.space
+    for which, q in (("start", start), ("goal", goal)):
+        kind = which.upper()
+        try:
+            arr = np.asarray(q, dtype=np.float64)
+        except (TypeError, ValueError) as e:
+            raise QueryError(f"{kind}_STATE_INVALID", f"{which} is not a list of numbers") from e
+        if arr.shape != (space.dof,):
+            raise QueryError(
+                f"{kind}_STATE_INVALID", f"{which} has {arr.size} values; this c-space has {space.dof}"
+            )
+        if not np.all(np.isfinite(arr)):
+            raise QueryError(f"{kind}_STATE_INVALID", f"{which} has a value that is not finite")
+        if not space.contains(arr):
+            bounds = [[float(a), float(b)] for a, b in zip(space.lo, space.hi)]
+            raise QueryError(f"{kind}_STATE_INVALID", f"{which} {arr.tolist()} is outside the bounds {bounds}")
+        if not checker.is_valid(arr):
+            raise QueryError(f"{kind}_STATE_IN_COLLISION", f"{which} {arr.tolist()} is in collision")
+        out.append(arr)
+    return out[0], out[1]
+
+
+class _Clock:
+    def __init__(self) -> None:
+        self.t0 = time.perf_counter()
+        self.last = self.t0
+        self.timings: dict[str, float] = {}
+
+    def lap(self, stage: str) -> None:
+        now = time.perf_counter()
+        self.timings[f"{stage}_s"] = self.timings.get(f"{stage}_s", 0.0) + now - self.last
+        self.last = now
+
+    def total(self) -> dict[str, float]:
+        self.timings["total_s"] = time.perf_counter() - self.t0
+        return self.timings
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
+
+
+def repair_step(
+    checker: CollisionChecker, last: Array, epsilon: float, tries: int, rng: np.random.Generator
+) -> Array | None:
+    """A random configuration at distance `epsilon` from the valid `last`, reached by a free motion."""
+    for _ in range(tries):
+        direction = rng.normal(size=last.shape)
+        candidate = last + epsilon * direction / np.linalg.norm(direction)
+        if checker.is_valid(candidate) and checker.motion_is_free(last, candidate):
+            return candidate
+    return None
+
+
+class OracleNetPlanner:
+    """Roll the step network out from both ends at once, each branch aiming at the other's head."""
+
+    name = "oraclenet"
+
+    def __init__(
+        self, policy: NumpyPolicy, checker: CollisionChecker, settings: PlannerSettings = PlannerSettings()
+    ) -> None:
+        self.policy = policy
+        self.checker = checker
+        self.settings = settings
+        self.epsilon = settings.repair_epsilon or policy.norm.step
+
+    def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
+        clock = _Clock()
+        checks0 = self.checker.checks
+        s, g = validate_query(self.checker, start, goal)
+        clock.lap("validate")
+        stats = PlanStats()
+        path = self._rollout(s, g, options, stats, clock)
+        clock.lap("rollout")
+        planner = self.name
+        message = ""
+        if path is None and options.fallback and self.settings.fallback != "none" and not stats.timed_out:
+            result = ompl_plan(
+                self.checker.space.lo, self.checker.space.hi, self.checker.is_valid,
+                self.checker.segment_is_free, s, g, "rrtconnect", self._budget(options, clock),
+                seed=options.seed,
+            )
+            clock.lap("fallback")
+            stats.fallback = True
+            planner = "rrtconnect"
+            path = result.path if result.exact else None
+            message = "the neural rollout did not connect; RRT-Connect fallback " + (
+                "succeeded" if path is not None else "failed"
+            )
+        elif path is None:
+            message = "timed out" if stats.timed_out else "the neural rollout did not connect"
+        if path is None:
+            stats.collision_checks = self.checker.checks - checks0
+            return PlanResult(np.stack([s, g])[:0], False, 0.0, planner, stats, clock.total(), message)
+        stats.waypoints_before_rewire = len(path)
+        if options.rewire:
+            path = rewire(path, self.checker.motion_is_free)
+            clock.lap("rewire")
+        stats.collision_checks = self.checker.checks - checks0
+        length = self.checker.space.path_length(path)
+        return PlanResult(path, True, length, planner, stats, clock.total(), message)
+
+    def _budget(self, options: PlanOptions, clock: _Clock) -> float:
+        budget = self.settings.fallback_time_s
+        if options.timeout_s is not None:
+            budget = min(budget, max(1e-3, options.timeout_s - clock.elapsed()))
+        return budget
+
+    def _rollout(
+        self, s: Array, g: Array, options: PlanOptions, stats: PlanStats, clock: _Clock
+    ) -> Array | None:
+        checker = self.checker
+        if checker.motion_is_free(s, g):
+            stats.neural_success = True
+            return np.stack([s, g])
+        rng = np.random.default_rng(options.seed)
+        max_steps = options.max_steps or self.settings.max_steps
+        branches = 2 if options.bidirectional else 1
+        heads = np.stack([s, g])[:branches].copy()
+        trees: list[list[Array]] = [[s], [g]][:branches]
+        self.policy.reset(branches)
+        for step in range(max_steps):
+            if options.timeout_s is not None and clock.elapsed() > options.timeout_s:
+                stats.timed_out = True
+                return None
+            targets = heads[::-1] if branches == 2 else g[None, :]
+            proposals = self.policy.step(heads, targets)
+            stats.steps = step + 1
+            for k in range(branches):
+                candidate = proposals[k]
+                if not (checker.is_valid(candidate) and checker.motion_is_free(heads[k], candidate)):
+                    if not options.repair:
+                        return None
+                    repaired = repair_step(checker, heads[k], self.epsilon, self.settings.repair_tries, rng)
+                    stats.repairs += 1
+                    if repaired is None:
+                        continue  # this branch waits a step; the other may still reach it
+                    candidate = repaired
+                heads[k] = candidate
+                trees[k].append(candidate.copy())
+            other = heads[1] if branches == 2 else g
+            if checker.motion_is_free(heads[0], other):
+                stats.neural_success = True
+                tail = trees[1][::-1] if branches == 2 else [g]
+                return np.stack(trees[0] + tail)
+        return None
+
+
+class AStarPlanner:
+    """A* on the oracle's grid, entered and left by straight free segments, then rewired (as the paper
+    does, for a fair comparison)."""
+
+    name = "astar"
+
+    def __init__(self, graph: GridGraph, checker: CollisionChecker, neighbours: int = 8) -> None:
+        self.graph = graph
+        self.checker = checker
+        self.neighbours = neighbours
+
+    def _entry(self, q: Array) -> int | None:
+        for node in self.graph.nearest_nodes(q, self.neighbours):
+            if self.checker.motion_is_free(q, self.graph.coordinates(node)):
+                return int(node)
+        return None
+
+    def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
+        clock = _Clock()
+        checks0 = self.checker.checks
+        s, g = validate_query(self.checker, start, goal)
+        clock.lap("validate")
+        stats = PlanStats()
+        if self.checker.motion_is_free(s, g):
+            path: Array | None = np.stack([s, g])
+        else:
+            a, b = self._entry(s), self._entry(g)
+            nodes = astar(self.graph, a, b) if a is not None and b is not None else None
+            path = None if nodes is None else np.vstack([s, self.graph.coordinates(nodes), g])
+        clock.lap("search")
+        if path is None:
+            stats.collision_checks = self.checker.checks - checks0
+            return PlanResult(np.zeros((0, len(s))), False, 0.0, self.name, stats, clock.total(), "no grid path")
+        stats.waypoints_before_rewire = len(path)
+        if options.rewire:
+            path = rewire(path, self.checker.motion_is_free)
+            clock.lap("rewire")
+        stats.collision_checks = self.checker.checks - checks0
+        return PlanResult(path, True, self.checker.space.path_length(path), self.name, stats, clock.total())
+
+
+class OmplPlanner:
+    """OMPL's RRT* (path-length objective, time budget, stops early once the cost converges) or
+    RRT-Connect (first exact solution)."""
+
+    def __init__(self, checker: CollisionChecker, algorithm: str, time_s: float) -> None:
+        if algorithm not in ("rrtstar", "rrtconnect"):
+            raise ValueError(f"unknown OMPL planner {algorithm!r}")
+        self.name = algorithm
+        self.checker = checker
+        self.time_s = time_s
+
+    def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
+        clock = _Clock()
+        checks0 = self.checker.checks
+        s, g = validate_query(self.checker, start, goal)
+        clock.lap("validate")
+        budget = self.time_s if options.timeout_s is None else min(self.time_s, options.timeout_s)
+        result = ompl_plan(
+            self.checker.space.lo, self.checker.space.hi, self.checker.is_valid, self.checker.segment_is_free,
+            s, g, self.name, budget, seed=options.seed,  # type: ignore[arg-type]
+        )
+        clock.lap("search")
+        stats = PlanStats(collision_checks=self.checker.checks - checks0)
+        if not result.exact or result.path is None:
+            stats.timed_out = True
+            return PlanResult(np.zeros((0, len(s))), False, 0.0, self.name, stats, clock.total(), result.status)
+        path = result.path
+        stats.waypoints_before_rewire = len(path)
+        return PlanResult(path, True, self.checker.space.path_length(path), self.name, stats, clock.total())

@@ -1,0 +1,161 @@
+"""The obstacle scene: trimesh geometry for drawing and export, FCL geometry for collision checking.
+
+FCL checks a BVH mesh by its triangles only, so a robot wholly inside a non-convex mesh would not
+collide. Solid primitives and convex pieces avoid that: polygons are split into convex prisms (one per
+triangle of the polygon), and meshes are used as a convex hull when they are convex.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+from dataclasses import dataclass
+
+import fcl
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+from shapely.geometry import Polygon
+
+from oraclenet.errors import SpecError
+from oraclenet.spec import (
+    BoxObstacle,
+    CylinderObstacle,
+    EnvironmentSpec,
+    MeshObstacle,
+    Obstacle,
+    PolygonObstacle,
+    Pose,
+    SphereObstacle,
+)
+
+
+def pose_matrix(pose: Pose) -> NDArray[np.float64]:
+    """Homogeneous 4 × 4 matrix of a pose; rpy about fixed x, y, z axes as in URDF."""
+    matrix = trimesh.transformations.euler_matrix(*pose.rpy, axes="sxyz")
+    matrix[:3, 3] = pose.xyz
+    return np.asarray(matrix, dtype=np.float64)
+
+
+def fcl_transform(matrix: NDArray[np.float64]) -> fcl.Transform:
+    return fcl.Transform(np.ascontiguousarray(matrix[:3, :3]), np.ascontiguousarray(matrix[:3, 3]))
+
+
+def _convex(vertices: NDArray[np.float64], faces: NDArray[np.int64]) -> fcl.Convex:
+    flat = np.hstack([np.full((len(faces), 1), 3), faces]).ravel()
+    return fcl.Convex(np.ascontiguousarray(vertices, dtype=np.float64), len(faces), flat.astype(np.int64))
+
+
+def _prism(triangle: NDArray[np.float64], height: float) -> fcl.Convex:
+    z0, z1 = -height / 2, height / 2
+    a, b, c = (np.append(p, 0.0) for p in triangle)
+    if np.cross(b - a, c - a)[2] < 0:  # outward normals need counter-clockwise order seen from +z
+        b, c = c, b
+    verts = np.array([[*a[:2], z0], [*b[:2], z0], [*c[:2], z0], [*a[:2], z1], [*b[:2], z1], [*c[:2], z1]])
+    faces = np.array([[0, 2, 1], [3, 4, 5], [0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4], [2, 0, 3], [2, 3, 5]])
+    return _convex(verts, faces)
+
+
+def _load_mesh(obstacle: MeshObstacle) -> trimesh.Trimesh:
+    if obstacle.vertices is not None:
+        mesh = trimesh.Trimesh(np.asarray(obstacle.vertices, float), np.asarray(obstacle.faces, int), process=True)
+    else:
+        assert obstacle.data is not None
+        try:
+            loaded = trimesh.load(
+                io.BytesIO(base64.b64decode(obstacle.data)), file_type=obstacle.file_type, force="mesh"
+            )
+        except Exception as e:  # trimesh raises many kinds for unreadable files
+            raise SpecError(f"obstacles: mesh data could not be read as {obstacle.file_type}: {e}") from e
+        if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+            raise SpecError("obstacles: mesh data holds no triangles")
+        mesh = loaded
+    if obstacle.scale != 1.0:
+        mesh.apply_scale(obstacle.scale)
+    return mesh
+
+
+@dataclass(frozen=True)
+class ObstacleGeometry:
+    """One obstacle: its mesh in world coordinates, and the FCL pieces that stand for its solid."""
+
+    mesh: trimesh.Trimesh
+    pieces: tuple[fcl.CollisionObject, ...]
+    footprint: Polygon | None  # its outline in the xy plane, for 2D drawing
+
+
+def build_obstacle(obstacle: Obstacle) -> ObstacleGeometry:
+    matrix = pose_matrix(obstacle.pose)
+    transform = fcl_transform(matrix)
+    pieces: list[fcl.CollisionObject]
+    if isinstance(obstacle, BoxObstacle):
+        mesh = trimesh.creation.box(extents=obstacle.size)
+        pieces = [fcl.CollisionObject(fcl.Box(*obstacle.size), transform)]
+    elif isinstance(obstacle, SphereObstacle):
+        mesh = trimesh.creation.icosphere(subdivisions=3, radius=obstacle.radius)
+        pieces = [fcl.CollisionObject(fcl.Sphere(obstacle.radius), transform)]
+    elif isinstance(obstacle, CylinderObstacle):
+        mesh = trimesh.creation.cylinder(radius=obstacle.radius, height=obstacle.height, sections=48)
+        pieces = [fcl.CollisionObject(fcl.Cylinder(obstacle.radius, obstacle.height), transform)]
+    elif isinstance(obstacle, PolygonObstacle):
+        polygon = Polygon(obstacle.vertices)
+        mesh = trimesh.creation.extrude_polygon(polygon, obstacle.height, engine="earcut")
+        mesh.apply_translation([0, 0, -obstacle.height / 2])
+        flat_vertices, triangles = trimesh.creation.triangulate_polygon(polygon, engine="earcut")
+        pieces = [
+            fcl.CollisionObject(_prism(flat_vertices[t], obstacle.height), transform) for t in triangles
+        ]
+    else:
+        mesh = _load_mesh(obstacle)
+        if mesh.is_convex:
+            geometry: fcl.CollisionGeometry = _convex(mesh.vertices, mesh.faces)
+        else:  # surface only: see the module docstring
+            geometry = fcl.BVHModel()
+            geometry.beginModel(len(mesh.vertices), len(mesh.faces))
+            geometry.addSubModel(np.asarray(mesh.vertices, float), np.asarray(mesh.faces, int))
+            geometry.endModel()
+        pieces = [fcl.CollisionObject(geometry, transform)]
+    mesh = mesh.copy()
+    mesh.apply_transform(matrix)
+    return ObstacleGeometry(mesh=mesh, pieces=tuple(pieces), footprint=_footprint(mesh))
+
+
+def _footprint(mesh: trimesh.Trimesh) -> Polygon | None:
+    """Outline of the mesh where it crosses z = 0 (the plane 2D robots move in)."""
+    if mesh.bounds[0][2] > 0 or mesh.bounds[1][2] < 0:
+        return None
+    try:
+        section = mesh.section(plane_origin=[0, 0, 0], plane_normal=[0, 0, 1])
+        if section is None:
+            return None
+        planar, to_3d = section.to_2D()
+        polygons = [p for p in planar.polygons_full]
+        if not polygons:
+            return None
+        from shapely.affinity import affine_transform
+        from shapely.ops import unary_union
+
+        m = to_3d
+        merged = unary_union(polygons)
+        return affine_transform(merged, [m[0, 0], m[0, 1], m[1, 0], m[1, 1], m[0, 3], m[1, 3]])
+    except (ValueError, IndexError):  # degenerate sections have no outline worth drawing
+        return None
+
+
+class Scene:
+    """All obstacles of one environment, with a broadphase manager over their FCL pieces."""
+
+    def __init__(self, spec: EnvironmentSpec) -> None:
+        self.obstacles = tuple(build_obstacle(o) for o in spec.obstacles)
+        self.manager = fcl.DynamicAABBTreeCollisionManager()
+        objects = [piece for o in self.obstacles for piece in o.pieces]
+        if objects:
+            self.manager.registerObjects(objects)
+        self.manager.setup()
+        self.is_empty = not objects
+
+    def to_trimesh(self) -> trimesh.Scene:
+        scene = trimesh.Scene()
+        for i, obstacle in enumerate(self.obstacles):
+            scene.add_geometry(obstacle.mesh, geom_name=f"obstacle_{i}")
+        return scene

@@ -1,0 +1,163 @@
+"""Offline training: teach the step network the oracle's next waypoint, with MSE on the step.
+
+The LSTM's hidden state runs along each whole path (teacher forcing), as it will at planning time.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+from numpy.typing import NDArray
+
+from oraclenet.dataset import Dataset
+from oraclenet.network import NetworkConfig, Normalisation, StepNetwork
+from oraclenet.progress import Progress, ProgressFn, ignore
+from oraclenet.spec import EnvironmentSpec
+
+Array = NDArray[np.float64]
+
+
+@dataclass
+class TrainingOutcome:
+    config: NetworkConfig
+    norm: Normalisation
+    weights: dict[str, torch.Tensor]
+    metrics: dict[str, Any]
+
+
+def _sequences(paths: list[Array], norm: Normalisation, goal_offset: bool) -> list[tuple[Array, Array]]:
+    """(inputs, targets) per path and per reversed path: an oracle path is optimal both ways."""
+    out = []
+    for p in paths:
+        if len(p) < 2:
+            continue
+        for q in (p, p[::-1]):
+            x, goal = q[:-1], np.broadcast_to(q[-1], q[:-1].shape)
+            out.append((norm.features(x, goal, goal_offset), (q[1:] - q[:-1]) / norm.step))
+    return out
+
+
+def _batches(
+    seqs: list[tuple[Array, Array]], batch_size: int, rng: np.random.Generator
+) -> list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]]:
+    """Batches of similar length (little padding), in random order, with a mask over real steps."""
+    lengths = np.array([len(s[0]) for s in seqs])
+    order = np.argsort(lengths + rng.uniform(0, 3, len(lengths)))
+    chunks = [order[i : i + batch_size] for i in range(0, len(order), batch_size)]
+    rng.shuffle(chunks)  # type: ignore[arg-type]
+    out = []
+    f_in, f_out = seqs[0][0].shape[1], seqs[0][1].shape[1]
+    for chunk in chunks:
+        t_max = int(lengths[chunk].max())
+        x = np.zeros((len(chunk), t_max, f_in), np.float32)
+        y = np.zeros((len(chunk), t_max, f_out), np.float32)
+        m = np.zeros((len(chunk), t_max, 1), np.float32)
+        for row, k in enumerate(chunk):
+            n = lengths[k]
+            x[row, :n], y[row, :n], m[row, :n] = seqs[k][0], seqs[k][1], 1.0
+        out.append((torch.from_numpy(x), torch.from_numpy(y), torch.from_numpy(m)))
+    return out
+
+
+def _masked_mse(pred: torch.Tensor, target: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    return ((pred - target) ** 2 * mask).sum() / (mask.sum() * pred.shape[-1])
+
+
+def step_scale(spec: EnvironmentSpec, paths: list[Array]) -> float:
+    if spec.oracle.resample_step is not None:
+        return float(spec.oracle.resample_step)
+    steps = np.concatenate([np.linalg.norm(np.diff(p, axis=0), axis=1) for p in paths if len(p) > 1])
+    return float(np.median(steps))
+
+
+def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore) -> TrainingOutcome:
+    settings = spec.training
+    torch.manual_seed(settings.seed)
+    rng = np.random.default_rng(settings.seed)
+    if settings.threads:
+        torch.set_num_threads(settings.threads)
+    config = NetworkConfig(
+        spec.network.kind, spec.dof, spec.network.layers, spec.network.units, spec.network.goal_offset
+    )
+    lo = tuple(float(b[0]) for b in spec.bounds)
+    hi = tuple(float(b[1]) for b in spec.bounds)
+    norm = Normalisation(lo, hi, step_scale(spec, dataset.paths))
+    train_seqs = _sequences(dataset.train_paths, norm, config.goal_offset)
+    val_seqs = _sequences(dataset.validation_paths, norm, config.goal_offset)
+    if not train_seqs or not val_seqs:
+        raise ValueError("the dataset needs at least one training and one validation path")
+    val_batches = _batches(val_seqs, 256, np.random.default_rng(0))
+
+    model = StepNetwork(config)
+    optimiser = torch.optim.Adam(model.parameters(), lr=settings.learning_rate)
+    scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(optimiser, factor=0.5, patience=2)
+    best_val, best_state, best_epoch, stale = math.inf, copy.deepcopy(model.state_dict()), 0, 0
+    history: list[dict[str, float]] = []
+    started = time.perf_counter()
+    budget_s = settings.max_minutes * 60
+    stopped = "epochs"
+    epoch = 0
+    for epoch in range(1, settings.epochs + 1):
+        model.train()
+        batches = _batches(train_seqs, settings.batch_size, rng)
+        total, weight = 0.0, 0.0
+        for b, (x, y, m) in enumerate(batches):
+            pred, _ = model(x)
+            loss = _masked_mse(pred, y, m)
+            optimiser.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+            optimiser.step()
+            total += loss.item() * float(m.sum())
+            weight += float(m.sum())
+            if b % 50 == 0:
+                elapsed = time.perf_counter() - started
+                done = (epoch - 1 + (b + 1) / len(batches)) / settings.epochs
+                eta = min(elapsed / done * (1 - done), max(0.0, budget_s - elapsed))
+                progress(
+                    Progress("train", done, "training", epoch, settings.epochs, total / weight, None, eta)
+                )
+        model.eval()
+        with torch.no_grad():
+            num = sum(float(_masked_mse(model(x)[0], y, m)) * float(m.sum()) for x, y, m in val_batches)
+            val = num / sum(float(m.sum()) for _, _, m in val_batches)
+        train_loss = total / weight
+        scheduler.step(val)
+        history.append({"epoch": epoch, "loss": train_loss, "val_loss": val})
+        if val < best_val - 1e-6:
+            best_val, best_state, best_epoch, stale = val, copy.deepcopy(model.state_dict()), epoch, 0
+        else:
+            stale += 1
+        elapsed = time.perf_counter() - started
+        eta = elapsed / epoch * (settings.epochs - epoch)
+        progress(
+            Progress(
+                "train", epoch / settings.epochs, f"epoch {epoch}", epoch, settings.epochs, train_loss, val,
+                min(eta, max(0.0, budget_s - elapsed)),
+            )
+        )
+        if stale >= settings.patience:
+            stopped = "early_stopping"
+            break
+        if elapsed + elapsed / epoch > budget_s:
+            stopped = "time_budget"
+            break
+    metrics = {
+        "best_val_loss": best_val,
+        "best_epoch": best_epoch,
+        "epochs_run": epoch,
+        "stopped": stopped,
+        "train_time_s": time.perf_counter() - started,
+        "train_sequences": len(train_seqs),
+        "val_sequences": len(val_seqs),
+        "parameters": sum(p.numel() for p in model.parameters()),
+        "history": history,
+        "threads": torch.get_num_threads(),
+    }
+    return TrainingOutcome(config, norm, best_state, metrics)

@@ -1,0 +1,146 @@
+"""The oracle's optimality, checked against a shortest-path search written here from the free mask alone."""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+import pytest
+from conftest import tiny_raw
+
+from oraclenet.collision import CollisionChecker
+from oraclenet.grid import GridGraph, build_grid
+from oraclenet.oracle import astar, node_path_length, sample_node_pairs, shortest_paths
+from oraclenet.spec import parse_spec
+
+N = 20
+
+
+def reference_graph(checker: CollisionChecker, n: int) -> dict[tuple[int, int], list[tuple[tuple[int, int], float]]]:
+    """The 8-neighbour grid built from scratch: an edge joins free neighbours whose straight motion is
+    free; a diagonal needs both corner cells free too."""
+    lo, h = checker.space.lo, checker.space.extent / n
+
+    def centre(i: int, j: int) -> np.ndarray:
+        return lo + (np.array([i, j]) + 0.5) * h
+
+    free = np.array([[checker.is_valid(centre(i, j)) for j in range(n)] for i in range(n)])
+    edges: dict[tuple[int, int], list[tuple[tuple[int, int], float]]] = {}
+    for i in range(n):
+        for j in range(n):
+            edges[i, j] = []
+            if not free[i, j]:
+                continue
+            for di in (-1, 0, 1):
+                for dj in (-1, 0, 1):
+                    a, b = i + di, j + dj
+                    if (di, dj) == (0, 0) or not (0 <= a < n and 0 <= b < n) or not free[a, b]:
+                        continue
+                    if di and dj and not (free[a, j] and free[i, b]):
+                        continue
+                    if checker.segment_is_free(centre(i, j), centre(a, b)):
+                        edges[i, j].append(((a, b), math.hypot(di * h[0], dj * h[1])))
+    return edges
+
+
+def reference_distances(edges: dict, source: tuple[int, int]) -> dict[tuple[int, int], float]:
+    """Plain Dijkstra with heapq."""
+    dist = {source: 0.0}
+    heap = [(0.0, source)]
+    while heap:
+        d, node = heapq.heappop(heap)
+        if d > dist[node]:
+            continue
+        for nxt, w in edges[node]:
+            if d + w < dist.get(nxt, math.inf) - 1e-12:
+                dist[nxt] = d + w
+                heapq.heappush(heap, (d + w, nxt))
+    return dist
+
+
+@pytest.fixture(scope="module")
+def graph(tiny_checker: CollisionChecker) -> GridGraph:
+    return build_grid(tiny_checker, N, "full")
+
+
+def _assert_contiguous(graph: GridGraph, path: np.ndarray, u: int, v: int) -> None:
+    assert path[0] == u and path[-1] == v
+    assert graph.free[path].all()
+    for a, b in zip(path[:-1], path[1:]):
+        assert graph.adjacency[a, b] > 0, f"{a} -> {b} is not an edge"
+
+
+def test_shortest_paths_and_astar_are_optimal(graph: GridGraph, tiny_checker: CollisionChecker) -> None:
+    rng = np.random.default_rng(3)
+    pairs = sample_node_pairs(graph, 40, rng)
+    # A few sources shared between pairs, as the dataset's many pairs share them.
+    pairs[:5, 0] = pairs[0, 0]
+    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    paths = shortest_paths(graph, pairs)
+    assert len(paths) == len(pairs)
+    edges = reference_graph(tiny_checker, N)
+    # The same graph: same edges, same weights.
+    assert sum(len(e) for e in edges.values()) == graph.adjacency.nnz
+    for (u, v), path in zip(pairs.tolist(), paths):
+        _assert_contiguous(graph, path, u, v)
+        dist = reference_distances(edges, tuple(int(i) for i in np.unravel_index(u, graph.shape)))
+        expected = dist[tuple(int(i) for i in np.unravel_index(v, graph.shape))]
+        assert node_path_length(graph, path) == pytest.approx(expected, abs=1e-9)
+        star = astar(graph, u, v)
+        assert star is not None
+        _assert_contiguous(graph, star, u, v)
+        assert node_path_length(graph, star) == pytest.approx(expected, abs=1e-9)
+
+
+def test_shortest_path_around_the_wall(graph: GridGraph) -> None:
+    # Cells (8, 2) and (11, 2) sit either side of the wall x in [9, 11], y in [0, 14].
+    u, v = (int(np.ravel_multi_index(c, graph.shape)) for c in [(8, 2), (11, 2)])
+    path = shortest_paths(graph, np.array([[u, v]]))[0]
+    pts = graph.coordinates(path)
+    assert pts[:, 1].max() > 14  # it climbs over the wall's end
+    assert node_path_length(graph, path) > 2 * 12  # at least up 12 and back down 12
+
+
+def test_shortest_paths_reports_progress(graph: GridGraph) -> None:
+    seen: list[float] = []
+    pairs = sample_node_pairs(graph, 20, np.random.default_rng(0))
+    shortest_paths(graph, pairs, progress=seen.append, chunk_bytes=12 * graph.size * 4)
+    assert len(seen) >= 2 and seen[-1] == 1.0 and seen == sorted(seen)
+
+
+def test_sample_node_pairs_distinct_free_and_connected(graph: GridGraph) -> None:
+    pairs = sample_node_pairs(graph, 500, np.random.default_rng(0))
+    assert pairs.shape == (500, 2)
+    assert np.all(pairs[:, 0] != pairs[:, 1])
+    assert graph.free[pairs].all()
+    unordered = {tuple(sorted(p)) for p in pairs.tolist()}
+    assert len(unordered) == 500
+    # The seed decides the draw.
+    again = sample_node_pairs(graph, 500, np.random.default_rng(0))
+    assert np.array_equal(pairs, again)
+
+
+def test_sample_node_pairs_never_joins_separate_components() -> None:
+    # A wall across the whole space splits it into two components.
+    wall = {"type": "box", "size": [2, 30, 2], "pose": {"xyz": [10, 10, 0]}}
+    checker = CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=[wall])))
+    graph = build_grid(checker, 10, "full")
+    pairs = sample_node_pairs(graph, 200, np.random.default_rng(0))
+    x = graph.coordinates(pairs)[..., 0]
+    assert np.all((x[:, 0] < 10) == (x[:, 1] < 10))
+    assert astar(graph, 0, graph.size - 1) is None  # (1, 1) and (19, 19) lie on opposite sides
+    with pytest.raises(ValueError, match="not connected"):
+        shortest_paths(graph, np.array([[0, graph.size - 1]]))
+    # 4 free columns of 10 on each side: 40 nodes each, 2 * C(40, 2) = 1560 joinable pairs.
+    with pytest.raises(ValueError, match="1560"):
+        sample_node_pairs(graph, 1561, np.random.default_rng(0))
+    assert len(sample_node_pairs(graph, 1560, np.random.default_rng(0))) == 1560
+
+
+def test_sample_node_pairs_needs_two_free_nodes() -> None:
+    block = {"type": "box", "size": [40, 40, 2], "pose": {"xyz": [10, 10, 0]}}
+    checker = CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=[block])))
+    graph = build_grid(checker, 4, "full")
+    with pytest.raises(ValueError, match="fewer than two"):
+        sample_node_pairs(graph, 1, np.random.default_rng(0))

@@ -1,0 +1,125 @@
+"""Rewiring (shortcuts) and fixed-step resampling of waypoint paths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
+
+from oraclenet.collision import CollisionChecker
+from oraclenet.grid import build_grid
+from oraclenet.oracle import sample_node_pairs, shortest_paths
+from oraclenet.paths import resample, rewire
+from oraclenet.space import ConfigurationSpace
+from oraclenet.spec import parse_spec
+
+SPACE = ConfigurationSpace([[0, 20], [0, 20]])
+
+
+@pytest.fixture(scope="module")
+def empty_checker() -> CollisionChecker:
+    return CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=[])))
+
+
+@pytest.mark.parametrize("bisect", [False, True])
+def test_rewire_zigzag_in_free_space_gives_two_nodes(empty_checker: CollisionChecker, bisect: bool) -> None:
+    zigzag = np.array([[1.0 + i, 1.0 + 3.0 * (i % 2)] for i in range(12)])
+    out = rewire(zigzag, empty_checker.segment_is_free, bisect=bisect)
+    assert out.shape == (2, 2)
+    assert np.array_equal(out[0], zigzag[0]) and np.array_equal(out[-1], zigzag[-1])
+    assert zigzag.shape == (12, 2)  # the input is left alone
+
+
+@pytest.mark.parametrize("bisect", [False, True])
+def test_rewire_keeps_paths_valid_and_never_lengthens(tiny_checker: CollisionChecker, bisect: bool) -> None:
+    graph = build_grid(tiny_checker, 20, "full")
+    pairs = sample_node_pairs(graph, 60, np.random.default_rng(4))
+    for nodes in shortest_paths(graph, pairs):
+        path = graph.coordinates(nodes)
+        out = rewire(path, tiny_checker.motion_is_free, bisect=bisect)
+        assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
+        assert len(out) <= len(path)
+        assert tiny_checker.path_is_free(out)
+        assert SPACE.path_length(out) <= SPACE.path_length(path) + 1e-9
+        # every kept waypoint is one of the input's, in order
+        idx = [int(np.flatnonzero(np.all(path == p, axis=1))[0]) for p in out]
+        assert idx == sorted(idx)
+
+
+def test_rewire_around_the_wall_is_near_the_continuous_optimum(tiny_checker: CollisionChecker) -> None:
+    # A grid path hugging the wall: up the left side, over, down the right side.
+    up = [[8.0, y] for y in np.arange(2.0, 15.0, 1.0)]
+    down = [[12.0, y] for y in np.arange(14.5, 1.5, -1.0)]
+    path = np.array([*up, [8.5, 14.5], [11.5, 14.5], *down])
+    path[0], path[-1] = HARD_START, HARD_GOAL
+    assert tiny_checker.path_is_free(path)
+    for bisect in (False, True):
+        out = rewire(path, tiny_checker.motion_is_free, bisect=bisect)
+        assert tiny_checker.path_is_free(out)
+        assert len(out) == 4
+        assert HARD_OPTIMUM <= SPACE.path_length(out) < SPACE.path_length(path)
+
+
+def test_rewire_exact_takes_the_farthest_visible_node_bisect_assumes_monotone() -> None:
+    # Visibility given by a table: neighbours always see each other; 0 sees 3 but not 2 or 4.
+    path = np.array([[float(i), 0.0] for i in range(5)])
+    visible = {(0, 3), (1, 4)}
+
+    def check(a: np.ndarray, b: np.ndarray) -> bool:
+        i, j = sorted((int(a[0]), int(b[0])))
+        return j - i == 1 or (i, j) in visible
+
+    assert rewire(path, check)[:, 0].tolist() == [0, 3, 4]
+    # Binary search rejects 2, so never tries 3: it keeps 1 and then jumps to the end.
+    assert rewire(path, check, bisect=True)[:, 0].tolist() == [0, 1, 4]
+
+
+def test_rewire_short_paths_are_copies(empty_checker: CollisionChecker) -> None:
+    for path in (np.array([[1.0, 1.0]]), np.array([[1.0, 1.0], [3.0, 3.0]])):
+        out = rewire(path, empty_checker.segment_is_free)
+        assert np.array_equal(out, path) and out is not path
+
+
+def test_resample_straight_line_gives_equal_steps_and_keeps_ends() -> None:
+    path = np.array([[0.0, 0.0], [1.3, 0.0], [1.5, 0.0], [7.2, 0.0], [10.0, 0.0]])
+    out = resample(path, 2.0, SPACE)
+    assert np.allclose(out[:, 0], [0, 2, 4, 6, 8, 10]) and np.allclose(out[:, 1], 0)
+    assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
+
+
+def test_resample_places_points_every_step_of_arc_length() -> None:
+    path = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
+    out = resample(path, 3.0, SPACE)
+    expected = [[0, 0], [3, 0], [6, 0], [9, 0], [10, 2], [10, 5], [10, 8], [10, 10]]
+    assert np.allclose(out, expected)
+    steps = np.linalg.norm(np.diff(out, axis=0), axis=1)
+    assert np.all(steps[:-1] <= 3.0 + 1e-9)
+    assert np.allclose(steps[[0, 1, 2, 4, 5]], 3.0)
+    assert 0 < steps[-1] <= 3.0
+
+
+def test_resample_random_paths_equal_arc_steps_except_last() -> None:
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        path = rng.uniform(0, 20, size=(int(rng.integers(2, 8)), 2))
+        step = float(rng.uniform(0.3, 2.0))
+        out = resample(path, step, SPACE)
+        assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
+        total = SPACE.path_length(path)
+        if total <= step:
+            assert len(out) == 2
+            continue
+        steps = np.linalg.norm(np.diff(out, axis=0), axis=1)
+        assert np.all(steps <= step + 1e-9)  # chords never exceed the arc
+        assert len(out) == int(np.ceil(total / step - 1e-9)) + 1
+        assert steps[-1] > 0
+
+
+def test_resample_short_and_degenerate_paths() -> None:
+    assert np.array_equal(resample(np.array([[1.0, 1.0]]), 1.0, SPACE), [[1.0, 1.0]])
+    short = np.array([[1.0, 1.0], [1.5, 1.0], [1.5, 1.2]])
+    assert np.array_equal(resample(short, 5.0, SPACE), short[[0, -1]])
+    exact = resample(np.array([[0.0, 0.0], [4.0, 0.0]]), 1.0, SPACE)  # length a multiple of the step
+    assert np.allclose(exact[:, 0], [0, 1, 2, 3, 4])
+    repeated = resample(np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 0.0], [4.0, 0.0]]), 1.0, SPACE)
+    assert np.allclose(repeated[:, 0], [0, 1, 2, 3, 4]) and np.isfinite(repeated).all()

@@ -1,0 +1,234 @@
+"""Planning: query validation, and the invariants every planner's answer must keep."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import numpy as np
+import pytest
+from conftest import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, tiny_raw
+
+from oraclenet.checkpoint import Checkpoint
+from oraclenet.collision import CollisionChecker
+from oraclenet.environment import Environment
+from oraclenet.errors import ModelNotTrained, QueryError
+from oraclenet.planning import (
+    OmplPlanner,
+    OracleNetPlanner,
+    PlanOptions,
+    PlanResult,
+    repair_step,
+    validate_query,
+)
+from oraclenet.spec import PlannerSettings, parse_spec
+
+FREE = [2.0, 2.0]
+IN_WALL = [10.0, 5.0]
+
+
+def assert_valid_plan(result: PlanResult, checker: CollisionChecker, start: Any, goal: Any) -> None:
+    assert result.success
+    path = result.path
+    assert path.ndim == 2 and path.shape[1] == 2 and len(path) >= 2
+    assert np.array_equal(path[0], start) and np.array_equal(path[-1], goal)
+    for a, b in zip(path[:-1], path[1:]):
+        assert checker.segment_is_free(a, b), f"segment {a} -> {b} is not free"
+    assert result.length == pytest.approx(float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))))
+    assert result.length >= float(np.linalg.norm(np.subtract(goal, start))) - 1e-9
+
+
+@pytest.mark.parametrize(
+    ("start", "goal", "code"),
+    [
+        ([1.0, 2.0, 3.0], FREE, "START_STATE_INVALID"),
+        ([1.0], FREE, "START_STATE_INVALID"),
+        ([-1.0, 2.0], FREE, "START_STATE_INVALID"),
+        ([2.0, 25.0], FREE, "START_STATE_INVALID"),
+        ([float("nan"), 2.0], FREE, "START_STATE_INVALID"),
+        ([float("inf"), 2.0], FREE, "START_STATE_INVALID"),
+        (["a", "b"], FREE, "START_STATE_INVALID"),
+        ([[1, 2], [3]], FREE, "START_STATE_INVALID"),
+        (IN_WALL, FREE, "START_STATE_IN_COLLISION"),
+        (FREE, [1.0, 2.0, 3.0], "GOAL_STATE_INVALID"),
+        (FREE, [21.0, 2.0], "GOAL_STATE_INVALID"),
+        (FREE, [2.0, float("nan")], "GOAL_STATE_INVALID"),
+        (FREE, [4.0, 15.0], "GOAL_STATE_IN_COLLISION"),  # the disc's centre
+        (FREE, [17.0, 17.0], "GOAL_STATE_IN_COLLISION"),  # inside the L
+        (IN_WALL, [17.0, 17.0], "START_STATE_IN_COLLISION"),  # the start is reported first
+    ],
+)
+def test_validate_query_codes(tiny_checker: CollisionChecker, start: Any, goal: Any, code: str) -> None:
+    with pytest.raises(QueryError) as info:
+        validate_query(tiny_checker, start, goal)
+    assert info.value.code == code
+    assert ("start" if code.startswith("START") else "goal") in info.value.message
+
+
+def test_validate_query_returns_arrays(tiny_checker: CollisionChecker) -> None:
+    s, g = validate_query(tiny_checker, [1, 2], (3.5, 4))
+    assert s.dtype == np.float64 and np.array_equal(s, [1, 2]) and np.array_equal(g, [3.5, 4])
+    validate_query(tiny_checker, [0, 0], [20, 20])  # the bounds' corners are allowed
+
+
+@pytest.mark.parametrize("planner", ["oraclenet", "astar", "rrtconnect"])
+def test_every_planner_validates_queries(tiny_env: Environment, planner: str) -> None:
+    with pytest.raises(QueryError) as info:
+        tiny_env.planner(planner).plan(IN_WALL, FREE)
+    assert info.value.code == "START_STATE_IN_COLLISION"
+    with pytest.raises(QueryError) as info:
+        tiny_env.planner(planner).plan(FREE, [1.0, 2.0, 3.0])
+    assert info.value.code == "GOAL_STATE_INVALID"
+
+
+def test_oraclenet_invariants_on_many_random_queries(tiny_env: Environment) -> None:
+    checker = tiny_env.checker
+    planner = tiny_env.planner("oraclenet")
+    rng = np.random.default_rng(11)
+    starts, goals = random_free_points(checker, 60, rng), random_free_points(checker, 60, rng)
+    neural = 0
+    for i, (s, g) in enumerate(zip(starts, goals)):
+        result = planner.plan(s, g, PlanOptions(seed=i))
+        assert_valid_plan(result, checker, s, g)
+        assert result.planner in ("oraclenet", "rrtconnect")
+        assert result.stats.fallback == (result.planner == "rrtconnect")
+        assert result.stats.neural_success != result.stats.fallback
+        assert result.stats.collision_checks > 0
+        assert result.stats.waypoints_before_rewire >= len(result.path)
+        assert result.timings["total_s"] >= 0
+        neural += result.stats.neural_success
+    assert neural > 0
+
+
+def test_oraclenet_unidirectional_and_without_rewire_keep_invariants(tiny_env: Environment) -> None:
+    checker = tiny_env.checker
+    planner = tiny_env.planner("oraclenet")
+    rng = np.random.default_rng(12)
+    for i, (s, g) in enumerate(zip(random_free_points(checker, 12, rng), random_free_points(checker, 12, rng))):
+        for options in (PlanOptions(bidirectional=False, seed=i), PlanOptions(rewire=False, seed=i)):
+            result = planner.plan(s, g, options)
+            assert_valid_plan(result, checker, s, g)
+            if not options.rewire:
+                assert len(result.path) == result.stats.waypoints_before_rewire
+
+
+def test_oraclenet_same_seed_same_path(tiny_env: Environment) -> None:
+    planner = tiny_env.planner("oraclenet")
+    a = planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=5))
+    b = planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=5))
+    assert a.planner == b.planner and np.array_equal(a.path, b.path)
+
+
+def test_a_free_straight_line_is_planned_directly(tiny_env: Environment) -> None:
+    result = tiny_env.planner("oraclenet").plan([2.0, 2.0], [7.0, 9.0])
+    assert_valid_plan(result, tiny_env.checker, [2.0, 2.0], [7.0, 9.0])
+    assert len(result.path) == 2 and result.stats.steps == 0
+    assert result.planner == "oraclenet" and result.stats.neural_success
+
+
+def test_failed_rollout_falls_back_to_rrtconnect(tiny_env: Environment) -> None:
+    result = tiny_env.planner("oraclenet").plan(HARD_START, HARD_GOAL, PlanOptions(max_steps=1, seed=0))
+    assert_valid_plan(result, tiny_env.checker, HARD_START, HARD_GOAL)
+    assert result.planner == "rrtconnect" and result.stats.fallback and not result.stats.neural_success
+    assert "fallback" in result.message
+    assert result.length >= HARD_OPTIMUM - 1e-9
+
+
+def test_without_fallback_a_hard_query_can_fail_with_an_empty_path(tiny_env: Environment) -> None:
+    options = PlanOptions(fallback=False, max_steps=1, seed=0)
+    result = tiny_env.planner("oraclenet").plan(HARD_START, HARD_GOAL, options)
+    assert result.success is False
+    assert result.path.shape == (0, 2) and result.length == 0.0
+    assert result.planner == "oraclenet" and not result.stats.fallback
+    assert result.stats.steps == 1
+    assert result.message
+    d = result.to_dict()
+    assert d["path"] == [] and d["success"] is False
+    json.dumps(d)
+
+
+def test_spec_fallback_none_disables_the_fallback(tiny_model: Checkpoint, tiny_checker: CollisionChecker) -> None:
+    planner = OracleNetPlanner(tiny_model.policy(), tiny_checker, PlannerSettings(max_steps=1, fallback="none"))
+    result = planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=0))
+    assert not result.success and not result.stats.fallback and len(result.path) == 0
+
+
+def test_a_spent_time_budget_stops_without_fallback(tiny_env: Environment) -> None:
+    result = tiny_env.planner("oraclenet").plan(HARD_START, HARD_GOAL, PlanOptions(timeout_s=1e-9))
+    assert not result.success and result.stats.timed_out and not result.stats.fallback
+    assert result.message == "timed out"
+
+
+def test_repair_step_moves_epsilon_by_a_free_motion(tiny_checker: CollisionChecker) -> None:
+    rng = np.random.default_rng(0)
+    for last in ([2.0, 2.0], [8.5, 5.0], [0.2, 19.8], [12.5, 14.0]):
+        last = np.array(last)
+        for _ in range(5):
+            q = repair_step(tiny_checker, last, 0.7, 40, rng)
+            assert q is not None
+            assert np.linalg.norm(q - last) == pytest.approx(0.7)
+            assert tiny_checker.is_valid(q) and tiny_checker.segment_is_free(last, q)
+
+
+def test_repair_step_boxed_in_returns_none() -> None:
+    # A closed square cage with walls 0.2 thick around [9.5, 10.5]^2.
+    walls = [
+        {"type": "box", "size": [1.4, 0.2, 2], "pose": {"xyz": [10, 10.6, 0]}},
+        {"type": "box", "size": [1.4, 0.2, 2], "pose": {"xyz": [10, 9.4, 0]}},
+        {"type": "box", "size": [0.2, 1.4, 2], "pose": {"xyz": [10.6, 10, 0]}},
+        {"type": "box", "size": [0.2, 1.4, 2], "pose": {"xyz": [9.4, 10, 0]}},
+    ]
+    checker = CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=walls)))
+    last = np.array([10.0, 10.0])
+    assert checker.is_valid(last)
+    assert repair_step(checker, last, 2.0, 50, np.random.default_rng(0)) is None  # every way out hits a wall
+    inside = repair_step(checker, last, 0.3, 50, np.random.default_rng(0))
+    assert inside is not None and np.linalg.norm(inside - last) == pytest.approx(0.3)
+
+
+def test_astar_plans_near_the_optimum(tiny_env: Environment) -> None:
+    checker = tiny_env.checker
+    result = tiny_env.planner("astar").plan(HARD_START, HARD_GOAL)
+    assert_valid_plan(result, checker, HARD_START, HARD_GOAL)
+    assert result.planner == "astar"
+    assert HARD_OPTIMUM - 1e-9 <= result.length <= 1.15 * HARD_OPTIMUM
+    rng = np.random.default_rng(13)
+    for s, g in zip(random_free_points(checker, 8, rng), random_free_points(checker, 8, rng)):
+        assert_valid_plan(tiny_env.planner("astar").plan(s, g), checker, s, g)
+
+
+@pytest.mark.parametrize("name", ["rrtconnect", "rrtstar"])
+def test_ompl_planners_keep_invariants(tiny_env: Environment, name: str) -> None:
+    checker = tiny_env.checker
+    planner = tiny_env.planner(name)
+    assert planner.name == name
+    queries = [(HARD_START, HARD_GOAL), (np.array([1.0, 19.0]), np.array([19.0, 1.0]))]
+    for i, (s, g) in enumerate(queries):
+        result = planner.plan(s, g, PlanOptions(seed=i))
+        assert_valid_plan(result, checker, s, g)
+        assert result.planner == name
+    hard = planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=0))
+    assert hard.length >= HARD_OPTIMUM - 1e-9
+
+
+def test_to_dict_is_json_with_the_documented_keys(tiny_env: Environment) -> None:
+    for name in ("oraclenet", "astar", "rrtconnect"):
+        result = tiny_env.planner(name).plan(HARD_START, HARD_GOAL, PlanOptions(seed=0))
+        d = json.loads(json.dumps(result.to_dict()))
+        assert {"path", "success", "length", "planner", "stats", "timings"} <= set(d)
+        assert d["path"] == result.path.tolist() and d["success"] is True
+        assert d["planner"] == result.planner and d["length"] == pytest.approx(result.length)
+        assert {"steps", "repairs", "collision_checks", "fallback", "neural_success"} <= set(d["stats"])
+        assert "total_s" in d["timings"]
+
+
+def test_environment_planners(tiny_spec: Any, tiny_env: Environment) -> None:
+    untrained = Environment(tiny_spec)
+    with pytest.raises(ModelNotTrained):
+        untrained.planner("oraclenet")
+    with pytest.raises(ValueError, match="unknown planner"):
+        tiny_env.planner("dijkstra")
+    assert tiny_env.planner("astar") is tiny_env.planner("astar")
+    assert tiny_env.grid.shape == (20, 20)
+    with pytest.raises(ValueError):
+        OmplPlanner(tiny_env.checker, "prm", 1.0)
