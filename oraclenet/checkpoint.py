@@ -43,6 +43,7 @@ def to_dict(spec: EnvironmentSpec, outcome: TrainingOutcome, extra: dict[str, An
         "network": outcome.config.to_dict(),
         "normalisation": outcome.norm.to_dict(),
         "spec_hash": spec.spec_hash(),
+        "world_hash": spec.world_hash(),
         "spec": spec.model_dump(mode="json"),
         "metrics": outcome.metrics,
         "meta": {
@@ -77,8 +78,8 @@ def load(path: str | Path, spec: EnvironmentSpec | None = None) -> Checkpoint:
         raise ArtifactError(f"checkpoint {path} is unreadable: {e}") from e
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise ArtifactError(f"{path} is not an {FORMAT} file")
-    if spec is not None and data["spec_hash"] != spec.spec_hash():
-        raise ArtifactError(f"checkpoint {path} was trained on another version of {spec.name!r}")
+    if spec is not None and data.get("world_hash") != spec.world_hash():
+        raise ArtifactError(f"checkpoint {path} was trained for a different world than {spec.name!r}")
     try:
         return Checkpoint(
             config=NetworkConfig(**data["network"]),

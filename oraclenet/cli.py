@@ -92,6 +92,18 @@ def cmd_dataset(args: argparse.Namespace) -> int:
     return 0
 
 
+def _with_overrides(spec: Any, args: argparse.Namespace) -> Any:
+    """The spec with the network and training settings given on the command line."""
+    network = {k: v for k, v in (("kind", args.network), ("layers", args.layers), ("units", args.units)) if v}
+    training = {k: v for k, v in (("epochs", args.epochs), ("max_minutes", args.max_minutes)) if v}
+    raw = spec.model_dump(mode="json")
+    raw["network"].update(network)
+    raw["training"].update(training)
+    from oraclenet.spec import parse_spec
+
+    return parse_spec(raw)
+
+
 def cmd_train(args: argparse.Namespace) -> int:
     import torch
 
@@ -101,7 +113,7 @@ def cmd_train(args: argparse.Namespace) -> int:
     from oraclenet.store import ModelStore
     from oraclenet.training import train
 
-    spec = resolve_spec(args.env)
+    spec = _with_overrides(resolve_spec(args.env), args)
     if args.threads:
         torch.set_num_threads(args.threads)
     path = _dataset_path(args.data_dir, spec.name)
@@ -233,6 +245,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("train", help="train the environment's model (generates the dataset if missing)")
     p.add_argument("env")
     p.add_argument("--threads", type=int, default=0, help="torch threads (default: torch's choice)")
+    p.add_argument("--network", choices=["lstm", "mlp"], help="override the spec's network kind")
+    p.add_argument("--layers", type=int, help="override the spec's number of layers")
+    p.add_argument("--units", type=int, help="override the spec's units per layer")
+    p.add_argument("--epochs", type=int, help="override the spec's maximum epochs")
+    p.add_argument("--max-minutes", type=float, help="override the spec's training time budget")
     p.set_defaults(func=cmd_train)
 
     p = sub.add_parser("plan", help="plan one path")

@@ -87,7 +87,7 @@ def generate_dataset(
     meta = {
         "format": FORMAT,
         "environment": spec.name,
-        "spec_hash": spec.spec_hash(),
+        "dataset_hash": spec.dataset_hash(),
         "paths": n,
         "free_nodes": int(graph.free.sum()),
         "grid_nodes": graph.size,
@@ -146,6 +146,6 @@ def load_dataset(path: str | Path, spec: EnvironmentSpec | None = None) -> Datas
         raise ArtifactError(f"dataset {path} is unreadable: {e}") from e
     if meta.get("format") != FORMAT:
         raise ArtifactError(f"dataset {path} has format {meta.get('format')!r}, expected {FORMAT!r}")
-    if spec is not None and meta.get("spec_hash") != spec.spec_hash():
+    if spec is not None and meta.get("dataset_hash") != spec.dataset_hash():
         raise ArtifactError(f"dataset {path} was made for another version of {spec.name!r}; regenerate it")
     return dataset

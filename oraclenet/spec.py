@@ -162,9 +162,14 @@ class OracleSettings(_Strict):
 
 
 class NetworkSettings(_Strict):
-    kind: Literal["lstm", "mlp"] = "lstm"
+    """The paper's network is a stacked LSTM (4 × 256 in 2D), and `kind: lstm` trains it with the hidden
+    state carried along each path. The default is the memoryless MLP head: on this project's 2D
+    benchmark it learned faster on 2 CPU cores and needed far fewer repairs
+    (benchmarks/network_comparison.md)."""
+
+    kind: Literal["lstm", "mlp"] = "mlp"
     layers: int = Field(default=3, ge=1, le=8)
-    units: int = Field(default=128, ge=4, le=1024)
+    units: int = Field(default=256, ge=4, le=1024)
     goal_offset: bool = True
 
 
@@ -173,7 +178,7 @@ class TrainingSettings(_Strict):
     batch_size: int = Field(default=64, ge=1, le=8192)
     learning_rate: float = Field(default=3e-3, gt=0, lt=1)
     patience: int = Field(default=8, ge=1)
-    max_minutes: float = Field(default=15.0, gt=0)
+    max_minutes: float = Field(default=12.0, gt=0)
     seed: int = 0
     threads: int = Field(default=0, ge=0, le=256)
 
@@ -217,11 +222,23 @@ class EnvironmentSpec(_Strict):
     def dof(self) -> int:
         return len(self.bounds)
 
-    def spec_hash(self) -> str:
-        """A stable hash of everything that shapes a trained model (the description is left out)."""
-        payload = self.model_dump(mode="json", exclude={"description"})
+    def _hash(self, fields: set[str]) -> str:
+        payload = self.model_dump(mode="json", include=fields)
         blob = json.dumps(payload, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+    def spec_hash(self) -> str:
+        """Everything that shaped a trained model (name and description left out)."""
+        return self._hash(set(type(self).model_fields) - {"name", "description"})
+
+    def world_hash(self) -> str:
+        """The planning problem alone: a model trained with other network or training settings still
+        plans correctly in a world with the same hash."""
+        return self._hash({"robot", "bounds", "obstacles", "collision"})
+
+    def dataset_hash(self) -> str:
+        """What an oracle dataset depends on: the world and the oracle settings."""
+        return self._hash({"robot", "bounds", "obstacles", "collision", "oracle"})
 
 
 def _inline_mesh_files(raw: dict[str, Any], base: Path) -> None:

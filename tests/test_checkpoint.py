@@ -74,10 +74,14 @@ def test_checkpoint_for_another_spec_is_refused(
     checkpoint.save(checkpoint.to_dict(tiny_spec, tiny_outcome), path)
     moved = tiny_raw()
     moved["obstacles"][0]["pose"]["xyz"] = [10, 7.5, 0]
-    with pytest.raises(ArtifactError, match="another version") as info:
+    with pytest.raises(ArtifactError, match="different world") as info:
         checkpoint.load(path, parse_spec(moved))
     assert info.value.code == "ARTIFACT_INVALID"
     checkpoint.load(path, parse_spec(tiny_raw(description="same model, new words")))
+    # other network or training settings plan in the same world: the model still applies
+    retrained = tiny_raw()
+    retrained["training"]["epochs"] = 99
+    checkpoint.load(path, parse_spec(retrained))
 
 
 def test_missing_corrupt_and_foreign_files_are_artifact_errors(

@@ -31,7 +31,7 @@ def test_generated_paths_are_valid_short_and_evenly_stepped(
         assert space.path_length(p) <= space.path_length(raw) + 1e-9  # shortened, never lengthened
         assert np.all(np.linalg.norm(np.diff(p, axis=0), axis=1) <= step + 1e-9)
     meta = tiny_dataset.meta
-    assert meta["format"] == FORMAT and meta["spec_hash"] == tiny_spec.spec_hash()
+    assert meta["format"] == FORMAT and meta["dataset_hash"] == tiny_spec.dataset_hash()
     assert meta["paths"] == n and meta["grid_nodes"] == 400 and 0 < meta["free_nodes"] < 400
     assert set(meta["timings"]) == {"grid_s", "oracle_s", "postprocess_s"}
 

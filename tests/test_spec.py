@@ -71,9 +71,23 @@ def test_hash_ignores_description_but_not_what_shapes_a_model() -> None:
     moved["obstacles"][0]["pose"]["xyz"] = [10.5, 7, 0]
     assert parse_spec(moved).spec_hash() != base
 
-    assert parse_spec(tiny_raw(name="tiny2")).spec_hash() != base
+    # the same world under another name is the same problem
+    assert parse_spec(tiny_raw(name="tiny2")).spec_hash() == base
     assert parse_spec(tiny_raw(training={**TINY_RAW["training"], "seed": 1})).spec_hash() != base
     assert parse_spec(tiny_raw(network={"layers": 2, "units": 16})).spec_hash() != base
+
+
+def test_world_and_dataset_hashes_track_only_what_they_depend_on() -> None:
+    spec = parse_spec(TINY_RAW)
+    retrained = parse_spec(tiny_raw(network={"layers": 2, "units": 16}))
+    assert retrained.world_hash() == spec.world_hash()
+    assert retrained.dataset_hash() == spec.dataset_hash()
+    more_paths = parse_spec(tiny_raw(oracle={**TINY_RAW["oracle"], "paths": 123}))
+    assert more_paths.world_hash() == spec.world_hash()
+    assert more_paths.dataset_hash() != spec.dataset_hash()
+    moved = tiny_raw()
+    moved["obstacles"][0]["pose"]["xyz"] = [10.5, 7, 0]
+    assert parse_spec(moved).world_hash() != spec.world_hash()
 
 
 def test_parse_spec_does_not_mutate_the_callers_data() -> None:
