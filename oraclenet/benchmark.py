@@ -34,10 +34,11 @@ PAPER_TABLE1: dict[str, dict[str, str]] = {
 def machine() -> str:
     cpu = platform.processor() or "unknown CPU"
     try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
     except OSError:
         pass
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
@@ -80,7 +81,7 @@ def run_benchmark(
     rng = np.random.default_rng(seed)
     pairs = random_queries(env, queries, rng)
     n_rrt = queries if rrtstar_queries is None else min(queries, rrtstar_queries)
-    env.grid  # built before timing: the grid is the A* planner's precomputed map, as in the paper
+    _ = env.grid  # built before timing: the grid is the A* planner's precomputed map, as in the paper
     oraclenet, astar, rrtstar = env.planner("oraclenet"), env.planner("astar"), env.planner("rrtstar")
     records: dict[str, list[PlanResult | None]] = {"oraclenet": [], "norepair": [], "astar": [], "rrtstar": []}
     for i, (s, g) in enumerate(pairs):
@@ -203,7 +204,7 @@ def figures(env: Environment, raw: dict[str, Any], examples: int = 3) -> dict[st
     for name in ("oraclenet", "astar", "rrtstar"):
         ts = [r.timings["total_s"] * 1e3 for r in recs[name] if r is not None and r.success]
         if ts:
-            ax.hist(ts, bins=np.logspace(-1.5, 3.5, 60), alpha=0.6, label=name)
+            ax.hist(ts, bins=list(np.logspace(-1.5, 3.5, 60)), alpha=0.6, label=name)
     ax.set_xscale("log")
     ax.set_xlabel("plan time (ms)")
     ax.set_ylabel("queries")

@@ -192,6 +192,13 @@ def _upsert_rows(path: Path, rows: list[dict[str, Any]]) -> list[dict[str, Any]]
     return [by_name[n] for n in seen]
 
 
+def _bench_bar(name: str) -> Any:
+    from oraclenet.progress import Progress
+
+    bar = ProgressBar()
+    return lambda i, n: bar(Progress("bench", i / n, f"{name} {i}/{n}"))
+
+
 def cmd_benchmark(args: argparse.Namespace) -> int:
     from oraclenet import atomic
     from oraclenet.benchmark import figures, machine, markdown_table, run_benchmark
@@ -200,13 +207,7 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     rows = []
     for env_arg in args.env:
         env = load_environment(env_arg, args.models_dir)
-        bar = ProgressBar()
-        from oraclenet.progress import Progress
-
-        row, raw = run_benchmark(
-            env, args.queries, args.rrtstar_queries, args.seed,
-            progress=lambda i, n: bar(Progress("bench", i / n, f"{env.spec.name} {i}/{n}")),
-        )
+        row, raw = run_benchmark(env, args.queries, args.rrtstar_queries, args.seed, progress=_bench_bar(env.spec.name))
         rows.append(row)
         name = env.spec.name
         atomic.write_text(out / "runs" / f"{name}.json", json.dumps(row, indent=2) + "\n")
@@ -226,6 +227,21 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
     )
     atomic.write_text(out / f"{args.table}.md", header + markdown_table(merged))
     return 0
+
+
+def cmd_up(args: argparse.Namespace) -> int:
+    from service.launcher import up
+
+    return up(args.host, args.port, args.workers)
+
+
+def cmd_worker(args: argparse.Namespace) -> int:
+    from workers.__main__ import main as worker_main
+
+    return worker_main(
+        (["--url", args.url] if args.url else []) + (["--queue", args.queue] if args.queue else [])
+        + (["--burst"] if args.burst else [])
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -275,6 +291,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="benchmarks")
     p.add_argument("--table", default="table1", help="name of the merged table under --out")
     p.set_defaults(func=cmd_benchmark)
+
+    # The service reads its configuration (data and models folders included) from ORACLENET_* / .env.
+    p = sub.add_parser("up", help="run the service: Redis (embedded unless REDIS_URL is set), workers, API")
+    p.add_argument("--host", default="127.0.0.1")
+    p.add_argument("--port", type=int, default=8000)
+    p.add_argument("--workers", type=int, default=1, help="rq worker processes (default: %(default)s)")
+    p.set_defaults(func=cmd_up)
+
+    p = sub.add_parser("worker", help="run one job worker (same as `python -m workers`)")
+    p.add_argument("--url", help="Redis URL (default: REDIS_URL)")
+    p.add_argument("--queue", help="queue name (default: the settings' queue_name)")
+    p.add_argument("--burst", action="store_true", help="quit when the queue is empty")
+    p.set_defaults(func=cmd_worker)
     return parser
 
 

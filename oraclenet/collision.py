@@ -42,13 +42,14 @@ class CollisionChecker:
 
     def are_valid(self, qs: ArrayLike) -> NDArray[np.bool_]:
         qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.space.dof)
-        ok = np.all(np.isfinite(qs), axis=1) & self.space.contains(qs)
+        ok: NDArray[np.bool_] = np.all(np.isfinite(qs), axis=1) & self.space.contains(qs)
         if self.scene.is_empty:
             return ok
         manager = self.scene.manager
-        for i in np.flatnonzero(ok):
+        candidates = np.flatnonzero(ok)
+        for i in candidates:
             ok[i] = not self.robot.collides(manager, qs[i])
-        self.checks += int(ok.size)
+        self.checks += int(candidates.size)
         return ok
 
     def segment_is_free(self, a: ArrayLike, b: ArrayLike) -> bool:

@@ -13,11 +13,14 @@ from oraclenet.spec import EnvironmentSpec
 class Environment:
     """Not thread-safe (FCL objects move on every check): use one per thread."""
 
-    def __init__(self, spec: EnvironmentSpec, model: Checkpoint | None = None) -> None:
+    def __init__(
+        self, spec: EnvironmentSpec, model: Checkpoint | None = None, grid: GridGraph | None = None
+    ) -> None:
+        """`grid` may be shared between threads: planners only read it."""
         self.spec = spec
         self.checker = CollisionChecker.from_spec(spec)
         self.model = model
-        self._grid: GridGraph | None = None
+        self._grid = grid
         self._planners: dict[str, Planner] = {}
 
     @property
@@ -25,6 +28,15 @@ class Environment:
         if self._grid is None:
             self._grid = build_grid(self.checker, self.spec.oracle.nodes_per_axis, self.spec.oracle.connectivity)
         return self._grid
+
+    @property
+    def has_grid(self) -> bool:
+        return self._grid is not None
+
+    def use_grid(self, grid: GridGraph) -> None:
+        """Adopt a grid built elsewhere (e.g. shared between threads) for the A* planner."""
+        self._grid = grid
+        self._planners.pop("astar", None)
 
     def planner(self, name: str) -> Planner:
         if name not in self._planners:

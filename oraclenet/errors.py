@@ -33,3 +33,17 @@ class ArtifactError(OracleNetError):
     """A dataset or checkpoint that is missing, corrupt, or made for another spec."""
 
     code = "ARTIFACT_INVALID"
+
+
+class UnknownEnvironment(OracleNetError):
+    code = "UNKNOWN_ENVIRONMENT"
+
+
+class EnvironmentExists(OracleNetError):
+    code = "ENVIRONMENT_EXISTS"
+
+
+class BuiltinEnvironment(OracleNetError):
+    """Built-in environments ship with the package and cannot be replaced or deleted."""
+
+    code = "BUILTIN_ENVIRONMENT"

@@ -138,12 +138,10 @@ class OracleNetPlanner:
 
     name = "oraclenet"
 
-    def __init__(
-        self, policy: NumpyPolicy, checker: CollisionChecker, settings: PlannerSettings = PlannerSettings()
-    ) -> None:
+    def __init__(self, policy: NumpyPolicy, checker: CollisionChecker, settings: PlannerSettings | None = None) -> None:
         self.policy = policy
         self.checker = checker
-        self.settings = settings
+        self.settings = settings = settings or PlannerSettings()
         self.epsilon = settings.repair_epsilon or policy.norm.step
 
     def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:

@@ -32,7 +32,7 @@ from oraclenet.spec import (
 
 def pose_matrix(pose: Pose) -> NDArray[np.float64]:
     """Homogeneous 4 × 4 matrix of a pose; rpy about fixed x, y, z axes as in URDF."""
-    matrix = trimesh.transformations.euler_matrix(*pose.rpy, axes="sxyz")
+    matrix = trimesh.transformations.euler_matrix(*pose.rpy, axes="sxyz")  # type: ignore[no-untyped-call]
     matrix[:3, 3] = pose.xyz
     return np.asarray(matrix, dtype=np.float64)
 
@@ -71,7 +71,7 @@ def _load_mesh(obstacle: MeshObstacle) -> trimesh.Trimesh:
             raise SpecError("obstacles: mesh data holds no triangles")
         mesh = loaded
     if obstacle.scale != 1.0:
-        mesh.apply_scale(obstacle.scale)
+        mesh.apply_scale(obstacle.scale)  # type: ignore[no-untyped-call]
     return mesh
 
 

@@ -26,7 +26,8 @@ class ConfigurationSpace:
     def contains(self, q: ArrayLike) -> NDArray[np.bool_]:
         """Whether each configuration (last axis) lies within the bounds, edges included."""
         q = np.asarray(q, dtype=np.float64)
-        return np.all((q >= self.lo) & (q <= self.hi), axis=-1)
+        inside: NDArray[np.bool_] = np.all((q >= self.lo) & (q <= self.hi), axis=-1)
+        return inside
 
     def difference(self, a: ArrayLike, b: ArrayLike) -> Array:
         """The displacement that takes `a` to `b`."""

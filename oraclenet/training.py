@@ -50,7 +50,7 @@ def _batches(
     lengths = np.array([len(s[0]) for s in seqs])
     order = np.argsort(lengths + rng.uniform(0, 3, len(lengths)))
     chunks = [order[i : i + batch_size] for i in range(0, len(order), batch_size)]
-    rng.shuffle(chunks)  # type: ignore[arg-type]
+    rng.shuffle(chunks)
     out = []
     f_in, f_out = seqs[0][0].shape[1], seqs[0][1].shape[1]
     for chunk in chunks:
@@ -96,7 +96,6 @@ def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore
 
     model = StepNetwork(config)
     optimiser = torch.optim.Adam(model.parameters(), lr=settings.learning_rate)
-    scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(optimiser, factor=0.5, patience=2)
     best_val, best_state, best_epoch, stale = math.inf, copy.deepcopy(model.state_dict()), 0, 0
     history: list[dict[str, float]] = []
     started = time.perf_counter()
@@ -108,40 +107,37 @@ def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore
         batches = _batches(train_seqs, settings.batch_size, rng)
         total, weight = 0.0, 0.0
         for b, (x, y, m) in enumerate(batches):
+            # Cosine decay over whichever runs out first, the epochs or the time budget: a budgeted run
+            # still ends at a small learning rate, where the loss settles.
+            elapsed = time.perf_counter() - started
+            done = min(1.0, max((epoch - 1 + b / len(batches)) / settings.epochs, elapsed / budget_s))
+            for group in optimiser.param_groups:
+                group["lr"] = settings.learning_rate * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * done)))
             pred, _ = model(x)
             loss = _masked_mse(pred, y, m)
             optimiser.zero_grad()
-            loss.backward()
+            loss.backward()  # type: ignore[no-untyped-call]
             torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
             optimiser.step()
             total += loss.item() * float(m.sum())
             weight += float(m.sum())
-            if b % 50 == 0:
-                elapsed = time.perf_counter() - started
-                done = (epoch - 1 + (b + 1) / len(batches)) / settings.epochs
-                eta = min(elapsed / done * (1 - done), max(0.0, budget_s - elapsed))
-                progress(
-                    Progress("train", done, "training", epoch, settings.epochs, total / weight, None, eta)
-                )
+            if b % 50 == 0 and done > 0:
+                eta = elapsed / done * (1 - done)
+                progress(Progress("train", done, "training", epoch, settings.epochs, total / weight, None, eta))
         model.eval()
         with torch.no_grad():
             num = sum(float(_masked_mse(model(x)[0], y, m)) * float(m.sum()) for x, y, m in val_batches)
             val = num / sum(float(m.sum()) for _, _, m in val_batches)
         train_loss = total / weight
-        scheduler.step(val)
         history.append({"epoch": epoch, "loss": train_loss, "val_loss": val})
         if val < best_val - 1e-6:
             best_val, best_state, best_epoch, stale = val, copy.deepcopy(model.state_dict()), epoch, 0
         else:
             stale += 1
         elapsed = time.perf_counter() - started
-        eta = elapsed / epoch * (settings.epochs - epoch)
-        progress(
-            Progress(
-                "train", epoch / settings.epochs, f"epoch {epoch}", epoch, settings.epochs, train_loss, val,
-                min(eta, max(0.0, budget_s - elapsed)),
-            )
-        )
+        done = min(1.0, max(epoch / settings.epochs, elapsed / budget_s))
+        eta = elapsed / done * (1 - done)
+        progress(Progress("train", done, f"epoch {epoch}", epoch, settings.epochs, train_loss, val, eta))
         if stale >= settings.patience:
             stopped = "early_stopping"
             break

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from conftest import tiny_raw
+from tests.support import tiny_raw
 
 from oraclenet import checkpoint
 from oraclenet.errors import ArtifactError

@@ -10,7 +10,7 @@ from typing import Any
 
 import pytest
 import yaml
-from conftest import TINY_RAW, tiny_raw
+from tests.support import TINY_RAW, tiny_raw
 
 from oraclenet.builtins import builtin_names
 from oraclenet.cli import main

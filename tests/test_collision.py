@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from conftest import random_free_points, tiny_raw
+from tests.support import random_free_points, tiny_raw
 
 from oraclenet.collision import CollisionChecker
 from oraclenet.scene import Scene

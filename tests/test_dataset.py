@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import tiny_raw
+from tests.support import tiny_raw
 
 from oraclenet import dataset as dataset_module
 from oraclenet.collision import CollisionChecker

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import tiny_raw
+from tests.support import tiny_raw
 
 from oraclenet.collision import CollisionChecker
 from oraclenet.grid import GridGraph, build_grid, neighbour_offsets

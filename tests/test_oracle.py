@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import tiny_raw
+from tests.support import tiny_raw
 
 from oraclenet.collision import CollisionChecker
 from oraclenet.grid import GridGraph, build_grid

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
+from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
 
 from oraclenet.collision import CollisionChecker
 from oraclenet.grid import build_grid

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from conftest import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, tiny_raw
+from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, tiny_raw
 
 from oraclenet.checkpoint import Checkpoint
 from oraclenet.collision import CollisionChecker

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import trimesh
 import yaml
-from conftest import TINY_RAW, tiny_raw
+from tests.support import TINY_RAW, tiny_raw
 
 from oraclenet.builtins import ENV_DIR, builtin_names, builtin_spec, resolve_spec
 from oraclenet.collision import CollisionChecker

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import pytest
 import torch
-from conftest import tiny_raw
+from tests.support import tiny_raw
 
 from oraclenet.dataset import Dataset, generate_dataset
 from oraclenet.network import NumpyPolicy
