@@ -33,22 +33,22 @@ class CollisionChecker:
 
     def is_valid(self, q: ArrayLike) -> bool:
         q = np.asarray(q, dtype=np.float64)
-        if q.shape != (self.space.dof,) or not np.all(np.isfinite(q)) or not self.space.contains(q):
+        # NaN fails both comparisons, and the bounds are finite: this also refuses non-finite values.
+        if q.shape != (self.space.dof,) or not ((q >= self.space.lo).all() and (q <= self.space.hi).all()):
             return False
         if self.scene.is_empty:
             return True
         self.checks += 1
-        return not self.robot.collides(self.scene.manager, q)
+        return not self.robot.collides(self.scene, q)
 
     def are_valid(self, qs: ArrayLike) -> NDArray[np.bool_]:
         qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.space.dof)
         ok: NDArray[np.bool_] = np.all(np.isfinite(qs), axis=1) & self.space.contains(qs)
         if self.scene.is_empty:
             return ok
-        manager = self.scene.manager
         candidates = np.flatnonzero(ok)
         for i in candidates:
-            ok[i] = not self.robot.collides(manager, qs[i])
+            ok[i] = not self.robot.collides(self.scene, qs[i])
         self.checks += int(candidates.size)
         return ok
 
@@ -68,7 +68,7 @@ class CollisionChecker:
         if self.scene.is_empty:
             return True  # the bounds are convex: both ends inside means the whole segment is
         self.checks += 1
-        swept = self.robot.sweep_collides(self.scene.manager, a, b)
+        swept = self.robot.sweep_collides(self.scene, a, b)
         if swept is not None:
             return not swept
         return bool(np.all(self.are_valid(self.space.interpolate(a, b, self.resolution)[1:-1])))

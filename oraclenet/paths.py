@@ -18,10 +18,18 @@ def rewire(path: Array, segment_is_free: SegmentCheck, bisect: bool = False) -> 
     node it reaches directly.
 
     `bisect` finds that node by binary search, which assumes visibility along the path is monotone
-    (true for near-optimal paths, where it makes shortening thousands of oracle paths cheap); the
-    default tries candidates from the far end inwards and is exact. Consecutive nodes of a valid path
-    are joined by free segments, so either way the result is valid whenever the input was.
+    (true for near-optimal paths, where it makes shortening thousands of oracle paths cheap). The
+    default first does that, then tries every candidate from the far end inwards on what is left, so
+    no node a straight free segment could skip survives, at a fraction of the checks of the exhaustive
+    pass alone. Consecutive nodes of a valid path are joined by free segments, so either way the result
+    is valid whenever the input was.
     """
+    if not bisect:
+        return _greedy(_greedy(path, segment_is_free, True), segment_is_free, False)
+    return _greedy(path, segment_is_free, True)
+
+
+def _greedy(path: Array, segment_is_free: SegmentCheck, bisect: bool) -> Array:
     n = len(path)
     if n <= 2:
         return path.copy()

@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+import math
 from typing import Protocol
 
 import fcl
 import numpy as np
 from numpy.typing import NDArray
 
+from oraclenet.scene import Scene
 from oraclenet.spec import EnvironmentSpec, PointRobot
 
+_SIN45 = math.sqrt(0.5)
 # FCL needs a positive radius; this is far below any resolution a spec may set.
 _POINT_RADIUS = 1e-6
 
@@ -17,21 +20,13 @@ _POINT_RADIUS = 1e-6
 class RobotModel(Protocol):
     dof: int
 
-    def collides(self, manager: fcl.DynamicAABBTreeCollisionManager, q: NDArray[np.float64]) -> bool:
-        """Whether the robot at `q` touches anything registered in `manager`."""
+    def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
+        """Whether the robot at `q` touches an obstacle of `scene`."""
         ...
 
-    def sweep_collides(
-        self, manager: fcl.DynamicAABBTreeCollisionManager, a: NDArray[np.float64], b: NDArray[np.float64]
-    ) -> bool | None:
+    def sweep_collides(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool | None:
         """Exact check of the straight motion a → b, or None where the model cannot sweep exactly."""
         ...
-
-
-def _collides(manager: fcl.DynamicAABBTreeCollisionManager, obj: fcl.CollisionObject) -> bool:
-    data = fcl.CollisionData(request=fcl.CollisionRequest())
-    manager.collide(obj, data, fcl.defaultCollisionCallback)
-    return bool(data.result.is_collision)
 
 
 class PointRobotModel:
@@ -43,25 +38,26 @@ class PointRobotModel:
         self.radius = max(robot.radius, _POINT_RADIUS)
         self._disc = fcl.CollisionObject(fcl.Sphere(self.radius), fcl.Transform())
 
-    def collides(self, manager: fcl.DynamicAABBTreeCollisionManager, q: NDArray[np.float64]) -> bool:
-        self._disc.setTranslation(np.array([q[0], q[1], 0.0]))
-        return _collides(manager, self._disc)
+    def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
+        x, y, r = float(q[0]), float(q[1]), self.radius
+        self._disc.setTranslation(np.array([x, y, 0.0]))
+        return scene.collides(self._disc, (x - r, y - r, -r), (x + r, y + r, r))
 
-    def sweep_collides(
-        self, manager: fcl.DynamicAABBTreeCollisionManager, a: NDArray[np.float64], b: NDArray[np.float64]
-    ) -> bool | None:
-        dx, dy = float(b[0] - a[0]), float(b[1] - a[1])
-        length = float(np.hypot(dx, dy))
+    def sweep_collides(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool | None:
+        ax, ay, bx, by = float(a[0]), float(a[1]), float(b[0]), float(b[1])
+        dx, dy = bx - ax, by - ay
+        length = math.hypot(dx, dy)
         if length < 1e-12:
-            return self.collides(manager, a)
-        # FCL capsules lie along local z: rotate z onto the motion direction (about the axis z × d).
-        ux, uy = dx / length, dy / length
-        half = np.pi / 4  # 90° about an axis in the xy plane
-        axis = np.array([-uy, ux, 0.0])
-        quat = np.array([np.cos(half), *(np.sin(half) * axis)])
-        centre = np.array([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, 0.0])
-        capsule = fcl.CollisionObject(fcl.Capsule(self.radius, length), fcl.Transform(quat, centre))
-        return _collides(manager, capsule)
+            return self.collides(scene, a)
+        r = self.radius
+        lo = (min(ax, bx) - r, min(ay, by) - r, -r)
+        hi = (max(ax, bx) + r, max(ay, by) + r, r)
+        # FCL capsules lie along local z: turn z onto the motion direction by 90° about (−dy, dx, 0).
+        s = _SIN45 / length
+        quat = np.array([_SIN45, -dy * s, dx * s, 0.0])
+        centre = np.array([(ax + bx) / 2, (ay + by) / 2, 0.0])
+        capsule = fcl.CollisionObject(fcl.Capsule(r, length), fcl.Transform(quat, centre))
+        return scene.collides(capsule, lo, hi)
 
 
 def robot_model(spec: EnvironmentSpec) -> RobotModel:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import io
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import fcl
@@ -28,6 +29,9 @@ from oraclenet.spec import (
     Pose,
     SphereObstacle,
 )
+
+
+Box3 = tuple[float, float, float]
 
 
 def pose_matrix(pose: Pose) -> NDArray[np.float64]:
@@ -77,26 +81,45 @@ def _load_mesh(obstacle: MeshObstacle) -> trimesh.Trimesh:
 
 @dataclass(frozen=True)
 class ObstacleGeometry:
-    """One obstacle: its mesh in world coordinates, and the FCL pieces that stand for its solid."""
+    """One obstacle: its mesh in world coordinates, and the FCL pieces that stand for its solid, each
+    with a world axis-aligned box that contains it (rows of `boxes`: lo xyz, hi xyz)."""
 
     mesh: trimesh.Trimesh
     pieces: tuple[fcl.CollisionObject, ...]
+    boxes: NDArray[np.float64]
     footprint: Polygon | None  # its outline in the xy plane, for 2D drawing
+
+
+def _box_of(points: NDArray[np.float64], matrix: NDArray[np.float64], pad: float = 0.0) -> NDArray[np.float64]:
+    world = points @ matrix[:3, :3].T + matrix[:3, 3]
+    box: NDArray[np.float64] = np.r_[world.min(axis=0) - pad, world.max(axis=0) + pad]
+    return box
+
+
+def _corners(lo: NDArray[np.float64], hi: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
 
 
 def build_obstacle(obstacle: Obstacle) -> ObstacleGeometry:
     matrix = pose_matrix(obstacle.pose)
     transform = fcl_transform(matrix)
     pieces: list[fcl.CollisionObject]
+    boxes: list[NDArray[np.float64]]
     if isinstance(obstacle, BoxObstacle):
         mesh = trimesh.creation.box(extents=obstacle.size)
         pieces = [fcl.CollisionObject(fcl.Box(*obstacle.size), transform)]
+        half = np.asarray(obstacle.size) / 2
+        boxes = [_box_of(_corners(-half, half), matrix)]
     elif isinstance(obstacle, SphereObstacle):
         mesh = trimesh.creation.icosphere(subdivisions=3, radius=obstacle.radius)
         pieces = [fcl.CollisionObject(fcl.Sphere(obstacle.radius), transform)]
+        r = np.full(3, obstacle.radius)
+        boxes = [np.r_[matrix[:3, 3] - r, matrix[:3, 3] + r]]
     elif isinstance(obstacle, CylinderObstacle):
         mesh = trimesh.creation.cylinder(radius=obstacle.radius, height=obstacle.height, sections=48)
         pieces = [fcl.CollisionObject(fcl.Cylinder(obstacle.radius, obstacle.height), transform)]
+        ext = np.array([obstacle.radius, obstacle.radius, obstacle.height / 2])
+        boxes = [_box_of(_corners(-ext, ext), matrix)]
     elif isinstance(obstacle, PolygonObstacle):
         polygon = Polygon(obstacle.vertices)
         mesh = trimesh.creation.extrude_polygon(polygon, obstacle.height, engine="earcut")
@@ -104,6 +127,10 @@ def build_obstacle(obstacle: Obstacle) -> ObstacleGeometry:
         flat_vertices, triangles = trimesh.creation.triangulate_polygon(polygon, engine="earcut")
         pieces = [
             fcl.CollisionObject(_prism(flat_vertices[t], obstacle.height), transform) for t in triangles
+        ]
+        h = obstacle.height / 2
+        boxes = [
+            _box_of(np.array([[*p, z] for p in flat_vertices[t] for z in (-h, h)]), matrix) for t in triangles
         ]
     else:
         mesh = _load_mesh(obstacle)
@@ -115,9 +142,12 @@ def build_obstacle(obstacle: Obstacle) -> ObstacleGeometry:
             geometry.addSubModel(np.asarray(mesh.vertices, float), np.asarray(mesh.faces, int))
             geometry.endModel()
         pieces = [fcl.CollisionObject(geometry, transform)]
+        boxes = [_box_of(np.asarray(mesh.vertices, float), matrix)]
     mesh = mesh.copy()
     mesh.apply_transform(matrix)
-    return ObstacleGeometry(mesh=mesh, pieces=tuple(pieces), footprint=_footprint(mesh))
+    # A hair of padding: the boxes only preselect pieces for the exact FCL test.
+    padded = np.array(boxes) + np.r_[-np.ones(3), np.ones(3)] * 1e-6
+    return ObstacleGeometry(mesh=mesh, pieces=tuple(pieces), boxes=padded, footprint=_footprint(mesh))
 
 
 def _footprint(mesh: trimesh.Trimesh) -> Polygon | None:
@@ -143,16 +173,38 @@ def _footprint(mesh: trimesh.Trimesh) -> Polygon | None:
 
 
 class Scene:
-    """All obstacles of one environment, with a broadphase manager over their FCL pieces."""
+    """All obstacles of one environment: their FCL pieces, and a flat broadphase over their boxes."""
 
     def __init__(self, spec: EnvironmentSpec) -> None:
         self.obstacles = tuple(build_obstacle(o) for o in spec.obstacles)
-        self.manager = fcl.DynamicAABBTreeCollisionManager()
         objects = [piece for o in self.obstacles for piece in o.pieces]
-        if objects:
-            self.manager.registerObjects(objects)
-        self.manager.setup()
         self.is_empty = not objects
+        # A flat broadphase: numpy finds the pieces whose boxes overlap a query's box, and FCL tests
+        # only those. For the tens of pieces of a planning scene this costs a few microseconds, where
+        # an FCL collision manager's Python callback costs tens.
+        self.pieces: tuple[fcl.CollisionObject, ...] = tuple(objects)
+        boxes = np.concatenate([o.boxes for o in self.obstacles]) if objects else np.zeros((0, 6))
+        self.box_lo: NDArray[np.float64] = boxes[:, :3].copy()
+        self.box_hi: NDArray[np.float64] = boxes[:, 3:].copy()
+        self._boxes = [tuple(float(v) for v in row) for row in boxes]
+        self._request = fcl.CollisionRequest()
+
+    def collides(self, obj: fcl.CollisionObject, lo: Box3, hi: Box3) -> bool:
+        """Whether `obj`, which lies within the box [lo, hi], touches any obstacle."""
+        lx, ly, lz = lo
+        hx, hy, hz = hi
+        if len(self._boxes) <= 64:  # a Python loop beats numpy's per-call overhead at this size
+            overlap: Iterable[int] = [
+                i for i, (ax, ay, az, bx, by, bz) in enumerate(self._boxes)
+                if ax <= hx and bx >= lx and ay <= hy and by >= ly and az <= hz and bz >= lz
+            ]
+        else:
+            q_lo, q_hi = np.array(lo), np.array(hi)
+            overlap = np.flatnonzero(((self.box_lo <= q_hi) & (self.box_hi >= q_lo)).all(axis=1)).tolist()
+        for i in overlap:
+            if fcl.collide(obj, self.pieces[i], self._request, fcl.CollisionResult()):
+                return True
+        return False
 
     def to_trimesh(self) -> trimesh.Scene:
         scene = trimesh.Scene()

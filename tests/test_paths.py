@@ -60,18 +60,21 @@ def test_rewire_around_the_wall_is_near_the_continuous_optimum(tiny_checker: Col
         assert HARD_OPTIMUM <= SPACE.path_length(out) < SPACE.path_length(path)
 
 
-def test_rewire_exact_takes_the_farthest_visible_node_bisect_assumes_monotone() -> None:
+def test_rewire_leaves_no_skippable_node_even_where_visibility_is_not_monotone() -> None:
     # Visibility given by a table: neighbours always see each other; 0 sees 3 but not 2 or 4.
-    path = np.array([[float(i), 0.0] for i in range(5)])
-    visible = {(0, 3), (1, 4)}
+    path = np.array([[float(i), 0.0] for i in range(7)])
+    visible = {(0, 3), (1, 4), (4, 6), (1, 3)}
 
     def check(a: np.ndarray, b: np.ndarray) -> bool:
         i, j = sorted((int(a[0]), int(b[0])))
         return j - i == 1 or (i, j) in visible
 
-    assert rewire(path, check)[:, 0].tolist() == [0, 3, 4]
-    # Binary search rejects 2, so never tries 3: it keeps 1 and then jumps to the end.
-    assert rewire(path, check, bisect=True)[:, 0].tolist() == [0, 1, 4]
+    # Binary search from 0 tries 6 (no), 3 (yes), 4 (no): it keeps 3, though 1 would reach 4 as well.
+    assert rewire(path, check, bisect=True)[:, 0].tolist() == [0, 3, 4, 6]
+    out = [int(v) for v in rewire(path, check)[:, 0]]
+    assert out[0] == 0 and out[-1] == 6
+    # irreducible: no kept node can be skipped by a free segment between its neighbours
+    assert all(not check(path[a], path[c]) for a, c in zip(out[:-2], out[2:]))
 
 
 def test_rewire_short_paths_are_copies(empty_checker: CollisionChecker) -> None:
