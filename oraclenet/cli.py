@@ -92,6 +92,21 @@ def cmd_dataset(args: argparse.Namespace) -> int:
     return 0
 
 
+def _code_version() -> str:
+    """The git commit the command ran from (`-dirty` with uncommitted changes), when there is one."""
+    import subprocess
+
+    try:
+        head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, timeout=5)
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                               text=True, timeout=5)
+    except (OSError, subprocess.TimeoutExpired):
+        return "unknown"
+    if head.returncode != 0:
+        return "unknown"
+    return head.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+
+
 def _with_overrides(spec: Any, args: argparse.Namespace) -> Any:
     """The spec with the network and training settings given on the command line."""
     network = {k: v for k, v in (("kind", args.network), ("layers", args.layers), ("units", args.units)) if v}
@@ -125,8 +140,9 @@ def cmd_train(args: argparse.Namespace) -> int:
         save_dataset(dataset, path)
     outcome = train(spec, dataset, progress=ProgressBar())
     command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
-    data = checkpoint.to_dict(spec, outcome, {"command": command, "dataset": dataset.meta})
-    version = ModelStore(args.models_dir).save(spec.name, data, {"command": command, "dataset": dataset.meta})
+    info = {"command": command, "code": _code_version(), "dataset": dataset.meta}
+    data = checkpoint.to_dict(spec, outcome, info)
+    version = ModelStore(args.models_dir).save(spec.name, data, info)
     m = outcome.metrics
     print(
         f"{spec.name}: model {version} (best val loss {m['best_val_loss']:.5f} at epoch {m['best_epoch']}, "

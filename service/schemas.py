@@ -1,0 +1,183 @@
+"""Request and response models, in families: errors, health, environments, jobs, planning."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from oraclenet.spec import EnvironmentSpec
+
+
+class _Out(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+# --- errors -------------------------------------------------------------------------------------
+
+
+class ErrorDetail(_Out):
+    code: str = Field(description="machine-readable, e.g. START_STATE_IN_COLLISION")
+    message: str
+    field: str | None = Field(default=None, description="the request field at fault, dotted")
+
+
+class ErrorResponse(_Out):
+    error: ErrorDetail
+
+
+def errors(*statuses: int) -> dict[int | str, dict[str, Any]]:
+    """The `responses=` entry documenting error statuses of a route."""
+    descriptions = {
+        401: "missing or wrong bearer token (only when ORACLENET_API_KEY is set)",
+        403: "forbidden for built-in environments",
+        404: "no such environment or job",
+        406: "the Accept header names no type this route produces",
+        409: "conflict with the current state",
+        413: "request body too large",
+        422: "invalid request, start or goal, or no path found",
+        503: "the job queue or model store is unavailable",
+        504: "the plan ran out of time",
+    }
+    return {s: {"model": ErrorResponse, "description": descriptions.get(s, "error")} for s in statuses}
+
+
+# --- health -------------------------------------------------------------------------------------
+
+
+class HealthOut(_Out):
+    status: Literal["ok"]
+    version: str
+    uptime_s: float
+
+
+class Check(_Out):
+    ok: bool
+    detail: str
+
+
+class ReadyOut(_Out):
+    ready: bool
+    redis: Check
+    model_store: Check
+
+
+# --- environments -------------------------------------------------------------------------------
+
+
+class EnvironmentSummary(_Out):
+    name: str
+    builtin: bool
+    description: str
+    robot: str
+    dof: int
+    trained: bool
+    active_version: str | None
+
+
+class EnvironmentList(_Out):
+    environments: list[EnvironmentSummary]
+
+
+class ModelVersion(_Out):
+    version: str
+    active: bool
+    spec_hash: str
+    network: dict[str, Any] | None = None
+    best_val_loss: float | None = None
+    train_time_s: float | None = None
+    epochs_run: int | None = None
+    command: str | None = None
+
+
+class EnvironmentDetail(_Out):
+    name: str
+    builtin: bool
+    trained: bool
+    spec_hash: str
+    world_hash: str
+    spec: EnvironmentSpec
+    models: list[ModelVersion]
+
+
+# --- jobs ---------------------------------------------------------------------------------------
+
+JobKind = Literal["dataset", "train", "benchmark", "pipeline"]
+
+
+class JobRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    kind: JobKind
+    paths: int | None = Field(default=None, ge=10, description="dataset size (default: the spec's)")
+    queries: int = Field(default=100, ge=1, description="benchmark queries")
+
+
+class JobOut(_Out):
+    id: str
+    kind: str | None
+    env: str | None
+    status: str
+    stage: str | None = None
+    progress: float = 0.0
+    loss: float | None = None
+    val_loss: float | None = None
+    epoch: int | None = None
+    epochs: int | None = None
+    eta_s: float | None = None
+    message: str | None = None
+    result: dict[str, Any] | None = None
+    error: str | None = None
+    traceback: str | None = Field(default=None, description="the worker's traceback of a failed job")
+    enqueued_at: str | None = None
+    started_at: str | None = None
+    ended_at: str | None = None
+    depends_on: list[str] = []
+
+
+class JobList(_Out):
+    jobs: list[JobOut]
+
+
+# --- planning -----------------------------------------------------------------------------------
+
+PlannerName = Literal["oraclenet", "astar", "rrtstar", "rrtconnect"]
+
+
+class PlanOptionsIn(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    bidirectional: bool = True
+    repair: bool = True
+    rewire: bool = True
+    fallback: bool = True
+    max_steps: int | None = Field(default=None, ge=1, le=10_000)
+    seed: int | None = Field(default=None, ge=0, le=2**32 - 1)
+    timeout_ms: int | None = Field(default=None, ge=1, le=60_000)
+
+
+class PlanRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    environment: str = Field(max_length=64)
+    start: list[float] = Field(max_length=64)
+    goal: list[float] = Field(max_length=64)
+    planner: PlannerName = "oraclenet"
+    options: PlanOptionsIn = PlanOptionsIn()
+
+
+class PlanStatsOut(_Out):
+    steps: int
+    repairs: int
+    collision_checks: int
+    waypoints_before_rewire: int
+    neural_success: bool
+    fallback: bool
+    timed_out: bool
+
+
+class PlanOut(_Out):
+    path: list[list[float]]
+    success: bool
+    length: float
+    planner: str
+    stats: PlanStatsOut
+    timings: dict[str, float]
+    message: str = ""
