@@ -125,11 +125,49 @@ def run_benchmark(
         "steps_mean": float(np.mean([r.stats.steps for r in ok])) if ok else None,
         "collision_checks_mean": float(np.mean([r.stats.collision_checks for r in ok])) if ok else None,
         "network": env.model.config.to_dict() if env.model else None,
+        "offline": _offline(env),
         "rrtstar_budget_s": env.spec.planner.rrtstar_time_s,
         "machine": machine(),
         "date": time.strftime("%Y-%m-%d"),
     }
     return row, {"pairs": pairs, "records": records}
+
+
+def _offline(env: Environment) -> dict[str, Any] | None:
+    """What the model cost to make: dataset stages and training, as its checkpoint recorded them."""
+    if env.model is None:
+        return None
+    dataset = env.model.meta.get("dataset") or {}
+    m = env.model.metrics
+    return {
+        "dataset_paths": dataset.get("paths"),
+        "dataset_timings_s": dataset.get("timings"),
+        "train_time_s": m.get("train_time_s"),
+        "epochs_run": m.get("epochs_run"),
+        "best_val_loss": m.get("best_val_loss"),
+        "stopped": m.get("stopped"),
+        "threads": m.get("threads"),
+        "command": env.model.meta.get("command"),
+        "code": env.model.meta.get("code"),
+    }
+
+
+def offline_table(rows: list[dict[str, Any]]) -> str:
+    lines = [
+        "| Environment | oracle paths | grid + oracle (s) | shorten + resample (s) | training (min) | epochs | "
+        "stopped by | threads | command |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        o = r.get("offline") or {}
+        t = o.get("dataset_timings_s") or {}
+        oracle = (t.get("grid_s") or 0) + (t.get("oracle_s") or 0)
+        lines.append(
+            f"| {r['environment']} | {o.get('dataset_paths')} | {oracle:.1f} | {t.get('postprocess_s', 0):.1f} "
+            f"| {(o.get('train_time_s') or 0) / 60:.1f} | {o.get('epochs_run')} | {o.get('stopped')} "
+            f"| {o.get('threads')} | `{o.get('command')}` |"
+        )
+    return "\n".join(lines) + "\n"
 
 
 def _fmt(summary: dict[str, float] | None, key: str = "mean", digits: int = 3) -> str:

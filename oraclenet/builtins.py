@@ -31,4 +31,5 @@ def resolve_spec(name_or_path: str) -> EnvironmentSpec:
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml", ".json") or path.exists():
         return load_spec(path)
-    raise SpecError(f"{name_or_path!r} is neither a built-in environment ({', '.join(builtin_names())}) nor a spec file")
+    names = ", ".join(builtin_names())
+    raise SpecError(f"{name_or_path!r} is neither a built-in environment ({names}) nor a spec file")

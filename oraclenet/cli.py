@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import fcntl
 import json
 import os
 import shlex
@@ -217,7 +218,7 @@ def _bench_bar(name: str) -> Any:
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
     from oraclenet import atomic
-    from oraclenet.benchmark import figures, machine, markdown_table, run_benchmark
+    from oraclenet.benchmark import figures, machine, markdown_table, offline_table, run_benchmark
 
     out = Path(args.out)
     rows = []
@@ -231,9 +232,6 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
         for kind, png in figures(env, raw).items():
             atomic.write_bytes(out / "figures" / f"{name}-{kind}.png", png)
         print(markdown_table([row]))
-    table = out / f"{args.table}.json"
-    merged = _upsert_rows(table, rows)
-    atomic.write_text(table, json.dumps(merged, indent=2) + "\n")
     header = (
         f"# {args.table}: OracleNet against A* and RRT*\n\n"
         f"Measured with `oraclenet benchmark` on {machine()}. Times are mean (std) seconds per plan; ratios are "
@@ -241,7 +239,17 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
         "paper's figures (a Titan Xp GPU machine, Keras). RRT* ran on the first `rrtstar_queries` queries of "
         "each row with the budget `rrtstar_budget_s` (see the JSON).\n\n"
     )
-    atomic.write_text(out / f"{args.table}.md", header + markdown_table(merged))
+    table = out / f"{args.table}.json"
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / f".{args.table}.lock", "w") as lock:  # benchmarks of several environments may run at once
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        merged = _upsert_rows(table, rows)
+        atomic.write_text(table, json.dumps(merged, indent=2) + "\n")
+        offline = (
+            "\n## Offline cost per environment\n\n"
+            "Targets: 20,000 oracle paths in under 30 s; training in at most 20 minutes on 2 cores.\n\n"
+        )
+        atomic.write_text(out / f"{args.table}.md", header + markdown_table(merged) + offline + offline_table(merged))
     return 0
 
 

@@ -30,7 +30,6 @@ from oraclenet.spec import (
     SphereObstacle,
 )
 
-
 Box3 = tuple[float, float, float]
 
 
@@ -201,10 +200,7 @@ class Scene:
         else:
             q_lo, q_hi = np.array(lo), np.array(hi)
             overlap = np.flatnonzero(((self.box_lo <= q_hi) & (self.box_hi >= q_lo)).all(axis=1)).tolist()
-        for i in overlap:
-            if fcl.collide(obj, self.pieces[i], self._request, fcl.CollisionResult()):
-                return True
-        return False
+        return any(fcl.collide(obj, self.pieces[i], self._request, fcl.CollisionResult()) for i in overlap)
 
     def to_trimesh(self) -> trimesh.Scene:
         scene = trimesh.Scene()

@@ -13,6 +13,7 @@ from oraclenet.spec import EnvironmentSpec, parse_spec
 from oraclenet.training import TrainingOutcome, train
 from tests.support import TINY_RAW
 
+
 @pytest.fixture(scope="session", autouse=True)
 def _one_torch_thread() -> None:
     torch.set_num_threads(1)

@@ -7,12 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from oraclenet.checkpoint import Checkpoint
 from oraclenet.collision import CollisionChecker
-from oraclenet.dataset import Dataset, generate_dataset
-from oraclenet.environment import Environment
-from oraclenet.spec import EnvironmentSpec, parse_spec
-from oraclenet.training import TrainingOutcome, train
 
 # A wall x in [9, 11], y in [0, 14] (touching the lower bound, so left and right only meet above it),
 # a disc, and a non-convex L-shaped polygon.

@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from tests.support import tiny_raw
 
 from oraclenet import checkpoint
 from oraclenet.errors import ArtifactError
 from oraclenet.network import NumpyPolicy
 from oraclenet.spec import EnvironmentSpec, parse_spec
 from oraclenet.training import TrainingOutcome
+from tests.support import tiny_raw
 
 
 class Payload:

@@ -10,11 +10,11 @@ from typing import Any
 
 import pytest
 import yaml
-from tests.support import TINY_RAW, tiny_raw
 
 from oraclenet.builtins import builtin_names
 from oraclenet.cli import main
 from oraclenet.store import ModelStore
+from tests.support import TINY_RAW, tiny_raw
 
 CLI_RAW = tiny_raw(
     name="clitiny",

@@ -7,11 +7,11 @@ from typing import Any
 
 import numpy as np
 import pytest
-from tests.support import random_free_points, tiny_raw
 
 from oraclenet.collision import CollisionChecker
 from oraclenet.scene import Scene
 from oraclenet.spec import parse_spec
+from tests.support import random_free_points, tiny_raw
 
 
 def checker_for(*obstacles: dict[str, Any], radius: float = 0.0, **overrides: Any) -> CollisionChecker:

@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from tests.support import tiny_raw
 
 from oraclenet import dataset as dataset_module
 from oraclenet.collision import CollisionChecker
@@ -15,6 +14,7 @@ from oraclenet.errors import ArtifactError
 from oraclenet.progress import Progress
 from oraclenet.space import ConfigurationSpace
 from oraclenet.spec import EnvironmentSpec, parse_spec
+from tests.support import tiny_raw
 
 
 def test_generated_paths_are_valid_short_and_evenly_stepped(

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from tests.support import tiny_raw
 
 from oraclenet.collision import CollisionChecker
 from oraclenet.grid import GridGraph, build_grid, neighbour_offsets
 from oraclenet.spec import parse_spec
+from tests.support import tiny_raw
 
 
 def test_neighbour_offsets_cover_each_undirected_neighbour_once() -> None:

@@ -7,12 +7,12 @@ import math
 
 import numpy as np
 import pytest
-from tests.support import tiny_raw
 
 from oraclenet.collision import CollisionChecker
 from oraclenet.grid import GridGraph, build_grid
 from oraclenet.oracle import astar, node_path_length, sample_node_pairs, shortest_paths
 from oraclenet.spec import parse_spec
+from tests.support import tiny_raw
 
 N = 20
 

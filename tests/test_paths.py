@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
 
 from oraclenet.collision import CollisionChecker
 from oraclenet.grid import build_grid
@@ -12,6 +11,7 @@ from oraclenet.oracle import sample_node_pairs, shortest_paths
 from oraclenet.paths import resample, rewire
 from oraclenet.space import ConfigurationSpace
 from oraclenet.spec import parse_spec
+from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
 
 SPACE = ConfigurationSpace([[0, 20], [0, 20]])
 

@@ -7,7 +7,6 @@ from typing import Any
 
 import numpy as np
 import pytest
-from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, tiny_raw
 
 from oraclenet.checkpoint import Checkpoint
 from oraclenet.collision import CollisionChecker
@@ -22,6 +21,7 @@ from oraclenet.planning import (
     validate_query,
 )
 from oraclenet.spec import PlannerSettings, parse_spec
+from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, tiny_raw
 
 FREE = [2.0, 2.0]
 IN_WALL = [10.0, 5.0]

@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 import trimesh
 import yaml
-from tests.support import TINY_RAW, tiny_raw
 
 from oraclenet.builtins import ENV_DIR, builtin_names, builtin_spec, resolve_spec
 from oraclenet.collision import CollisionChecker
 from oraclenet.errors import SpecError
 from oraclenet.spec import load_spec, parse_spec
+from tests.support import TINY_RAW, tiny_raw
 
 EXPECTED_BUILTINS = [f"difficult{i}" for i in range(1, 5)] + [f"simple{i}" for i in range(1, 5)]
 

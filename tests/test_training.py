@@ -8,13 +8,13 @@ from typing import Any
 import numpy as np
 import pytest
 import torch
-from tests.support import tiny_raw
 
 from oraclenet.dataset import Dataset, generate_dataset
 from oraclenet.network import NumpyPolicy
 from oraclenet.progress import Progress
 from oraclenet.spec import EnvironmentSpec, parse_spec
 from oraclenet.training import TrainingOutcome, step_scale, train
+from tests.support import tiny_raw
 
 
 def small_spec(**training: Any) -> EnvironmentSpec:
