@@ -1,0 +1,1 @@
+"""The OracleNet HTTP service: a thin FastAPI adapter over the `oraclenet` core."""

@@ -1,0 +1,124 @@
+"""App assembly: settings, lifespan (catalog, planner registry, Redis), middleware, errors, routes."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from typing import Any
+
+from fastapi import FastAPI
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from oraclenet import __version__
+from service import errors
+from service.catalog import Catalog
+from service.registry import PlannerRegistry
+from service.routes import environments, health, jobs, plan
+from service.settings import Settings, get_settings
+
+
+class BodyLimit:
+    """Refuse request bodies over `limit` bytes with 413, whether or not they declare a length."""
+
+    def __init__(self, app: ASGIApp, limit: int) -> None:
+        self.app = app
+        self.limit = limit
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        declared = dict(scope.get("headers") or []).get(b"content-length")
+        if declared is not None and declared.isdigit() and int(declared) > self.limit:
+            await self._refuse(send)
+            return
+        seen = 0
+
+        async def limited() -> Message:
+            nonlocal seen
+            message = await receive()
+            if message["type"] == "http.request":
+                seen += len(message.get("body", b""))
+                if seen > self.limit:
+                    raise _TooLarge(self.limit)
+            return message
+
+        try:
+            await self.app(scope, limited, send)
+        except _TooLarge:
+            await self._refuse(send)
+
+    async def _refuse(self, send: Send) -> None:
+        response = errors.error_response("PAYLOAD_TOO_LARGE", f"request bodies are limited to {self.limit} bytes")
+        await send({"type": "http.response.start", "status": 413, "headers": response.raw_headers})
+        await send({"type": "http.response.body", "body": response.body})
+
+
+class _TooLarge(StarletteHTTPException):
+    """An HTTPException, so that FastAPI, reading the body, re-raises it rather than answering 400."""
+
+    def __init__(self, limit: int) -> None:
+        super().__init__(413, f"request bodies are limited to {limit} bytes")
+
+
+class ServerTiming:
+    """`Server-Timing: app;dur=<ms>` on every response: the time spent in the app, for clients and
+    benchmarks to tell server time from network and client time."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        t0 = time.perf_counter()
+
+        async def timed(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                ms = (time.perf_counter() - t0) * 1e3
+                message["headers"] = [*message.get("headers", []), (b"server-timing", f"app;dur={ms:.3f}".encode())]
+            await send(message)
+
+        await self.app(scope, receive, timed)
+
+
+def _connect(settings: Settings) -> Any:
+    if settings.redis_url is None:
+        return None
+    from workers.queue import connect
+
+    return connect(settings.redis_url)
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    settings = settings or get_settings()
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        yield
+        if app.state.redis is not None:
+            app.state.redis.close()
+
+    app = FastAPI(
+        title="OracleNet Service",
+        version=__version__,
+        description=(
+            "Motion planning that learns, per static environment, to imitate an optimal oracle planner "
+            "(OracleNet, Bency, Qureshi, Yip), then answers path requests in near-fixed time."
+        ),
+        lifespan=lifespan,
+    )
+    app.state.settings = settings
+    app.state.started = time.monotonic()
+    app.state.catalog = Catalog(settings)
+    app.state.registry = PlannerRegistry(app.state.catalog)
+    app.state.redis = _connect(settings)
+    errors.install(app)
+    for module in (health, environments, jobs, plan):
+        app.include_router(module.router)
+    app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
+    app.add_middleware(ServerTiming)
+    return app

@@ -1,0 +1,75 @@
+"""Planners for the API: the active model of each environment loaded on first use and cached, reloaded
+when a newer version becomes active (no restart), and one `Environment` per thread (FCL objects are
+not thread-safe), all sharing the read-only model weights and A* grid."""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+
+from oraclenet import checkpoint
+from oraclenet.checkpoint import Checkpoint
+from oraclenet.environment import Environment
+from oraclenet.grid import GridGraph, build_grid
+from oraclenet.spec import EnvironmentSpec
+from service.catalog import Catalog
+
+
+@dataclass
+class _Cached:
+    version: str
+    model: Checkpoint
+
+
+class PlannerRegistry:
+    def __init__(self, catalog: Catalog) -> None:
+        self.catalog = catalog
+        self._lock = threading.Lock()
+        self._models: dict[str, _Cached] = {}
+        self._grids: dict[str, GridGraph] = {}
+        self._local = threading.local()
+
+    def model(self, spec: EnvironmentSpec) -> Checkpoint | None:
+        """The active model, reloaded when ACTIVE names a new version; None when untrained."""
+        version = self.catalog.store.active_version(spec.name)
+        if version is None:
+            return None
+        key = f"{spec.name}:{spec.world_hash()}"
+        cached = self._models.get(key)
+        if cached is not None and cached.version == version:
+            return cached.model
+        with self._lock:
+            cached = self._models.get(key)
+            if cached is None or cached.version != version:
+                model = checkpoint.load(self.catalog.store.active_path(spec.name), spec)
+                cached = _Cached(version, model)
+                self._models[key] = cached
+        return cached.model
+
+    def grid(self, spec: EnvironmentSpec) -> GridGraph:
+        key = f"{spec.name}:{spec.world_hash()}:{spec.oracle.nodes_per_axis}:{spec.oracle.connectivity}"
+        with self._lock:
+            if key not in self._grids:
+                env = Environment(spec)
+                self._grids[key] = build_grid(env.checker, spec.oracle.nodes_per_axis, spec.oracle.connectivity)
+            return self._grids[key]
+
+    def environment(self, spec: EnvironmentSpec, need_grid: bool = False) -> Environment:
+        """This thread's `Environment` for the spec, with the current model."""
+        model = self.model(spec)
+        envs: dict[str, Environment] = getattr(self._local, "envs", None) or {}
+        self._local.envs = envs
+        key = f"{spec.name}:{spec.world_hash()}"
+        env = envs.get(key)
+        if env is None or env.model is not model:
+            env = Environment(spec, model, self.grid(spec) if need_grid else None)
+            envs[key] = env
+        elif need_grid and not env.has_grid:
+            env.use_grid(self.grid(spec))
+        return env
+
+    def forget(self, name: str) -> None:
+        with self._lock:
+            for cache in (self._models, self._grids):
+                for key in [k for k in cache if k.split(":")[0] == name]:
+                    del cache[key]

@@ -1,0 +1,142 @@
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Query, Response, status
+from fastapi.concurrency import run_in_threadpool
+
+from oraclenet.errors import SpecError
+from oraclenet.spec import EnvironmentSpec, parse_spec
+from service.deps import Authorised, CatalogDep, RegistryDep, SettingsDep
+from service.errors import ApiError
+from service.rendering import PNG, render_png
+from service.schemas import EnvironmentDetail, EnvironmentList, EnvironmentSummary, ModelVersion, errors
+from service.settings import Settings
+
+router = APIRouter(prefix="/environments", tags=["environments"])
+
+
+def check_limits(spec: EnvironmentSpec, settings: Settings) -> None:
+    """Caps from the settings, so one spec cannot ask for more than the machine should give."""
+    limits: list[tuple[str, float, float]] = [
+        ("oracle.paths", spec.oracle.paths, settings.max_paths),
+        ("oracle.nodes_per_axis", spec.oracle.nodes_per_axis**spec.dof, settings.max_grid_nodes),
+        ("network.layers", spec.network.layers, settings.max_layers),
+        ("network.units", spec.network.units, settings.max_units),
+        ("training.epochs", spec.training.epochs, settings.max_epochs),
+        ("training.max_minutes", spec.training.max_minutes, settings.max_train_minutes),
+    ]
+    for field, value, cap in limits:
+        if value > cap:
+            what = "grid nodes (nodes_per_axis ** dof)" if field == "oracle.nodes_per_axis" else field
+            raise ApiError("LIMIT_EXCEEDED", f"{what} is {value}; this server allows at most {cap}", field)
+
+
+def _summary(catalog: CatalogDep, name: str, builtin: bool) -> EnvironmentSummary:
+    spec = catalog.get(name)
+    version = catalog.store.active_version(name)
+    return EnvironmentSummary(
+        name=name, builtin=builtin, description=spec.description, robot=spec.robot.kind, dof=spec.dof,
+        trained=version is not None, active_version=version,
+    )
+
+
+@router.get("", response_model=EnvironmentList, summary="Built-in and user environments")
+def list_environments(catalog: CatalogDep) -> EnvironmentList:
+    return EnvironmentList(environments=[_summary(catalog, e.name, e.builtin) for e in catalog.entries()])
+
+
+@router.post(
+    "",
+    status_code=status.HTTP_201_CREATED,
+    response_model=EnvironmentDetail,
+    responses=errors(401, 409, 413, 422),
+    dependencies=[Authorised],
+    summary="Create an environment from a spec (geometry inline)",
+)
+def create_environment(
+    spec: EnvironmentSpec, catalog: CatalogDep, settings: SettingsDep, response: Response
+) -> EnvironmentDetail:
+    for i, obstacle in enumerate(spec.obstacles):  # before parse_spec, which refuses them without naming the field
+        if getattr(obstacle, "file", None) is not None:
+            raise ApiError("INVALID_SPEC", "file paths are not accepted; send the mesh inline", f"obstacles.{i}.file")
+    try:
+        spec = parse_spec(spec.model_dump(mode="json"))  # refuses mesh file paths
+    except SpecError as e:
+        raise ApiError("INVALID_SPEC", e.message) from e
+    check_limits(spec, settings)
+    try:
+        from oraclenet.scene import Scene
+
+        Scene(spec)  # geometry that cannot be built (e.g. unreadable mesh data) fails here, not in a job
+    except SpecError as e:
+        raise ApiError("INVALID_SPEC", e.message) from e
+    catalog.create(spec)
+    response.headers["Location"] = f"/environments/{spec.name}"
+    return get_environment(spec.name, catalog)
+
+
+@router.get(
+    "/{name}", response_model=EnvironmentDetail, responses=errors(404, 422), summary="An environment's spec and models"
+)
+def get_environment(name: str, catalog: CatalogDep) -> EnvironmentDetail:
+    spec = catalog.get(name)
+    models = []
+    for info in catalog.store.versions(name):
+        metrics: dict[str, Any] = info.get("metrics") or {}
+        models.append(
+            ModelVersion(
+                version=info["version"], active=info["active"], spec_hash=info.get("spec_hash", ""),
+                network=(info.get("network") or None), best_val_loss=metrics.get("best_val_loss"),
+                train_time_s=metrics.get("train_time_s"), epochs_run=metrics.get("epochs_run"),
+                command=info.get("command"),
+            )
+        )
+    return EnvironmentDetail(
+        name=name, builtin=catalog.is_builtin(name), trained=catalog.store.active_version(name) is not None,
+        spec_hash=spec.spec_hash(), world_hash=spec.world_hash(), spec=spec, models=models,
+    )
+
+
+@router.delete(
+    "/{name}",
+    status_code=status.HTTP_204_NO_CONTENT,
+    responses=errors(401, 403, 404, 422),
+    dependencies=[Authorised],
+    summary="Delete a user environment with its datasets and models",
+)
+def delete_environment(name: str, catalog: CatalogDep, registry: RegistryDep) -> Response:
+    catalog.delete(name)
+    registry.forget(name)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+def _point(text: str | None, which: str) -> list[float] | None:
+    if text is None:
+        return None
+    try:
+        return [float(v) for v in text.split(",")]
+    except ValueError:
+        raise ApiError(f"{which.upper()}_STATE_INVALID", f"{which} must be comma-separated numbers", which) from None
+
+
+@router.get(
+    "/{name}/render.png",
+    response_class=Response,
+    responses={200: {"content": {PNG: {}}, "description": "a PNG drawing"}, **errors(404, 409, 422, 504)},
+    summary="Draw a 2D environment, and the planned path when start and goal are given",
+)
+async def render_environment(
+    name: str,
+    catalog: CatalogDep,
+    registry: RegistryDep,
+    start: Annotated[str | None, Query(description="comma-separated, e.g. 10,10", max_length=512)] = None,
+    goal: Annotated[str | None, Query(description="comma-separated, e.g. 90,90", max_length=512)] = None,
+    planner: Annotated[str, Query(pattern="^(oraclenet|astar|rrtstar|rrtconnect)$")] = "oraclenet",
+) -> Response:
+    spec = catalog.get(name)
+    s, g = _point(start, "start"), _point(goal, "goal")
+    if (s is None) != (g is None):
+        raise ApiError("VALIDATION_ERROR", "give both start and goal, or neither", "start" if s is None else "goal")
+    png = await run_in_threadpool(render_png, registry, spec, s, g, planner)
+    return Response(png, media_type=PNG)

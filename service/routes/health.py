@@ -1,0 +1,37 @@
+from __future__ import annotations
+
+import time
+
+from fastapi import APIRouter, Request
+
+from oraclenet import __version__
+from service.schemas import Check, HealthOut, ReadyOut
+
+router = APIRouter(tags=["health"])
+
+
+@router.get("/health", response_model=HealthOut, summary="The process is up")
+def health(request: Request) -> HealthOut:
+    return HealthOut(status="ok", version=__version__, uptime_s=time.monotonic() - request.app.state.started)
+
+
+@router.get("/ready", response_model=ReadyOut, summary="Redis answers and the model store is readable")
+def ready(request: Request) -> ReadyOut:
+    import redis
+
+    connection = request.app.state.redis
+    if connection is None:
+        redis_check = Check(ok=False, detail="no Redis configured (REDIS_URL unset)")
+    else:
+        try:
+            connection.ping()
+            redis_check = Check(ok=True, detail="PING answered")
+        except (redis.exceptions.RedisError, OSError) as e:
+            redis_check = Check(ok=False, detail=f"Redis does not answer: {e}")
+    root = request.app.state.settings.models_dir
+    try:
+        count = sum(1 for p in root.iterdir() if p.is_dir()) if root.exists() else 0
+        store = Check(ok=True, detail=f"{root}: {count} environment folder(s)")
+    except OSError as e:
+        store = Check(ok=False, detail=f"{root}: {e.strerror}")
+    return ReadyOut(ready=redis_check.ok and store.ok, redis=redis_check, model_store=store)

@@ -1,0 +1,93 @@
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Query, Response, status
+
+from service.deps import Authorised, CatalogDep, QueueDep, RedisDep, SettingsDep
+from service.errors import ApiError
+from service.schemas import JobList, JobOut, JobRequest, errors
+
+router = APIRouter(tags=["jobs"])
+
+_FINAL = {"finished", "failed", "canceled", "stopped"}
+
+
+def _out(job: Any) -> JobOut:
+    from workers.queue import job_view
+
+    view = job_view(job)  # keys the worker side adds before JobOut has them must not turn into a 500
+    return JobOut.model_validate({k: v for k, v in view.items() if k in JobOut.model_fields})
+
+
+def _fetch(connection: Any, job_id: str) -> Any:
+    from workers.queue import fetch
+
+    job = fetch(connection, job_id)
+    if job is None:
+        raise ApiError("UNKNOWN_JOB", f"no job with id {job_id!r}")
+    return job
+
+
+@router.post(
+    "/environments/{name}/jobs",
+    status_code=status.HTTP_202_ACCEPTED,
+    response_model=JobOut,
+    responses=errors(401, 404, 413, 422, 503),
+    dependencies=[Authorised],
+    summary="Queue dataset generation, training, a benchmark, or a pipeline (dataset then train)",
+)
+def submit_job(
+    name: str, body: JobRequest, catalog: CatalogDep, settings: SettingsDep, queue: QueueDep, response: Response
+) -> JobOut:
+    from workers.queue import enqueue
+
+    catalog.get(name)  # 404 before anything reaches the queue
+    if body.paths is not None and body.paths > settings.max_paths:
+        raise ApiError("LIMIT_EXCEEDED", f"paths is {body.paths}; at most {settings.max_paths}", "paths")
+    if body.queries > settings.max_benchmark_queries:
+        raise ApiError(
+            "LIMIT_EXCEEDED", f"queries is {body.queries}; at most {settings.max_benchmark_queries}", "queries"
+        )
+    params: dict[str, Any] = {}
+    if body.kind in ("dataset", "pipeline") and body.paths is not None:
+        params["paths"] = body.paths
+    if body.kind == "benchmark":
+        params["queries"] = body.queries
+    jobs = enqueue(queue, settings, body.kind, name, params)
+    last = jobs[-1]
+    response.headers["Location"] = f"/jobs/{last.id}"
+    return _out(last)
+
+
+@router.get("/jobs", response_model=JobList, responses=errors(422, 503), summary="Recent jobs, newest first")
+def list_recent_jobs(queue: QueueDep, limit: Annotated[int, Query(ge=1, le=500)] = 50) -> JobList:
+    from workers.queue import list_jobs
+
+    return JobList(jobs=[_out(j) for j in list_jobs(queue, limit)])
+
+
+@router.get(
+    "/jobs/{job_id}", response_model=JobOut, responses=errors(404, 422, 503),
+    summary="Status, stage, progress, loss, ETA, result or error of a job",
+)
+def get_job(job_id: str, connection: RedisDep) -> JobOut:
+    return _out(_fetch(connection, job_id))
+
+
+@router.delete(
+    "/jobs/{job_id}",
+    response_model=JobOut,
+    responses=errors(401, 404, 409, 422, 503),
+    dependencies=[Authorised],
+    summary="Cancel a queued job or stop a running one",
+)
+def cancel_job(job_id: str, connection: RedisDep) -> JobOut:
+    from workers.queue import cancel
+
+    job = _fetch(connection, job_id)
+    view = _out(job)
+    if view.status in _FINAL:
+        raise ApiError("JOB_NOT_CANCELLABLE", f"job {job_id} has already ended ({view.status})")
+    cancel(connection, job)
+    return _out(_fetch(connection, job_id))

@@ -1,0 +1,163 @@
+"""Jobs end to end: real Redis, real worker processes, the tiny environment."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+import pytest
+
+from oraclenet import checkpoint
+from oraclenet.environment import Environment
+from oraclenet.store import ModelStore
+from service.catalog import Catalog
+from service.settings import Settings
+from tests.workers.helpers import Submit, tiny_raw, wait_for, write_env
+from workers import queue as wq
+
+
+def test_pipeline_trains_a_model_that_plans(tiny_pipeline: dict[str, Any], settings: Settings) -> None:
+    dataset_view, train_view = tiny_pipeline["dataset"], tiny_pipeline["train"]
+    assert dataset_view["status"] == "finished", dataset_view
+    assert train_view["status"] == "finished", train_view
+    assert dataset_view["kind"] == "dataset" and train_view["kind"] == "train"
+    assert dataset_view["env"] == train_view["env"] == "tiny"
+    assert train_view["depends_on"] == [dataset_view["id"]]
+    assert dataset_view["result"]["paths"] == 300
+    assert not train_view["result"]["dataset_generated"]  # the dataset job made it
+    version = train_view["result"]["version"]
+    assert "history" not in train_view["result"]["metrics"]
+    assert train_view["result"]["best_val_loss"] > 0
+    for key in ("enqueued_at", "started_at", "ended_at"):
+        assert isinstance(train_view[key], str)
+
+    store = ModelStore(settings.models_dir)
+    assert store.active_version("tiny") == version
+    catalog = Catalog(settings)
+    spec = catalog.get("tiny")
+    model = checkpoint.load(store.active_path("tiny"), spec)
+    assert model.meta["job_id"] == train_view["id"]
+    result = Environment(spec, model).planner("oraclenet").plan(np.array([8.0, 2.0]), np.array([12.0, 2.0]))
+    assert result.success
+    assert catalog.dataset_path("tiny").exists()
+
+
+def test_progress_is_reported(tiny_pipeline: dict[str, Any]) -> None:
+    final = tiny_pipeline["train"]
+    assert final["stage"] == "done" and final["progress"] == 1.0
+    assert final["epoch"] == final["epochs"] == 2
+    assert final["loss"] > 0 and final["val_loss"] > 0 and final["eta_s"] == 0.0
+    progress = [v["progress"] for v in tiny_pipeline["seen"]]
+    assert progress == sorted(progress)  # never backwards
+    assert tiny_pipeline["dataset"]["stage"] == "done" and tiny_pipeline["dataset"]["progress"] == 1.0
+
+
+def test_list_jobs_newest_first(tiny_pipeline: dict[str, Any], rq_queue: Any) -> None:
+    dataset_job, train_job = tiny_pipeline["jobs"]
+    ids = [j.id for j in wq.list_jobs(rq_queue)]
+    assert dataset_job.id in ids and train_job.id in ids
+    assert ids.index(train_job.id) < ids.index(dataset_job.id)
+    assert len(wq.list_jobs(rq_queue, limit=1)) == 1
+
+
+def test_fetch_validates_ids(connection: Any, tiny_pipeline: dict[str, Any]) -> None:
+    job = tiny_pipeline["jobs"][1]
+    fetched = wq.fetch(connection, job.id)
+    assert fetched is not None and fetched.id == job.id
+    assert wq.fetch(connection, "0" * 32) is None
+    assert wq.fetch(connection, "../../etc/passwd") is None
+    assert wq.fetch(connection, "a:b") is None
+    assert wq.fetch(connection, "x" * 1000) is None
+
+
+def test_enqueue_refuses_unknown_kinds_and_parameters(rq_queue: Any, settings: Settings) -> None:
+    with pytest.raises(ValueError, match="kind"):
+        wq.enqueue(rq_queue, settings, "nonsense", "tiny", {})
+    with pytest.raises(ValueError, match="epochs"):
+        wq.enqueue(rq_queue, settings, "train", "tiny", {"epochs": 3})
+
+
+def test_failures_show_their_cause(submit: Submit, settings: Settings) -> None:
+    write_env(settings, tiny_raw("untrained"))
+    (bench,) = submit("benchmark", "untrained", {"queries": 5})
+    (unknown,) = submit("train", "no-such-env", {})
+    view = wait_for(bench, timeout=60)
+    assert view["status"] == "failed"
+    assert "ModelNotTrained" in view["error"] and "untrained" in view["error"]
+    assert "Traceback" in view["traceback"] and view["result"] is None
+    view = wait_for(unknown, timeout=60)
+    assert view["status"] == "failed"
+    assert "UnknownEnvironment" in view["error"] and "no-such-env" in view["error"]
+
+
+def test_benchmark_of_a_trained_model(tiny_pipeline: dict[str, Any], submit: Submit) -> None:
+    (job,) = submit("benchmark", "tiny", {"queries": 3})
+    view = wait_for(job, timeout=60)
+    assert view["status"] == "finished", view["traceback"]
+    row = view["result"]
+    assert row["environment"] == "tiny" and row["queries"] == 3
+    assert row["model_version"] == tiny_pipeline["train"]["result"]["version"]
+
+
+def test_failed_train_leaves_the_active_model(
+    tiny_pipeline: dict[str, Any], submit: Submit, settings: Settings
+) -> None:
+    store = ModelStore(settings.models_dir)
+    before = store.active_version("tiny")
+    assert before is not None
+    path = Catalog(settings).dataset_path("tiny")
+    good = path.read_bytes()
+    try:
+        path.write_bytes(good[: len(good) // 2])  # a truncated zip
+        (job,) = submit("train", "tiny", {})
+        view = wait_for(job, timeout=60)
+    finally:
+        path.write_bytes(good)
+    assert view["status"] == "failed"
+    assert "ArtifactError" in view["error"] and "unreadable" in view["error"]
+    assert store.active_version("tiny") == before
+    assert [v["version"] for v in store.versions("tiny")] == [before]
+
+
+def test_cancel_queued_deferred_and_running_jobs(
+    submit: Submit, settings: Settings, worker: Any, connection: Any
+) -> None:
+    long_training = {"epochs": 10000, "max_minutes": 5, "patience": 10000}
+    write_env(settings, tiny_raw("slow", training=long_training))
+    write_env(settings, tiny_raw("waiting"))
+    (running,) = submit("train", "slow", {})
+    (queued,) = submit("train", "slow", {})  # behind `running` on the session's one worker
+    dataset_job, train_job = submit("pipeline", "waiting", {})
+
+    seen: list[dict[str, Any]] = []
+    view = wait_for(running, {"started"}, timeout=60)
+    deadline = time.monotonic() + 60
+    while view["stage"] != "train" or view["epoch"] is None:  # really training, not still starting
+        assert time.monotonic() < deadline, view
+        time.sleep(0.1)
+        view = wq.job_view(running)
+    assert 0 < view["progress"] < 1 and view["loss"] is not None and view["eta_s"] is not None
+
+    wq.cancel(connection, queued)
+    wq.cancel(connection, dataset_job)
+    assert wq.job_view(queued)["status"] == "canceled"
+    assert wq.job_view(dataset_job)["status"] == "canceled"
+    assert wq.job_view(train_job)["status"] == "canceled"  # its dependent goes with it
+
+    t0 = time.monotonic()
+    wq.cancel(connection, running)
+    view = wait_for(running, {"stopped", "canceled", "failed", "finished"}, timeout=10, seen=seen)
+    assert view["status"] == "stopped" and time.monotonic() - t0 < 5
+    assert "stopped" in (view["error"] or "")
+
+    # The worker survives and takes the next job; the canceled ones never ran.
+    assert worker.poll() is None
+    (after,) = submit("dataset", "tiny", {"paths": 20})
+    assert wait_for(after, timeout=60)["status"] == "finished"
+    assert worker.poll() is None
+    for job in (queued, dataset_job, train_job):
+        view = wq.job_view(job)
+        assert view["status"] == "canceled" and view["started_at"] is None, view
+    assert not Catalog(settings).dataset_path("waiting").exists()
+    assert ModelStore(settings.models_dir).active_version("slow") is None

@@ -1,0 +1,139 @@
+"""The rq job functions. Each takes only names and primitives (the queue serialises with JSON) and
+returns a JSON-serialisable summary. Errors propagate: rq marks the job failed and keeps the traceback.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+from rq import get_current_job
+
+from oraclenet import checkpoint
+from oraclenet.dataset import Dataset, generate_dataset, load_dataset, save_dataset
+from oraclenet.spec import EnvironmentSpec
+from service.catalog import Catalog
+from service.settings import get_settings
+from workers.progress import as_progress_fn, report
+
+# Of a train job that must first make its dataset, the share of the progress bar the dataset takes.
+DATASET_SHARE = 0.3
+
+
+def _json_safe(value: Any) -> Any:
+    """Plain JSON: NaN/inf become None, tuples become lists, numpy scalars become Python numbers."""
+    if isinstance(value, dict):
+        return {str(k): _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, bool) or value is None or isinstance(value, (str, int)):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if hasattr(value, "item"):  # numpy / torch scalars
+        return _json_safe(value.item())
+    return str(value)
+
+
+def _job_info() -> dict[str, Any]:
+    job = get_current_job()
+    if job is None:
+        return {"job_id": None, "command": "workers.jobs (called directly)"}
+    return {"job_id": job.id, "command": f"rq job {job.func_name}({', '.join(map(repr, job.args))})"}
+
+
+def _set_threads() -> None:
+    import torch
+
+    threads = get_settings().worker_torch_threads
+    if threads > 0:
+        torch.set_num_threads(threads)
+
+
+def _make_dataset(
+    catalog: Catalog, spec: EnvironmentSpec, paths: int | None, start: float, end: float
+) -> Dataset:
+    dataset = generate_dataset(spec, progress=as_progress_fn(start, end), paths=paths)
+    save_dataset(dataset, catalog.dataset_path(spec.name))  # atomic: readers never see half a file
+    return dataset
+
+
+def dataset(env: str, paths: int | None = None) -> dict[str, Any]:
+    """Generate and save the oracle dataset of `env` (`paths` overrides the spec's number of paths)."""
+    _set_threads()
+    started = time.perf_counter()
+    report("starting", 0.0, message=f"dataset for {env}", force=True)
+    catalog = Catalog(get_settings())
+    spec = catalog.get(env)
+    data = _make_dataset(catalog, spec, paths, 0.0, 1.0)
+    summary = {
+        "environment": spec.name,
+        "paths": data.meta["paths"],
+        "path": str(catalog.dataset_path(spec.name)),
+        "timings": data.meta["timings"],
+        "elapsed_s": time.perf_counter() - started,
+        "meta": data.meta,
+    }
+    report("done", 1.0, message=f"{data.meta['paths']} oracle paths", eta_s=0.0)
+    return _json_safe(summary)  # type: ignore[no-any-return]
+
+
+def train(env: str) -> dict[str, Any]:
+    """Train `env`'s model on its dataset (generated first if missing) and make it the active version.
+
+    The store moves ACTIVE only after the new checkpoint is completely written, so a failure at any
+    point leaves the previous model active."""
+    _set_threads()
+    from oraclenet.training import train as train_model
+
+    started = time.perf_counter()
+    report("starting", 0.0, message=f"training {env}", force=True)
+    catalog = Catalog(get_settings())
+    spec = catalog.get(env)
+    path = catalog.dataset_path(spec.name)
+    if path.exists():
+        data = load_dataset(path, spec)
+        train_start = 0.0
+    else:
+        data = _make_dataset(catalog, spec, None, 0.0, DATASET_SHARE)
+        train_start = DATASET_SHARE
+    outcome = train_model(spec, data, progress=as_progress_fn(train_start, 1.0))
+    report("saving", 0.999, message="saving the checkpoint", force=True)
+    info = {**_job_info(), "dataset": data.meta}
+    version = catalog.store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info)
+    metrics = {k: v for k, v in outcome.metrics.items() if k != "history"}
+    summary = {
+        "environment": spec.name,
+        "version": version,
+        "best_val_loss": metrics.get("best_val_loss"),
+        "metrics": metrics,
+        "dataset_generated": train_start > 0,
+        "elapsed_s": time.perf_counter() - started,
+    }
+    report("done", 1.0, message=f"model {version}", eta_s=0.0)
+    return _json_safe(summary)  # type: ignore[no-any-return]
+
+
+def benchmark(env: str, queries: int = 100) -> dict[str, Any]:
+    """The Table I row of `env`'s active model over `queries` random queries (RRT* on the first 10)."""
+    _set_threads()
+    from oraclenet.benchmark import run_benchmark
+    from oraclenet.environment import Environment
+
+    report("starting", 0.0, message=f"benchmark of {env}", force=True)
+    catalog = Catalog(get_settings())
+    spec = catalog.get(env)
+    path = catalog.store.active_path(spec.name)  # ModelNotTrained if there is none
+    model = checkpoint.load(path, spec)
+    started = time.perf_counter()
+
+    def progress(i: int, n: int) -> None:
+        done = i / n
+        elapsed = time.perf_counter() - started
+        report("benchmark", min(done, 0.999), message=f"{i}/{n} queries", eta_s=elapsed / done * (1 - done))
+
+    row, _ = run_benchmark(Environment(spec, model), queries, rrtstar_queries=min(10, queries), progress=progress)
+    row["model_version"] = path.stem
+    report("done", 1.0, message=f"{queries} queries", eta_s=0.0)
+    return _json_safe(row)  # type: ignore[no-any-return]

@@ -1,0 +1,201 @@
+"""The job queue as the API uses it: connect, enqueue, look up, list, view and cancel jobs.
+
+Jobs are serialised with JSON (never pickle): arguments are names and primitives, results are plain
+JSON summaries, so nothing read back from Redis can execute code.
+"""
+
+from __future__ import annotations
+
+import time
+from datetime import datetime
+from typing import Any
+
+import redis
+from rq import Queue, Retry
+from rq.command import send_stop_job_command
+from rq.exceptions import InvalidJobOperation, NoSuchJobError
+from rq.job import Job, JobStatus, validate_job_id
+from rq.registry import BaseRegistry
+from rq.serializers import JSONSerializer
+
+from service.settings import Settings
+
+KINDS = ("dataset", "train", "benchmark", "pipeline")
+FUNCTIONS = {
+    "dataset": "workers.jobs.dataset",
+    "train": "workers.jobs.train",
+    "benchmark": "workers.jobs.benchmark",
+}
+# The keyword parameters each job function takes (besides `env`).
+PARAMS: dict[str, frozenset[str]] = {
+    "dataset": frozenset({"paths"}),
+    "train": frozenset(),
+    "benchmark": frozenset({"queries"}),
+    "pipeline": frozenset({"paths"}),
+}
+MAX_JOB_ID = 64
+_ENDED = {JobStatus.FINISHED, JobStatus.FAILED, JobStatus.CANCELED, JobStatus.STOPPED}
+
+
+def connect(url: str) -> redis.Redis:
+    """A client for `url`: redis://, rediss:// or unix:///path/to/socket (bytes, as rq needs)."""
+    return redis.Redis.from_url(url, socket_connect_timeout=5, health_check_interval=30)
+
+
+def get_queue(connection: redis.Redis, settings: Settings) -> Queue:
+    return Queue(settings.queue_name, connection=connection, serializer=JSONSerializer)
+
+
+def enqueue(queue: Queue, settings: Settings, kind: str, env: str, params: dict[str, Any]) -> list[Job]:
+    """Enqueue a job of `kind` for environment `env`; "pipeline" is a dataset job and a train job that
+    depends on it. Returns the jobs in the order they will run. Raises ValueError for an unknown kind
+    or parameter."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown job kind {kind!r} (expected one of {', '.join(KINDS)})")
+    given = {k: v for k, v in params.items() if v is not None}
+    unknown = set(given) - PARAMS[kind]
+    if unknown:
+        raise ValueError(f"a {kind} job takes no parameter(s) {', '.join(sorted(unknown))}")
+
+    def one(job_kind: str, kwargs: dict[str, Any], depends_on: Job | None = None) -> Job:
+        return queue.enqueue_call(
+            FUNCTIONS[job_kind],
+            args=(env,),
+            kwargs=kwargs,
+            timeout=settings.job_timeout_s,
+            result_ttl=settings.result_ttl_s,
+            failure_ttl=settings.failure_ttl_s,
+            # Retry(max=0) is refused by rq: no retries is no Retry.
+            retry=Retry(max=settings.job_retries, interval=settings.retry_interval_s)
+            if settings.job_retries > 0
+            else None,
+            depends_on=depends_on,
+            meta={"kind": job_kind, "env": env, "stage": "queued", "progress": 0.0},
+            description=f"{job_kind} {env}",
+        )
+
+    if kind == "pipeline":
+        first = one("dataset", given)
+        return [first, one("train", {}, depends_on=first)]
+    return [one(kind, given)]
+
+
+def fetch(connection: redis.Redis, job_id: str) -> Job | None:
+    """The job with this id, or None if there is none (or the id is not a valid rq id)."""
+    if not isinstance(job_id, str) or len(job_id) > MAX_JOB_ID:
+        return None
+    try:
+        validate_job_id(job_id)
+    except (TypeError, ValueError):
+        return None
+    try:
+        return Job.fetch(job_id, connection=connection, serializer=JSONSerializer)
+    except NoSuchJobError:
+        return None
+
+
+def list_jobs(queue: Queue, limit: int = 50) -> list[Job]:
+    """Recent jobs of the queue and its registries, newest (by enqueue time) first."""
+    registries: list[BaseRegistry] = [
+        queue.deferred_job_registry,
+        queue.started_job_registry,
+        queue.finished_job_registry,
+        queue.failed_job_registry,
+        queue.canceled_job_registry,
+        queue.scheduled_job_registry,
+    ]
+    ids: list[str] = list(queue.get_job_ids())
+    for registry in registries:
+        ids += registry.get_job_ids()
+    unique = list(dict.fromkeys(ids))
+    jobs = [j for j in Job.fetch_many(unique, connection=queue.connection, serializer=JSONSerializer) if j]
+
+    def key(job: Job) -> float:
+        moment = job.enqueued_at or job.created_at
+        return moment.timestamp() if moment else 0.0
+
+    jobs.sort(key=key, reverse=True)
+    return jobs[: max(0, limit)]
+
+
+def cancel(connection: redis.Redis, job: Job) -> None:
+    """Cancel a job that has not started (and its waiting dependents); stop a started one (its worker
+    kills the work horse and marks it stopped). A job that has already ended is left as it is."""
+    for _ in range(50):
+        status = job.get_status(refresh=True)
+        if status in _ENDED:
+            return
+        if status == JobStatus.STARTED:
+            try:
+                send_stop_job_command(connection, job.id, serializer=JSONSerializer)
+                return
+            except InvalidJobOperation:  # started a moment ago: its worker is not recorded yet
+                time.sleep(0.05)
+                continue
+        try:
+            dependents = job.dependent_ids
+            job.cancel()
+        except InvalidJobOperation:  # canceled meanwhile
+            return
+        for dependent_id in dependents:
+            dependent = fetch(connection, dependent_id)
+            if dependent is not None and dependent.get_status(refresh=True) == JobStatus.DEFERRED:
+                cancel(connection, dependent)
+        return
+
+
+def _iso(moment: datetime | None) -> str | None:
+    return moment.isoformat() if moment else None
+
+
+def job_view(job: Job) -> dict[str, Any]:
+    """What the API shows of a job: status, progress fields from its meta, result or error."""
+    status: JobStatus | None
+    try:
+        job.refresh()  # type: ignore[no-untyped-call]  # status, meta and timestamps as they are now
+        status = job.get_status(refresh=False)
+    except (InvalidJobOperation, NoSuchJobError):  # expired or deleted meanwhile
+        status = None
+    meta = dict(job.meta)
+    status_text = status.value if isinstance(status, JobStatus) else (str(status) if status else "unknown")
+    result: Any = None
+    error: str | None = None
+    traceback: str | None = None
+    latest = job.latest_result()
+    if latest is not None:
+        if latest.type == latest.Type.SUCCESSFUL and status == JobStatus.FINISHED:
+            result = latest.return_value
+        elif latest.type in (latest.Type.FAILED, latest.Type.STOPPED, latest.Type.MAX_RETRIES_EXCEEDED):
+            traceback = latest.exc_string
+    if status in (JobStatus.FAILED, JobStatus.STOPPED) and traceback:
+        lines = [line for line in traceback.strip().splitlines() if line.strip()]
+        error = lines[-1].strip() if lines else None
+    elif status == JobStatus.STOPPED:
+        error = "stopped on request"
+    elif status == JobStatus.CANCELED:
+        error = "canceled before it ran"
+    progress = meta.get("progress", 0.0)
+    if status == JobStatus.FINISHED:
+        progress = 1.0
+    return {
+        "id": job.id,
+        "kind": meta.get("kind"),
+        "env": meta.get("env"),
+        "status": status_text,
+        "stage": meta.get("stage"),
+        "progress": progress,
+        "loss": meta.get("loss"),
+        "val_loss": meta.get("val_loss"),
+        "epoch": meta.get("epoch"),
+        "epochs": meta.get("epochs"),
+        "eta_s": meta.get("eta_s"),
+        "message": meta.get("message"),
+        "result": result,
+        "error": error,
+        "traceback": traceback,
+        "enqueued_at": _iso(job.enqueued_at),
+        "started_at": _iso(job.started_at),
+        "ended_at": _iso(job.ended_at),
+        # Read from the job's own hash (the `dependency_ids` property reads a set that may be gone).
+        "depends_on": list(job._dependency_ids),
+    }
