@@ -5,7 +5,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test setup lint typecheck benchmark openapi clean
+.PHONY: run test setup lint typecheck openapi clean
 
 $(STAMP): requirements.txt requirements-dev.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -23,10 +23,13 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider
 
 lint: $(STAMP)
-	$(BIN)/ruff check oraclenet tests
+	$(BIN)/ruff check oraclenet service workers benchmarks scripts
 
 typecheck: $(STAMP)
-	$(BIN)/mypy oraclenet
+	$(BIN)/mypy oraclenet service workers
+
+openapi: $(STAMP)
+	$(BIN)/python scripts/export_openapi.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache

@@ -6,8 +6,8 @@ from __future__ import annotations
 import json
 import re
 import shutil
-from pathlib import Path
 from dataclasses import dataclass
+from pathlib import Path
 
 from oraclenet import atomic
 from oraclenet.builtins import builtin_names, builtin_spec

@@ -168,8 +168,12 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         except KeyboardInterrupt:
             log.info("stopping")
         finally:
+            # A second Ctrl-C must not cut the shutdown short: it would orphan the workers.
+            previous_int = signal.signal(signal.SIGINT, signal.SIG_IGN)
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)
             stop_api(api)
             stop_workers(workers_)
             signal.signal(signal.SIGTERM, previous)
+            signal.signal(signal.SIGINT, previous_int)
     log.info("stopped")
     return code

@@ -39,7 +39,8 @@ def test_three_services(compose: dict[str, Any]) -> None:
 
 def test_healthchecks(compose: dict[str, Any]) -> None:
     services = compose["services"]
-    assert "redis-cli" in services["redis"]["healthcheck"]["test"] and "ping" in services["redis"]["healthcheck"]["test"]
+    redis_check = services["redis"]["healthcheck"]["test"]
+    assert "redis-cli" in redis_check and "ping" in redis_check
     api_check = " ".join(services["api"]["healthcheck"]["test"])
     assert "urllib" in api_check and "/health" in api_check
     # The image's HEALTHCHECK probes the API; a worker serves no HTTP, so it must not inherit it.

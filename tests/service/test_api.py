@@ -1,0 +1,438 @@
+"""What a REST client notices: statuses, error codes and fields, headers, bodies, PNGs, jobs."""
+
+from __future__ import annotations
+
+import copy
+import shutil
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from fastapi.testclient import TestClient
+
+from oraclenet import checkpoint
+from oraclenet.builtins import builtin_names, builtin_spec
+from oraclenet.collision import CollisionChecker
+from oraclenet.spec import EnvironmentSpec
+from oraclenet.store import ModelStore
+from oraclenet.training import TrainingOutcome
+from service.app import create_app
+from service.settings import Settings
+from tests.service.support import ROOT, queue_present
+from tests.support import random_free_points
+
+PNG_MAGIC = b"\x89PNG"
+# Small enough to build and plan in milliseconds: a 20 x 20 square with one wall.
+SMALL: dict[str, Any] = {
+    "name": "small",
+    "description": "a small user environment",
+    "bounds": [[0, 20], [0, 20]],
+    "obstacles": [{"type": "box", "size": [2, 14, 2], "pose": {"xyz": [10, 7, 0]}}],
+    "oracle": {"nodes_per_axis": 20, "paths": 300},
+    "network": {"layers": 1, "units": 16},
+    "training": {"epochs": 2},
+    "planner": {"max_steps": 60, "fallback_time_s": 0.5, "rrtstar_time_s": 0.1},
+}
+
+
+def small(**overrides: Any) -> dict[str, Any]:
+    raw = copy.deepcopy(SMALL)
+    raw.update(copy.deepcopy(overrides))
+    return raw
+
+
+def error(response: Any) -> dict[str, Any]:
+    body = response.json()
+    assert set(body) == {"error"}, body
+    assert {"code", "message"} <= set(body["error"]), body
+    return dict(body["error"])
+
+
+@pytest.fixture
+def client(make_settings: Any) -> Iterator[TestClient]:
+    with TestClient(create_app(make_settings())) as c:
+        yield c
+
+
+@pytest.fixture(scope="module")
+def shared_client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    """One app for the read-only planning tests, so the A* grid of simple1 is built once."""
+    from tests.service.support import IsolatedSettings
+
+    root = tmp_path_factory.mktemp("shared")
+    settings = IsolatedSettings(data_dir=root / "data", models_dir=root / "models", plan_threads=1)
+    with TestClient(create_app(settings)) as c:
+        yield c
+
+
+def settings_of(client: TestClient) -> Settings:
+    settings: Settings = client.app.state.settings  # type: ignore[attr-defined]
+    return settings
+
+
+# --- health ----------------------------------------------------------------------------------------
+
+
+def test_health(client: TestClient) -> None:
+    r = client.get("/health")
+    assert r.status_code == 200
+    assert r.json()["status"] == "ok" and r.json()["uptime_s"] >= 0
+
+
+def test_ready_with_redis(make_settings: Any, redis_url: str) -> None:
+    with TestClient(create_app(make_settings(redis_url=redis_url))) as c:
+        r = c.get("/ready")
+    assert r.status_code == 200
+    assert r.json()["ready"] is True and r.json()["redis"]["ok"] is True and r.json()["model_store"]["ok"] is True
+
+
+def test_ready_without_redis(client: TestClient) -> None:
+    r = client.get("/ready")
+    assert r.status_code == 200
+    assert r.json()["ready"] is False and r.json()["redis"]["ok"] is False
+
+
+# --- environments ----------------------------------------------------------------------------------
+
+
+def test_list_has_the_builtins_untrained(client: TestClient) -> None:
+    r = client.get("/environments")
+    assert r.status_code == 200
+    envs = {e["name"]: e for e in r.json()["environments"]}
+    assert sorted(envs) == builtin_names() and len(envs) == 8
+    for e in envs.values():
+        assert e["builtin"] is True and e["trained"] is False and e["active_version"] is None
+        assert e["robot"] == "point" and e["dof"] == 2
+
+
+def test_create_get_list_and_conflicts(client: TestClient) -> None:
+    r = client.post("/environments", json=SMALL)
+    assert r.status_code == 201, r.text
+    assert r.headers["location"] == "/environments/small"
+    created = r.json()
+    assert created["name"] == "small" and created["builtin"] is False and created["trained"] is False
+    assert created["models"] == []
+
+    listed = {e["name"]: e for e in client.get("/environments").json()["environments"]}
+    assert listed["small"]["builtin"] is False and listed["small"]["trained"] is False
+
+    r = client.get(r.headers["location"])
+    assert r.status_code == 200
+    body = r.json()
+    spec = EnvironmentSpec.model_validate(SMALL)
+    assert body["spec"] == spec.model_dump(mode="json")
+    assert body["spec_hash"] == spec.spec_hash() and body["world_hash"] == spec.world_hash()
+
+    again = client.post("/environments", json=SMALL)
+    assert again.status_code == 409 and error(again)["code"] == "ENVIRONMENT_EXISTS"
+    builtin = client.post("/environments", json=small(name="simple1"))
+    assert builtin.status_code == 409 and error(builtin)["code"] == "ENVIRONMENT_EXISTS"
+
+
+@pytest.mark.parametrize(
+    ("raw", "code", "field"),
+    [
+        (small(bounds=[[10, 0], [0, 20]]), "VALIDATION_ERROR", "bounds"),
+        (small(obstacles=[{"type": "torus", "radius": 1}]), "VALIDATION_ERROR", "obstacles.0"),
+        (small(obstacles=[{"type": "mesh", "file": "/etc/passwd"}]), "INVALID_SPEC", "obstacles.0.file"),
+        (small(name="../x"), "VALIDATION_ERROR", "name"),
+        (small(name="Upper"), "VALIDATION_ERROR", "name"),
+    ],
+    ids=["bounds-lo-over-hi", "unknown-obstacle-type", "mesh-file-path", "name-traversal", "name-uppercase"],
+)
+def test_invalid_specs_name_the_field(client: TestClient, raw: dict[str, Any], code: str, field: str) -> None:
+    r = client.post("/environments", json=raw)
+    assert r.status_code == 422, r.text
+    e = error(r)
+    assert e["code"] == code and e["field"] is not None and e["field"].startswith(field), e
+    assert not (settings_of(client).user_envs_dir / "x.json").exists()
+    assert "small" not in {x["name"] for x in client.get("/environments").json()["environments"]}
+
+
+def test_spec_over_the_caps(make_settings: Any) -> None:
+    with TestClient(create_app(make_settings(max_paths=100))) as c:
+        r = c.post("/environments", json=small(oracle={"paths": 101}))
+        assert r.status_code == 422 and error(r)["code"] == "LIMIT_EXCEEDED" and error(r)["field"] == "oracle.paths"
+        r = c.post("/environments", json=small(oracle={"paths": 100}, network={"units": 513}))
+        assert r.status_code == 422 and error(r)["code"] == "LIMIT_EXCEEDED" and error(r)["field"] == "network.units"
+        assert c.get("/environments/small").status_code == 404
+
+
+def test_delete_user_environment_removes_its_folders(client: TestClient) -> None:
+    assert client.post("/environments", json=SMALL).status_code == 201
+    settings = settings_of(client)
+    models, data = settings.models_dir / "small", settings.data_dir / "small"
+    for folder in (models, data):
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "something").write_text("x")
+    r = client.delete("/environments/small")
+    assert r.status_code == 204 and r.content == b""
+    assert not models.exists() and not data.exists()
+    assert client.get("/environments/small").status_code == 404
+    assert "small" not in {e["name"] for e in client.get("/environments").json()["environments"]}
+
+
+def test_delete_builtin_and_unknown(client: TestClient) -> None:
+    r = client.delete("/environments/simple1")
+    assert r.status_code == 403 and error(r)["code"] == "BUILTIN_ENVIRONMENT"
+    r = client.delete("/environments/nope")
+    assert r.status_code == 404 and error(r)["code"] == "UNKNOWN_ENVIRONMENT"
+    r = client.get("/environments/nope")
+    assert r.status_code == 404 and error(r)["code"] == "UNKNOWN_ENVIRONMENT"
+
+
+def test_method_not_allowed_lists_every_method(client: TestClient) -> None:
+    r = client.put("/environments")
+    assert r.status_code == 405 and error(r)["code"] == "METHOD_NOT_ALLOWED"
+    assert set(r.headers["allow"].split(", ")) == {"GET", "POST"}
+
+
+def test_unparseable_body_is_a_validation_error(client: TestClient) -> None:
+    r = client.post("/plan", content=b"\xff\xfe", headers={"content-type": "application/json"})
+    assert r.status_code == 422 and error(r)["code"] == "VALIDATION_ERROR"
+
+
+# --- planning --------------------------------------------------------------------------------------
+
+
+def plan(client: TestClient, start: Any, goal: Any, env: str = "simple1", planner: str = "astar", **kw: Any) -> Any:
+    return client.post("/plan", json={"environment": env, "start": start, "goal": goal, "planner": planner}, **kw)
+
+
+def test_plan_astar(shared_client: TestClient) -> None:
+    r = plan(shared_client, [5, 5], [95, 95])
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert {"path", "success", "length", "planner", "stats", "timings"} <= set(body)
+    assert body["success"] is True and body["planner"] == "astar" and body["length"] > 0
+    assert body["path"][0] == pytest.approx([5, 5]) and body["path"][-1] == pytest.approx([95, 95])
+    assert body["length"] >= (2 * 90**2) ** 0.5 - 1e-6
+
+
+@pytest.mark.parametrize(
+    ("start", "goal", "code"),
+    [
+        ([25, 25], [95, 95], "START_STATE_IN_COLLISION"),
+        ([5, 5], [75, 75], "GOAL_STATE_IN_COLLISION"),
+        ([5, 5, 5], [95, 95], "START_STATE_INVALID"),
+        ([5, 5], [95], "GOAL_STATE_INVALID"),
+        ([-1, 5], [95, 95], "START_STATE_INVALID"),
+        ([5, 5], [95, 101], "GOAL_STATE_INVALID"),
+    ],
+)
+def test_plan_bad_queries(shared_client: TestClient, start: Any, goal: Any, code: str) -> None:
+    r = plan(shared_client, start, goal)
+    assert r.status_code == 422, r.text
+    assert error(r)["code"] == code
+
+
+def test_plan_unknown_environment(shared_client: TestClient) -> None:
+    r = plan(shared_client, [5, 5], [95, 95], env="nope")
+    assert r.status_code == 404 and error(r)["code"] == "UNKNOWN_ENVIRONMENT"
+
+
+def test_plan_oraclenet_without_model(shared_client: TestClient) -> None:
+    r = plan(shared_client, [5, 5], [95, 95], planner="oraclenet")
+    assert r.status_code == 409 and error(r)["code"] == "MODEL_NOT_TRAINED"
+
+
+def test_plan_as_png(shared_client: TestClient) -> None:
+    r = plan(shared_client, [5, 5], [95, 95], headers={"Accept": "image/png"})
+    assert r.status_code == 200 and r.headers["content-type"] == "image/png"
+    assert r.content.startswith(PNG_MAGIC)
+
+
+def test_render(shared_client: TestClient) -> None:
+    r = shared_client.get("/environments/simple1/render.png")
+    assert r.status_code == 200 and r.headers["content-type"] == "image/png" and r.content.startswith(PNG_MAGIC)
+    query = {"start": "5,5", "goal": "95,95", "planner": "astar"}
+    r = shared_client.get("/environments/simple1/render.png", params=query)
+    assert r.status_code == 200 and r.content.startswith(PNG_MAGIC)
+    r = shared_client.get("/environments/simple1/render.png", params={"start": "5,5"})
+    assert r.status_code == 422 and error(r)["field"] == "goal"
+    r = shared_client.get("/environments/simple1/render.png", params={"start": "a,b", "goal": "95,95"})
+    assert r.status_code == 422 and error(r)["code"] == "START_STATE_INVALID"
+
+
+def _trained_builtin() -> tuple[str, Path] | None:
+    models = ROOT / "models"
+    for name in builtin_names():
+        folder = models / name
+        if (folder / "ACTIVE").is_file() and ModelStore(models).active_version(name) is not None:
+            return name, folder
+    return None
+
+
+def test_plan_oraclenet_with_a_shipped_model(make_settings: Any) -> None:
+    found = _trained_builtin()
+    if found is None:
+        pytest.skip("no trained built-in model in models/ (no models/<env>/ACTIVE): train one to run this")
+    name, folder = found
+    settings = make_settings()
+    shutil.copytree(folder, settings.models_dir / name)
+    checker = CollisionChecker.from_spec(builtin_spec(name))
+    rng = np.random.default_rng(0)
+    with TestClient(create_app(settings)) as c:
+        listed = {e["name"]: e for e in c.get("/environments").json()["environments"]}
+        assert listed[name]["trained"] is True
+        assert c.get(f"/environments/{name}").json()["trained"] is True
+        for _ in range(20):  # a free start and goal that A* connects
+            start, goal = (random_free_points(checker, 2, rng)).tolist()
+            if plan(c, start, goal, env=name, planner="astar").status_code == 200:
+                break
+        else:
+            pytest.fail(f"no connected free start/goal found in {name}")
+        r = plan(c, start, goal, env=name, planner="oraclenet")
+        assert r.status_code == 200, r.text
+        assert r.json()["success"] is True
+        assert r.json()["path"][0] == pytest.approx(start) and r.json()["path"][-1] == pytest.approx(goal)
+
+
+def test_new_model_version_becomes_active_without_restart(
+    make_settings: Any, tiny_spec: EnvironmentSpec, tiny_outcome: TrainingOutcome
+) -> None:
+    settings = make_settings()
+    raw = tiny_spec.model_dump(mode="json")
+    store = ModelStore(settings.models_dir)
+    with TestClient(create_app(settings)) as c:
+        assert c.post("/environments", json=raw).status_code == 201
+        first = store.save(tiny_spec.name, checkpoint.to_dict(tiny_spec, tiny_outcome))
+        detail = c.get(f"/environments/{tiny_spec.name}").json()
+        assert detail["trained"] is True and [m["active"] for m in detail["models"]] == [True]
+        # An easy query, without fallback: the answer is the network's own.
+        query = {"environment": tiny_spec.name, "start": [1.0, 1.0], "goal": [1.0, 10.0], "planner": "oraclenet",
+                 "options": {"fallback": False}}
+        r = c.post("/plan", json=query)
+        assert r.status_code == 200, r.text
+        assert r.json()["planner"] == "oraclenet" and r.json()["path"][-1] == pytest.approx(query["goal"])
+
+        second = store.save(tiny_spec.name, checkpoint.to_dict(tiny_spec, tiny_outcome))
+        assert second != first
+        detail = c.get(f"/environments/{tiny_spec.name}").json()
+        active = [m["version"] for m in detail["models"] if m["active"]]
+        assert active == [second] and len(detail["models"]) == 2
+        summary = {e["name"]: e for e in c.get("/environments").json()["environments"]}[tiny_spec.name]
+        assert summary["active_version"] == second
+        r = c.post("/plan", json=query)
+        assert r.status_code == 200, r.text
+        assert r.json()["planner"] == "oraclenet"
+        registry = c.app.state.registry  # type: ignore[attr-defined]
+        assert {cached.version for cached in registry._models.values()} == {second}
+
+
+# --- auth and limits -------------------------------------------------------------------------------
+
+
+def test_api_key(make_settings: Any) -> None:
+    with TestClient(create_app(make_settings(api_key="k"))) as c:
+        r = c.post("/environments", json=SMALL)
+        assert r.status_code == 401 and error(r)["code"] == "UNAUTHORIZED"
+        assert r.headers["www-authenticate"] == "Bearer"
+        r = c.post("/environments", json=SMALL, headers={"Authorization": "Bearer wrong"})
+        assert r.status_code == 401
+        r = c.post("/environments", json=SMALL, headers={"Authorization": "Bearer k"})
+        assert r.status_code == 201, r.text
+        assert c.get("/environments").status_code == 200
+        assert c.get("/environments/small").status_code == 200
+        assert c.delete("/environments/small").status_code == 401
+        assert c.delete("/environments/small", headers={"Authorization": "Bearer k"}).status_code == 204
+
+
+def test_body_limit(make_settings: Any) -> None:
+    with TestClient(create_app(make_settings(max_body_bytes=1_000))) as c:
+        big = small(description="x" * 1_500)
+        r = c.post("/environments", json=big)
+        assert r.status_code == 413 and error(r)["code"] == "PAYLOAD_TOO_LARGE"
+
+        def chunks() -> Iterator[bytes]:  # no Content-Length: the limit counts what arrives
+            yield b'{"environment": "simple1", "start": [5, 5], "goal": [95, 95], '
+            yield b'"planner": "astar", "pad": "' + b"x" * 2_000 + b'"}'
+
+        r = c.post("/plan", content=chunks(), headers={"content-type": "application/json"})
+        assert r.status_code == 413 and error(r)["code"] == "PAYLOAD_TOO_LARGE"
+        assert c.post("/environments", json=SMALL).status_code == 201
+
+
+# --- jobs ------------------------------------------------------------------------------------------
+
+needs_queue = pytest.mark.skipif(not queue_present(), reason="workers/queue.py is not there yet")
+
+
+@pytest.fixture
+def jobs_client(make_settings: Any, redis_url: str, queue_name: str) -> Iterator[TestClient]:
+    # No worker listens on `queue_name`: the jobs stay queued, and the session fixture deletes them.
+    with TestClient(create_app(make_settings(redis_url=redis_url, queue_name=queue_name))) as c:
+        yield c
+
+
+def queue_length(client: TestClient) -> int:
+    from workers.queue import get_queue
+
+    return int(get_queue(client.app.state.redis, settings_of(client)).count)  # type: ignore[attr-defined]
+
+
+@needs_queue
+def test_job_lifecycle(jobs_client: TestClient) -> None:
+    before = queue_length(jobs_client)
+    r = jobs_client.post("/environments/simple1/jobs", json={"kind": "train"})
+    assert r.status_code == 202, r.text
+    job = r.json()
+    assert r.headers["location"] == f"/jobs/{job['id']}"
+    assert job["kind"] == "train" and job["env"] == "simple1" and job["status"] == "queued"
+    assert queue_length(jobs_client) == before + 1
+
+    r = jobs_client.get(r.headers["location"])
+    assert r.status_code == 200 and r.json()["status"] == "queued"
+    ids = [j["id"] for j in jobs_client.get("/jobs").json()["jobs"]]
+    assert job["id"] in ids
+
+    r = jobs_client.delete(f"/jobs/{job['id']}")
+    assert r.status_code == 200, r.text
+    assert r.json()["status"] == "canceled"
+    assert jobs_client.get(f"/jobs/{job['id']}").json()["status"] == "canceled"
+    assert queue_length(jobs_client) == before
+    r = jobs_client.delete(f"/jobs/{job['id']}")
+    assert r.status_code == 409 and error(r)["code"] == "JOB_NOT_CANCELLABLE"
+    r = jobs_client.get("/jobs/no-such-job")
+    assert r.status_code == 404 and error(r)["code"] == "UNKNOWN_JOB"
+
+
+@needs_queue
+def test_pipeline_is_two_jobs(jobs_client: TestClient) -> None:
+    r = jobs_client.post("/environments/simple1/jobs", json={"kind": "pipeline", "paths": 100})
+    assert r.status_code == 202, r.text
+    train = r.json()
+    assert train["kind"] == "train" and len(train["depends_on"]) == 1
+    jobs_client.delete(f"/jobs/{train['depends_on'][0]}")
+    assert jobs_client.get(f"/jobs/{train['id']}").json()["status"] == "canceled"
+
+
+@needs_queue
+@pytest.mark.parametrize(
+    ("env", "body", "status", "code"),
+    [
+        ("simple1", {"kind": "bake"}, 422, "VALIDATION_ERROR"),
+        ("simple1", {"kind": "train", "extra": 1}, 422, "VALIDATION_ERROR"),
+        ("simple1", {"kind": "dataset", "paths": 10**9}, 422, "LIMIT_EXCEEDED"),
+        ("nope", {"kind": "train"}, 404, "UNKNOWN_ENVIRONMENT"),
+    ],
+)
+def test_refused_jobs_reach_no_queue(
+    jobs_client: TestClient, env: str, body: dict[str, Any], status: int, code: str
+) -> None:
+    before = queue_length(jobs_client)
+    r = jobs_client.post(f"/environments/{env}/jobs", json=body)
+    assert r.status_code == status and error(r)["code"] == code
+    assert queue_length(jobs_client) == before
+
+
+def test_jobs_without_redis(client: TestClient) -> None:
+    for r in (
+        client.post("/environments/simple1/jobs", json={"kind": "train"}),
+        client.get("/jobs"),
+        client.get("/jobs/abc"),
+        client.delete("/jobs/abc"),
+    ):
+        assert r.status_code == 503 and error(r)["code"] == "QUEUE_UNAVAILABLE"

@@ -1,0 +1,67 @@
+"""Property-based tests of the COMMITTED openapi.yaml against the app in-process (ASGI), with
+schemathesis' default checks: no server errors, only documented status codes, and content types,
+headers and bodies that match the document.
+
+The schema is loaded at import time and the app is built in a module fixture (with private data and
+models folders, the test Redis and a queue no worker listens on: enqueued jobs only need to enqueue
+fine, and are never run). `schemathesis.pytest.from_fixture` would be the natural way to do this,
+but schemathesis 4.32.5's lazy loader reads `request.node._nodeid`, which pytest 9 no longer has.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+import schemathesis
+from hypothesis import HealthCheck, settings
+from schemathesis.config import SchemathesisConfig
+
+from service.app import create_app
+from tests.service.support import IsolatedSettings
+
+ROOT = Path(__file__).resolve().parents[2]
+
+# Rules JSON Schema cannot state (bounds lo < hi, a point robot's 2 axes, a simple polygon, the server's
+# caps, a start or goal free in *this* environment) are refused with a documented 422. Schemathesis'
+# positive_data_acceptance check, which by default takes 404 and 409 as business-rule refusals of
+# well-formed data, is told to take 422 as one too, on exactly the operations that have such rules.
+SEMANTIC_422 = [
+    "POST /environments", "POST /environments/{name}/jobs", "POST /plan", "GET /environments/{name}/render.png"
+]
+ACCEPTED = ["2xx", "3xx", "401", "403", "404", "409", "422", "429", "5xx"]
+CONFIG = SchemathesisConfig.from_dict(
+    {
+        "operations": [
+            {"include-name": name, "checks": {"positive_data_acceptance": {"expected-statuses": ACCEPTED}}}
+            for name in SEMANTIC_422
+        ]
+    }
+)
+schema = schemathesis.openapi.from_path(ROOT / "openapi.yaml", config=CONFIG)
+# With a key set, the documented bearer scheme is enforced, so the auth checks (a missing or wrong token
+# must be refused with 401) test something; the cases themselves carry the right token.
+API_KEY = "schemathesis-key"
+AUTH = {"Authorization": f"Bearer {API_KEY}"}
+
+
+@pytest.fixture(scope="module")
+def app(tmp_path_factory: pytest.TempPathFactory, redis_url: str, queue_name: str) -> Any:
+    root = tmp_path_factory.mktemp("schemathesis")
+    app = create_app(
+        IsolatedSettings(
+            data_dir=root / "data", models_dir=root / "models", redis_url=redis_url, queue_name=queue_name,
+            plan_threads=1, api_key=API_KEY,
+        )
+    )
+    return app
+
+
+@schema.parametrize()
+@settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+def test_api_conforms_to_openapi_yaml(case: schemathesis.Case, app: Any) -> None:
+    # What schemathesis.openapi.from_asgi sets: calls, and the probes some checks send (e.g. ignored_auth),
+    # go to the app in-process. (`case.operation.schema` is parametrize's copy of `schema`.)
+    case.operation.schema.app = app
+    case.call_and_validate(app=app, headers=AUTH)
