@@ -25,6 +25,9 @@ RUN pip install --no-deps --no-build-isolation . \
     && mkdir -p /srv/models /srv/data \
     && chown -R oraclenet:oraclenet /srv
 
+# The shipped models of the built-in environments: a new named volume starts as a copy of them.
+COPY --chown=oraclenet:oraclenet models /srv/models
+
 USER oraclenet
 VOLUME ["/srv/models", "/srv/data"]
 EXPOSE 8000
