@@ -21,11 +21,17 @@ paths:
     get:
       tags:
       - health
-      summary: Redis answers and the model store is readable
+      summary: Redis answers and the model store is readable (503 otherwise, for load balancers)
       operationId: ready_ready_get
       responses:
         '200':
           description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ReadyOut'
+        '503':
+          description: 'not ready: the body says which check failed'
           content:
             application/json:
               schema:
@@ -268,6 +274,12 @@ paths:
                 $ref: '#/components/schemas/ErrorResponse'
         '404':
           description: no such environment or job
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '409':
+          description: conflict with the current state
           content:
             application/json:
               schema:

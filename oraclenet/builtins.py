@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 from oraclenet.errors import SpecError
@@ -10,18 +11,28 @@ from oraclenet.spec import EnvironmentSpec, load_spec
 ENV_DIR = Path(__file__).parent / "envs"
 
 
+@functools.cache
+def _names() -> tuple[str, ...]:
+    return tuple(sorted(p.stem for p in ENV_DIR.glob("*.yaml")))
+
+
 def builtin_names() -> list[str]:
-    return sorted(p.stem for p in ENV_DIR.glob("*.yaml"))
+    return list(_names())
 
 
 def is_builtin(name: str) -> bool:
-    return name in builtin_names()
+    return name in _names()
 
 
 def builtin_spec(name: str) -> EnvironmentSpec:
     if not is_builtin(name):
         raise KeyError(name)
-    return load_spec(ENV_DIR / f"{name}.yaml")
+    return _load(name)
+
+
+@functools.cache
+def _load(name: str) -> EnvironmentSpec:
+    return load_spec(ENV_DIR / f"{name}.yaml")  # specs are frozen: one shared copy is safe
 
 
 def resolve_spec(name_or_path: str) -> EnvironmentSpec:

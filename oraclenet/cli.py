@@ -62,7 +62,9 @@ def _point(text: str) -> list[float]:
 
 
 def _dataset_path(data_dir: str, env: str) -> Path:
-    return Path(data_dir) / env / "dataset.npz"
+    from oraclenet.dataset import dataset_path
+
+    return dataset_path(data_dir, env)
 
 
 def cmd_envs(args: argparse.Namespace) -> int:

@@ -103,6 +103,12 @@ def generate_dataset(
     return Dataset(paths=processed, raw_paths=raw, validation=validation, meta=meta)
 
 
+def dataset_path(data_dir: str | Path, env: str) -> Path:
+    """Where an environment's dataset lives under a data folder: `datasets/<env>/dataset.npz`, in a
+    folder of its own so that no environment name can land on another kind of file."""
+    return Path(data_dir) / "datasets" / env / "dataset.npz"
+
+
 def _flatten(paths: list[Array]) -> tuple[NDArray[np.float32], NDArray[np.int64]]:
     offsets = np.r_[0, np.cumsum([len(p) for p in paths])].astype(np.int64)
     points = np.concatenate(paths).astype(np.float32) if paths else np.zeros((0, 0), np.float32)

@@ -51,6 +51,11 @@ class ModelStore:
             return None
         return version if _VERSION.fullmatch(version) else None
 
+    def path(self, env: str, version: str) -> Path:
+        if not _VERSION.fullmatch(version):
+            raise ValueError(f"invalid model version {version!r}")
+        return self._dir(env) / f"{version}.pt"
+
     def active_path(self, env: str) -> Path:
         version = self.active_version(env)
         if version is None:

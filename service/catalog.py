@@ -11,6 +11,7 @@ from pathlib import Path
 
 from oraclenet import atomic
 from oraclenet.builtins import builtin_names, builtin_spec
+from oraclenet.dataset import dataset_path
 from oraclenet.errors import BuiltinEnvironment, EnvironmentExists, SpecError, UnknownEnvironment
 from oraclenet.spec import NAME_PATTERN, EnvironmentSpec, parse_spec
 from oraclenet.store import ModelStore
@@ -29,6 +30,7 @@ class Catalog:
     def __init__(self, settings: Settings) -> None:
         self.settings = settings
         self.store = ModelStore(settings.models_dir)
+        self._specs: dict[str, tuple[int, EnvironmentSpec]] = {}
 
     def _user_path(self, name: str) -> Path:
         if not _NAME.fullmatch(name):  # the only way a name reaches the file system
@@ -46,16 +48,26 @@ class Catalog:
         return name in builtin_names()
 
     def get(self, name: str) -> EnvironmentSpec:
+        """The spec, parsed once per version of its file (every /plan asks for it)."""
         if self.is_builtin(name):
             return builtin_spec(name)
         path = self._user_path(name)
+        try:
+            stamp = path.stat().st_mtime_ns
+        except FileNotFoundError:
+            raise UnknownEnvironment(f"no environment named {name!r}") from None
+        cached = self._specs.get(name)
+        if cached is not None and cached[0] == stamp:
+            return cached[1]
         try:
             raw = json.loads(path.read_text())
         except FileNotFoundError:
             raise UnknownEnvironment(f"no environment named {name!r}") from None
         except (OSError, ValueError) as e:
             raise SpecError(f"the stored spec of {name!r} is unreadable: {e}") from e
-        return parse_spec(raw)
+        spec = parse_spec(raw)
+        self._specs[name] = (stamp, spec)
+        return spec
 
     def create(self, spec: EnvironmentSpec) -> None:
         if self.is_builtin(spec.name):
@@ -72,9 +84,10 @@ class Catalog:
         if not path.exists():
             raise UnknownEnvironment(f"no environment named {name!r}")
         path.unlink()
+        self._specs.pop(name, None)
         self.store.delete(name)
-        shutil.rmtree(self.settings.data_dir / name, ignore_errors=True)
+        shutil.rmtree(dataset_path(self.settings.data_dir, name).parent, ignore_errors=True)
 
     def dataset_path(self, name: str) -> Path:
         self._user_path(name)  # validates the name
-        return self.settings.data_dir / name / "dataset.npz"
+        return dataset_path(self.settings.data_dir, name)

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import functools
 import secrets
-from typing import Annotated, Any
+from collections.abc import Callable
+from typing import Annotated, Any, TypeVar
 
+import anyio
+import anyio.to_thread
 from fastapi import Depends, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 
@@ -13,6 +17,7 @@ from service.errors import ApiError
 from service.registry import PlannerRegistry
 from service.settings import Settings
 
+T = TypeVar("T")
 _bearer = HTTPBearer(auto_error=False, description="required when ORACLENET_API_KEY is set")
 
 
@@ -29,6 +34,15 @@ def get_catalog(request: Request) -> Catalog:
 def get_registry(request: Request) -> PlannerRegistry:
     registry: PlannerRegistry = request.app.state.registry
     return registry
+
+
+async def in_planning_thread(request: Request, fn: Callable[..., T], *args: Any) -> T:
+    """Run CPU-bound planning off the event loop, at most `plan_threads` at once (each thread keeps
+    its own collision objects, so the bound also bounds their memory)."""
+    limiter = request.app.state.plan_limiter
+    if limiter is None:
+        limiter = request.app.state.plan_limiter = anyio.CapacityLimiter(request.app.state.settings.plan_threads)
+    return await anyio.to_thread.run_sync(functools.partial(fn, *args), limiter=limiter)
 
 
 def get_redis(request: Request) -> Any:

@@ -6,6 +6,7 @@ machine-readable (the planning ones follow MoveIt's names).
 
 from __future__ import annotations
 
+import logging
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -15,6 +16,8 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.routing import compile_path
 
 from oraclenet.errors import OracleNetError
+
+log = logging.getLogger("oraclenet.service")
 
 STATUS_BY_CODE: dict[str, int] = {
     "START_STATE_INVALID": 422,
@@ -60,8 +63,11 @@ def error_body(code: str, message: str, field: str | None = None) -> dict[str, A
     return {"error": error}
 
 
-def error_response(code: str, message: str, field: str | None = None, headers: dict[str, str] | None = None) -> JSONResponse:
-    return JSONResponse(error_body(code, message, field), status_code=STATUS_BY_CODE.get(code, 500), headers=headers)
+def error_response(
+    code: str, message: str, field: str | None = None, headers: dict[str, str] | None = None
+) -> JSONResponse:
+    status = STATUS_BY_CODE.get(code, 500)
+    return JSONResponse(error_body(code, message, field), status_code=status, headers=headers)
 
 
 def install(app: FastAPI) -> None:
@@ -75,10 +81,22 @@ def install(app: FastAPI) -> None:
         first = exc.errors()[0] if exc.errors() else {"loc": (), "msg": "invalid request"}
         loc = [str(p) for p in first.get("loc", ()) if p not in ("body",)]
         field = ".".join(loc) or None
-        message = "; ".join(
-            f"{'.'.join(str(p) for p in e.get('loc', ()) if p != 'body') or 'body'}: {e.get('msg')}" for e in exc.errors()[:5]
-        )
+        parts = []
+        for e in exc.errors()[:5]:
+            where = ".".join(str(p) for p in e.get("loc", ()) if p != "body") or "body"
+            parts.append(f"{where}: {e.get('msg')}")
+        message = "; ".join(parts)
         return error_response("VALIDATION_ERROR", message, field)
+
+    @app.exception_handler(Exception)
+    async def _unexpected(_: Request, exc: Exception) -> JSONResponse:
+        import redis
+
+        if isinstance(exc, redis.exceptions.RedisError):  # Redis went away after the readiness check
+            return error_response("QUEUE_UNAVAILABLE", f"Redis failed: {exc}")
+        log.exception("unexpected error")
+        body = error_body("INTERNAL_ERROR", f"unexpected {type(exc).__name__}; see the server log")
+        return JSONResponse(body, status_code=500)
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException) -> JSONResponse:

@@ -31,7 +31,9 @@ def run_plan(
     )
     result = env.planner(planner).plan(start, goal, core_options)
     if not result.success:
-        if result.stats.timed_out and options.timeout_ms is not None:
+        # TIMED_OUT only when the client's budget was what ended the search; sampling planners that
+        # exhaust their own budget simply found no path.
+        if options.timeout_ms is not None and result.timings.get("total_s", 0.0) * 1e3 >= 0.95 * options.timeout_ms:
             raise ApiError("TIMED_OUT", f"no path within {options.timeout_ms} ms ({result.message})")
         raise ApiError("PLANNING_FAILED", f"{result.planner} found no path: {result.message or 'no solution'}")
     return result

@@ -4,15 +4,19 @@ not thread-safe), all sharing the read-only model weights and A* grid."""
 
 from __future__ import annotations
 
+import logging
 import threading
 from dataclasses import dataclass
 
 from oraclenet import checkpoint
 from oraclenet.checkpoint import Checkpoint
 from oraclenet.environment import Environment
+from oraclenet.errors import ArtifactError
 from oraclenet.grid import GridGraph, build_grid
 from oraclenet.spec import EnvironmentSpec
 from service.catalog import Catalog
+
+log = logging.getLogger("oraclenet.service")
 
 
 @dataclass
@@ -28,26 +32,46 @@ class PlannerRegistry:
         self._models: dict[str, _Cached] = {}
         self._grids: dict[str, GridGraph] = {}
         self._local = threading.local()
+        self._keys: dict[int, tuple[EnvironmentSpec, str, str]] = {}
+
+    def _key(self, spec: EnvironmentSpec) -> tuple[str, str]:
+        """(model key, environment key) of a spec, hashed once per spec object (the catalog hands out
+        one object per version of a spec); the object is held so its id is never reused."""
+        known = self._keys.get(id(spec))
+        if known is None or known[0] is not spec:
+            known = (spec, f"{spec.name}:{spec.world_hash()}", f"{spec.name}:{spec.spec_hash()}")
+            self._keys[id(spec)] = known
+        return known[1], known[2]
 
     def model(self, spec: EnvironmentSpec) -> Checkpoint | None:
-        """The active model, reloaded when ACTIVE names a new version; None when untrained."""
+        """The active model, reloaded when ACTIVE names a new version; None when untrained.
+
+        A new version that cannot be loaded (corrupt, or made for another world) does not replace a
+        model already serving: that one goes on, and the failure is logged.
+        """
         version = self.catalog.store.active_version(spec.name)
         if version is None:
             return None
-        key = f"{spec.name}:{spec.world_hash()}"
+        key = self._key(spec)[0]
         cached = self._models.get(key)
         if cached is not None and cached.version == version:
             return cached.model
         with self._lock:
             cached = self._models.get(key)
             if cached is None or cached.version != version:
-                model = checkpoint.load(self.catalog.store.active_path(spec.name), spec)
+                try:
+                    model = checkpoint.load(self.catalog.store.path(spec.name, version), spec)
+                except ArtifactError:
+                    if cached is None:
+                        raise
+                    log.warning("model %s of %s cannot be loaded; still serving %s", version, spec.name, cached.version)
+                    return cached.model
                 cached = _Cached(version, model)
                 self._models[key] = cached
         return cached.model
 
     def grid(self, spec: EnvironmentSpec) -> GridGraph:
-        key = f"{spec.name}:{spec.world_hash()}:{spec.oracle.nodes_per_axis}:{spec.oracle.connectivity}"
+        key = f"{self._key(spec)[0]}:{spec.oracle.nodes_per_axis}:{spec.oracle.connectivity}"
         with self._lock:
             if key not in self._grids:
                 env = Environment(spec)
@@ -59,7 +83,7 @@ class PlannerRegistry:
         model = self.model(spec)
         envs: dict[str, Environment] = getattr(self._local, "envs", None) or {}
         self._local.envs = envs
-        key = f"{spec.name}:{spec.world_hash()}"
+        key = self._key(spec)[1]  # the full spec: planner settings live in the Environment
         env = envs.get(key)
         if env is None or env.model is not model:
             env = Environment(spec, model, self.grid(spec) if need_grid else None)
@@ -69,7 +93,12 @@ class PlannerRegistry:
         return env
 
     def forget(self, name: str) -> None:
+        """Drop what is cached for a deleted environment (other threads drop theirs on next use, as
+        their model no longer matches)."""
         with self._lock:
             for cache in (self._models, self._grids):
                 for key in [k for k in cache if k.split(":")[0] == name]:
                     del cache[key]
+        envs: dict[str, Environment] = getattr(self._local, "envs", None) or {}
+        for key in [k for k in envs if k.split(":")[0] == name]:
+            del envs[key]

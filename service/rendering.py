@@ -14,7 +14,9 @@ PNG = "image/png"
 
 def _drawable(spec: EnvironmentSpec) -> None:
     if spec.robot.kind != "point":
-        raise ApiError("NOT_RENDERABLE", f"drawing is available for 2D point-robot environments, not {spec.robot.kind!r}")
+        raise ApiError(
+            "NOT_RENDERABLE", f"drawing is available for 2D point-robot environments, not {spec.robot.kind!r}"
+        )
 
 
 def render_png(

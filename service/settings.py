@@ -41,7 +41,7 @@ class Settings(BaseSettings):
 
     @property
     def user_envs_dir(self) -> Path:
-        return self.data_dir / "envs"
+        return self.data_dir / "environments"
 
 
 @lru_cache

@@ -57,7 +57,7 @@ def test_envs_lists_the_eight_builtins(tmp_path: Path) -> None:
 
 def test_train_stores_an_active_model_and_dataset(trained: dict[str, str]) -> None:
     root = Path(trained["root"])
-    assert (root / "data" / "clitiny" / "dataset.npz").exists()
+    assert (root / "data" / "datasets" / "clitiny" / "dataset.npz").exists()
     store = ModelStore(root / "models")
     version = store.active_version("clitiny")
     assert version is not None and version in trained["train_out"]
@@ -141,7 +141,7 @@ def test_dataset_command_then_train_with_a_changed_spec_is_refused(tmp_path: Pat
     dirs = ["--data-dir", str(tmp_path / "data"), "--models-dir", str(tmp_path / "models")]
     rc, out, _ = run(*dirs, "dataset", str(spec_path), "--paths", "30")
     assert rc == 0 and "30 oracle paths" in out
-    assert (tmp_path / "data" / "tiny" / "dataset.npz").exists()
+    assert (tmp_path / "data" / "datasets" / "tiny" / "dataset.npz").exists()
     raw["obstacles"][0]["pose"]["xyz"] = [10, 8, 0]
     spec_path.write_text(yaml.safe_dump(raw))
     rc, _, err = run(*dirs, "train", str(spec_path))

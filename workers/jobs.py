@@ -137,3 +137,13 @@ def benchmark(env: str, queries: int = 100) -> dict[str, Any]:
     row["model_version"] = path.stem
     report("done", 1.0, message=f"{queries} queries", eta_s=0.0)
     return _json_safe(row)  # type: ignore[no-any-return]
+
+
+def on_failure(job: Any, connection: Any, exc_type: Any, exc_value: Any, traceback: Any) -> None:
+    """rq's failure callback for a pipeline's dataset job: once it will not be retried, the train job
+    waiting on it is canceled with the cause, instead of waiting forever."""
+    if job.should_retry:
+        return
+    from workers.queue import end_dependents
+
+    end_dependents(connection, job, f"its dataset job failed ({exc_type.__name__}: {exc_value})")

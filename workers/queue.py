@@ -6,12 +6,13 @@ JSON summaries, so nothing read back from Redis can execute code.
 
 from __future__ import annotations
 
+import contextlib
 import time
 from datetime import datetime
 from typing import Any
 
 import redis
-from rq import Queue, Retry
+from rq import Callback, Queue, Retry
 from rq.command import send_stop_job_command
 from rq.exceptions import InvalidJobOperation, NoSuchJobError
 from rq.job import Job, JobStatus, validate_job_id
@@ -58,6 +59,8 @@ def enqueue(queue: Queue, settings: Settings, kind: str, env: str, params: dict[
         raise ValueError(f"a {kind} job takes no parameter(s) {', '.join(sorted(unknown))}")
 
     def one(job_kind: str, kwargs: dict[str, Any], depends_on: Job | None = None) -> Job:
+        # A failed dataset job ends the train job waiting on it (see `end_dependents`).
+        on_failure = Callback("workers.jobs.on_failure") if job_kind == "dataset" and kind == "pipeline" else None
         return queue.enqueue_call(
             FUNCTIONS[job_kind],
             args=(env,),
@@ -70,6 +73,7 @@ def enqueue(queue: Queue, settings: Settings, kind: str, env: str, params: dict[
             if settings.job_retries > 0
             else None,
             depends_on=depends_on,
+            on_failure=on_failure,
             meta={"kind": job_kind, "env": env, "stage": "queued", "progress": 0.0},
             description=f"{job_kind} {env}",
         )
@@ -128,6 +132,7 @@ def cancel(connection: redis.Redis, job: Job) -> None:
         if status == JobStatus.STARTED:
             try:
                 send_stop_job_command(connection, job.id, serializer=JSONSerializer)
+                end_dependents(connection, job, "the job it waited for was stopped")
                 return
             except InvalidJobOperation:  # started a moment ago: its worker is not recorded yet
                 time.sleep(0.05)
@@ -142,6 +147,20 @@ def cancel(connection: redis.Redis, job: Job) -> None:
             if dependent is not None and dependent.get_status(refresh=True) == JobStatus.DEFERRED:
                 cancel(connection, dependent)
         return
+
+
+def end_dependents(connection: redis.Redis, job: Job, reason: str) -> None:
+    """Cancel the jobs still waiting on `job`, with `reason` as their error: rq runs a dependent only
+    after its dependency succeeds, so without this a pipeline's train job would wait forever."""
+    for dependent_id in job.dependent_ids:
+        dependent = fetch(connection, dependent_id)
+        if dependent is None or dependent.get_status(refresh=True) != JobStatus.DEFERRED:
+            continue
+        dependent.meta["error"] = f"{reason}: {job.id}"
+        dependent.meta["stage"] = "canceled"
+        dependent.save_meta()  # type: ignore[no-untyped-call]
+        with contextlib.suppress(InvalidJobOperation):
+            dependent.cancel()
 
 
 def _iso(moment: datetime | None) -> str | None:
@@ -173,7 +192,7 @@ def job_view(job: Job) -> dict[str, Any]:
     elif status == JobStatus.STOPPED:
         error = "stopped on request"
     elif status == JobStatus.CANCELED:
-        error = "canceled before it ran"
+        error = meta.get("error") or "canceled before it ran"
     progress = meta.get("progress", 0.0)
     if status == JobStatus.FINISHED:
         progress = 1.0
@@ -199,3 +218,14 @@ def job_view(job: Job) -> dict[str, Any]:
         # Read from the job's own hash (the `dependency_ids` property reads a set that may be gone).
         "depends_on": list(job._dependency_ids),
     }
+
+
+def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:
+    """Cancel or stop every job of `env` that has not ended (before the environment is deleted, so a
+    training job cannot recreate its model folder). Returns how many."""
+    count = 0
+    for job in list_jobs(queue, limit=1000):
+        if job.meta.get("env") == env and job.get_status(refresh=True) not in _ENDED:
+            cancel(connection, job)
+            count += 1
+    return count

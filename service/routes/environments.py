@@ -1,13 +1,13 @@
 from __future__ import annotations
 
+import contextlib
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Query, Response, status
-from fastapi.concurrency import run_in_threadpool
+from fastapi import APIRouter, Query, Request, Response, status
 
 from oraclenet.errors import SpecError
 from oraclenet.spec import EnvironmentSpec, parse_spec
-from service.deps import Authorised, CatalogDep, RegistryDep, SettingsDep
+from service.deps import Authorised, CatalogDep, RegistryDep, SettingsDep, in_planning_thread
 from service.errors import ApiError
 from service.rendering import PNG, render_png
 from service.schemas import EnvironmentDetail, EnvironmentList, EnvironmentSummary, ModelVersion, errors
@@ -105,10 +105,27 @@ def get_environment(name: str, catalog: CatalogDep) -> EnvironmentDetail:
     dependencies=[Authorised],
     summary="Delete a user environment with its datasets and models",
 )
-def delete_environment(name: str, catalog: CatalogDep, registry: RegistryDep) -> Response:
+def delete_environment(name: str, request: Request, catalog: CatalogDep, registry: RegistryDep) -> Response:
+    if catalog.is_builtin(name):
+        catalog.delete(name)  # raises BUILTIN_ENVIRONMENT
+    catalog.get(name)  # 404 before touching the queue
+    _cancel_jobs(request, name)
     catalog.delete(name)
     registry.forget(name)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+def _cancel_jobs(request: Request, name: str) -> None:
+    """Best effort: with no queue reachable there is nothing queued to cancel from here."""
+    import redis
+
+    connection = request.app.state.redis
+    if connection is None:
+        return
+    from workers.queue import cancel_jobs_of, get_queue
+
+    with contextlib.suppress(redis.exceptions.RedisError, OSError):
+        cancel_jobs_of(connection, get_queue(connection, request.app.state.settings), name)
 
 
 def _point(text: str | None, which: str) -> list[float] | None:
@@ -127,6 +144,7 @@ def _point(text: str | None, which: str) -> list[float] | None:
     summary="Draw a 2D environment, and the planned path when start and goal are given",
 )
 async def render_environment(
+    request: Request,
     name: str,
     catalog: CatalogDep,
     registry: RegistryDep,
@@ -138,5 +156,5 @@ async def render_environment(
     s, g = _point(start, "start"), _point(goal, "goal")
     if (s is None) != (g is None):
         raise ApiError("VALIDATION_ERROR", "give both start and goal, or neither", "start" if s is None else "goal")
-    png = await run_in_threadpool(render_png, registry, spec, s, g, planner)
+    png = await in_planning_thread(request, render_png, registry, spec, s, g, planner)
     return Response(png, media_type=PNG)

@@ -2,7 +2,7 @@ from __future__ import annotations
 
 import time
 
-from fastapi import APIRouter, Request
+from fastapi import APIRouter, Request, Response
 
 from oraclenet import __version__
 from service.schemas import Check, HealthOut, ReadyOut
@@ -15,8 +15,13 @@ def health(request: Request) -> HealthOut:
     return HealthOut(status="ok", version=__version__, uptime_s=time.monotonic() - request.app.state.started)
 
 
-@router.get("/ready", response_model=ReadyOut, summary="Redis answers and the model store is readable")
-def ready(request: Request) -> ReadyOut:
+@router.get(
+    "/ready",
+    response_model=ReadyOut,
+    responses={503: {"model": ReadyOut, "description": "not ready: the body says which check failed"}},
+    summary="Redis answers and the model store is readable (503 otherwise, for load balancers)",
+)
+def ready(request: Request, response: Response) -> ReadyOut:
     import redis
 
     connection = request.app.state.redis
@@ -34,4 +39,7 @@ def ready(request: Request) -> ReadyOut:
         store = Check(ok=True, detail=f"{root}: {count} environment folder(s)")
     except OSError as e:
         store = Check(ok=False, detail=f"{root}: {e.strerror}")
-    return ReadyOut(ready=redis_check.ok and store.ok, redis=redis_check, model_store=store)
+    out = ReadyOut(ready=redis_check.ok and store.ok, redis=redis_check, model_store=store)
+    if not out.ready:
+        response.status_code = 503
+    return out

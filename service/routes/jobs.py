@@ -33,7 +33,7 @@ def _fetch(connection: Any, job_id: str) -> Any:
     "/environments/{name}/jobs",
     status_code=status.HTTP_202_ACCEPTED,
     response_model=JobOut,
-    responses=errors(401, 404, 413, 422, 503),
+    responses=errors(401, 404, 409, 413, 422, 503),
     dependencies=[Authorised],
     summary="Queue dataset generation, training, a benchmark, or a pipeline (dataset then train)",
 )
@@ -42,7 +42,11 @@ def submit_job(
 ) -> JobOut:
     from workers.queue import enqueue
 
-    catalog.get(name)  # 404 before anything reaches the queue
+    spec = catalog.get(name)  # 404 before anything reaches the queue
+    if body.paths is not None and body.kind not in ("dataset", "pipeline"):
+        raise ApiError("VALIDATION_ERROR", f"`paths` applies to dataset and pipeline jobs, not {body.kind}", "paths")
+    if body.kind == "benchmark" and catalog.store.active_version(spec.name) is None:
+        raise ApiError("MODEL_NOT_TRAINED", f"{name!r} has no trained model to benchmark; submit a pipeline first")
     if body.paths is not None and body.paths > settings.max_paths:
         raise ApiError("LIMIT_EXCEEDED", f"paths is {body.paths}; at most {settings.max_paths}", "paths")
     if body.queries > settings.max_benchmark_queries:

@@ -2,11 +2,10 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Header
-from fastapi.concurrency import run_in_threadpool
+from fastapi import APIRouter, Header, Request
 from fastapi.responses import JSONResponse, Response
 
-from service.deps import CatalogDep, RegistryDep
+from service.deps import CatalogDep, RegistryDep, in_planning_thread
 from service.planning import run_plan
 from service.rendering import PNG, render_result
 from service.schemas import PlanOut, PlanRequest, errors
@@ -32,14 +31,17 @@ def _wants_png(accept: str | None) -> bool:
     summary="Plan a path between two configurations",
 )
 async def plan(
+    request: Request,
     body: PlanRequest,
     catalog: CatalogDep,
     registry: RegistryDep,
     accept: Annotated[str | None, Header()] = None,
 ) -> Any:
     spec = catalog.get(body.environment)
-    result = await run_in_threadpool(run_plan, registry, spec, body.start, body.goal, body.planner, body.options)
+    result = await in_planning_thread(
+        request, run_plan, registry, spec, body.start, body.goal, body.planner, body.options
+    )
     if _wants_png(accept):
-        png = await run_in_threadpool(render_result, registry, spec, result, body.start, body.goal)
+        png = await in_planning_thread(request, render_result, registry, spec, result, body.start, body.goal)
         return Response(png, media_type=PNG)
     return JSONResponse(result.to_dict())

@@ -18,6 +18,7 @@ from oraclenet.collision import CollisionChecker
 from oraclenet.spec import EnvironmentSpec
 from oraclenet.store import ModelStore
 from oraclenet.training import TrainingOutcome
+from oraclenet.dataset import dataset_path
 from service.app import create_app
 from service.settings import Settings
 from tests.service.support import ROOT, queue_present
@@ -90,7 +91,7 @@ def test_ready_with_redis(make_settings: Any, redis_url: str) -> None:
 
 def test_ready_without_redis(client: TestClient) -> None:
     r = client.get("/ready")
-    assert r.status_code == 200
+    assert r.status_code == 503  # a load balancer sees "not ready" without reading the body
     assert r.json()["ready"] is False and r.json()["redis"]["ok"] is False
 
 
@@ -163,13 +164,14 @@ def test_spec_over_the_caps(make_settings: Any) -> None:
 def test_delete_user_environment_removes_its_folders(client: TestClient) -> None:
     assert client.post("/environments", json=SMALL).status_code == 201
     settings = settings_of(client)
-    models, data = settings.models_dir / "small", settings.data_dir / "small"
+    models, data = settings.models_dir / "small", dataset_path(settings.data_dir, "small").parent
     for folder in (models, data):
         folder.mkdir(parents=True, exist_ok=True)
         (folder / "something").write_text("x")
     r = client.delete("/environments/small")
     assert r.status_code == 204 and r.content == b""
     assert not models.exists() and not data.exists()
+    assert settings.user_envs_dir.exists()  # other users' environments live beside it
     assert client.get("/environments/small").status_code == 404
     assert "small" not in {e["name"] for e in client.get("/environments").json()["environments"]}
 
@@ -436,3 +438,36 @@ def test_jobs_without_redis(client: TestClient) -> None:
         client.delete("/jobs/abc"),
     ):
         assert r.status_code == 503 and error(r)["code"] == "QUEUE_UNAVAILABLE"
+
+
+# --- planning failures -----------------------------------------------------------------------------
+
+# A closed square room: its inside is free, but no motion reaches it from outside.
+ROOM = {
+    **SMALL,
+    "name": "room",
+    "obstacles": [
+        {"type": "box", "size": [8, 1, 2], "pose": {"xyz": [14, 10.5, 0]}},
+        {"type": "box", "size": [8, 1, 2], "pose": {"xyz": [14, 17.5, 0]}},
+        {"type": "box", "size": [1, 8, 2], "pose": {"xyz": [10.5, 14, 0]}},
+        {"type": "box", "size": [1, 8, 2], "pose": {"xyz": [17.5, 14, 0]}},
+    ],
+}
+
+
+def test_an_unreachable_goal_is_planning_failed_and_a_spent_budget_is_timed_out(client: TestClient) -> None:
+    assert client.post("/environments", json=ROOM).status_code == 201
+    query = {"environment": "room", "start": [3, 3], "goal": [14, 14]}
+    r = client.post("/plan", json={**query, "planner": "astar"})
+    assert r.status_code == 422 and error(r)["code"] == "PLANNING_FAILED"
+    r = client.post("/plan", json={**query, "planner": "rrtconnect", "options": {"timeout_ms": 100}})
+    assert r.status_code == 504 and error(r)["code"] == "TIMED_OUT"
+    assert "100 ms" in error(r)["message"]
+
+
+def test_names_of_the_data_layout_are_ordinary_environment_names(client: TestClient) -> None:
+    for name in ("environments", "datasets", "redis"):
+        assert client.post("/environments", json={**SMALL, "name": name}).status_code == 201
+    assert client.delete("/environments/environments").status_code == 204
+    names = {e["name"] for e in client.get("/environments").json()["environments"]}
+    assert {"datasets", "redis"} <= names and "environments" not in names

@@ -161,3 +161,15 @@ def test_cancel_queued_deferred_and_running_jobs(
         assert view["status"] == "canceled" and view["started_at"] is None, view
     assert not Catalog(settings).dataset_path("waiting").exists()
     assert ModelStore(settings.models_dir).active_version("slow") is None
+
+
+def test_a_failed_pipeline_dataset_ends_its_train_job_with_the_cause(submit: Submit, settings: Settings) -> None:
+    # Every grid node blocked: the oracle finds no pair of free nodes, so the dataset job fails.
+    walled = tiny_raw("walled")
+    walled["obstacles"] = [{"type": "box", "size": [40, 40, 2], "pose": {"xyz": [10, 10, 0]}}]
+    write_env(settings, walled)
+    dataset_job, train_job = submit("pipeline", "walled", {})
+    assert wait_for(dataset_job)["status"] == "failed"
+    train = wait_for(train_job, timeout=20)  # the Location a client polls: it must end, not wait forever
+    assert train["status"] == "canceled"
+    assert dataset_job.id in train["error"] and "fewer than two free nodes" in train["error"]
