@@ -121,6 +121,33 @@ class _Clock:
         return time.perf_counter() - self.t0
 
 
+class _Run:
+    """One plan's bookkeeping: validates the query, times the stages, counts collision checks, and
+    builds the result the same way for every planner."""
+
+    def __init__(self, planner: str, checker: CollisionChecker, start: ArrayLike, goal: ArrayLike) -> None:
+        self.clock = _Clock()
+        self.checker = checker
+        self.checks0 = checker.checks
+        self.start, self.goal = validate_query(checker, start, goal)
+        self.clock.lap("validate")
+        self.planner = planner
+        self.stats = PlanStats()
+
+    def finish(self, path: Array | None, rewired: bool, message: str = "") -> PlanResult:
+        stats, checker = self.stats, self.checker
+        if path is None:
+            stats.collision_checks = checker.checks - self.checks0
+            empty = np.zeros((0, checker.space.dof))
+            return PlanResult(empty, False, 0.0, self.planner, stats, self.clock.total(), message)
+        stats.waypoints_before_rewire = len(path)
+        if rewired:
+            path = rewire(path, checker.motion_is_free)
+            self.clock.lap("rewire")
+        stats.collision_checks = checker.checks - self.checks0
+        return PlanResult(path, True, checker.space.path_length(path), self.planner, stats, self.clock.total(), message)
+
+
 def repair_step(
     checker: CollisionChecker, last: Array, epsilon: float, tries: int, rng: np.random.Generator
 ) -> Array | None:
@@ -145,14 +172,10 @@ class OracleNetPlanner:
         self.epsilon = settings.repair_epsilon or policy.norm.step
 
     def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
-        clock = _Clock()
-        checks0 = self.checker.checks
-        s, g = validate_query(self.checker, start, goal)
-        clock.lap("validate")
-        stats = PlanStats()
+        run = _Run(self.name, self.checker, start, goal)
+        s, g, stats, clock = run.start, run.goal, run.stats, run.clock
         path = self._rollout(s, g, options, stats, clock)
         clock.lap("rollout")
-        planner = self.name
         message = ""
         if path is None and options.fallback and self.settings.fallback != "none" and not stats.timed_out:
             result = ompl_plan(
@@ -162,23 +185,14 @@ class OracleNetPlanner:
             )
             clock.lap("fallback")
             stats.fallback = True
-            planner = "rrtconnect"
+            run.planner = "rrtconnect"
             path = result.path if result.exact else None
             message = "the neural rollout did not connect; RRT-Connect fallback " + (
                 "succeeded" if path is not None else "failed"
             )
         elif path is None:
             message = "timed out" if stats.timed_out else "the neural rollout did not connect"
-        if path is None:
-            stats.collision_checks = self.checker.checks - checks0
-            return PlanResult(np.stack([s, g])[:0], False, 0.0, planner, stats, clock.total(), message)
-        stats.waypoints_before_rewire = len(path)
-        if options.rewire:
-            path = rewire(path, self.checker.motion_is_free)
-            clock.lap("rewire")
-        stats.collision_checks = self.checker.checks - checks0
-        length = self.checker.space.path_length(path)
-        return PlanResult(path, True, length, planner, stats, clock.total(), message)
+        return run.finish(path, options.rewire, message)
 
     def _budget(self, options: PlanOptions, clock: _Clock) -> float:
         budget = self.settings.fallback_time_s
@@ -244,27 +258,16 @@ class AStarPlanner:
         return None
 
     def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
-        clock = _Clock()
-        checks0 = self.checker.checks
-        s, g = validate_query(self.checker, start, goal)
-        clock.lap("validate")
-        stats = PlanStats()
+        run = _Run(self.name, self.checker, start, goal)
+        s, g = run.start, run.goal
         if self.checker.motion_is_free(s, g):
             path: Array | None = np.stack([s, g])
         else:
             a, b = self._entry(s), self._entry(g)
             nodes = astar(self.graph, a, b) if a is not None and b is not None else None
             path = None if nodes is None else np.vstack([s, self.graph.coordinates(nodes), g])
-        clock.lap("search")
-        if path is None:
-            stats.collision_checks = self.checker.checks - checks0
-            return PlanResult(np.zeros((0, len(s))), False, 0.0, self.name, stats, clock.total(), "no grid path")
-        stats.waypoints_before_rewire = len(path)
-        if options.rewire:
-            path = rewire(path, self.checker.motion_is_free)
-            clock.lap("rewire")
-        stats.collision_checks = self.checker.checks - checks0
-        return PlanResult(path, True, self.checker.space.path_length(path), self.name, stats, clock.total())
+        run.clock.lap("search")
+        return run.finish(path, options.rewire, "" if path is not None else "no grid path")
 
 
 class OmplPlanner:
@@ -279,20 +282,14 @@ class OmplPlanner:
         self.time_s = time_s
 
     def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
-        clock = _Clock()
-        checks0 = self.checker.checks
-        s, g = validate_query(self.checker, start, goal)
-        clock.lap("validate")
+        run = _Run(self.name, self.checker, start, goal)
         budget = self.time_s if options.timeout_s is None else min(self.time_s, options.timeout_s)
         result = ompl_plan(
             self.checker.space.lo, self.checker.space.hi, self.checker.is_valid, self.checker.segment_is_free,
-            s, g, self.name, budget, seed=options.seed,  # type: ignore[arg-type]
+            run.start, run.goal, self.name, budget, seed=options.seed,  # type: ignore[arg-type]
         )
-        clock.lap("search")
-        stats = PlanStats(collision_checks=self.checker.checks - checks0)
+        run.clock.lap("search")
         if not result.exact or result.path is None:
-            stats.timed_out = True
-            return PlanResult(np.zeros((0, len(s))), False, 0.0, self.name, stats, clock.total(), result.status)
-        path = result.path
-        stats.waypoints_before_rewire = len(path)
-        return PlanResult(path, True, self.checker.space.path_length(path), self.name, stats, clock.total())
+            run.stats.timed_out = True  # a sampling planner cannot tell "no path" from "not found in time"
+            return run.finish(None, False, result.status)
+        return run.finish(result.path, False)  # RRT* as OMPL returns it, as the paper compares
