@@ -22,6 +22,7 @@ Facts about the ompl 2.0.1 PyPI (nanobind) bindings this module relies on:
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -114,6 +115,9 @@ class _CostConvergence:
         return self._converged
 
 
+_OMPL_LOCK = threading.Lock()
+
+
 def _set_seed(seed: int) -> None:
     # OMPL rejects 0 (and the binding rejects negatives and values past 32 bits), so map every int
     # to a valid seed deterministically. The "already started" error is expected here (see the
@@ -172,70 +176,73 @@ def ompl_plan(
                 status=f"Invalid {name}",
             )
 
-    if seed is not None:
-        _set_seed(seed)
+    # OMPL draws every planner's seed from one process-wide generator: concurrent calls would take
+    # each other's seeds, so one solve runs at a time (the Python validity callback holds the GIL anyway).
+    with _OMPL_LOCK:
+        if seed is not None:
+            _set_seed(seed)
 
-    space = ob.RealVectorStateSpace(dof)
-    bounds = ob.RealVectorBounds(dof)
-    for i in range(dof):
-        bounds.setLow(i, float(lo[i]))
-        bounds.setHigh(i, float(hi[i]))
-    space.setBounds(bounds)
+        space = ob.RealVectorStateSpace(dof)
+        bounds = ob.RealVectorBounds(dof)
+        for i in range(dof):
+            bounds.setLow(i, float(lo[i]))
+            bounds.setHigh(i, float(hi[i]))
+        space.setBounds(bounds)
 
-    ss = og.SimpleSetup(space)
-    ss.setStateValidityChecker(lambda state: bool(is_valid(_to_array(state, dof))))
-    si = ss.getSpaceInformation()
-    # Kept referenced for the whole call: OMPL holds it only through the binding's trampoline.
-    validator = _SegmentMotionValidator(si, dof, segment_is_free)
-    si.setMotionValidator(validator)
+        ss = og.SimpleSetup(space)
+        ss.setStateValidityChecker(lambda state: bool(is_valid(_to_array(state, dof))))
+        si = ss.getSpaceInformation()
+        # Kept referenced for the whole call: OMPL holds it only through the binding's trampoline.
+        validator = _SegmentMotionValidator(si, dof, segment_is_free)
+        si.setMotionValidator(validator)
 
-    s = space.allocState()
-    g = space.allocState()
-    for i in range(dof):
-        s[i] = float(start[i])
-        g[i] = float(goal[i])
-    ss.setStartAndGoalStates(s, g)
+        s = space.allocState()
+        g = space.allocState()
+        for i in range(dof):
+            s[i] = float(start[i])
+            g[i] = float(goal[i])
+        ss.setStartAndGoalStates(s, g)
 
-    convergence: _CostConvergence | None = None
-    if algorithm == "rrtconnect":
-        planner = og.RRTConnect(si)
-    else:
-        planner = og.RRTstar(si)
-        ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-        convergence = _CostConvergence(
-            planner, RRTSTAR_CONVERGENCE_WINDOW, RRTSTAR_CONVERGENCE_EPSILON
+        convergence: _CostConvergence | None = None
+        if algorithm == "rrtconnect":
+            planner = og.RRTConnect(si)
+        else:
+            planner = og.RRTstar(si)
+            ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+            convergence = _CostConvergence(
+                planner, RRTSTAR_CONVERGENCE_WINDOW, RRTSTAR_CONVERGENCE_EPSILON
+            )
+        if range_ is not None:
+            planner.setRange(float(range_))
+        ss.setPlanner(planner)
+        ss.setup()
+
+        t0 = time.perf_counter()
+        ptc = ob.timedPlannerTerminationCondition(float(time_s))
+        if convergence is not None:
+            ptc = ob.plannerOrTerminationCondition(
+                ptc, ob.PlannerTerminationCondition(convergence)
+            )
+        status = ss.solve(ptc)
+        exact = bool(status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION)
+
+        path: NDArray[np.float64] | None = None
+        if exact:
+            solution = ss.getSolutionPath()
+            if simplify and algorithm == "rrtconnect":
+                remaining = float(time_s) - (time.perf_counter() - t0)
+                if remaining > 0.0:
+                    # atLeastOnce=False keeps the simplifier inside the budget.
+                    ss.getPathSimplifier().simplify(solution, remaining, False)
+            path = np.array(
+                [_to_array(st, dof) for st in solution.getStates()], dtype=np.float64
+            ).reshape(-1, dof)
+        elapsed = time.perf_counter() - t0
+
+        return OmplResult(
+            path=path,
+            exact=exact,
+            time_s=elapsed,
+            cost=_path_length(path) if path is not None else math.inf,
+            status=str(status.asString()),
         )
-    if range_ is not None:
-        planner.setRange(float(range_))
-    ss.setPlanner(planner)
-    ss.setup()
-
-    t0 = time.perf_counter()
-    ptc = ob.timedPlannerTerminationCondition(float(time_s))
-    if convergence is not None:
-        ptc = ob.plannerOrTerminationCondition(
-            ptc, ob.PlannerTerminationCondition(convergence)
-        )
-    status = ss.solve(ptc)
-    exact = bool(status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION)
-
-    path: NDArray[np.float64] | None = None
-    if exact:
-        solution = ss.getSolutionPath()
-        if simplify and algorithm == "rrtconnect":
-            remaining = float(time_s) - (time.perf_counter() - t0)
-            if remaining > 0.0:
-                # atLeastOnce=False keeps the simplifier inside the budget.
-                ss.getPathSimplifier().simplify(solution, remaining, False)
-        path = np.array(
-            [_to_array(st, dof) for st in solution.getStates()], dtype=np.float64
-        ).reshape(-1, dof)
-    elapsed = time.perf_counter() - t0
-
-    return OmplResult(
-        path=path,
-        exact=exact,
-        time_s=elapsed,
-        cost=_path_length(path) if path is not None else math.inf,
-        status=str(status.asString()),
-    )

@@ -1,0 +1,43 @@
+"""The planner registry under concurrency: each thread plans with its own collision objects."""
+
+from __future__ import annotations
+
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import numpy as np
+
+from oraclenet.benchmark import random_queries
+from oraclenet.builtins import builtin_spec
+from oraclenet.collision import CollisionChecker
+from oraclenet.environment import Environment
+from service.catalog import Catalog
+from service.planning import run_plan
+from service.registry import PlannerRegistry
+from service.schemas import PlanOptionsIn
+
+
+def test_concurrent_plans_are_all_valid_and_use_one_checker_per_thread(make_settings: Any) -> None:
+    spec = builtin_spec("difficult3")
+    registry = PlannerRegistry(Catalog(make_settings()))
+    queries = random_queries(Environment(spec), 40, np.random.default_rng(11))
+    checkers: dict[int, int] = {}
+    lock = threading.Lock()
+
+    def plan(query: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+        env = registry.environment(spec, need_grid=True)
+        with lock:
+            checkers[threading.get_ident()] = id(env.checker)
+        result = run_plan(registry, spec, query[0].tolist(), query[1].tolist(), "astar", PlanOptionsIn())
+        return result.path
+
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        paths = list(pool.map(plan, queries))
+
+    judge = CollisionChecker.from_spec(spec)  # an independent checker, used by this thread only
+    for (start, goal), path in zip(queries, paths):
+        assert np.allclose(path[0], start) and np.allclose(path[-1], goal)
+        assert judge.path_is_free(path)
+    assert len(set(checkers.values())) == len(checkers) > 1  # no checker is shared between threads
+    assert registry.grid(spec) is registry.grid(spec)  # the read-only grid is built once and shared
