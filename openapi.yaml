@@ -646,6 +646,7 @@ components:
         robot:
           oneOf:
           - $ref: '#/components/schemas/PointRobot'
+          - $ref: '#/components/schemas/PlanarArmRobot'
           title: Robot
           default:
             kind: point
@@ -653,6 +654,7 @@ components:
           discriminator:
             propertyName: kind
             mapping:
+              planar_arm: '#/components/schemas/PlanarArmRobot'
               point: '#/components/schemas/PointRobot'
         bounds:
           items:
@@ -685,6 +687,13 @@ components:
           type: array
           maxItems: 2000
           title: Obstacles
+        continuous:
+          anyOf:
+          - items:
+              type: boolean
+            type: array
+          - type: 'null'
+          title: Continuous
         collision:
           $ref: '#/components/schemas/CollisionSettings'
           default:
@@ -1318,6 +1327,65 @@ components:
       - fallback
       - timed_out
       title: PlanStatsOut
+    PlanarArmRobot:
+      properties:
+        kind:
+          type: string
+          const: planar_arm
+          title: Kind
+          default: planar_arm
+        base:
+          prefixItems:
+          - type: number
+          - type: number
+          type: array
+          maxItems: 2
+          minItems: 2
+          title: Base
+          default:
+          - 0.0
+          - 0.0
+        links:
+          items:
+            $ref: '#/components/schemas/PlanarLink'
+          type: array
+          maxItems: 12
+          minItems: 1
+          title: Links
+        link_shape:
+          type: string
+          enum:
+          - box
+          - capsule
+          title: Link Shape
+          default: box
+      additionalProperties: false
+      type: object
+      required:
+      - links
+      title: PlanarArmRobot
+      description: 'A serial chain of revolute joints in the plane z = 0, the first at `base`; its c-space is the
+
+        joint angles (radians), one per link. Joint angles accumulate: link i''s absolute angle is the sum
+
+        of joints 0..i.'
+    PlanarLink:
+      properties:
+        length:
+          type: number
+          exclusiveMinimum: 0.0
+          title: Length
+        width:
+          type: number
+          exclusiveMinimum: 0.0
+          title: Width
+      additionalProperties: false
+      type: object
+      required:
+      - length
+      - width
+      title: PlanarLink
+      description: 'One rigid link of a planar arm: it spans `length` from its joint to the next, `width` across.'
     PlannerSettings:
       properties:
         max_steps:

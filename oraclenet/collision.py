@@ -29,7 +29,8 @@ class CollisionChecker:
 
     @classmethod
     def from_spec(cls, spec: EnvironmentSpec) -> CollisionChecker:
-        return cls(ConfigurationSpace(spec.bounds), Scene(spec), robot_model(spec), spec.collision.resolution)
+        space = ConfigurationSpace(spec.bounds, spec.continuous)
+        return cls(space, Scene(spec), robot_model(spec), spec.collision.resolution)
 
     def is_valid(self, q: ArrayLike) -> bool:
         q = np.asarray(q, dtype=np.float64)

@@ -83,7 +83,7 @@ def generate_dataset(
 
     validation = np.zeros(n, dtype=bool)
     validation[rng.permutation(n)[: int(round(n * settings.validation_fraction))]] = True
-    raw_lengths = [float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1))) for p in raw]
+    raw_lengths = [checker.space.path_length(p) for p in raw]
     meta = {
         "format": FORMAT,
         "environment": spec.name,

@@ -33,6 +33,21 @@ class GridGraph:
     shape: tuple[int, ...]
     free: NDArray[np.bool_]
     adjacency: sp.csr_matrix
+    continuous: NDArray[np.bool_] | None = None  # axes that wrap around (None: none do)
+
+    @property
+    def wraps(self) -> bool:
+        return self.continuous is not None and bool(self.continuous.any())
+
+    def difference(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
+        """b − a, the shortest way round on continuous axes (whose period is the grid's extent)."""
+        d: NDArray[np.float64] = np.asarray(b, dtype=np.float64) - np.asarray(a, dtype=np.float64)
+        if self.wraps:
+            assert self.continuous is not None
+            c = self.continuous
+            period = (self.spacing * np.asarray(self.shape))[c]
+            d[..., c] = d[..., c] - period * np.ceil(d[..., c] / period - 0.5)
+        return d
 
     @property
     def size(self) -> int:
@@ -47,13 +62,20 @@ class GridGraph:
         q = np.asarray(q, dtype=np.float64)
         centre = np.floor((q - self.lo) / self.spacing).astype(np.int64)
         dof = len(self.shape)
+        wraps: NDArray[np.bool_] = np.zeros(dof, dtype=bool)
+        if self.continuous is not None:
+            wraps = self.continuous
         for radius in (1, 2, 4, 8):
-            ranges = [np.arange(max(0, c - radius), min(n, c + radius + 1)) for c, n in zip(centre, self.shape)]
+            ranges = [
+                np.unique(np.mod(np.arange(c - radius, c + radius + 1), n)) if w
+                else np.arange(max(0, c - radius), min(n, c + radius + 1))
+                for c, n, w in zip(centre, self.shape, wraps)
+            ]
             cells = np.stack(np.meshgrid(*ranges, indexing="ij"), axis=-1).reshape(-1, dof)
             nodes = np.ravel_multi_index(tuple(cells.T), self.shape)
             nodes = nodes[self.free[nodes]]
             if len(nodes) >= k or radius == 8:
-                d = np.linalg.norm(self.coordinates(nodes) - q, axis=1)
+                d = np.linalg.norm(self.difference(q, self.coordinates(nodes)), axis=1)
                 return np.asarray(nodes[np.argsort(d)[:k]], dtype=np.int64)
         return np.empty(0, dtype=np.int64)
 
@@ -63,11 +85,14 @@ def build_grid(checker: CollisionChecker, nodes_per_axis: int, connectivity: str
 
     A diagonal edge also needs the nodes at the corners it passes to be free, so no path cuts a corner
     of an obstacle between grid nodes.
+
+    On continuous axes the grid also joins the last node to the first (the seam), by the same rules.
     """
     space = checker.space
     shape = (nodes_per_axis,) * space.dof
     spacing = space.extent / nodes_per_axis
-    graph = GridGraph(space.lo.copy(), spacing, shape, np.zeros(0, bool), sp.csr_matrix((0, 0)))
+    continuous = space.continuous.copy() if space.wraps else None
+    graph = GridGraph(space.lo.copy(), spacing, shape, np.zeros(0, bool), sp.csr_matrix((0, 0)), continuous)
     size = graph.size
     free = checker.are_valid(graph.coordinates(np.arange(size)))
     graph.free = free
@@ -91,7 +116,45 @@ def build_grid(checker: CollisionChecker, nodes_per_axis: int, connectivity: str
         rows.append(u[keep])
         cols.append(v[keep])
         weights.append(np.full(int(keep.sum()), float(np.linalg.norm(offset * spacing))))
+        if graph.wraps:
+            u, v = _seam_candidates(graph, free_grid, offset)
+            a, b = graph.coordinates(u), graph.coordinates(v)
+            keep = checker.segments_are_free(a, b)
+            rows.append(u[keep])
+            cols.append(v[keep])
+            weights.append(np.linalg.norm(space.difference(a[keep], b[keep]), axis=1).reshape(-1))
     r, c, w = (np.concatenate(x) if x else np.zeros(0) for x in (rows, cols, weights))
     adjacency = sp.coo_matrix((np.r_[w, w], (np.r_[r, c], np.r_[c, r])), shape=(size, size)).tocsr()
     graph.adjacency = adjacency
     return graph
+
+
+def _seam_candidates(
+    graph: GridGraph, free_grid: NDArray[np.bool_], offset: NDArray[np.int64]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Free node pairs `offset` apart that cross the seam of at least one continuous axis (and leave
+    no other axis's bounds), with the corner rule applied as for the other edges. Axes of fewer than
+    three nodes get no seam edges: their ends are neighbours already."""
+    assert graph.continuous is not None
+    shape = np.asarray(graph.shape)
+    idx = np.stack(np.unravel_index(np.arange(graph.size), graph.shape), axis=-1)
+    seam = graph.continuous & (shape >= 3)
+    raw = idx + offset
+    outside = (raw < 0) | (raw >= shape)
+    ok = np.any(outside & seam, axis=1) & ~np.any(outside & ~seam, axis=1)
+    idx = idx[ok]
+    ok = np.ones(len(idx), dtype=bool)
+
+    def nodes(partial: NDArray[np.int64]) -> NDArray[np.int64]:
+        cells = np.mod(idx + partial, shape)
+        return np.asarray(np.ravel_multi_index(tuple(cells.T), graph.shape), dtype=np.int64)
+
+    u, v = nodes(np.zeros_like(offset)), nodes(offset)
+    ok &= graph.free[u] & graph.free[v]
+    moving = np.flatnonzero(offset)
+    for k in range(1, len(moving)):
+        for axes in itertools.combinations(moving, k):
+            partial = np.zeros_like(offset)
+            partial[list(axes)] = offset[list(axes)]
+            ok &= graph.free[nodes(partial)]
+    return u[ok], v[ok]

@@ -15,6 +15,8 @@ import torch
 from numpy.typing import NDArray
 from torch import nn
 
+from oraclenet.space import wrap_angle
+
 Array = NDArray[np.float64]
 State = tuple[torch.Tensor, torch.Tensor] | None
 
@@ -37,26 +39,46 @@ class NetworkConfig:
 
 @dataclass(frozen=True)
 class Normalisation:
-    """Inputs map the bounds onto [-1, 1]; outputs are steps in units of `step`."""
+    """Inputs map the bounds onto [-1, 1]; outputs are steps in units of `step`.
+
+    On `continuous` axes (default: none) the goal offset and the steps are the shortest way round."""
 
     lo: tuple[float, ...]
     hi: tuple[float, ...]
     step: float
+    continuous: tuple[bool, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.continuous:
+            object.__setattr__(self, "continuous", (False,) * len(self.lo))
+        elif len(self.continuous) != len(self.lo):
+            raise ValueError(f"continuous needs one flag per axis ({len(self.lo)}), got {len(self.continuous)}")
+
+    def difference(self, a: Array, b: Array) -> Array:
+        """b − a, the shortest signed angle on continuous axes."""
+        d: Array = b - a
+        if any(self.continuous):
+            c = np.asarray(self.continuous)
+            d = np.array(d, dtype=np.float64, copy=True)
+            d[..., c] = wrap_angle(d[..., c])
+        return d
 
     def features(self, x: Array, goal: Array, goal_offset: bool) -> Array:
         lo, hi = np.asarray(self.lo), np.asarray(self.hi)
         half = (hi - lo) / 2
         xn = (x - lo) / half - 1.0
         gn = (goal - lo) / half - 1.0
-        parts = [xn, gn, (goal - x) / half] if goal_offset else [xn, gn]
+        parts = [xn, gn, self.difference(x, goal) / half] if goal_offset else [xn, gn]
         return np.concatenate(parts, axis=-1)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"lo": list(self.lo), "hi": list(self.hi), "step": self.step}
+        return {"lo": list(self.lo), "hi": list(self.hi), "step": self.step, "continuous": list(self.continuous)}
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> Normalisation:
-        return cls(tuple(d["lo"]), tuple(d["hi"]), float(d["step"]))
+        # Checkpoints from before continuous axes existed have none.
+        continuous = tuple(bool(v) for v in d.get("continuous") or ())
+        return cls(tuple(d["lo"]), tuple(d["hi"]), float(d["step"]), continuous)
 
 
 class StepNetwork(nn.Module):

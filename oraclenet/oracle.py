@@ -87,9 +87,12 @@ def astar(graph: GridGraph, source: int, target: int) -> IntArray | None:
     indptr, indices, weights = graph.adjacency.indptr, graph.adjacency.indices, graph.adjacency.data
     goal = graph.coordinates(target)
     spacing, lo, shape = graph.spacing, graph.lo, graph.shape
+    wraps = graph.wraps
 
     def h(node: int) -> float:
         idx = np.array(np.unravel_index(node, shape))
+        if wraps:  # the shortest way round: still admissible across the seam
+            return float(np.linalg.norm(graph.difference(goal, lo + (idx + 0.5) * spacing)))
         return float(np.linalg.norm(lo + (idx + 0.5) * spacing - goal))
 
     g = {source: 0.0}
@@ -119,4 +122,4 @@ def astar(graph: GridGraph, source: int, target: int) -> IntArray | None:
 
 def node_path_length(graph: GridGraph, path: IntArray) -> float:
     pts = graph.coordinates(path)
-    return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+    return float(np.sum(np.linalg.norm(graph.difference(pts[:-1], pts[1:]), axis=1)))

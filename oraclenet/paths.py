@@ -76,6 +76,6 @@ def resample(path: Array, step: float, space: ConfigurationSpace) -> Array:
     s = np.r_[s, total]
     k = np.clip(np.searchsorted(arc, s, side="right") - 1, 0, len(seg) - 1)
     t = np.where(seg[k] > 0, (s - arc[k]) / np.where(seg[k] > 0, seg[k], 1.0), 0.0)
-    out: Array = path[k] + t[:, None] * space.difference(path[k], path[k + 1])
+    out: Array = space.wrap(path[k] + t[:, None] * space.difference(path[k], path[k + 1]))
     out[-1] = path[-1]
     return out

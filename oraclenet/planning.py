@@ -154,7 +154,7 @@ def repair_step(
     """A random configuration at distance `epsilon` from the valid `last`, reached by a free motion."""
     for _ in range(tries):
         direction = rng.normal(size=last.shape)
-        candidate = last + epsilon * direction / np.linalg.norm(direction)
+        candidate = checker.space.wrap(last + epsilon * direction / np.linalg.norm(direction))
         if checker.is_valid(candidate) and checker.motion_is_free(last, candidate):
             return candidate
     return None
@@ -218,7 +218,7 @@ class OracleNetPlanner:
                 stats.timed_out = True
                 return None
             targets = heads[::-1] if branches == 2 else g[None, :]
-            proposals = self.policy.step(heads, targets)
+            proposals = checker.space.wrap(self.policy.step(heads, targets))
             stats.steps = step + 1
             for k in range(branches):
                 candidate = proposals[k]

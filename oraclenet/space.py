@@ -1,23 +1,54 @@
-"""The configuration space: bounds, distance, interpolation and sampling."""
+"""The configuration space: bounds, distance, interpolation and sampling.
+
+Continuous axes (revolute joints without limits) span exactly 2π and wrap around: on them the
+displacement between two configurations is the shortest signed angle, in (−π, π].
+"""
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 Array = NDArray[np.float64]
+TWO_PI = 2.0 * np.pi
+
+
+def wrap_angle(d: ArrayLike) -> Array:
+    """Angles mapped into (−π, π]."""
+    d = np.asarray(d, dtype=np.float64)
+    out: Array = d - TWO_PI * np.ceil((d - np.pi) / TWO_PI)
+    return out
 
 
 class ConfigurationSpace:
-    """An axis-aligned box in R^d."""
+    """An axis-aligned box in R^d, whose `continuous` axes (if any) wrap around."""
 
-    def __init__(self, bounds: ArrayLike) -> None:
+    def __init__(self, bounds: ArrayLike, continuous: Sequence[bool] | None = None) -> None:
         b = np.asarray(bounds, dtype=np.float64)
         if b.ndim != 2 or b.shape[1] != 2:
             raise ValueError("bounds must be a list of (lo, hi) pairs")
         self.lo: Array = b[:, 0].copy()
         self.hi: Array = b[:, 1].copy()
         self.dof = len(b)
+        flags = np.zeros(self.dof, dtype=bool) if continuous is None else np.asarray(continuous, dtype=bool)
+        if flags.shape != (self.dof,):
+            raise ValueError(f"continuous needs one flag per axis ({self.dof}), got {flags.size}")
+        if np.any(np.abs(self.hi[flags] - self.lo[flags] - TWO_PI) > 1e-9):
+            raise ValueError("a continuous axis must span exactly 2π")
+        self.continuous: NDArray[np.bool_] = flags
+        self.wraps = bool(flags.any())  # False: the plain box, on the fast paths of old
+
+    def wrap(self, q: ArrayLike) -> Array:
+        """`q` with continuous axes mapped back into [lo, hi); other axes as they are."""
+        q = np.asarray(q, dtype=np.float64)
+        if not self.wraps:
+            return q
+        c = self.continuous
+        out = q.copy()
+        out[..., c] = self.lo[c] + np.mod(q[..., c] - self.lo[c], TWO_PI)
+        return out
 
     @property
     def extent(self) -> Array:
@@ -30,8 +61,11 @@ class ConfigurationSpace:
         return inside
 
     def difference(self, a: ArrayLike, b: ArrayLike) -> Array:
-        """The displacement that takes `a` to `b`."""
-        return np.asarray(b, dtype=np.float64) - np.asarray(a, dtype=np.float64)
+        """The displacement that takes `a` to `b` (the shortest way round on continuous axes)."""
+        d: Array = np.asarray(b, dtype=np.float64) - np.asarray(a, dtype=np.float64)
+        if self.wraps:
+            d[..., self.continuous] = wrap_angle(d[..., self.continuous])
+        return d
 
     def distance(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
         return np.asarray(np.linalg.norm(self.difference(a, b), axis=-1))
@@ -42,7 +76,11 @@ class ConfigurationSpace:
         delta = self.difference(a, b)
         n = max(1, int(np.ceil(float(np.linalg.norm(delta)) / resolution)))
         t = np.linspace(0.0, 1.0, n + 1)[:, None]
-        return a + t * delta
+        if not self.wraps:
+            return a + t * delta
+        out = self.wrap(a + t * delta)
+        out[0], out[-1] = a, np.asarray(b, dtype=np.float64)  # the ends exactly as given
+        return out
 
     def path_length(self, path: ArrayLike) -> float:
         p = np.asarray(path, dtype=np.float64)

@@ -137,7 +137,36 @@ class PointRobot(_Strict):
     radius: float = Field(default=0.0, ge=0, allow_inf_nan=False)
 
 
-Robot = Annotated[PointRobot, Field(discriminator="kind")]
+class PlanarLink(_Strict):
+    """One rigid link of a planar arm: it spans `length` from its joint to the next, `width` across."""
+
+    length: Positive
+    width: Positive
+
+
+class PlanarArmRobot(_Strict):
+    """A serial chain of revolute joints in the plane z = 0, the first at `base`; its c-space is the
+    joint angles (radians), one per link. Joint angles accumulate: link i's absolute angle is the sum
+    of joints 0..i."""
+
+    kind: Literal["planar_arm"] = "planar_arm"
+    base: tuple[float, float] = (0.0, 0.0)
+    links: list[PlanarLink] = Field(min_length=1, max_length=12)
+    link_shape: Literal["box", "capsule"] = "box"
+
+    @field_validator("base")
+    @classmethod
+    def _finite_base(cls, v: tuple[float, float]) -> tuple[float, float]:
+        if not all(math.isfinite(x) for x in v):
+            raise ValueError("must be finite numbers")
+        return v
+
+    @property
+    def dof(self) -> int:
+        return len(self.links)
+
+
+Robot = Annotated[PointRobot | PlanarArmRobot, Field(discriminator="kind")]
 
 
 class CollisionSettings(_Strict):
@@ -198,6 +227,8 @@ class EnvironmentSpec(_Strict):
     robot: Robot = PointRobot()
     bounds: list[tuple[float, float]] = Field(min_length=1, max_length=32)
     obstacles: list[Obstacle] = Field(default_factory=list, max_length=2000)
+    # Per c-space axis: whether it wraps around (a continuous joint). None: no axis wraps.
+    continuous: list[bool] | None = None
     collision: CollisionSettings = CollisionSettings()
     oracle: OracleSettings = OracleSettings()
     network: NetworkSettings = NetworkSettings()
@@ -216,6 +247,27 @@ class EnvironmentSpec(_Strict):
     def _robot_matches_bounds(self) -> EnvironmentSpec:
         if self.robot.kind == "point" and len(self.bounds) != 2:
             raise ValueError("a point robot has a 2-D c-space: bounds needs 2 axes")
+        if isinstance(self.robot, PlanarArmRobot) and len(self.bounds) != self.robot.dof:
+            raise ValueError(
+                f"a planar arm with {self.robot.dof} links has a {self.robot.dof}-D c-space: "
+                f"bounds has {len(self.bounds)} axes"
+            )
+        return self
+
+    @model_validator(mode="after")
+    def _continuous_axes(self) -> EnvironmentSpec:
+        if self.continuous is None:
+            return self
+        if len(self.continuous) != len(self.bounds):
+            raise ValueError(
+                f"continuous: needs one flag per c-space axis ({len(self.bounds)}), got {len(self.continuous)}"
+            )
+        for i, (wraps, (lo, hi)) in enumerate(zip(self.continuous, self.bounds)):
+            if wraps and abs((hi - lo) - 2 * math.pi) > 1e-9:
+                raise ValueError(
+                    f"continuous: axis {i} wraps, so its bounds must span exactly 2π "
+                    f"(e.g. [0, 6.283185307179586]), got [{lo}, {hi}] (span {hi - lo})"
+                )
         return self
 
     @property
@@ -224,6 +276,8 @@ class EnvironmentSpec(_Strict):
 
     def _hash(self, fields: set[str]) -> str:
         payload = self.model_dump(mode="json", include=fields)
+        if payload.get("continuous", 0) is None:
+            del payload["continuous"]  # specs without the field hash as they did before it existed
         blob = json.dumps(payload, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
@@ -234,11 +288,11 @@ class EnvironmentSpec(_Strict):
     def world_hash(self) -> str:
         """The planning problem alone: a model trained with other network or training settings still
         plans correctly in a world with the same hash."""
-        return self._hash({"robot", "bounds", "obstacles", "collision"})
+        return self._hash({"robot", "bounds", "continuous", "obstacles", "collision"})
 
     def dataset_hash(self) -> str:
         """What an oracle dataset depends on: the world and the oracle settings."""
-        return self._hash({"robot", "bounds", "obstacles", "collision", "oracle"})
+        return self._hash({"robot", "bounds", "continuous", "obstacles", "collision", "oracle"})
 
 
 def _inline_mesh_files(raw: dict[str, Any], base: Path) -> None:

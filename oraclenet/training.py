@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from oraclenet.dataset import Dataset
 from oraclenet.network import NetworkConfig, Normalisation, StepNetwork
 from oraclenet.progress import Progress, ProgressFn, ignore
+from oraclenet.space import ConfigurationSpace
 from oraclenet.spec import EnvironmentSpec
 
 Array = NDArray[np.float64]
@@ -39,7 +40,7 @@ def _sequences(paths: list[Array], norm: Normalisation, goal_offset: bool) -> li
             continue
         for q in (p, p[::-1]):
             x, goal = q[:-1], np.broadcast_to(q[-1], q[:-1].shape)
-            out.append((norm.features(x, goal, goal_offset), (q[1:] - q[:-1]) / norm.step))
+            out.append((norm.features(x, goal, goal_offset), norm.difference(q[:-1], q[1:]) / norm.step))
     return out
 
 
@@ -72,7 +73,8 @@ def _masked_mse(pred: torch.Tensor, target: torch.Tensor, mask: torch.Tensor) ->
 def step_scale(spec: EnvironmentSpec, paths: list[Array]) -> float:
     if spec.oracle.resample_step is not None:
         return float(spec.oracle.resample_step)
-    steps = np.concatenate([np.linalg.norm(np.diff(p, axis=0), axis=1) for p in paths if len(p) > 1])
+    space = ConfigurationSpace(spec.bounds, spec.continuous)
+    steps = np.concatenate([space.distance(p[:-1], p[1:]) for p in paths if len(p) > 1])
     return float(np.median(steps))
 
 
@@ -87,7 +89,8 @@ def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore
     )
     lo = tuple(float(b[0]) for b in spec.bounds)
     hi = tuple(float(b[1]) for b in spec.bounds)
-    norm = Normalisation(lo, hi, step_scale(spec, dataset.paths))
+    continuous = tuple(spec.continuous) if spec.continuous is not None else ()
+    norm = Normalisation(lo, hi, step_scale(spec, dataset.paths), continuous)
     train_seqs = _sequences(dataset.train_paths, norm, config.goal_offset)
     val_seqs = _sequences(dataset.validation_paths, norm, config.goal_offset)
     if not train_seqs or not val_seqs:

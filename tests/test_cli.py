@@ -50,9 +50,11 @@ def test_envs_lists_the_eight_builtins(tmp_path: Path) -> None:
     rc, out, _ = run("--models-dir", str(tmp_path), "envs")
     assert rc == 0
     lines = out.strip().splitlines()
-    assert len(lines) == 8
     assert [line.split()[0] for line in lines] == builtin_names()
-    assert all("untrained" in line and "dof=2" in line for line in lines)
+    assert all("untrained" in line for line in lines)
+    points = [line for line in lines if line.split()[1] == "point"]
+    assert len(points) == 8  # the paper's 2D maps; the arms list beside them
+    assert all("dof=2" in line for line in points)
 
 
 def test_train_stores_an_active_model_and_dataset(trained: dict[str, str]) -> None:
@@ -72,7 +74,9 @@ def test_train_records_the_command_it_was_given(trained: dict[str, str]) -> None
 
 
 def test_plan_json_prints_one_object(trained: dict[str, str]) -> None:
-    rc, out, _ = run(*_dirs(trained), "plan", trained["spec"], "--start", "8,2", "--goal", "12,2", "--json", "--seed", "1")
+    rc, out, _ = run(
+        *_dirs(trained), "plan", trained["spec"], "--start", "8,2", "--goal", "12,2", "--json", "--seed", "1"
+    )
     assert rc == 0
     lines = out.strip().splitlines()
     assert len(lines) == 1

@@ -40,7 +40,8 @@ def test_validation_split_fraction(tiny_spec: EnvironmentSpec, tiny_dataset: Dat
     n = tiny_spec.oracle.paths
     assert tiny_dataset.validation.sum() == round(n * tiny_spec.oracle.validation_fraction) == 60
     assert len(tiny_dataset.train_paths) == 240 and len(tiny_dataset.validation_paths) == 60
-    other = generate_dataset(parse_spec(tiny_raw(oracle={**tiny_raw()["oracle"], "validation_fraction": 0.5})), paths=40)
+    half = parse_spec(tiny_raw(oracle={**tiny_raw()["oracle"], "validation_fraction": 0.5}))
+    other = generate_dataset(half, paths=40)
     assert other.validation.sum() == 20
 
 

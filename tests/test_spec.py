@@ -17,7 +17,10 @@ from oraclenet.errors import SpecError
 from oraclenet.spec import load_spec, parse_spec
 from tests.support import TINY_RAW, tiny_raw
 
-EXPECTED_BUILTINS = [f"difficult{i}" for i in range(1, 5)] + [f"simple{i}" for i in range(1, 5)]
+# The paper's eight 2D maps (point robot). The 3-link arm (tests/data/arm3.yaml) joins them once it
+# ships with a trained model.
+POINT_BUILTINS = [f"difficult{i}" for i in range(1, 5)] + [f"simple{i}" for i in range(1, 5)]
+EXPECTED_BUILTINS = POINT_BUILTINS
 
 
 def test_builtins_all_load_with_distinct_stable_hashes() -> None:
@@ -26,7 +29,8 @@ def test_builtins_all_load_with_distinct_stable_hashes() -> None:
     for name in builtin_names():
         spec = builtin_spec(name)
         assert spec.name == name
-        assert spec.dof == 2
+        assert spec.dof == (2 if name in POINT_BUILTINS else 3)
+        assert (spec.robot.kind == "point") == (name in POINT_BUILTINS)
         assert spec.obstacles, f"{name} has no obstacles"
         # Stable: loading again, or validating the same YAML by hand, gives the same hash.
         assert builtin_spec(name).spec_hash() == spec.spec_hash()

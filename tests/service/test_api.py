@@ -10,15 +10,16 @@ from typing import Any
 
 import numpy as np
 import pytest
+import yaml
 from fastapi.testclient import TestClient
 
 from oraclenet import checkpoint
 from oraclenet.builtins import builtin_names, builtin_spec
 from oraclenet.collision import CollisionChecker
+from oraclenet.dataset import dataset_path
 from oraclenet.spec import EnvironmentSpec
 from oraclenet.store import ModelStore
 from oraclenet.training import TrainingOutcome
-from oraclenet.dataset import dataset_path
 from service.app import create_app
 from service.settings import Settings
 from tests.service.support import ROOT, queue_present
@@ -102,10 +103,11 @@ def test_list_has_the_builtins_untrained(client: TestClient) -> None:
     r = client.get("/environments")
     assert r.status_code == 200
     envs = {e["name"]: e for e in r.json()["environments"]}
-    assert sorted(envs) == builtin_names() and len(envs) == 8
+    assert sorted(envs) == builtin_names()
     for e in envs.values():
         assert e["builtin"] is True and e["trained"] is False and e["active_version"] is None
-        assert e["robot"] == "point" and e["dof"] == 2
+    points = [e for e in envs.values() if e["robot"] == "point"]
+    assert len(points) == 8 and all(e["dof"] == 2 for e in points)  # the paper's 2D maps
 
 
 def test_create_get_list_and_conflicts(client: TestClient) -> None:
@@ -471,3 +473,10 @@ def test_names_of_the_data_layout_are_ordinary_environment_names(client: TestCli
     assert client.delete("/environments/environments").status_code == 204
     names = {e["name"] for e in client.get("/environments").json()["environments"]}
     assert {"datasets", "redis"} <= names and "environments" not in names
+
+
+def test_an_arm_environment_is_not_renderable(client: TestClient) -> None:
+    arm = yaml.safe_load((Path(__file__).parents[1] / "data" / "arm3.yaml").read_text())
+    assert client.post("/environments", json=arm).status_code == 201
+    r = client.get("/environments/arm3/render.png")
+    assert r.status_code == 422 and error(r)["code"] == "NOT_RENDERABLE"
