@@ -83,11 +83,23 @@ def _alive(pid: int) -> bool:
         return True
 
 
+def _die_with_parent() -> None:
+    """In the child, before exec (Linux): SIGTERM when the launcher dies, even by SIGKILL, which it
+    cannot handle, so no worker or API is ever left orphaned."""
+    with contextlib.suppress(OSError, AttributeError):
+        import ctypes
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # 1: PR_SET_PDEATHSIG
+
+
 def start_workers(n: int, env: dict[str, str]) -> list[subprocess.Popen[bytes]]:
     # Each in its own session: a Ctrl-C in the terminal reaches only this process, which then stops
     # the workers itself (in order, with a timeout) rather than racing their own signal handling.
     return [
-        subprocess.Popen([sys.executable, "-m", "workers"], env=env, start_new_session=True) for _ in range(n)
+        subprocess.Popen(
+            [sys.executable, "-m", "workers"], env=env, start_new_session=True, preexec_fn=_die_with_parent
+        )
+        for _ in range(n)
     ]
 
 
@@ -118,7 +130,7 @@ def stop_workers(workers: list[subprocess.Popen[bytes]], timeout: float = STOP_T
 
 def start_api(host: str, port: int, env: dict[str, str]) -> subprocess.Popen[bytes]:
     command = [sys.executable, "-m", "uvicorn", APP, "--factory", "--host", host, "--port", str(port)]
-    return subprocess.Popen(command, env=env, start_new_session=True)
+    return subprocess.Popen(command, env=env, start_new_session=True, preexec_fn=_die_with_parent)
 
 
 def stop_api(api: subprocess.Popen[bytes] | None, timeout: float = STOP_TIMEOUT_S) -> None:
