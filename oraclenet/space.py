@@ -91,7 +91,3 @@ class ConfigurationSpace:
     def sample(self, rng: np.random.Generator, n: int | None = None) -> Array:
         size = (self.dof,) if n is None else (n, self.dof)
         return rng.uniform(self.lo, self.hi, size=size)
-
-    def normalise(self, q: ArrayLike) -> Array:
-        """Map the bounds onto [-1, 1] on every axis."""
-        return 2.0 * (np.asarray(q, dtype=np.float64) - self.lo) / self.extent - 1.0

@@ -19,8 +19,8 @@ def run_plan(
     options: PlanOptionsIn,
 ) -> PlanResult:
     env = registry.environment(spec, need_grid=planner == "astar")
-    validate_query(env.checker, start, goal)  # a bad query is reported as such, trained or not
     if planner == "oraclenet" and env.model is None:
+        validate_query(env.checker, start, goal)  # a bad query is reported as such, trained or not
         raise ModelNotTrained(
             f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner `astar`"
         )
