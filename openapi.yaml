@@ -647,6 +647,7 @@ components:
           oneOf:
           - $ref: '#/components/schemas/PointRobot'
           - $ref: '#/components/schemas/PlanarArmRobot'
+          - $ref: '#/components/schemas/SerialArmRobot'
           title: Robot
           default:
             kind: point
@@ -656,6 +657,7 @@ components:
             mapping:
               planar_arm: '#/components/schemas/PlanarArmRobot'
               point: '#/components/schemas/PointRobot'
+              urdf: '#/components/schemas/SerialArmRobot'
         bounds:
           items:
             prefixItems:
@@ -705,6 +707,9 @@ components:
             nodes_per_axis: 100
             connectivity: full
             paths: 20000
+            shards: 1
+            ompl_planner: rrtconnect
+            ompl_time_s: 1.0
             validation_fraction: 0.2
             shorten: true
             resample_step: 2.0
@@ -1125,7 +1130,9 @@ components:
       properties:
         kind:
           type: string
-          const: grid
+          enum:
+          - grid
+          - ompl
           title: Kind
           default: grid
         nodes_per_axis:
@@ -1141,12 +1148,44 @@ components:
           - full
           title: Connectivity
           default: full
+        edge_resolution:
+          anyOf:
+          - type: number
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Edge Resolution
         paths:
           type: integer
           maximum: 2000000.0
           minimum: 10.0
           title: Paths
           default: 20000
+        targets_per_source:
+          anyOf:
+          - type: integer
+            maximum: 100000.0
+            minimum: 1.0
+          - type: 'null'
+          title: Targets Per Source
+        shards:
+          type: integer
+          maximum: 64.0
+          minimum: 1.0
+          title: Shards
+          default: 1
+        ompl_planner:
+          type: string
+          enum:
+          - rrtconnect
+          - rrtstar
+          title: Ompl Planner
+          default: rrtconnect
+        ompl_time_s:
+          type: number
+          maximum: 60.0
+          exclusiveMinimum: 0.0
+          title: Ompl Time S
+          default: 1.0
         validation_fraction:
           type: number
           exclusiveMaximum: 0.9
@@ -1171,6 +1210,29 @@ components:
       additionalProperties: false
       type: object
       title: OracleSettings
+      description: 'How the oracle''s dataset is made.
+
+
+        `grid`: A* optimal paths (many-goal Dijkstra) on a grid of `nodes_per_axis` per axis. Each
+
+        Dijkstra search answers every target at once, so `targets_per_source` > 1 draws that many targets
+
+        per source node (and reverses half the paths, so starts are as varied as goals): the cost falls by
+
+        that factor with the paths still optimal. None: every pair drawn independently.
+
+
+        `ompl`: for c-spaces too large for a grid, `ompl_planner` between random valid configurations,
+
+        simplified (shortcut) within `ompl_time_s` per path.
+
+
+        `edge_resolution` trades the grid''s build time for how finely its edges are checked.
+
+
+        `shards`: the dataset is made in that many independent parts (separate queue jobs, so more
+
+        workers make it faster); the result is the same however many run at once.'
     PlanOptionsIn:
       properties:
         bidirectional:
@@ -1533,6 +1595,92 @@ components:
       - redis
       - model_store
       title: ReadyOut
+    SerialArmRobot:
+      properties:
+        kind:
+          type: string
+          const: urdf
+          title: Kind
+          default: urdf
+        urdf:
+          type: string
+          maxLength: 1000000
+          minLength: 1
+          title: Urdf
+        meshes:
+          additionalProperties:
+            type: string
+          type: object
+          maxProperties: 64
+          title: Meshes
+        base:
+          $ref: '#/components/schemas/Pose'
+          default:
+            xyz:
+            - 0.0
+            - 0.0
+            - 0.0
+            rpy:
+            - 0.0
+            - 0.0
+            - 0.0
+        base_link:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Base Link
+        tip_link:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Tip Link
+        self_collision:
+          type: boolean
+          title: Self Collision
+          default: true
+        allowed_contacts:
+          items:
+            prefixItems:
+            - type: string
+            - type: string
+            type: array
+            maxItems: 2
+            minItems: 2
+          type: array
+          maxItems: 1000
+          title: Allowed Contacts
+        tool_point:
+          prefixItems:
+          - type: number
+          - type: number
+          - type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Tool Point
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+      additionalProperties: false
+      type: object
+      required:
+      - urdf
+      title: SerialArmRobot
+      description: 'A serial arm described by a URDF: its c-space is the URDF''s actuated joints, in order along the
+
+        chain from `base_link` to `tip_link`. Collision geometry comes from the URDF''s `<collision>`
+
+        elements: boxes, cylinders, spheres, or meshes.
+
+
+        `urdf` holds the XML itself and `meshes` the bytes (base64) of every mesh file it names, keyed by
+
+        the filename as written in the URDF. A spec file may give `file` instead: the URDF and the meshes
+
+        it names (relative to it) are then read and inlined when the spec is loaded from disk, so a stored
+
+        spec never points at the filesystem.'
     SphereObstacle:
       properties:
         type:

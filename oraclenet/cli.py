@@ -81,10 +81,17 @@ def cmd_envs(args: argparse.Namespace) -> int:
 
 def cmd_dataset(args: argparse.Namespace) -> int:
     from oraclenet.builtins import resolve_spec
-    from oraclenet.dataset import generate_dataset, save_dataset
+    from oraclenet.dataset import cached_grid, generate_dataset, grid_path, save_dataset
 
     spec = resolve_spec(args.env)
-    dataset = generate_dataset(spec, progress=ProgressBar(), paths=args.paths)
+    bar = ProgressBar()
+    graph, grid_s = None, 0.0
+    if spec.oracle.kind == "grid":  # kept on disk: the benchmark's A* and the service reuse it
+        t0 = time.perf_counter()
+        graph = cached_grid(spec, grid_path(args.data_dir, spec.name), progress=bar)
+        grid_s = time.perf_counter() - t0
+    dataset = generate_dataset(spec, progress=bar, paths=args.paths, graph=graph)
+    dataset.meta["timings"] = {"grid_s": grid_s, **dataset.meta["timings"]}
     path = _dataset_path(args.data_dir, spec.name)
     save_dataset(dataset, path)
     t = dataset.meta["timings"]
@@ -220,13 +227,20 @@ def _bench_bar(name: str) -> Any:
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
     from oraclenet import atomic
-    from oraclenet.benchmark import figures, machine, markdown_table, offline_table, run_benchmark
+    from oraclenet.benchmark import figures, machine, markdown_table, offline_table, run_benchmark, time_vs_dimension
 
     out = Path(args.out)
     rows = []
     for env_arg in args.env:
         env = load_environment(env_arg, args.models_dir)
-        row, raw = run_benchmark(env, args.queries, args.rrtstar_queries, args.seed, progress=_bench_bar(env.spec.name))
+        if env.spec.oracle.kind == "grid" and args.astar_queries != 0:  # the grid the dataset used, from disk
+            from oraclenet.dataset import cached_grid, grid_path
+
+            env.use_grid(cached_grid(env.spec, grid_path(args.data_dir, env.spec.name), env.checker))
+        row, raw = run_benchmark(
+            env, args.queries, args.rrtstar_queries, args.seed, progress=_bench_bar(env.spec.name),
+            astar_queries=args.astar_queries,
+        )
         rows.append(row)
         name = env.spec.name
         atomic.write_text(out / "runs" / f"{name}.json", json.dumps(row, indent=2) + "\n")
@@ -238,8 +252,8 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
         f"# {args.table}: OracleNet against A* and RRT*\n\n"
         f"Measured with `oraclenet benchmark` on {machine()}. Times are mean (std) seconds per plan; ratios are "
         "mean (std) of per-query path-length ratios (below 1: OracleNet is shorter). *paper* rows are the "
-        "paper's figures (a Titan Xp GPU machine, Keras). RRT* ran on the first `rrtstar_queries` queries of "
-        "each row with the budget `rrtstar_budget_s` (see the JSON).\n\n"
+        "paper's figures (a Titan Xp GPU machine, Keras). RRT* and A* ran on the first `rrtstar_queries` and "
+        "`astar_queries` queries of each row, RRT* with the budget `rrtstar_budget_s` (see the JSON).\n\n"
     )
     table = out / f"{args.table}.json"
     out.mkdir(parents=True, exist_ok=True)
@@ -252,6 +266,8 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
             "Targets: 20,000 oracle paths in under 30 s; training in at most 20 minutes on 2 cores.\n\n"
         )
         atomic.write_text(out / f"{args.table}.md", header + markdown_table(merged) + offline + offline_table(merged))
+        if len(merged) > 1 and any(r.get("robot", "point") != "point" for r in merged):
+            atomic.write_bytes(out / "figures" / f"{args.table}-time-vs-dimension.png", time_vs_dimension(merged))
     return 0
 
 
@@ -309,10 +325,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-fallback", action="store_true")
     p.set_defaults(func=cmd_plan)
 
-    p = sub.add_parser("benchmark", help="the paper's Table I columns over random queries")
+    p = sub.add_parser("benchmark", help="the paper's Table I / II columns over random queries")
     p.add_argument("env", nargs="+")
     p.add_argument("--queries", type=int, default=1000)
     p.add_argument("--rrtstar-queries", type=int, default=100, help="run RRT* on the first N queries")
+    p.add_argument("--astar-queries", type=int, default=None, help="run A* on the first N queries (default: all)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default="benchmarks")
     p.add_argument("--table", default="table1", help="name of the merged table under --out")

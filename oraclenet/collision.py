@@ -10,6 +10,9 @@ from oraclenet.scene import Scene
 from oraclenet.space import ConfigurationSpace
 from oraclenet.spec import EnvironmentSpec
 
+BATCH_FROM = 32
+COARSE_POINTS = 8
+
 
 class CollisionChecker:
     """`is_valid`, `are_valid` and `segment_is_free` for one robot in one scene.
@@ -48,9 +51,16 @@ class CollisionChecker:
         if self.scene.is_empty:
             return ok
         candidates = np.flatnonzero(ok)
+        self.checks += int(candidates.size)
+        # A batched check costs a fixed few hundred µs in numpy calls: it pays from a few dozen
+        # configurations (a grid, a long motion), not for the handful along one planner step.
+        if candidates.size >= BATCH_FROM:
+            hits = self.robot.collides_many(self.scene, qs[candidates])
+            if hits is not None:
+                ok[candidates] = ~hits
+                return ok
         for i in candidates:
             ok[i] = not self.robot.collides(self.scene, qs[i])
-        self.checks += int(candidates.size)
         return ok
 
     def segment_is_free(self, a: ArrayLike, b: ArrayLike) -> bool:
@@ -72,7 +82,19 @@ class CollisionChecker:
         swept = self.robot.sweep_collides(self.scene, a, b)
         if swept is not None:
             return not swept
-        return bool(np.all(self.are_valid(self.space.interpolate(a, b, self.resolution)[1:-1])))
+        inner = self.space.interpolate(a, b, self.resolution)[1:-1]
+        if len(inner) <= COARSE_POINTS:
+            return bool(np.all(self.are_valid(inner)))
+        # Most long motions a planner tries are blocked (a branch trying to reach the other's head):
+        # a few points spread along it, checked one at a time, usually find the obstacle, and only a
+        # motion they all pass is checked at every point, in one batch.
+        stride = -(-len(inner) // COARSE_POINTS)
+        picked = np.zeros(len(inner), dtype=bool)
+        picked[stride // 2 :: stride] = True
+        for q in inner[picked]:
+            if not self.is_valid(q):
+                return False
+        return bool(np.all(self.are_valid(inner[~picked])))
 
     def segments_are_free(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.bool_]:
         a = np.asarray(a, dtype=np.float64).reshape(-1, self.space.dof)

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,8 +17,8 @@ from numpy.typing import NDArray
 from oraclenet import __version__, atomic
 from oraclenet.collision import CollisionChecker
 from oraclenet.errors import ArtifactError
-from oraclenet.grid import build_grid
-from oraclenet.oracle import sample_node_pairs, shortest_paths
+from oraclenet.grid import GRID_FORMAT, GridGraph, build_grid, load_grid, save_grid
+from oraclenet.oracle import sample_node_pairs, sample_source_targets, shortest_paths
 from oraclenet.paths import resample, rewire
 from oraclenet.progress import Progress, ProgressFn, ignore
 from oraclenet.spec import EnvironmentSpec
@@ -43,30 +45,81 @@ class Dataset:
         return [p for p, v in zip(self.paths, self.validation) if v]
 
 
-def generate_dataset(
+def grid_key(spec: EnvironmentSpec) -> str:
+    """What the oracle's grid depends on: the world, the grid's resolution and its connectivity."""
+    o = spec.oracle
+    blob = json.dumps([spec.world_hash(), o.nodes_per_axis, o.connectivity, o.edge_resolution, GRID_FORMAT])
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def make_grid(
+    spec: EnvironmentSpec, checker: CollisionChecker | None = None, progress: ProgressFn = ignore
+) -> GridGraph:
+    checker = checker or CollisionChecker.from_spec(spec)
+    progress(Progress("grid", 0.0, "building the c-space grid"))
+    o = spec.oracle
+    graph = build_grid(checker, o.nodes_per_axis, o.connectivity, o.edge_resolution)
+    progress(Progress("grid", 1.0, f"{int(graph.free.sum())} of {graph.size} nodes free"))
+    return graph
+
+
+def cached_grid(
+    spec: EnvironmentSpec, path: str | Path, checker: CollisionChecker | None = None, progress: ProgressFn = ignore
+) -> GridGraph:
+    """The spec's grid from `path` if it was saved for this world and grid, else built and saved there:
+    a large grid (a 40⁴ arm grid is about a minute) is built once for every shard, the A* baseline and
+    the service."""
+    key = grid_key(spec)
+    graph = load_grid(path, key)
+    if graph is None:
+        graph = make_grid(spec, checker, progress)
+        save_grid(graph, path, key)
+    return graph
+
+
+def shard_sizes(paths: int, shards: int) -> list[int]:
+    """How many of `paths` each shard makes: as even as can be, the first ones one more."""
+    base, extra = divmod(paths, shards)
+    return [base + (1 if i < extra else 0) for i in range(shards)]
+
+
+def generate_shard(
     spec: EnvironmentSpec,
+    shard: int = 0,
     checker: CollisionChecker | None = None,
+    graph: GridGraph | None = None,
     progress: ProgressFn = ignore,
     paths: int | None = None,
 ) -> Dataset:
-    """Build the grid, draw node pairs, solve them optimally, then shorten and resample if the spec
-    asks (see `OracleSettings`)."""
+    """Part `shard` of the dataset (of `spec.oracle.shards`): its own share of the paths, from its own
+    random stream, so shards can be made in any order, anywhere, and merged into the same dataset.
+
+    Grid oracle: draw node pairs, solve them optimally (`graph` is built if not given). OMPL oracle:
+    random valid start and goal, solved by the OMPL planner and simplified. Then shorten and resample
+    if the spec asks (see `OracleSettings`)."""
     settings = spec.oracle
+    shards = settings.shards
+    if not 0 <= shard < shards:
+        raise ValueError(f"shard {shard} does not exist: the spec has {shards} shard(s)")
     checker = checker or CollisionChecker.from_spec(spec)
-    n = paths or settings.paths
-    rng = np.random.default_rng(settings.seed)
+    n = shard_sizes(paths or settings.paths, shards)[shard]
+    # One shard keeps the single stream datasets were always drawn from.
+    rng = np.random.default_rng(settings.seed if shards == 1 else [settings.seed, shard])
     timings: dict[str, float] = {}
+    grid_meta: dict[str, Any] = {}
 
     t0 = time.perf_counter()
-    progress(Progress("grid", 0.0, "building the c-space grid"))
-    graph = build_grid(checker, settings.nodes_per_axis, settings.connectivity)
-    timings["grid_s"] = time.perf_counter() - t0
-    progress(Progress("grid", 1.0, f"{int(graph.free.sum())} of {graph.size} nodes free"))
-
-    t0 = time.perf_counter()
-    pairs = sample_node_pairs(graph, n, rng)
-    node_paths = shortest_paths(graph, pairs, lambda f: progress(Progress("oracle", f, "optimal paths")))
-    raw = [graph.coordinates(p) for p in node_paths]
+    if settings.kind == "grid":
+        if graph is None:
+            graph = make_grid(spec, checker, progress)
+            timings["grid_s"] = time.perf_counter() - t0
+            t0 = time.perf_counter()
+        raw = _grid_paths(graph, n, settings.targets_per_source, rng, progress)
+        grid_meta = {
+            "free_nodes": int(graph.free.sum()), "grid_nodes": graph.size, "edges": int(graph.adjacency.nnz // 2)
+        }
+    else:
+        raw = _ompl_paths(spec, checker, n, rng, progress)
     timings["oracle_s"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -75,7 +128,7 @@ def generate_dataset(
         processed = []
         for i, p in enumerate(raw):
             processed.append(rewire(p, checker.motion_is_free, bisect=True))
-            if i % 1000 == 999:
+            if i % 200 == 199:
                 progress(Progress("shorten", (i + 1) / n, "shortening oracle paths"))
     if settings.resample_step is not None:
         processed = [resample(p, settings.resample_step, checker.space) for p in processed]
@@ -88,10 +141,11 @@ def generate_dataset(
         "format": FORMAT,
         "environment": spec.name,
         "dataset_hash": spec.dataset_hash(),
+        "oracle": settings.kind,
+        "shard": shard,
+        "shards": shards,
         "paths": n,
-        "free_nodes": int(graph.free.sum()),
-        "grid_nodes": graph.size,
-        "edges": int(graph.adjacency.nnz // 2),
+        **grid_meta,
         "mean_raw_waypoints": float(np.mean([len(p) for p in raw])),
         "mean_waypoints": float(np.mean([len(p) for p in processed])),
         "mean_raw_length": float(np.mean(raw_lengths)),
@@ -101,6 +155,136 @@ def generate_dataset(
     }
     progress(Progress("oracle", 1.0, f"{n} paths in {sum(timings.values()):.1f} s"))
     return Dataset(paths=processed, raw_paths=raw, validation=validation, meta=meta)
+
+
+def _grid_paths(
+    graph: GridGraph, n: int, per_source: int | None, rng: np.random.Generator, progress: ProgressFn
+) -> list[Array]:
+    def report(f: float) -> None:
+        progress(Progress("oracle", f, "optimal paths"))
+
+    if per_source is None:
+        pairs = sample_node_pairs(graph, n, rng)
+        return [graph.coordinates(p) for p in shortest_paths(graph, pairs, report)]
+    pairs = sample_source_targets(graph, n, per_source, rng)
+    node_paths = shortest_paths(graph, pairs, report)
+    # A reversed optimal path is optimal: half of them start where the others end.
+    flip = rng.random(len(node_paths)) < 0.5
+    return [graph.coordinates(p[::-1] if f else p) for p, f in zip(node_paths, flip)]
+
+
+def _ompl_paths(
+    spec: EnvironmentSpec, checker: CollisionChecker, n: int, rng: np.random.Generator, progress: ProgressFn
+) -> list[Array]:
+    from oraclenet.ompl_planners import ompl_plan
+
+    settings = spec.oracle
+    space = checker.space
+    out: list[Array] = []
+    attempts = 0
+    started = time.perf_counter()
+    while len(out) < n:
+        attempts += 1
+        if attempts > 20 * n + 100:
+            raise ValueError(f"the OMPL oracle solved only {len(out)} of {attempts} random queries")
+        start, goal = _valid_configuration(checker, rng), _valid_configuration(checker, rng)
+        result = ompl_plan(
+            space.lo, space.hi, checker.is_valid, checker.segment_is_free, start, goal,
+            settings.ompl_planner, settings.ompl_time_s, seed=int(rng.integers(1, 2**31)), simplify=True,
+            continuous=space.continuous,
+        )
+        if result.path is None:
+            continue  # an unsolved query is drawn again: the dataset holds solved ones only
+        out.append(result.path)
+        if len(out) % 10 == 0:
+            done = len(out) / n
+            elapsed = time.perf_counter() - started
+            progress(Progress("oracle", done, f"{len(out)}/{n} OMPL paths", eta_s=elapsed / done * (1 - done)))
+    return out
+
+
+def _valid_configuration(checker: CollisionChecker, rng: np.random.Generator, tries: int = 10_000) -> Array:
+    for _ in range(tries):
+        q = checker.space.sample(rng)
+        if checker.is_valid(q):
+            return q
+    raise ValueError(f"no valid configuration in {tries} random samples: is the whole c-space in collision?")
+
+
+def merge_shards(spec: EnvironmentSpec, parts: list[Dataset]) -> Dataset:
+    """The whole dataset from its shards, in shard order. Refuses a missing, repeated or stale shard."""
+    shards = spec.oracle.shards
+    found = sorted(int(p.meta.get("shard", 0)) for p in parts)
+    if found != list(range(shards)):
+        raise ArtifactError(f"need shards 0..{shards - 1} of {spec.name!r}, got {found}")
+    for p in parts:
+        if p.meta.get("dataset_hash") != spec.dataset_hash() or p.meta.get("shards", 1) != shards:
+            raise ArtifactError(f"shard {p.meta.get('shard')} of {spec.name!r} was made for another spec")
+    parts = sorted(parts, key=lambda p: int(p.meta.get("shard", 0)))
+    if shards == 1:
+        return parts[0]
+    timings: dict[str, float] = {}
+    for p in parts:
+        for k, v in p.meta["timings"].items():
+            timings[k] = timings.get(k, 0.0) + float(v)
+    n = sum(len(p.paths) for p in parts)
+    meta = {
+        **{k: v for k, v in parts[0].meta.items() if k not in {"shard", "timings"}},
+        "paths": n,
+        "mean_raw_waypoints": float(np.mean([len(x) for p in parts for x in p.raw_paths])),
+        "mean_waypoints": float(np.mean([len(x) for p in parts for x in p.paths])),
+        "mean_raw_length": float(np.mean([p.meta["mean_raw_length"] for p in parts])),
+        "timings": timings,  # summed over shards: the work done, not the wall time when they ran in parallel
+        "shard_timings": [p.meta["timings"] for p in parts],
+    }
+    return Dataset(
+        paths=[x for p in parts for x in p.paths],
+        raw_paths=[x for p in parts for x in p.raw_paths],
+        validation=np.concatenate([p.validation for p in parts]),
+        meta=meta,
+    )
+
+
+def generate_dataset(
+    spec: EnvironmentSpec,
+    checker: CollisionChecker | None = None,
+    progress: ProgressFn = ignore,
+    paths: int | None = None,
+    graph: GridGraph | None = None,
+) -> Dataset:
+    """Every shard in this process, one after another, merged: the dataset the queue's shard jobs make."""
+    checker = checker or CollisionChecker.from_spec(spec)
+    t0 = time.perf_counter()
+    built = spec.oracle.kind == "grid" and graph is None
+    if built:
+        graph = make_grid(spec, checker, progress)
+    grid_s = time.perf_counter() - t0
+    shards = spec.oracle.shards
+    parts = [
+        generate_shard(spec, i, checker, graph, _scaled(progress, i, shards), paths) for i in range(shards)
+    ]
+    merged = merge_shards(spec, parts)
+    if built:
+        merged.meta["timings"] = {"grid_s": grid_s, **merged.meta["timings"]}
+    return merged
+
+
+def _scaled(progress: ProgressFn, i: int, n: int) -> ProgressFn:
+    if n == 1:
+        return progress
+
+    def inner(p: Progress) -> None:
+        progress(Progress(p.stage, (i + p.fraction) / n, f"shard {i + 1}/{n}: {p.message}", eta_s=None))
+
+    return inner
+
+
+def shard_path(data_dir: str | Path, env: str, shard: int, shards: int) -> Path:
+    return Path(data_dir) / "datasets" / env / "shards" / f"{shard}-of-{shards}.npz"
+
+
+def grid_path(data_dir: str | Path, env: str) -> Path:
+    return Path(data_dir) / "datasets" / env / "grid.npz"
 
 
 def dataset_path(data_dir: str | Path, env: str) -> Path:
@@ -148,7 +332,7 @@ def load_dataset(path: str | Path, spec: EnvironmentSpec | None = None) -> Datas
             )
     except FileNotFoundError as e:
         raise ArtifactError(f"no dataset at {path}") from e
-    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, zlib.error) as e:
         raise ArtifactError(f"dataset {path} is unreadable: {e}") from e
     if meta.get("format") != FORMAT:
         raise ArtifactError(f"dataset {path} has format {meta.get('format')!r}, expected {FORMAT!r}")

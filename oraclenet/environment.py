@@ -5,7 +5,7 @@ from __future__ import annotations
 from oraclenet.checkpoint import Checkpoint
 from oraclenet.collision import CollisionChecker
 from oraclenet.errors import ModelNotTrained
-from oraclenet.grid import GridGraph, build_grid
+from oraclenet.grid import GridGraph
 from oraclenet.planning import AStarPlanner, OmplPlanner, OracleNetPlanner, Planner
 from oraclenet.spec import EnvironmentSpec
 
@@ -26,7 +26,9 @@ class Environment:
     @property
     def grid(self) -> GridGraph:
         if self._grid is None:
-            self._grid = build_grid(self.checker, self.spec.oracle.nodes_per_axis, self.spec.oracle.connectivity)
+            from oraclenet.dataset import make_grid
+
+            self._grid = make_grid(self.spec, self.checker)
         return self._grid
 
     @property

@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import itertools
+import json
+import zipfile
+import zlib
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 
+from oraclenet import atomic
 from oraclenet.collision import CollisionChecker
 
 
@@ -80,13 +85,16 @@ class GridGraph:
         return np.empty(0, dtype=np.int64)
 
 
-def build_grid(checker: CollisionChecker, nodes_per_axis: int, connectivity: str) -> GridGraph:
+def build_grid(
+    checker: CollisionChecker, nodes_per_axis: int, connectivity: str, edge_resolution: float | None = None
+) -> GridGraph:
     """Occupancy of every node, then every edge between free neighbours whose straight motion is free.
 
     A diagonal edge also needs the nodes at the corners it passes to be free, so no path cuts a corner
     of an obstacle between grid nodes.
 
     On continuous axes the grid also joins the last node to the first (the seam), by the same rules.
+    Edges are checked at `edge_resolution` (default: the checker's resolution).
     """
     space = checker.space
     shape = (nodes_per_axis,) * space.dof
@@ -112,14 +120,14 @@ def build_grid(checker: CollisionChecker, nodes_per_axis: int, connectivity: str
                 ok &= free_grid[mid]
         u = index[src][ok]
         v = index[dst][ok]
-        keep = checker.segments_are_free(graph.coordinates(u), graph.coordinates(v))
+        keep = motions_are_free(checker, graph.coordinates(u), graph.coordinates(v), edge_resolution)
         rows.append(u[keep])
         cols.append(v[keep])
         weights.append(np.full(int(keep.sum()), float(np.linalg.norm(offset * spacing))))
         if graph.wraps:
             u, v = _seam_candidates(graph, free_grid, offset)
             a, b = graph.coordinates(u), graph.coordinates(v)
-            keep = checker.segments_are_free(a, b)
+            keep = motions_are_free(checker, a, b, edge_resolution)
             rows.append(u[keep])
             cols.append(v[keep])
             weights.append(np.linalg.norm(space.difference(a[keep], b[keep]), axis=1).reshape(-1))
@@ -127,6 +135,37 @@ def build_grid(checker: CollisionChecker, nodes_per_axis: int, connectivity: str
     adjacency = sp.coo_matrix((np.r_[w, w], (np.r_[r, c], np.r_[c, r])), shape=(size, size)).tocsr()
     graph.adjacency = adjacency
     return graph
+
+
+def motions_are_free(
+    checker: CollisionChecker,
+    a: NDArray[np.float64],
+    b: NDArray[np.float64],
+    resolution: float | None = None,
+    chunk: int = 65_536,
+) -> NDArray[np.bool_]:
+    """For motions whose ends are known valid: whether each straight motion a[i] → b[i] is free at the
+    checker's resolution, with the configurations of many motions checked in one batch (the same
+    points `CollisionChecker.motion_is_free` checks, so a grid edge is free exactly when it says so)."""
+    space = checker.space
+    free: NDArray[np.bool_] = np.ones(len(a), dtype=bool)
+    if len(a) == 0 or checker.scene.is_empty:
+        return free
+    if checker.robot.sweep_collides(checker.scene, a[0], b[0]) is not None:  # exact sweeps: one by one
+        return np.array([checker.motion_is_free(x, y) for x, y in zip(a, b)], dtype=bool)
+    delta = space.difference(a, b)
+    step = resolution or checker.resolution
+    steps = np.maximum(1, np.ceil(np.linalg.norm(delta, axis=1) / step).astype(np.int64))
+    for n in np.unique(steps):
+        if n == 1:
+            continue  # no configuration strictly between the ends
+        which = np.flatnonzero(steps == n)
+        t = (np.arange(1, n) / n)[None, :, None]
+        for start in range(0, len(which), max(1, chunk // int(n - 1))):
+            rows = which[start : start + max(1, chunk // int(n - 1))]
+            points = space.wrap(a[rows, None, :] + t * delta[rows, None, :]).reshape(-1, space.dof)
+            free[rows] = checker.are_valid(points).reshape(len(rows), int(n - 1)).all(axis=1)
+    return free
 
 
 def _seam_candidates(
@@ -158,3 +197,47 @@ def _seam_candidates(
             partial[list(axes)] = offset[list(axes)]
             ok &= graph.free[nodes(partial)]
     return u[ok], v[ok]
+
+
+GRID_FORMAT = "oraclenet-grid/1"
+
+
+def save_grid(graph: GridGraph, path: str | Path, key: str) -> None:
+    """Write the grid (occupancy and edges) atomically, tagged with `key`, the hash of what it depends on."""
+    adjacency = graph.adjacency.tocsr()
+    with atomic.atomic_path(path) as tmp, open(tmp, "wb") as f:
+        np.savez(
+            f,
+            lo=graph.lo,
+            spacing=graph.spacing,
+            shape=np.asarray(graph.shape, dtype=np.int64),
+            free=graph.free,
+            continuous=graph.continuous if graph.continuous is not None else np.zeros(0, dtype=bool),
+            indptr=adjacency.indptr,
+            indices=adjacency.indices,
+            data=adjacency.data,
+            meta=np.array(json.dumps({"format": GRID_FORMAT, "key": key})),
+        )
+
+
+def load_grid(path: str | Path, key: str) -> GridGraph | None:
+    """The grid saved at `path` if it was built for `key`, else None (missing, stale or unreadable:
+    the caller builds it again)."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["meta"]))
+            if meta.get("format") != GRID_FORMAT or meta.get("key") != key:
+                return None
+            shape = tuple(int(v) for v in z["shape"])
+            size = int(np.prod(shape))
+            continuous = z["continuous"].astype(bool)
+            return GridGraph(
+                lo=z["lo"].astype(np.float64),
+                spacing=z["spacing"].astype(np.float64),
+                shape=shape,
+                free=z["free"].astype(bool),
+                adjacency=sp.csr_matrix((z["data"], z["indices"], z["indptr"]), shape=(size, size)),
+                continuous=continuous if continuous.size else None,
+            )
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, zlib.error):
+        return None

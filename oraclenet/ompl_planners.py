@@ -58,8 +58,57 @@ class OmplResult:
     status: str
 
 
-def _to_array(state: Any, dof: int) -> NDArray[np.float64]:
-    return np.array([state[i] for i in range(dof)], dtype=np.float64)
+class _States:
+    """Our configurations ↔ OMPL states. Without continuous axes the space is a RealVectorStateSpace;
+    with them, a compound of one subspace per axis, SO2 (which wraps, and whose distance and
+    interpolation go the short way round, as ours do) for each continuous axis. SO2 values lie in
+    [−π, π]; ours in [lo, lo + 2π), so values are mapped on the way in and out."""
+
+    def __init__(self, lo: NDArray[np.float64], hi: NDArray[np.float64], continuous: NDArray[np.bool_] | None) -> None:
+        self.dof = dof = int(lo.shape[0])
+        self.lo = lo
+        self.continuous = continuous if continuous is not None and bool(continuous.any()) else None
+        if self.continuous is None:
+            self.space = ob.RealVectorStateSpace(dof)
+            bounds = ob.RealVectorBounds(dof)
+            for i in range(dof):
+                bounds.setLow(i, float(lo[i]))
+                bounds.setHigh(i, float(hi[i]))
+            self.space.setBounds(bounds)
+            return
+        self.space = ob.CompoundStateSpace()
+        self._subspaces = []  # kept referenced: the compound holds them through the binding
+        for i in range(dof):
+            if self.continuous[i]:
+                sub = ob.SO2StateSpace()
+            else:
+                sub = ob.RealVectorStateSpace(1)
+                bounds = ob.RealVectorBounds(1)
+                bounds.setLow(0, float(lo[i]))
+                bounds.setHigh(0, float(hi[i]))
+                sub.setBounds(bounds)
+            self._subspaces.append(sub)
+            self.space.addSubspace(sub, 1.0)
+
+    def to_array(self, state: Any) -> NDArray[np.float64]:
+        if self.continuous is None:
+            return np.array([state[i] for i in range(self.dof)], dtype=np.float64)
+        q = np.empty(self.dof)
+        for i in range(self.dof):
+            if self.continuous[i]:
+                q[i] = self.lo[i] + (state[i].value - self.lo[i]) % (2 * math.pi)
+            else:
+                q[i] = state[i][0]
+        return q
+
+    def fill(self, state: Any, q: NDArray[np.float64]) -> None:
+        for i in range(self.dof):
+            if self.continuous is None:
+                state[i] = float(q[i])
+            elif self.continuous[i]:
+                state[i].value = math.remainder(float(q[i]), 2 * math.pi)  # into [−π, π]
+            else:
+                state[i][0] = float(q[i])
 
 
 class _SegmentMotionValidator(ob.MotionValidator):  # type: ignore[misc]
@@ -69,17 +118,15 @@ class _SegmentMotionValidator(ob.MotionValidator):  # type: ignore[misc]
     def __init__(
         self,
         si: Any,
-        dof: int,
+        states: _States,
         segment_is_free: Callable[[NDArray[np.float64], NDArray[np.float64]], bool],
     ) -> None:
         super().__init__(si)
-        self._dof = dof
+        self._states = states
         self._segment_is_free = segment_is_free
 
     def checkMotion(self, s1: Any, s2: Any) -> bool:  # OMPL calls this name
-        return bool(
-            self._segment_is_free(_to_array(s1, self._dof), _to_array(s2, self._dof))
-        )
+        return bool(self._segment_is_free(self._states.to_array(s1), self._states.to_array(s2)))
 
 
 class _CostConvergence:
@@ -130,8 +177,11 @@ def _set_seed(seed: int) -> None:
         ou.setLogLevel(level)
 
 
-def _path_length(path: NDArray[np.float64]) -> float:
-    return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+def _path_length(path: NDArray[np.float64], continuous: NDArray[np.bool_] | None) -> float:
+    d = np.diff(path, axis=0)
+    if continuous is not None:
+        d[:, continuous] = np.remainder(d[:, continuous] + math.pi, 2 * math.pi) - math.pi
+    return float(np.linalg.norm(d, axis=1).sum())
 
 
 def ompl_plan(
@@ -146,8 +196,10 @@ def ompl_plan(
     seed: int | None = None,
     range_: float | None = None,
     simplify: bool = False,
+    continuous: NDArray[np.bool_] | None = None,
 ) -> OmplResult:
-    """Plan from `start` to `goal` in the box [lo, hi] with a fresh OMPL planner.
+    """Plan from `start` to `goal` in the box [lo, hi] with a fresh OMPL planner; `continuous` axes
+    (each spanning 2π) wrap around, as in `ConfigurationSpace`.
 
     Everything is rebuilt per call so that runs are independent (no tree reuse between queries)
     and a seed fully determines the sampling sequence. `time_s` in the result covers solving and,
@@ -182,25 +234,20 @@ def ompl_plan(
         if seed is not None:
             _set_seed(seed)
 
-        space = ob.RealVectorStateSpace(dof)
-        bounds = ob.RealVectorBounds(dof)
-        for i in range(dof):
-            bounds.setLow(i, float(lo[i]))
-            bounds.setHigh(i, float(hi[i]))
-        space.setBounds(bounds)
+        states = _States(lo, hi, None if continuous is None else np.asarray(continuous, dtype=bool))
+        space = states.space
 
         ss = og.SimpleSetup(space)
-        ss.setStateValidityChecker(lambda state: bool(is_valid(_to_array(state, dof))))
+        ss.setStateValidityChecker(lambda state: bool(is_valid(states.to_array(state))))
         si = ss.getSpaceInformation()
         # Kept referenced for the whole call: OMPL holds it only through the binding's trampoline.
-        validator = _SegmentMotionValidator(si, dof, segment_is_free)
+        validator = _SegmentMotionValidator(si, states, segment_is_free)
         si.setMotionValidator(validator)
 
         s = space.allocState()
         g = space.allocState()
-        for i in range(dof):
-            s[i] = float(start[i])
-            g[i] = float(goal[i])
+        states.fill(s, start)
+        states.fill(g, goal)
         ss.setStartAndGoalStates(s, g)
 
         convergence: _CostConvergence | None = None
@@ -234,15 +281,14 @@ def ompl_plan(
                 if remaining > 0.0:
                     # atLeastOnce=False keeps the simplifier inside the budget.
                     ss.getPathSimplifier().simplify(solution, remaining, False)
-            path = np.array(
-                [_to_array(st, dof) for st in solution.getStates()], dtype=np.float64
-            ).reshape(-1, dof)
+            path = np.array([states.to_array(st) for st in solution.getStates()], dtype=np.float64).reshape(-1, dof)
+            path[0], path[-1] = start, goal  # exactly as given (SO2 maps the angles it stores)
         elapsed = time.perf_counter() - t0
 
         return OmplResult(
             path=path,
             exact=exact,
             time_s=elapsed,
-            cost=_path_length(path) if path is not None else math.inf,
+            cost=_path_length(path, states.continuous) if path is not None else math.inf,
             status=str(status.asString()),
         )

@@ -51,6 +51,30 @@ def sample_node_pairs(graph: GridGraph, n: int, rng: np.random.Generator) -> Int
     return np.asarray(out, dtype=np.int64)
 
 
+def sample_source_targets(graph: GridGraph, n: int, per_source: int, rng: np.random.Generator) -> IntArray:
+    """`n` pairs drawn as ceil(n / per_source) uniform source nodes with up to `per_source` distinct
+    targets each, uniform over the source's connected component: one Dijkstra search then answers
+    all of a source's pairs."""
+    free_nodes = np.flatnonzero(graph.free)
+    _, labels = connected_components(graph.adjacency, directed=False)
+    labels = labels[free_nodes]
+    order = np.argsort(labels, kind="stable")
+    by_label, starts = free_nodes[order], np.searchsorted(labels[order], np.arange(labels.max() + 2))
+    sizes = np.diff(starts)
+    usable = free_nodes[sizes[labels] >= 2]
+    if len(usable) == 0:
+        raise ValueError("no two free nodes of the grid are connected")
+    out: list[tuple[int, int]] = []
+    while len(out) < n:
+        source = int(rng.choice(usable))
+        label = int(labels[np.searchsorted(free_nodes, source)])
+        members = by_label[starts[label] : starts[label + 1]]
+        k = min(per_source, n - len(out), len(members) - 1)
+        others = members[members != source]
+        out.extend((source, int(t)) for t in others[rng.choice(len(others), size=k, replace=False)])
+    return np.asarray(out, dtype=np.int64)
+
+
 def shortest_paths(
     graph: GridGraph,
     pairs: IntArray,
@@ -65,7 +89,9 @@ def shortest_paths(
     bounds = np.r_[first, len(order)]
     for start in range(0, len(sources), chunk):
         block = sources[start : start + chunk]
-        _, predecessors = dijkstra(graph.adjacency, directed=False, indices=block, return_predecessors=True)
+        # The adjacency is symmetric already: directed=False would symmetrise it again on every call
+        # (over twice the time of the search itself on a million-node grid).
+        _, predecessors = dijkstra(graph.adjacency, directed=True, indices=block, return_predecessors=True)
         for row, s in enumerate(range(start, start + len(block))):
             pred = predecessors[row]
             for p in order[bounds[s] : bounds[s + 1]]:

@@ -61,21 +61,20 @@ def _greedy(path: Array, segment_is_free: SegmentCheck, bisect: bool) -> Array:
 
 
 def resample(path: Array, step: float, space: ConfigurationSpace) -> Array:
-    """Points every `step` of arc length along the path, plus its end: steps of equal length, which
-    the network learns far better than a grid's mix of 1 and √2 moves."""
+    """The same polyline in steps of at most `step`: each segment cut into equal pieces, its vertices
+    kept. Steps of (nearly) equal length, which the network learns far better than a grid's mix of 1
+    and √2 moves; and every point stays on the path, so a free path stays free (points placed by arc
+    length alone would cut its corners)."""
     if len(path) < 2:
         return path.copy()
-    seg = space.distance(path[:-1], path[1:])
-    arc = np.r_[0.0, np.cumsum(seg)]
-    total = float(arc[-1])
-    if total <= step:
+    delta = space.difference(path[:-1], path[1:])
+    moving = np.linalg.norm(delta, axis=1) > 0  # a repeated vertex adds no point
+    if not moving.any():
         return path[[0, -1]].copy()
-    s = np.arange(0.0, total, step)
-    if total - s[-1] < 1e-9:
-        s = s[:-1]
-    s = np.r_[s, total]
-    k = np.clip(np.searchsorted(arc, s, side="right") - 1, 0, len(seg) - 1)
-    t = np.where(seg[k] > 0, (s - arc[k]) / np.where(seg[k] > 0, seg[k], 1.0), 0.0)
-    out: Array = space.wrap(path[k] + t[:, None] * space.difference(path[k], path[k + 1]))
-    out[-1] = path[-1]
+    path = np.vstack([path[:-1][moving], path[-1:]])
+    delta = delta[moving]
+    pieces = np.maximum(1, np.ceil(np.linalg.norm(delta, axis=1) / step - 1e-9)).astype(np.int64)
+    k = np.repeat(np.arange(len(delta)), pieces)
+    t = (np.arange(int(pieces.sum())) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(pieces, pieces)
+    out: Array = np.vstack([space.wrap(path[k] + t[:, None] * delta[k]), path[-1:]])
     return out

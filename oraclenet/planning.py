@@ -94,8 +94,13 @@ def validate_query(checker: CollisionChecker, start: ArrayLike, goal: ArrayLike)
         if not np.all(np.isfinite(arr)):
             raise QueryError(f"{kind}_STATE_INVALID", f"{which} has a value that is not finite")
         if not space.contains(arr):
+            axis = int(np.flatnonzero((arr < space.lo) | (arr > space.hi))[0])
             bounds = [[float(a), float(b)] for a, b in zip(space.lo, space.hi)]
-            raise QueryError(f"{kind}_STATE_INVALID", f"{which} {arr.tolist()} is outside the bounds {bounds}")
+            raise QueryError(
+                f"{kind}_STATE_INVALID",
+                f"{which} {arr.tolist()} is outside the bounds {bounds}: axis {axis} (a joint, for an arm) is "
+                f"{float(arr[axis])}, beyond its limits [{float(space.lo[axis])}, {float(space.hi[axis])}]",
+            )
         if not checker.is_valid(arr):
             raise QueryError(f"{kind}_STATE_IN_COLLISION", f"{which} {arr.tolist()} is in collision")
         out.append(arr)
@@ -181,7 +186,7 @@ class OracleNetPlanner:
             result = ompl_plan(
                 self.checker.space.lo, self.checker.space.hi, self.checker.is_valid,
                 self.checker.segment_is_free, s, g, "rrtconnect", self._budget(options, clock),
-                seed=options.seed,
+                seed=options.seed, continuous=self.checker.space.continuous,
             )
             clock.lap("fallback")
             stats.fallback = True
@@ -267,7 +272,13 @@ class AStarPlanner:
             nodes = astar(self.graph, a, b) if a is not None and b is not None else None
             path = None if nodes is None else np.vstack([s, self.graph.coordinates(nodes), g])
         run.clock.lap("search")
-        return run.finish(path, options.rewire, "" if path is not None else "no grid path")
+        result = run.finish(path, options.rewire, "" if path is not None else "no grid path")
+        # A coarse grid (OracleSettings.edge_resolution) checks its edges less finely than the checker:
+        # what A* returns is checked again at the checker's resolution.
+        p = result.path
+        if result.success and not all(self.checker.motion_is_free(a, b) for a, b in zip(p[:-1], p[1:])):
+            return run.finish(None, False, "the grid path clips an obstacle between the grid's edge checks")
+        return result
 
 
 class OmplPlanner:
@@ -287,6 +298,7 @@ class OmplPlanner:
         result = ompl_plan(
             self.checker.space.lo, self.checker.space.hi, self.checker.is_valid, self.checker.segment_is_free,
             run.start, run.goal, self.name, budget, seed=options.seed,  # type: ignore[arg-type]
+            continuous=self.checker.space.continuous,
         )
         run.clock.lap("search")
         if not result.exact or result.path is None:

@@ -1,4 +1,5 @@
-"""Drawings of 2D environments and paths (matplotlib, no display needed)."""
+"""Drawings of environments and paths (matplotlib, no display needed): the plane of a point robot,
+the workspace of a planar arm."""
 
 from __future__ import annotations
 
@@ -11,11 +12,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.patches import Circle
 from matplotlib.patches import Polygon as PolygonPatch
 from numpy.typing import ArrayLike
 
+from oraclenet.robots import PlanarArmModel
 from oraclenet.scene import Scene
 from oraclenet.space import ConfigurationSpace
+from oraclenet.spec import EnvironmentSpec, PlanarArmRobot, PointRobot
 
 STYLES = {
     "oraclenet": {"color": "tab:blue", "lw": 2.0},
@@ -75,3 +79,70 @@ def environment_png(
         return buf.getvalue()
     finally:
         plt.close(fig)
+
+
+def planar_arm_png(
+    scene: Scene,
+    arm: PlanarArmModel,
+    space: ConfigurationSpace,
+    title: str,
+    path: ArrayLike | None = None,
+    trail: int = 12,
+    size: float = 5.0,
+) -> bytes:
+    """The arm's workspace (the paper's Fig. 5): obstacles, the arm at `trail` poses along the path
+    (fading in from start to goal; start red, goal green) and the trace of its end effector."""
+    fig, ax = plt.subplots(figsize=(size, size), dpi=100)
+    try:
+        reach = float(arm.lengths.sum()) * 1.08
+        bx, by = arm.base
+        draw_environment(ax, scene, ConfigurationSpace([[bx - reach, bx + reach], [by - reach, by + reach]]))
+        ax.add_patch(Circle((bx, by), reach / 1.08, fill=False, ls=":", color="0.6", lw=0.8))
+        if path is not None and len(np.asarray(path)) > 0:
+            p = np.asarray(path, dtype=np.float64).reshape(-1, arm.dof)
+            dense = np.concatenate(
+                [space.interpolate(a, b, 0.02)[:-1] for a, b in zip(p[:-1], p[1:])] + [p[-1:]]
+            ) if len(p) > 1 else p
+            ee = arm.end_effector(dense)
+            ax.plot(ee[:, 0], ee[:, 1], color="tab:blue", lw=1.5, label="end effector")
+            picks = np.unique(np.linspace(0, len(dense) - 1, max(2, trail)).round().astype(int))
+            joints = arm.joint_positions(dense[picks])
+            width = max(1.0, float(arm.widths.mean()) * 72 * size / (2 * reach) * 0.6)
+            for i, pose in enumerate(joints):
+                if i == 0:
+                    color, alpha, lw, label = "tab:red", 1.0, width, "start"
+                elif i == len(joints) - 1:
+                    color, alpha, lw, label = "tab:green", 1.0, width, "goal"
+                else:
+                    color, alpha, lw, label = "tab:blue", 0.15 + 0.5 * i / len(joints), width * 0.6, None
+                ax.plot(pose[:, 0], pose[:, 1], "-o", color=color, alpha=alpha, lw=lw, ms=2.5, label=label,
+                        solid_capstyle="round")
+            ax.legend(fontsize=7, loc="upper right")
+        ax.plot(bx, by, "ks", ms=5)
+        ax.set_title(title, fontsize=9)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", bbox_inches="tight")
+        return buf.getvalue()
+    finally:
+        plt.close(fig)
+
+
+def spec_png(
+    spec: EnvironmentSpec,
+    scene: Scene,
+    space: ConfigurationSpace,
+    title: str,
+    paths: Sequence[tuple[str, ArrayLike]] = (),
+    query: tuple[ArrayLike, ArrayLike] | None = None,
+) -> bytes:
+    """The drawing that suits the robot: the plane for a point robot (paths and query), the workspace
+    trail for a planar arm, and a fixed 3D view with the end-effector trace for a URDF arm (the first
+    path, or the query's start when there is none)."""
+    if isinstance(spec.robot, PointRobot):
+        return environment_png(scene, space, title, paths, query)
+    path = np.asarray(paths[0][1]) if paths else (np.asarray([query[0]], dtype=np.float64) if query else None)
+    if isinstance(spec.robot, PlanarArmRobot):
+        return planar_arm_png(scene, PlanarArmModel(spec.robot), space, title, path)
+    from oraclenet.render_arm3d import png_serial_arm
+
+    return png_serial_arm(spec, path)

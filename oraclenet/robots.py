@@ -9,8 +9,9 @@ import fcl
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from oraclenet.planar import links_hit
 from oraclenet.scene import Scene
-from oraclenet.spec import EnvironmentSpec, PlanarArmRobot, PointRobot
+from oraclenet.spec import EnvironmentSpec, PlanarArmRobot, PointRobot, SerialArmRobot
 
 _SIN45 = math.sqrt(0.5)
 # FCL needs a positive radius; this is far below any resolution a spec may set.
@@ -26,6 +27,10 @@ class RobotModel(Protocol):
 
     def sweep_collides(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool | None:
         """Exact check of the straight motion a → b, or None where the model cannot sweep exactly."""
+        ...
+
+    def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
+        """`collides` for every row of `qs` at once, or None where the model has no batched check."""
         ...
 
 
@@ -58,6 +63,9 @@ class PointRobotModel:
         centre = np.array([(ax + bx) / 2, (ay + by) / 2, 0.0])
         capsule = fcl.CollisionObject(fcl.Capsule(r, length), fcl.Transform(quat, centre))
         return scene.collides(capsule, lo, hi)
+
+    def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
+        return None
 
 
 # The arm lives in the plane z = 0: its box links are slabs this thick, centred on the plane.
@@ -136,10 +144,35 @@ class PlanarArmModel:
     def sweep_collides(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool | None:
         return None
 
+    def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
+        """Batched in numpy where the scene's cross-section with the plane is exact (see
+        `oraclenet.planar`); None otherwise, and the caller checks one by one with FCL."""
+        band = float(self.widths.max()) / 2 if self.capsule else _ARM_THICKNESS / 2
+        fp = scene.planar_footprint(band, self.capsule)
+        if fp is None:
+            return None
+        qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.dof)
+        out = np.zeros(len(qs), dtype=bool)
+        if fp.is_empty:
+            return out
+        half_lengths, half_widths = self.lengths / 2, self.widths / 2
+        # Chunks keep the (configurations × links × polygons × vertices) temporaries near 10 MB.
+        chunk = max(1, 200_000 // (self.dof * max(1, fp.vertices.shape[0] * fp.vertices.shape[1])))
+        for start in range(0, len(qs), chunk):
+            frames = self.link_frames(qs[start : start + chunk])
+            out[start : start + chunk] = links_hit(
+                fp, frames[..., :2], frames[..., 2], half_lengths, half_widths, self.capsule
+            )
+        return out
+
 
 def robot_model(spec: EnvironmentSpec) -> RobotModel:
     if isinstance(spec.robot, PointRobot):
         return PointRobotModel(spec.robot)
     if isinstance(spec.robot, PlanarArmRobot):
         return PlanarArmModel(spec.robot)
+    if isinstance(spec.robot, SerialArmRobot):
+        from oraclenet.serial_arm import SerialArmModel
+
+        return SerialArmModel(spec.robot)
     raise NotImplementedError(f"robot kind {spec.robot.kind!r}")

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from shapely.geometry import Polygon
 
 from oraclenet.errors import SpecError
+from oraclenet.planar import Footprint, footprint
 from oraclenet.spec import (
     BoxObstacle,
     CylinderObstacle,
@@ -187,6 +188,16 @@ class Scene:
         self.box_hi: NDArray[np.float64] = boxes[:, 3:].copy()
         self._boxes = [tuple(float(v) for v in row) for row in boxes]
         self._request = fcl.CollisionRequest()
+        self._obstacle_specs = tuple(spec.obstacles)
+        self._footprints: dict[tuple[float, bool], Footprint | None] = {}
+
+    def planar_footprint(self, band: float, capsules: bool = False) -> Footprint | None:
+        """The obstacles' cross-section with the plane z = 0, exact for a robot within |z| ≤ band, or
+        None where some obstacle is not the same throughout that slab (see `oraclenet.planar`)."""
+        key = (band, capsules)
+        if key not in self._footprints:
+            self._footprints[key] = footprint(self._obstacle_specs, band, capsules)
+        return self._footprints[key]
 
     def collides(self, obj: fcl.CollisionObject, lo: Box3, hi: Box3) -> bool:
         """Whether `obj`, which lies within the box [lo, hi], touches any obstacle."""

@@ -10,6 +10,7 @@ import base64
 import hashlib
 import json
 import math
+import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -166,7 +167,43 @@ class PlanarArmRobot(_Strict):
         return len(self.links)
 
 
-Robot = Annotated[PointRobot | PlanarArmRobot, Field(discriminator="kind")]
+class SerialArmRobot(_Strict):
+    """A serial arm described by a URDF: its c-space is the URDF's actuated joints, in order along the
+    chain from `base_link` to `tip_link`. Collision geometry comes from the URDF's `<collision>`
+    elements: boxes, cylinders, spheres, or meshes.
+
+    `urdf` holds the XML itself and `meshes` the bytes (base64) of every mesh file it names, keyed by
+    the filename as written in the URDF. A spec file may give `file` instead: the URDF and the meshes
+    it names (relative to it) are then read and inlined when the spec is loaded from disk, so a stored
+    spec never points at the filesystem.
+    """
+
+    kind: Literal["urdf"] = "urdf"
+    urdf: str = Field(min_length=1, max_length=1_000_000)
+    meshes: dict[str, str] = Field(default_factory=dict, max_length=64)
+    base: Pose = Pose()
+    base_link: str | None = None  # None: the URDF's root link
+    tip_link: str | None = None  # None: the chain's only leaf
+    self_collision: bool = True
+    # Link pairs never checked against each other, beyond the adjacent ones (an SRDF's disabled pairs).
+    allowed_contacts: list[tuple[str, str]] = Field(default_factory=list, max_length=1000)
+    tool_point: tuple[float, float, float] = (0.0, 0.0, 0.0)  # in the tip link's frame: the traced point
+
+    @field_validator("tool_point")
+    @classmethod
+    def _finite_tool(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if not all(math.isfinite(x) for x in v):
+            raise ValueError("must be finite numbers")
+        return v
+
+    @property
+    def dof(self) -> int:
+        from oraclenet.serial_arm import parse_chain
+
+        return len(parse_chain(self).joints)
+
+
+Robot = Annotated[PointRobot | PlanarArmRobot | SerialArmRobot, Field(discriminator="kind")]
 
 
 class CollisionSettings(_Strict):
@@ -180,14 +217,46 @@ class CollisionSettings(_Strict):
 
 
 class OracleSettings(_Strict):
-    kind: Literal["grid"] = "grid"
+    """How the oracle's dataset is made.
+
+    `grid`: A* optimal paths (many-goal Dijkstra) on a grid of `nodes_per_axis` per axis. Each
+    Dijkstra search answers every target at once, so `targets_per_source` > 1 draws that many targets
+    per source node (and reverses half the paths, so starts are as varied as goals): the cost falls by
+    that factor with the paths still optimal. None: every pair drawn independently.
+
+    `ompl`: for c-spaces too large for a grid, `ompl_planner` between random valid configurations,
+    simplified (shortcut) within `ompl_time_s` per path.
+
+    `edge_resolution` trades the grid's build time for how finely its edges are checked.
+
+    `shards`: the dataset is made in that many independent parts (separate queue jobs, so more
+    workers make it faster); the result is the same however many run at once.
+    """
+
+    kind: Literal["grid", "ompl"] = "grid"
     nodes_per_axis: int = Field(default=100, ge=2, le=2000)
     connectivity: Literal["orthogonal", "full"] = "full"
+    # The c-space step at which grid edges are checked; None: the collision resolution. A coarser step
+    # makes large grids affordable; the planners still check every motion they output at the resolution.
+    edge_resolution: float | None = Field(default=None, gt=0)
     paths: int = Field(default=20_000, ge=10, le=2_000_000)
+    targets_per_source: int | None = Field(default=None, ge=1, le=100_000)
+    shards: int = Field(default=1, ge=1, le=64)
+    ompl_planner: Literal["rrtconnect", "rrtstar"] = "rrtconnect"
+    ompl_time_s: float = Field(default=1.0, gt=0, le=60)
     validation_fraction: float = Field(default=0.2, gt=0, lt=0.9)
     shorten: bool = True
     resample_step: float | None = Field(default=2.0, gt=0)
     seed: int = 0
+
+
+# Settings added after models were shipped: at their defaults they leave a spec's hashes as they were.
+_HASH_NEUTRAL_DEFAULTS = {
+    "oracle": {
+        "edge_resolution": None, "targets_per_source": None, "shards": 1,
+        "ompl_planner": "rrtconnect", "ompl_time_s": 1.0,
+    }
+}
 
 
 class NetworkSettings(_Strict):
@@ -252,6 +321,24 @@ class EnvironmentSpec(_Strict):
                 f"a planar arm with {self.robot.dof} links has a {self.robot.dof}-D c-space: "
                 f"bounds has {len(self.bounds)} axes"
             )
+        if isinstance(self.robot, SerialArmRobot):
+            from oraclenet.serial_arm import parse_chain
+
+            try:
+                chain = parse_chain(self.robot)
+            except ValueError as e:
+                raise ValueError(f"robot.urdf: {e}") from e
+            if len(self.bounds) != len(chain.joints):
+                raise ValueError(
+                    f"the URDF chain has {len(chain.joints)} actuated joints, so the c-space is "
+                    f"{len(chain.joints)}-D: bounds has {len(self.bounds)} axes"
+                )
+            for i, ((lo, hi), joint) in enumerate(zip(self.bounds, chain.joints)):
+                if joint.limits is not None and (lo < joint.limits[0] - 1e-9 or hi > joint.limits[1] + 1e-9):
+                    raise ValueError(
+                        f"bounds: axis {i} [{lo}, {hi}] exceeds joint {joint.name!r}'s limits "
+                        f"[{joint.limits[0]}, {joint.limits[1]}]"
+                    )
         return self
 
     @model_validator(mode="after")
@@ -278,6 +365,10 @@ class EnvironmentSpec(_Strict):
         payload = self.model_dump(mode="json", include=fields)
         if payload.get("continuous", 0) is None:
             del payload["continuous"]  # specs without the field hash as they did before it existed
+        for section, defaults in _HASH_NEUTRAL_DEFAULTS.items():
+            for key, default in defaults.items():
+                if section in payload and payload[section].get(key, default) == default:
+                    payload[section].pop(key, None)
         blob = json.dumps(payload, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
@@ -307,6 +398,25 @@ def _inline_mesh_files(raw: dict[str, Any], base: Path) -> None:
             obstacle.setdefault("file_type", path.suffix.lstrip(".").lower())
 
 
+def _inline_urdf_file(raw: dict[str, Any], base: Path) -> None:
+    robot = raw.get("robot")
+    if isinstance(robot, dict) and robot.get("kind") == "urdf" and robot.get("file") is not None:
+        path = (base / str(robot.pop("file"))).resolve()
+        try:
+            robot["urdf"] = text = path.read_text()
+        except (OSError, UnicodeDecodeError) as e:
+            raise SpecError(f"robot.file: URDF {path.name!r} cannot be read: {e}") from e
+        meshes = robot.setdefault("meshes", {})
+        for name in re.findall(r"<mesh[^>]*\sfilename\s*=\s*[\"']([^\"']+)[\"']", text):
+            if name in meshes:
+                continue
+            local = name.removeprefix("file://")
+            try:
+                meshes[name] = base64.b64encode((path.parent / local).read_bytes()).decode()
+            except OSError as e:
+                raise SpecError(f"robot.file: mesh {name!r} named by the URDF cannot be read: {e.strerror}") from e
+
+
 def format_validation_error(error: ValidationError) -> str:
     parts = []
     for item in error.errors():
@@ -322,7 +432,11 @@ def parse_spec(raw: Any, *, allow_files: bool = False, base: Path | None = None)
     raw = json.loads(json.dumps(raw))  # a private copy, so inlining never mutates the caller's data
     if allow_files:
         _inline_mesh_files(raw, base or Path.cwd())
+        _inline_urdf_file(raw, base or Path.cwd())
     else:
+        robot = raw.get("robot")
+        if isinstance(robot, dict) and robot.get("file") is not None:
+            raise SpecError("robot.file: file paths are not accepted here; send the URDF inline as robot.urdf")
         for i, obstacle in enumerate(raw.get("obstacles") or []):
             if isinstance(obstacle, dict) and obstacle.get("file") is not None:
                 raise SpecError(f"obstacles.{i}.file: file paths are not accepted here; send the mesh inline")

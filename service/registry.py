@@ -10,9 +10,10 @@ from dataclasses import dataclass
 
 from oraclenet import checkpoint
 from oraclenet.checkpoint import Checkpoint
+from oraclenet.dataset import cached_grid, grid_path
 from oraclenet.environment import Environment
 from oraclenet.errors import ArtifactError
-from oraclenet.grid import GridGraph, build_grid
+from oraclenet.grid import GridGraph
 from oraclenet.spec import EnvironmentSpec
 from service.catalog import Catalog
 
@@ -74,8 +75,8 @@ class PlannerRegistry:
         key = f"{self._key(spec)[0]}:{spec.oracle.nodes_per_axis}:{spec.oracle.connectivity}"
         with self._lock:
             if key not in self._grids:
-                env = Environment(spec)
-                self._grids[key] = build_grid(env.checker, spec.oracle.nodes_per_axis, spec.oracle.connectivity)
+                path = grid_path(self.catalog.settings.data_dir, spec.name)
+                self._grids[key] = cached_grid(spec, path, Environment(spec).checker)
             return self._grids[key]
 
     def environment(self, spec: EnvironmentSpec, need_grid: bool = False) -> Environment:

@@ -160,3 +160,62 @@ def test_a_corrupt_file_is_an_artifact_error(tmp_path: Path, tiny_dataset: Datas
     path.write_bytes(corrupt(path.read_bytes()))
     with pytest.raises(ArtifactError):
         load_dataset(path)
+
+
+def _sharded(**oracle: object) -> EnvironmentSpec:
+    raw = tiny_raw()
+    return parse_spec({**raw, "oracle": {**raw["oracle"], "paths": 120, **oracle}})
+
+
+def test_shards_made_apart_merge_into_the_dataset_made_at_once(tmp_path: Path) -> None:
+    spec = _sharded(shards=3, targets_per_source=10)
+    whole = generate_dataset(spec)
+    parts = [dataset_module.generate_shard(spec, i) for i in (2, 0, 1)]  # any order, as workers finish
+    assert [len(p.paths) for p in sorted(parts, key=lambda p: p.meta["shard"])] == [40, 40, 40]
+    merged = dataset_module.merge_shards(spec, parts)
+    assert len(merged.paths) == len(whole.paths) == 120 and merged.meta["paths"] == 120
+    for a, b in zip(merged.paths, whole.paths):
+        assert np.array_equal(a, b)
+    assert np.array_equal(merged.validation, whole.validation)
+    # Saved and loaded like any dataset; shards are checked against the spec.
+    save_dataset(merged, tmp_path / "d.npz")
+    assert len(load_dataset(tmp_path / "d.npz", spec).paths) == 120
+    with pytest.raises(ArtifactError, match="need shards 0..2"):
+        dataset_module.merge_shards(spec, parts[:2])
+    with pytest.raises(ArtifactError, match="another spec"):
+        dataset_module.merge_shards(_sharded(shards=3, targets_per_source=10, seed=5), parts)
+
+
+def test_many_targets_per_source_still_gives_optimal_varied_paths(tiny_checker: CollisionChecker) -> None:
+    spec = _sharded(targets_per_source=30, shorten=False, resample_step=None)
+    data = generate_dataset(spec)
+    starts = {tuple(p[0]) for p in data.raw_paths}
+    goals = {tuple(p[-1]) for p in data.raw_paths}
+    # 4 Dijkstra sources, but half the paths are reversed: starts are as varied as goals.
+    assert len(starts) > 20 and len(goals) > 20
+    for p in data.raw_paths:
+        assert tiny_checker.path_is_free(p)
+
+
+def test_the_grid_is_kept_on_disk_and_rebuilt_when_the_world_changes(tmp_path: Path) -> None:
+    spec = _sharded()
+    path = tmp_path / "grid.npz"
+    first = dataset_module.cached_grid(spec, path)
+    stamp = path.stat().st_mtime_ns
+    again = dataset_module.cached_grid(spec, path)
+    assert path.stat().st_mtime_ns == stamp  # read back, not rebuilt
+    assert np.array_equal(first.free, again.free) and (first.adjacency != again.adjacency).nnz == 0
+    raw = spec.model_dump(mode="json")
+    moved = parse_spec({**raw, "obstacles": raw["obstacles"][:1]})
+    other = dataset_module.cached_grid(moved, path)
+    assert other.free.sum() > first.free.sum()
+    path.write_bytes(b"not a grid")  # a damaged file is rebuilt, not trusted
+    assert np.array_equal(dataset_module.cached_grid(spec, path).free, first.free)
+
+
+def test_the_ompl_oracle_solves_random_queries(tiny_checker: CollisionChecker) -> None:
+    spec = _sharded(kind="ompl", paths=12, ompl_time_s=0.2, shards=2)
+    data = generate_dataset(spec)
+    assert len(data.paths) == 12 and data.meta["oracle"] == "ompl"
+    for raw, p in zip(data.raw_paths, data.paths):
+        assert tiny_checker.path_is_free(raw) and tiny_checker.path_is_free(p)

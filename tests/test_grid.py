@@ -93,3 +93,18 @@ def test_nearest_nodes_are_free_and_sorted(tiny_checker: CollisionChecker) -> No
     free_d = np.linalg.norm(graph.coordinates(np.flatnonzero(graph.free)) - q, axis=1)
     assert d[0] == pytest.approx(free_d.min())
     assert len(graph.nearest_nodes([20.0, 20.0], 3)) == 3  # a corner of the bounds
+
+
+def test_batched_edge_checks_equal_one_motion_at_a_time() -> None:
+    from oraclenet.builtins import builtin_spec
+    from oraclenet.grid import motions_are_free
+
+    checker = CollisionChecker.from_spec(builtin_spec("arm3"))
+    rng = np.random.default_rng(0)
+    a = checker.space.sample(rng, 400)
+    b = checker.space.wrap(a + rng.normal(scale=0.3, size=a.shape))
+    ok = checker.are_valid(a) & checker.are_valid(b)
+    a, b = a[ok], b[ok]
+    expected = np.array([checker.motion_is_free(x, y) for x, y in zip(a, b)])
+    assert 0 < expected.mean() < 1
+    assert np.array_equal(motions_are_free(checker, a, b), expected)

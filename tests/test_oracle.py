@@ -144,3 +144,16 @@ def test_sample_node_pairs_needs_two_free_nodes() -> None:
     graph = build_grid(checker, 4, "full")
     with pytest.raises(ValueError, match="fewer than two"):
         sample_node_pairs(graph, 1, np.random.default_rng(0))
+
+
+def test_source_targets_share_a_component_and_are_distinct(graph: GridGraph) -> None:
+    from scipy.sparse.csgraph import connected_components
+
+    from oraclenet.oracle import sample_source_targets
+
+    pairs = sample_source_targets(graph, 95, 10, np.random.default_rng(0))
+    _, labels = connected_components(graph.adjacency, directed=False)
+    assert len(pairs) == 95 and len(np.unique(pairs[:, 0])) == 10
+    assert np.all(labels[pairs[:, 0]] == labels[pairs[:, 1]]) and np.all(pairs[:, 0] != pairs[:, 1])
+    assert len({tuple(p) for p in pairs.tolist()}) == 95
+    assert graph.free[pairs].all()

@@ -83,45 +83,42 @@ def test_rewire_short_paths_are_copies(empty_checker: CollisionChecker) -> None:
         assert np.array_equal(out, path) and out is not path
 
 
-def test_resample_straight_line_gives_equal_steps_and_keeps_ends() -> None:
-    path = np.array([[0.0, 0.0], [1.3, 0.0], [1.5, 0.0], [7.2, 0.0], [10.0, 0.0]])
-    out = resample(path, 2.0, SPACE)
-    assert np.allclose(out[:, 0], [0, 2, 4, 6, 8, 10]) and np.allclose(out[:, 1], 0)
+def test_resample_cuts_each_segment_into_equal_pieces_and_keeps_the_vertices() -> None:
+    path = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
+    out = resample(path, 3.0, SPACE)
+    expected = [[0, 0], [2.5, 0], [5, 0], [7.5, 0], [10, 0], [10, 2.5], [10, 5], [10, 7.5], [10, 10]]
+    assert np.allclose(out, expected)
     assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
 
 
-def test_resample_places_points_every_step_of_arc_length() -> None:
-    path = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
-    out = resample(path, 3.0, SPACE)
-    expected = [[0, 0], [3, 0], [6, 0], [9, 0], [10, 2], [10, 5], [10, 8], [10, 10]]
-    assert np.allclose(out, expected)
-    steps = np.linalg.norm(np.diff(out, axis=0), axis=1)
-    assert np.all(steps[:-1] <= 3.0 + 1e-9)
-    assert np.allclose(steps[[0, 1, 2, 4, 5]], 3.0)
-    assert 0 < steps[-1] <= 3.0
+def test_resample_never_cuts_a_corner(tiny_checker: CollisionChecker) -> None:
+    # Round the wall's top (x 9..11, y ≤ 14) closely: points by arc length alone would cut across it.
+    path = np.array([[8.0, 2.0], [8.99, 14.01], [11.01, 14.01], [12.0, 2.0]])
+    assert tiny_checker.path_is_free(path)
+    for step in (0.7, 1.3, 2.9):
+        assert tiny_checker.path_is_free(resample(path, step, SPACE))
 
 
-def test_resample_random_paths_equal_arc_steps_except_last() -> None:
+def test_resample_random_paths_stay_on_the_path_in_short_steps() -> None:
     rng = np.random.default_rng(5)
     for _ in range(20):
         path = rng.uniform(0, 20, size=(int(rng.integers(2, 8)), 2))
         step = float(rng.uniform(0.3, 2.0))
         out = resample(path, step, SPACE)
-        assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
-        total = SPACE.path_length(path)
-        if total <= step:
-            assert len(out) == 2
-            continue
         steps = np.linalg.norm(np.diff(out, axis=0), axis=1)
-        assert np.all(steps <= step + 1e-9)  # chords never exceed the arc
-        assert len(out) == int(np.ceil(total / step - 1e-9)) + 1
-        assert steps[-1] > 0
+        assert np.all(steps <= step + 1e-9) and np.all(steps > 0)
+        assert SPACE.path_length(out) == pytest.approx(SPACE.path_length(path))  # on the path: no shortcut
+        for vertex in path:
+            assert np.min(np.linalg.norm(out - vertex, axis=1)) < 1e-9
+        seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+        assert len(out) == int(np.sum(np.ceil(seg / step - 1e-9))) + 1
 
 
 def test_resample_short_and_degenerate_paths() -> None:
     assert np.array_equal(resample(np.array([[1.0, 1.0]]), 1.0, SPACE), [[1.0, 1.0]])
     short = np.array([[1.0, 1.0], [1.5, 1.0], [1.5, 1.2]])
-    assert np.array_equal(resample(short, 5.0, SPACE), short[[0, -1]])
+    assert np.array_equal(resample(short, 5.0, SPACE), short)
+    assert np.array_equal(resample(np.array([[2.0, 2.0], [2.0, 2.0]]), 1.0, SPACE), [[2.0, 2.0], [2.0, 2.0]])
     exact = resample(np.array([[0.0, 0.0], [4.0, 0.0]]), 1.0, SPACE)  # length a multiple of the step
     assert np.allclose(exact[:, 0], [0, 1, 2, 3, 4])
     repeated = resample(np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 0.0], [4.0, 0.0]]), 1.0, SPACE)

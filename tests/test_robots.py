@@ -11,12 +11,15 @@ import numpy as np
 import pytest
 import yaml
 
+from oraclenet import checkpoint
+from oraclenet.builtins import builtin_names, builtin_spec
 from oraclenet.collision import CollisionChecker
 from oraclenet.environment import Environment
 from oraclenet.errors import SpecError
 from oraclenet.robots import PlanarArmModel, PointRobotModel, robot_model
 from oraclenet.scene import Scene
 from oraclenet.spec import EnvironmentSpec, PlanarArmRobot, load_spec, parse_spec
+from oraclenet.store import ModelStore
 from tests.support import random_free_points, tiny_raw
 
 TWO_PI = 2 * math.pi
@@ -178,16 +181,12 @@ def test_continuous_axes_must_span_two_pi_and_match_the_dof() -> None:
 
 
 def test_specs_without_continuous_hash_as_before() -> None:
-    raw = tiny_raw()
-    spec = parse_spec(raw)
-    # The hash of a point spec is that of its fields without `continuous`: stored models stay valid.
-    import hashlib
-    import json
-
-    payload = spec.model_dump(mode="json", include=set(type(spec).model_fields) - {"name", "description"})
-    assert payload.pop("continuous") is None
-    blob = json.dumps(payload, sort_keys=True, separators=(",", ":"))
-    assert spec.spec_hash() == hashlib.sha256(blob.encode()).hexdigest()[:16]
+    # Fields added since the point models shipped (`continuous`, the oracle's shards, targets per
+    # source, edge resolution, OMPL settings) leave those specs' hashes as they were: the models
+    # shipped in models/ still match their environments.
+    store = ModelStore(Path(__file__).parents[1] / "models")
+    for name in [n for n in builtin_names() if builtin_spec(n).robot.kind == "point"]:
+        checkpoint.load(store.active_path(name), builtin_spec(name))  # refuses a model of another world
     arm = load_spec(ARM3)
     flat = parse_spec(arm_raw(continuous=None, bounds=[[0, 6.0], [-3, 3], [-3, 3]]))
     assert arm.world_hash() != flat.world_hash()

@@ -17,10 +17,12 @@ from oraclenet.errors import SpecError
 from oraclenet.spec import load_spec, parse_spec
 from tests.support import TINY_RAW, tiny_raw
 
-# The paper's eight 2D maps (point robot). The 3-link arm (tests/data/arm3.yaml) joins them once it
-# ships with a trained model.
+# The paper's eight 2D maps (point robot), its planar 3-, 4- and 6-link arms, and a 7-DOF arm at a shelf.
 POINT_BUILTINS = [f"difficult{i}" for i in range(1, 5)] + [f"simple{i}" for i in range(1, 5)]
-EXPECTED_BUILTINS = POINT_BUILTINS
+ARM_BUILTINS = {
+    "arm3": ("planar_arm", 3), "arm4": ("planar_arm", 4), "arm6": ("planar_arm", 6), "panda_shelf": ("urdf", 7)
+}
+EXPECTED_BUILTINS = sorted(POINT_BUILTINS + list(ARM_BUILTINS))
 
 
 def test_builtins_all_load_with_distinct_stable_hashes() -> None:
@@ -29,13 +31,13 @@ def test_builtins_all_load_with_distinct_stable_hashes() -> None:
     for name in builtin_names():
         spec = builtin_spec(name)
         assert spec.name == name
-        assert spec.dof == (2 if name in POINT_BUILTINS else 3)
-        assert (spec.robot.kind == "point") == (name in POINT_BUILTINS)
+        kind, dof = ARM_BUILTINS.get(name, ("point", 2))
+        assert spec.dof == dof and spec.robot.kind == kind
         assert spec.obstacles, f"{name} has no obstacles"
         # Stable: loading again, or validating the same YAML by hand, gives the same hash.
         assert builtin_spec(name).spec_hash() == spec.spec_hash()
         raw = yaml.safe_load((ENV_DIR / f"{name}.yaml").read_text())
-        assert parse_spec(raw).spec_hash() == spec.spec_hash()
+        assert parse_spec(raw, allow_files=True, base=ENV_DIR).spec_hash() == spec.spec_hash()
         hashes[name] = spec.spec_hash()
     assert len(set(hashes.values())) == len(hashes)
     assert all(len(h) == 16 and int(h, 16) >= 0 for h in hashes.values())

@@ -11,8 +11,17 @@ from typing import Any
 from rq import get_current_job
 
 from oraclenet import checkpoint
-from oraclenet.dataset import Dataset, generate_dataset, load_dataset, save_dataset
-from oraclenet.spec import EnvironmentSpec
+from oraclenet.dataset import (
+    cached_grid,
+    generate_dataset,
+    generate_shard,
+    grid_path,
+    load_dataset,
+    merge_shards,
+    save_dataset,
+    shard_path,
+)
+from oraclenet.errors import ArtifactError
 from service.catalog import Catalog
 from service.settings import get_settings
 from workers.progress import as_progress_fn, report
@@ -51,32 +60,64 @@ def _set_threads() -> None:
         torch.set_num_threads(threads)
 
 
-def _make_dataset(
-    catalog: Catalog, spec: EnvironmentSpec, paths: int | None, start: float, end: float
-) -> Dataset:
-    dataset = generate_dataset(spec, progress=as_progress_fn(start, end), paths=paths)
-    save_dataset(dataset, catalog.dataset_path(spec.name))  # atomic: readers never see half a file
-    return dataset
+def grid(env: str) -> dict[str, Any]:
+    """Build `env`'s oracle grid once and keep it on disk, for every shard job of its dataset."""
+    started = time.perf_counter()
+    report("starting", 0.0, message=f"grid for {env}", force=True)
+    settings = get_settings()
+    spec = Catalog(settings).get(env)
+    path = grid_path(settings.data_dir, spec.name)
+    graph = cached_grid(spec, path, progress=as_progress_fn(0.0, 1.0))
+    report("done", 1.0, message=f"{int(graph.free.sum())} of {graph.size} nodes free", eta_s=0.0)
+    summary: dict[str, Any] = _json_safe({
+        "environment": spec.name, "path": str(path), "grid_nodes": graph.size,
+        "free_nodes": int(graph.free.sum()), "elapsed_s": time.perf_counter() - started,
+    })
+    return summary
 
 
-def dataset(env: str, paths: int | None = None) -> dict[str, Any]:
-    """Generate and save the oracle dataset of `env` (`paths` overrides the spec's number of paths)."""
+def dataset_shard(env: str, shard: int, paths: int | None = None) -> dict[str, Any]:
+    """Make shard `shard` of `env`'s dataset (`paths` overrides the spec's total) and save it."""
     _set_threads()
     started = time.perf_counter()
-    report("starting", 0.0, message=f"dataset for {env}", force=True)
-    catalog = Catalog(get_settings())
+    report("starting", 0.0, message=f"dataset shard {shard} of {env}", force=True)
+    settings = get_settings()
+    spec = Catalog(settings).get(env)
+    graph = None
+    if spec.oracle.kind == "grid":  # normally built by the pipeline's grid job; built here if not
+        graph = cached_grid(spec, grid_path(settings.data_dir, spec.name))
+    part = generate_shard(spec, shard, graph=graph, progress=as_progress_fn(0.0, 1.0), paths=paths)
+    path = shard_path(settings.data_dir, spec.name, shard, spec.oracle.shards)
+    save_dataset(part, path)  # atomic: the merge never sees half a shard
+    report("done", 1.0, message=f"{part.meta['paths']} oracle paths", eta_s=0.0)
+    summary: dict[str, Any] = _json_safe({
+        "environment": spec.name, "shard": shard, "shards": spec.oracle.shards, "paths": part.meta["paths"],
+        "path": str(path), "timings": part.meta["timings"], "elapsed_s": time.perf_counter() - started,
+    })
+    return summary
+
+
+def merge(env: str, paths: int | None = None) -> dict[str, Any]:
+    """Merge `env`'s shards into its dataset (the file training reads), then delete the shards."""
+    report("starting", 0.0, message=f"merging the dataset of {env}", force=True)
+    settings = get_settings()
+    catalog = Catalog(settings)
     spec = catalog.get(env)
-    data = _make_dataset(catalog, spec, paths, 0.0, 1.0)
-    summary = {
-        "environment": spec.name,
-        "paths": data.meta["paths"],
-        "path": str(catalog.dataset_path(spec.name)),
-        "timings": data.meta["timings"],
-        "elapsed_s": time.perf_counter() - started,
-        "meta": data.meta,
-    }
+    shards = spec.oracle.shards
+    files = [shard_path(settings.data_dir, spec.name, i, shards) for i in range(shards)]
+    data = merge_shards(spec, [load_dataset(f, spec) for f in files])
+    expected = paths or spec.oracle.paths
+    if data.meta["paths"] != expected:
+        raise ArtifactError(f"the shards of {env!r} hold {data.meta['paths']} paths, {expected} asked for")
+    save_dataset(data, catalog.dataset_path(spec.name))
+    for f in files:
+        f.unlink(missing_ok=True)
     report("done", 1.0, message=f"{data.meta['paths']} oracle paths", eta_s=0.0)
-    return _json_safe(summary)  # type: ignore[no-any-return]
+    summary: dict[str, Any] = _json_safe({
+        "environment": spec.name, "paths": data.meta["paths"], "shards": shards,
+        "path": str(catalog.dataset_path(spec.name)), "timings": data.meta["timings"], "meta": data.meta,
+    })
+    return summary
 
 
 def train(env: str) -> dict[str, Any]:
@@ -95,8 +136,9 @@ def train(env: str) -> dict[str, Any]:
     if path.exists():
         data = load_dataset(path, spec)
         train_start = 0.0
-    else:
-        data = _make_dataset(catalog, spec, None, 0.0, DATASET_SHARE)
+    else:  # a train job on its own makes the whole dataset in-process first
+        data = generate_dataset(spec, progress=as_progress_fn(0.0, DATASET_SHARE))
+        save_dataset(data, path)
         train_start = DATASET_SHARE
     outcome = train_model(spec, data, progress=as_progress_fn(train_start, 1.0))
     report("saving", 0.999, message="saving the checkpoint", force=True)
@@ -140,10 +182,10 @@ def benchmark(env: str, queries: int = 100) -> dict[str, Any]:
 
 
 def on_failure(job: Any, connection: Any, exc_type: Any, exc_value: Any, traceback: Any) -> None:
-    """rq's failure callback for a pipeline's dataset job: once it will not be retried, the train job
-    waiting on it is canceled with the cause, instead of waiting forever."""
+    """rq's failure callback for the grid, shard and merge jobs: once a job will not be retried, the
+    jobs waiting on it (and theirs) are canceled with the cause, instead of waiting forever."""
     if job.should_retry:
         return
     from workers.queue import end_dependents
 
-    end_dependents(connection, job, f"its dataset job failed ({exc_type.__name__}: {exc_value})")
+    end_dependents(connection, job, f"a job it waited for failed ({exc_type.__name__}: {exc_value})")

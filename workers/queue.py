@@ -19,14 +19,21 @@ from rq.job import Job, JobStatus, validate_job_id
 from rq.registry import BaseRegistry
 from rq.serializers import JSONSerializer
 
+from oraclenet.spec import OracleSettings
 from service.settings import Settings
 
 KINDS = ("dataset", "train", "benchmark", "pipeline")
+# What runs: a "dataset" is a grid job (grid oracles only), one job per shard and a merge job; a
+# "pipeline" is a dataset and then a train job.
 FUNCTIONS = {
-    "dataset": "workers.jobs.dataset",
+    "grid": "workers.jobs.grid",
+    "dataset_shard": "workers.jobs.dataset_shard",
+    "merge": "workers.jobs.merge",
     "train": "workers.jobs.train",
     "benchmark": "workers.jobs.benchmark",
 }
+# Jobs whose failure must end the jobs waiting on them (rq would leave those deferred forever).
+_FEEDERS = frozenset({"grid", "dataset_shard", "merge"})
 # The keyword parameters each job function takes (besides `env`).
 PARAMS: dict[str, frozenset[str]] = {
     "dataset": frozenset({"paths"}),
@@ -47,10 +54,22 @@ def get_queue(connection: redis.Redis, settings: Settings) -> Queue:
     return Queue(settings.queue_name, connection=connection, serializer=JSONSerializer)
 
 
-def enqueue(queue: Queue, settings: Settings, kind: str, env: str, params: dict[str, Any]) -> list[Job]:
-    """Enqueue a job of `kind` for environment `env`; "pipeline" is a dataset job and a train job that
-    depends on it. Returns the jobs in the order they will run. Raises ValueError for an unknown kind
-    or parameter."""
+def enqueue(
+    queue: Queue,
+    settings: Settings,
+    kind: str,
+    env: str,
+    params: dict[str, Any],
+    oracle: OracleSettings | None = None,
+) -> list[Job]:
+    """Enqueue a job of `kind` for environment `env`, whose spec has `oracle` settings. A "dataset" is
+    one job per shard of `oracle.shards`, which any number of workers run side by side (after one grid
+    job, for a sharded grid oracle), and a merge job that depends on all of them; a "pipeline" adds a
+    train job that depends on the merge. Returns the jobs in the order they will run. Raises ValueError
+    for an unknown kind or parameter."""
+    oracle = oracle or OracleSettings()
+    shards = oracle.shards
+    grid = oracle.kind == "grid" and shards > 1
     if kind not in KINDS:
         raise ValueError(f"unknown job kind {kind!r} (expected one of {', '.join(KINDS)})")
     given = {k: v for k, v in params.items() if v is not None}
@@ -58,12 +77,11 @@ def enqueue(queue: Queue, settings: Settings, kind: str, env: str, params: dict[
     if unknown:
         raise ValueError(f"a {kind} job takes no parameter(s) {', '.join(sorted(unknown))}")
 
-    def one(job_kind: str, kwargs: dict[str, Any], depends_on: Job | None = None) -> Job:
-        # A failed dataset job ends the train job waiting on it (see `end_dependents`).
-        on_failure = Callback("workers.jobs.on_failure") if job_kind == "dataset" and kind == "pipeline" else None
+    def one(job_kind: str, args: tuple[Any, ...], kwargs: dict[str, Any], depends_on: list[Any] | None = None) -> Job:
+        label = f"{job_kind} {env}" + (f" {args[1]}/{shards}" if job_kind == "dataset_shard" else "")
         return queue.enqueue_call(
             FUNCTIONS[job_kind],
-            args=(env,),
+            args=args,
             kwargs=kwargs,
             timeout=settings.job_timeout_s,
             result_ttl=settings.result_ttl_s,
@@ -72,16 +90,22 @@ def enqueue(queue: Queue, settings: Settings, kind: str, env: str, params: dict[
             retry=Retry(max=settings.job_retries, interval=settings.retry_interval_s)
             if settings.job_retries > 0
             else None,
-            depends_on=depends_on,
-            on_failure=on_failure,
+            depends_on=depends_on or None,
+            on_failure=Callback("workers.jobs.on_failure") if job_kind in _FEEDERS else None,
             meta={"kind": job_kind, "env": env, "stage": "queued", "progress": 0.0},
-            description=f"{job_kind} {env}",
+            description=label,
         )
 
-    if kind == "pipeline":
-        first = one("dataset", given)
-        return [first, one("train", {}, depends_on=first)]
-    return [one(kind, given)]
+    if kind in ("dataset", "pipeline"):
+        jobs: list[Job] = [one("grid", (env,), {})] if grid else []
+        first = list(jobs)
+        shard_jobs = [one("dataset_shard", (env, i), given, depends_on=first) for i in range(shards)]
+        jobs += shard_jobs
+        jobs.append(one("merge", (env,), given, depends_on=shard_jobs))
+        if kind == "pipeline":
+            jobs.append(one("train", (env,), {}, depends_on=[jobs[-1]]))
+        return jobs
+    return [one(kind, (env,), given)]
 
 
 def fetch(connection: redis.Redis, job_id: str) -> Job | None:
@@ -150,17 +174,24 @@ def cancel(connection: redis.Redis, job: Job) -> None:
 
 
 def end_dependents(connection: redis.Redis, job: Job, reason: str) -> None:
-    """Cancel the jobs still waiting on `job`, with `reason` as their error: rq runs a dependent only
-    after its dependency succeeds, so without this a pipeline's train job would wait forever."""
-    for dependent_id in job.dependent_ids:
+    """Cancel the jobs still waiting on `job`, and the jobs waiting on those, with `reason` as their
+    error: rq runs a dependent only after its dependencies succeed, so without this a pipeline's merge
+    and train jobs would wait forever."""
+    _end_waiting(connection, list(job.dependent_ids), f"{reason}: {job.id}")
+
+
+def _end_waiting(connection: redis.Redis, job_ids: list[str], reason: str) -> None:
+    for dependent_id in job_ids:
         dependent = fetch(connection, dependent_id)
         if dependent is None or dependent.get_status(refresh=True) != JobStatus.DEFERRED:
             continue
-        dependent.meta["error"] = f"{reason}: {job.id}"
+        below = list(dependent.dependent_ids)  # read before the cancel clears anything
+        dependent.meta["error"] = reason
         dependent.meta["stage"] = "canceled"
         dependent.save_meta()  # type: ignore[no-untyped-call]
         with contextlib.suppress(InvalidJobOperation):
             dependent.cancel()
+        _end_waiting(connection, below, reason)
 
 
 def _iso(moment: datetime | None) -> str | None:

@@ -475,8 +475,10 @@ def test_names_of_the_data_layout_are_ordinary_environment_names(client: TestCli
     assert {"datasets", "redis"} <= names and "environments" not in names
 
 
-def test_an_arm_environment_is_not_renderable(client: TestClient) -> None:
+def test_an_arm_environment_draws_its_workspace(client: TestClient) -> None:
     arm = yaml.safe_load((Path(__file__).parents[1] / "data" / "arm3.yaml").read_text())
+    arm["name"] = "myarm"
     assert client.post("/environments", json=arm).status_code == 201
-    r = client.get("/environments/arm3/render.png")
-    assert r.status_code == 422 and error(r)["code"] == "NOT_RENDERABLE"
+    r = client.get("/environments/myarm/render.png")
+    assert r.status_code == 200 and r.headers["content-type"] == "image/png"
+    assert r.content.startswith(b"\x89PNG")

@@ -12,6 +12,8 @@ import pytest
 import redis
 from rq.job import Job
 
+from oraclenet.errors import UnknownEnvironment
+from service.catalog import Catalog
 from service.settings import Settings
 from tests.redis_support import redis_url_for_tests, worker_process
 from tests.workers.helpers import Submit, tiny_raw, wait_for, write_env
@@ -79,23 +81,29 @@ def rq_queue(connection: redis.Redis, settings: Settings) -> Iterator[Any]:
 @pytest.fixture(scope="session")
 def submit(rq_queue: Any, settings: Settings, worker: Any) -> Submit:
     def run(kind: str, env: str, params: dict[str, Any] | None = None) -> list[Job]:
-        return wq.enqueue(rq_queue, settings, kind, env, params or {})
+        try:  # the API passes the spec's oracle settings; an unknown environment has none
+            oracle = Catalog(settings).get(env).oracle
+        except UnknownEnvironment:
+            oracle = None
+        return wq.enqueue(rq_queue, settings, kind, env, params or {}, oracle)
 
     return run
 
 
 @pytest.fixture(scope="session")
 def tiny_pipeline(settings: Settings, submit: Submit) -> dict[str, Any]:
-    """The tiny environment through a pipeline (dataset then train), with the train job's views as it
-    ran."""
-    write_env(settings, tiny_raw())
-    dataset_job, train_job = submit("pipeline", "tiny", {})
+    """The tiny environment, its dataset in two shards, through a pipeline (grid, shards, merge, then
+    train), with the train job's views as it ran."""
+    write_env(settings, tiny_raw(oracle={"shards": 2}))
+    grid_job, *shard_jobs, merge_job, train_job = submit("pipeline", "tiny", {})
     seen: list[dict[str, Any]] = []
-    wait_for(dataset_job)
+    wait_for(merge_job)
     train_view = wait_for(train_job, seen=seen)
     return {
-        "dataset": wq.job_view(dataset_job),
+        "grid": wq.job_view(grid_job),
+        "shards": [wq.job_view(j) for j in shard_jobs],
+        "dataset": wq.job_view(merge_job),
         "train": train_view,
         "seen": seen,
-        "jobs": (dataset_job, train_job),
+        "jobs": (grid_job, *shard_jobs, merge_job, train_job),
     }

@@ -18,14 +18,21 @@ from workers import queue as wq
 
 
 def test_pipeline_trains_a_model_that_plans(tiny_pipeline: dict[str, Any], settings: Settings) -> None:
+    grid_view, shard_views = tiny_pipeline["grid"], tiny_pipeline["shards"]
     dataset_view, train_view = tiny_pipeline["dataset"], tiny_pipeline["train"]
-    assert dataset_view["status"] == "finished", dataset_view
-    assert train_view["status"] == "finished", train_view
-    assert dataset_view["kind"] == "dataset" and train_view["kind"] == "train"
-    assert dataset_view["env"] == train_view["env"] == "tiny"
+    for view in (grid_view, *shard_views, dataset_view, train_view):
+        assert view["status"] == "finished", view
+        assert view["env"] == "tiny"
+    assert [grid_view["kind"], *(v["kind"] for v in shard_views), dataset_view["kind"], train_view["kind"]] == [
+        "grid", "dataset_shard", "dataset_shard", "merge", "train"
+    ]
+    # The shards wait for the grid only, so two workers run them side by side; the merge waits for both.
+    assert all(v["depends_on"] == [grid_view["id"]] for v in shard_views)
+    assert sorted(dataset_view["depends_on"]) == sorted(v["id"] for v in shard_views)
     assert train_view["depends_on"] == [dataset_view["id"]]
-    assert dataset_view["result"]["paths"] == 300
-    assert not train_view["result"]["dataset_generated"]  # the dataset job made it
+    assert [v["result"]["paths"] for v in shard_views] == [150, 150]
+    assert dataset_view["result"]["paths"] == 300 and dataset_view["result"]["shards"] == 2
+    assert not train_view["result"]["dataset_generated"]  # the dataset jobs made it
     version = train_view["result"]["version"]
     assert "history" not in train_view["result"]["metrics"]
     assert train_view["result"]["best_val_loss"] > 0
@@ -54,7 +61,7 @@ def test_progress_is_reported(tiny_pipeline: dict[str, Any]) -> None:
 
 
 def test_list_jobs_newest_first(tiny_pipeline: dict[str, Any], rq_queue: Any) -> None:
-    dataset_job, train_job = tiny_pipeline["jobs"]
+    dataset_job, train_job = tiny_pipeline["jobs"][0], tiny_pipeline["jobs"][-1]
     ids = [j.id for j in wq.list_jobs(rq_queue)]
     assert dataset_job.id in ids and train_job.id in ids
     assert ids.index(train_job.id) < ids.index(dataset_job.id)
@@ -128,7 +135,7 @@ def test_cancel_queued_deferred_and_running_jobs(
     write_env(settings, tiny_raw("waiting"))
     (running,) = submit("train", "slow", {})
     (queued,) = submit("train", "slow", {})  # behind `running` on the session's one worker
-    dataset_job, train_job = submit("pipeline", "waiting", {})
+    dataset_job, merge_job, train_job = submit("pipeline", "waiting", {})
 
     seen: list[dict[str, Any]] = []
     view = wait_for(running, {"started"}, timeout=60)
@@ -143,7 +150,8 @@ def test_cancel_queued_deferred_and_running_jobs(
     wq.cancel(connection, dataset_job)
     assert wq.job_view(queued)["status"] == "canceled"
     assert wq.job_view(dataset_job)["status"] == "canceled"
-    assert wq.job_view(train_job)["status"] == "canceled"  # its dependent goes with it
+    assert wq.job_view(merge_job)["status"] == "canceled"  # its dependents go with it
+    assert wq.job_view(train_job)["status"] == "canceled"
 
     t0 = time.monotonic()
     wq.cancel(connection, running)
@@ -153,10 +161,10 @@ def test_cancel_queued_deferred_and_running_jobs(
 
     # The worker survives and takes the next job; the canceled ones never ran.
     assert worker.poll() is None
-    (after,) = submit("dataset", "tiny", {"paths": 20})
+    *_, after = submit("dataset", "tiny", {"paths": 20})
     assert wait_for(after, timeout=60)["status"] == "finished"
     assert worker.poll() is None
-    for job in (queued, dataset_job, train_job):
+    for job in (queued, dataset_job, merge_job, train_job):
         view = wq.job_view(job)
         assert view["status"] == "canceled" and view["started_at"] is None, view
     assert not Catalog(settings).dataset_path("waiting").exists()
@@ -168,8 +176,8 @@ def test_a_failed_pipeline_dataset_ends_its_train_job_with_the_cause(submit: Sub
     walled = tiny_raw("walled")
     walled["obstacles"] = [{"type": "box", "size": [40, 40, 2], "pose": {"xyz": [10, 10, 0]}}]
     write_env(settings, walled)
-    dataset_job, train_job = submit("pipeline", "walled", {})
+    dataset_job, merge_job, train_job = submit("pipeline", "walled", {})
     assert wait_for(dataset_job)["status"] == "failed"
     train = wait_for(train_job, timeout=20)  # the Location a client polls: it must end, not wait forever
-    assert train["status"] == "canceled"
+    assert train["status"] == "canceled" and wq.job_view(merge_job)["status"] == "canceled"
     assert dataset_job.id in train["error"] and "fewer than two free nodes" in train["error"]

@@ -1,0 +1,29 @@
+name: arm3
+description: "Arm 3: a 3-link planar arm (links 1.0, 0.8, 0.6) among four obstacles within its reach, as the paper's 3-link manipulator; the base joint is continuous."
+robot:
+  kind: planar_arm
+  base: [0, 0]
+  link_shape: box
+  links:
+    - {length: 1.0, width: 0.1}
+    - {length: 0.8, width: 0.1}
+    - {length: 0.6, width: 0.1}
+# Joint angles in radians: the base joint turns all the way round (0..2π), the others −π..π.
+bounds: [[0, 6.283185307179586], [-3.141592653589793, 3.141592653589793], [-3.141592653589793, 3.141592653589793]]
+continuous: [true, false, false]
+obstacles:
+  - {type: box, size: [0.5, 0.5, 2], pose: {xyz: [1.5, 1.0, 0]}}
+  - {type: cylinder, radius: 0.35, pose: {xyz: [-1.4, 0.9, 0]}}
+  - {type: box, size: [0.5, 0.3, 2], pose: {xyz: [0.3, -1.7, 0], rpy: [0, 0, 0.4]}}
+  - {type: cylinder, radius: 0.25, pose: {xyz: [-1.2, -1.4, 0]}}
+collision:
+  resolution: 0.05
+oracle:
+  nodes_per_axis: 50          # the paper's resolution for the 3-link arm
+  connectivity: full
+  paths: 20000
+  targets_per_source: 100
+  shards: 2
+  resample_step: 0.1
+planner:
+  max_steps: 200

@@ -1,0 +1,31 @@
+name: arm4
+description: "Arm 4: a 4-link planar arm (links 0.8, 0.7, 0.6, 0.5) among five obstacles within its reach, as the paper's 4-link manipulator; the base joint is continuous."
+robot:
+  kind: planar_arm
+  base: [0, 0]
+  link_shape: box
+  links:
+    - {length: 0.8, width: 0.1}
+    - {length: 0.7, width: 0.1}
+    - {length: 0.6, width: 0.1}
+    - {length: 0.5, width: 0.1}
+bounds: [[0, 6.283185307179586], [-3.141592653589793, 3.141592653589793], [-3.141592653589793, 3.141592653589793], [-3.141592653589793, 3.141592653589793]]
+continuous: [true, false, false, false]
+obstacles:
+  - {type: box, size: [0.5, 0.5, 2], pose: {xyz: [1.6, 1.1, 0]}}
+  - {type: cylinder, radius: 0.35, pose: {xyz: [-1.5, 1.0, 0]}}
+  - {type: box, size: [0.6, 0.3, 2], pose: {xyz: [0.3, -1.8, 0], rpy: [0, 0, 0.4]}}
+  - {type: cylinder, radius: 0.25, pose: {xyz: [-1.3, -1.5, 0]}}
+  - {type: box, size: [0.3, 0.8, 2], pose: {xyz: [2.2, -0.6, 0]}}
+collision:
+  resolution: 0.05
+oracle:
+  nodes_per_axis: 40          # the paper's resolution for the 4-link arm
+  connectivity: orthogonal    # 8 neighbours a node: 80 (full) would be 200 M edges
+  edge_resolution: 0.08       # one check between neighbours (0.157 apart): the grid in about a minute
+  paths: 20000
+  targets_per_source: 200
+  shards: 2
+  resample_step: 0.1
+planner:
+  max_steps: 200

@@ -1,0 +1,33 @@
+name: arm6
+description: "Arm 6: a 6-link planar arm (links 0.6 down to 0.3) among five obstacles within its reach, as the paper's 6-link manipulator; the base joint is continuous."
+robot:
+  kind: planar_arm
+  base: [0, 0]
+  link_shape: box
+  links:
+    - {length: 0.6, width: 0.08}
+    - {length: 0.5, width: 0.08}
+    - {length: 0.45, width: 0.08}
+    - {length: 0.4, width: 0.08}
+    - {length: 0.35, width: 0.08}
+    - {length: 0.3, width: 0.08}
+bounds: [[0, 6.283185307179586], [-3.141592653589793, 3.141592653589793], [-3.141592653589793, 3.141592653589793], [-3.141592653589793, 3.141592653589793], [-3.141592653589793, 3.141592653589793], [-3.141592653589793, 3.141592653589793]]
+continuous: [true, false, false, false, false, false]
+obstacles:
+  - {type: box, size: [0.5, 0.5, 2], pose: {xyz: [1.6, 1.1, 0]}}
+  - {type: cylinder, radius: 0.35, pose: {xyz: [-1.5, 1.0, 0]}}
+  - {type: box, size: [0.6, 0.3, 2], pose: {xyz: [0.3, -1.8, 0], rpy: [0, 0, 0.4]}}
+  - {type: cylinder, radius: 0.25, pose: {xyz: [-1.3, -1.5, 0]}}
+  - {type: box, size: [0.3, 0.8, 2], pose: {xyz: [2.2, -0.6, 0]}}
+collision:
+  resolution: 0.05
+oracle:
+  nodes_per_axis: 10          # the paper's resolution for the 6-link arm
+  connectivity: orthogonal    # 12 neighbours a node (full: 728)
+  edge_resolution: 0.32       # one check between neighbours (0.63 apart): 12 would take 7 minutes
+  paths: 20000
+  targets_per_source: 200
+  shards: 2
+  resample_step: 0.15
+planner:
+  max_steps: 200

@@ -1,0 +1,83 @@
+"""The arms through the HTTP API with their shipped models: joint-space plans, bad queries, drawings."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+import pytest
+from fastapi.testclient import TestClient
+
+from oraclenet.builtins import builtin_spec
+from oraclenet.collision import CollisionChecker
+from service.app import create_app
+from tests.service.support import ROOT, IsolatedSettings
+from tests.support import random_free_points
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+ARMS = ["arm3", "arm4", "arm6", "panda_shelf"]
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    root = tmp_path_factory.mktemp("arms")
+    # The shipped models, read only: nothing here enqueues a job.
+    settings = IsolatedSettings(data_dir=root / "data", models_dir=ROOT / "models", plan_threads=1)
+    with TestClient(create_app(settings)) as c:
+        yield c
+
+
+def _query(name: str, seed: int = 0) -> tuple[list[float], list[float]]:
+    s, g = random_free_points(CollisionChecker.from_spec(builtin_spec(name)), 2, np.random.default_rng(seed))
+    return s.tolist(), g.tolist()
+
+
+def _plan(client: TestClient, env: str, start: Any, goal: Any, **kw: Any) -> Any:
+    return client.post("/plan", json={"environment": env, "start": start, "goal": goal}, **kw)
+
+
+def _error(r: Any) -> dict[str, Any]:
+    detail: dict[str, Any] = r.json()["error"]
+    return detail
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_an_arm_plans_in_joint_space(client: TestClient, name: str) -> None:
+    summary = next(e for e in client.get("/environments").json()["environments"] if e["name"] == name)
+    assert summary["trained"] and summary["dof"] == builtin_spec(name).dof
+    start, goal = _query(name)
+    r = _plan(client, name, start, goal)
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["success"] and len(body["path"][0]) == len(start)
+    assert body["path"][0] == pytest.approx(start) and body["path"][-1] == pytest.approx(goal)
+    assert CollisionChecker.from_spec(builtin_spec(name)).path_is_free(np.array(body["path"]))
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_bad_joint_queries_are_refused_with_their_code(client: TestClient, name: str) -> None:
+    spec = builtin_spec(name)
+    start, goal = _query(name, 1)
+    r = _plan(client, name, start[:-1], goal)
+    assert r.status_code == 422 and _error(r)["code"] == "START_STATE_INVALID"
+    assert f"this c-space has {spec.dof}" in _error(r)["message"]
+    beyond = list(goal)
+    beyond[1] = spec.bounds[1][1] + 0.1  # past the second joint's upper limit
+    r = _plan(client, name, start, beyond)
+    assert r.status_code == 422 and _error(r)["code"] == "GOAL_STATE_INVALID"
+    assert "axis 1" in _error(r)["message"] and "limits" in _error(r)["message"]
+    checker = CollisionChecker.from_spec(spec)
+    rng = np.random.default_rng(2)
+    blocked = next(q for q in checker.space.sample(rng, 500) if not checker.is_valid(q))
+    r = _plan(client, name, blocked.tolist(), goal)
+    assert r.status_code == 422 and _error(r)["code"] == "START_STATE_IN_COLLISION"
+
+
+@pytest.mark.parametrize("name", ["arm3", "panda_shelf"])
+def test_an_arm_plan_draws_as_png(client: TestClient, name: str) -> None:
+    start, goal = _query(name, 3)
+    r = _plan(client, name, start, goal, headers={"Accept": "image/png"})
+    assert r.status_code == 200 and r.headers["content-type"] == "image/png" and r.content.startswith(PNG_MAGIC)
+    r = client.get(f"/environments/{name}/render.png")
+    assert r.status_code == 200 and r.content.startswith(PNG_MAGIC)

@@ -1,0 +1,297 @@
+"""The URDF serial arm: chain parsing, forward kinematics against yourdfpy, scene and self-collision, spec
+errors, mesh collision geometry, and the 3D drawing, on the shipped 7-DOF panda_shelf environment."""
+
+from __future__ import annotations
+
+import base64
+import copy
+import io
+import math
+import shutil
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import trimesh
+import yaml
+import yourdfpy
+
+from oraclenet.errors import SpecError
+from oraclenet.render_arm3d import png_serial_arm
+from oraclenet.scene import Scene
+from oraclenet.serial_arm import SerialArmModel, parse_chain
+from oraclenet.spec import EnvironmentSpec, SerialArmRobot, load_spec, parse_spec
+
+ENVS = Path(__file__).resolve().parents[1] / "oraclenet" / "envs"
+SHELF = ENVS / "panda_shelf.yaml"
+URDF_TEXT = (ENVS / "panda7.urdf").read_text()
+
+# Franka's "ready" pose; its tool point is at (0.307, 0, 0.487) on the real arm.
+HOME = np.array([0.0, -math.pi / 4, 0.0, -3 * math.pi / 4, 0.0, math.pi / 2, math.pi / 4])
+# The tool point lies inside the lower shelf board (z 0.44 .. 0.46), the rest of the arm clear of the shelf.
+IN_BOARD = np.array([-1.27, -0.46, 0.61, -2.31, 1.27, 1.78, 1.64])
+LOWER_BOARD = 5  # its index in the spec's obstacles
+# The elbow folded back and down: the hand and flange hit the base and the shoulder; nothing else touches.
+FOLDED = np.array([-2.31, -0.93, 2.02, -2.98, -2.14, 3.45, 1.8])
+# The wrist bent so the hand touches the forearm (panda_link5), and nothing else touches.
+HAND_ON_FOREARM = np.array([2.18, -0.11, 0.28, -2.1, 1.46, 0.08, -0.74])
+
+LIMITS = [
+    (-2.8973, 2.8973), (-1.7628, 1.7628), (-2.8973, 2.8973), (-3.0718, -0.0698),
+    (-2.8973, 2.8973), (-0.0175, 3.7525), (-2.8973, 2.8973),
+]
+
+
+@pytest.fixture(scope="module")
+def shelf() -> EnvironmentSpec:
+    return load_spec(SHELF)
+
+
+@pytest.fixture(scope="module")
+def scene(shelf: EnvironmentSpec) -> Scene:
+    return Scene(shelf)
+
+
+@pytest.fixture(scope="module")
+def model(shelf: EnvironmentSpec) -> SerialArmModel:
+    assert isinstance(shelf.robot, SerialArmRobot)
+    return SerialArmModel(shelf.robot)
+
+
+def shelf_raw(**robot: Any) -> dict[str, Any]:
+    """The shipped spec as inline data (URDF text included), with robot fields replaced."""
+    raw: dict[str, Any] = load_spec(SHELF).model_dump(mode="json")
+    raw["robot"].update(copy.deepcopy(robot))
+    return raw
+
+
+def arm(spec_raw: dict[str, Any]) -> SerialArmModel:
+    spec = parse_spec(spec_raw)
+    assert isinstance(spec.robot, SerialArmRobot)
+    return SerialArmModel(spec.robot)
+
+
+def random_configurations(n: int, seed: int = 0) -> np.ndarray:
+    lo, hi = np.array(LIMITS).T
+    return np.random.default_rng(seed).uniform(lo, hi, size=(n, 7))
+
+
+# -- the shipped environment ----------------------------------------------------------------------------
+
+
+def test_panda_shelf_is_a_seven_dof_arm_within_its_joint_limits(shelf: EnvironmentSpec) -> None:
+    assert shelf.name == "panda_shelf" and shelf.dof == 7
+    assert isinstance(shelf.robot, SerialArmRobot) and shelf.robot.dof == 7
+    assert shelf.collision.resolution == 0.05
+    chain = parse_chain(shelf.robot)
+    assert [j.name for j in chain.joints] == [f"panda_joint{i}" for i in range(1, 8)]
+    assert [j.limits for j in chain.joints] == LIMITS
+    for (lo, hi), joint in zip(shelf.bounds, chain.joints):
+        assert joint.limits is not None and joint.limits[0] <= lo < hi <= joint.limits[1]
+    assert chain.links[-1].members == ("panda_link7", "panda_link8", "panda_hand")  # fixed joints folded
+
+
+def test_home_pose_puts_the_tool_where_the_real_arm_has_it(model: SerialArmModel) -> None:
+    assert model.end_effector(HOME)[0] == pytest.approx([0.3069, 0.0, 0.4869], abs=1e-3)
+    # All joints at 0: the arm stands straight up, the hand pointing down beside the wrist.
+    assert model.end_effector(np.zeros(7))[0] == pytest.approx([0.088, 0.0, 0.8226], abs=1e-4)
+
+
+def test_batched_forward_kinematics_equals_yourdfpy_for_every_link(model: SerialArmModel) -> None:
+    reference = yourdfpy.URDF.load(io.StringIO(URDF_TEXT), build_scene_graph=True, load_meshes=False)
+    qs = random_configurations(20, seed=1)
+    frames = model.link_transforms(qs)
+    tools = model.end_effector(qs)
+    assert frames.shape == (20, 8, 4, 4)
+    for q, batch, tool in zip(qs, frames, tools):
+        reference.update_cfg(q)
+        for i, link in enumerate(model.chain.links):
+            np.testing.assert_allclose(batch[i], reference.get_transform(link.name), atol=1e-12)
+        hand = reference.get_transform("panda_hand") @ np.array([0.0, 0.0, 0.1034, 1.0])
+        np.testing.assert_allclose(tool, hand[:3], atol=1e-12)
+        np.testing.assert_allclose(model.link_transforms(q)[0], batch, atol=1e-12)  # one at a time
+
+
+def test_single_and_batched_collision_checks_agree(model: SerialArmModel, scene: Scene) -> None:
+    qs = np.vstack([random_configurations(300, seed=2), HOME, IN_BOARD, FOLDED, HAND_ON_FOREARM])
+    one_by_one = np.array([model.collides(scene, q) for q in qs])
+    np.testing.assert_array_equal(model.collides_many(scene, qs), one_by_one)
+    assert 0.2 < one_by_one.mean() < 0.8  # both kinds are exercised
+
+
+def test_the_base_pose_places_the_arm(model: SerialArmModel) -> None:
+    moved = arm(shelf_raw(base={"xyz": [1.0, -2.0, 0.5], "rpy": [0.0, 0.0, math.pi / 2]}))
+    x, y, z = model.end_effector(HOME)[0]
+    assert moved.end_effector(HOME)[0] == pytest.approx([1.0 - y, -2.0 + x, 0.5 + z])
+
+
+# -- collision ------------------------------------------------------------------------------------------
+
+
+def test_home_and_zero_are_free_and_the_hand_in_a_board_collides(
+    shelf: EnvironmentSpec, model: SerialArmModel, scene: Scene
+) -> None:
+    assert not model.collides(scene, HOME)
+    assert not model.collides(scene, np.zeros(7))
+    tool = model.end_effector(IN_BOARD)[0]
+    board = shelf.obstacles[LOWER_BOARD]
+    assert np.all(np.abs(tool - board.pose.xyz) <= np.array(board.size) / 2)  # type: ignore[union-attr]
+    assert model.collides(scene, IN_BOARD)
+    raw = shelf.model_dump(mode="json")
+    del raw["obstacles"][LOWER_BOARD]
+    assert not model.collides(Scene(parse_spec(raw)), IN_BOARD)  # it was the board
+
+
+def test_the_shelf_scene_is_partly_free_and_its_compartments_are_reachable(
+    model: SerialArmModel, scene: Scene
+) -> None:
+    qs = random_configurations(2000, seed=3)
+    free = ~model.collides_many(scene, qs)
+    assert 0.4 < free.mean() < 0.8
+    tool = model.end_effector(qs[free])
+    inside = (tool[:, 0] > 0.35) & (tool[:, 0] < 0.7) & (np.abs(tool[:, 1]) < 0.5)
+    for lo, hi in [(0.16, 0.44), (0.46, 0.74), (0.76, 1.04)]:
+        assert np.any(inside & (tool[:, 2] > lo) & (tool[:, 2] < hi)), f"no free pose reaches z {lo}..{hi}"
+
+
+def test_self_collision_is_detected_only_when_asked_for(shelf: EnvironmentSpec) -> None:
+    raw = shelf.model_dump(mode="json")
+    raw["obstacles"] = []
+    empty = Scene(parse_spec(raw))
+    checked = arm(raw)
+    assert checked.collides(empty, FOLDED)
+    assert {frozenset(p) for p in checked.self_collides(FOLDED)} >= {frozenset(("panda_link0", "panda_hand"))}
+    assert not checked.collides(empty, HOME) and not checked.collides(empty, np.zeros(7))
+    raw["robot"]["self_collision"] = False
+    unchecked = arm(raw)
+    assert not unchecked.collides(empty, FOLDED)
+    assert unchecked.self_collides(FOLDED) == []
+
+
+def test_allowed_contacts_are_not_checked(shelf: EnvironmentSpec, model: SerialArmModel, scene: Scene) -> None:
+    assert model.collides(scene, HAND_ON_FOREARM)
+    assert model.self_collides(HAND_ON_FOREARM) == [("panda_link5", "panda_hand")]
+    assert isinstance(shelf.robot, SerialArmRobot)
+    allowed = [*map(list, shelf.robot.allowed_contacts), ["panda_hand", "panda_link5"]]
+    relaxed = arm(shelf_raw(allowed_contacts=allowed))
+    assert not relaxed.collides(scene, HAND_ON_FOREARM)
+    assert relaxed.collides(scene, FOLDED)  # other pairs still count
+    # The shipped pairs are skipped too: no checked pair joins them.
+    shipped = {frozenset(pair) for pair in shelf.robot.allowed_contacts}
+    names = [shape.link for link in model.chain.links for shape in link.shapes]
+    assert not any(frozenset((names[a], names[b])) in shipped for a, b in model.self_pairs)
+
+
+# -- spec errors ----------------------------------------------------------------------------------------
+
+FLOATING = URDF_TEXT.replace('name="panda_joint4" type="revolute"', 'name="panda_joint4" type="floating"')
+MESHED = URDF_TEXT.replace('<sphere radius="0.04"/>', '<mesh filename="meshes/wrist.stl"/>')
+TWO_TIPS = URDF_TEXT.replace(
+    "</robot>",
+    '<link name="camera"/><joint name="camera_mount" type="revolute"><parent link="panda_link0"/>'
+    '<child link="camera"/><axis xyz="0 0 1"/><limit lower="-1" upper="1"/></joint></robot>',
+)
+
+
+@pytest.mark.parametrize(
+    ("robot", "bounds", "message"),
+    [
+        ({"urdf": "<robot name='x'><link name='a'>"}, None, "not valid XML"),
+        ({"urdf": "this is not a URDF"}, None, "not valid XML"),
+        ({"tip_link": "panda_gripper"}, None, "tip_link 'panda_gripper' is not a link"),
+        ({"base_link": "panda_link5", "tip_link": "panda_link2"}, None, "no chain of joints from base_link"),
+        ({"base_link": "panda_link7"}, None, "from 'panda_link7' to 'panda_hand' has no actuated joint"),
+        ({"urdf": FLOATING}, None, "'floating'"),
+        ({"urdf": MESHED}, None, "mesh 'meshes/wrist.stl' is not given in robot.meshes"),
+        ({"urdf": TWO_TIPS, "tip_link": None}, None, "branches below 'panda_link0' (leaves: camera, panda_hand)"),
+        ({"allowed_contacts": [["panda_link1", "panda_elbow"]]}, None, "'panda_elbow' is not a link"),
+        ({}, [*LIMITS[:3], (-3.2, -0.0698), *LIMITS[4:]], "exceeds joint 'panda_joint4'"),
+        ({}, LIMITS[:6], "7 actuated joints"),
+    ],
+)
+def test_a_bad_urdf_robot_is_a_spec_error_naming_the_problem(
+    robot: dict[str, Any], bounds: list[tuple[float, float]] | None, message: str
+) -> None:
+    raw = shelf_raw(**robot)
+    if bounds is not None:
+        raw["bounds"] = bounds
+    with pytest.raises(SpecError, match="robot.urdf|bounds") as caught:
+        parse_spec(raw)
+    assert message in str(caught.value)
+
+
+def test_load_spec_reads_the_urdf_beside_the_spec_and_reports_its_problems(tmp_path: Path) -> None:
+    shutil.copy(ENVS / "panda7.urdf", tmp_path / "arm.urdf")
+    raw = yaml.safe_load(SHELF.read_text())
+    raw["robot"]["file"] = "arm.urdf"
+    (tmp_path / "ok.yaml").write_text(yaml.safe_dump(raw))
+    assert load_spec(tmp_path / "ok.yaml").dof == 7
+
+    raw["robot"]["tip_link"] = "panda_link9"
+    (tmp_path / "tip.yaml").write_text(yaml.safe_dump(raw))
+    with pytest.raises(SpecError, match="tip_link 'panda_link9' is not a link"):
+        load_spec(tmp_path / "tip.yaml")
+
+    (tmp_path / "arm.urdf").write_text(MESHED)
+    raw["robot"]["tip_link"] = "panda_hand"
+    (tmp_path / "mesh.yaml").write_text(yaml.safe_dump(raw))
+    with pytest.raises(SpecError, match="meshes/wrist.stl"):
+        load_spec(tmp_path / "mesh.yaml")
+
+
+def test_inline_specs_refuse_urdf_files() -> None:
+    raw = shelf_raw()
+    raw["robot"]["file"] = "panda7.urdf"
+    with pytest.raises(SpecError, match="robot.file"):
+        parse_spec(raw)
+
+
+# -- mesh collision geometry ----------------------------------------------------------------------------
+
+ONE_LINK = """<robot name="stick">
+  <link name="base"/>
+  <joint name="turn" type="revolute">
+    <parent link="base"/><child link="stick"/><axis xyz="0 0 1"/>
+    <limit lower="-3.14" upper="3.14"/>
+  </joint>
+  <link name="stick">
+    <collision>
+      <geometry><mesh filename="package://stick/stick.stl" scale="0.5 1 1"/></geometry>
+    </collision>
+  </link>
+</robot>"""
+
+
+def test_a_mesh_collision_element_given_through_meshes_collides() -> None:
+    # x 0 .. 1 in the file, off its frame's origin; the URDF's scale halves it to 0 .. 0.5.
+    stl = trimesh.creation.box(extents=[1.0, 0.05, 0.05]).apply_translation([0.5, 0.0, 0.0]).export(file_type="stl")
+    meshes = {"package://stick/stick.stl": base64.b64encode(stl).decode()}
+    raw: dict[str, Any] = {
+        "name": "stick",
+        "robot": {"kind": "urdf", "urdf": ONE_LINK, "meshes": meshes},
+        "bounds": [[-3.14, 3.14]],
+        "obstacles": [{"type": "box", "size": [0.1, 0.1, 0.1], "pose": {"xyz": [0.4, 0.0, 0.0]}}],
+    }
+    spec = parse_spec(raw)
+    assert isinstance(spec.robot, SerialArmRobot) and spec.dof == 1
+    model = SerialArmModel(spec.robot)
+    (shape,) = model.chain.links[1].shapes
+    assert shape.mesh.extents == pytest.approx([0.5, 0.05, 0.05])
+    scene = Scene(spec)
+    assert model.collides(scene, np.array([0.0]))  # the stick, x 0 .. 0.5, reaches the box at x 0.35
+    assert not model.collides(scene, np.array([math.pi / 2]))
+    assert not model.collides(scene, np.array([0.5]))  # its far end at (0.44, 0.24): clear of the box
+    qs = np.linspace(-3.14, 3.14, 41)[:, None]
+    np.testing.assert_array_equal(model.collides_many(scene, qs), [model.collides(scene, q) for q in qs])
+    with pytest.raises(SpecError, match="'package://stick/stick.stl'"):
+        parse_spec({**raw, "robot": {**raw["robot"], "meshes": {"package://stick/stick.stl": "bm90IGFuIHN0bA=="}}})
+
+
+# -- drawing --------------------------------------------------------------------------------------------
+
+
+def test_png_serial_arm_draws_a_short_path(shelf: EnvironmentSpec) -> None:
+    png = png_serial_arm(shelf, np.array([HOME, IN_BOARD * 0.5 + HOME * 0.5]), poses=3, size=(400, 300))
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    assert png_serial_arm(shelf, None).startswith(b"\x89PNG\r\n\x1a\n")
