@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import itertools
 import json
 import zipfile
@@ -39,6 +40,7 @@ class GridGraph:
     free: NDArray[np.bool_]
     adjacency: sp.csr_matrix
     continuous: NDArray[np.bool_] | None = None  # axes that wrap around (None: none do)
+    connectivity: str = "full"  # "orthogonal": edges along one axis only
 
     @property
     def wraps(self) -> bool:
@@ -57,6 +59,11 @@ class GridGraph:
     @property
     def size(self) -> int:
         return int(np.prod(self.shape))
+
+    @functools.cached_property
+    def node_coordinates(self) -> NDArray[np.float64]:
+        """(size, dof): every node's configuration, computed once (A* reads it for its heuristic)."""
+        return self.coordinates(np.arange(self.size))
 
     def coordinates(self, nodes: ArrayLike) -> NDArray[np.float64]:
         idx = np.stack(np.unravel_index(np.asarray(nodes), self.shape), axis=-1)
@@ -100,7 +107,9 @@ def build_grid(
     shape = (nodes_per_axis,) * space.dof
     spacing = space.extent / nodes_per_axis
     continuous = space.continuous.copy() if space.wraps else None
-    graph = GridGraph(space.lo.copy(), spacing, shape, np.zeros(0, bool), sp.csr_matrix((0, 0)), continuous)
+    graph = GridGraph(
+        space.lo.copy(), spacing, shape, np.zeros(0, bool), sp.csr_matrix((0, 0)), continuous, connectivity
+    )
     size = graph.size
     free = checker.are_valid(graph.coordinates(np.arange(size)))
     graph.free = free
@@ -216,7 +225,7 @@ def save_grid(graph: GridGraph, path: str | Path, key: str) -> None:
             indptr=adjacency.indptr,
             indices=adjacency.indices,
             data=adjacency.data,
-            meta=np.array(json.dumps({"format": GRID_FORMAT, "key": key})),
+            meta=np.array(json.dumps({"format": GRID_FORMAT, "key": key, "connectivity": graph.connectivity})),
         )
 
 
@@ -238,6 +247,7 @@ def load_grid(path: str | Path, key: str) -> GridGraph | None:
                 free=z["free"].astype(bool),
                 adjacency=sp.csr_matrix((z["data"], z["indices"], z["indptr"]), shape=(size, size)),
                 continuous=continuous if continuous.size else None,
+                connectivity=str(meta.get("connectivity", "full")),
             )
     except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, zlib.error):
         return None

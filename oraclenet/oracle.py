@@ -8,6 +8,7 @@ edge weights it returns paths exactly as short, far faster.
 from __future__ import annotations
 
 import heapq
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -109,21 +110,18 @@ def shortest_paths(
 
 
 def astar(graph: GridGraph, source: int, target: int) -> IntArray | None:
-    """A* with the straight-line heuristic (admissible and consistent: edges weigh their length)."""
+    """A* with the straight-line heuristic (admissible and consistent: edges weigh their length), or on
+    an orthogonal grid the L1 distance (as admissible there, since every edge moves along one axis, and
+    far tighter in many dimensions).
+
+    The heuristic of every node is computed at once in numpy (tens of ms on a million nodes), so the
+    search loop is plain Python over lists: a few µs an expansion."""
     indptr, indices, weights = graph.adjacency.indptr, graph.adjacency.indices, graph.adjacency.data
-    goal = graph.coordinates(target)
-    spacing, lo, shape = graph.spacing, graph.lo, graph.shape
-    wraps = graph.wraps
-
-    def h(node: int) -> float:
-        idx = np.array(np.unravel_index(node, shape))
-        if wraps:  # the shortest way round: still admissible across the seam
-            return float(np.linalg.norm(graph.difference(goal, lo + (idx + 0.5) * spacing)))
-        return float(np.linalg.norm(lo + (idx + 0.5) * spacing - goal))
-
+    offsets = graph.difference(graph.node_coordinates, graph.node_coordinates[target])
+    h = np.abs(offsets).sum(axis=1) if graph.connectivity == "orthogonal" else np.linalg.norm(offsets, axis=1)
     g = {source: 0.0}
     parent = {source: source}
-    heap = [(h(source), 0.0, source)]
+    heap = [(float(h[source]), 0.0, source)]
     closed: set[int] = set()
     while heap:
         _, cost, node = heapq.heappop(heap)
@@ -136,13 +134,13 @@ def astar(graph: GridGraph, source: int, target: int) -> IntArray | None:
         if node in closed:
             continue
         closed.add(node)
-        for j in range(indptr[node], indptr[node + 1]):
-            nxt = int(indices[j])
-            new = cost + float(weights[j])
-            if new < g.get(nxt, np.inf):
+        lo, hi = int(indptr[node]), int(indptr[node + 1])
+        for nxt, w, hn in zip(indices[lo:hi].tolist(), weights[lo:hi].tolist(), h[indices[lo:hi]].tolist()):
+            new = cost + w
+            if new < g.get(nxt, math.inf):
                 g[nxt] = new
                 parent[nxt] = node
-                heapq.heappush(heap, (new + h(nxt), new, nxt))
+                heapq.heappush(heap, (new + hn, new, nxt))
     return None
 
 
