@@ -66,8 +66,8 @@ def targets_missed(r: dict[str, Any]) -> list[str]:
     if on and on["p99"] > 3 * on["median"]:
         misses.append(f"p99 = {on['p99'] / on['median']:.1f} × median")
     speedup = r.get("astar_speedup")
-    if r.get("dof") == 4 and arm and speedup is not None and speedup["median"] < 20:
-        misses.append(f"only {speedup['median']:.1f} × faster than A*")
+    if r.get("dof") == 4 and arm and speedup is not None and speedup.get("of_means", 0.0) < 20:
+        misses.append(f"only {speedup.get('of_means', 0.0):.1f} × faster than A* (mean times)")
     return misses
 
 
@@ -157,15 +157,22 @@ def run_benchmark(
         return {"mean": float(np.mean(rs)), "std": float(np.std(rs)), "n": len(rs)}
 
     def speedup() -> dict[str, float] | None:
-        """A*'s time over OracleNet's on the same queries (both successful)."""
-        rs = [
-            b.timings["total_s"] / a.timings["total_s"]
+        """How much faster OracleNet is than A* on the same queries (both successful): the ratio of their
+        mean times (the paper's comparison), and the median of per-query ratios (near 1 where both
+        find the straight line at once)."""
+        both = [
+            (a.timings["total_s"], b.timings["total_s"])
             for a, b in zip(on, records["astar"])
             if a is not None and b is not None and a.success and b.success and a.timings["total_s"] > 0
         ]
-        if not rs:
+        if not both:
             return None
-        return {"median": float(np.median(rs)), "mean": float(np.mean(rs)), "n": len(rs)}
+        t_on, t_astar = np.array(both).T
+        return {
+            "of_means": float(t_astar.mean() / t_on.mean()),
+            "median": float(np.median(t_astar / t_on)),
+            "n": len(both),
+        }
 
     row: dict[str, Any] = {
         "environment": env.spec.name,
@@ -245,25 +252,26 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
     """This project's figures beside the paper's, row by row, with each target checked."""
     lines = [
         "| Environment | A* (s) | RRT* (s) | OracleNet (s) | OracleNet median / p99 (s) | OracleNet / A* | OracleNet / RRT* "
-        "| success | neural (no fallback) | no repair | fallback | targets missed |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| A* ÷ OracleNet time: of means (median per query) | success | neural (no fallback) | no repair | fallback "
+        "| targets missed |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         t, lr = r["time_s"], r["length_ratio"]
         on = t["oraclenet"] or {}
         misses = targets_missed(r)
+        speed = r.get("astar_speedup") or {}
+        faster = f"{speed['of_means']:.1f} × ({speed['median']:.1f} ×)" if "of_means" in speed else "–"
         lines.append(
             f"| {r['environment']} | {_fmt(t['astar'])} | {_fmt(t['rrtstar'])} | {_fmt(t['oraclenet'], digits=4)} "
             f"| {on.get('median', 0):.4f} / {on.get('p99', 0):.4f} | {_fmt(lr['astar'])} | {_fmt(lr['rrtstar'])} "
-            f"| {r['success_rate']:.1%} | {r['neural_success_rate']:.1%} | {r['no_repair_success_rate']:.1%} "
+            f"| {faster} | {r['success_rate']:.1%} | {r['neural_success_rate']:.1%} | {r['no_repair_success_rate']:.1%} "
             f"| {r['fallback_rate']:.1%} | {', '.join(misses) or 'none'} |"
         )
         paper = PAPER.get(r["environment"])
         if paper:
-            lines.append(
-                f"| *paper* | *{paper['astar']}* | *{paper['rrtstar']}* | *{paper['oraclenet']}* | | "
-                f"*{paper['r_astar']}* | *{paper['r_rrtstar']}* | | | | | |"
-            )
+            cells = [f"*{paper[k]}*" if paper[k] else "–" for k in ("astar", "rrtstar", "oraclenet", "r_astar", "r_rrtstar")]
+            lines.append(f"| *paper* | {cells[0]} | {cells[1]} | {cells[2]} | | {cells[3]} | {cells[4]} | | | | | | |")
     return "\n".join(lines) + "\n"
 
 

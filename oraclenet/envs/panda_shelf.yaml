@@ -48,3 +48,6 @@ oracle:
   resample_step: 0.1
 planner:
   max_steps: 200
+  # The shelf's narrow compartments: RRT-Connect, when it has to take over, sometimes needs more than
+  # the default 1 s (with 1 s, 2 of 1,000 benchmark queries went unsolved).
+  fallback_time_s: 5.0
