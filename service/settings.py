@@ -26,7 +26,7 @@ class Settings(BaseSettings):
     max_units: int = 512
     max_epochs: int = 500
     max_train_minutes: float = 30.0
-    max_grid_nodes: int = 2_000_000
+    max_grid_nodes: int = 3_000_000  # the 4-link arm's 40⁴ grid is 2.56 M
     max_benchmark_queries: int = 2_000
 
     # Jobs (set where they are enqueued).

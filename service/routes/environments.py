@@ -20,7 +20,9 @@ def check_limits(spec: EnvironmentSpec, settings: Settings) -> None:
     """Caps from the settings, so one spec cannot ask for more than the machine should give."""
     limits: list[tuple[str, float, float]] = [
         ("oracle.paths", spec.oracle.paths, settings.max_paths),
-        ("oracle.nodes_per_axis", spec.oracle.nodes_per_axis**spec.dof, settings.max_grid_nodes),
+        # An OMPL oracle has no grid: its nodes_per_axis is unused.
+        ("oracle.nodes_per_axis", spec.oracle.nodes_per_axis**spec.dof if spec.oracle.kind == "grid" else 0,
+         settings.max_grid_nodes),
         ("network.layers", spec.network.layers, settings.max_layers),
         ("network.units", spec.network.units, settings.max_units),
         ("training.epochs", spec.training.epochs, settings.max_epochs),

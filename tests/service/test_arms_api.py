@@ -81,3 +81,22 @@ def test_an_arm_plan_draws_as_png(client: TestClient, name: str) -> None:
     assert r.status_code == 200 and r.headers["content-type"] == "image/png" and r.content.startswith(PNG_MAGIC)
     r = client.get(f"/environments/{name}/render.png")
     assert r.status_code == 200 and r.content.startswith(PNG_MAGIC)
+
+
+def test_an_operator_submits_a_urdf_arm_inline(make_settings: Any) -> None:
+    raw = builtin_spec("panda_shelf").model_dump(mode="json")  # the URDF travels inline, as robot.urdf
+    raw["name"] = "my-arm"
+    with TestClient(create_app(make_settings())) as c:
+        r = c.post("/environments", json=raw)
+        assert r.status_code == 201, r.text  # an OMPL oracle is not held to the grid-size cap
+        assert c.get("/environments/my-arm").json()["spec"]["robot"]["kind"] == "urdf"
+        start, goal = _query("panda_shelf", 5)
+        r = c.post("/plan", json={"environment": "my-arm", "start": start, "goal": goal, "planner": "rrtconnect"})
+        assert r.status_code == 200 and r.json()["success"], r.text
+        r = c.post("/plan", json={"environment": "my-arm", "start": start, "goal": goal})
+        assert r.status_code == 409 and _error(r)["code"] == "MODEL_NOT_TRAINED"
+        bad = {**raw, "name": "bad-arm", "robot": {**raw["robot"], "tip_link": "no_such_link"}}
+        r = c.post("/environments", json=bad)
+        assert r.status_code == 422 and "no_such_link" in _error(r)["message"]
+        r = c.post("/environments", json={**raw, "name": "file-arm", "robot": {"kind": "urdf", "file": "/etc/passwd"}})
+        assert r.status_code == 422 and "file" in _error(r)["message"]  # nothing is read from disk
