@@ -3,7 +3,9 @@
 
     python benchmarks/oracle_timing.py [ENV ...]
 
-Writes benchmarks/oracle.json and benchmarks/oracle.md. Target: 20,000 oracle paths in under 30 s.
+Writes benchmarks/oracle.json and benchmarks/oracle.md, replacing the rows of the environments it
+measured and keeping the others. Target (2D, issue 2): 20,000 oracle paths in under 30 s. The arms
+have no oracle-time target; their grids are far larger (50³ to 40⁴ nodes).
 """
 
 from __future__ import annotations
@@ -30,6 +32,10 @@ def main() -> None:
                      "mean_raw_waypoints": dataset.meta["mean_raw_waypoints"]})
         print(rows[-1], flush=True)
     out = Path(__file__).parent
+    measured = {r["environment"] for r in rows}
+    if (out / "oracle.json").exists():
+        kept = [r for r in json.loads((out / "oracle.json").read_text())["rows"] if r["environment"] not in measured]
+        rows = kept + rows
     (out / "oracle.json").write_text(json.dumps({"machine": machine(), "rows": rows}, indent=2) + "\n")
     lines = [
         f"# Oracle dataset generation ({machine()}, one environment at a time, single process)\n",
@@ -40,7 +46,8 @@ def main() -> None:
     ]
     for r in rows:
         oracle = r["grid_s"] + r["oracle_s"]
-        verdict = "met" if r["total_s"] < 30 else "**missed**"
+        point = builtin_spec(r["environment"]).robot.kind == "point"
+        verdict = ("met" if r["total_s"] < 30 else "**missed**") if point else "– (an arm)"
         lines.append(
             f"| {r['environment']} | {r['paths']} | {r['grid_s']:.1f} | {r['oracle_s']:.1f} | {oracle:.1f} "
             f"| {r['postprocess_s']:.1f} | {r['total_s']:.1f} | {r['mean_raw_waypoints']:.0f} | {verdict} |"
