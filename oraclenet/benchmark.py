@@ -5,7 +5,6 @@ time against path length)."""
 
 from __future__ import annotations
 
-import io
 import os
 import platform
 import time
@@ -278,10 +277,12 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
 def _png(fig: Any) -> bytes:
     import matplotlib.pyplot as plt
 
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", bbox_inches="tight")
-    plt.close(fig)
-    return buf.getvalue()
+    from oraclenet.render import figure_png
+
+    try:
+        return figure_png(fig)
+    finally:
+        plt.close(fig)
 
 
 def time_vs_dimension(rows: list[dict[str, Any]]) -> bytes:

@@ -177,7 +177,7 @@ def load_environment(env_arg: str, models_dir: str, need_model: bool = True) -> 
 
 def cmd_plan(args: argparse.Namespace) -> int:
     from oraclenet.planning import PlanOptions
-    from oraclenet.render import environment_png
+    from oraclenet.render import spec_png
 
     env = load_environment(args.env, args.models_dir, need_model=args.planner == "oraclenet")
     options = PlanOptions(
@@ -186,8 +186,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     )
     result = env.planner(args.planner).plan(args.start, args.goal, options)
     if args.png:
-        png = environment_png(
-            env.checker.scene, env.checker.space, f"{env.spec.name}: {result.planner}, length {result.length:.2f}",
+        png = spec_png(
+            env.spec, env.checker.scene, env.checker.space,
+            f"{env.spec.name}: {result.planner}, length {result.length:.2f}",
             [(result.planner, result.path)], (args.start, args.goal),
         )
         Path(args.png).write_bytes(png)

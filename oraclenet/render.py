@@ -12,6 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.patches import Polygon as PolygonPatch
 from numpy.typing import ArrayLike
@@ -28,6 +29,13 @@ STYLES = {
     "rrtconnect": {"color": "tab:purple", "lw": 1.2, "ls": "-."},
     "raw": {"color": "tab:gray", "lw": 0.8, "alpha": 0.8},
 }
+
+
+def figure_png(fig: Figure) -> bytes:
+    """The figure as PNG bytes, cropped to what is drawn (the caller closes it)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight")
+    return buf.getvalue()
 
 
 def draw_environment(ax: Axes, scene: Scene, space: ConfigurationSpace) -> None:
@@ -74,9 +82,7 @@ def environment_png(
         if paths or query is not None:
             ax.legend(fontsize=7, loc="upper right")
         ax.set_title(title, fontsize=9)
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", bbox_inches="tight")
-        return buf.getvalue()
+        return figure_png(fig)
     finally:
         plt.close(fig)
 
@@ -120,9 +126,7 @@ def planar_arm_png(
             ax.legend(fontsize=7, loc="upper right")
         ax.plot(bx, by, "ks", ms=5)
         ax.set_title(title, fontsize=9)
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", bbox_inches="tight")
-        return buf.getvalue()
+        return figure_png(fig)
     finally:
         plt.close(fig)
 

@@ -18,10 +18,14 @@ ARMS = ["arm3", "arm4", "arm6", "panda_shelf"]
 MODELS = Path(__file__).parents[1] / "models"
 
 
+def _load(name: str) -> Environment:
+    spec = builtin_spec(name)
+    return Environment(spec, checkpoint.load(ModelStore(MODELS).active_path(spec.name), spec))
+
+
 @pytest.fixture(scope="module", params=ARMS)
 def arm(request: pytest.FixtureRequest) -> Environment:
-    spec = builtin_spec(request.param)
-    return Environment(spec, checkpoint.load(ModelStore(MODELS).active_path(spec.name), spec))
+    return _load(request.param)
 
 
 def test_every_arm_ships_a_model_for_its_world(arm: Environment) -> None:
@@ -45,10 +49,11 @@ def test_plans_are_valid_joint_paths_from_start_to_goal(arm: Environment) -> Non
         assert result.length >= float(space.distance(s, g)) - 1e-9  # never shorter than the straight line
 
 
-def test_a_query_across_the_base_joint_seam_goes_the_short_way(arm: Environment) -> None:
+@pytest.mark.parametrize("name", ["arm3", "arm4", "arm6"])  # the arms with a continuous base joint
+def test_a_query_across_the_base_joint_seam_goes_the_short_way(name: str) -> None:
+    arm = _load(name)
     space = arm.checker.space
-    if not space.wraps:
-        pytest.skip("no continuous joint")
+    assert space.wraps
     rng = np.random.default_rng(3)
     for _ in range(200):  # a free pair near either side of the seam, straight-line free the short way
         s = random_free_points(arm.checker, 1, rng)[0]
@@ -57,6 +62,6 @@ def test_a_query_across_the_base_joint_seam_goes_the_short_way(arm: Environment)
         if arm.checker.is_valid(s) and arm.checker.segment_is_free(s, g):
             break
     else:
-        pytest.skip("no free pair across the seam found")
+        raise AssertionError("no free pair across the seam in 200 tries")
     result = arm.planner("oraclenet").plan(s, g)
     assert result.success and result.length == pytest.approx(0.2, abs=1e-6)

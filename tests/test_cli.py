@@ -162,3 +162,17 @@ def test_train_then_plan_as_shipped(tmp_path: Path) -> None:
     rc, out, err = run(*dirs, "plan", str(spec_path), "--start", "2,2", "--goal", "5,8", "--json")
     assert rc == 0, err
     assert json.loads(out)["success"] is True
+
+
+def test_plan_an_arm_with_its_shipped_model(tmp_path: Path) -> None:
+    models = str(Path(__file__).parents[1] / "models")
+    png = tmp_path / "arm.png"
+    rc, out, _ = run("--models-dir", models, "plan", "arm3", "--start", "0.3,0.2,-0.4", "--goal", "3.6,-0.5,0.9",
+                     "--json", "--png", str(png))
+    assert rc == 0
+    result = json.loads(out)
+    assert result["success"] and len(result["path"][0]) == 3
+    assert result["path"][-1] == pytest.approx([3.6, -0.5, 0.9])
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rc, _, err = run("--models-dir", models, "plan", "arm3", "--start", "0.3,0.2", "--goal", "3.6,-0.5,0.9")
+    assert rc != 0 and "this c-space has 3" in err
