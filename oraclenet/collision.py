@@ -29,6 +29,8 @@ class CollisionChecker:
         self.robot = robot
         self.resolution = resolution
         self.checks = 0
+        # Nothing to hit: no obstacle, and a robot that cannot hit itself. Bounds alone decide validity.
+        self.nothing_to_hit = scene.is_empty and not robot.self_collides_possible
 
     @classmethod
     def from_spec(cls, spec: EnvironmentSpec) -> CollisionChecker:
@@ -40,7 +42,7 @@ class CollisionChecker:
         # NaN fails both comparisons, and the bounds are finite: this also refuses non-finite values.
         if q.shape != (self.space.dof,) or not ((q >= self.space.lo).all() and (q <= self.space.hi).all()):
             return False
-        if self.scene.is_empty:
+        if self.nothing_to_hit:
             return True
         self.checks += 1
         return not self.robot.collides(self.scene, q)
@@ -48,7 +50,7 @@ class CollisionChecker:
     def are_valid(self, qs: ArrayLike) -> NDArray[np.bool_]:
         qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.space.dof)
         ok: NDArray[np.bool_] = np.all(np.isfinite(qs), axis=1) & self.space.contains(qs)
-        if self.scene.is_empty:
+        if self.nothing_to_hit:
             return ok
         candidates = np.flatnonzero(ok)
         self.checks += int(candidates.size)
@@ -76,7 +78,7 @@ class CollisionChecker:
         """`segment_is_free` for ends already known valid: the check rewiring a valid path needs."""
         a = np.asarray(a, dtype=np.float64)
         b = np.asarray(b, dtype=np.float64)
-        if self.scene.is_empty:
+        if self.nothing_to_hit:
             return True  # the bounds are convex: both ends inside means the whole segment is
         self.checks += 1
         swept = self.robot.sweep_collides(self.scene, a, b)
@@ -95,11 +97,6 @@ class CollisionChecker:
             if not self.is_valid(q):
                 return False
         return bool(np.all(self.are_valid(inner[~picked])))
-
-    def segments_are_free(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.bool_]:
-        a = np.asarray(a, dtype=np.float64).reshape(-1, self.space.dof)
-        b = np.asarray(b, dtype=np.float64).reshape(-1, self.space.dof)
-        return np.array([self.segment_is_free(x, y) for x, y in zip(a, b)], dtype=bool)
 
     def path_is_free(self, path: ArrayLike) -> bool:
         p = np.asarray(path, dtype=np.float64)

@@ -108,31 +108,43 @@ def generate_shard(
     timings: dict[str, float] = {}
     grid_meta: dict[str, Any] = {}
 
-    t0 = time.perf_counter()
-    if settings.kind == "grid":
-        if graph is None:
-            graph = make_grid(spec, checker, progress)
-            timings["grid_s"] = time.perf_counter() - t0
-            t0 = time.perf_counter()
-        raw = _grid_paths(graph, n, settings.targets_per_source, rng, progress)
+    if settings.kind == "grid" and graph is None:
+        t0 = time.perf_counter()
+        graph = make_grid(spec, checker, progress)
+        timings["grid_s"] = time.perf_counter() - t0
+    # A grid whose edges were checked more coarsely than the collision resolution may hold paths that
+    # clip an obstacle between its checks: those are checked again, dropped, and drawn anew.
+    coarse = graph is not None and graph.edge_resolution is not None and graph.edge_resolution > checker.resolution
+    raw: list[Array] = []
+    processed: list[Array] = []
+    dropped = 0
+    timings["oracle_s"] = timings["postprocess_s"] = 0.0
+    while len(processed) < n:
+        t0 = time.perf_counter()
+        need = n - len(processed)
+        if graph is not None:
+            batch = _grid_paths(graph, need, settings.targets_per_source, rng, progress)
+        else:
+            batch = _ompl_paths(spec, checker, need, rng, progress)
+        timings["oracle_s"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        done = _postprocess(spec, checker, batch, progress)
+        if coarse:
+            keep = [checker.path_is_free(p) for p in done]
+            dropped += keep.count(False)
+            batch, done = [p for p, k in zip(batch, keep) if k], [p for p, k in zip(done, keep) if k]
+            if not done and dropped > 10 * n:
+                raise ValueError(
+                    f"nearly every grid path of {spec.name!r} clips an obstacle: use a finer edge_resolution"
+                )
+        raw += batch
+        processed += done
+        timings["postprocess_s"] += time.perf_counter() - t0
+    if graph is not None:
         grid_meta = {
-            "free_nodes": int(graph.free.sum()), "grid_nodes": graph.size, "edges": int(graph.adjacency.nnz // 2)
+            "free_nodes": int(graph.free.sum()), "grid_nodes": graph.size, "edges": int(graph.adjacency.nnz // 2),
+            "dropped_paths": dropped,
         }
-    else:
-        raw = _ompl_paths(spec, checker, n, rng, progress)
-    timings["oracle_s"] = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    processed = raw
-    if settings.shorten:
-        processed = []
-        for i, p in enumerate(raw):
-            processed.append(rewire(p, checker.motion_is_free, bisect=True))
-            if i % 200 == 199:
-                progress(Progress("shorten", (i + 1) / n, "shortening oracle paths"))
-    if settings.resample_step is not None:
-        processed = [resample(p, settings.resample_step, checker.space) for p in processed]
-    timings["postprocess_s"] = time.perf_counter() - t0
 
     validation = np.zeros(n, dtype=bool)
     validation[rng.permutation(n)[: int(round(n * settings.validation_fraction))]] = True
@@ -155,6 +167,23 @@ def generate_shard(
     }
     progress(Progress("oracle", 1.0, f"{n} paths in {sum(timings.values()):.1f} s"))
     return Dataset(paths=processed, raw_paths=raw, validation=validation, meta=meta)
+
+
+def _postprocess(
+    spec: EnvironmentSpec, checker: CollisionChecker, raw: list[Array], progress: ProgressFn
+) -> list[Array]:
+    """Shorten (rewire) and resample the oracle's paths, as the spec asks."""
+    settings = spec.oracle
+    processed = raw
+    if settings.shorten:
+        processed = []
+        for i, p in enumerate(raw):
+            processed.append(rewire(p, checker.motion_is_free, bisect=True))
+            if i % 200 == 199:
+                progress(Progress("shorten", (i + 1) / len(raw), "shortening oracle paths"))
+    if settings.resample_step is not None:
+        processed = [resample(p, settings.resample_step, checker.space) for p in processed]
+    return processed
 
 
 def _grid_paths(
@@ -233,7 +262,9 @@ def merge_shards(spec: EnvironmentSpec, parts: list[Dataset]) -> Dataset:
         "paths": n,
         "mean_raw_waypoints": float(np.mean([len(x) for p in parts for x in p.raw_paths])),
         "mean_waypoints": float(np.mean([len(x) for p in parts for x in p.paths])),
-        "mean_raw_length": float(np.mean([p.meta["mean_raw_length"] for p in parts])),
+        "mean_raw_length": float(
+            np.average([p.meta["mean_raw_length"] for p in parts], weights=[len(p.paths) for p in parts])
+        ),
         "timings": timings,  # summed over shards: the work done, not the wall time when they ran in parallel
         "shard_timings": [p.meta["timings"] for p in parts],
     }

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import itertools
 import json
 import zipfile
@@ -41,6 +40,7 @@ class GridGraph:
     adjacency: sp.csr_matrix
     continuous: NDArray[np.bool_] | None = None  # axes that wrap around (None: none do)
     connectivity: str = "full"  # "orthogonal": edges along one axis only
+    edge_resolution: float | None = None  # the step its edges were checked at (None: the checker's)
 
     @property
     def wraps(self) -> bool:
@@ -60,10 +60,14 @@ class GridGraph:
     def size(self) -> int:
         return int(np.prod(self.shape))
 
-    @functools.cached_property
+    _node_coordinates: NDArray[np.float64] | None = None
+
+    @property
     def node_coordinates(self) -> NDArray[np.float64]:
         """(size, dof): every node's configuration, computed once (A* reads it for its heuristic)."""
-        return self.coordinates(np.arange(self.size))
+        if self._node_coordinates is None:
+            self._node_coordinates = self.coordinates(np.arange(self.size))
+        return self._node_coordinates
 
     def coordinates(self, nodes: ArrayLike) -> NDArray[np.float64]:
         idx = np.stack(np.unravel_index(np.asarray(nodes), self.shape), axis=-1)
@@ -108,10 +112,11 @@ def build_grid(
     spacing = space.extent / nodes_per_axis
     continuous = space.continuous.copy() if space.wraps else None
     graph = GridGraph(
-        space.lo.copy(), spacing, shape, np.zeros(0, bool), sp.csr_matrix((0, 0)), continuous, connectivity
+        space.lo.copy(), spacing, shape, np.zeros(0, bool), sp.csr_matrix((0, 0)), continuous, connectivity,
+        edge_resolution,
     )
     size = graph.size
-    free = checker.are_valid(graph.coordinates(np.arange(size)))
+    free = checker.are_valid(graph.node_coordinates)  # kept on the graph: A* reads it too
     graph.free = free
     free_grid = free.reshape(shape)
     rows, cols, weights = [], [], []
@@ -158,7 +163,7 @@ def motions_are_free(
     points `CollisionChecker.motion_is_free` checks, so a grid edge is free exactly when it says so)."""
     space = checker.space
     free: NDArray[np.bool_] = np.ones(len(a), dtype=bool)
-    if len(a) == 0 or checker.scene.is_empty:
+    if len(a) == 0 or checker.nothing_to_hit:
         return free
     if checker.robot.sweep_collides(checker.scene, a[0], b[0]) is not None:  # exact sweeps: one by one
         return np.array([checker.motion_is_free(x, y) for x, y in zip(a, b)], dtype=bool)
@@ -225,7 +230,10 @@ def save_grid(graph: GridGraph, path: str | Path, key: str) -> None:
             indptr=adjacency.indptr,
             indices=adjacency.indices,
             data=adjacency.data,
-            meta=np.array(json.dumps({"format": GRID_FORMAT, "key": key, "connectivity": graph.connectivity})),
+            meta=np.array(json.dumps({
+                "format": GRID_FORMAT, "key": key, "connectivity": graph.connectivity,
+                "edge_resolution": graph.edge_resolution,
+            })),
         )
 
 
@@ -248,6 +256,7 @@ def load_grid(path: str | Path, key: str) -> GridGraph | None:
                 adjacency=sp.csr_matrix((z["data"], z["indices"], z["indptr"]), shape=(size, size)),
                 continuous=continuous if continuous.size else None,
                 connectivity=str(meta.get("connectivity", "full")),
+                edge_resolution=meta.get("edge_resolution"),
             )
     except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, zlib.error):
         return None

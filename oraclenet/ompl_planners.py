@@ -34,6 +34,8 @@ from ompl import base as ob  # type: ignore[import-untyped,import-not-found,unus
 from ompl import geometric as og  # type: ignore[import-untyped,import-not-found,unused-ignore]
 from ompl import util as ou  # type: ignore[import-untyped,import-not-found,unused-ignore]
 
+from oraclenet.space import ConfigurationSpace
+
 # OMPL's defaults print a few info lines per solve, which would flood benchmark logs.
 ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
@@ -59,56 +61,35 @@ class OmplResult:
 
 
 class _States:
-    """Our configurations ↔ OMPL states. Without continuous axes the space is a RealVectorStateSpace;
-    with them, a compound of one subspace per axis, SO2 (which wraps, and whose distance and
-    interpolation go the short way round, as ours do) for each continuous axis. SO2 values lie in
-    [−π, π]; ours in [lo, lo + 2π), so values are mapped on the way in and out."""
+    """Our configurations ↔ OMPL states, in a RealVectorStateSpace so that OMPL's metric (and RRT*'s
+    path-length cost) is the Euclidean one we report.
+
+    Continuous axes are unwrapped: their bounds are widened by π on each side, the goal is placed at its
+    image nearest the start (`unwrapped_goal`), and states are wrapped back into [lo, hi) on the way
+    out. A compound space with SO2 subspaces would wrap natively, but OMPL adds subspace distances, so
+    its metric would be L1 across axes."""
 
     def __init__(self, lo: NDArray[np.float64], hi: NDArray[np.float64], continuous: NDArray[np.bool_] | None) -> None:
         self.dof = dof = int(lo.shape[0])
-        self.lo = lo
-        self.continuous = continuous if continuous is not None and bool(continuous.any()) else None
-        if self.continuous is None:
-            self.space = ob.RealVectorStateSpace(dof)
-            bounds = ob.RealVectorBounds(dof)
-            for i in range(dof):
-                bounds.setLow(i, float(lo[i]))
-                bounds.setHigh(i, float(hi[i]))
-            self.space.setBounds(bounds)
-            return
-        self.space = ob.CompoundStateSpace()
-        self._subspaces = []  # kept referenced: the compound holds them through the binding
+        self.cspace = ConfigurationSpace(np.stack([lo, hi], axis=1), None if continuous is None else list(continuous))
+        pad = np.where(self.cspace.continuous, math.pi, 0.0)
+        self.space = ob.RealVectorStateSpace(dof)
+        bounds = ob.RealVectorBounds(dof)
         for i in range(dof):
-            if self.continuous[i]:
-                sub = ob.SO2StateSpace()
-            else:
-                sub = ob.RealVectorStateSpace(1)
-                bounds = ob.RealVectorBounds(1)
-                bounds.setLow(0, float(lo[i]))
-                bounds.setHigh(0, float(hi[i]))
-                sub.setBounds(bounds)
-            self._subspaces.append(sub)
-            self.space.addSubspace(sub, 1.0)
+            bounds.setLow(i, float(lo[i] - pad[i]))
+            bounds.setHigh(i, float(hi[i] + pad[i]))
+        self.space.setBounds(bounds)
+
+    def unwrapped_goal(self, start: NDArray[np.float64], goal: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The goal's image that the straight line from `start` reaches the short way round."""
+        return start + self.cspace.difference(start, goal) if self.cspace.wraps else goal
 
     def to_array(self, state: Any) -> NDArray[np.float64]:
-        if self.continuous is None:
-            return np.array([state[i] for i in range(self.dof)], dtype=np.float64)
-        q = np.empty(self.dof)
-        for i in range(self.dof):
-            if self.continuous[i]:
-                q[i] = self.lo[i] + (state[i].value - self.lo[i]) % (2 * math.pi)
-            else:
-                q[i] = state[i][0]
-        return q
+        return self.cspace.wrap(np.array([state[i] for i in range(self.dof)], dtype=np.float64))
 
     def fill(self, state: Any, q: NDArray[np.float64]) -> None:
         for i in range(self.dof):
-            if self.continuous is None:
-                state[i] = float(q[i])
-            elif self.continuous[i]:
-                state[i].value = math.remainder(float(q[i]), 2 * math.pi)  # into [−π, π]
-            else:
-                state[i][0] = float(q[i])
+            state[i] = float(q[i])
 
 
 class _SegmentMotionValidator(ob.MotionValidator):  # type: ignore[misc]
@@ -177,13 +158,6 @@ def _set_seed(seed: int) -> None:
         ou.setLogLevel(level)
 
 
-def _path_length(path: NDArray[np.float64], continuous: NDArray[np.bool_] | None) -> float:
-    d = np.diff(path, axis=0)
-    if continuous is not None:
-        d[:, continuous] = np.remainder(d[:, continuous] + math.pi, 2 * math.pi) - math.pi
-    return float(np.linalg.norm(d, axis=1).sum())
-
-
 def ompl_plan(
     lo: NDArray[np.float64],
     hi: NDArray[np.float64],
@@ -247,7 +221,7 @@ def ompl_plan(
         s = space.allocState()
         g = space.allocState()
         states.fill(s, start)
-        states.fill(g, goal)
+        states.fill(g, states.unwrapped_goal(start, goal))
         ss.setStartAndGoalStates(s, g)
 
         convergence: _CostConvergence | None = None
@@ -282,13 +256,13 @@ def ompl_plan(
                     # atLeastOnce=False keeps the simplifier inside the budget.
                     ss.getPathSimplifier().simplify(solution, remaining, False)
             path = np.array([states.to_array(st) for st in solution.getStates()], dtype=np.float64).reshape(-1, dof)
-            path[0], path[-1] = start, goal  # exactly as given (SO2 maps the angles it stores)
+            path[0], path[-1] = start, goal  # exactly as given (the goal was unwrapped on the way in)
         elapsed = time.perf_counter() - t0
 
         return OmplResult(
             path=path,
             exact=exact,
             time_s=elapsed,
-            cost=_path_length(path, states.continuous) if path is not None else math.inf,
+            cost=states.cspace.path_length(path) if path is not None else math.inf,
             status=str(status.asString()),
         )

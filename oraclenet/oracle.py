@@ -57,7 +57,7 @@ def sample_source_targets(graph: GridGraph, n: int, per_source: int, rng: np.ran
     targets each, uniform over the source's connected component: one Dijkstra search then answers
     all of a source's pairs."""
     free_nodes = np.flatnonzero(graph.free)
-    _, labels = connected_components(graph.adjacency, directed=False)
+    _, labels = connected_components(graph.adjacency, directed=True, connection="weak")  # already symmetric
     labels = labels[free_nodes]
     order = np.argsort(labels, kind="stable")
     by_label, starts = free_nodes[order], np.searchsorted(labels[order], np.arange(labels.max() + 2))

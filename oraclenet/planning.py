@@ -8,6 +8,7 @@ per thread.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any, Protocol
 
@@ -139,7 +140,11 @@ class _Run:
         self.planner = planner
         self.stats = PlanStats()
 
-    def finish(self, path: Array | None, rewired: bool, message: str = "") -> PlanResult:
+    def finish(
+        self, path: Array | None, rewired: bool, message: str = "", verify: Callable[[Array], str] | None = None
+    ) -> PlanResult:
+        """The result of `path` (None: no path), rewired if asked; `verify` may still refuse the final
+        path by returning why (its time counts in the plan's)."""
         stats, checker = self.stats, self.checker
         if path is None:
             stats.collision_checks = checker.checks - self.checks0
@@ -149,6 +154,10 @@ class _Run:
         if rewired:
             path = rewire(path, checker.motion_is_free)
             self.clock.lap("rewire")
+        refusal = verify(path) if verify is not None else ""
+        if refusal:
+            self.clock.lap("verify")
+            return self.finish(None, False, refusal)
         stats.collision_checks = checker.checks - self.checks0
         return PlanResult(path, True, checker.space.path_length(path), self.planner, stats, self.clock.total(), message)
 
@@ -272,13 +281,17 @@ class AStarPlanner:
             nodes = astar(self.graph, a, b) if a is not None and b is not None else None
             path = None if nodes is None else np.vstack([s, self.graph.coordinates(nodes), g])
         run.clock.lap("search")
-        result = run.finish(path, options.rewire, "" if path is not None else "no grid path")
-        # A coarse grid (OracleSettings.edge_resolution) checks its edges less finely than the checker:
-        # what A* returns is checked again at the checker's resolution.
-        p = result.path
-        if result.success and not all(self.checker.motion_is_free(a, b) for a, b in zip(p[:-1], p[1:])):
-            return run.finish(None, False, "the grid path clips an obstacle between the grid's edge checks")
-        return result
+        coarse = self.graph.edge_resolution is not None and self.graph.edge_resolution > self.checker.resolution
+        return run.finish(
+            path, options.rewire, "" if path is not None else "no grid path", self._recheck if coarse else None
+        )
+
+    def _recheck(self, path: Array) -> str:
+        """A coarse grid (OracleSettings.edge_resolution) checked its edges less finely than the checker:
+        what A* returns is checked again at the checker's resolution."""
+        if all(self.checker.motion_is_free(a, b) for a, b in zip(path[:-1], path[1:])):
+            return ""
+        return "the grid path clips an obstacle between the grid's edge checks"
 
 
 class OmplPlanner:

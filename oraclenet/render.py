@@ -149,4 +149,4 @@ def spec_png(
         return planar_arm_png(scene, PlanarArmModel(spec.robot), space, title, path)
     from oraclenet.render_arm3d import png_serial_arm
 
-    return png_serial_arm(spec, path)
+    return png_serial_arm(spec, path, title=title, scene=scene)

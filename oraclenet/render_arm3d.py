@@ -66,7 +66,12 @@ def _dense(space: ConfigurationSpace, path: NDArray[np.float64]) -> NDArray[np.f
 
 
 def png_serial_arm(
-    spec: EnvironmentSpec, path: NDArray[np.float64] | None, poses: int = 4, size: tuple[int, int] = (800, 600)
+    spec: EnvironmentSpec,
+    path: NDArray[np.float64] | None,
+    poses: int = 4,
+    size: tuple[int, int] = (800, 600),
+    title: str | None = None,
+    scene: Scene | None = None,
 ) -> bytes:
     """PNG of `spec`'s obstacles, the arm at `poses` configurations spread evenly along `path` (start and
     end included; more opaque further along), and the tool point's trace. No path: the arm at rest
@@ -97,7 +102,7 @@ def png_serial_arm(
     hi = model.base[:3, 3] + reach + _MARGIN
     lo = np.minimum(lo, arm_points.min(axis=0) - _MARGIN)
     hi = np.maximum(hi, arm_points.max(axis=0) + _MARGIN)
-    obstacles = [c for o in Scene(spec).obstacles if (c := _clip(o.mesh, lo, hi)) is not None]
+    obstacles = [c for o in (scene or Scene(spec)).obstacles if (c := _clip(o.mesh, lo, hi)) is not None]
     drawn = np.concatenate([arm_points, *[np.asarray(m.vertices) for m in obstacles]])
     lo, hi = np.maximum(lo, drawn.min(axis=0)), np.minimum(hi, drawn.max(axis=0))
 
@@ -129,7 +134,7 @@ def png_serial_arm(
     ax.set_ylabel("y", fontsize=7)
     ax.set_zlabel("z", fontsize=7)
     ax.tick_params(labelsize=6)
-    ax.set_title(spec.name, fontsize=9)
+    ax.set_title(title or spec.name, fontsize=9)
     if path is not None:
         ax.legend(fontsize=7, loc="upper right")
     buf = io.BytesIO()

@@ -20,6 +20,7 @@ _POINT_RADIUS = 1e-6
 
 class RobotModel(Protocol):
     dof: int
+    self_collides_possible: bool  # whether the robot can collide with itself (so even an empty scene can refuse)
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         """Whether the robot at `q` touches an obstacle of `scene`."""
@@ -38,6 +39,7 @@ class PointRobotModel:
     """A disc in the plane z = 0. Its straight motions sweep capsules, which FCL checks exactly."""
 
     dof = 2
+    self_collides_possible = False
 
     def __init__(self, robot: PointRobot) -> None:
         self.radius = max(robot.radius, _POINT_RADIUS)
@@ -77,6 +79,8 @@ class PlanarArmModel:
     joint i to joint i + 1. Each link's FCL object is built once and moved for every check. Links do
     not collide with each other (only with the scene), and straight joint-space motions are not swept
     exactly: `sweep_collides` returns None, so the checker tests them at the spec's resolution."""
+
+    self_collides_possible = False
 
     def __init__(self, robot: PlanarArmRobot) -> None:
         self.dof = len(robot.links)

@@ -451,6 +451,7 @@ class SerialArmModel:
             if abs(shapes[i][0] - shapes[j][0]) > 1 and frozenset((shapes[i][0], shapes[j][0])) not in allowed
         ]
         self.self_pairs: tuple[tuple[int, int], ...] = tuple(pairs) if robot.self_collision else ()
+        self.self_collides_possible = bool(self.self_pairs)
         self._pa = np.array([i for i, _ in self.self_pairs], dtype=np.intp)
         self._pb = np.array([j for _, j in self.self_pairs], dtype=np.intp)
         # `collides` tests every box pair in one comparison: shape s against scene piece p (rows of the

@@ -249,6 +249,12 @@ class OracleSettings(_Strict):
     resample_step: float | None = Field(default=2.0, gt=0)
     seed: int = 0
 
+    @model_validator(mode="after")
+    def _every_shard_has_paths(self) -> OracleSettings:
+        if self.shards > self.paths:
+            raise ValueError(f"shards ({self.shards}) cannot exceed paths ({self.paths}): a shard would be empty")
+        return self
+
 
 # Settings added after models were shipped: at their defaults they leave a spec's hashes as they were.
 _HASH_NEUTRAL_DEFAULTS = {

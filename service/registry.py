@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from oraclenet import checkpoint
 from oraclenet.checkpoint import Checkpoint
-from oraclenet.dataset import cached_grid, grid_path
+from oraclenet.dataset import cached_grid, grid_key, grid_path
 from oraclenet.environment import Environment
 from oraclenet.errors import ArtifactError
 from oraclenet.grid import GridGraph
@@ -72,7 +72,7 @@ class PlannerRegistry:
         return cached.model
 
     def grid(self, spec: EnvironmentSpec) -> GridGraph:
-        key = f"{self._key(spec)[0]}:{spec.oracle.nodes_per_axis}:{spec.oracle.connectivity}"
+        key = f"{spec.name}:{grid_key(spec)}"
         with self._lock:
             if key not in self._grids:
                 path = grid_path(self.catalog.settings.data_dir, spec.name)

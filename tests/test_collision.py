@@ -142,10 +142,12 @@ def test_are_valid_agrees_with_is_valid_on_random_points(tiny_checker: Collision
     assert 0 < batch.sum() < len(pts)
 
 
-def test_segments_are_free_agrees_with_segment_is_free(tiny_checker: CollisionChecker) -> None:
+def test_batched_motions_agree_with_segment_is_free(tiny_checker: CollisionChecker) -> None:
+    from oraclenet.grid import motions_are_free
+
     rng = np.random.default_rng(2)
     a, b = random_free_points(tiny_checker, 60, rng), random_free_points(tiny_checker, 60, rng)
-    batch = tiny_checker.segments_are_free(a, b)
+    batch = motions_are_free(tiny_checker, a, b)  # the point robot sweeps each motion exactly
     assert batch.tolist() == [tiny_checker.segment_is_free(x, y) for x, y in zip(a, b)]
     assert 0 < batch.sum() < len(a)
 

@@ -195,3 +195,15 @@ def test_planning_prints_nothing(capfd: pytest.CaptureFixture[str]) -> None:
     ompl_plan(LO, HI, is_valid, segment_is_free, START, GOAL, "rrtconnect", 0.2, seed=1)
     out, err = capfd.readouterr()
     assert out == "" and err == ""
+
+
+def test_a_continuous_joint_lets_rrtstar_cross_the_seam_with_euclidean_cost() -> None:
+    from oraclenet.builtins import builtin_spec
+    from oraclenet.environment import Environment
+    from oraclenet.planning import PlanOptions
+
+    env = Environment(builtin_spec("arm3"))
+    start, goal = np.array([0.2, -0.5, -0.5]), np.array([6.0, -0.5, -0.5])  # 0.483 apart across the seam
+    result = env.planner("rrtstar").plan(start, goal, PlanOptions(seed=1))
+    assert result.success and result.length == pytest.approx(2 * np.pi - 5.8, abs=1e-6)
+    assert env.checker.path_is_free(result.path) and bool(env.checker.space.contains(result.path).all())

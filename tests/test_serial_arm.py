@@ -17,6 +17,7 @@ import trimesh
 import yaml
 import yourdfpy
 
+from oraclenet.collision import CollisionChecker
 from oraclenet.errors import SpecError
 from oraclenet.render_arm3d import png_serial_arm
 from oraclenet.scene import Scene
@@ -295,3 +296,17 @@ def test_png_serial_arm_draws_a_short_path(shelf: EnvironmentSpec) -> None:
     png = png_serial_arm(shelf, np.array([HOME, IN_BOARD * 0.5 + HOME * 0.5]), poses=3, size=(400, 300))
     assert png.startswith(b"\x89PNG\r\n\x1a\n")
     assert png_serial_arm(shelf, None).startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_self_collision_counts_even_without_obstacles() -> None:
+    # With no obstacle at all, a folded arm is still refused: the checker must not skip the robot.
+    raw = load_spec(SHELF).model_dump(mode="json")
+    spec = parse_spec({**raw, "name": "bare", "obstacles": []})
+    checker = CollisionChecker.from_spec(spec)
+    rng = np.random.default_rng(3)
+    qs = checker.space.sample(rng, 400)
+    folded = [q for q in qs if checker.robot.collides(checker.scene, q)]
+    assert folded, "some random configurations fold the arm onto itself"
+    assert not checker.is_valid(folded[0]) and not checker.are_valid(np.array(folded)).any()
+    free = next(q for q in qs if not checker.robot.collides(checker.scene, q))
+    assert not checker.segment_is_free(free, folded[0])

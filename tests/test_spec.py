@@ -243,3 +243,10 @@ def test_load_spec_reads_json(tmp_path: Path) -> None:
 
     (tmp_path / "env.json").write_text(json.dumps(TINY_RAW))
     assert load_spec(tmp_path / "env.json").spec_hash() == parse_spec(TINY_RAW).spec_hash()
+
+
+def test_a_dataset_cannot_have_more_shards_than_paths() -> None:
+    raw = tiny_raw()
+    with pytest.raises(SpecError, match="shards .* cannot exceed paths"):
+        parse_spec({**raw, "oracle": {**raw["oracle"], "paths": 10, "shards": 11}})
+    assert parse_spec({**raw, "oracle": {**raw["oracle"], "paths": 10, "shards": 10}}).oracle.shards == 10

@@ -22,6 +22,7 @@ from oraclenet.dataset import (
     shard_path,
 )
 from oraclenet.errors import ArtifactError
+from oraclenet.spec import EnvironmentSpec
 from service.catalog import Catalog
 from service.settings import get_settings
 from workers.progress import as_progress_fn, report
@@ -76,13 +77,21 @@ def grid(env: str) -> dict[str, Any]:
     return summary
 
 
-def dataset_shard(env: str, shard: int, paths: int | None = None) -> dict[str, Any]:
-    """Make shard `shard` of `env`'s dataset (`paths` overrides the spec's total) and save it."""
+def _same_shards(env: str, spec: EnvironmentSpec, shards: int) -> None:
+    if spec.oracle.shards != shards:
+        raise ArtifactError(
+            f"{env!r} now makes its dataset in {spec.oracle.shards} shards, not the {shards} this job was queued for"
+        )
+
+
+def dataset_shard(env: str, shard: int, shards: int, paths: int | None = None) -> dict[str, Any]:
+    """Make shard `shard` of `shards` of `env`'s dataset (`paths` overrides the spec's total) and save it."""
     _set_threads()
     started = time.perf_counter()
     report("starting", 0.0, message=f"dataset shard {shard} of {env}", force=True)
     settings = get_settings()
     spec = Catalog(settings).get(env)
+    _same_shards(env, spec, shards)
     graph = None
     if spec.oracle.kind == "grid":  # normally built by the pipeline's grid job; built here if not
         graph = cached_grid(spec, grid_path(settings.data_dir, spec.name))
@@ -97,13 +106,13 @@ def dataset_shard(env: str, shard: int, paths: int | None = None) -> dict[str, A
     return summary
 
 
-def merge(env: str, paths: int | None = None) -> dict[str, Any]:
+def merge(env: str, shards: int, paths: int | None = None) -> dict[str, Any]:
     """Merge `env`'s shards into its dataset (the file training reads), then delete the shards."""
     report("starting", 0.0, message=f"merging the dataset of {env}", force=True)
     settings = get_settings()
     catalog = Catalog(settings)
     spec = catalog.get(env)
-    shards = spec.oracle.shards
+    _same_shards(env, spec, shards)
     files = [shard_path(settings.data_dir, spec.name, i, shards) for i in range(shards)]
     data = merge_shards(spec, [load_dataset(f, spec) for f in files])
     expected = paths or spec.oracle.paths
@@ -137,7 +146,10 @@ def train(env: str) -> dict[str, Any]:
         data = load_dataset(path, spec)
         train_start = 0.0
     else:  # a train job on its own makes the whole dataset in-process first
-        data = generate_dataset(spec, progress=as_progress_fn(0.0, DATASET_SHARE))
+        graph = None
+        if spec.oracle.kind == "grid":
+            graph = cached_grid(spec, grid_path(catalog.settings.data_dir, spec.name))
+        data = generate_dataset(spec, progress=as_progress_fn(0.0, DATASET_SHARE), graph=graph)
         save_dataset(data, path)
         train_start = DATASET_SHARE
     outcome = train_model(spec, data, progress=as_progress_fn(train_start, 1.0))
@@ -175,7 +187,10 @@ def benchmark(env: str, queries: int = 100) -> dict[str, Any]:
         elapsed = time.perf_counter() - started
         report("benchmark", min(done, 0.999), message=f"{i}/{n} queries", eta_s=elapsed / done * (1 - done))
 
-    row, _ = run_benchmark(Environment(spec, model), queries, rrtstar_queries=min(10, queries), progress=progress)
+    environment = Environment(spec, model)
+    if spec.oracle.kind == "grid":  # the dataset's grid from disk, not a rebuild (a minute for a 4-link arm)
+        environment.use_grid(cached_grid(spec, grid_path(catalog.settings.data_dir, spec.name), environment.checker))
+    row, _ = run_benchmark(environment, queries, rrtstar_queries=min(10, queries), progress=progress)
     row["model_version"] = path.stem
     report("done", 1.0, message=f"{queries} queries", eta_s=0.0)
     return _json_safe(row)  # type: ignore[no-any-return]

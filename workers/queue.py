@@ -99,9 +99,9 @@ def enqueue(
     if kind in ("dataset", "pipeline"):
         jobs: list[Job] = [one("grid", (env,), {})] if grid else []
         first = list(jobs)
-        shard_jobs = [one("dataset_shard", (env, i), given, depends_on=first) for i in range(shards)]
+        shard_jobs = [one("dataset_shard", (env, i, shards), given, depends_on=first) for i in range(shards)]
         jobs += shard_jobs
-        jobs.append(one("merge", (env,), given, depends_on=shard_jobs))
+        jobs.append(one("merge", (env, shards), given, depends_on=shard_jobs))
         if kind == "pipeline":
             jobs.append(one("train", (env,), {}, depends_on=[jobs[-1]]))
         return jobs

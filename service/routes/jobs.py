@@ -47,6 +47,11 @@ def submit_job(
         raise ApiError("VALIDATION_ERROR", f"`paths` applies to dataset and pipeline jobs, not {body.kind}", "paths")
     if body.kind == "benchmark" and catalog.store.active_version(spec.name) is None:
         raise ApiError("MODEL_NOT_TRAINED", f"{name!r} has no trained model to benchmark; submit a pipeline first")
+    if body.paths is not None and body.paths < spec.oracle.shards:
+        raise ApiError(
+            "VALIDATION_ERROR", f"paths is {body.paths}; {name!r} makes its dataset in {spec.oracle.shards} shards, "
+            "so it needs at least that many", "paths",
+        )
     if body.paths is not None and body.paths > settings.max_paths:
         raise ApiError("LIMIT_EXCEEDED", f"paths is {body.paths}; at most {settings.max_paths}", "paths")
     if body.queries > settings.max_benchmark_queries:
