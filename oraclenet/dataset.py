@@ -7,6 +7,7 @@ import json
 import time
 import zipfile
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -113,8 +114,10 @@ def generate_shard(
         graph = make_grid(spec, checker, progress)
         timings["grid_s"] = time.perf_counter() - t0
     # A grid whose edges were checked more coarsely than the collision resolution may hold paths that
-    # clip an obstacle between its checks: those are checked again, dropped, and drawn anew.
-    coarse = graph is not None and graph.edge_resolution is not None and graph.edge_resolution > checker.resolution
+    # clip an obstacle between its checks: once shortened, those are checked again at the resolution,
+    # dropped, and drawn anew.
+    edges = settings.edge_resolution
+    coarse = settings.kind == "grid" and edges is not None and edges > checker.resolution
     raw: list[Array] = []
     processed: list[Array] = []
     dropped = 0
@@ -128,17 +131,13 @@ def generate_shard(
             batch = _ompl_paths(spec, checker, need, rng, progress)
         timings["oracle_s"] += time.perf_counter() - t0
         t0 = time.perf_counter()
-        done = _postprocess(spec, checker, batch, progress)
-        if coarse:
-            keep = [checker.path_is_free(p) for p in done]
-            dropped += keep.count(False)
-            batch, done = [p for p, k in zip(batch, keep) if k], [p for p, k in zip(done, keep) if k]
-            if not done and dropped > 10 * n:
-                raise ValueError(
-                    f"nearly every grid path of {spec.name!r} clips an obstacle: use a finer edge_resolution"
-                )
-        raw += batch
-        processed += done
+        done = _postprocess(spec, checker, batch, progress, checker.path_is_free if coarse else None)
+        kept = [(r, p) for r, p in zip(batch, done) if p is not None]
+        dropped += len(batch) - len(kept)
+        if not kept and dropped > 10 * n:
+            raise ValueError(f"nearly every grid path of {spec.name!r} clips an obstacle: use a finer edge_resolution")
+        raw += [r for r, _ in kept]
+        processed += [p for _, p in kept]
         timings["postprocess_s"] += time.perf_counter() - t0
     if graph is not None:
         grid_meta = {
@@ -170,19 +169,25 @@ def generate_shard(
 
 
 def _postprocess(
-    spec: EnvironmentSpec, checker: CollisionChecker, raw: list[Array], progress: ProgressFn
-) -> list[Array]:
-    """Shorten (rewire) and resample the oracle's paths, as the spec asks."""
+    spec: EnvironmentSpec,
+    checker: CollisionChecker,
+    raw: list[Array],
+    progress: ProgressFn,
+    verify: Callable[[Array], bool] | None = None,
+) -> list[Array | None]:
+    """Shorten (rewire) and resample the oracle's paths, as the spec asks; None for a path that
+    `verify` refuses once shortened (checked before resampling: resampled points lie on its segments)."""
     settings = spec.oracle
-    processed = raw
-    if settings.shorten:
-        processed = []
-        for i, p in enumerate(raw):
-            processed.append(rewire(p, checker.motion_is_free, bisect=True))
-            if i % 200 == 199:
-                progress(Progress("shorten", (i + 1) / len(raw), "shortening oracle paths"))
-    if settings.resample_step is not None:
-        processed = [resample(p, settings.resample_step, checker.space) for p in processed]
+    processed: list[Array | None] = []
+    for i, p in enumerate(raw):
+        if settings.shorten:
+            p = rewire(p, checker.motion_is_free, bisect=True)
+        if verify is not None and not verify(p):
+            processed.append(None)
+            continue
+        processed.append(p if settings.resample_step is None else resample(p, settings.resample_step, checker.space))
+        if i % 200 == 199:
+            progress(Progress("shorten", (i + 1) / len(raw), "shortening oracle paths"))
     return processed
 
 

@@ -219,3 +219,15 @@ def test_the_ompl_oracle_solves_random_queries(tiny_checker: CollisionChecker) -
     assert len(data.paths) == 12 and data.meta["oracle"] == "ompl"
     for raw, p in zip(data.raw_paths, data.paths):
         assert tiny_checker.path_is_free(raw) and tiny_checker.path_is_free(p)
+
+
+def test_paths_of_a_coarsely_checked_grid_that_clip_are_redrawn() -> None:
+    from oraclenet.builtins import builtin_spec
+
+    raw = builtin_spec("arm3").model_dump(mode="json")
+    oracle = {**raw["oracle"], "nodes_per_axis": 12, "paths": 60, "shards": 1, "targets_per_source": 20}
+    coarse = parse_spec({**raw, "oracle": {**oracle, "edge_resolution": 2.0}})  # edges checked at one midpoint
+    data = generate_dataset(coarse)
+    assert len(data.paths) == 60 and data.meta["dropped_paths"] > 0
+    fine = generate_dataset(parse_spec({**raw, "oracle": oracle}))
+    assert len(fine.paths) == 60 and fine.meta["dropped_paths"] == 0  # checked at the resolution already
