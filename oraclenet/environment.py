@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from oraclenet.checkpoint import Checkpoint
 from oraclenet.collision import CollisionChecker
+from oraclenet.dataset import make_grid
 from oraclenet.errors import ModelNotTrained
 from oraclenet.grid import GridGraph
 from oraclenet.planning import AStarPlanner, OmplPlanner, OracleNetPlanner, Planner
@@ -26,8 +27,6 @@ class Environment:
     @property
     def grid(self) -> GridGraph:
         if self._grid is None:
-            from oraclenet.dataset import make_grid
-
             self._grid = make_grid(self.spec, self.checker)
         return self._grid
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from oraclenet import checkpoint
 from oraclenet.checkpoint import Checkpoint
+from oraclenet.collision import CollisionChecker
 from oraclenet.dataset import cached_grid, grid_key, grid_path
 from oraclenet.environment import Environment
 from oraclenet.errors import ArtifactError
@@ -76,7 +77,7 @@ class PlannerRegistry:
         with self._lock:
             if key not in self._grids:
                 path = grid_path(self.catalog.settings.data_dir, spec.name)
-                self._grids[key] = cached_grid(spec, path, Environment(spec).checker)
+                self._grids[key] = cached_grid(spec, path, CollisionChecker.from_spec(spec))
             return self._grids[key]
 
     def environment(self, spec: EnvironmentSpec, need_grid: bool = False) -> Environment:
