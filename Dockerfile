@@ -18,6 +18,7 @@ RUN pip install --extra-index-url https://download.pytorch.org/whl/cpu -r requir
 
 COPY pyproject.toml ./
 COPY oraclenet ./oraclenet
+COPY runtime ./runtime
 COPY service ./service
 COPY workers ./workers
 RUN pip install --no-deps --no-build-isolation . \

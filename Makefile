@@ -23,10 +23,10 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider
 
 lint: $(STAMP)
-	$(BIN)/ruff check oraclenet service workers benchmarks scripts
+	$(BIN)/ruff check oraclenet runtime service workers tests benchmarks scripts
 
 typecheck: $(STAMP)
-	$(BIN)/mypy oraclenet service workers
+	$(BIN)/mypy oraclenet runtime service workers tests benchmarks scripts
 
 openapi: $(STAMP)
 	$(BIN)/python scripts/export_openapi.py

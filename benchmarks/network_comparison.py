@@ -15,11 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-from oraclenet import checkpoint
-from oraclenet.benchmark import machine, random_queries
 from oraclenet.builtins import resolve_spec
 from oraclenet.environment import Environment
-from oraclenet.planning import PlanOptions
+from oraclenet.evaluation.runner import machine, random_queries
+from oraclenet.learning import checkpoint
+from oraclenet.planners import PlanOptions
 
 
 def main() -> None:
@@ -47,7 +47,7 @@ def main() -> None:
         ratios = [r.length / a for r, a in zip(res, astar_len) if r.success and a > 0]
         rows.append({
             "label": label,
-            "network": model.config.to_dict(),
+            "network": {**model.network.model_dump(mode="json"), "dof": model.dof},
             "parameters": model.metrics.get("parameters"),
             "train_time_s": model.metrics.get("train_time_s"),
             "epochs_run": model.metrics.get("epochs_run"),

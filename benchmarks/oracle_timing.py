@@ -15,9 +15,9 @@ import sys
 import time
 from pathlib import Path
 
-from oraclenet.benchmark import machine
 from oraclenet.builtins import builtin_names, builtin_spec
-from oraclenet.dataset import generate_dataset
+from oraclenet.evaluation.runner import machine
+from oraclenet.oracle.dataset import generate_dataset
 
 
 def main() -> None:

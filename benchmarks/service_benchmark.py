@@ -28,9 +28,9 @@ from typing import Any
 import httpx
 import numpy as np
 
-from oraclenet.benchmark import machine, random_queries
 from oraclenet.builtins import builtin_spec
 from oraclenet.environment import Environment
+from oraclenet.evaluation.runner import machine, random_queries
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -24,10 +24,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from oraclenet import atomic  # noqa: E402
-from oraclenet.benchmark import machine  # noqa: E402
 from oraclenet.builtins import builtin_spec  # noqa: E402
-from service.settings import Settings  # noqa: E402
-from workers import queue as wq  # noqa: E402
+from oraclenet.evaluation.runner import machine  # noqa: E402
+from runtime import queue as wq  # noqa: E402
+from runtime.settings import Settings  # noqa: E402
 
 
 def run(env: str, paths: int, workers: int, redis_url: str) -> dict[str, Any]:

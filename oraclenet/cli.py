@@ -62,14 +62,14 @@ def _point(text: str) -> list[float]:
 
 
 def _dataset_path(data_dir: str, env: str) -> Path:
-    from oraclenet.dataset import dataset_path
+    from oraclenet.oracle.dataset import dataset_path
 
     return dataset_path(data_dir, env)
 
 
 def cmd_envs(args: argparse.Namespace) -> int:
     from oraclenet.builtins import builtin_names, builtin_spec
-    from oraclenet.store import ModelStore
+    from oraclenet.learning.store import ModelStore
 
     store = ModelStore(args.models_dir)
     for name in builtin_names():
@@ -81,7 +81,8 @@ def cmd_envs(args: argparse.Namespace) -> int:
 
 def cmd_dataset(args: argparse.Namespace) -> int:
     from oraclenet.builtins import resolve_spec
-    from oraclenet.dataset import cached_grid, generate_dataset, grid_path, save_dataset
+    from oraclenet.oracle.dataset import generate_dataset, save_dataset
+    from oraclenet.oracle.grid import cached_grid, grid_path
 
     spec = resolve_spec(args.env)
     bar = ProgressBar()
@@ -132,11 +133,11 @@ def _with_overrides(spec: Any, args: argparse.Namespace) -> Any:
 def cmd_train(args: argparse.Namespace) -> int:
     import torch
 
-    from oraclenet import checkpoint
     from oraclenet.builtins import resolve_spec
-    from oraclenet.dataset import generate_dataset, load_dataset, save_dataset
-    from oraclenet.store import ModelStore
-    from oraclenet.training import train
+    from oraclenet.learning import checkpoint
+    from oraclenet.learning.store import ModelStore
+    from oraclenet.learning.training import train
+    from oraclenet.oracle.dataset import generate_dataset, load_dataset, save_dataset
 
     spec = _with_overrides(resolve_spec(args.env), args)
     if args.threads:
@@ -162,10 +163,10 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def load_environment(env_arg: str, models_dir: str, need_model: bool = True) -> Any:
-    from oraclenet import checkpoint
     from oraclenet.builtins import resolve_spec
     from oraclenet.environment import Environment
-    from oraclenet.store import ModelStore
+    from oraclenet.learning import checkpoint
+    from oraclenet.learning.store import ModelStore
 
     spec = resolve_spec(env_arg)
     model = None
@@ -176,8 +177,8 @@ def load_environment(env_arg: str, models_dir: str, need_model: bool = True) -> 
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    from oraclenet.planning import PlanOptions
-    from oraclenet.render import spec_png
+    from oraclenet.planners import PlanOptions
+    from oraclenet.render.figures import spec_png
 
     env = load_environment(args.env, args.models_dir, need_model=args.planner == "oraclenet")
     options = PlanOptions(
@@ -228,14 +229,14 @@ def _bench_bar(name: str) -> Any:
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
     from oraclenet import atomic
-    from oraclenet.benchmark import figures, machine, markdown_table, offline_table, run_benchmark, time_vs_dimension
+    from oraclenet.evaluation import figures, machine, markdown_table, offline_table, run_benchmark, time_vs_dimension
 
     out = Path(args.out)
     rows = []
     for env_arg in args.env:
         env = load_environment(env_arg, args.models_dir)
         if env.spec.oracle.kind == "grid" and args.astar_queries != 0:  # the grid the dataset used, from disk
-            from oraclenet.dataset import cached_grid, grid_path
+            from oraclenet.oracle.grid import cached_grid, grid_path
 
             env.use_grid(cached_grid(env.spec, grid_path(args.data_dir, env.spec.name), env.checker))
         row, raw = run_benchmark(
@@ -273,13 +274,13 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
 
 
 def cmd_up(args: argparse.Namespace) -> int:
-    from service.launcher import up
+    from runtime.launcher import up
 
     return up(args.host, args.port, args.workers)
 
 
 def cmd_worker(args: argparse.Namespace) -> int:
-    from workers.__main__ import main as worker_main
+    from runtime.worker import main as worker_main
 
     return worker_main(
         (["--url", args.url] if args.url else []) + (["--queue", args.queue] if args.queue else [])

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from oraclenet.checkpoint import Checkpoint
-from oraclenet.collision import CollisionChecker
-from oraclenet.dataset import make_grid
 from oraclenet.errors import ModelNotTrained
-from oraclenet.grid import GridGraph
-from oraclenet.planning import AStarPlanner, OmplPlanner, OracleNetPlanner, Planner
+from oraclenet.learning import Checkpoint
+from oraclenet.oracle import GridGraph, make_grid
+from oraclenet.planners import AStarPlanner, OmplPlanner, OracleNetPlanner, Planner
+from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
+
+__all__ = ["Environment"]
 
 
 class Environment:
@@ -19,7 +20,7 @@ class Environment:
     ) -> None:
         """`grid` may be shared between threads: planners only read it."""
         self.spec = spec
-        self.checker = CollisionChecker.from_spec(spec)
+        self.checker = collision_checker(spec)
         self.model = model
         self._grid = grid
         self._planners: dict[str, Planner] = {}

@@ -30,7 +30,7 @@ class _Dumper(yaml.SafeDumper):
 
 def default_settings() -> Any:
     """The settings' defaults, ignoring `.env` and the process environment."""
-    from service.settings import Settings
+    from runtime.settings import Settings
 
     class _Defaults(Settings):
         @classmethod

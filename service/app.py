@@ -12,11 +12,11 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from oraclenet import __version__
+from runtime.catalog import Catalog
+from runtime.settings import Settings, get_settings
 from service import errors
-from service.catalog import Catalog
 from service.registry import PlannerRegistry
 from service.routes import environments, health, jobs, plan
-from service.settings import Settings, get_settings
 
 
 class BodyLimit:
@@ -88,7 +88,7 @@ class ServerTiming:
 def _connect(settings: Settings) -> Any:
     if settings.redis_url is None:
         return None
-    from workers.queue import connect
+    from runtime.queue import connect
 
     return connect(settings.redis_url)
 

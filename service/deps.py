@@ -12,10 +12,10 @@ import anyio.to_thread
 from fastapi import Depends, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 
-from service.catalog import Catalog
+from runtime.catalog import Catalog
+from runtime.settings import Settings
 from service.errors import ApiError
 from service.registry import PlannerRegistry
-from service.settings import Settings
 
 T = TypeVar("T")
 _bearer = HTTPBearer(auto_error=False, description="required when ORACLENET_API_KEY is set")
@@ -60,7 +60,7 @@ def get_redis(request: Request) -> Any:
 
 
 def get_queue(request: Request, connection: Annotated[Any, Depends(get_redis)]) -> Any:
-    from workers.queue import get_queue as make_queue
+    from runtime.queue import get_queue as make_queue
 
     return make_queue(connection, request.app.state.settings)
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from oraclenet.errors import ModelNotTrained
-from oraclenet.planning import PlanOptions, PlanResult, validate_query
+from oraclenet.planners import PlanOptions, PlanResult, validate_query
 from oraclenet.spec import EnvironmentSpec
 from service.errors import ApiError
 from service.registry import PlannerRegistry

@@ -8,15 +8,14 @@ import logging
 import threading
 from dataclasses import dataclass
 
-from oraclenet import checkpoint
-from oraclenet.checkpoint import Checkpoint
-from oraclenet.collision import CollisionChecker
-from oraclenet.dataset import cached_grid, grid_key, grid_path
 from oraclenet.environment import Environment
 from oraclenet.errors import ArtifactError
-from oraclenet.grid import GridGraph
+from oraclenet.learning import checkpoint
+from oraclenet.learning.checkpoint import Checkpoint
+from oraclenet.oracle.grid import GridGraph, cached_grid, grid_key, grid_path
+from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
-from service.catalog import Catalog
+from runtime.catalog import Catalog
 
 log = logging.getLogger("oraclenet.service")
 
@@ -77,7 +76,7 @@ class PlannerRegistry:
         with self._lock:
             if key not in self._grids:
                 path = grid_path(self.catalog.settings.data_dir, spec.name)
-                self._grids[key] = cached_grid(spec, path, CollisionChecker.from_spec(spec))
+                self._grids[key] = cached_grid(spec, path, collision_checker(spec))
             return self._grids[key]
 
     def environment(self, spec: EnvironmentSpec, need_grid: bool = False) -> Environment:

@@ -3,8 +3,8 @@ URDF arm (see `oraclenet.render.spec_png`)."""
 
 from __future__ import annotations
 
-from oraclenet.planning import PlanResult
-from oraclenet.render import spec_png
+from oraclenet.planners import PlanResult
+from oraclenet.render.figures import spec_png
 from oraclenet.spec import EnvironmentSpec
 from service.registry import PlannerRegistry
 from service.schemas import PlanOptionsIn

@@ -5,12 +5,13 @@ from __future__ import annotations
 import pytest
 import torch
 
-from oraclenet.checkpoint import Checkpoint
-from oraclenet.collision import CollisionChecker
-from oraclenet.dataset import Dataset, generate_dataset
+from oraclenet.collision.checker import CollisionChecker
 from oraclenet.environment import Environment
+from oraclenet.learning.checkpoint import Checkpoint
+from oraclenet.learning.training import TrainingOutcome, train
+from oraclenet.oracle.dataset import Dataset, generate_dataset
+from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec, parse_spec
-from oraclenet.training import TrainingOutcome, train
 from tests.support import TINY_RAW
 
 
@@ -26,7 +27,7 @@ def tiny_spec() -> EnvironmentSpec:
 
 @pytest.fixture(scope="session")
 def tiny_checker(tiny_spec: EnvironmentSpec) -> CollisionChecker:
-    return CollisionChecker.from_spec(tiny_spec)
+    return collision_checker(tiny_spec)
 
 
 @pytest.fixture(scope="session")
@@ -43,7 +44,8 @@ def tiny_outcome(tiny_spec: EnvironmentSpec, tiny_dataset: Dataset) -> TrainingO
 def tiny_model(tiny_spec: EnvironmentSpec, tiny_outcome: TrainingOutcome) -> Checkpoint:
     """The trained model as the planner sees it (built in memory, not read back from a file)."""
     return Checkpoint(
-        config=tiny_outcome.config,
+        network=tiny_outcome.network,
+        dof=tiny_outcome.dof,
         norm=tiny_outcome.norm,
         weights=tiny_outcome.weights,
         spec_hash=tiny_spec.spec_hash(),

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from oraclenet.collision import CollisionChecker
+from oraclenet.collision.checker import CollisionChecker
 
 # A wall x in [9, 11], y in [0, 14] (touching the lower bound, so left and right only meet above it),
 # a disc, and a non-convex L-shaped polygon.

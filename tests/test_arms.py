@@ -7,11 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from oraclenet import checkpoint
 from oraclenet.builtins import builtin_spec
 from oraclenet.environment import Environment
-from oraclenet.planning import PlanOptions
-from oraclenet.store import ModelStore
+from oraclenet.learning import checkpoint
+from oraclenet.learning.store import ModelStore
+from oraclenet.planners import PlanOptions
 from tests.support import random_free_points
 
 ARMS = ["arm3", "arm4", "arm6", "panda_shelf"]

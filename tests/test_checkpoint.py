@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 import torch
 
-from oraclenet import checkpoint
 from oraclenet.errors import ArtifactError
-from oraclenet.network import NumpyPolicy
+from oraclenet.learning import checkpoint
+from oraclenet.learning.network import NumpyPolicy
+from oraclenet.learning.training import TrainingOutcome
 from oraclenet.spec import EnvironmentSpec, parse_spec
-from oraclenet.training import TrainingOutcome
 from tests.support import tiny_raw
 
 
@@ -25,7 +25,7 @@ class Payload:
 
 
 def _assert_same_model(loaded: checkpoint.Checkpoint, spec: EnvironmentSpec, outcome: TrainingOutcome) -> None:
-    assert loaded.config == outcome.config and loaded.norm == outcome.norm
+    assert loaded.network == outcome.network and loaded.dof == outcome.dof and loaded.norm == outcome.norm
     assert loaded.spec_hash == spec.spec_hash()
     assert parse_spec(loaded.spec) == spec
     assert loaded.weights.keys() == outcome.weights.keys()
@@ -33,11 +33,10 @@ def _assert_same_model(loaded: checkpoint.Checkpoint, spec: EnvironmentSpec, out
     assert loaded.metrics["history"] == outcome.metrics["history"]
     # the loaded policy plans exactly as the trained one
     x, goal = np.array([[2.0, 2.0], [15.0, 5.0]]), np.array([[5.0, 18.0], [18.0, 2.0]])
-    fresh = NumpyPolicy(outcome.config, outcome.norm, outcome.weights)
-    a, b = loaded.policy(), fresh
-    a.reset(2), b.reset(2)
+    fresh = NumpyPolicy(outcome.network, outcome.norm, outcome.weights)
+    a, b = loaded.policy().stepper(2), fresh.stepper(2)
     for _ in range(3):
-        x_a, x_b = a.step(x, goal), b.step(x, goal)
+        x_a, x_b = a(x, goal), b(x, goal)
         assert np.array_equal(x_a, x_b)
         x = x_a
 

@@ -13,7 +13,7 @@ import yaml
 
 from oraclenet.builtins import builtin_names
 from oraclenet.cli import main
-from oraclenet.store import ModelStore
+from oraclenet.learning.store import ModelStore
 from tests.support import TINY_RAW, tiny_raw
 
 CLI_RAW = tiny_raw(

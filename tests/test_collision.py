@@ -8,15 +8,16 @@ from typing import Any
 import numpy as np
 import pytest
 
-from oraclenet.collision import CollisionChecker
-from oraclenet.scene import Scene
+from oraclenet.collision.checker import CollisionChecker
+from oraclenet.collision.scene import Scene
+from oraclenet.robots import collision_checker
 from oraclenet.spec import parse_spec
 from tests.support import random_free_points, tiny_raw
 
 
 def checker_for(*obstacles: dict[str, Any], radius: float = 0.0, **overrides: Any) -> CollisionChecker:
     raw = tiny_raw(obstacles=list(obstacles), robot={"kind": "point", "radius": radius}, **overrides)
-    return CollisionChecker.from_spec(parse_spec(raw))
+    return collision_checker(parse_spec(raw))
 
 
 U_SHAPE = [[2, 2], [8, 2], [8, 8], [6, 8], [6, 4], [4, 4], [4, 8], [2, 8]]  # a U open at the top
@@ -143,7 +144,7 @@ def test_are_valid_agrees_with_is_valid_on_random_points(tiny_checker: Collision
 
 
 def test_batched_motions_agree_with_segment_is_free(tiny_checker: CollisionChecker) -> None:
-    from oraclenet.grid import motions_are_free
+    from oraclenet.oracle.grid import motions_are_free
 
     rng = np.random.default_rng(2)
     a, b = random_free_points(tiny_checker, 60, rng), random_free_points(tiny_checker, 60, rng)

@@ -7,12 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from oraclenet import dataset as dataset_module
-from oraclenet.collision import CollisionChecker
-from oraclenet.dataset import FORMAT, Dataset, generate_dataset, load_dataset, save_dataset
+from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import ArtifactError
+from oraclenet.geometry.space import ConfigurationSpace
+from oraclenet.oracle import dataset as dataset_module
+from oraclenet.oracle import grid as grid_module
+from oraclenet.oracle.dataset import FORMAT, Dataset, generate_dataset, load_dataset, save_dataset
 from oraclenet.progress import Progress
-from oraclenet.space import ConfigurationSpace
 from oraclenet.spec import EnvironmentSpec, parse_spec
 from tests.support import tiny_raw
 
@@ -200,17 +201,17 @@ def test_many_targets_per_source_still_gives_optimal_varied_paths(tiny_checker: 
 def test_the_grid_is_kept_on_disk_and_rebuilt_when_the_world_changes(tmp_path: Path) -> None:
     spec = _sharded()
     path = tmp_path / "grid.npz"
-    first = dataset_module.cached_grid(spec, path)
+    first = grid_module.cached_grid(spec, path)
     stamp = path.stat().st_mtime_ns
-    again = dataset_module.cached_grid(spec, path)
+    again = grid_module.cached_grid(spec, path)
     assert path.stat().st_mtime_ns == stamp  # read back, not rebuilt
     assert np.array_equal(first.free, again.free) and (first.adjacency != again.adjacency).nnz == 0
     raw = spec.model_dump(mode="json")
     moved = parse_spec({**raw, "obstacles": raw["obstacles"][:1]})
-    other = dataset_module.cached_grid(moved, path)
+    other = grid_module.cached_grid(moved, path)
     assert other.free.sum() > first.free.sum()
     path.write_bytes(b"not a grid")  # a damaged file is rebuilt, not trusted
-    assert np.array_equal(dataset_module.cached_grid(spec, path).free, first.free)
+    assert np.array_equal(grid_module.cached_grid(spec, path).free, first.free)
 
 
 def test_the_ompl_oracle_solves_random_queries(tiny_checker: CollisionChecker) -> None:

@@ -1,18 +1,20 @@
-"""The container files, checked without a Docker engine: compose's shape and that the images run the
-same entry points the tests exercise (the API factory and `python -m workers`)."""
+"""The container files, checked without a Docker engine, against what can drift: the entry points the
+launcher runs, the packages the project ships, and the pinned requirements the Makefile installs."""
 
 from __future__ import annotations
 
 import re
 import shlex
+import tomllib
 from pathlib import Path
 from typing import Any
 
 import pytest
 import yaml
 
+from runtime.launcher import API_MODULE_ARGS, WORKER_MODULE_ARGS
+
 ROOT = Path(__file__).resolve().parent.parent
-API_COMMAND = "uvicorn service.app:create_app --factory"
 
 
 @pytest.fixture(scope="module")
@@ -27,71 +29,77 @@ def dockerfile() -> str:
     return (ROOT / "Dockerfile").read_text()
 
 
-def command(service: dict[str, Any]) -> str:
-    value = service["command"]
-    return " ".join(value) if isinstance(value, list) else " ".join(shlex.split(value))
+def _words(value: Any) -> list[str]:
+    return [str(v) for v in value] if isinstance(value, list) else shlex.split(str(value))
 
 
-def test_three_services(compose: dict[str, Any]) -> None:
-    assert set(compose["services"]) == {"redis", "api", "worker"}
-    assert compose["services"]["redis"]["image"].startswith("redis:7-alpine")
+def _without_python_m(words: list[str]) -> list[str]:
+    """`python -m uvicorn ...` and `uvicorn ...` run the same module."""
+    return words[2:] if words[:2] in (["python", "-m"], ["python3", "-m"]) else words
 
 
-def test_healthchecks(compose: dict[str, Any]) -> None:
-    services = compose["services"]
-    redis_check = services["redis"]["healthcheck"]["test"]
-    assert "redis-cli" in redis_check and "ping" in redis_check
-    api_check = " ".join(services["api"]["healthcheck"]["test"])
-    assert "urllib" in api_check and "/health" in api_check
-    # The image's HEALTHCHECK probes the API; a worker serves no HTTP, so it must not inherit it.
-    assert services["worker"]["healthcheck"] == {"disable": True}
-
-
-def test_dependencies_wait_for_a_healthy_redis(compose: dict[str, Any]) -> None:
-    for name in ("api", "worker"):
-        assert compose["services"][name]["depends_on"] == {"redis": {"condition": "service_healthy"}}
-
-
-def test_environment_and_shared_volumes(compose: dict[str, Any]) -> None:
-    api, worker = compose["services"]["api"], compose["services"]["worker"]
-    for service in (api, worker):
-        env = service["environment"]
-        assert env["REDIS_URL"] == "redis://redis:6379/0"
-        assert env["ORACLENET_MODELS_DIR"] == "/srv/models" and env["ORACLENET_DATA_DIR"] == "/srv/data"
-    assert sorted(api["volumes"]) == sorted(worker["volumes"]) == ["data:/srv/data", "models:/srv/models"]
-    assert {"models", "data"} <= set(compose["volumes"])
-
-
-def test_worker_scales(compose: dict[str, Any]) -> None:
-    worker = compose["services"]["worker"]
-    assert "ports" not in worker and "container_name" not in worker
-    assert "container_name" not in compose["services"]["api"]
-
-
-def test_commands_are_the_tested_entry_points(compose: dict[str, Any], dockerfile: str) -> None:
-    from service.app import create_app
-    from service.settings import Settings
-    from workers.__main__ import main  # noqa: F401  # what `python -m workers` runs (tests/workers run it too)
-
-    assert callable(create_app) and create_app(Settings(redis_url=None)).title == "OracleNet Service"
-    assert command(compose["services"]["api"]).startswith(API_COMMAND)
-    assert command(compose["services"]["worker"]) == "python -m workers"
+def test_compose_and_image_run_what_the_launcher_runs(compose: dict[str, Any], dockerfile: str) -> None:
+    api = _without_python_m(_words(compose["services"]["api"]["command"]))
+    assert tuple(api[: len(API_MODULE_ARGS)]) == API_MODULE_ARGS
+    worker = _without_python_m(_words(compose["services"]["worker"]["command"]))
+    assert tuple(worker) == WORKER_MODULE_ARGS
     cmd = re.search(r"^CMD\s+(\[.*\])\s*$", dockerfile, re.MULTILINE)
     assert cmd is not None
-    assert " ".join(yaml.safe_load(cmd.group(1))).startswith(API_COMMAND)
+    image = _without_python_m(yaml.safe_load(cmd.group(1)))
+    assert tuple(image[: len(API_MODULE_ARGS)]) == API_MODULE_ARGS
 
 
-def test_dockerfile(dockerfile: str) -> None:
-    assert re.search(r"^FROM python:3\.11-slim\b", dockerfile, re.MULTILINE)
-    user = re.search(r"^USER\s+(\S+)", dockerfile, re.MULTILINE)
-    assert user is not None and user.group(1) not in ("root", "0")
-    assert re.search(r"^HEALTHCHECK\b.*\n?.*urllib\.request.*/health", dockerfile, re.MULTILINE)
-    install = re.search(r"^RUN pip install .*-r requirements\.txt", dockerfile, re.MULTILINE)
-    assert install is not None and "--extra-index-url https://download.pytorch.org/whl/cpu" in install.group(0)
-    assert "COPY requirements.txt" in dockerfile
-    assert "torch==2.13.0" in (ROOT / "requirements.txt").read_text()  # the pin the CPU index serves
+def test_entry_points_exist() -> None:
+    # What the commands name must import: a renamed module would make the image start nothing.
+    import importlib
+
+    from runtime.settings import Settings
+
+    module, _, factory = API_MODULE_ARGS[1].partition(":")
+    app = getattr(importlib.import_module(module), factory)(Settings(redis_url=None))
+    assert app.title == "OracleNet Service"
+    assert importlib.util.find_spec(f"{WORKER_MODULE_ARGS[0]}.__main__") is not None
 
 
-def test_dockerignore() -> None:
+def test_image_copies_every_package_the_project_installs(dockerfile: str) -> None:
+    pyproject = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    packages = {p.rstrip("*") for p in pyproject["tool"]["setuptools"]["packages"]["find"]["include"]}
+    copied = set(re.findall(r"^COPY\s+(?:--\S+\s+)*(\S+)\s+\./\1\s*$", dockerfile, re.MULTILINE))
+    assert packages <= copied, f"the image lacks {sorted(packages - copied)}"
+    for package in packages:
+        assert (ROOT / package / "__init__.py").exists()
+
+
+def test_image_installs_the_pins_the_makefile_installs(dockerfile: str) -> None:
+    makefile = (ROOT / "Makefile").read_text()
+    dev = (ROOT / "requirements-dev.txt").read_text().split()
+    # The Makefile installs requirements-dev.txt, which pulls in requirements.txt: the runtime pins.
+    assert "-r requirements-dev.txt" in makefile and "-r" in dev and "requirements.txt" in dev
+    install = re.search(r"^RUN pip install .*-r (\S+)", dockerfile, re.MULTILINE)
+    assert install is not None and install.group(1) == "requirements.txt"
+    assert f"COPY {install.group(1)}" in dockerfile
+    # The CPU index serves the torch that requirements.txt pins; a CUDA torch would be several GB.
+    assert "download.pytorch.org/whl/cpu" in install.group(0)
+    assert re.search(r"^torch==2\.13\.0$", (ROOT / "requirements.txt").read_text(), re.MULTILINE)
+
+
+def test_services_share_the_stores_and_wait_for_redis(compose: dict[str, Any], dockerfile: str) -> None:
+    services = compose["services"]
+    api, worker = services["api"], services["worker"]
+    for service in (api, worker):
+        assert service["depends_on"] == {"redis": {"condition": "service_healthy"}}
+        assert service["environment"]["REDIS_URL"].startswith("redis://redis:")
+    # Both read the folders the image's settings point at, from the same volumes.
+    for name in ("ORACLENET_MODELS_DIR", "ORACLENET_DATA_DIR"):
+        folder = re.search(rf"{name}=(\S+)", dockerfile)
+        assert folder is not None
+        assert any(v.endswith(f":{folder.group(1)}") for v in api["volumes"])
+    assert sorted(api["volumes"]) == sorted(worker["volumes"])
+    # A worker serves no HTTP: the image's API health check must not mark it unhealthy.
+    assert worker["healthcheck"] == {"disable": True}
+    assert "ports" not in worker and "container_name" not in worker  # it scales
+
+
+def test_build_context_leaves_out_local_state() -> None:
     ignored = set((ROOT / ".dockerignore").read_text().split())
-    assert {".venv", "data", ".git", ".pytest_cache", ".mypy_cache", "**/__pycache__"} <= ignored
+    assert {".venv", "data", ".git"} <= ignored

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from oraclenet.collision import CollisionChecker
-from oraclenet.grid import GridGraph, build_grid, neighbour_offsets
+from oraclenet.collision.checker import CollisionChecker
+from oraclenet.oracle.grid import GridGraph, build_grid, neighbour_offsets
+from oraclenet.robots import collision_checker
 from oraclenet.spec import parse_spec
 from tests.support import tiny_raw
 
@@ -44,7 +45,7 @@ def test_every_edge_joins_free_nodes_by_a_free_motion_and_weighs_its_length(tiny
 def _corner_spec(**overrides: object) -> CollisionChecker:
     # A small box that covers the node (6.5, 5.5) only; the diagonal (5.5, 5.5) -> (6.5, 6.5) misses it.
     box = {"type": "box", "size": [0.6, 0.6, 2], "pose": {"xyz": [6.5, 5.5, 0]}}
-    return CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=[box], **overrides)))
+    return collision_checker(parse_spec(tiny_raw(obstacles=[box], **overrides)))
 
 
 def _node(graph: GridGraph, i: int, j: int) -> int:
@@ -72,7 +73,7 @@ def test_diagonal_edges_never_cut_an_obstacle_corner() -> None:
 
 def test_orthogonal_connectivity_has_no_diagonals() -> None:
     box = {"type": "box", "size": [0.6, 0.6, 2], "pose": {"xyz": [7, 5, 0]}}  # covers the node (7, 5) only
-    checker = CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=[box])))
+    checker = collision_checker(parse_spec(tiny_raw(obstacles=[box])))
     graph = build_grid(checker, 10, "orthogonal")
     adj = graph.adjacency.tocoo()
     d = np.abs(np.array(np.unravel_index(adj.row, graph.shape)) - np.array(np.unravel_index(adj.col, graph.shape)))
@@ -97,9 +98,9 @@ def test_nearest_nodes_are_free_and_sorted(tiny_checker: CollisionChecker) -> No
 
 def test_batched_edge_checks_equal_one_motion_at_a_time() -> None:
     from oraclenet.builtins import builtin_spec
-    from oraclenet.grid import motions_are_free
+    from oraclenet.oracle.grid import motions_are_free
 
-    checker = CollisionChecker.from_spec(builtin_spec("arm3"))
+    checker = collision_checker(builtin_spec("arm3"))
     rng = np.random.default_rng(0)
     a = checker.space.sample(rng, 400)
     b = checker.space.wrap(a + rng.normal(scale=0.3, size=a.shape))

@@ -5,40 +5,44 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
+from numpy.typing import NDArray
 
-from oraclenet.network import NetworkConfig, Normalisation, NumpyPolicy, StepNetwork
+from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork, input_size
+from oraclenet.spec import NetworkSettings
 
 NORM = Normalisation(lo=(0.0, -5.0), hi=(20.0, 15.0), step=1.5)
 
 
-def _torch_waypoints(model: StepNetwork, xs: np.ndarray, goals: np.ndarray, goal_offset: bool) -> np.ndarray:
+def _torch_waypoints(
+    model: StepNetwork, xs: NDArray[np.float64], goals: NDArray[np.float64], goal_offset: bool
+) -> NDArray[np.float64]:
     """The network run once over whole sequences: waypoint x(t) + step(t) for every t."""
     feats = NORM.features(xs, goals, goal_offset)  # (batch, time, features)
     with torch.no_grad():
         pred, _ = model(torch.from_numpy(feats).float())
-    return xs + pred.double().numpy() * NORM.step
+    out: NDArray[np.float64] = xs + pred.double().numpy() * NORM.step
+    return out
 
 
 @pytest.mark.parametrize("kind", ["lstm", "mlp"])
 @pytest.mark.parametrize(("layers", "goal_offset"), [(1, True), (2, True), (3, False)])
 def test_numpy_policy_matches_torch_step_by_step(kind: str, layers: int, goal_offset: bool) -> None:
     torch.manual_seed(layers)
-    config = NetworkConfig(kind, 2, layers, 12, goal_offset)
-    model = StepNetwork(config).eval()
+    network = NetworkSettings(kind=kind, layers=layers, units=12, goal_offset=goal_offset)
+    model = StepNetwork(network, 2).eval()
     rng = np.random.default_rng(layers)
     batch, steps = 3, 7
     xs = rng.uniform([0, -5], [20, 15], size=(batch, steps, 2))
     goals = np.broadcast_to(rng.uniform([0, -5], [20, 15], size=(batch, 1, 2)), xs.shape).copy()
     expected = _torch_waypoints(model, xs, goals, goal_offset)
 
-    policy = NumpyPolicy(config, NORM, model.state_dict())
-    policy.reset(batch)
-    got = np.stack([policy.step(xs[:, t], goals[:, t]) for t in range(steps)], axis=1)
+    policy = NumpyPolicy(network, NORM, model.state_dict())
+    step = policy.stepper(batch)
+    got = np.stack([step(xs[:, t], goals[:, t]) for t in range(steps)], axis=1)
     assert got.shape == (batch, steps, 2)
     assert np.allclose(got, expected, atol=1e-5)
     # the hidden state matters for the LSTM: a fresh state at the last step gives a different answer
-    policy.reset(batch)
-    fresh = policy.step(xs[:, -1], goals[:, -1])
+    fresh = policy.stepper(batch)(xs[:, -1], goals[:, -1])
     if kind == "lstm":
         assert not np.allclose(fresh, expected[:, -1], atol=1e-4)
         assert np.allclose(fresh, _torch_waypoints(model, xs[:, -1:], goals[:, -1:], goal_offset)[:, 0], atol=1e-5)
@@ -46,23 +50,22 @@ def test_numpy_policy_matches_torch_step_by_step(kind: str, layers: int, goal_of
         assert np.allclose(fresh, expected[:, -1], atol=1e-5)
 
 
-def test_reset_rows_restarts_only_those_rows() -> None:
+def test_steppers_of_one_policy_keep_their_own_state() -> None:
+    # One policy serves every thread: two rollouts interleaved must each get what it would alone.
     torch.manual_seed(0)
-    config = NetworkConfig("lstm", 2, 2, 8, True)
-    model = StepNetwork(config).eval()
+    network = NetworkSettings(kind="lstm", layers=2, units=8)
+    model = StepNetwork(network, 2).eval()
     rng = np.random.default_rng(0)
     xs = rng.uniform(0, 10, size=(2, 5, 2))
     goals = np.full_like(xs, 9.0)
-    policy = NumpyPolicy(config, NORM, model.state_dict())
-    policy.reset(2)
-    for t in range(4):
-        policy.step(xs[:, t], goals[:, t])
-    policy.reset_rows(np.array([True, False]))
-    out = policy.step(xs[:, 4], goals[:, 4])
+    policy = NumpyPolicy(network, NORM, model.state_dict())
+    first, second = policy.stepper(1), policy.stepper(1)
+    for t in range(5):
+        a = first(xs[:1, t], goals[:1, t])
+        b = second(xs[1:, t], goals[1:, t])
     whole = _torch_waypoints(model, xs, goals, True)
-    fresh = _torch_waypoints(model, xs[:, 4:], goals[:, 4:], True)
-    assert np.allclose(out[0], fresh[0, 0], atol=1e-5)  # row 0 starts over
-    assert np.allclose(out[1], whole[1, 4], atol=1e-5)  # row 1 carries on
+    assert np.allclose(a[0], whole[0, 4], atol=1e-5)
+    assert np.allclose(b[0], whole[1, 4], atol=1e-5)
 
 
 def test_features_map_the_bounds_onto_minus_one_one() -> None:
@@ -79,9 +82,9 @@ def test_features_map_the_bounds_onto_minus_one_one() -> None:
 
 def test_network_shapes() -> None:
     for kind in ("lstm", "mlp"):
-        config = NetworkConfig(kind, 2, 2, 16, True)
-        assert config.input_size == 6
-        out, state = StepNetwork(config)(torch.zeros(4, 9, 6))
+        network = NetworkSettings(kind=kind, layers=2, units=16)
+        assert input_size(network, 2) == 6
+        out, state = StepNetwork(network, 2)(torch.zeros(4, 9, 6))
         assert out.shape == (4, 9, 2)
         assert (state is None) == (kind == "mlp")
-    assert NetworkConfig(**NetworkConfig("lstm", 3, 1, 4, False).to_dict()).input_size == 6
+    assert input_size(NetworkSettings(kind="lstm", layers=1, units=4, goal_offset=False), 3) == 6

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from oraclenet.ompl_planners import OmplResult, ompl_plan
+from oraclenet.oracle.ompl import OmplResult, ompl_plan
 
 LO = np.zeros(2)
 HI = np.full(2, 100.0)
@@ -34,9 +34,7 @@ def segment_is_free(a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
     return not bool(_in_wall(pts[:, 0], pts[:, 1]).any())
 
 
-def _assert_valid_path(
-    r: OmplResult, start: NDArray[np.float64], goal: NDArray[np.float64]
-) -> None:
+def _assert_valid_path(r: OmplResult, start: NDArray[np.float64], goal: NDArray[np.float64]) -> None:
     assert r.exact
     assert r.path is not None
     assert r.path.ndim == 2 and r.path.shape[1] == 2 and r.path.shape[0] >= 2
@@ -51,7 +49,15 @@ def _assert_valid_path(
 
 def test_rrtconnect_finds_exact_collision_free_path() -> None:
     r = ompl_plan(
-        LO, HI, is_valid, segment_is_free, START, GOAL, "rrtconnect", 1.0, seed=1
+        LO,
+        HI,
+        START,
+        GOAL,
+        is_valid=is_valid,
+        segment_is_free=segment_is_free,
+        algorithm="rrtconnect",
+        time_s=1.0,
+        seed=1,
     )
     _assert_valid_path(r, START, GOAL)
     assert r.status == "Exact solution"
@@ -61,7 +67,15 @@ def test_rrtconnect_finds_exact_collision_free_path() -> None:
 def test_rrtstar_finds_near_optimal_path_within_budget() -> None:
     for seed in (1, 2):
         r = ompl_plan(
-            LO, HI, is_valid, segment_is_free, START, GOAL, "rrtstar", 1.0, seed=seed
+            LO,
+            HI,
+            START,
+            GOAL,
+            is_valid=is_valid,
+            segment_is_free=segment_is_free,
+            algorithm="rrtstar",
+            time_s=1.0,
+            seed=seed,
         )
         _assert_valid_path(r, START, GOAL)
         assert r.cost < 1.3 * OPTIMUM
@@ -72,13 +86,29 @@ def test_rrtstar_is_no_worse_than_rrtconnect_on_average() -> None:
     seeds = (3, 4, 5)
     star = [
         ompl_plan(
-            LO, HI, is_valid, segment_is_free, START, GOAL, "rrtstar", 0.5, seed=s
+            LO,
+            HI,
+            START,
+            GOAL,
+            is_valid=is_valid,
+            segment_is_free=segment_is_free,
+            algorithm="rrtstar",
+            time_s=0.5,
+            seed=s,
         ).cost
         for s in seeds
     ]
     connect = [
         ompl_plan(
-            LO, HI, is_valid, segment_is_free, START, GOAL, "rrtconnect", 0.5, seed=s
+            LO,
+            HI,
+            START,
+            GOAL,
+            is_valid=is_valid,
+            segment_is_free=segment_is_free,
+            algorithm="rrtconnect",
+            time_s=0.5,
+            seed=s,
         ).cost
         for s in seeds
     ]
@@ -87,17 +117,25 @@ def test_rrtstar_is_no_worse_than_rrtconnect_on_average() -> None:
 
 def test_simplify_shortens_rrtconnect_path_and_keeps_it_free() -> None:
     raw = ompl_plan(
-        LO, HI, is_valid, segment_is_free, START, GOAL, "rrtconnect", 1.0, seed=7
+        LO,
+        HI,
+        START,
+        GOAL,
+        is_valid=is_valid,
+        segment_is_free=segment_is_free,
+        algorithm="rrtconnect",
+        time_s=1.0,
+        seed=7,
     )
     simp = ompl_plan(
         LO,
         HI,
-        is_valid,
-        segment_is_free,
         START,
         GOAL,
-        "rrtconnect",
-        1.0,
+        is_valid=is_valid,
+        segment_is_free=segment_is_free,
+        algorithm="rrtconnect",
+        time_s=1.0,
         seed=7,
         simplify=True,
     )
@@ -110,12 +148,12 @@ def test_range_limits_edge_length() -> None:
     r = ompl_plan(
         LO,
         HI,
-        is_valid,
-        segment_is_free,
         START,
         GOAL,
-        "rrtconnect",
-        1.0,
+        is_valid=is_valid,
+        segment_is_free=segment_is_free,
+        algorithm="rrtconnect",
+        time_s=1.0,
         seed=1,
         range_=5.0,
     )
@@ -126,10 +164,26 @@ def test_range_limits_edge_length() -> None:
 
 def test_same_seed_gives_same_rrtconnect_path() -> None:
     a = ompl_plan(
-        LO, HI, is_valid, segment_is_free, START, GOAL, "rrtconnect", 1.0, seed=11
+        LO,
+        HI,
+        START,
+        GOAL,
+        is_valid=is_valid,
+        segment_is_free=segment_is_free,
+        algorithm="rrtconnect",
+        time_s=1.0,
+        seed=11,
     )
     b = ompl_plan(
-        LO, HI, is_valid, segment_is_free, START, GOAL, "rrtconnect", 1.0, seed=11
+        LO,
+        HI,
+        START,
+        GOAL,
+        is_valid=is_valid,
+        segment_is_free=segment_is_free,
+        algorithm="rrtconnect",
+        time_s=1.0,
+        seed=11,
     )
     assert a.path is not None and b.path is not None
     np.testing.assert_array_equal(a.path, b.path)
@@ -143,9 +197,7 @@ def _box_around_goal_valid(q: NDArray[np.float64]) -> bool:
 
 def _box_around_goal_free(a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
     n = int(np.ceil(np.linalg.norm(b - a) / STEP)) + 1
-    return all(
-        _box_around_goal_valid(a + (b - a) * t) for t in np.linspace(0.0, 1.0, n)
-    )
+    return all(_box_around_goal_valid(a + (b - a) * t) for t in np.linspace(0.0, 1.0, n))
 
 
 @pytest.mark.parametrize("algorithm", ["rrtconnect", "rrtstar"])
@@ -156,12 +208,12 @@ def test_unreachable_goal_reports_no_exact_path_within_budget(
     r = ompl_plan(
         LO,
         HI,
-        _box_around_goal_valid,
-        _box_around_goal_free,
         START,
         goal,
-        algorithm,  # type: ignore[arg-type]
-        0.3,
+        is_valid=_box_around_goal_valid,
+        segment_is_free=_box_around_goal_free,
+        algorithm=algorithm,
+        time_s=0.3,
         seed=1,
     )
     assert not r.exact
@@ -178,12 +230,12 @@ def test_invalid_start_is_reported_without_planning(
     r = ompl_plan(
         LO,
         HI,
-        is_valid,
-        segment_is_free,
         np.array([50.0, 50.0]),
         GOAL,
-        "rrtconnect",
-        0.3,
+        is_valid=is_valid,
+        segment_is_free=segment_is_free,
+        algorithm="rrtconnect",
+        time_s=0.3,
     )
     assert not r.exact and r.path is None and r.status == "Invalid start"
     out, err = capfd.readouterr()
@@ -191,8 +243,20 @@ def test_invalid_start_is_reported_without_planning(
 
 
 def test_planning_prints_nothing(capfd: pytest.CaptureFixture[str]) -> None:
-    ompl_plan(LO, HI, is_valid, segment_is_free, START, GOAL, "rrtstar", 0.2, seed=1)
-    ompl_plan(LO, HI, is_valid, segment_is_free, START, GOAL, "rrtconnect", 0.2, seed=1)
+    ompl_plan(
+        LO, HI, START, GOAL, is_valid=is_valid, segment_is_free=segment_is_free, algorithm="rrtstar", time_s=0.2, seed=1
+    )
+    ompl_plan(
+        LO,
+        HI,
+        START,
+        GOAL,
+        is_valid=is_valid,
+        segment_is_free=segment_is_free,
+        algorithm="rrtconnect",
+        time_s=0.2,
+        seed=1,
+    )
     out, err = capfd.readouterr()
     assert out == "" and err == ""
 
@@ -200,7 +264,7 @@ def test_planning_prints_nothing(capfd: pytest.CaptureFixture[str]) -> None:
 def test_a_continuous_joint_lets_rrtstar_cross_the_seam_with_euclidean_cost() -> None:
     from oraclenet.builtins import builtin_spec
     from oraclenet.environment import Environment
-    from oraclenet.planning import PlanOptions
+    from oraclenet.planners import PlanOptions
 
     env = Environment(builtin_spec("arm3"))
     start, goal = np.array([0.2, -0.5, -0.5]), np.array([6.0, -0.5, -0.5])  # 0.483 apart across the seam

@@ -8,9 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from oraclenet.collision import CollisionChecker
-from oraclenet.grid import GridGraph, build_grid
-from oraclenet.oracle import astar, node_path_length, sample_node_pairs, shortest_paths
+from oraclenet.collision.checker import CollisionChecker
+from oraclenet.oracle.grid import GridGraph, build_grid
+from oraclenet.oracle.search import astar, node_path_length, sample_node_pairs, shortest_paths
+from oraclenet.robots import collision_checker
 from oraclenet.spec import parse_spec
 from tests.support import tiny_raw
 
@@ -124,7 +125,7 @@ def test_sample_node_pairs_distinct_free_and_connected(graph: GridGraph) -> None
 def test_sample_node_pairs_never_joins_separate_components() -> None:
     # A wall across the whole space splits it into two components.
     wall = {"type": "box", "size": [2, 30, 2], "pose": {"xyz": [10, 10, 0]}}
-    checker = CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=[wall])))
+    checker = collision_checker(parse_spec(tiny_raw(obstacles=[wall])))
     graph = build_grid(checker, 10, "full")
     pairs = sample_node_pairs(graph, 200, np.random.default_rng(0))
     x = graph.coordinates(pairs)[..., 0]
@@ -140,7 +141,7 @@ def test_sample_node_pairs_never_joins_separate_components() -> None:
 
 def test_sample_node_pairs_needs_two_free_nodes() -> None:
     block = {"type": "box", "size": [40, 40, 2], "pose": {"xyz": [10, 10, 0]}}
-    checker = CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=[block])))
+    checker = collision_checker(parse_spec(tiny_raw(obstacles=[block])))
     graph = build_grid(checker, 4, "full")
     with pytest.raises(ValueError, match="fewer than two"):
         sample_node_pairs(graph, 1, np.random.default_rng(0))
@@ -149,7 +150,7 @@ def test_sample_node_pairs_needs_two_free_nodes() -> None:
 def test_source_targets_share_a_component_and_are_distinct(graph: GridGraph) -> None:
     from scipy.sparse.csgraph import connected_components
 
-    from oraclenet.oracle import sample_source_targets
+    from oraclenet.oracle.search import sample_source_targets
 
     pairs = sample_source_targets(graph, 95, 10, np.random.default_rng(0))
     _, labels = connected_components(graph.adjacency, directed=False)

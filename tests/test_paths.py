@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from oraclenet.collision import CollisionChecker
-from oraclenet.grid import build_grid
-from oraclenet.oracle import sample_node_pairs, shortest_paths
-from oraclenet.paths import resample, rewire
-from oraclenet.space import ConfigurationSpace
+from oraclenet.collision.checker import CollisionChecker
+from oraclenet.geometry.paths import resample, rewire
+from oraclenet.geometry.space import ConfigurationSpace
+from oraclenet.oracle.grid import build_grid
+from oraclenet.oracle.search import sample_node_pairs, shortest_paths
+from oraclenet.robots import collision_checker
 from oraclenet.spec import parse_spec
 from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
 
@@ -18,7 +19,7 @@ SPACE = ConfigurationSpace([[0, 20], [0, 20]])
 
 @pytest.fixture(scope="module")
 def empty_checker() -> CollisionChecker:
-    return CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=[])))
+    return collision_checker(parse_spec(tiny_raw(obstacles=[])))
 
 
 @pytest.mark.parametrize("bisect", [False, True])

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from oraclenet.builtins import builtin_spec
-from oraclenet.collision import CollisionChecker
+from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec, parse_spec
 
 
@@ -26,7 +26,7 @@ def _variant(spec: EnvironmentSpec, shape: str) -> EnvironmentSpec:
 @pytest.mark.parametrize("name", ["arm3", "arm4", "arm6"])
 @pytest.mark.parametrize("shape", ["box", "capsule"])
 def test_batched_check_equals_fcl_one_by_one(name: str, shape: str) -> None:
-    checker = CollisionChecker.from_spec(_variant(builtin_spec(name), shape))
+    checker = collision_checker(_variant(builtin_spec(name), shape))
     qs = checker.space.sample(np.random.default_rng(1), 1500)
     batched = checker.robot.collides_many(checker.scene, qs)
     assert batched is not None
@@ -43,7 +43,7 @@ def test_obstacles_not_uniform_across_the_arm_fall_back_to_fcl() -> None:
         {"type": "box", "size": [0.3, 0.3, 2.0], "pose": {"xyz": [1.0, 0.0, 0.0], "rpy": [0.3, 0.0, 0.0]}},
     ):
         spec = parse_spec({**raw, "obstacles": raw["obstacles"] + [extra]})
-        checker = CollisionChecker.from_spec(spec)
+        checker = collision_checker(spec)
         qs = checker.space.sample(np.random.default_rng(2), 300)
         assert checker.robot.collides_many(checker.scene, qs) is None
         # are_valid still answers, one by one through FCL.

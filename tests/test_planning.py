@@ -8,11 +8,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from oraclenet.checkpoint import Checkpoint
-from oraclenet.collision import CollisionChecker
+from oraclenet.collision.checker import CollisionChecker
 from oraclenet.environment import Environment
 from oraclenet.errors import ModelNotTrained, QueryError
-from oraclenet.planning import (
+from oraclenet.learning.checkpoint import Checkpoint
+from oraclenet.planners import (
     OmplPlanner,
     OracleNetPlanner,
     PlanOptions,
@@ -20,6 +20,7 @@ from oraclenet.planning import (
     repair_step,
     validate_query,
 )
+from oraclenet.robots import collision_checker
 from oraclenet.spec import PlannerSettings, parse_spec
 from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, tiny_raw
 
@@ -164,7 +165,15 @@ def test_repair_step_moves_epsilon_by_a_free_motion(tiny_checker: CollisionCheck
     for last in ([2.0, 2.0], [8.5, 5.0], [0.2, 19.8], [12.5, 14.0]):
         last = np.array(last)
         for _ in range(5):
-            q = repair_step(tiny_checker, last, 0.7, 40, rng)
+            q = repair_step(
+                last,
+                is_valid=tiny_checker.is_valid,
+                motion_is_free=tiny_checker.motion_is_free,
+                wrap=tiny_checker.space.wrap,
+                epsilon=0.7,
+                tries=40,
+                rng=rng,
+            )
             assert q is not None
             assert np.linalg.norm(q - last) == pytest.approx(0.7)
             assert tiny_checker.is_valid(q) and tiny_checker.segment_is_free(last, q)
@@ -178,11 +187,30 @@ def test_repair_step_boxed_in_returns_none() -> None:
         {"type": "box", "size": [0.2, 1.4, 2], "pose": {"xyz": [10.6, 10, 0]}},
         {"type": "box", "size": [0.2, 1.4, 2], "pose": {"xyz": [9.4, 10, 0]}},
     ]
-    checker = CollisionChecker.from_spec(parse_spec(tiny_raw(obstacles=walls)))
+    checker = collision_checker(parse_spec(tiny_raw(obstacles=walls)))
     last = np.array([10.0, 10.0])
     assert checker.is_valid(last)
-    assert repair_step(checker, last, 2.0, 50, np.random.default_rng(0)) is None  # every way out hits a wall
-    inside = repair_step(checker, last, 0.3, 50, np.random.default_rng(0))
+    assert (
+        repair_step(
+            last,
+            is_valid=checker.is_valid,
+            motion_is_free=checker.motion_is_free,
+            wrap=checker.space.wrap,
+            epsilon=2.0,
+            tries=50,
+            rng=np.random.default_rng(0),
+        )
+        is None
+    )  # every way out hits a wall
+    inside = repair_step(
+        last,
+        is_valid=checker.is_valid,
+        motion_is_free=checker.motion_is_free,
+        wrap=checker.space.wrap,
+        epsilon=0.3,
+        tries=50,
+        rng=np.random.default_rng(0),
+    )
     assert inside is not None and np.linalg.norm(inside - last) == pytest.approx(0.3)
 
 

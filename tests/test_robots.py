@@ -11,15 +11,14 @@ import numpy as np
 import pytest
 import yaml
 
-from oraclenet import checkpoint
 from oraclenet.builtins import builtin_names, builtin_spec
-from oraclenet.collision import CollisionChecker
+from oraclenet.collision.scene import Scene
 from oraclenet.environment import Environment
 from oraclenet.errors import SpecError
-from oraclenet.robots import PlanarArmModel, PointRobotModel, robot_model
-from oraclenet.scene import Scene
+from oraclenet.learning import checkpoint
+from oraclenet.learning.store import ModelStore
+from oraclenet.robots import PlanarArmModel, PointRobotModel, collision_checker, robot_model
 from oraclenet.spec import EnvironmentSpec, PlanarArmRobot, load_spec, parse_spec
-from oraclenet.store import ModelStore
 from tests.support import random_free_points, tiny_raw
 
 TWO_PI = 2 * math.pi
@@ -89,7 +88,7 @@ def test_joint_positions_and_link_frames_are_batched_and_consistent() -> None:
 @pytest.mark.parametrize("shape", ["box", "capsule"])
 def test_a_link_on_an_obstacle_collides_and_the_arm_folded_away_is_free(shape: str) -> None:
     spec = one_box_arm(shape)
-    checker = CollisionChecker.from_spec(spec)
+    checker = collision_checker(spec)
     assert not checker.is_valid([0.0, 0.0, 0.0])  # outstretched: the second and third links cross the box
     assert not checker.is_valid([0.0, 0.0, math.pi / 2])  # the second link alone ends inside it
     assert checker.is_valid([math.pi / 2, 0.0, 0.0])  # pointing up: far from it
@@ -98,7 +97,7 @@ def test_a_link_on_an_obstacle_collides_and_the_arm_folded_away_is_free(shape: s
     # The links have width: the arm along the x axis (top edge y = 0.05) clears a box whose lower edge
     # is at y = 0.11, and touches it once turned up by 0.2 rad.
     near = parse_spec(arm_raw(obstacles=[{"type": "box", "size": [0.2, 0.2, 2], "pose": {"xyz": [0.5, 0.21, 0]}}]))
-    near_checker = CollisionChecker.from_spec(near)
+    near_checker = collision_checker(near)
     assert near_checker.is_valid([0.0, 0.0, 0.0])
     assert not near_checker.is_valid([0.2, 0.0, 0.0])
 
@@ -109,7 +108,7 @@ def test_arm_collisions_agree_with_the_geometry_of_its_links() -> None:
     radius, centre = 0.3, np.array([1.2, 0.9])
     raw = arm_raw(obstacles=[{"type": "sphere", "radius": radius, "pose": {"xyz": [*centre, 0.0]}}])
     spec = parse_spec(raw)
-    checker = CollisionChecker.from_spec(spec)
+    checker = collision_checker(spec)
     model = checker.robot
     assert isinstance(model, PlanarArmModel)
     rng = np.random.default_rng(3)
@@ -134,7 +133,7 @@ def test_arm_collisions_agree_with_the_geometry_of_its_links() -> None:
 
 def test_sweep_is_not_exact_for_the_arm_so_segments_are_sampled() -> None:
     spec = one_box_arm()
-    checker = CollisionChecker.from_spec(spec)
+    checker = collision_checker(spec)
     assert checker.robot.sweep_collides(checker.scene, np.zeros(3), np.ones(3)) is None
     # Both ends free, but the straight joint motion swings the arm through the box.
     a, b = np.array([-0.5 + TWO_PI, 0.0, 0.0]), np.array([0.5, 0.0, 0.0])

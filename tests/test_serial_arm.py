@@ -17,11 +17,10 @@ import trimesh
 import yaml
 import yourdfpy
 
-from oraclenet.collision import CollisionChecker
+from oraclenet.collision.scene import Scene
 from oraclenet.errors import SpecError
-from oraclenet.render_arm3d import png_serial_arm
-from oraclenet.scene import Scene
-from oraclenet.serial_arm import SerialArmModel, parse_chain
+from oraclenet.render.arm3d import png_serial_arm
+from oraclenet.robots import SerialArmModel, collision_checker
 from oraclenet.spec import EnvironmentSpec, SerialArmRobot, load_spec, parse_spec
 
 ENVS = Path(__file__).resolve().parents[1] / "oraclenet" / "envs"
@@ -85,7 +84,7 @@ def test_panda_shelf_is_a_seven_dof_arm_within_its_joint_limits(shelf: Environme
     assert shelf.name == "panda_shelf" and shelf.dof == 7
     assert isinstance(shelf.robot, SerialArmRobot) and shelf.robot.dof == 7
     assert shelf.collision.resolution == 0.05
-    chain = parse_chain(shelf.robot)
+    chain = shelf.robot.chain()
     assert [j.name for j in chain.joints] == [f"panda_joint{i}" for i in range(1, 8)]
     assert [j.limits for j in chain.joints] == LIMITS
     for (lo, hi), joint in zip(shelf.bounds, chain.joints):
@@ -302,7 +301,7 @@ def test_self_collision_counts_even_without_obstacles() -> None:
     # With no obstacle at all, a folded arm is still refused: the checker must not skip the robot.
     raw = load_spec(SHELF).model_dump(mode="json")
     spec = parse_spec({**raw, "name": "bare", "obstacles": []})
-    checker = CollisionChecker.from_spec(spec)
+    checker = collision_checker(spec)
     rng = np.random.default_rng(3)
     qs = checker.space.sample(rng, 400)
     folded = [q for q in qs if checker.robot.collides(checker.scene, q)]

@@ -7,15 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from oraclenet.collision import CollisionChecker
-from oraclenet.grid import build_grid
-from oraclenet.network import Normalisation
-from oraclenet.oracle import astar, node_path_length, shortest_paths
-from oraclenet.paths import resample
-from oraclenet.planning import repair_step
-from oraclenet.space import ConfigurationSpace
+from oraclenet.geometry.paths import resample
+from oraclenet.geometry.space import ConfigurationSpace
+from oraclenet.learning.network import Normalisation
+from oraclenet.learning.training import _sequences
+from oraclenet.oracle.grid import build_grid
+from oraclenet.oracle.search import astar, node_path_length, shortest_paths
+from oraclenet.planners import repair_step
+from oraclenet.robots import collision_checker
 from oraclenet.spec import parse_spec
-from oraclenet.training import _sequences
 from tests.test_robots import arm_raw
 
 TWO_PI = 2 * math.pi
@@ -76,20 +76,20 @@ def test_interpolation_across_the_seam_stays_in_bounds_with_short_steps() -> Non
 
 
 def test_checker_from_spec_uses_the_specs_continuous_axes() -> None:
-    checker = CollisionChecker.from_spec(parse_spec(arm_raw()))
+    checker = collision_checker(parse_spec(arm_raw()))
     assert checker.space.continuous.tolist() == [True, False, False]
 
 
 def _seam_grid(n: int = 8):  # type: ignore[no-untyped-def]
     raw = arm_raw(obstacles=[], collision={"resolution": 0.2})
-    checker = CollisionChecker.from_spec(parse_spec(raw))
+    checker = collision_checker(parse_spec(raw))
     return checker, build_grid(checker, n, "full")
 
 
 @pytest.mark.parametrize("connectivity", ["orthogonal", "full"])
 def test_the_grid_joins_first_and_last_nodes_on_continuous_axes(connectivity: str) -> None:
     raw = arm_raw(obstacles=[], collision={"resolution": 0.2})
-    checker = CollisionChecker.from_spec(parse_spec(raw))
+    checker = collision_checker(parse_spec(raw))
     n = 6
     graph = build_grid(checker, n, connectivity)
     adj = graph.adjacency
@@ -111,7 +111,7 @@ def test_the_grid_joins_first_and_last_nodes_on_continuous_axes(connectivity: st
     inner = int(np.ravel_multi_index((0, 2, 2), graph.shape))
     assert degree[inner] == (6 if connectivity == "orthogonal" else 26)
     # A non-wrapping grid over the same space has strictly fewer edges.
-    flat = CollisionChecker.from_spec(parse_spec(arm_raw(obstacles=[], continuous=None, collision={"resolution": 0.2})))
+    flat = collision_checker(parse_spec(arm_raw(obstacles=[], continuous=None, collision={"resolution": 0.2})))
     assert build_grid(flat, n, connectivity).adjacency.nnz < adj.nnz
 
 
@@ -127,9 +127,10 @@ def test_oracle_paths_cross_the_seam() -> None:
     found = astar(graph, near, far)
     assert found is not None and len(found) == 4  # 1 → 0 → 7 → 6
     assert node_path_length(graph, found) == pytest.approx(3 * TWO_PI / 8)
-    assert graph.nearest_nodes([TWO_PI - 0.01, 0.2, 0.2], 1).tolist() == graph.nearest_nodes(
-        [TWO_PI - 0.02, 0.2, 0.2], 1
-    ).tolist()
+    assert (
+        graph.nearest_nodes([TWO_PI - 0.01, 0.2, 0.2], 1).tolist()
+        == graph.nearest_nodes([TWO_PI - 0.02, 0.2, 0.2], 1).tolist()
+    )
 
 
 def test_normalisation_uses_the_wrapped_goal_offset() -> None:
@@ -151,10 +152,18 @@ def test_normalisation_uses_the_wrapped_goal_offset() -> None:
 
 
 def test_repair_steps_are_wrapped_into_the_bounds() -> None:
-    checker = CollisionChecker.from_spec(parse_spec(arm_raw(obstacles=[])))
+    checker = collision_checker(parse_spec(arm_raw(obstacles=[])))
     rng = np.random.default_rng(0)
     last = np.array([TWO_PI - 0.01, 0.0, 0.0])
     for _ in range(20):
-        q = repair_step(checker, last, 0.5, 10, rng)
+        q = repair_step(
+            last,
+            is_valid=checker.is_valid,
+            motion_is_free=checker.motion_is_free,
+            wrap=checker.space.wrap,
+            epsilon=0.5,
+            tries=10,
+            rng=rng,
+        )
         assert q is not None and checker.space.contains(q)
         assert float(checker.space.distance(last, q)) == pytest.approx(0.5)

@@ -12,8 +12,8 @@ import trimesh
 import yaml
 
 from oraclenet.builtins import ENV_DIR, builtin_names, builtin_spec, resolve_spec
-from oraclenet.collision import CollisionChecker
 from oraclenet.errors import SpecError
+from oraclenet.robots import collision_checker
 from oraclenet.spec import load_spec, parse_spec
 from tests.support import TINY_RAW, tiny_raw
 
@@ -45,7 +45,7 @@ def test_builtins_all_load_with_distinct_stable_hashes() -> None:
 
 def test_builtin_obstacles_leave_free_space() -> None:
     for name in builtin_names():
-        checker = CollisionChecker.from_spec(builtin_spec(name))
+        checker = collision_checker(builtin_spec(name))
         pts = checker.space.sample(np.random.default_rng(0), 200)
         frac = checker.are_valid(pts).mean()
         assert 0.2 < frac < 1.0, f"{name}: {frac:.0%} of the space is free"
@@ -182,7 +182,7 @@ def _box_mesh(centre: tuple[float, float], size: float) -> dict[str, Any]:
 
 def test_inline_convex_mesh_blocks_points_inside_it() -> None:
     raw = _with_obstacle({"type": "mesh", **_box_mesh((5.0, 5.0), 4.0)})
-    checker = CollisionChecker.from_spec(parse_spec(raw))
+    checker = collision_checker(parse_spec(raw))
     assert not checker.is_valid([5.0, 5.0])  # the middle: wholly inside the solid
     assert not checker.is_valid([6.5, 3.6])
     assert checker.is_valid([7.5, 5.0])
@@ -192,7 +192,7 @@ def test_inline_convex_mesh_blocks_points_inside_it() -> None:
 
 def test_inline_mesh_pose_and_scale_are_applied() -> None:
     raw = _with_obstacle({"type": "mesh", **_box_mesh((0.0, 0.0), 2.0), "scale": 2.0, "pose": {"xyz": [15, 15, 0]}})
-    checker = CollisionChecker.from_spec(parse_spec(raw))
+    checker = collision_checker(parse_spec(raw))
     assert not checker.is_valid([15.0, 15.0])
     assert not checker.is_valid([16.8, 16.8])  # inside the 4 x 4 scaled box
     assert checker.is_valid([17.5, 15.0])
@@ -211,7 +211,7 @@ def test_load_spec_inlines_a_mesh_file(tmp_path: Path) -> None:
     (tmp_path / "block.stl").unlink()
     again = parse_spec(spec.model_dump(mode="json", exclude_none=True))
     assert again.spec_hash() == spec.spec_hash()
-    checker = CollisionChecker.from_spec(again)
+    checker = collision_checker(again)
     assert not checker.is_valid([5.0, 5.0])
     assert checker.is_valid([8.0, 5.0])
 

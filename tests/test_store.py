@@ -9,12 +9,13 @@ from typing import Any
 import pytest
 import torch
 
-from oraclenet import atomic, checkpoint
-from oraclenet import store as store_module
+from oraclenet import atomic
 from oraclenet.errors import ArtifactError, ModelNotTrained
+from oraclenet.learning import checkpoint
+from oraclenet.learning import store as store_module
+from oraclenet.learning.store import ModelStore
+from oraclenet.learning.training import TrainingOutcome
 from oraclenet.spec import EnvironmentSpec
-from oraclenet.store import ModelStore
-from oraclenet.training import TrainingOutcome
 
 
 @pytest.fixture()

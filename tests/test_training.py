@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 import torch
 
-from oraclenet.dataset import Dataset, generate_dataset
-from oraclenet.network import NumpyPolicy
+from oraclenet.learning.network import NumpyPolicy
+from oraclenet.learning.training import TrainingOutcome, step_scale, train
+from oraclenet.oracle.dataset import Dataset, generate_dataset
 from oraclenet.progress import Progress
 from oraclenet.spec import EnvironmentSpec, parse_spec
-from oraclenet.training import TrainingOutcome, step_scale, train
 from tests.support import tiny_raw
 
 
@@ -43,11 +43,10 @@ def test_training_reduces_the_loss(tiny_outcome: TrainingOutcome, tiny_spec: Env
 
 
 def test_trained_policy_steps_towards_the_goal(tiny_outcome: TrainingOutcome) -> None:
-    policy = NumpyPolicy(tiny_outcome.config, tiny_outcome.norm, tiny_outcome.weights)
+    policy = NumpyPolicy(tiny_outcome.network, tiny_outcome.norm, tiny_outcome.weights)
     x = np.array([[2.0, 18.0], [18.0, 2.0], [2.0, 8.0]])
     goal = np.array([[8.0, 18.0], [18.0, 10.0], [2.0, 2.0]])  # straight, free shots
-    policy.reset(3)
-    nxt = policy.step(x, goal)
+    nxt = policy.stepper(3)(x, goal)
     before = np.linalg.norm(goal - x, axis=1)
     after = np.linalg.norm(goal - nxt, axis=1)
     assert np.all(after < before)
@@ -90,7 +89,7 @@ def test_same_seed_same_weights_other_seed_other_weights(small_dataset: Dataset)
 def test_mlp_network_trains(small_dataset: Dataset) -> None:
     spec = parse_spec(tiny_raw(network={"kind": "mlp", "layers": 2, "units": 8}, training={"epochs": 1, "threads": 1}))
     out = train(spec, small_dataset)
-    assert out.config.kind == "mlp"
+    assert out.network.kind == "mlp"
     assert math.isfinite(out.metrics["best_val_loss"])
     assert "body.2.weight" in out.weights and not any("lstm" in k or "weight_hh" in k for k in out.weights)
 

@@ -1,2 +1,2 @@
-"""Background jobs of the OracleNet service: rq job functions, the queue interface the API uses, and
-the worker entry point (`python -m workers`)."""
+"""The rq adapter: the job functions (`workers.jobs`) and their progress helper (`workers.progress`).
+The queue interface and the worker entry point are shared with the API, in `runtime`."""

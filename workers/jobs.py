@@ -10,21 +10,20 @@ from typing import Any
 
 from rq import get_current_job
 
-from oraclenet import checkpoint
-from oraclenet.dataset import (
-    cached_grid,
+from oraclenet.errors import ArtifactError
+from oraclenet.learning import checkpoint
+from oraclenet.oracle.dataset import (
     generate_dataset,
     generate_shard,
-    grid_path,
     load_dataset,
     merge_shards,
     save_dataset,
     shard_path,
 )
-from oraclenet.errors import ArtifactError
+from oraclenet.oracle.grid import cached_grid, grid_path
 from oraclenet.spec import EnvironmentSpec
-from service.catalog import Catalog
-from service.settings import get_settings
+from runtime.catalog import Catalog
+from runtime.settings import get_settings
 from workers.progress import as_progress_fn, report
 
 # Of a train job that must first make its dataset, the share of the progress bar the dataset takes.
@@ -135,7 +134,7 @@ def train(env: str) -> dict[str, Any]:
     The store moves ACTIVE only after the new checkpoint is completely written, so a failure at any
     point leaves the previous model active."""
     _set_threads()
-    from oraclenet.training import train as train_model
+    from oraclenet.learning.training import train as train_model
 
     started = time.perf_counter()
     report("starting", 0.0, message=f"training {env}", force=True)
@@ -172,8 +171,8 @@ def train(env: str) -> dict[str, Any]:
 def benchmark(env: str, queries: int = 100) -> dict[str, Any]:
     """The Table I row of `env`'s active model over `queries` random queries (RRT* on the first 10)."""
     _set_threads()
-    from oraclenet.benchmark import run_benchmark
     from oraclenet.environment import Environment
+    from oraclenet.evaluation.runner import run_benchmark
 
     report("starting", 0.0, message=f"benchmark of {env}", force=True)
     catalog = Catalog(get_settings())
@@ -201,6 +200,6 @@ def on_failure(job: Any, connection: Any, exc_type: Any, exc_value: Any, traceba
     jobs waiting on it (and theirs) are canceled with the cause, instead of waiting forever."""
     if job.should_retry:
         return
-    from workers.queue import end_dependents
+    from runtime.queue import end_dependents
 
     end_dependents(connection, job, f"a job it waited for failed ({exc_type.__name__}: {exc_value})")

@@ -7,11 +7,11 @@ from fastapi import APIRouter, Query, Request, Response, status
 
 from oraclenet.errors import SpecError
 from oraclenet.spec import EnvironmentSpec, parse_spec
+from runtime.settings import Settings
 from service.deps import Authorised, CatalogDep, RegistryDep, SettingsDep, in_planning_thread
 from service.errors import ApiError
 from service.rendering import PNG, render_png
 from service.schemas import EnvironmentDetail, EnvironmentList, EnvironmentSummary, ModelVersion, errors
-from service.settings import Settings
 
 router = APIRouter(prefix="/environments", tags=["environments"])
 
@@ -68,7 +68,7 @@ def create_environment(
         raise ApiError("INVALID_SPEC", e.message) from e
     check_limits(spec, settings)
     try:
-        from oraclenet.scene import Scene
+        from oraclenet.collision.scene import Scene
 
         Scene(spec)  # geometry that cannot be built (e.g. unreadable mesh data) fails here, not in a job
     except SpecError as e:
@@ -124,7 +124,7 @@ def _cancel_jobs(request: Request, name: str) -> None:
     connection = request.app.state.redis
     if connection is None:
         return
-    from workers.queue import cancel_jobs_of, get_queue
+    from runtime.queue import cancel_jobs_of, get_queue
 
     with contextlib.suppress(redis.exceptions.RedisError, OSError):
         cancel_jobs_of(connection, get_queue(connection, request.app.state.settings), name)

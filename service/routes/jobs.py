@@ -14,14 +14,14 @@ _FINAL = {"finished", "failed", "canceled", "stopped"}
 
 
 def _out(job: Any) -> JobOut:
-    from workers.queue import job_view
+    from runtime.queue import job_view
 
     view = job_view(job)  # keys the worker side adds before JobOut has them must not turn into a 500
     return JobOut.model_validate({k: v for k, v in view.items() if k in JobOut.model_fields})
 
 
 def _fetch(connection: Any, job_id: str) -> Any:
-    from workers.queue import fetch
+    from runtime.queue import fetch
 
     job = fetch(connection, job_id)
     if job is None:
@@ -40,7 +40,7 @@ def _fetch(connection: Any, job_id: str) -> Any:
 def submit_job(
     name: str, body: JobRequest, catalog: CatalogDep, settings: SettingsDep, queue: QueueDep, response: Response
 ) -> JobOut:
-    from workers.queue import enqueue
+    from runtime.queue import enqueue
 
     spec = catalog.get(name)  # 404 before anything reaches the queue
     if body.paths is not None and body.kind not in ("dataset", "pipeline"):
@@ -71,7 +71,7 @@ def submit_job(
 
 @router.get("/jobs", response_model=JobList, responses=errors(422, 503), summary="Recent jobs, newest first")
 def list_recent_jobs(queue: QueueDep, limit: Annotated[int, Query(ge=1, le=500)] = 50) -> JobList:
-    from workers.queue import list_jobs
+    from runtime.queue import list_jobs
 
     return JobList(jobs=[_out(j) for j in list_jobs(queue, limit)])
 
@@ -92,7 +92,7 @@ def get_job(job_id: str, connection: RedisDep) -> JobOut:
     summary="Cancel a queued job or stop a running one",
 )
 def cancel_job(job_id: str, connection: RedisDep) -> JobOut:
-    from workers.queue import cancel
+    from runtime.queue import cancel
 
     job = _fetch(connection, job_id)
     view = _out(job)

@@ -9,7 +9,7 @@ from typing import Any
 
 import pytest
 
-from service.settings import Settings
+from runtime.settings import Settings
 from tests.service.support import QUEUE_NAME, IsolatedSettings, clean_queue, find_redis_url
 
 

@@ -6,7 +6,7 @@ import uuid
 from pathlib import Path
 from typing import Any
 
-from service.settings import Settings
+from runtime.settings import Settings
 
 ROOT = Path(__file__).resolve().parents[2]
 OPENAPI_PATH = ROOT / "openapi.yaml"
@@ -46,7 +46,7 @@ def find_redis_url() -> str | None:
 
 def queue_present() -> bool:
     try:
-        import workers.queue  # noqa: F401
+        import runtime.queue  # noqa: F401
     except ImportError:
         return False
     return True
@@ -58,7 +58,7 @@ def clean_queue(url: str, name: str) -> None:
 
     connection = redis.Redis.from_url(url)
     try:
-        from workers.queue import get_queue, list_jobs
+        from runtime.queue import get_queue, list_jobs
 
         queue = get_queue(connection, IsolatedSettings(queue_name=name))
         for job in list_jobs(queue, 1_000_000):

@@ -13,15 +13,15 @@ import pytest
 import yaml
 from fastapi.testclient import TestClient
 
-from oraclenet import checkpoint
 from oraclenet.builtins import builtin_names, builtin_spec
-from oraclenet.collision import CollisionChecker
-from oraclenet.dataset import dataset_path
+from oraclenet.learning import checkpoint
+from oraclenet.learning.store import ModelStore
+from oraclenet.learning.training import TrainingOutcome
+from oraclenet.oracle.dataset import dataset_path
+from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
-from oraclenet.store import ModelStore
-from oraclenet.training import TrainingOutcome
+from runtime.settings import Settings
 from service.app import create_app
-from service.settings import Settings
 from tests.service.support import ROOT, queue_present
 from tests.support import random_free_points
 
@@ -276,7 +276,7 @@ def test_plan_oraclenet_with_a_shipped_model(make_settings: Any) -> None:
     name, folder = found
     settings = make_settings()
     shutil.copytree(folder, settings.models_dir / name)
-    checker = CollisionChecker.from_spec(builtin_spec(name))
+    checker = collision_checker(builtin_spec(name))
     rng = np.random.default_rng(0)
     with TestClient(create_app(settings)) as c:
         listed = {e["name"]: e for e in c.get("/environments").json()["environments"]}
@@ -372,7 +372,7 @@ def jobs_client(make_settings: Any, redis_url: str, queue_name: str) -> Iterator
 
 
 def queue_length(client: TestClient) -> int:
-    from workers.queue import get_queue
+    from runtime.queue import get_queue
 
     return int(get_queue(client.app.state.redis, settings_of(client)).count)  # type: ignore[attr-defined]
 

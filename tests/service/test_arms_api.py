@@ -10,7 +10,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from oraclenet.builtins import builtin_spec
-from oraclenet.collision import CollisionChecker
+from oraclenet.robots import collision_checker
 from service.app import create_app
 from tests.service.support import ROOT, IsolatedSettings
 from tests.support import random_free_points
@@ -29,7 +29,7 @@ def client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
 
 
 def _query(name: str, seed: int = 0) -> tuple[list[float], list[float]]:
-    s, g = random_free_points(CollisionChecker.from_spec(builtin_spec(name)), 2, np.random.default_rng(seed))
+    s, g = random_free_points(collision_checker(builtin_spec(name)), 2, np.random.default_rng(seed))
     return s.tolist(), g.tolist()
 
 
@@ -52,7 +52,7 @@ def test_an_arm_plans_in_joint_space(client: TestClient, name: str) -> None:
     body = r.json()
     assert body["success"] and len(body["path"][0]) == len(start)
     assert body["path"][0] == pytest.approx(start) and body["path"][-1] == pytest.approx(goal)
-    assert CollisionChecker.from_spec(builtin_spec(name)).path_is_free(np.array(body["path"]))
+    assert collision_checker(builtin_spec(name)).path_is_free(np.array(body["path"]))
 
 
 @pytest.mark.parametrize("name", ARMS)
@@ -67,7 +67,7 @@ def test_bad_joint_queries_are_refused_with_their_code(client: TestClient, name:
     r = _plan(client, name, start, beyond)
     assert r.status_code == 422 and _error(r)["code"] == "GOAL_STATE_INVALID"
     assert "axis 1" in _error(r)["message"] and "limits" in _error(r)["message"]
-    checker = CollisionChecker.from_spec(spec)
+    checker = collision_checker(spec)
     rng = np.random.default_rng(2)
     blocked = next(q for q in checker.space.sample(rng, 500) if not checker.is_valid(q))
     r = _plan(client, name, blocked.tolist(), goal)

@@ -8,11 +8,11 @@ from typing import Any
 
 import numpy as np
 
-from oraclenet.benchmark import random_queries
 from oraclenet.builtins import builtin_spec
-from oraclenet.collision import CollisionChecker
 from oraclenet.environment import Environment
-from service.catalog import Catalog
+from oraclenet.evaluation.runner import random_queries
+from oraclenet.robots import collision_checker
+from runtime.catalog import Catalog
 from service.planning import run_plan
 from service.registry import PlannerRegistry
 from service.schemas import PlanOptionsIn
@@ -35,7 +35,7 @@ def test_concurrent_plans_are_all_valid_and_use_one_checker_per_thread(make_sett
     with ThreadPoolExecutor(max_workers=8) as pool:
         paths = list(pool.map(plan, queries))
 
-    judge = CollisionChecker.from_spec(spec)  # an independent checker, used by this thread only
+    judge = collision_checker(spec)  # an independent checker, used by this thread only
     for (start, goal), path in zip(queries, paths):
         assert np.allclose(path[0], start) and np.allclose(path[-1], goal)
         assert judge.path_is_free(path)

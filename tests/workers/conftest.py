@@ -13,11 +13,11 @@ import redis
 from rq.job import Job
 
 from oraclenet.errors import UnknownEnvironment
-from service.catalog import Catalog
-from service.settings import Settings
+from runtime import queue as wq
+from runtime.catalog import Catalog
+from runtime.settings import Settings
 from tests.redis_support import redis_url_for_tests, worker_process
 from tests.workers.helpers import Submit, tiny_raw, wait_for, write_env
-from workers import queue as wq
 
 
 @pytest.fixture(scope="session")

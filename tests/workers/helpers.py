@@ -11,8 +11,8 @@ from typing import Any
 from rq.job import Job
 
 from oraclenet.spec import parse_spec
-from service.settings import Settings
-from workers import queue as wq
+from runtime import queue as wq
+from runtime.settings import Settings
 
 TINY: dict[str, Any] = {
     "name": "tiny",

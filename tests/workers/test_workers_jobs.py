@@ -8,13 +8,13 @@ from typing import Any
 import numpy as np
 import pytest
 
-from oraclenet import checkpoint
 from oraclenet.environment import Environment
-from oraclenet.store import ModelStore
-from service.catalog import Catalog
-from service.settings import Settings
+from oraclenet.learning import checkpoint
+from oraclenet.learning.store import ModelStore
+from runtime import queue as wq
+from runtime.catalog import Catalog
+from runtime.settings import Settings
 from tests.workers.helpers import Submit, tiny_raw, wait_for, write_env
-from workers import queue as wq
 
 
 def test_pipeline_trains_a_model_that_plans(tiny_pipeline: dict[str, Any], settings: Settings) -> None:

@@ -1,0 +1,25 @@
+"""Evaluation: the paper's Tables I and II (`runner`), the figures computed from their plan results
+(`metrics`), the Markdown tables (`report`) and the paper's figures (`plots`)."""
+
+from oraclenet.evaluation.metrics import length_ratio, rate, speedup, summary, targets_missed, times
+from oraclenet.evaluation.plots import figures, time_vs_dimension, time_vs_length
+from oraclenet.evaluation.report import PAPER, markdown_table, offline_table
+from oraclenet.evaluation.runner import machine, random_queries, run_benchmark
+
+__all__ = [
+    "PAPER",
+    "figures",
+    "length_ratio",
+    "machine",
+    "markdown_table",
+    "offline_table",
+    "random_queries",
+    "rate",
+    "run_benchmark",
+    "speedup",
+    "summary",
+    "targets_missed",
+    "time_vs_dimension",
+    "time_vs_length",
+    "times",
+]

@@ -1,0 +1,82 @@
+"""The benchmark tables as Markdown, this project's figures beside the paper's."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from oraclenet.evaluation.metrics import targets_missed
+
+__all__ = ["PAPER", "markdown_table", "offline_table"]
+
+# The paper's Table I: mean (std) seconds and ratios, per environment.
+PAPER_TABLE1: dict[str, dict[str, str]] = {
+    "simple1": {"astar": "0.08 (0.06)", "rrtstar": "1.98 (3.68)", "oraclenet": "0.13 (0.18)", "r_astar": "0.97 (0.08)", "r_rrtstar": "0.84 (0.16)"},
+    "simple2": {"astar": "0.09 (0.07)", "rrtstar": "1.23 (1.76)", "oraclenet": "0.24 (0.18)", "r_astar": "0.96 (0.03)", "r_rrtstar": "0.86 (0.11)"},
+    "simple3": {"astar": "0.07 (0.06)", "rrtstar": "0.93 (2.9)", "oraclenet": "0.16 (0.19)", "r_astar": "0.96 (0.04)", "r_rrtstar": "0.86 (0.10)"},
+    "simple4": {"astar": "0.08 (0.05)", "rrtstar": "1.53 (2.43)", "oraclenet": "0.18 (0.20)", "r_astar": "0.98 (0.05)", "r_rrtstar": "0.87 (0.12)"},
+    "difficult1": {"astar": "0.07 (0.05)", "rrtstar": "2.69 (3.54)", "oraclenet": "0.18 (0.10)", "r_astar": "0.97 (0.07)", "r_rrtstar": "0.87 (0.10)"},
+    "difficult2": {"astar": "0.07 (0.05)", "rrtstar": "3.67 (6.31)", "oraclenet": "0.18 (0.12)", "r_astar": "0.99 (0.05)", "r_rrtstar": "0.88 (0.12)"},
+    "difficult3": {"astar": "0.09 (0.06)", "rrtstar": "5.17 (11.57)", "oraclenet": "0.17 (0.12)", "r_astar": "0.96 (0.22)", "r_rrtstar": "0.87 (0.12)"},
+    "difficult4": {"astar": "0.05 (0.04)", "rrtstar": "8.79 (12.81)", "oraclenet": "0.18 (0.09)", "r_astar": "0.96 (0.17)", "r_rrtstar": "0.89 (0.11)"},
+}
+
+
+# The paper's Table II (planar arms) and the 7-DOF Baxter figure of its text.
+PAPER_TABLE2: dict[str, dict[str, str]] = {
+    "arm3": {"astar": "2.707 (4.28)", "rrtstar": "3.83 (6.68)", "oraclenet": "0.22 (0.21)", "r_astar": "1.02 (0.12)", "r_rrtstar": "0.75 (0.20)"},
+    "arm4": {"astar": "61.87 (95.07)", "rrtstar": "18.21 (14.76)", "oraclenet": "1.18 (0.87)", "r_astar": "0.99 (0.14)", "r_rrtstar": "0.86 (0.11)"},
+    "arm6": {"astar": "727.56 (105.11)", "rrtstar": "29.32 (6.25)", "oraclenet": "1.24 (0.72)", "r_astar": "0.95 (0.15)", "r_rrtstar": "0.85 (0.17)"},
+    "panda_shelf": {"astar": "", "rrtstar": "", "oraclenet": "0.56 (0.39)", "r_astar": "", "r_rrtstar": ""},
+}
+PAPER = {**PAPER_TABLE1, **PAPER_TABLE2}
+
+
+def offline_table(rows: list[dict[str, Any]]) -> str:
+    lines = [
+        "| Environment | oracle paths | grid + oracle (s) | shorten + resample (s) | training (min) | epochs | "
+        "stopped by | threads | command |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        o = r.get("offline") or {}
+        t = o.get("dataset_timings_s") or {}
+        oracle = (t.get("grid_s") or 0) + (t.get("oracle_s") or 0)
+        lines.append(
+            f"| {r['environment']} | {o.get('dataset_paths')} | {oracle:.1f} | {t.get('postprocess_s', 0):.1f} "
+            f"| {(o.get('train_time_s') or 0) / 60:.1f} | {o.get('epochs_run')} | {o.get('stopped')} "
+            f"| {o.get('threads')} | `{o.get('command')}` |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _fmt(summary: dict[str, float] | None, key: str = "mean", digits: int = 3) -> str:
+    if not summary:
+        return "–"
+    return f"{summary[key]:.{digits}f} ({summary['std']:.{digits}f})"
+
+
+def markdown_table(rows: list[dict[str, Any]]) -> str:
+    """This project's figures beside the paper's, row by row, with each target checked."""
+    lines = [
+        "| Environment | A* (s) | RRT* (s) | OracleNet (s) | OracleNet median / p99 (s) | OracleNet / A* | OracleNet / RRT* "
+        "| A* ÷ OracleNet time: of means (median per query) | success | neural (no fallback) | no repair | fallback "
+        "| targets missed |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        t, lr = r["time_s"], r["length_ratio"]
+        on = t["oraclenet"] or {}
+        misses = targets_missed(r)
+        speed = r.get("astar_speedup") or {}
+        faster = f"{speed['of_means']:.1f} × ({speed['median']:.1f} ×)" if "of_means" in speed else "–"
+        lines.append(
+            f"| {r['environment']} | {_fmt(t['astar'])} | {_fmt(t['rrtstar'])} | {_fmt(t['oraclenet'], digits=4)} "
+            f"| {on.get('median', 0):.4f} / {on.get('p99', 0):.4f} | {_fmt(lr['astar'])} | {_fmt(lr['rrtstar'])} "
+            f"| {faster} | {r['success_rate']:.1%} | {r['neural_success_rate']:.1%} | {r['no_repair_success_rate']:.1%} "
+            f"| {r['fallback_rate']:.1%} | {', '.join(misses) or 'none'} |"
+        )
+        paper = PAPER.get(r["environment"])
+        if paper:
+            cells = [f"*{paper[k]}*" if paper[k] else "–" for k in ("astar", "rrtstar", "oraclenet", "r_astar", "r_rrtstar")]
+            lines.append(f"| *paper* | {cells[0]} | {cells[1]} | {cells[2]} | | {cells[3]} | {cells[4]} | | | | | | |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,164 @@
+"""The step network: given [x(t), x_goal, x_goal − x(t)], predict the step to x(t+1).
+
+Training uses torch (`StepNetwork`). Planning uses `NumpyPolicy`, the same arithmetic written with
+numpy: one step for two branches is a handful of small matrix products, where torch's per-call
+overhead would dominate the plan time.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+from numpy.typing import NDArray
+from torch import nn
+
+from oraclenet.geometry.space import wrap_angle
+from oraclenet.spec import NetworkSettings
+
+Array = NDArray[np.float64]
+State = tuple[torch.Tensor, torch.Tensor] | None
+# One step of a policy for a batch of branches: (heads, targets) -> next waypoints, carrying any state.
+PolicyStep = Callable[[Array, Array], Array]
+
+__all__ = ["Normalisation", "NumpyPolicy", "PolicyStep", "StepNetwork", "input_size"]
+
+
+def input_size(network: NetworkSettings, dof: int) -> int:
+    """Features per step: x, goal and (with `goal_offset`) goal − x, each `dof` wide."""
+    return dof * (3 if network.goal_offset else 2)
+
+
+@dataclass(frozen=True)
+class Normalisation:
+    """Inputs map the bounds onto [-1, 1]; outputs are steps in units of `step`.
+
+    On `continuous` axes (default: none) the goal offset and the steps are the shortest way round."""
+
+    lo: tuple[float, ...]
+    hi: tuple[float, ...]
+    step: float
+    continuous: tuple[bool, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.continuous:
+            object.__setattr__(self, "continuous", (False,) * len(self.lo))
+        elif len(self.continuous) != len(self.lo):
+            raise ValueError(f"continuous needs one flag per axis ({len(self.lo)}), got {len(self.continuous)}")
+
+    def difference(self, a: Array, b: Array) -> Array:
+        """b − a, the shortest signed angle on continuous axes."""
+        d: Array = b - a
+        if any(self.continuous):
+            c = np.asarray(self.continuous)
+            d = np.array(d, dtype=np.float64, copy=True)
+            d[..., c] = wrap_angle(d[..., c])
+        return d
+
+    def features(self, x: Array, goal: Array, goal_offset: bool) -> Array:
+        lo, hi = np.asarray(self.lo), np.asarray(self.hi)
+        half = (hi - lo) / 2
+        xn = (x - lo) / half - 1.0
+        gn = (goal - lo) / half - 1.0
+        parts = [xn, gn, self.difference(x, goal) / half] if goal_offset else [xn, gn]
+        return np.concatenate(parts, axis=-1)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"lo": list(self.lo), "hi": list(self.hi), "step": self.step, "continuous": list(self.continuous)}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> Normalisation:
+        # Checkpoints from before continuous axes existed have none.
+        continuous = tuple(bool(v) for v in d.get("continuous") or ())
+        return cls(tuple(d["lo"]), tuple(d["hi"]), float(d["step"]), continuous)
+
+
+class StepNetwork(nn.Module):
+    """Stacked LSTM (or MLP) with a linear output layer on the last hidden layer."""
+
+    def __init__(self, network: NetworkSettings, dof: int) -> None:
+        super().__init__()
+        self.network = network
+        self.dof = dof
+        if network.kind == "lstm":
+            self.body: nn.Module = nn.LSTM(input_size(network, dof), network.units, network.layers, batch_first=True)
+        else:
+            blocks: list[nn.Module] = []
+            size = input_size(network, dof)
+            for _ in range(network.layers):
+                blocks += [nn.Linear(size, network.units), nn.ReLU()]
+                size = network.units
+            self.body = nn.Sequential(*blocks)
+        self.head = nn.Linear(network.units, dof)
+
+    def forward(self, inputs: torch.Tensor, state: State = None) -> tuple[torch.Tensor, State]:
+        """`inputs` is (batch, time, features); the LSTM state runs along the time axis."""
+        if self.network.kind == "lstm":
+            hidden, state = self.body(inputs, state)
+        else:
+            hidden = self.body(inputs)
+        return self.head(hidden), state
+
+
+class NumpyPolicy:
+    """A trained network's weights as numpy arrays, for planning. The policy holds no rollout state:
+    `stepper` gives each rollout its own, so one policy serves any number of threads."""
+
+    def __init__(self, network: NetworkSettings, norm: Normalisation, weights: dict[str, torch.Tensor]) -> None:
+        self.network = network
+        self.norm = norm
+        w = {k: v.detach().cpu().double().numpy() for k, v in weights.items()}
+        self.head_w = w["head.weight"].T.copy()
+        self.head_b = w["head.bias"].copy()
+        self.layers: list[tuple[Array, Array, Array]] = []
+        if network.kind == "lstm":
+            for i in range(network.layers):
+                self.layers.append(
+                    (
+                        w[f"body.weight_ih_l{i}"].T.copy(),
+                        w[f"body.weight_hh_l{i}"].T.copy(),
+                        w[f"body.bias_ih_l{i}"] + w[f"body.bias_hh_l{i}"],
+                    )
+                )
+        else:
+            for i in range(network.layers):
+                self.layers.append((w[f"body.{2 * i}.weight"].T.copy(), np.zeros(0), w[f"body.{2 * i}.bias"]))
+
+    def stepper(self, batch: int) -> PolicyStep:
+        """A step function for `batch` branches, with its LSTM state starting at zero and carried from
+        call to call: row i of its input continues row i of the previous call."""
+        units = self.network.units
+        h = [np.zeros((batch, units)) for _ in self.layers]
+        c = [np.zeros((batch, units)) for _ in self.layers]
+
+        def step(x: Array, goal: Array) -> Array:
+            return self._step(x, goal, h, c)
+
+        return step
+
+    def _step(self, x: Array, goal: Array, h: list[Array], c: list[Array]) -> Array:
+        """The next waypoint for each row of `x` (batch, dof), aiming at the same row of `goal`."""
+        z = self.norm.features(x, goal, self.network.goal_offset)
+        if self.network.kind == "lstm":
+            units = self.network.units
+            for i, (w_ih, w_hh, b) in enumerate(self.layers):
+                gates = z @ w_ih + h[i] @ w_hh + b
+                ig = _sigmoid(gates[:, :units])
+                fg = _sigmoid(gates[:, units : 2 * units])
+                gg = np.tanh(gates[:, 2 * units : 3 * units])
+                og = _sigmoid(gates[:, 3 * units :])
+                c[i] = fg * c[i] + ig * gg
+                h[i] = og * np.tanh(c[i])
+                z = h[i]
+        else:
+            for w_, _, b in self.layers:
+                z = np.maximum(z @ w_ + b, 0.0)
+        out: Array = z @ self.head_w + self.head_b
+        return x + out * self.norm.step
+
+
+def _sigmoid(x: Array) -> Array:
+    return 0.5 * (np.tanh(0.5 * x) + 1.0)

@@ -1,0 +1,161 @@
+"""Offline training: teach the step network the oracle's next waypoint, with MSE on the step.
+
+The LSTM's hidden state runs along each whole path (teacher forcing), as it will at planning time.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+from numpy.typing import NDArray
+
+from oraclenet.geometry.space import ConfigurationSpace
+from oraclenet.learning.network import Normalisation, StepNetwork
+from oraclenet.oracle.dataset import Dataset
+from oraclenet.progress import Progress, ProgressFn, ignore
+from oraclenet.spec import EnvironmentSpec, NetworkSettings
+
+Array = NDArray[np.float64]
+
+
+@dataclass
+class TrainingOutcome:
+    network: NetworkSettings
+    dof: int
+    norm: Normalisation
+    weights: dict[str, torch.Tensor]
+    metrics: dict[str, Any]
+
+
+def _sequences(paths: list[Array], norm: Normalisation, goal_offset: bool) -> list[tuple[Array, Array]]:
+    """(inputs, targets) per path and per reversed path: an oracle path is optimal both ways."""
+    out = []
+    for p in paths:
+        if len(p) < 2:
+            continue
+        for q in (p, p[::-1]):
+            x, goal = q[:-1], np.broadcast_to(q[-1], q[:-1].shape)
+            out.append((norm.features(x, goal, goal_offset), norm.difference(q[:-1], q[1:]) / norm.step))
+    return out
+
+
+def _batches(
+    seqs: list[tuple[Array, Array]], batch_size: int, rng: np.random.Generator
+) -> list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]]:
+    """Batches of similar length (little padding), in random order, with a mask over real steps."""
+    lengths = np.array([len(s[0]) for s in seqs])
+    order = np.argsort(lengths + rng.uniform(0, 3, len(lengths)))
+    chunks = [order[i : i + batch_size] for i in range(0, len(order), batch_size)]
+    rng.shuffle(chunks)
+    out = []
+    f_in, f_out = seqs[0][0].shape[1], seqs[0][1].shape[1]
+    for chunk in chunks:
+        t_max = int(lengths[chunk].max())
+        x = np.zeros((len(chunk), t_max, f_in), np.float32)
+        y = np.zeros((len(chunk), t_max, f_out), np.float32)
+        m = np.zeros((len(chunk), t_max, 1), np.float32)
+        for row, k in enumerate(chunk):
+            n = lengths[k]
+            x[row, :n], y[row, :n], m[row, :n] = seqs[k][0], seqs[k][1], 1.0
+        out.append((torch.from_numpy(x), torch.from_numpy(y), torch.from_numpy(m)))
+    return out
+
+
+def _masked_mse(pred: torch.Tensor, target: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    return ((pred - target) ** 2 * mask).sum() / (mask.sum() * pred.shape[-1])
+
+
+def step_scale(spec: EnvironmentSpec, paths: list[Array]) -> float:
+    if spec.oracle.resample_step is not None:
+        return float(spec.oracle.resample_step)
+    space = ConfigurationSpace(spec.bounds, spec.continuous)
+    steps = np.concatenate([space.distance(p[:-1], p[1:]) for p in paths if len(p) > 1])
+    return float(np.median(steps))
+
+
+def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore) -> TrainingOutcome:
+    settings = spec.training
+    torch.manual_seed(settings.seed)
+    rng = np.random.default_rng(settings.seed)
+    if settings.threads:
+        torch.set_num_threads(settings.threads)
+    network = spec.network
+    lo = tuple(float(b[0]) for b in spec.bounds)
+    hi = tuple(float(b[1]) for b in spec.bounds)
+    continuous = tuple(spec.continuous) if spec.continuous is not None else ()
+    norm = Normalisation(lo, hi, step_scale(spec, dataset.paths), continuous)
+    train_seqs = _sequences(dataset.train_paths, norm, network.goal_offset)
+    val_seqs = _sequences(dataset.validation_paths, norm, network.goal_offset)
+    if not train_seqs or not val_seqs:
+        raise ValueError("the dataset needs at least one training and one validation path")
+    val_batches = _batches(val_seqs, 256, np.random.default_rng(0))
+
+    model = StepNetwork(network, spec.dof)
+    optimiser = torch.optim.Adam(model.parameters(), lr=settings.learning_rate)
+    best_val, best_state, best_epoch, stale = math.inf, copy.deepcopy(model.state_dict()), 0, 0
+    history: list[dict[str, float]] = []
+    started = time.perf_counter()
+    budget_s = settings.max_minutes * 60
+    stopped = "epochs"
+    epoch = 0
+    for epoch in range(1, settings.epochs + 1):
+        model.train()
+        batches = _batches(train_seqs, settings.batch_size, rng)
+        total, weight = 0.0, 0.0
+        for b, (x, y, m) in enumerate(batches):
+            # Cosine decay over whichever runs out first, the epochs or the time budget: a budgeted run
+            # still ends at a small learning rate, where the loss settles.
+            elapsed = time.perf_counter() - started
+            done = min(1.0, max((epoch - 1 + b / len(batches)) / settings.epochs, elapsed / budget_s))
+            for group in optimiser.param_groups:
+                group["lr"] = settings.learning_rate * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * done)))
+            pred, _ = model(x)
+            loss = _masked_mse(pred, y, m)
+            optimiser.zero_grad()
+            loss.backward()  # type: ignore[no-untyped-call]
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+            optimiser.step()
+            total += loss.item() * float(m.sum())
+            weight += float(m.sum())
+            if b % 50 == 0 and done > 0:
+                eta = elapsed / done * (1 - done)
+                progress(Progress("train", done, "training", epoch, settings.epochs, total / weight, None, eta))
+        model.eval()
+        with torch.no_grad():
+            num = sum(float(_masked_mse(model(x)[0], y, m)) * float(m.sum()) for x, y, m in val_batches)
+            val = num / sum(float(m.sum()) for _, _, m in val_batches)
+        train_loss = total / weight
+        history.append({"epoch": epoch, "loss": train_loss, "val_loss": val})
+        if val < best_val - 1e-6:
+            best_val, best_state, best_epoch, stale = val, copy.deepcopy(model.state_dict()), epoch, 0
+        else:
+            stale += 1
+        elapsed = time.perf_counter() - started
+        done = min(1.0, max(epoch / settings.epochs, elapsed / budget_s))
+        eta = elapsed / done * (1 - done)
+        progress(Progress("train", done, f"epoch {epoch}", epoch, settings.epochs, train_loss, val, eta))
+        if stale >= settings.patience:
+            stopped = "early_stopping"
+            break
+        if elapsed + elapsed / epoch > budget_s:
+            stopped = "time_budget"
+            break
+    metrics = {
+        "best_val_loss": best_val,
+        "best_epoch": best_epoch,
+        "epochs_run": epoch,
+        "stopped": stopped,
+        "train_time_s": time.perf_counter() - started,
+        "train_sequences": len(train_seqs),
+        "val_sequences": len(val_seqs),
+        "parameters": sum(p.numel() for p in model.parameters()),
+        "history": history,
+        "threads": torch.get_num_threads(),
+    }
+    return TrainingOutcome(network, spec.dof, norm, best_state, metrics)

@@ -1,0 +1,162 @@
+"""What every planner shares: its options, its typed result, the validation of a query, and the
+bookkeeping of one plan (stage timings, collision checks, rewiring, the result).
+
+A planner holds a `CollisionChecker`, whose FCL objects are moved for every check: use one checker
+(and so one planner) per thread. The planning logic itself lives in functions over injected checks
+(`oraclenet.planners.rollout`).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from oraclenet.collision.checker import CollisionChecker
+from oraclenet.errors import QueryError
+from oraclenet.geometry.paths import rewire
+
+Array = NDArray[np.float64]
+PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
+
+__all__ = [
+    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "validate_query",
+]
+
+
+@dataclass(frozen=True)
+class PlanOptions:
+    bidirectional: bool = True
+    repair: bool = True
+    rewire: bool = True
+    fallback: bool = True
+    max_steps: int | None = None  # None: the environment's setting
+    seed: int | None = None
+    timeout_s: float | None = None  # a soft budget for the whole plan, checked between steps
+
+
+@dataclass
+class PlanStats:
+    steps: int = 0  # network steps (each advances every branch once)
+    repairs: int = 0
+    collision_checks: int = 0
+    waypoints_before_rewire: int = 0
+    neural_success: bool = False  # the network's rollout (with repair) joined start and goal
+    fallback: bool = False  # the path came from the fallback planner
+    timed_out: bool = False
+
+
+@dataclass
+class PlanResult:
+    path: Array
+    success: bool
+    length: float
+    planner: str
+    stats: PlanStats = field(default_factory=PlanStats)
+    timings: dict[str, float] = field(default_factory=dict)
+    message: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "path": self.path.tolist(),
+            "success": self.success,
+            "length": self.length,
+            "planner": self.planner,
+            "stats": asdict(self.stats),
+            "timings": self.timings,
+            "message": self.message,
+        }
+
+
+class Planner(Protocol):
+    name: str
+
+    def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult: ...
+
+
+def validate_query(checker: CollisionChecker, start: ArrayLike, goal: ArrayLike) -> tuple[Array, Array]:
+    """Return start and goal as arrays, or raise `QueryError` naming which one is wrong and how."""
+    out = []
+    space = checker.space
+    for which, q in (("start", start), ("goal", goal)):
+        kind = which.upper()
+        try:
+            arr = np.asarray(q, dtype=np.float64)
+        except (TypeError, ValueError) as e:
+            raise QueryError(f"{kind}_STATE_INVALID", f"{which} is not a list of numbers") from e
+        if arr.shape != (space.dof,):
+            raise QueryError(
+                f"{kind}_STATE_INVALID", f"{which} has {arr.size} values; this c-space has {space.dof}"
+            )
+        if not np.all(np.isfinite(arr)):
+            raise QueryError(f"{kind}_STATE_INVALID", f"{which} has a value that is not finite")
+        if not space.contains(arr):
+            axis = int(np.flatnonzero((arr < space.lo) | (arr > space.hi))[0])
+            bounds = [[float(a), float(b)] for a, b in zip(space.lo, space.hi)]
+            raise QueryError(
+                f"{kind}_STATE_INVALID",
+                f"{which} {arr.tolist()} is outside the bounds {bounds}: axis {axis} (a joint, for an arm) is "
+                f"{float(arr[axis])}, beyond its limits [{float(space.lo[axis])}, {float(space.hi[axis])}]",
+            )
+        if not checker.is_valid(arr):
+            raise QueryError(f"{kind}_STATE_IN_COLLISION", f"{which} {arr.tolist()} is in collision")
+        out.append(arr)
+    return out[0], out[1]
+
+
+class Clock:
+    def __init__(self) -> None:
+        self.t0 = time.perf_counter()
+        self.last = self.t0
+        self.timings: dict[str, float] = {}
+
+    def lap(self, stage: str) -> None:
+        now = time.perf_counter()
+        self.timings[f"{stage}_s"] = self.timings.get(f"{stage}_s", 0.0) + now - self.last
+        self.last = now
+
+    def total(self) -> dict[str, float]:
+        self.timings["total_s"] = time.perf_counter() - self.t0
+        return self.timings
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
+
+
+class PlanRun:
+    """One plan's bookkeeping: validates the query, times the stages, counts collision checks, and
+    builds the result the same way for every planner."""
+
+    def __init__(self, planner: str, checker: CollisionChecker, start: ArrayLike, goal: ArrayLike) -> None:
+        self.clock = Clock()
+        self.checker = checker
+        self.checks0 = checker.checks
+        self.start, self.goal = validate_query(checker, start, goal)
+        self.clock.lap("validate")
+        self.planner = planner
+        self.stats = PlanStats()
+
+    def finish(
+        self, path: Array | None, rewired: bool, message: str = "", verify: Callable[[Array], str] | None = None
+    ) -> PlanResult:
+        """The result of `path` (None: no path), rewired if asked; `verify` may still refuse the final
+        path by returning why (its time counts in the plan's)."""
+        stats, checker = self.stats, self.checker
+        if path is None:
+            stats.collision_checks = checker.checks - self.checks0
+            empty = np.zeros((0, checker.space.dof))
+            return PlanResult(empty, False, 0.0, self.planner, stats, self.clock.total(), message)
+        stats.waypoints_before_rewire = len(path)
+        if rewired:
+            path = rewire(path, checker.motion_is_free)
+            self.clock.lap("rewire")
+        refusal = verify(path) if verify is not None else ""
+        if refusal:
+            self.clock.lap("verify")
+            return self.finish(None, False, refusal)
+        stats.collision_checks = checker.checks - self.checks0
+        return PlanResult(path, True, checker.space.path_length(path), self.planner, stats, self.clock.total(), message)

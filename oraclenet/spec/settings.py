@@ -1,0 +1,105 @@
+"""The settings of a spec that shape its oracle, network, training and planner."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from oraclenet.spec.base import Positive, Strict
+
+__all__ = [
+    "HASH_NEUTRAL_DEFAULTS", "CollisionSettings", "NetworkSettings", "OracleSettings", "PlannerSettings",
+    "TrainingSettings",
+]
+
+
+class CollisionSettings(Strict):
+    """`resolution` is the largest c-space step between checked configurations along a segment.
+
+    Robots whose swept volume FCL can check exactly (the point robot) check segments exactly, which is
+    at least as strict as any resolution.
+    """
+
+    resolution: Positive = 0.5
+
+
+class OracleSettings(Strict):
+    """How the oracle's dataset is made.
+
+    `grid`: A* optimal paths (many-goal Dijkstra) on a grid of `nodes_per_axis` per axis. Each
+    Dijkstra search answers every target at once, so `targets_per_source` > 1 draws that many targets
+    per source node (and reverses half the paths, so starts are as varied as goals): the cost falls by
+    that factor with the paths still optimal. None: every pair drawn independently.
+
+    `ompl`: for c-spaces too large for a grid, `ompl_planner` between random valid configurations,
+    simplified (shortcut) within `ompl_time_s` per path.
+
+    `edge_resolution` trades the grid's build time for how finely its edges are checked.
+
+    `shards`: the dataset is made in that many independent parts (separate queue jobs, so more
+    workers make it faster); the result is the same however many run at once.
+    """
+
+    kind: Literal["grid", "ompl"] = "grid"
+    nodes_per_axis: int = Field(default=100, ge=2, le=2000)
+    connectivity: Literal["orthogonal", "full"] = "full"
+    # The c-space step at which grid edges are checked; None: the collision resolution. A coarser step
+    # makes large grids affordable; the planners still check every motion they output at the resolution.
+    edge_resolution: float | None = Field(default=None, gt=0)
+    paths: int = Field(default=20_000, ge=10, le=2_000_000)
+    targets_per_source: int | None = Field(default=None, ge=1, le=100_000)
+    shards: int = Field(default=1, ge=1, le=64)
+    ompl_planner: Literal["rrtconnect", "rrtstar"] = "rrtconnect"
+    ompl_time_s: float = Field(default=1.0, gt=0, le=60)
+    validation_fraction: float = Field(default=0.2, gt=0, lt=0.9)
+    shorten: bool = True
+    resample_step: float | None = Field(default=2.0, gt=0)
+    seed: int = 0
+
+    @model_validator(mode="after")
+    def _every_shard_has_paths(self) -> OracleSettings:
+        if self.shards > self.paths:
+            raise ValueError(f"shards ({self.shards}) cannot exceed paths ({self.paths}): a shard would be empty")
+        return self
+
+
+# Settings added after models were shipped: at their defaults they leave a spec's hashes as they were.
+HASH_NEUTRAL_DEFAULTS = {
+    "oracle": {
+        "edge_resolution": None, "targets_per_source": None, "shards": 1,
+        "ompl_planner": "rrtconnect", "ompl_time_s": 1.0,
+    }
+}
+
+
+class NetworkSettings(Strict):
+    """The paper's network is a stacked LSTM (4 × 256 in 2D), and `kind: lstm` trains it with the hidden
+    state carried along each path. The default is the memoryless MLP head: on this project's 2D
+    benchmark it learned faster on 2 CPU cores and needed far fewer repairs
+    (benchmarks/network_comparison.md)."""
+
+    kind: Literal["lstm", "mlp"] = "mlp"
+    layers: int = Field(default=3, ge=1, le=8)
+    units: int = Field(default=256, ge=4, le=1024)
+    goal_offset: bool = True
+
+
+class TrainingSettings(Strict):
+    epochs: int = Field(default=60, ge=1, le=10_000)
+    batch_size: int = Field(default=64, ge=1, le=8192)
+    learning_rate: float = Field(default=3e-3, gt=0, lt=1)
+    patience: int = Field(default=8, ge=1)
+    max_minutes: float = Field(default=12.0, gt=0)
+    seed: int = 0
+    threads: int = Field(default=0, ge=0, le=256)
+
+
+class PlannerSettings(Strict):
+    max_steps: int = Field(default=150, ge=1, le=100_000)
+    repair_epsilon: float | None = Field(default=None, gt=0)
+    repair_tries: int = Field(default=40, ge=1, le=10_000)
+    fallback: Literal["rrtconnect", "none"] = "rrtconnect"
+    fallback_time_s: float = Field(default=1.0, gt=0, le=60)
+    rrtstar_time_s: float = Field(default=1.0, gt=0, le=600)
+

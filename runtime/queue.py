@@ -1,0 +1,262 @@
+"""The job queue as the API uses it: connect, enqueue, look up, list, view and cancel jobs.
+
+Jobs are serialised with JSON (never pickle): arguments are names and primitives, results are plain
+JSON summaries, so nothing read back from Redis can execute code.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from datetime import datetime
+from typing import Any
+
+import redis
+from rq import Callback, Queue, Retry
+from rq.command import send_stop_job_command
+from rq.exceptions import InvalidJobOperation, NoSuchJobError
+from rq.job import Job, JobStatus, validate_job_id
+from rq.registry import BaseRegistry
+from rq.serializers import JSONSerializer
+
+from oraclenet.spec import OracleSettings
+from runtime.settings import Settings
+
+KINDS = ("dataset", "train", "benchmark", "pipeline")
+# What runs: a "dataset" is a grid job (grid oracles only), one job per shard and a merge job; a
+# "pipeline" is a dataset and then a train job.
+FUNCTIONS = {
+    "grid": "workers.jobs.grid",
+    "dataset_shard": "workers.jobs.dataset_shard",
+    "merge": "workers.jobs.merge",
+    "train": "workers.jobs.train",
+    "benchmark": "workers.jobs.benchmark",
+}
+# Jobs whose failure must end the jobs waiting on them (rq would leave those deferred forever).
+_FEEDERS = frozenset({"grid", "dataset_shard", "merge"})
+# The keyword parameters each job function takes (besides `env`).
+PARAMS: dict[str, frozenset[str]] = {
+    "dataset": frozenset({"paths"}),
+    "train": frozenset(),
+    "benchmark": frozenset({"queries"}),
+    "pipeline": frozenset({"paths"}),
+}
+MAX_JOB_ID = 64
+_ENDED = {JobStatus.FINISHED, JobStatus.FAILED, JobStatus.CANCELED, JobStatus.STOPPED}
+
+
+def connect(url: str) -> redis.Redis:
+    """A client for `url`: redis://, rediss:// or unix:///path/to/socket (bytes, as rq needs)."""
+    return redis.Redis.from_url(url, socket_connect_timeout=5, health_check_interval=30)
+
+
+def get_queue(connection: redis.Redis, settings: Settings) -> Queue:
+    return Queue(settings.queue_name, connection=connection, serializer=JSONSerializer)
+
+
+def enqueue(
+    queue: Queue,
+    settings: Settings,
+    kind: str,
+    env: str,
+    params: dict[str, Any],
+    oracle: OracleSettings | None = None,
+) -> list[Job]:
+    """Enqueue a job of `kind` for environment `env`, whose spec has `oracle` settings. A "dataset" is
+    one job per shard of `oracle.shards`, which any number of workers run side by side (after one grid
+    job, for a sharded grid oracle), and a merge job that depends on all of them; a "pipeline" adds a
+    train job that depends on the merge. Returns the jobs in the order they will run. Raises ValueError
+    for an unknown kind or parameter."""
+    oracle = oracle or OracleSettings()
+    shards = oracle.shards
+    grid = oracle.kind == "grid" and shards > 1
+    if kind not in KINDS:
+        raise ValueError(f"unknown job kind {kind!r} (expected one of {', '.join(KINDS)})")
+    given = {k: v for k, v in params.items() if v is not None}
+    unknown = set(given) - PARAMS[kind]
+    if unknown:
+        raise ValueError(f"a {kind} job takes no parameter(s) {', '.join(sorted(unknown))}")
+
+    def one(job_kind: str, args: tuple[Any, ...], kwargs: dict[str, Any], depends_on: list[Any] | None = None) -> Job:
+        label = f"{job_kind} {env}" + (f" {args[1]}/{shards}" if job_kind == "dataset_shard" else "")
+        return queue.enqueue_call(
+            FUNCTIONS[job_kind],
+            args=args,
+            kwargs=kwargs,
+            timeout=settings.job_timeout_s,
+            result_ttl=settings.result_ttl_s,
+            failure_ttl=settings.failure_ttl_s,
+            # Retry(max=0) is refused by rq: no retries is no Retry.
+            retry=Retry(max=settings.job_retries, interval=settings.retry_interval_s)
+            if settings.job_retries > 0
+            else None,
+            depends_on=depends_on or None,
+            on_failure=Callback("workers.jobs.on_failure") if job_kind in _FEEDERS else None,
+            meta={"kind": job_kind, "env": env, "stage": "queued", "progress": 0.0},
+            description=label,
+        )
+
+    if kind in ("dataset", "pipeline"):
+        jobs: list[Job] = [one("grid", (env,), {})] if grid else []
+        first = list(jobs)
+        shard_jobs = [one("dataset_shard", (env, i, shards), given, depends_on=first) for i in range(shards)]
+        jobs += shard_jobs
+        jobs.append(one("merge", (env, shards), given, depends_on=shard_jobs))
+        if kind == "pipeline":
+            jobs.append(one("train", (env,), {}, depends_on=[jobs[-1]]))
+        return jobs
+    return [one(kind, (env,), given)]
+
+
+def fetch(connection: redis.Redis, job_id: str) -> Job | None:
+    """The job with this id, or None if there is none (or the id is not a valid rq id)."""
+    if not isinstance(job_id, str) or len(job_id) > MAX_JOB_ID:
+        return None
+    try:
+        validate_job_id(job_id)
+    except (TypeError, ValueError):
+        return None
+    try:
+        return Job.fetch(job_id, connection=connection, serializer=JSONSerializer)
+    except NoSuchJobError:
+        return None
+
+
+def list_jobs(queue: Queue, limit: int = 50) -> list[Job]:
+    """Recent jobs of the queue and its registries, newest (by enqueue time) first."""
+    registries: list[BaseRegistry] = [
+        queue.deferred_job_registry,
+        queue.started_job_registry,
+        queue.finished_job_registry,
+        queue.failed_job_registry,
+        queue.canceled_job_registry,
+        queue.scheduled_job_registry,
+    ]
+    ids: list[str] = list(queue.get_job_ids())
+    for registry in registries:
+        ids += registry.get_job_ids()
+    unique = list(dict.fromkeys(ids))
+    jobs = [j for j in Job.fetch_many(unique, connection=queue.connection, serializer=JSONSerializer) if j]
+
+    def key(job: Job) -> float:
+        moment = job.enqueued_at or job.created_at
+        return moment.timestamp() if moment else 0.0
+
+    jobs.sort(key=key, reverse=True)
+    return jobs[: max(0, limit)]
+
+
+def cancel(connection: redis.Redis, job: Job) -> None:
+    """Cancel a job that has not started (and its waiting dependents); stop a started one (its worker
+    kills the work horse and marks it stopped). A job that has already ended is left as it is."""
+    for _ in range(50):
+        status = job.get_status(refresh=True)
+        if status in _ENDED:
+            return
+        if status == JobStatus.STARTED:
+            try:
+                send_stop_job_command(connection, job.id, serializer=JSONSerializer)
+                end_dependents(connection, job, "the job it waited for was stopped")
+                return
+            except InvalidJobOperation:  # started a moment ago: its worker is not recorded yet
+                time.sleep(0.05)
+                continue
+        try:
+            dependents = job.dependent_ids
+            job.cancel()
+        except InvalidJobOperation:  # canceled meanwhile
+            return
+        for dependent_id in dependents:
+            dependent = fetch(connection, dependent_id)
+            if dependent is not None and dependent.get_status(refresh=True) == JobStatus.DEFERRED:
+                cancel(connection, dependent)
+        return
+
+
+def end_dependents(connection: redis.Redis, job: Job, reason: str) -> None:
+    """Cancel the jobs still waiting on `job`, and the jobs waiting on those, with `reason` as their
+    error: rq runs a dependent only after its dependencies succeed, so without this a pipeline's merge
+    and train jobs would wait forever."""
+    _end_waiting(connection, list(job.dependent_ids), f"{reason}: {job.id}")
+
+
+def _end_waiting(connection: redis.Redis, job_ids: list[str], reason: str) -> None:
+    for dependent_id in job_ids:
+        dependent = fetch(connection, dependent_id)
+        if dependent is None or dependent.get_status(refresh=True) != JobStatus.DEFERRED:
+            continue
+        below = list(dependent.dependent_ids)  # read before the cancel clears anything
+        dependent.meta["error"] = reason
+        dependent.meta["stage"] = "canceled"
+        dependent.save_meta()  # type: ignore[no-untyped-call]
+        with contextlib.suppress(InvalidJobOperation):
+            dependent.cancel()
+        _end_waiting(connection, below, reason)
+
+
+def _iso(moment: datetime | None) -> str | None:
+    return moment.isoformat() if moment else None
+
+
+def job_view(job: Job) -> dict[str, Any]:
+    """What the API shows of a job: status, progress fields from its meta, result or error."""
+    status: JobStatus | None
+    try:
+        job.refresh()  # type: ignore[no-untyped-call]  # status, meta and timestamps as they are now
+        status = job.get_status(refresh=False)
+    except (InvalidJobOperation, NoSuchJobError):  # expired or deleted meanwhile
+        status = None
+    meta = dict(job.meta)
+    status_text = status.value if isinstance(status, JobStatus) else (str(status) if status else "unknown")
+    result: Any = None
+    error: str | None = None
+    traceback: str | None = None
+    latest = job.latest_result()
+    if latest is not None:
+        if latest.type == latest.Type.SUCCESSFUL and status == JobStatus.FINISHED:
+            result = latest.return_value
+        elif latest.type in (latest.Type.FAILED, latest.Type.STOPPED, latest.Type.MAX_RETRIES_EXCEEDED):
+            traceback = latest.exc_string
+    if status in (JobStatus.FAILED, JobStatus.STOPPED) and traceback:
+        lines = [line for line in traceback.strip().splitlines() if line.strip()]
+        error = lines[-1].strip() if lines else None
+    elif status == JobStatus.STOPPED:
+        error = "stopped on request"
+    elif status == JobStatus.CANCELED:
+        error = meta.get("error") or "canceled before it ran"
+    progress = meta.get("progress", 0.0)
+    if status == JobStatus.FINISHED:
+        progress = 1.0
+    return {
+        "id": job.id,
+        "kind": meta.get("kind"),
+        "env": meta.get("env"),
+        "status": status_text,
+        "stage": meta.get("stage"),
+        "progress": progress,
+        "loss": meta.get("loss"),
+        "val_loss": meta.get("val_loss"),
+        "epoch": meta.get("epoch"),
+        "epochs": meta.get("epochs"),
+        "eta_s": meta.get("eta_s"),
+        "message": meta.get("message"),
+        "result": result,
+        "error": error,
+        "traceback": traceback,
+        "enqueued_at": _iso(job.enqueued_at),
+        "started_at": _iso(job.started_at),
+        "ended_at": _iso(job.ended_at),
+        # Read from the job's own hash (the `dependency_ids` property reads a set that may be gone).
+        "depends_on": list(job._dependency_ids),
+    }
+
+
+def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:
+    """Cancel or stop every job of `env` that has not ended (before the environment is deleted, so a
+    training job cannot recreate its model folder). Returns how many."""
+    count = 0
+    for job in list_jobs(queue, limit=1000):
+        if job.meta.get("env") == env and job.get_status(refresh=True) not in _ENDED:
+            cancel(connection, job)
+            count += 1
+    return count

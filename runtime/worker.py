@@ -1,0 +1,59 @@
+"""The worker entry point: run one rq worker on the service's queue (`python -m workers`, `oraclenet worker`).
+
+The job functions are named by import path in `runtime.queue.FUNCTIONS`; the worker imports their module
+once before it forks, so each job starts warm."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from rq import Worker
+from rq.serializers import JSONSerializer
+
+from runtime.queue import FUNCTIONS, connect
+from runtime.settings import get_settings
+
+__all__ = ["build_parser", "main"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m workers", description=__doc__)
+    parser.add_argument("--url", help="Redis URL (default: the settings' REDIS_URL)")
+    parser.add_argument("--queue", help="queue name (default: the settings' queue_name)")
+    parser.add_argument("--burst", action="store_true", help="quit when the queue is empty")
+    parser.add_argument("--log-level", default="INFO")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    settings = get_settings()
+    url = args.url or settings.redis_url
+    if not url:
+        print("error: no Redis URL: set REDIS_URL or pass --url (or use `oraclenet up`)", file=sys.stderr)
+        return 2
+
+    import torch
+
+    for module in sorted({path.rpartition(".")[0] for path in FUNCTIONS.values()}):
+        importlib.import_module(module)  # once here, so that each forked job starts warm
+
+    if settings.worker_torch_threads > 0:
+        torch.set_num_threads(settings.worker_torch_threads)
+    connection = connect(url)
+    # The forking rq.Worker on purpose: each job runs in its own work horse process, so a training that
+    # crashes, runs out of memory or is stopped dies alone, its memory goes back to the system, and the
+    # worker takes the next job (SimpleWorker runs jobs in-process, and cannot run in a thread at all
+    # because rq installs signal handlers, which only the main thread may do).
+    worker = Worker(
+        [args.queue or settings.queue_name], connection=connection, serializer=JSONSerializer
+    )
+    # The scheduler moves retries (Retry(interval=...)) back onto the queue when they are due.
+    worker.work(burst=args.burst, with_scheduler=True, logging_level=args.log_level)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
