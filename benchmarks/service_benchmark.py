@@ -162,7 +162,10 @@ def main() -> None:
     out = ROOT / "benchmarks"
     (out / "service.json").write_text(json.dumps(result, indent=2) + "\n")
     p = plan
-    ok = lambda good: "met" if good else "**missed**"  # noqa: E731
+
+    def ok(good: bool) -> str:
+        return "met" if good else "**missed**"
+
     (out / "service.md").write_text(
         f"# Service benchmark\n\nMeasured with `python benchmarks/service_benchmark.py` on {result['machine']}, "
         f"{result['date']}: `oraclenet up` (embedded Redis, 1 worker, uvicorn), {p['clients']} concurrent "

@@ -21,7 +21,8 @@ ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_OUTPUT = ROOT / "openapi.yaml"
 
 
-class _Dumper(yaml.SafeDumper):
+# PyYAML ships no type stubs (types-PyYAML is not a dependency), so mypy sees SafeDumper as Any.
+class _Dumper(yaml.SafeDumper):  # type: ignore[misc]
     """Block style, no aliases (the same object twice is written out twice)."""
 
     def ignore_aliases(self, data: Any) -> bool:
@@ -48,9 +49,10 @@ def build_document() -> dict[str, Any]:
 
 
 def render(document: dict[str, Any]) -> str:
-    return yaml.dump(
+    text: str = yaml.dump(
         document, Dumper=_Dumper, sort_keys=False, allow_unicode=True, default_flow_style=False, width=100_000
     )
+    return text
 
 
 def main(argv: list[str] | None = None) -> int:

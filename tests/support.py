@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from oraclenet.collision.checker import CollisionChecker
+from oraclenet.planners import repair_step
 
 # A wall x in [9, 11], y in [0, 14] (touching the lower bound, so left and right only meet above it),
 # a disc, and a non-convex L-shaped polygon.
@@ -41,9 +42,24 @@ def tiny_raw(**overrides: Any) -> dict[str, Any]:
 
 
 def random_free_points(checker: CollisionChecker, n: int, rng: np.random.Generator) -> np.ndarray:
-    out = []
+    out: list[np.ndarray] = []
     while len(out) < n:
         q = checker.space.sample(rng)
         if checker.is_valid(q):
             out.append(q)
     return np.array(out)
+
+
+def repair(
+    checker: CollisionChecker, last: np.ndarray, epsilon: float, tries: int, rng: np.random.Generator
+) -> np.ndarray | None:
+    """`repair_step` over one checker's validity check, motion check and wrap."""
+    return repair_step(
+        last,
+        is_valid=checker.is_valid,
+        motion_is_free=checker.motion_is_free,
+        wrap=checker.space.wrap,
+        epsilon=epsilon,
+        tries=tries,
+        rng=rng,
+    )

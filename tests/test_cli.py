@@ -43,7 +43,8 @@ def trained(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
 
 
 def _dirs(trained: dict[str, str]) -> list[str]:
-    return json.loads(trained["dirs"])
+    dirs: list[str] = json.loads(trained["dirs"])
+    return dirs
 
 
 def test_envs_lists_the_eight_builtins(tmp_path: Path) -> None:

@@ -105,7 +105,8 @@ def test_out_of_bounds_non_finite_and_misshapen_are_invalid(q: list[Any]) -> Non
 def test_bounds_edges_are_valid_and_invalid_rows_in_a_batch() -> None:
     checker = checker_for()
     assert checker.is_valid([0, 0]) and checker.is_valid([20, 20])
-    ok = checker.are_valid([[1, 1], [-1, 1], [float("nan"), 1], [19, 19], [1, 21]])
+    rows: list[list[float]] = [[1, 1], [-1, 1], [float("nan"), 1], [19, 19], [1, 21]]
+    ok = checker.are_valid(rows)
     assert ok.tolist() == [True, False, False, True, False]
 
 

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
+from typing import IO, Any
 
 import numpy as np
 import pytest
@@ -25,6 +27,7 @@ def test_generated_paths_are_valid_short_and_evenly_stepped(
     assert len(tiny_dataset.paths) == len(tiny_dataset.raw_paths) == len(tiny_dataset.validation) == n
     space = ConfigurationSpace(tiny_spec.bounds)
     step = tiny_spec.oracle.resample_step
+    assert step is not None
     for p, raw in zip(tiny_dataset.paths, tiny_dataset.raw_paths):
         assert len(p) >= 2 and p.shape[1] == 2
         assert np.allclose(p[0], raw[0]) and np.allclose(p[-1], raw[-1])  # same endpoints: free grid nodes
@@ -100,11 +103,11 @@ def test_a_failed_save_keeps_the_previous_file(
     save_dataset(tiny_dataset, path)
     before = path.read_bytes()
 
-    def crash(f, **arrays):  # type: ignore[no-untyped-def]
+    def crash(f: IO[bytes], **arrays: Any) -> None:
         f.write(b"PK\x03\x04 half a zip")
         raise OSError("disk full")
 
-    monkeypatch.setattr(dataset_module.np, "savez_compressed", crash)
+    monkeypatch.setattr("oraclenet.oracle.dataset.np.savez_compressed", crash)
     small = Dataset([np.zeros((2, 2))], [np.zeros((2, 2))], np.array([True]), {"format": FORMAT})
     with pytest.raises(OSError, match="disk full"):
         save_dataset(small, path)
@@ -155,7 +158,9 @@ def _empty(blob: bytes) -> bytes:
 
 
 @pytest.mark.parametrize("corrupt", [_truncate, _damage, _empty], ids=["truncated", "damaged", "empty"])
-def test_a_corrupt_file_is_an_artifact_error(tmp_path: Path, tiny_dataset: Dataset, corrupt) -> None:  # type: ignore[no-untyped-def]
+def test_a_corrupt_file_is_an_artifact_error(
+    tmp_path: Path, tiny_dataset: Dataset, corrupt: Callable[[bytes], bytes]
+) -> None:
     path = tmp_path / "dataset.npz"
     save_dataset(tiny_dataset, path)
     path.write_bytes(corrupt(path.read_bytes()))

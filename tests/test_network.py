@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 import pytest
 import torch
@@ -26,7 +28,7 @@ def _torch_waypoints(
 
 @pytest.mark.parametrize("kind", ["lstm", "mlp"])
 @pytest.mark.parametrize(("layers", "goal_offset"), [(1, True), (2, True), (3, False)])
-def test_numpy_policy_matches_torch_step_by_step(kind: str, layers: int, goal_offset: bool) -> None:
+def test_numpy_policy_matches_torch_step_by_step(kind: Literal["lstm", "mlp"], layers: int, goal_offset: bool) -> None:
     torch.manual_seed(layers)
     network = NetworkSettings(kind=kind, layers=layers, units=12, goal_offset=goal_offset)
     model = StepNetwork(network, 2).eval()

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from oraclenet.oracle.ompl import OmplResult, ompl_plan
+from oraclenet.oracle.ompl import Algorithm, OmplResult, ompl_plan
 
 LO = np.zeros(2)
 HI = np.full(2, 100.0)
@@ -47,18 +48,23 @@ def _assert_valid_path(r: OmplResult, start: NDArray[np.float64], goal: NDArray[
     assert r.cost >= OPTIMUM - 1e-6
 
 
-def test_rrtconnect_finds_exact_collision_free_path() -> None:
-    r = ompl_plan(
+def _plan(algorithm: Algorithm, time_s: float, **options: Any) -> OmplResult:
+    """The one query of this file (START to GOAL past the wall) with `algorithm` in `time_s`."""
+    return ompl_plan(
         LO,
         HI,
         START,
         GOAL,
         is_valid=is_valid,
         segment_is_free=segment_is_free,
-        algorithm="rrtconnect",
-        time_s=1.0,
-        seed=1,
+        algorithm=algorithm,
+        time_s=time_s,
+        **options,
     )
+
+
+def test_rrtconnect_finds_exact_collision_free_path() -> None:
+    r = _plan("rrtconnect", 1.0, seed=1)
     _assert_valid_path(r, START, GOAL)
     assert r.status == "Exact solution"
     assert r.time_s <= 1.0 + 0.1
@@ -66,17 +72,7 @@ def test_rrtconnect_finds_exact_collision_free_path() -> None:
 
 def test_rrtstar_finds_near_optimal_path_within_budget() -> None:
     for seed in (1, 2):
-        r = ompl_plan(
-            LO,
-            HI,
-            START,
-            GOAL,
-            is_valid=is_valid,
-            segment_is_free=segment_is_free,
-            algorithm="rrtstar",
-            time_s=1.0,
-            seed=seed,
-        )
+        r = _plan("rrtstar", 1.0, seed=seed)
         _assert_valid_path(r, START, GOAL)
         assert r.cost < 1.3 * OPTIMUM
         assert r.time_s <= 1.0 + 0.1
@@ -84,107 +80,29 @@ def test_rrtstar_finds_near_optimal_path_within_budget() -> None:
 
 def test_rrtstar_is_no_worse_than_rrtconnect_on_average() -> None:
     seeds = (3, 4, 5)
-    star = [
-        ompl_plan(
-            LO,
-            HI,
-            START,
-            GOAL,
-            is_valid=is_valid,
-            segment_is_free=segment_is_free,
-            algorithm="rrtstar",
-            time_s=0.5,
-            seed=s,
-        ).cost
-        for s in seeds
-    ]
-    connect = [
-        ompl_plan(
-            LO,
-            HI,
-            START,
-            GOAL,
-            is_valid=is_valid,
-            segment_is_free=segment_is_free,
-            algorithm="rrtconnect",
-            time_s=0.5,
-            seed=s,
-        ).cost
-        for s in seeds
-    ]
+    star = [_plan("rrtstar", 0.5, seed=s).cost for s in seeds]
+    connect = [_plan("rrtconnect", 0.5, seed=s).cost for s in seeds]
     assert np.mean(star) <= np.mean(connect)
 
 
 def test_simplify_shortens_rrtconnect_path_and_keeps_it_free() -> None:
-    raw = ompl_plan(
-        LO,
-        HI,
-        START,
-        GOAL,
-        is_valid=is_valid,
-        segment_is_free=segment_is_free,
-        algorithm="rrtconnect",
-        time_s=1.0,
-        seed=7,
-    )
-    simp = ompl_plan(
-        LO,
-        HI,
-        START,
-        GOAL,
-        is_valid=is_valid,
-        segment_is_free=segment_is_free,
-        algorithm="rrtconnect",
-        time_s=1.0,
-        seed=7,
-        simplify=True,
-    )
+    raw = _plan("rrtconnect", 1.0, seed=7)
+    simp = _plan("rrtconnect", 1.0, seed=7, simplify=True)
     _assert_valid_path(simp, START, GOAL)
     assert simp.cost <= raw.cost + 1e-9
     assert simp.time_s <= 1.0 + 0.1
 
 
 def test_range_limits_edge_length() -> None:
-    r = ompl_plan(
-        LO,
-        HI,
-        START,
-        GOAL,
-        is_valid=is_valid,
-        segment_is_free=segment_is_free,
-        algorithm="rrtconnect",
-        time_s=1.0,
-        seed=1,
-        range_=5.0,
-    )
+    r = _plan("rrtconnect", 1.0, seed=1, range_=5.0)
     _assert_valid_path(r, START, GOAL)
     assert r.path is not None
     assert np.linalg.norm(np.diff(r.path, axis=0), axis=1).max() <= 5.0 + 1e-9
 
 
 def test_same_seed_gives_same_rrtconnect_path() -> None:
-    a = ompl_plan(
-        LO,
-        HI,
-        START,
-        GOAL,
-        is_valid=is_valid,
-        segment_is_free=segment_is_free,
-        algorithm="rrtconnect",
-        time_s=1.0,
-        seed=11,
-    )
-    b = ompl_plan(
-        LO,
-        HI,
-        START,
-        GOAL,
-        is_valid=is_valid,
-        segment_is_free=segment_is_free,
-        algorithm="rrtconnect",
-        time_s=1.0,
-        seed=11,
-    )
+    a = _plan("rrtconnect", 1.0, seed=11)
+    b = _plan("rrtconnect", 1.0, seed=11)
     assert a.path is not None and b.path is not None
     np.testing.assert_array_equal(a.path, b.path)
 
@@ -202,7 +120,7 @@ def _box_around_goal_free(a: NDArray[np.float64], b: NDArray[np.float64]) -> boo
 
 @pytest.mark.parametrize("algorithm", ["rrtconnect", "rrtstar"])
 def test_unreachable_goal_reports_no_exact_path_within_budget(
-    algorithm: str, capfd: pytest.CaptureFixture[str]
+    algorithm: Algorithm, capfd: pytest.CaptureFixture[str]
 ) -> None:
     goal = np.array([90.0, 90.0])
     r = ompl_plan(
@@ -243,20 +161,8 @@ def test_invalid_start_is_reported_without_planning(
 
 
 def test_planning_prints_nothing(capfd: pytest.CaptureFixture[str]) -> None:
-    ompl_plan(
-        LO, HI, START, GOAL, is_valid=is_valid, segment_is_free=segment_is_free, algorithm="rrtstar", time_s=0.2, seed=1
-    )
-    ompl_plan(
-        LO,
-        HI,
-        START,
-        GOAL,
-        is_valid=is_valid,
-        segment_is_free=segment_is_free,
-        algorithm="rrtconnect",
-        time_s=0.2,
-        seed=1,
-    )
+    _plan("rrtstar", 0.2, seed=1)
+    _plan("rrtconnect", 0.2, seed=1)
     out, err = capfd.readouterr()
     assert out == "" and err == ""
 

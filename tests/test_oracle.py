@@ -16,9 +16,11 @@ from oraclenet.spec import parse_spec
 from tests.support import tiny_raw
 
 N = 20
+Cell = tuple[int, int]
+Edges = dict[Cell, list[tuple[Cell, float]]]
 
 
-def reference_graph(checker: CollisionChecker, n: int) -> dict[tuple[int, int], list[tuple[tuple[int, int], float]]]:
+def reference_graph(checker: CollisionChecker, n: int) -> Edges:
     """The 8-neighbour grid built from scratch: an edge joins free neighbours whose straight motion is
     free; a diagonal needs both corner cells free too."""
     lo, h = checker.space.lo, checker.space.extent / n
@@ -27,7 +29,7 @@ def reference_graph(checker: CollisionChecker, n: int) -> dict[tuple[int, int], 
         return lo + (np.array([i, j]) + 0.5) * h
 
     free = np.array([[checker.is_valid(centre(i, j)) for j in range(n)] for i in range(n)])
-    edges: dict[tuple[int, int], list[tuple[tuple[int, int], float]]] = {}
+    edges: Edges = {}
     for i in range(n):
         for j in range(n):
             edges[i, j] = []
@@ -45,7 +47,7 @@ def reference_graph(checker: CollisionChecker, n: int) -> dict[tuple[int, int], 
     return edges
 
 
-def reference_distances(edges: dict, source: tuple[int, int]) -> dict[tuple[int, int], float]:
+def reference_distances(edges: Edges, source: Cell) -> dict[Cell, float]:
     """Plain Dijkstra with heapq."""
     dist = {source: 0.0}
     heap = [(0.0, source)]
@@ -63,6 +65,12 @@ def reference_distances(edges: dict, source: tuple[int, int]) -> dict[tuple[int,
 @pytest.fixture(scope="module")
 def graph(tiny_checker: CollisionChecker) -> GridGraph:
     return build_grid(tiny_checker, N, "full")
+
+
+def _cell(graph: GridGraph, node: int) -> Cell:
+    """The (i, j) grid cell of a flat node index."""
+    i, j = np.unravel_index(node, graph.shape)
+    return int(i), int(j)
 
 
 def _assert_contiguous(graph: GridGraph, path: np.ndarray, u: int, v: int) -> None:
@@ -85,8 +93,8 @@ def test_shortest_paths_and_astar_are_optimal(graph: GridGraph, tiny_checker: Co
     assert sum(len(e) for e in edges.values()) == graph.adjacency.nnz
     for (u, v), path in zip(pairs.tolist(), paths):
         _assert_contiguous(graph, path, u, v)
-        dist = reference_distances(edges, tuple(int(i) for i in np.unravel_index(u, graph.shape)))
-        expected = dist[tuple(int(i) for i in np.unravel_index(v, graph.shape))]
+        dist = reference_distances(edges, _cell(graph, u))
+        expected = dist[_cell(graph, v)]
         assert node_path_length(graph, path) == pytest.approx(expected, abs=1e-9)
         star = astar(graph, u, v)
         assert star is not None

@@ -87,7 +87,7 @@ def test_rewire_short_paths_are_copies(empty_checker: CollisionChecker) -> None:
 def test_resample_cuts_each_segment_into_equal_pieces_and_keeps_the_vertices() -> None:
     path = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
     out = resample(path, 3.0, SPACE)
-    expected = [[0, 0], [2.5, 0], [5, 0], [7.5, 0], [10, 0], [10, 2.5], [10, 5], [10, 7.5], [10, 10]]
+    expected: list[list[float]] = [[0, 0], [2.5, 0], [5, 0], [7.5, 0], [10, 0], [10, 2.5], [10, 5], [10, 7.5], [10, 10]]
     assert np.allclose(out, expected)
     assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
 

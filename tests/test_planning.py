@@ -17,12 +17,11 @@ from oraclenet.planners import (
     OracleNetPlanner,
     PlanOptions,
     PlanResult,
-    repair_step,
     validate_query,
 )
 from oraclenet.robots import collision_checker
 from oraclenet.spec import PlannerSettings, parse_spec
-from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, tiny_raw
+from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, repair, tiny_raw
 
 FREE = [2.0, 2.0]
 IN_WALL = [10.0, 5.0]
@@ -87,7 +86,7 @@ def test_oraclenet_invariants_on_many_random_queries(tiny_env: Environment) -> N
     planner = tiny_env.planner("oraclenet")
     rng = np.random.default_rng(11)
     starts, goals = random_free_points(checker, 60, rng), random_free_points(checker, 60, rng)
-    neural = 0
+    neural_nontrivial = 0
     for i, (s, g) in enumerate(zip(starts, goals)):
         result = planner.plan(s, g, PlanOptions(seed=i))
         assert_valid_plan(result, checker, s, g)
@@ -97,8 +96,9 @@ def test_oraclenet_invariants_on_many_random_queries(tiny_env: Environment) -> N
         assert result.stats.collision_checks > 0
         assert result.stats.waypoints_before_rewire >= len(result.path)
         assert result.timings["total_s"] >= 0
-        neural += result.stats.neural_success
-    assert neural > 0
+        # A query one straight motion solves needs no network: count only the others.
+        neural_nontrivial += result.stats.neural_success and not checker.motion_is_free(s, g)
+    assert neural_nontrivial > 0  # a network that outputs nothing leaves every such query to the fallback
 
 
 def test_oraclenet_unidirectional_and_without_rewire_keep_invariants(tiny_env: Environment) -> None:
@@ -162,18 +162,10 @@ def test_a_spent_time_budget_stops_without_fallback(tiny_env: Environment) -> No
 
 def test_repair_step_moves_epsilon_by_a_free_motion(tiny_checker: CollisionChecker) -> None:
     rng = np.random.default_rng(0)
-    for last in ([2.0, 2.0], [8.5, 5.0], [0.2, 19.8], [12.5, 14.0]):
-        last = np.array(last)
+    for point in ([2.0, 2.0], [8.5, 5.0], [0.2, 19.8], [12.5, 14.0]):
+        last = np.array(point)
         for _ in range(5):
-            q = repair_step(
-                last,
-                is_valid=tiny_checker.is_valid,
-                motion_is_free=tiny_checker.motion_is_free,
-                wrap=tiny_checker.space.wrap,
-                epsilon=0.7,
-                tries=40,
-                rng=rng,
-            )
+            q = repair(tiny_checker, last, 0.7, 40, rng)
             assert q is not None
             assert np.linalg.norm(q - last) == pytest.approx(0.7)
             assert tiny_checker.is_valid(q) and tiny_checker.segment_is_free(last, q)
@@ -191,26 +183,10 @@ def test_repair_step_boxed_in_returns_none() -> None:
     last = np.array([10.0, 10.0])
     assert checker.is_valid(last)
     assert (
-        repair_step(
-            last,
-            is_valid=checker.is_valid,
-            motion_is_free=checker.motion_is_free,
-            wrap=checker.space.wrap,
-            epsilon=2.0,
-            tries=50,
-            rng=np.random.default_rng(0),
-        )
+        repair(checker, last, 2.0, 50, np.random.default_rng(0))
         is None
     )  # every way out hits a wall
-    inside = repair_step(
-        last,
-        is_valid=checker.is_valid,
-        motion_is_free=checker.motion_is_free,
-        wrap=checker.space.wrap,
-        epsilon=0.3,
-        tries=50,
-        rng=np.random.default_rng(0),
-    )
+    inside = repair(checker, last, 0.3, 50, np.random.default_rng(0))
     assert inside is not None and np.linalg.norm(inside - last) == pytest.approx(0.3)
 
 

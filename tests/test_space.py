@@ -13,9 +13,9 @@ from oraclenet.learning.network import Normalisation
 from oraclenet.learning.training import _sequences
 from oraclenet.oracle.grid import build_grid
 from oraclenet.oracle.search import astar, node_path_length, shortest_paths
-from oraclenet.planners import repair_step
 from oraclenet.robots import collision_checker
 from oraclenet.spec import parse_spec
+from tests.support import repair
 from tests.test_robots import arm_raw
 
 TWO_PI = 2 * math.pi
@@ -156,14 +156,6 @@ def test_repair_steps_are_wrapped_into_the_bounds() -> None:
     rng = np.random.default_rng(0)
     last = np.array([TWO_PI - 0.01, 0.0, 0.0])
     for _ in range(20):
-        q = repair_step(
-            last,
-            is_valid=checker.is_valid,
-            motion_is_free=checker.motion_is_free,
-            wrap=checker.space.wrap,
-            epsilon=0.5,
-            tries=10,
-            rng=rng,
-        )
+        q = repair(checker, last, 0.5, 10, rng)
         assert q is not None and checker.space.contains(q)
         assert float(checker.space.distance(last, q)) == pytest.approx(0.5)

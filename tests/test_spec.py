@@ -14,7 +14,7 @@ import yaml
 from oraclenet.builtins import ENV_DIR, builtin_names, builtin_spec, resolve_spec
 from oraclenet.errors import SpecError
 from oraclenet.robots import collision_checker
-from oraclenet.spec import load_spec, parse_spec
+from oraclenet.spec import MeshObstacle, load_spec, parse_spec
 from tests.support import TINY_RAW, tiny_raw
 
 # The paper's eight 2D maps (point robot), its planar 3-, 4- and 6-link arms, and a 7-DOF arm at a shelf.
@@ -206,6 +206,7 @@ def test_load_spec_inlines_a_mesh_file(tmp_path: Path) -> None:
     (tmp_path / "env.yaml").write_text(yaml.safe_dump(raw))
     spec = load_spec(tmp_path / "env.yaml")
     mesh = spec.obstacles[0]
+    assert isinstance(mesh, MeshObstacle)
     assert mesh.file is None and mesh.data and mesh.file_type == "stl"
     # The stored spec no longer depends on the file.
     (tmp_path / "block.stl").unlink()

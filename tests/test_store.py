@@ -12,7 +12,6 @@ import torch
 from oraclenet import atomic
 from oraclenet.errors import ArtifactError, ModelNotTrained
 from oraclenet.learning import checkpoint
-from oraclenet.learning import store as store_module
 from oraclenet.learning.store import ModelStore
 from oraclenet.learning.training import TrainingOutcome
 from oraclenet.spec import EnvironmentSpec
@@ -33,7 +32,7 @@ def clock(monkeypatch: pytest.MonkeyPatch) -> list[int]:
         now[0] += 1
         return real_gmtime(now[0])
 
-    monkeypatch.setattr(store_module.time, "gmtime", gmtime)
+    monkeypatch.setattr("oraclenet.learning.store.time.gmtime", gmtime)
     return now
 
 
@@ -87,7 +86,7 @@ def test_two_saves_in_the_same_second_keep_both_versions(
     tmp_path: Path, data: dict[str, Any], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     frozen = time.gmtime(1_700_000_000)
-    monkeypatch.setattr(store_module.time, "gmtime", lambda secs=None: frozen)
+    monkeypatch.setattr("oraclenet.learning.store.time.gmtime", lambda secs=None: frozen)
     store = ModelStore(tmp_path)
     v1 = store.save("tiny", data)
     v2 = store.save("tiny", data)
@@ -105,7 +104,7 @@ def test_a_crash_while_writing_the_checkpoint_keeps_the_previous_model(
             tmp.write_bytes(blob[: len(blob) // 2])
             raise OSError("killed mid-write")
 
-    monkeypatch.setattr(checkpoint.atomic, "write_bytes", crash_half_way)
+    monkeypatch.setattr("oraclenet.learning.checkpoint.atomic.write_bytes", crash_half_way)
     with pytest.raises(OSError, match="mid-write"):
         store.save("tiny", data)
     monkeypatch.undo()
@@ -127,7 +126,7 @@ def test_a_crash_before_moving_active_keeps_the_previous_model(
             raise OSError("killed before ACTIVE moved")
         real(target, text)
 
-    monkeypatch.setattr(store_module.atomic, "write_text", crash_on_active)
+    monkeypatch.setattr("oraclenet.learning.store.atomic.write_text", crash_on_active)
     with pytest.raises(OSError):
         store.save("tiny", data)
     monkeypatch.undo()

@@ -4,7 +4,7 @@ the workspace of a planar arm."""
 from __future__ import annotations
 
 import io
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import matplotlib
 
@@ -59,6 +59,17 @@ def draw_path(ax: Axes, path: ArrayLike, label: str, style: str | None = None) -
     ax.plot(p[:, 0], p[:, 1], marker=".", ms=3, label=label, **STYLES.get(style or label, {}))  # type: ignore[arg-type]
 
 
+def _square_png(size: float, title: str, draw: Callable[[Axes], None]) -> bytes:
+    """A square figure `size` inches wide, drawn by `draw`, titled, as PNG bytes."""
+    fig, ax = plt.subplots(figsize=(size, size), dpi=100)
+    try:
+        draw(ax)
+        ax.set_title(title, fontsize=9)
+        return figure_png(fig)
+    finally:
+        plt.close(fig)
+
+
 def draw_query(ax: Axes, start: ArrayLike, goal: ArrayLike) -> None:
     s, g = np.asarray(start, float), np.asarray(goal, float)
     ax.plot(*s, "o", color="tab:red", ms=7, label="start")
@@ -73,8 +84,7 @@ def environment_png(
     query: tuple[ArrayLike, ArrayLike] | None = None,
     size: float = 5.0,
 ) -> bytes:
-    fig, ax = plt.subplots(figsize=(size, size), dpi=100)
-    try:
+    def draw(ax: Axes) -> None:
         draw_environment(ax, scene, space)
         for label, path in paths:
             draw_path(ax, path, label)
@@ -82,10 +92,8 @@ def environment_png(
             draw_query(ax, *query)
         if paths or query is not None:
             ax.legend(fontsize=7, loc="upper right")
-        ax.set_title(title, fontsize=9)
-        return figure_png(fig)
-    finally:
-        plt.close(fig)
+
+    return _square_png(size, title, draw)
 
 
 def planar_arm_png(
@@ -99,8 +107,7 @@ def planar_arm_png(
 ) -> bytes:
     """The arm's workspace (the paper's Fig. 5): obstacles, the arm at `trail` poses along the path
     (fading in from start to goal; start red, goal green) and the trace of its end effector."""
-    fig, ax = plt.subplots(figsize=(size, size), dpi=100)
-    try:
+    def draw(ax: Axes) -> None:
         reach = float(arm.lengths.sum()) * 1.08
         bx, by = arm.base
         draw_environment(ax, scene, ConfigurationSpace([[bx - reach, bx + reach], [by - reach, by + reach]]))
@@ -126,10 +133,8 @@ def planar_arm_png(
                         solid_capstyle="round")
             ax.legend(fontsize=7, loc="upper right")
         ax.plot(bx, by, "ks", ms=5)
-        ax.set_title(title, fontsize=9)
-        return figure_png(fig)
-    finally:
-        plt.close(fig)
+
+    return _square_png(size, title, draw)
 
 
 def spec_png(

@@ -8,8 +8,10 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from fastapi.testclient import TestClient
 
 from runtime.settings import Settings
+from service.app import create_app
 from tests.service.support import QUEUE_NAME, IsolatedSettings, clean_queue, find_redis_url
 
 
@@ -40,3 +42,9 @@ def make_settings(tmp_path: Path) -> MakeSettings:
         return IsolatedSettings(**values)
 
     return make
+
+
+@pytest.fixture
+def client(make_settings: MakeSettings) -> Iterator[TestClient]:
+    with TestClient(create_app(make_settings())) as c:
+        yield c

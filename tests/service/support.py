@@ -6,6 +6,8 @@ import uuid
 from pathlib import Path
 from typing import Any
 
+from fastapi.testclient import TestClient
+
 from runtime.settings import Settings
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -69,3 +71,15 @@ def clean_queue(url: str, name: str) -> None:
         connection.delete(key)
     connection.srem("rq:queues", f"rq:queue:{name}")
     connection.close()
+
+
+def error(response: Any) -> dict[str, Any]:
+    body = response.json()
+    assert set(body) == {"error"}, body
+    assert {"code", "message"} <= set(body["error"]), body
+    return dict(body["error"])
+
+
+def settings_of(client: TestClient) -> Settings:
+    settings: Settings = client.app.state.settings  # type: ignore[attr-defined]
+    return settings

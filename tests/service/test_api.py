@@ -1,4 +1,4 @@
-"""What a REST client notices: statuses, error codes and fields, headers, bodies, PNGs, jobs."""
+"""What a REST client notices of environments and plans: statuses, error codes and fields, headers, bodies, PNGs."""
 
 from __future__ import annotations
 
@@ -20,9 +20,8 @@ from oraclenet.learning.training import TrainingOutcome
 from oraclenet.oracle.dataset import dataset_path
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
-from runtime.settings import Settings
 from service.app import create_app
-from tests.service.support import ROOT, queue_present
+from tests.service.support import ROOT, error, settings_of
 from tests.support import random_free_points
 
 PNG_MAGIC = b"\x89PNG"
@@ -45,19 +44,6 @@ def small(**overrides: Any) -> dict[str, Any]:
     return raw
 
 
-def error(response: Any) -> dict[str, Any]:
-    body = response.json()
-    assert set(body) == {"error"}, body
-    assert {"code", "message"} <= set(body["error"]), body
-    return dict(body["error"])
-
-
-@pytest.fixture
-def client(make_settings: Any) -> Iterator[TestClient]:
-    with TestClient(create_app(make_settings())) as c:
-        yield c
-
-
 @pytest.fixture(scope="module")
 def shared_client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
     """One app for the read-only planning tests, so the A* grid of simple1 is built once."""
@@ -69,12 +55,7 @@ def shared_client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClie
         yield c
 
 
-def settings_of(client: TestClient) -> Settings:
-    settings: Settings = client.app.state.settings  # type: ignore[attr-defined]
-    return settings
-
-
-# --- health ----------------------------------------------------------------------------------------
+# --- health ---------------------------------------------------------------------------------------
 
 
 def test_health(client: TestClient) -> None:
@@ -357,89 +338,6 @@ def test_body_limit(make_settings: Any) -> None:
         r = c.post("/plan", content=chunks(), headers={"content-type": "application/json"})
         assert r.status_code == 413 and error(r)["code"] == "PAYLOAD_TOO_LARGE"
         assert c.post("/environments", json=SMALL).status_code == 201
-
-
-# --- jobs ------------------------------------------------------------------------------------------
-
-needs_queue = pytest.mark.skipif(not queue_present(), reason="workers/queue.py is not there yet")
-
-
-@pytest.fixture
-def jobs_client(make_settings: Any, redis_url: str, queue_name: str) -> Iterator[TestClient]:
-    # No worker listens on `queue_name`: the jobs stay queued, and the session fixture deletes them.
-    with TestClient(create_app(make_settings(redis_url=redis_url, queue_name=queue_name))) as c:
-        yield c
-
-
-def queue_length(client: TestClient) -> int:
-    from runtime.queue import get_queue
-
-    return int(get_queue(client.app.state.redis, settings_of(client)).count)  # type: ignore[attr-defined]
-
-
-@needs_queue
-def test_job_lifecycle(jobs_client: TestClient) -> None:
-    before = queue_length(jobs_client)
-    r = jobs_client.post("/environments/simple1/jobs", json={"kind": "train"})
-    assert r.status_code == 202, r.text
-    job = r.json()
-    assert r.headers["location"] == f"/jobs/{job['id']}"
-    assert job["kind"] == "train" and job["env"] == "simple1" and job["status"] == "queued"
-    assert queue_length(jobs_client) == before + 1
-
-    r = jobs_client.get(r.headers["location"])
-    assert r.status_code == 200 and r.json()["status"] == "queued"
-    ids = [j["id"] for j in jobs_client.get("/jobs").json()["jobs"]]
-    assert job["id"] in ids
-
-    r = jobs_client.delete(f"/jobs/{job['id']}")
-    assert r.status_code == 200, r.text
-    assert r.json()["status"] == "canceled"
-    assert jobs_client.get(f"/jobs/{job['id']}").json()["status"] == "canceled"
-    assert queue_length(jobs_client) == before
-    r = jobs_client.delete(f"/jobs/{job['id']}")
-    assert r.status_code == 409 and error(r)["code"] == "JOB_NOT_CANCELLABLE"
-    r = jobs_client.get("/jobs/no-such-job")
-    assert r.status_code == 404 and error(r)["code"] == "UNKNOWN_JOB"
-
-
-@needs_queue
-def test_pipeline_is_two_jobs(jobs_client: TestClient) -> None:
-    r = jobs_client.post("/environments/simple1/jobs", json={"kind": "pipeline", "paths": 100})
-    assert r.status_code == 202, r.text
-    train = r.json()
-    assert train["kind"] == "train" and len(train["depends_on"]) == 1
-    jobs_client.delete(f"/jobs/{train['depends_on'][0]}")
-    assert jobs_client.get(f"/jobs/{train['id']}").json()["status"] == "canceled"
-
-
-@needs_queue
-@pytest.mark.parametrize(
-    ("env", "body", "status", "code"),
-    [
-        ("simple1", {"kind": "bake"}, 422, "VALIDATION_ERROR"),
-        ("simple1", {"kind": "train", "extra": 1}, 422, "VALIDATION_ERROR"),
-        ("simple1", {"kind": "dataset", "paths": 10**9}, 422, "LIMIT_EXCEEDED"),
-        ("nope", {"kind": "train"}, 404, "UNKNOWN_ENVIRONMENT"),
-    ],
-)
-def test_refused_jobs_reach_no_queue(
-    jobs_client: TestClient, env: str, body: dict[str, Any], status: int, code: str
-) -> None:
-    before = queue_length(jobs_client)
-    r = jobs_client.post(f"/environments/{env}/jobs", json=body)
-    assert r.status_code == status and error(r)["code"] == code
-    assert queue_length(jobs_client) == before
-
-
-def test_jobs_without_redis(client: TestClient) -> None:
-    for r in (
-        client.post("/environments/simple1/jobs", json={"kind": "train"}),
-        client.get("/jobs"),
-        client.get("/jobs/abc"),
-        client.delete("/jobs/abc"),
-    ):
-        assert r.status_code == 503 and error(r)["code"] == "QUEUE_UNAVAILABLE"
 
 
 # --- planning failures -----------------------------------------------------------------------------

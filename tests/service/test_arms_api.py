@@ -29,8 +29,12 @@ def client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
 
 
 def _query(name: str, seed: int = 0) -> tuple[list[float], list[float]]:
-    s, g = random_free_points(collision_checker(builtin_spec(name)), 2, np.random.default_rng(seed))
-    return s.tolist(), g.tolist()
+    """A free start and goal that no single straight motion joins."""
+    checker, rng = collision_checker(builtin_spec(name)), np.random.default_rng(seed)
+    while True:
+        s, g = random_free_points(checker, 2, rng)
+        if not checker.segment_is_free(s, g):
+            return s.tolist(), g.tolist()
 
 
 def _plan(client: TestClient, env: str, start: Any, goal: Any, **kw: Any) -> Any:
@@ -51,6 +55,8 @@ def test_an_arm_plans_in_joint_space(client: TestClient, name: str) -> None:
     assert r.status_code == 200, r.text
     body = r.json()
     assert body["success"] and len(body["path"][0]) == len(start)
+    # The network's own rollout planned it: not a straight line, not the fallback.
+    assert body["planner"] == "oraclenet" and body["stats"]["steps"] > 0 and not body["stats"]["fallback"]
     assert body["path"][0] == pytest.approx(start) and body["path"][-1] == pytest.approx(goal)
     assert collision_checker(builtin_spec(name)).path_is_free(np.array(body["path"]))
 

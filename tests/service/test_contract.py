@@ -3,29 +3,33 @@
 from __future__ import annotations
 
 import importlib.util
+from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 import yaml
 
+from runtime.settings import Settings
 from service.app import create_app
 
 ROOT = Path(__file__).resolve().parents[2]
+MakeSettings = Callable[..., Settings]  # the make_settings fixture (tests/service/conftest.py)
 FIX = "openapi.yaml is out of date: run `python scripts/export_openapi.py` and commit the result"
 
 
-def test_committed_openapi_matches_the_app(make_settings) -> None:  # type: ignore[no-untyped-def]
+def test_committed_openapi_matches_the_app(make_settings: MakeSettings) -> None:
     committed = yaml.safe_load((ROOT / "openapi.yaml").read_text())
     served = create_app(make_settings()).openapi()
     assert committed == served, FIX
 
 
-def test_document_does_not_depend_on_settings(make_settings) -> None:  # type: ignore[no-untyped-def]
+def test_document_does_not_depend_on_settings(make_settings: MakeSettings) -> None:
     keyed = create_app(make_settings(api_key="k", max_paths=10, redis_url=None)).openapi()
     assert keyed == create_app(make_settings()).openapi()
 
 
-def _script():  # type: ignore[no-untyped-def]
+def _script() -> ModuleType:
     spec = importlib.util.spec_from_file_location("export_openapi", ROOT / "scripts" / "export_openapi.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)

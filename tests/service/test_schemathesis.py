@@ -11,15 +11,20 @@ but schemathesis 4.32.5's lazy loader reads `request.node._nodeid`, which pytest
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
+from pydantic import SecretStr
 from schemathesis.config import SchemathesisConfig
 
 from service.app import create_app
 from tests.service.support import IsolatedSettings
+
+if TYPE_CHECKING:
+    # Case[...] of an OpenAPI operation; schemathesis defines this alias for type checkers only.
+    from schemathesis.specs.openapi.schemas import OpenApiCase
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -52,7 +57,7 @@ def app(tmp_path_factory: pytest.TempPathFactory, redis_url: str, queue_name: st
     app = create_app(
         IsolatedSettings(
             data_dir=root / "data", models_dir=root / "models", redis_url=redis_url, queue_name=queue_name,
-            plan_threads=1, api_key=API_KEY,
+            plan_threads=1, api_key=SecretStr(API_KEY),
         )
     )
     return app
@@ -60,7 +65,7 @@ def app(tmp_path_factory: pytest.TempPathFactory, redis_url: str, queue_name: st
 
 @schema.parametrize()
 @settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-def test_api_conforms_to_openapi_yaml(case: schemathesis.Case, app: Any) -> None:
+def test_api_conforms_to_openapi_yaml(case: OpenApiCase, app: Any) -> None:
     # What schemathesis.openapi.from_asgi sets: calls, and the probes some checks send (e.g. ignored_auth),
     # go to the app in-process. (`case.operation.schema` is parametrize's copy of `schema`.)
     case.operation.schema.app = app

@@ -1,0 +1,95 @@
+"""What a REST client notices of jobs: submission, lookup, listing, cancelling, and refusals that reach
+no queue."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+from fastapi.testclient import TestClient
+
+from service.app import create_app
+from tests.service.support import error, queue_present, settings_of
+
+# --- jobs ------------------------------------------------------------------------------------------
+
+needs_queue = pytest.mark.skipif(not queue_present(), reason="workers/queue.py is not there yet")
+
+
+@pytest.fixture
+def jobs_client(make_settings: Any, redis_url: str, queue_name: str) -> Iterator[TestClient]:
+    # No worker listens on `queue_name`: the jobs stay queued, and the session fixture deletes them.
+    with TestClient(create_app(make_settings(redis_url=redis_url, queue_name=queue_name))) as c:
+        yield c
+
+
+def queue_length(client: TestClient) -> int:
+    from runtime.queue import get_queue
+
+    return int(get_queue(client.app.state.redis, settings_of(client)).count)  # type: ignore[attr-defined]
+
+
+@needs_queue
+def test_job_lifecycle(jobs_client: TestClient) -> None:
+    before = queue_length(jobs_client)
+    r = jobs_client.post("/environments/simple1/jobs", json={"kind": "train"})
+    assert r.status_code == 202, r.text
+    job = r.json()
+    assert r.headers["location"] == f"/jobs/{job['id']}"
+    assert job["kind"] == "train" and job["env"] == "simple1" and job["status"] == "queued"
+    assert queue_length(jobs_client) == before + 1
+
+    r = jobs_client.get(r.headers["location"])
+    assert r.status_code == 200 and r.json()["status"] == "queued"
+    ids = [j["id"] for j in jobs_client.get("/jobs").json()["jobs"]]
+    assert job["id"] in ids
+
+    r = jobs_client.delete(f"/jobs/{job['id']}")
+    assert r.status_code == 200, r.text
+    assert r.json()["status"] == "canceled"
+    assert jobs_client.get(f"/jobs/{job['id']}").json()["status"] == "canceled"
+    assert queue_length(jobs_client) == before
+    r = jobs_client.delete(f"/jobs/{job['id']}")
+    assert r.status_code == 409 and error(r)["code"] == "JOB_NOT_CANCELLABLE"
+    r = jobs_client.get("/jobs/no-such-job")
+    assert r.status_code == 404 and error(r)["code"] == "UNKNOWN_JOB"
+
+
+@needs_queue
+def test_pipeline_is_two_jobs(jobs_client: TestClient) -> None:
+    r = jobs_client.post("/environments/simple1/jobs", json={"kind": "pipeline", "paths": 100})
+    assert r.status_code == 202, r.text
+    train = r.json()
+    assert train["kind"] == "train" and len(train["depends_on"]) == 1
+    jobs_client.delete(f"/jobs/{train['depends_on'][0]}")
+    assert jobs_client.get(f"/jobs/{train['id']}").json()["status"] == "canceled"
+
+
+@needs_queue
+@pytest.mark.parametrize(
+    ("env", "body", "status", "code"),
+    [
+        ("simple1", {"kind": "bake"}, 422, "VALIDATION_ERROR"),
+        ("simple1", {"kind": "train", "extra": 1}, 422, "VALIDATION_ERROR"),
+        ("simple1", {"kind": "dataset", "paths": 10**9}, 422, "LIMIT_EXCEEDED"),
+        ("nope", {"kind": "train"}, 404, "UNKNOWN_ENVIRONMENT"),
+    ],
+)
+def test_refused_jobs_reach_no_queue(
+    jobs_client: TestClient, env: str, body: dict[str, Any], status: int, code: str
+) -> None:
+    before = queue_length(jobs_client)
+    r = jobs_client.post(f"/environments/{env}/jobs", json=body)
+    assert r.status_code == status and error(r)["code"] == code
+    assert queue_length(jobs_client) == before
+
+
+def test_jobs_without_redis(client: TestClient) -> None:
+    for r in (
+        client.post("/environments/simple1/jobs", json={"kind": "train"}),
+        client.get("/jobs"),
+        client.get("/jobs/abc"),
+        client.delete("/jobs/abc"),
+    ):
+        assert r.status_code == 503 and error(r)["code"] == "QUEUE_UNAVAILABLE"

@@ -1,0 +1,97 @@
+"""The benchmark's figures on hand-made plan results, where the right answer is known."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from oraclenet.evaluation import length_ratio, rate, speedup, summary, targets_missed, times
+from oraclenet.planners import PlanResult, PlanStats
+
+
+def _result(length: float, seconds: float, success: bool = True, **stats: Any) -> PlanResult:
+    path = np.zeros((2 if success else 0, 2))
+    return PlanResult(path, success, length if success else 0.0, "oraclenet", PlanStats(**stats), {"total_s": seconds})
+
+
+def test_summary_of_known_values() -> None:
+    s = summary([1.0, 2.0, 3.0, 4.0])
+    assert s == pytest.approx(
+        {"mean": 2.5, "std": np.std([1, 2, 3, 4]), "median": 2.5, "p99": 3.97, "min": 1.0, "max": 4.0}
+    )
+    assert summary([]) is None
+
+
+def test_times_count_successful_plans_only() -> None:
+    records = [_result(1.0, 0.1), _result(1.0, 9.0, success=False), None, _result(1.0, 0.3)]
+    t = times(records)
+    assert t is not None and t["mean"] == pytest.approx(0.2) and t["max"] == pytest.approx(0.3)
+
+
+def test_length_ratio_pairs_queries_where_both_succeeded() -> None:
+    ours = [_result(9.0, 0.1), _result(10.0, 0.1), _result(5.0, 0.1, success=False), _result(3.0, 0.1)]
+    theirs = [_result(10.0, 1.0), _result(10.0, 1.0), _result(5.0, 1.0), None]
+    r = length_ratio(ours, theirs)
+    assert r == pytest.approx({"mean": 0.95, "std": 0.05, "n": 2})
+    assert length_ratio([_result(1.0, 0.1)], [_result(0.0, 0.1)]) is None  # a zero length is no yardstick
+
+
+def test_speedup_is_the_ratio_of_mean_times_and_the_median_of_ratios() -> None:
+    ours = [_result(1.0, 1.0), _result(1.0, 1.0), _result(1.0, 2.0)]
+    theirs = [_result(1.0, 10.0), _result(1.0, 2.0), _result(1.0, 4.0)]
+    s = speedup(ours, theirs)
+    assert s is not None
+    assert s["of_means"] == pytest.approx(16.0 / 4.0)
+    assert s["median"] == pytest.approx(2.0)  # per query: 10, 2, 2
+    assert s["n"] == 3
+    assert speedup([_result(1.0, 1.0, success=False)], theirs[:1]) is None
+
+
+def test_rate_counts_missing_results_as_not() -> None:
+    records = [_result(1.0, 0.1, fallback=True), _result(1.0, 0.1), None, _result(1.0, 0.1, success=False)]
+    assert rate(records, lambda r: r.success, 4) == pytest.approx(0.5)
+    assert rate(records, lambda r: r.stats.fallback, 4) == pytest.approx(0.25)
+
+
+def _row(**over: Any) -> dict[str, Any]:
+    row: dict[str, Any] = {
+        "robot": "point",
+        "dof": 2,
+        "success_rate": 1.0,
+        "neural_success_rate": 1.0,
+        "time_s": {"oraclenet": {"median": 0.002, "p99": 0.004}},
+        "length_ratio": {"astar": {"mean": 0.99}, "rrtstar": {"mean": 0.85}},
+    }
+    row.update(over)
+    return row
+
+
+def test_a_row_that_meets_every_target_misses_none() -> None:
+    assert targets_missed(_row()) == []
+
+
+def test_each_missed_target_is_named() -> None:
+    misses = targets_missed(
+        _row(
+            success_rate=0.99,
+            neural_success_rate=0.9,
+            length_ratio={"astar": {"mean": 1.02}, "rrtstar": {"mean": 0.95}},
+            time_s={"oraclenet": {"median": 0.03, "p99": 0.2}},
+        )
+    )
+    assert misses == [
+        "success < 100%",
+        "neural < 97%",
+        "/A* > 1.00",
+        "/RRT* > 0.90",
+        "median > 20 ms",
+        "p99 = 6.7 × median",
+    ]
+
+
+def test_arm_targets_differ_from_the_maps() -> None:
+    arm = _row(robot="planar_arm", dof=4, neural_success_rate=0.96, astar_speedup={"of_means": 12.0})
+    assert targets_missed(arm) == ["only 12.0 × faster than A* (mean times)"]
+    assert targets_missed(_row(robot="urdf", dof=7, time_s={"oraclenet": {"median": 0.09, "p99": 0.1}})) == []

@@ -1,0 +1,88 @@
+"""The network does the planning: on queries that no straight motion solves, the shipped model's rollout
+connects without repair far more often than a policy of zeros or of noise, and with repair it connects
+every one with no fallback. These tests fail if the network is replaced by either."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+from numpy.typing import NDArray
+
+from oraclenet.builtins import builtin_spec
+from oraclenet.environment import Environment
+from oraclenet.learning import ModelStore, Normalisation, NumpyPolicy, PolicyStep, checkpoint
+from oraclenet.planners import OracleNetPlanner, PlanOptions
+
+MODELS = Path(__file__).parents[1] / "models"
+Array = NDArray[np.float64]
+
+
+class _FakePolicy(NumpyPolicy):
+    """A policy whose step is `move(x, rng)`: zeros (stand still) or noise of the real step's size."""
+
+    def __init__(self, real: NumpyPolicy, move: Callable[[Array, np.random.Generator], Array]) -> None:
+        self.network, self.norm, self._move = real.network, real.norm, move
+
+    def stepper(self, batch: int) -> PolicyStep:
+        rng = np.random.default_rng(batch)
+        return lambda x, goal: self._move(x, rng)
+
+
+def _zeros(real: NumpyPolicy) -> NumpyPolicy:
+    return _FakePolicy(real, lambda x, rng: x.copy())
+
+
+def _noise(real: NumpyPolicy) -> NumpyPolicy:
+    step: Normalisation = real.norm
+    return _FakePolicy(real, lambda x, rng: x + rng.normal(size=x.shape) * step.step)
+
+
+@pytest.fixture(scope="module")
+def simple1() -> Environment:
+    spec = builtin_spec("simple1")
+    return Environment(spec, checkpoint.load(ModelStore(MODELS).active_path("simple1"), spec))
+
+
+def _nontrivial_queries(env: Environment, n: int, seed: int) -> list[tuple[Array, Array]]:
+    checker, rng = env.checker, np.random.default_rng(seed)
+    out: list[tuple[Array, Array]] = []
+    while len(out) < n:
+        s, g = checker.space.sample(rng), checker.space.sample(rng)
+        if checker.is_valid(s) and checker.is_valid(g) and not checker.motion_is_free(s, g):
+            out.append((s, g))
+    return out
+
+
+def _success_rates(env: Environment, policy: NumpyPolicy, queries: list[tuple[Array, Array]]) -> tuple[float, float]:
+    """(success with repair, success without repair), the fallback off in both."""
+    planner = OracleNetPlanner(policy, env.checker, env.spec.planner)
+    repaired = no_repair = 0
+    for i, (s, g) in enumerate(queries):
+        result = planner.plan(s, g, PlanOptions(seed=i, fallback=False))
+        assert not result.stats.fallback
+        repaired += result.success
+        no_repair += planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=False)).success
+    return repaired / len(queries), no_repair / len(queries)
+
+
+def _network_plans(rates: tuple[float, float]) -> bool:
+    with_repair, without_repair = rates
+    return with_repair == 1.0 and without_repair >= 0.6
+
+
+def test_the_shipped_network_plans_nontrivial_queries_alone(simple1: Environment) -> None:
+    assert simple1.model is not None
+    queries = _nontrivial_queries(simple1, 40, seed=5)
+    assert _network_plans(_success_rates(simple1, simple1.model.policy(), queries))
+
+
+@pytest.mark.parametrize("fake", [_zeros, _noise], ids=["zeros", "noise"])
+def test_a_policy_of_zeros_or_noise_does_not(simple1: Environment, fake: Callable[[NumpyPolicy], NumpyPolicy]) -> None:
+    # The same criterion as above must refuse a policy that has learnt nothing: repair and
+    # bidirectional stitching alone do not pass it.
+    assert simple1.model is not None
+    queries = _nontrivial_queries(simple1, 40, seed=5)
+    assert not _network_plans(_success_rates(simple1, fake(simple1.model.policy()), queries))
