@@ -1360,9 +1360,15 @@ components:
         steps:
           type: integer
           title: Steps
+          description: network steps; each advances every branch once
+        proposals:
+          type: integer
+          title: Proposals
+          description: waypoints the network proposed, over all branches and steps
         repairs:
           type: integer
           title: Repairs
+          description: proposals that landed in collision and were replaced by a repair step
         collision_checks:
           type: integer
           title: Collision Checks
@@ -1372,22 +1378,30 @@ components:
         neural_success:
           type: boolean
           title: Neural Success
+          description: the network's rollout (with repair) joined start and goal
         fallback:
           type: boolean
           title: Fallback
+          description: the path came from the fallback planner (RRT-Connect)
         timed_out:
           type: boolean
           title: Timed Out
+        direct:
+          type: boolean
+          title: Direct
+          description: one free straight motion joined start and goal; the network never stepped
       additionalProperties: false
       type: object
       required:
       - steps
+      - proposals
       - repairs
       - collision_checks
       - waypoints_before_rewire
       - neural_success
       - fallback
       - timed_out
+      - direct
       title: PlanStatsOut
     PlanarArmRobot:
       properties:

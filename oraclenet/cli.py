@@ -229,7 +229,15 @@ def _bench_bar(name: str) -> Any:
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
     from oraclenet import atomic
-    from oraclenet.evaluation import figures, machine, markdown_table, offline_table, run_benchmark, time_vs_dimension
+    from oraclenet.evaluation import (
+        figures,
+        machine,
+        markdown_table,
+        nontrivial_table,
+        offline_table,
+        run_benchmark,
+        time_vs_dimension,
+    )
 
     out = Path(args.out)
     rows = []
@@ -246,7 +254,7 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
         rows.append(row)
         name = env.spec.name
         atomic.write_text(out / "runs" / f"{name}.json", json.dumps(row, indent=2) + "\n")
-        atomic.write_text(out / "runs" / f"{name}.md", markdown_table([row]))
+        atomic.write_text(out / "runs" / f"{name}.md", markdown_table([row]) + "\n" + nontrivial_table([row]))
         for kind, png in figures(env, raw).items():
             atomic.write_bytes(out / "figures" / f"{name}-{kind}.png", png)
         print(markdown_table([row]))
@@ -256,6 +264,8 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
         "mean (std) of per-query path-length ratios (below 1: OracleNet is shorter). *paper* rows are the "
         "paper's figures (a Titan Xp GPU machine, Keras). RRT* and A* ran on the first `rrtstar_queries` and "
         "`astar_queries` queries of each row, RRT* with the budget `rrtstar_budget_s` (see the JSON).\n\n"
+        "The first table is over **all** queries, the direct ones included (one free straight motion joins "
+        "start and goal: no network step runs). The second counts only what needs the network.\n\n"
     )
     table = out / f"{args.table}.json"
     out.mkdir(parents=True, exist_ok=True)
@@ -267,7 +277,15 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
             "\n## Offline cost per environment\n\n"
             "Targets: 20,000 oracle paths in under 30 s; training in at most 20 minutes on 2 cores.\n\n"
         )
-        atomic.write_text(out / f"{args.table}.md", header + markdown_table(merged) + offline + offline_table(merged))
+        nontrivial = (
+            "\n## Queries that need the network\n\n"
+            "Over the queries no single straight motion solves; `repaired share` is repairs over all branch "
+            "proposals; times are the product's plans (repair and fallback on), failures included.\n\n"
+        )
+        atomic.write_text(
+            out / f"{args.table}.md",
+            header + markdown_table(merged) + nontrivial + nontrivial_table(merged) + offline + offline_table(merged),
+        )
         if len(merged) > 1 and any(r.get("robot", "point") != "point" for r in merged):
             atomic.write_bytes(out / "figures" / f"{args.table}-time-vs-dimension.png", time_vs_dimension(merged))
     return 0

@@ -164,13 +164,15 @@ class PlanRequest(BaseModel):
 
 
 class PlanStatsOut(_Out):
-    steps: int
-    repairs: int
+    steps: int = Field(description="network steps; each advances every branch once")
+    proposals: int = Field(description="waypoints the network proposed, over all branches and steps")
+    repairs: int = Field(description="proposals that landed in collision and were replaced by a repair step")
     collision_checks: int
     waypoints_before_rewire: int
-    neural_success: bool
-    fallback: bool
+    neural_success: bool = Field(description="the network's rollout (with repair) joined start and goal")
+    fallback: bool = Field(description="the path came from the fallback planner (RRT-Connect)")
     timed_out: bool
+    direct: bool = Field(description="one free straight motion joined start and goal; the network never stepped")
 
 
 class PlanOut(_Out):

@@ -7,7 +7,16 @@ from typing import Any
 import numpy as np
 import pytest
 
-from oraclenet.evaluation import length_ratio, rate, speedup, summary, targets_missed, times
+from oraclenet.evaluation import (
+    length_ratio,
+    nontrivial,
+    nontrivial_targets_missed,
+    rate,
+    speedup,
+    summary,
+    targets_missed,
+    times,
+)
 from oraclenet.planners import PlanResult, PlanStats
 
 
@@ -34,7 +43,7 @@ def test_length_ratio_pairs_queries_where_both_succeeded() -> None:
     ours = [_result(9.0, 0.1), _result(10.0, 0.1), _result(5.0, 0.1, success=False), _result(3.0, 0.1)]
     theirs = [_result(10.0, 1.0), _result(10.0, 1.0), _result(5.0, 1.0), None]
     r = length_ratio(ours, theirs)
-    assert r == pytest.approx({"mean": 0.95, "std": 0.05, "n": 2})
+    assert r == pytest.approx({"mean": 0.95, "std": 0.05, "max": 1.0, "n": 2})
     assert length_ratio([_result(1.0, 0.1)], [_result(0.0, 0.1)]) is None  # a zero length is no yardstick
 
 
@@ -95,3 +104,45 @@ def test_arm_targets_differ_from_the_maps() -> None:
     arm = _row(robot="planar_arm", dof=4, neural_success_rate=0.96, astar_speedup={"of_means": 12.0})
     assert targets_missed(arm) == ["only 12.0 × faster than A* (mean times)"]
     assert targets_missed(_row(robot="urdf", dof=7, time_s={"oraclenet": {"median": 0.09, "p99": 0.1}})) == []
+
+
+def test_nontrivial_figures_leave_out_the_direct_queries() -> None:
+    direct = _result(1.0, 0.001, direct=True, neural_success=True)
+    ours = [
+        direct,
+        _result(5.0, 0.010, neural_success=True, proposals=10, repairs=1),
+        _result(5.0, 0.030, fallback=True, proposals=30, repairs=9),
+        _result(5.0, 0.020, neural_success=True, proposals=20, repairs=0),
+    ]
+    bare = [direct, _result(5.0, 0.01), _result(0.0, 0.01, success=False), _result(0.0, 0.02, success=False)]
+    nt = nontrivial(ours, bare)
+    assert nt["queries"] == 3
+    assert nt["success_rate"] == 1.0 and nt["fallback_rate"] == pytest.approx(1 / 3)
+    assert nt["neural_success_rate"] == pytest.approx(2 / 3) and nt["no_repair_success_rate"] == pytest.approx(1 / 3)
+    assert nt["repaired_step_share"] == pytest.approx(10 / 60)
+    assert nt["time_s"]["median"] == pytest.approx(0.020) and nt["time_s"]["max"] == pytest.approx(0.030)
+    assert nontrivial([direct], [direct]) == {"queries": 0}
+
+
+def test_nontrivial_targets_name_each_miss() -> None:
+    row = _row(
+        direct_rate=0.5,
+        length_ratio={"astar": {"mean": 0.99, "max": 1.31}, "rrtstar": None},
+        nontrivial={
+            "queries": 10,
+            "success_rate": 1.0,
+            "neural_success_rate": 0.9,
+            "no_repair_success_rate": 0.5,
+            "fallback_rate": 0.1,
+            "repaired_step_share": 0.12,
+            "time_s": {"median": 0.002, "p99": 0.009, "max": 0.030},
+        },
+    )
+    assert nontrivial_targets_missed(row) == [
+        "neural 90.0% < 99.5%",
+        "no repair 50.0% < 90%",
+        "repaired 12.0% > 3%",
+        "p99 9.0 ms > 5 ms",
+        "max 3.3 × p99",
+        "a path 1.31 × A*'s",
+    ]

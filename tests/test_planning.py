@@ -123,8 +123,19 @@ def test_oraclenet_same_seed_same_path(tiny_env: Environment) -> None:
 def test_a_free_straight_line_is_planned_directly(tiny_env: Environment) -> None:
     result = tiny_env.planner("oraclenet").plan([2.0, 2.0], [7.0, 9.0])
     assert_valid_plan(result, tiny_env.checker, [2.0, 2.0], [7.0, 9.0])
-    assert len(result.path) == 2 and result.stats.steps == 0
+    assert len(result.path) == 2 and result.stats.steps == 0 and result.stats.proposals == 0
     assert result.planner == "oraclenet" and result.stats.neural_success
+    assert result.stats.direct  # counted apart: the network never stepped
+    astar = tiny_env.planner("astar").plan([2.0, 2.0], [7.0, 9.0])
+    assert astar.stats.direct and len(astar.path) == 2
+
+
+def test_a_blocked_query_is_not_direct_and_counts_every_proposal(tiny_env: Environment) -> None:
+    result = tiny_env.planner("oraclenet").plan(HARD_START, HARD_GOAL, PlanOptions(seed=3, fallback=False))
+    assert not result.stats.direct and result.stats.steps > 0
+    # Two branches, each proposing once a step, except on the step the branches met.
+    assert result.stats.steps * 2 - 1 <= result.stats.proposals <= result.stats.steps * 2
+    assert 0 <= result.stats.repairs <= result.stats.proposals
 
 
 def test_failed_rollout_falls_back_to_rrtconnect(tiny_env: Environment) -> None:

@@ -1,9 +1,18 @@
 """Evaluation: the paper's Tables I and II (`runner`), the figures computed from their plan results
 (`metrics`), the Markdown tables (`report`) and the paper's figures (`plots`)."""
 
-from oraclenet.evaluation.metrics import length_ratio, rate, speedup, summary, targets_missed, times
+from oraclenet.evaluation.metrics import (
+    length_ratio,
+    nontrivial,
+    nontrivial_targets_missed,
+    rate,
+    speedup,
+    summary,
+    targets_missed,
+    times,
+)
 from oraclenet.evaluation.plots import figures, time_vs_dimension, time_vs_length
-from oraclenet.evaluation.report import PAPER, markdown_table, offline_table
+from oraclenet.evaluation.report import PAPER, markdown_table, nontrivial_table, offline_table
 from oraclenet.evaluation.runner import machine, random_queries, run_benchmark
 
 __all__ = [
@@ -12,6 +21,9 @@ __all__ = [
     "length_ratio",
     "machine",
     "markdown_table",
+    "nontrivial",
+    "nontrivial_table",
+    "nontrivial_targets_missed",
     "offline_table",
     "random_queries",
     "rate",

@@ -11,7 +11,9 @@ import numpy as np
 
 from oraclenet.planners import PlanResult
 
-__all__ = ["length_ratio", "rate", "speedup", "summary", "targets_missed", "times"]
+__all__ = [
+    "length_ratio", "nontrivial", "nontrivial_targets_missed", "rate", "speedup", "summary", "targets_missed", "times",
+]
 
 Records = Sequence[PlanResult | None]
 
@@ -44,7 +46,7 @@ def length_ratio(ours: Records, theirs: Records) -> dict[str, float] | None:
     ]
     if not rs:
         return None
-    return {"mean": float(np.mean(rs)), "std": float(np.std(rs)), "n": len(rs)}
+    return {"mean": float(np.mean(rs)), "std": float(np.std(rs)), "max": float(np.max(rs)), "n": len(rs)}
 
 
 def speedup(ours: Records, theirs: Records) -> dict[str, float] | None:
@@ -69,6 +71,34 @@ def speedup(ours: Records, theirs: Records) -> dict[str, float] | None:
 def rate(records: Records, counts: Callable[[PlanResult], bool], of: int) -> float:
     """The share of `of` queries whose result `counts` (a missing result counts as not)."""
     return sum(1 for r in records if r is not None and counts(r)) / of
+
+
+def nontrivial(ours: Records, no_repair: Records) -> dict[str, Any]:
+    """The figures over the queries that need the network: those where no single free straight motion
+    joined start and goal (`stats.direct`). `ours` is the product's run (repair and fallback on),
+    `no_repair` the same queries with both off. `repaired_step_share` is repairs over all proposals."""
+    keep = [i for i, r in enumerate(ours) if r is not None and not r.stats.direct]
+    mine = [ours[i] for i in keep]
+    bare = [no_repair[i] for i in keep]
+    n = len(keep)
+    if n == 0:
+        return {"queries": 0}
+    proposals = sum(r.stats.proposals for r in mine if r is not None)
+    repairs = sum(r.stats.repairs for r in mine if r is not None)
+    spent = np.array([r.timings["total_s"] for r in mine if r is not None])
+    return {
+        "queries": n,
+        "success_rate": rate(mine, lambda r: r.success, n),
+        "neural_success_rate": rate(mine, lambda r: r.stats.neural_success, n),
+        "no_repair_success_rate": rate(bare, lambda r: r.success, n),
+        "fallback_rate": rate(mine, lambda r: r.stats.fallback, n),
+        "repaired_step_share": repairs / proposals if proposals else 0.0,
+        "time_s": {
+            "median": float(np.median(spent)),
+            "p99": float(np.percentile(spent, 99)),
+            "max": float(spent.max()),
+        },
+    }
 
 
 def targets_missed(r: dict[str, Any]) -> list[str]:
@@ -96,4 +126,34 @@ def targets_missed(r: dict[str, Any]) -> list[str]:
     speedup = r.get("astar_speedup")
     if r.get("dof") == 4 and arm and speedup is not None and speedup.get("of_means", 0.0) < 20:
         misses.append(f"only {speedup.get('of_means', 0.0):.1f} × faster than A* (mean times)")
+    return misses
+
+
+def nontrivial_targets_missed(r: dict[str, Any]) -> list[str]:
+    """The imitation and fixed-time issues' targets over the queries that need the network: repaired share
+    ≤ 3%, no-repair success ≥ 90% (2D) or ≥ 80% (arms), neural success ≥ 99.5%, success 100%, p99 ≤ 5 ms
+    (2D), ≤ 20 ms (planar arms), ≤ 30 ms (7-DOF), max ≤ 2 × p99; and no path over 1.10 × rewired A*'s."""
+    nt = r.get("nontrivial") or {}
+    if not nt.get("queries"):
+        return []
+    robot = r.get("robot", "point")
+    misses = []
+    if nt["success_rate"] < 1.0:
+        misses.append(f"success {nt['success_rate']:.1%} < 100%")
+    if nt["neural_success_rate"] < 0.995:
+        misses.append(f"neural {nt['neural_success_rate']:.1%} < 99.5%")
+    floor = 0.90 if robot == "point" else 0.80
+    if nt["no_repair_success_rate"] < floor:
+        misses.append(f"no repair {nt['no_repair_success_rate']:.1%} < {floor:.0%}")
+    if nt["repaired_step_share"] > 0.03:
+        misses.append(f"repaired {nt['repaired_step_share']:.1%} > 3%")
+    p99_limit = {"point": 0.005, "urdf": 0.030}.get(robot, 0.020)
+    t = nt["time_s"]
+    if t["p99"] > p99_limit:
+        misses.append(f"p99 {t['p99'] * 1e3:.1f} ms > {p99_limit * 1e3:.0f} ms")
+    if t["max"] > 2 * t["p99"]:
+        misses.append(f"max {t['max'] / t['p99']:.1f} × p99")
+    astar = (r.get("length_ratio") or {}).get("astar") or {}
+    if astar.get("max", 0.0) > 1.10:
+        misses.append(f"a path {astar['max']:.2f} × A*'s")
     return misses

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from oraclenet.evaluation.metrics import targets_missed
+from oraclenet.evaluation.metrics import nontrivial_targets_missed, targets_missed
 
-__all__ = ["PAPER", "markdown_table", "offline_table"]
+__all__ = ["PAPER", "markdown_table", "nontrivial_table", "offline_table"]
 
 # The paper's Table I: mean (std) seconds and ratios, per environment.
 PAPER_TABLE1: dict[str, dict[str, str]] = {
@@ -79,4 +79,26 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
         if paper:
             cells = [f"*{paper[k]}*" if paper[k] else "–" for k in ("astar", "rrtstar", "oraclenet", "r_astar", "r_rrtstar")]
             lines.append(f"| *paper* | {cells[0]} | {cells[1]} | {cells[2]} | | {cells[3]} | {cells[4]} | | | | | | |")
+    return "\n".join(lines) + "\n"
+
+
+def nontrivial_table(rows: list[dict[str, Any]]) -> str:
+    """The figures over the queries that need the network (no single straight motion joins start and
+    goal), with the imitation and fixed-time issues' targets checked."""
+    lines = [
+        "| Environment | direct (all queries) | non-trivial queries | success | neural (no fallback) | no repair "
+        "| fallback | repaired share of branch steps | median / p99 / max (ms) | targets missed |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        nt = r.get("nontrivial") or {}
+        if not nt.get("queries"):
+            continue
+        t = nt["time_s"]
+        lines.append(
+            f"| {r['environment']} | {r['direct_rate']:.1%} | {nt['queries']} | {nt['success_rate']:.1%} "
+            f"| {nt['neural_success_rate']:.1%} | {nt['no_repair_success_rate']:.1%} | {nt['fallback_rate']:.1%} "
+            f"| {nt['repaired_step_share']:.1%} | {t['median'] * 1e3:.1f} / {t['p99'] * 1e3:.1f} / {t['max'] * 1e3:.1f} "
+            f"| {', '.join(nontrivial_targets_missed(r)) or 'none'} |"
+        )
     return "\n".join(lines) + "\n"

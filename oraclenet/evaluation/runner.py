@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from oraclenet.environment import Environment
-from oraclenet.evaluation.metrics import length_ratio, rate, speedup, times
+from oraclenet.evaluation.metrics import length_ratio, nontrivial, rate, speedup, times
 from oraclenet.planners import PlanOptions, PlanResult
 
 __all__ = ["machine", "random_queries", "run_benchmark"]
@@ -91,6 +91,7 @@ def run_benchmark(
         "queries": queries,
         "rrtstar_queries": n_rrt,
         "astar_queries": n_astar,
+        # Over all queries, the direct ones (no network step) included:
         "success_rate": rate(on, _succeeded, queries),
         "neural_success_rate": rate(on, lambda r: r.stats.neural_success, queries),
         "no_repair_success_rate": rate(records["norepair"], _succeeded, queries),
@@ -100,6 +101,9 @@ def run_benchmark(
         "time_s": {name: times(records[name]) for name in ("oraclenet", "astar", "rrtstar")},
         "length_ratio": {name: length_ratio(on, records[name]) for name in ("astar", "rrtstar")},
         "astar_speedup": speedup(on, records["astar"]),
+        # Apart: the share one straight motion solved, and the figures over the queries that need the network.
+        "direct_rate": rate(on, lambda r: r.stats.direct, queries),
+        "nontrivial": nontrivial(on, records["norepair"]),
         "repairs_mean": float(np.mean([r.stats.repairs for r in ok])) if ok else None,
         "steps_mean": float(np.mean([r.stats.steps for r in ok])) if ok else None,
         "collision_checks_mean": float(np.mean([r.stats.collision_checks for r in ok])) if ok else None,

@@ -37,6 +37,7 @@ class AStarPlanner:
         s, g = run.start, run.goal
         if self.checker.motion_is_free(s, g):
             path: Array | None = np.stack([s, g])
+            run.stats.direct = True
         else:
             a, b = self._entry(s), self._entry(g)
             nodes = astar(self.graph, a, b) if a is not None and b is not None else None

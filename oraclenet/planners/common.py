@@ -42,12 +42,16 @@ class PlanOptions:
 @dataclass
 class PlanStats:
     steps: int = 0  # network steps (each advances every branch once)
-    repairs: int = 0
+    proposals: int = 0  # branch proposals the network made (about steps × branches)
+    repairs: int = 0  # proposals replaced by a repair step
     collision_checks: int = 0
     waypoints_before_rewire: int = 0
     neural_success: bool = False  # the network's rollout (with repair) joined start and goal
     fallback: bool = False  # the path came from the fallback planner
     timed_out: bool = False
+    # One free straight motion joined start and goal: the network never stepped. Counted apart from
+    # what the network did in every benchmark.
+    direct: bool = False
 
 
 @dataclass

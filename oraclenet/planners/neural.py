@@ -48,7 +48,8 @@ class OracleNetPlanner:
             rng=np.random.default_rng(options.seed),
             out_of_time=(lambda: clock.elapsed() > timeout) if timeout is not None else (lambda: False),
         )
-        stats.steps, stats.repairs, stats.timed_out = result.steps, result.repairs, result.timed_out
+        stats.steps, stats.proposals, stats.repairs = result.steps, result.proposals, result.repairs
+        stats.timed_out, stats.direct = result.timed_out, result.direct
         stats.neural_success = result.path is not None
         path = result.path
         clock.lap("rollout")
