@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 from oraclenet.evaluation.metrics import nontrivial_targets_missed, targets_missed
@@ -31,22 +32,29 @@ PAPER_TABLE2: dict[str, dict[str, str]] = {
 PAPER = {**PAPER_TABLE1, **PAPER_TABLE2}
 
 
+def _markdown(columns: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+    """A Markdown table: a header, its rule, one line per row."""
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
 def offline_table(rows: list[dict[str, Any]]) -> str:
-    lines = [
-        "| Environment | oracle paths | grid + oracle (s) | shorten + resample (s) | training (min) | epochs | "
-        "stopped by | threads | command |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
+    body = []
     for r in rows:
         o = r.get("offline") or {}
         t = o.get("dataset_timings_s") or {}
         oracle = (t.get("grid_s") or 0) + (t.get("oracle_s") or 0)
-        lines.append(
-            f"| {r['environment']} | {o.get('dataset_paths')} | {oracle:.1f} | {t.get('postprocess_s', 0):.1f} "
-            f"| {(o.get('train_time_s') or 0) / 60:.1f} | {o.get('epochs_run')} | {o.get('stopped')} "
-            f"| {o.get('threads')} | `{o.get('command')}` |"
-        )
-    return "\n".join(lines) + "\n"
+        body.append([
+            r["environment"], o.get("dataset_paths"), f"{oracle:.1f}", f"{t.get('postprocess_s', 0):.1f}",
+            f"{(o.get('train_time_s') or 0) / 60:.1f}", o.get("epochs_run"), o.get("stopped"), o.get("threads"),
+            f"`{o.get('command')}`",
+        ])
+    columns = [
+        "Environment", "oracle paths", "grid + oracle (s)", "shorten + resample (s)", "training (min)", "epochs",
+        "stopped by", "threads", "command",
+    ]
+    return _markdown(columns, body)
 
 
 def _fmt(summary: dict[str, float] | None, key: str = "mean", digits: int = 3) -> str:
@@ -57,48 +65,47 @@ def _fmt(summary: dict[str, float] | None, key: str = "mean", digits: int = 3) -
 
 def markdown_table(rows: list[dict[str, Any]]) -> str:
     """This project's figures beside the paper's, row by row, with each target checked."""
-    lines = [
-        "| Environment | A* (s) | RRT* (s) | OracleNet (s) | OracleNet median / p99 (s) | OracleNet / A* | OracleNet / RRT* "
-        "| A* ÷ OracleNet time: of means (median per query) | success | neural (no fallback) | no repair | fallback "
-        "| targets missed |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
+    body: list[list[object]] = []
     for r in rows:
         t, lr = r["time_s"], r["length_ratio"]
         on = t["oraclenet"] or {}
-        misses = targets_missed(r)
         speed = r.get("astar_speedup") or {}
         faster = f"{speed['of_means']:.1f} × ({speed['median']:.1f} ×)" if "of_means" in speed else "–"
-        lines.append(
-            f"| {r['environment']} | {_fmt(t['astar'])} | {_fmt(t['rrtstar'])} | {_fmt(t['oraclenet'], digits=4)} "
-            f"| {on.get('median', 0):.4f} / {on.get('p99', 0):.4f} | {_fmt(lr['astar'])} | {_fmt(lr['rrtstar'])} "
-            f"| {faster} | {r['success_rate']:.1%} | {r['neural_success_rate']:.1%} | {r['no_repair_success_rate']:.1%} "
-            f"| {r['fallback_rate']:.1%} | {', '.join(misses) or 'none'} |"
-        )
+        body.append([
+            r["environment"], _fmt(t["astar"]), _fmt(t["rrtstar"]), _fmt(t["oraclenet"], digits=4),
+            f"{on.get('median', 0):.4f} / {on.get('p99', 0):.4f}", _fmt(lr["astar"]), _fmt(lr["rrtstar"]), faster,
+            f"{r['success_rate']:.1%}", f"{r['neural_success_rate']:.1%}", f"{r['no_repair_success_rate']:.1%}",
+            f"{r['fallback_rate']:.1%}", ", ".join(targets_missed(r)) or "none",
+        ])
         paper = PAPER.get(r["environment"])
         if paper:
             cells = [f"*{paper[k]}*" if paper[k] else "–" for k in ("astar", "rrtstar", "oraclenet", "r_astar", "r_rrtstar")]
-            lines.append(f"| *paper* | {cells[0]} | {cells[1]} | {cells[2]} | | {cells[3]} | {cells[4]} | | | | | | |")
-    return "\n".join(lines) + "\n"
+            body.append(["*paper*", *cells[:3], "", *cells[3:], "", "", "", "", "", ""])
+    columns = [
+        "Environment", "A* (s)", "RRT* (s)", "OracleNet (s)", "OracleNet median / p99 (s)", "OracleNet / A*",
+        "OracleNet / RRT*", "A* ÷ OracleNet time: of means (median per query)", "success", "neural (no fallback)",
+        "no repair", "fallback", "targets missed",
+    ]
+    return _markdown(columns, body)
 
 
 def nontrivial_table(rows: list[dict[str, Any]]) -> str:
     """The figures over the queries that need the network (no single straight motion joins start and
     goal), with the imitation and fixed-time issues' targets checked."""
-    lines = [
-        "| Environment | direct (all queries) | non-trivial queries | success | neural (no fallback) | no repair "
-        "| fallback | repaired share of branch steps | median / p99 / max (ms) | targets missed |",
-        "|---|---|---|---|---|---|---|---|---|---|",
-    ]
+    body = []
     for r in rows:
         nt = r.get("nontrivial") or {}
         if not nt.get("queries"):
             continue
         t = nt["time_s"]
-        lines.append(
-            f"| {r['environment']} | {r['direct_rate']:.1%} | {nt['queries']} | {nt['success_rate']:.1%} "
-            f"| {nt['neural_success_rate']:.1%} | {nt['no_repair_success_rate']:.1%} | {nt['fallback_rate']:.1%} "
-            f"| {nt['repaired_step_share']:.1%} | {t['median'] * 1e3:.1f} / {t['p99'] * 1e3:.1f} / {t['max'] * 1e3:.1f} "
-            f"| {', '.join(nontrivial_targets_missed(r)) or 'none'} |"
-        )
-    return "\n".join(lines) + "\n"
+        body.append([
+            r["environment"], f"{r['direct_rate']:.1%}", nt["queries"], f"{nt['success_rate']:.1%}",
+            f"{nt['neural_success_rate']:.1%}", f"{nt['no_repair_success_rate']:.1%}", f"{nt['fallback_rate']:.1%}",
+            f"{nt['repaired_step_share']:.1%}", f"{t['median'] * 1e3:.1f} / {t['p99'] * 1e3:.1f} / {t['max'] * 1e3:.1f}",
+            ", ".join(nontrivial_targets_missed(r)) or "none",
+        ])
+    columns = [
+        "Environment", "direct (all queries)", "non-trivial queries", "success", "neural (no fallback)", "no repair",
+        "fallback", "repaired share of branch steps", "median / p99 / max (ms)", "targets missed",
+    ]
+    return _markdown(columns, body)
