@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import fcntl
 import json
 import os
 import shlex
@@ -162,6 +161,43 @@ def cmd_train(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_aggregate(args: argparse.Namespace) -> int:
+    import torch
+
+    from oraclenet.builtins import resolve_spec
+    from oraclenet.imitation import aggregate
+    from oraclenet.learning import ModelStore, checkpoint
+    from oraclenet.oracle import cached_grid, grid_path, load_dataset
+    from oraclenet.spec import parse_spec
+
+    base = resolve_spec(args.env)
+    raw = base.model_dump(mode="json")
+    given = {"rounds": args.rounds, "finetune_minutes": args.minutes, "queries": args.queries,
+             "max_states": args.max_states}
+    raw["aggregation"].update({k: v for k, v in given.items() if v is not None})
+    spec = parse_spec(raw)
+    if args.threads:
+        torch.set_num_threads(args.threads)
+    store = ModelStore(args.models_dir)
+    model = checkpoint.load(store.active_path(spec.name), base)
+    dataset = load_dataset(_dataset_path(args.data_dir, spec.name), spec)
+    graph = cached_grid(spec, grid_path(args.data_dir, spec.name)) if spec.oracle.kind == "grid" else None
+    history = list(model.meta.get("aggregation") or [])
+    command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
+    version = store.active_version(spec.name)
+    for outcome, record in aggregate(spec, model, dataset, graph=graph, progress=ProgressBar()):
+        history.append({**record, "from_version": version})
+        info = {"command": command, "code": _code_version(), "dataset": dataset.meta, "aggregation": history}
+        version = store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info)
+        b, a = record["before"], record["after"]
+        print(
+            f"{spec.name} round {record['round']}: +{record['labelled_paths_this_round']} labelled paths; "
+            f"no-repair success {b['no_repair_success_rate']:.1%} -> {a['no_repair_success_rate']:.1%}, repaired "
+            f"share {b['repaired_step_share']:.1%} -> {a['repaired_step_share']:.1%}; model {version}"
+        )
+    return 0
+
+
 def load_environment(env_arg: str, models_dir: str, need_model: bool = True) -> Any:
     from oraclenet.builtins import resolve_spec
     from oraclenet.environment import Environment
@@ -207,19 +243,6 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
-def _upsert_rows(path: Path, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    existing: list[dict[str, Any]] = json.loads(path.read_text()) if path.exists() else []
-    by_name = {r["environment"]: r for r in existing}
-    for r in rows:
-        by_name[r["environment"]] = r
-    order = [r["environment"] for r in existing] + [r["environment"] for r in rows]
-    seen: list[str] = []
-    for n in order:
-        if n not in seen:
-            seen.append(n)
-    return [by_name[n] for n in seen]
-
-
 def _bench_bar(name: str) -> Any:
     from oraclenet.progress import Progress
 
@@ -229,15 +252,7 @@ def _bench_bar(name: str) -> Any:
 
 def cmd_benchmark(args: argparse.Namespace) -> int:
     from oraclenet import atomic
-    from oraclenet.evaluation import (
-        figures,
-        machine,
-        markdown_table,
-        nontrivial_table,
-        offline_table,
-        run_benchmark,
-        time_vs_dimension,
-    )
+    from oraclenet.evaluation import figures, markdown_table, nontrivial_table, run_benchmark, write_table
 
     out = Path(args.out)
     rows = []
@@ -258,36 +273,7 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
         for kind, png in figures(env, raw).items():
             atomic.write_bytes(out / "figures" / f"{name}-{kind}.png", png)
         print(markdown_table([row]))
-    header = (
-        f"# {args.table}: OracleNet against A* and RRT*\n\n"
-        f"Measured with `oraclenet benchmark` on {machine()}. Times are mean (std) seconds per plan; ratios are "
-        "mean (std) of per-query path-length ratios (below 1: OracleNet is shorter). *paper* rows are the "
-        "paper's figures (a Titan Xp GPU machine, Keras). RRT* and A* ran on the first `rrtstar_queries` and "
-        "`astar_queries` queries of each row, RRT* with the budget `rrtstar_budget_s` (see the JSON).\n\n"
-        "The first table is over **all** queries, the direct ones included (one free straight motion joins "
-        "start and goal: no network step runs). The second counts only what needs the network.\n\n"
-    )
-    table = out / f"{args.table}.json"
-    out.mkdir(parents=True, exist_ok=True)
-    with open(out / f".{args.table}.lock", "w") as lock:  # benchmarks of several environments may run at once
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        merged = _upsert_rows(table, rows)
-        atomic.write_text(table, json.dumps(merged, indent=2) + "\n")
-        offline = (
-            "\n## Offline cost per environment\n\n"
-            "Targets: 20,000 oracle paths in under 30 s; training in at most 20 minutes on 2 cores.\n\n"
-        )
-        nontrivial = (
-            "\n## Queries that need the network\n\n"
-            "Over the queries no single straight motion solves; `repaired share` is repairs over all branch "
-            "proposals; times are the product's plans (repair and fallback on), failures included.\n\n"
-        )
-        atomic.write_text(
-            out / f"{args.table}.md",
-            header + markdown_table(merged) + nontrivial + nontrivial_table(merged) + offline + offline_table(merged),
-        )
-        if len(merged) > 1 and any(r.get("robot", "point") != "point" for r in merged):
-            atomic.write_bytes(out / "figures" / f"{args.table}-time-vs-dimension.png", time_vs_dimension(merged))
+    write_table(out, args.table, rows)
     return 0
 
 
@@ -329,6 +315,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--epochs", type=int, help="override the spec's maximum epochs")
     p.add_argument("--max-minutes", type=float, help="override the spec's training time budget")
     p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("aggregate", help="oracle-labelled data aggregation rounds on the active model (DAgger)")
+    p.add_argument("env", help="a built-in name or a spec file (its dataset must exist)")
+    p.add_argument("--rounds", type=int, help="rounds (default: the spec's aggregation.rounds)")
+    p.add_argument("--minutes", type=float, help="fine-tuning minutes per round")
+    p.add_argument("--queries", type=int, help="fresh queries per round")
+    p.add_argument("--max-states", type=int, help="states labelled per round, at most")
+    p.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
+    p.set_defaults(func=cmd_aggregate)
 
     p = sub.add_parser("plan", help="plan one path")
     p.add_argument("env")

@@ -19,7 +19,7 @@ from rq.job import Job, JobStatus, validate_job_id
 from rq.registry import BaseRegistry
 from rq.serializers import JSONSerializer
 
-from oraclenet.spec import OracleSettings
+from oraclenet.spec import AggregationSettings, OracleSettings
 from runtime.settings import Settings
 
 KINDS = ("dataset", "train", "benchmark", "pipeline")
@@ -31,9 +31,11 @@ FUNCTIONS = {
     "merge": "workers.jobs.merge",
     "train": "workers.jobs.train",
     "benchmark": "workers.jobs.benchmark",
+    "collect": "workers.jobs.collect",
+    "finetune": "workers.jobs.finetune",
 }
 # Jobs whose failure must end the jobs waiting on them (rq would leave those deferred forever).
-_FEEDERS = frozenset({"grid", "dataset_shard", "merge"})
+_FEEDERS = frozenset({"grid", "dataset_shard", "merge", "collect", "train", "finetune"})
 # The keyword parameters each job function takes (besides `env`).
 PARAMS: dict[str, frozenset[str]] = {
     "dataset": frozenset({"paths"}),
@@ -61,12 +63,14 @@ def enqueue(
     env: str,
     params: dict[str, Any],
     oracle: OracleSettings | None = None,
+    aggregation: AggregationSettings | None = None,
 ) -> list[Job]:
     """Enqueue a job of `kind` for environment `env`, whose spec has `oracle` settings. A "dataset" is
     one job per shard of `oracle.shards`, which any number of workers run side by side (after one grid
     job, for a sharded grid oracle), and a merge job that depends on all of them; a "pipeline" adds a
-    train job that depends on the merge. Returns the jobs in the order they will run. Raises ValueError
-    for an unknown kind or parameter."""
+    train job that depends on the merge, then, for each of `aggregation.rounds`, its collect shards and
+    the fine-tune that depends on them. Returns the jobs in the order they will run (the pipeline's last
+    is its final model). Raises ValueError for an unknown kind or parameter."""
     oracle = oracle or OracleSettings()
     shards = oracle.shards
     grid = oracle.kind == "grid" and shards > 1
@@ -79,6 +83,8 @@ def enqueue(
 
     def one(job_kind: str, args: tuple[Any, ...], kwargs: dict[str, Any], depends_on: list[Any] | None = None) -> Job:
         label = f"{job_kind} {env}" + (f" {args[1]}/{shards}" if job_kind == "dataset_shard" else "")
+        if job_kind in ("collect", "finetune"):
+            label += f" round {args[1]}" + (f" {args[2]}/{args[3]}" if job_kind == "collect" else "")
         return queue.enqueue_call(
             FUNCTIONS[job_kind],
             args=args,
@@ -104,6 +110,12 @@ def enqueue(
         jobs.append(one("merge", (env, shards), given, depends_on=shard_jobs))
         if kind == "pipeline":
             jobs.append(one("train", (env,), {}, depends_on=[jobs[-1]]))
+            rounds = aggregation or AggregationSettings()
+            for k in range(1, rounds.rounds + 1):
+                n = rounds.shards
+                collects = [one("collect", (env, k, i, n), {}, depends_on=[jobs[-1]]) for i in range(n)]
+                jobs += collects
+                jobs.append(one("finetune", (env, k, n), {}, depends_on=collects))
         return jobs
     return [one(kind, (env,), given)]
 

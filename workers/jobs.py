@@ -13,6 +13,7 @@ from rq import get_current_job
 from oraclenet.errors import ArtifactError
 from oraclenet.learning import checkpoint
 from oraclenet.oracle.dataset import (
+    aggregation_path,
     generate_dataset,
     generate_shard,
     load_dataset,
@@ -166,6 +167,70 @@ def train(env: str) -> dict[str, Any]:
     }
     report("done", 1.0, message=f"model {version}", eta_s=0.0)
     return _json_safe(summary)  # type: ignore[no-any-return]
+
+
+def _same_aggregation_shards(env: str, spec: EnvironmentSpec, shards: int) -> None:
+    if spec.aggregation.shards != shards:
+        raise ArtifactError(
+            f"{env!r} now aggregates in {spec.aggregation.shards} shards, not the {shards} this job was queued for"
+        )
+
+
+def collect(env: str, round_: int, shard: int, shards: int) -> dict[str, Any]:
+    """Data aggregation, round `round_`, shard `shard` of `shards`: the active model plans its share of
+    the round's fresh queries, and the oracle labels the states where it went wrong."""
+    _set_threads()
+    from oraclenet.imitation import collect_shard
+
+    report("starting", 0.0, message=f"aggregation round {round_}, shard {shard} of {env}", force=True)
+    catalog = Catalog(get_settings())
+    spec = catalog.get(env)
+    _same_aggregation_shards(env, spec, shards)
+    version = catalog.store.active_version(spec.name)
+    model = checkpoint.load(catalog.store.active_path(spec.name), spec)
+    graph = None
+    if spec.oracle.kind == "grid":
+        graph = cached_grid(spec, grid_path(catalog.settings.data_dir, spec.name))
+    part = collect_shard(spec, model, round_, shard, graph=graph, progress=as_progress_fn(0.0, 1.0))
+    part.meta["model_version"] = version
+    path = aggregation_path(catalog.settings.data_dir, spec.name, round_, shard, shards)
+    save_dataset(part, path)
+    report("done", 1.0, message=f"{part.meta['paths']} labelled paths", eta_s=0.0)
+    return _json_safe({"environment": spec.name, "round": round_, "shard": shard, "path": str(path),  # type: ignore[no-any-return]
+                       "model_version": version, **{k: part.meta[k] for k in ("paths", "collection", "timings")}})
+
+
+def finetune(env: str, round_: int, shards: int) -> dict[str, Any]:
+    """Data aggregation, round `round_`: fine-tune the active model on the dataset and every round's
+    labelled paths so far, and make the result active, with the round's figures in its record."""
+    _set_threads()
+    from oraclenet.imitation import finetune as finetune_model
+
+    report("starting", 0.0, message=f"aggregation round {round_} of {env}: fine-tuning", force=True)
+    catalog = Catalog(get_settings())
+    spec = catalog.get(env)
+    _same_aggregation_shards(env, spec, shards)
+    data_dir = catalog.settings.data_dir
+    version = catalog.store.active_version(spec.name)
+    model = checkpoint.load(catalog.store.active_path(spec.name), spec)
+    labelled = [
+        load_dataset(aggregation_path(data_dir, spec.name, k, i, shards), spec)
+        for k in range(1, round_ + 1)
+        for i in range(shards)
+    ]
+    collected_by = {d.meta.get("model_version") for d in labelled if d.meta.get("round") == round_}
+    if collected_by != {version}:
+        raise ArtifactError(f"round {round_} of {env!r} was collected with {sorted(map(str, collected_by))}, "
+                            f"but the active model is {version}: another job moved it")
+    base = load_dataset(catalog.dataset_path(spec.name), spec)
+    outcome, record = finetune_model(spec, model, base, labelled, round_, progress=as_progress_fn(0.0, 0.99))
+    history = [*(model.meta.get("aggregation") or []), {**record, "from_version": version}]
+    info = {**_job_info(), "dataset": base.meta, "aggregation": history}
+    report("saving", 0.999, message="saving the checkpoint", force=True)
+    new = catalog.store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info)
+    report("done", 1.0, message=f"model {new}", eta_s=0.0)
+    return _json_safe({"environment": spec.name, "round": round_, "version": new, "from_version": version,  # type: ignore[no-any-return]
+                       "before": record["before"], "after": record["after"]})
 
 
 def benchmark(env: str, queries: int = 100) -> dict[str, Any]:

@@ -12,7 +12,7 @@ from oraclenet.evaluation.metrics import (
     times,
 )
 from oraclenet.evaluation.plots import figures, time_vs_dimension, time_vs_length
-from oraclenet.evaluation.report import PAPER, markdown_table, nontrivial_table, offline_table
+from oraclenet.evaluation.report import PAPER, markdown_table, nontrivial_table, offline_table, write_table
 from oraclenet.evaluation.runner import machine, random_queries, run_benchmark
 
 __all__ = [
@@ -34,4 +34,5 @@ __all__ = [
     "time_vs_dimension",
     "time_vs_length",
     "times",
+    "write_table",
 ]

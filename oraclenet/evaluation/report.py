@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import fcntl
+import json
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
+from oraclenet import atomic
 from oraclenet.evaluation.metrics import nontrivial_targets_missed, targets_missed
+from oraclenet.evaluation.plots import time_vs_dimension
+from oraclenet.evaluation.runner import machine
 
-__all__ = ["PAPER", "markdown_table", "nontrivial_table", "offline_table"]
+__all__ = ["PAPER", "markdown_table", "nontrivial_table", "offline_table", "write_table"]
 
 # The paper's Table I: mean (std) seconds and ratios, per environment.
 PAPER_TABLE1: dict[str, dict[str, str]] = {
@@ -109,3 +115,52 @@ def nontrivial_table(rows: list[dict[str, Any]]) -> str:
         "fallback", "repaired share of branch steps", "median / p99 / max (ms)", "targets missed",
     ]
     return _markdown(columns, body)
+
+def write_table(out: Path, table_name: str, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Merge `rows` into `out/<table_name>.json` (a row per environment, the newest kept) and write its
+    Markdown beside it; returns the merged rows. Benchmarks of several environments may run at once: a
+    lock file serialises the merges."""
+    header = (
+        f"# {table_name}: OracleNet against A* and RRT*\n\n"
+        f"Measured with `oraclenet benchmark` on {machine()}. Times are mean (std) seconds per plan; ratios are "
+        "mean (std) of per-query path-length ratios (below 1: OracleNet is shorter). *paper* rows are the "
+        "paper's figures (a Titan Xp GPU machine, Keras). RRT* and A* ran on the first `rrtstar_queries` and "
+        "`astar_queries` queries of each row, RRT* with the budget `rrtstar_budget_s` (see the JSON).\n\n"
+        "The first table is over **all** queries, the direct ones included (one free straight motion joins "
+        "start and goal: no network step runs). The second counts only what needs the network.\n\n"
+    )
+    table = out / f"{table_name}.json"
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / f".{table_name}.lock", "w") as lock:  # benchmarks of several environments may run at once
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        merged = _upsert_rows(table, rows)
+        atomic.write_text(table, json.dumps(merged, indent=2) + "\n")
+        offline = (
+            "\n## Offline cost per environment\n\n"
+            "Targets: 20,000 oracle paths in under 30 s; training in at most 20 minutes on 2 cores.\n\n"
+        )
+        nontrivial = (
+            "\n## Queries that need the network\n\n"
+            "Over the queries no single straight motion solves; `repaired share` is repairs over all branch "
+            "proposals; times are the product's plans (repair and fallback on), failures included.\n\n"
+        )
+        atomic.write_text(
+            out / f"{table_name}.md",
+            header + markdown_table(merged) + nontrivial + nontrivial_table(merged) + offline + offline_table(merged),
+        )
+        if len(merged) > 1 and any(r.get("robot", "point") != "point" for r in merged):
+            atomic.write_bytes(out / "figures" / f"{table_name}-time-vs-dimension.png", time_vs_dimension(merged))
+    return merged
+
+
+def _upsert_rows(path: Path, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    existing: list[dict[str, Any]] = json.loads(path.read_text()) if path.exists() else []
+    by_name = {r["environment"]: r for r in existing}
+    for r in rows:
+        by_name[r["environment"]] = r
+    order = [r["environment"] for r in existing] + [r["environment"] for r in rows]
+    seen: list[str] = []
+    for n in order:
+        if n not in seen:
+            seen.append(n)
+    return [by_name[n] for n in seen]

@@ -79,8 +79,21 @@ def step_scale(spec: EnvironmentSpec, paths: list[Array]) -> float:
     return float(np.median(steps))
 
 
-def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore) -> TrainingOutcome:
+def train(
+    spec: EnvironmentSpec,
+    dataset: Dataset,
+    progress: ProgressFn = ignore,
+    *,
+    start_from: tuple[dict[str, torch.Tensor], Normalisation] | None = None,
+    max_minutes: float | None = None,
+    learning_rate: float | None = None,
+) -> TrainingOutcome:
+    """Train `spec`'s network on `dataset`, or fine-tune one: `start_from` gives its weights and the
+    normalisation they were trained with (kept, so its inputs mean what they meant). `max_minutes` and
+    `learning_rate` override the spec's training settings."""
     settings = spec.training
+    budget_minutes = settings.max_minutes if max_minutes is None else max_minutes
+    lr0 = settings.learning_rate if learning_rate is None else learning_rate
     torch.manual_seed(settings.seed)
     rng = np.random.default_rng(settings.seed)
     if settings.threads:
@@ -89,7 +102,7 @@ def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore
     lo = tuple(float(b[0]) for b in spec.bounds)
     hi = tuple(float(b[1]) for b in spec.bounds)
     continuous = tuple(spec.continuous) if spec.continuous is not None else ()
-    norm = Normalisation(lo, hi, step_scale(spec, dataset.paths), continuous)
+    norm = Normalisation(lo, hi, step_scale(spec, dataset.paths), continuous) if start_from is None else start_from[1]
     train_seqs = _sequences(dataset.train_paths, norm, network.goal_offset)
     val_seqs = _sequences(dataset.validation_paths, norm, network.goal_offset)
     if not train_seqs or not val_seqs:
@@ -97,11 +110,13 @@ def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore
     val_batches = _batches(val_seqs, 256, np.random.default_rng(0))
 
     model = StepNetwork(network, spec.dof)
-    optimiser = torch.optim.Adam(model.parameters(), lr=settings.learning_rate)
+    if start_from is not None:
+        model.load_state_dict(start_from[0])
+    optimiser = torch.optim.Adam(model.parameters(), lr=lr0)
     best_val, best_state, best_epoch, stale = math.inf, copy.deepcopy(model.state_dict()), 0, 0
     history: list[dict[str, float]] = []
     started = time.perf_counter()
-    budget_s = settings.max_minutes * 60
+    budget_s = budget_minutes * 60
     stopped = "epochs"
     epoch = 0
     for epoch in range(1, settings.epochs + 1):
@@ -114,7 +129,7 @@ def train(spec: EnvironmentSpec, dataset: Dataset, progress: ProgressFn = ignore
             elapsed = time.perf_counter() - started
             done = min(1.0, max((epoch - 1 + b / len(batches)) / settings.epochs, elapsed / budget_s))
             for group in optimiser.param_groups:
-                group["lr"] = settings.learning_rate * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * done)))
+                group["lr"] = lr0 * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * done)))
             pred, _ = model(x)
             loss = _masked_mse(pred, y, m)
             optimiser.zero_grad()

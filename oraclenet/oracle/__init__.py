@@ -4,6 +4,7 @@ to imitate. `grid` is the c-space grid, `search` its Dijkstra and A*, `ompl` the
 
 from oraclenet.oracle.dataset import (
     Dataset,
+    aggregation_path,
     dataset_path,
     generate_dataset,
     generate_shard,
@@ -28,6 +29,7 @@ from oraclenet.oracle.search import astar, sample_node_pairs, sample_source_targ
 
 __all__ = [
     "Dataset",
+    "aggregation_path",
     "GridGraph",
     "OmplResult",
     "astar",

@@ -99,7 +99,7 @@ def generate_shard(
             batch = _ompl_paths(spec, checker, need, rng, progress)
         timings["oracle_s"] += time.perf_counter() - t0
         t0 = time.perf_counter()
-        done = _postprocess(spec, checker, batch, progress, checker.path_is_free if coarse else None)
+        done = postprocess_paths(spec, checker, batch, progress, checker.path_is_free if coarse else None)
         kept = [(r, p) for r, p in zip(batch, done) if p is not None]
         dropped += len(batch) - len(kept)
         if not kept and dropped > 10 * n:
@@ -136,7 +136,7 @@ def generate_shard(
     return Dataset(paths=processed, raw_paths=raw, validation=validation, meta=meta)
 
 
-def _postprocess(
+def postprocess_paths(
     spec: EnvironmentSpec,
     checker: CollisionChecker,
     raw: list[Array],
@@ -285,6 +285,11 @@ def _scaled(progress: ProgressFn, i: int, n: int) -> ProgressFn:
 
 def shard_path(data_dir: str | Path, env: str, shard: int, shards: int) -> Path:
     return Path(data_dir) / "datasets" / env / "shards" / f"{shard}-of-{shards}.npz"
+
+
+def aggregation_path(data_dir: str | Path, env: str, round_: int, shard: int, shards: int) -> Path:
+    """Where shard `shard` of data-aggregation round `round_` keeps its labelled paths."""
+    return Path(data_dir) / "datasets" / env / "aggregation" / f"round-{round_}" / f"{shard}-of-{shards}.npz"
 
 
 def dataset_path(data_dir: str | Path, env: str) -> Path:

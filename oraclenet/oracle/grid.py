@@ -7,6 +7,7 @@ import itertools
 import json
 import zipfile
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +20,20 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.progress import Progress, ProgressFn, ignore
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
+
+
+def entry_node(
+    graph: GridGraph,
+    q: NDArray[np.float64],
+    motion_is_free: Callable[[NDArray[np.float64], NDArray[np.float64]], bool],
+    neighbours: int = 8,
+) -> int | None:
+    """The nearest of `q`'s `neighbours` nearest free nodes that a free straight motion reaches from `q`:
+    where a continuous configuration enters (or leaves) the grid."""
+    for node in graph.nearest_nodes(q, neighbours):
+        if motion_is_free(q, graph.coordinates(node)):
+            return int(node)
+    return None
 
 
 def neighbour_offsets(dof: int, connectivity: str) -> NDArray[np.int64]:

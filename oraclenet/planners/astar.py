@@ -6,7 +6,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.oracle.grid import GridGraph
+from oraclenet.oracle.grid import GridGraph, entry_node
 from oraclenet.oracle.search import astar
 from oraclenet.planners.common import PlanOptions, PlanResult, PlanRun
 
@@ -27,10 +27,7 @@ class AStarPlanner:
         self.neighbours = neighbours
 
     def _entry(self, q: Array) -> int | None:
-        for node in self.graph.nearest_nodes(q, self.neighbours):
-            if self.checker.motion_is_free(q, self.graph.coordinates(node)):
-                return int(node)
-        return None
+        return entry_node(self.graph, q, self.checker.motion_is_free, self.neighbours)
 
     def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
         run = PlanRun(self.name, self.checker, start, goal)

@@ -18,12 +18,14 @@ from numpy.typing import NDArray
 
 from oraclenet.learning.network import PolicyStep
 
-__all__ = ["MotionCheck", "Rollout", "RolloutSettings", "ValidityCheck", "Wrap", "repair_step", "rollout"]
+__all__ = ["MotionCheck", "Observer", "Rollout", "RolloutSettings", "ValidityCheck", "Wrap", "repair_step", "rollout"]
 
 Array = NDArray[np.float64]
 ValidityCheck = Callable[[Array], bool]
 MotionCheck = Callable[[Array, Array], bool]  # for ends already known valid
 Wrap = Callable[[Array], Array]  # onto the c-space's continuous axes
+# Told of every proposal: (branch, its head, its target, the proposal, whether it was taken as it was).
+Observer = Callable[[int, Array, Array, Array, bool], None]
 
 
 @dataclass(frozen=True)
@@ -78,10 +80,12 @@ def rollout(
     settings: RolloutSettings,
     rng: np.random.Generator,
     out_of_time: Callable[[], bool] = lambda: False,
+    observe: Observer | None = None,
 ) -> Rollout:
     """Roll `step` out from `start` and `goal` (both valid) until the branches meet.
 
-    `step` must be fresh for this rollout, with one row per branch (2, or 1 without `bidirectional`)."""
+    `step` must be fresh for this rollout, with one row per branch (2, or 1 without `bidirectional`).
+    `observe`, if given, sees every proposal (data aggregation collects the learner's mistakes with it)."""
     if motion_is_free(start, goal):
         return Rollout(np.stack([start, goal]), direct=True)
     branches = 2 if settings.bidirectional else 1
@@ -91,12 +95,15 @@ def rollout(
     for n in range(settings.max_steps):
         if out_of_time():
             return Rollout(None, n, proposals, repairs, timed_out=True)
-        targets = heads[::-1] if branches == 2 else goal[None, :]
+        targets = (heads[::-1] if branches == 2 else goal[None, :]).copy()
         proposed = wrap(step(heads, targets))
         for k in range(branches):
             candidate = proposed[k]
             proposals += 1
-            if not (is_valid(candidate) and motion_is_free(heads[k], candidate)):
+            taken = is_valid(candidate) and motion_is_free(heads[k], candidate)
+            if observe is not None:
+                observe(k, heads[k].copy(), targets[k].copy(), candidate.copy(), taken)
+            if not taken:
                 if not settings.repair:
                     return Rollout(None, n + 1, proposals, repairs)
                 repaired = repair_step(

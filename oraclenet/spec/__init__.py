@@ -18,6 +18,7 @@ from oraclenet.spec.obstacles import (
 )
 from oraclenet.spec.robots import PlanarArmRobot, PlanarLink, PointRobot, Robot, SerialArmRobot
 from oraclenet.spec.settings import (
+    AggregationSettings,
     CollisionSettings,
     NetworkSettings,
     OracleSettings,
@@ -27,6 +28,7 @@ from oraclenet.spec.settings import (
 
 __all__ = [
     "NAME_PATTERN",
+    "AggregationSettings",
     "BoxObstacle",
     "CollisionSettings",
     "CylinderObstacle",

@@ -17,6 +17,7 @@ from oraclenet.spec.obstacles import Obstacle
 from oraclenet.spec.robots import PlanarArmRobot, PointRobot, Robot, SerialArmRobot
 from oraclenet.spec.settings import (
     HASH_NEUTRAL_DEFAULTS,
+    AggregationSettings,
     CollisionSettings,
     NetworkSettings,
     OracleSettings,
@@ -25,6 +26,8 @@ from oraclenet.spec.settings import (
 )
 
 __all__ = ["EnvironmentSpec"]
+
+_NO_AGGREGATION = AggregationSettings().model_dump(mode="json")
 
 
 class EnvironmentSpec(Strict):
@@ -40,6 +43,7 @@ class EnvironmentSpec(Strict):
     network: NetworkSettings = NetworkSettings()
     training: TrainingSettings = TrainingSettings()
     planner: PlannerSettings = PlannerSettings()
+    aggregation: AggregationSettings = AggregationSettings()
 
     @field_validator("bounds")
     @classmethod
@@ -100,6 +104,8 @@ class EnvironmentSpec(Strict):
         payload = self.model_dump(mode="json", include=fields)
         if payload.get("continuous", 0) is None:
             del payload["continuous"]  # specs without the field hash as they did before it existed
+        if payload.get("aggregation") == _NO_AGGREGATION:
+            del payload["aggregation"]  # nor do specs that aggregate no data (the field came later)
         for section, defaults in HASH_NEUTRAL_DEFAULTS.items():
             for key, default in defaults.items():
                 if section in payload and payload[section].get(key, default) == default:

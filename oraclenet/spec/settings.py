@@ -9,8 +9,8 @@ from pydantic import Field, model_validator
 from oraclenet.spec.base import Positive, Strict
 
 __all__ = [
-    "HASH_NEUTRAL_DEFAULTS", "CollisionSettings", "NetworkSettings", "OracleSettings", "PlannerSettings",
-    "TrainingSettings",
+    "HASH_NEUTRAL_DEFAULTS", "AggregationSettings", "CollisionSettings", "NetworkSettings", "OracleSettings",
+    "PlannerSettings", "TrainingSettings",
 ]
 
 
@@ -103,3 +103,31 @@ class PlannerSettings(Strict):
     fallback_time_s: float = Field(default=1.0, gt=0, le=60)
     rrtstar_time_s: float = Field(default=1.0, gt=0, le=600)
 
+
+class AggregationSettings(Strict):
+    """Oracle-labelled data aggregation (DAgger: Ross, Gordon and Bagnell, 2011), `rounds` times after the
+    first training. Each round rolls the current model out on `queries` fresh random queries (in `shards`
+    parallel jobs), keeps the states where a branch's proposal collided, stalled, or left the oracle's
+    path, labels up to `max_states` of them with the oracle's path from the state to the branch's target
+    (shortened and resampled as the dataset's paths are), adds them to the training data, and fine-tunes
+    the model from its own weights for `finetune_minutes` at `learning_rate`. Each round's figures, on
+    `eval_queries` held-apart queries that no straight motion solves, go in the model's record."""
+
+    rounds: int = Field(default=0, ge=0, le=10)
+    queries: int = Field(default=1000, ge=1, le=100_000)
+    max_states: int = Field(default=4000, ge=1, le=100_000)
+    shards: int = Field(default=1, ge=1, le=64)
+    finetune_minutes: float = Field(default=5.0, gt=0, le=120)
+    learning_rate: float = Field(default=1e-3, gt=0, lt=1)
+    eval_queries: int = Field(default=100, ge=10, le=10_000)
+    # A proposal this much shorter than the step the network was trained to take counts as a stall, and one
+    # this far (in steps) from the oracle's next waypoint counts as leaving the oracle's path.
+    stall_fraction: float = Field(default=0.1, gt=0, lt=1)
+    deviation_steps: float = Field(default=1.0, gt=0, le=100)
+    seed: int = 1
+
+    @model_validator(mode="after")
+    def _every_shard_has_queries(self) -> AggregationSettings:
+        if self.shards > self.queries:
+            raise ValueError(f"shards ({self.shards}) cannot exceed queries ({self.queries})")
+        return self

@@ -63,7 +63,7 @@ def submit_job(
         params["paths"] = body.paths
     if body.kind == "benchmark":
         params["queries"] = body.queries
-    jobs = enqueue(queue, settings, body.kind, name, params, spec.oracle)
+    jobs = enqueue(queue, settings, body.kind, name, params, spec.oracle, spec.aggregation)
     last = jobs[-1]
     response.headers["Location"] = f"/jobs/{last.id}"
     return _out(last)

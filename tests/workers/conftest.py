@@ -81,11 +81,12 @@ def rq_queue(connection: redis.Redis, settings: Settings) -> Iterator[Any]:
 @pytest.fixture(scope="session")
 def submit(rq_queue: Any, settings: Settings, worker: Any) -> Submit:
     def run(kind: str, env: str, params: dict[str, Any] | None = None) -> list[Job]:
-        try:  # the API passes the spec's oracle settings; an unknown environment has none
-            oracle = Catalog(settings).get(env).oracle
+        try:  # the API passes the spec's oracle and aggregation settings; an unknown environment has none
+            spec = Catalog(settings).get(env)
+            oracle, aggregation = spec.oracle, spec.aggregation
         except UnknownEnvironment:
-            oracle = None
-        return wq.enqueue(rq_queue, settings, kind, env, params or {}, oracle)
+            oracle, aggregation = None, None
+        return wq.enqueue(rq_queue, settings, kind, env, params or {}, oracle, aggregation)
 
     return run
 

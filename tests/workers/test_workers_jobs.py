@@ -24,7 +24,11 @@ def test_pipeline_trains_a_model_that_plans(tiny_pipeline: dict[str, Any], setti
         assert view["status"] == "finished", view
         assert view["env"] == "tiny"
     assert [grid_view["kind"], *(v["kind"] for v in shard_views), dataset_view["kind"], train_view["kind"]] == [
-        "grid", "dataset_shard", "dataset_shard", "merge", "train"
+        "grid",
+        "dataset_shard",
+        "dataset_shard",
+        "merge",
+        "train",
     ]
     # The shards wait for the grid only, so two workers run them side by side; the merge waits for both.
     assert all(v["depends_on"] == [grid_view["id"]] for v in shard_views)
@@ -181,3 +185,30 @@ def test_a_failed_pipeline_dataset_ends_its_train_job_with_the_cause(submit: Sub
     train = wait_for(train_job, timeout=20)  # the Location a client polls: it must end, not wait forever
     assert train["status"] == "canceled" and wq.job_view(merge_job)["status"] == "canceled"
     assert dataset_job.id in train["error"] and "fewer than two free nodes" in train["error"]
+
+
+def test_a_pipeline_with_an_aggregation_round_ends_with_the_fine_tuned_model(
+    settings: Settings, submit: Submit
+) -> None:
+    rounds = {"rounds": 1, "queries": 20, "max_states": 40, "shards": 2, "finetune_minutes": 0.05, "eval_queries": 10}
+    write_env(settings, tiny_raw("tinyagg", aggregation=rounds))
+    jobs = submit("pipeline", "tinyagg", {})
+    assert [j.meta["kind"] for j in jobs] == ["dataset_shard", "merge", "train", "collect", "collect", "finetune"]
+    *_, train_job, first, second, last = jobs
+    final = wait_for(last, timeout=240.0)
+    assert final["status"] == "finished", final
+    train_view, collects = wq.job_view(train_job), [wq.job_view(j) for j in (first, second)]
+    # Both collect shards wait for the first model, and the fine-tune for both shards.
+    assert all(v["depends_on"] == [train_view["id"]] for v in collects)
+    assert sorted(final["depends_on"]) == sorted(v["id"] for v in collects)
+    assert [v["result"]["shard"] for v in collects] == [0, 1]
+    assert {v["result"]["model_version"] for v in collects} == {train_view["result"]["version"]}
+    result = final["result"]
+    assert result["from_version"] == train_view["result"]["version"]
+    store = ModelStore(settings.models_dir)
+    assert store.active_version("tinyagg") == result["version"] != result["from_version"]
+    model = checkpoint.load(store.active_path("tinyagg"), Catalog(settings).get("tinyagg"))
+    (record,) = model.meta["aggregation"]
+    assert record["round"] == 1 and record["from_version"] == result["from_version"]
+    assert record["labelled_paths_this_round"] == sum(v["result"]["paths"] for v in collects)
+    assert record["before"]["queries"] == record["after"]["queries"] == 10

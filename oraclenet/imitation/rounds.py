@@ -1,0 +1,197 @@
+"""One round of oracle-labelled data aggregation (DAgger), in two steps that the queue runs as jobs:
+
+1. `collect_shard`: the current model plans its share of the round's fresh queries; the states where it
+   collided, stalled or left the oracle's path are labelled by the oracle (`oraclenet.oracle.labelling`)
+   and returned as a dataset of new training paths.
+2. `finetune`: the base dataset and every round's labelled paths so far, aggregated, fine-tune the model
+   from its own weights; the round's figures (before and after, on held-apart queries that need the
+   network) go with the new model.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from oraclenet.collision.checker import CollisionChecker
+from oraclenet.evaluation.metrics import nontrivial
+from oraclenet.imitation.collect import Visit, collect_visits, nontrivial_queries
+from oraclenet.learning.checkpoint import Checkpoint
+from oraclenet.learning.network import NumpyPolicy
+from oraclenet.learning.training import TrainingOutcome, train
+from oraclenet.oracle.dataset import FORMAT, Dataset, shard_sizes
+from oraclenet.oracle.grid import GridGraph
+from oraclenet.oracle.labelling import label_paths
+from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult
+from oraclenet.progress import Progress, ProgressFn, ignore
+from oraclenet.robots import collision_checker
+from oraclenet.spec import EnvironmentSpec
+
+__all__ = ["aggregate", "collect_shard", "evaluate", "finetune"]
+
+Array = NDArray[np.float64]
+# The held-apart evaluation queries of every round come from this stream (collection uses others).
+_EVAL_STREAM = 1_000_003
+
+
+def collect_shard(
+    spec: EnvironmentSpec,
+    model: Checkpoint,
+    round_: int,
+    shard: int,
+    *,
+    checker: CollisionChecker | None = None,
+    graph: GridGraph | None = None,
+    progress: ProgressFn = ignore,
+) -> Dataset:
+    """Shard `shard` of round `round_` (1-based): the labelled paths of the model's mistakes on its share
+    of `spec.aggregation.queries` fresh queries, at most its share of `max_states`. Same inputs, same paths."""
+    settings = spec.aggregation
+    if not 0 <= shard < settings.shards:
+        raise ValueError(f"shard {shard} does not exist: the spec aggregates in {settings.shards} shard(s)")
+    checker = checker or collision_checker(spec)
+    rng = np.random.default_rng([settings.seed, round_, shard])
+    started = time.perf_counter()
+    progress(Progress("collect", 0.0, f"round {round_}: rolling the model out"))
+    queries = nontrivial_queries(checker, shard_sizes(settings.queries, settings.shards)[shard], rng)
+    policy = model.policy()
+    visits = collect_visits(
+        policy, checker, spec.planner, queries, stall_fraction=settings.stall_fraction, rng=rng
+    )
+    collect_s = time.perf_counter() - started
+    budget = shard_sizes(settings.max_states, settings.shards)[shard]
+    mistakes = [v for v in visits.visits if v.mistake]
+    others = [v for v in visits.visits if not v.mistake]
+    chosen = _sample(mistakes, budget, rng)
+    # Whether a proposal left the oracle's path shows only once the oracle has labelled its state:
+    # the rest of the budget labels a sample of the proposals that looked fine.
+    candidates = _sample(others, budget - len(chosen), rng)
+    progress(Progress("label", 0.0, f"round {round_}: labelling {len(chosen) + len(candidates)} states"))
+    started = time.perf_counter()
+    labels = label_paths(
+        spec, checker, [(v.state, v.target) for v in chosen + candidates], graph=graph, rng=rng
+    )
+    label_s = time.perf_counter() - started
+    paths: list[Array] = []
+    deviated = unlabelled = 0
+    step = policy.norm.step
+    for k, (visit, path) in enumerate(zip(chosen + candidates, labels)):
+        if path is None or len(path) < 2:
+            unlabelled += 1
+            continue
+        if k >= len(chosen):  # a candidate: kept only where the network left the oracle's next waypoint
+            off = float(np.linalg.norm(policy.norm.difference(path[1], visit.proposal)))
+            if off <= settings.deviation_steps * step:
+                continue
+            deviated += 1
+        paths.append(path)
+    validation = np.zeros(len(paths), dtype=bool)
+    validation[rng.permutation(len(paths))[: int(round(len(paths) * spec.oracle.validation_fraction))]] = True
+    meta: dict[str, Any] = {
+        "format": FORMAT,
+        "environment": spec.name,
+        "dataset_hash": spec.dataset_hash(),
+        "kind": "aggregation",
+        "round": round_,
+        "shard": shard,
+        "shards": settings.shards,
+        "model_spec_hash": model.spec_hash,
+        "collection": visits.to_dict(),
+        "deviated": deviated,
+        "unlabelled": unlabelled,
+        "paths": len(paths),
+        "timings": {"collect_s": collect_s, "label_s": label_s},
+    }
+    progress(Progress("label", 1.0, f"round {round_}: {len(paths)} labelled paths"))
+    return Dataset(paths=paths, raw_paths=[p.copy() for p in paths], validation=validation, meta=meta)
+
+
+def _sample(visits: list[Visit], n: int, rng: np.random.Generator) -> list[Visit]:
+    if n <= 0:
+        return []
+    if len(visits) <= n:
+        return list(visits)
+    return [visits[i] for i in sorted(rng.choice(len(visits), size=n, replace=False))]
+
+
+def evaluate(policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSpec) -> dict[str, Any]:
+    """The policy on `spec.aggregation.eval_queries` held-apart queries that need the network, fallback
+    off: success with and without repair, the repaired share of branch steps, plan times."""
+    queries = nontrivial_queries(checker, spec.aggregation.eval_queries, np.random.default_rng(_EVAL_STREAM))
+    planner = OracleNetPlanner(policy, checker, spec.planner)
+    ours: list[PlanResult | None] = []
+    bare: list[PlanResult | None] = []
+    for i, (s, g) in enumerate(queries):
+        ours.append(planner.plan(s, g, PlanOptions(seed=i, fallback=False)))
+        bare.append(planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=False)))
+    return nontrivial(ours, bare)
+
+
+def finetune(
+    spec: EnvironmentSpec,
+    model: Checkpoint,
+    base: Dataset,
+    labelled: Sequence[Dataset],
+    round_: int,
+    *,
+    checker: CollisionChecker | None = None,
+    progress: ProgressFn = ignore,
+) -> tuple[TrainingOutcome, dict[str, Any]]:
+    """Fine-tune `model` on `base` plus every round's `labelled` paths; returns the new weights and the
+    round's record (what was collected, and the figures before and after)."""
+    checker = checker or collision_checker(spec)
+    settings = spec.aggregation
+    extra = [p for d in labelled for p in d.paths]
+    data = Dataset(
+        paths=base.paths + extra,
+        raw_paths=base.raw_paths + [p for d in labelled for p in d.raw_paths],
+        validation=np.concatenate([base.validation, *[d.validation for d in labelled]]),
+        meta=base.meta,
+    )
+    before = evaluate(model.policy(), checker, spec)
+    outcome = train(
+        spec, data, progress, start_from=(model.weights, model.norm), max_minutes=settings.finetune_minutes,
+        learning_rate=settings.learning_rate,
+    )
+    after = evaluate(NumpyPolicy(outcome.network, outcome.norm, outcome.weights), checker, spec)
+    this_round = [d.meta for d in labelled if d.meta.get("round") == round_]
+    record = {
+        "round": round_,
+        "labelled_paths_this_round": sum(int(m["paths"]) for m in this_round),
+        "labelled_paths_total": len(extra),
+        "base_paths": len(base.paths),
+        "collection": [m["collection"] | {"deviated": m["deviated"], "timings": m["timings"]} for m in this_round],
+        "finetune": {k: v for k, v in outcome.metrics.items() if k != "history"},
+        "before": before,
+        "after": after,
+    }
+    return outcome, record
+
+
+def aggregate(
+    spec: EnvironmentSpec,
+    model: Checkpoint,
+    base: Dataset,
+    *,
+    graph: GridGraph | None = None,
+    progress: ProgressFn = ignore,
+) -> Iterator[tuple[TrainingOutcome, dict[str, Any]]]:
+    """Every round of `spec.aggregation` in this process, one after the other (the CLI's way; the queue
+    runs each round's shards as separate jobs). Yields each round's weights and record as it ends."""
+    checker = collision_checker(spec)
+    labelled: list[Dataset] = []
+    current = model
+    for round_ in range(1, spec.aggregation.rounds + 1):
+        for shard in range(spec.aggregation.shards):
+            part = collect_shard(spec, current, round_, shard, checker=checker, graph=graph, progress=progress)
+            labelled.append(part)
+        outcome, record = finetune(spec, current, base, labelled, round_, checker=checker, progress=progress)
+        yield outcome, record
+        current = Checkpoint(
+            outcome.network, outcome.dof, outcome.norm, outcome.weights, current.spec_hash, current.spec,
+            outcome.metrics, current.meta,
+        )

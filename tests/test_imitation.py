@@ -1,0 +1,147 @@
+"""Oracle-labelled data aggregation on the tiny environment: labels are the oracle's paths from the very
+states the learner reached, mistakes are found where they happen, and a round fine-tunes the model with
+its figures recorded."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.typing import NDArray
+
+from oraclenet.collision.checker import CollisionChecker
+from oraclenet.imitation import collect_shard, collect_visits, finetune, nontrivial_queries
+from oraclenet.learning import Checkpoint, NumpyPolicy, PolicyStep
+from oraclenet.oracle import Dataset, make_grid
+from oraclenet.oracle.labelling import label_paths
+from oraclenet.planners import AStarPlanner, PlanOptions
+from oraclenet.robots import collision_checker
+from oraclenet.spec import EnvironmentSpec, parse_spec
+from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
+
+Array = NDArray[np.float64]
+
+
+class _Still(NumpyPolicy):
+    """A policy that never moves: every proposal stalls."""
+
+    def __init__(self, real: NumpyPolicy) -> None:
+        self.network, self.norm = real.network, real.norm
+
+    def stepper(self, batch: int) -> PolicyStep:
+        return lambda x, goal: x.copy()
+
+
+def _aggregating(**settings: object) -> EnvironmentSpec:
+    values: dict[str, object] = {
+        "rounds": 1,
+        "queries": 30,
+        "max_states": 60,
+        "finetune_minutes": 0.05,
+        "eval_queries": 10,
+    }
+    values.update(settings)
+    return parse_spec(tiny_raw(aggregation=values))
+
+
+def test_grid_labels_are_the_oracles_paths_from_the_state(
+    tiny_spec: EnvironmentSpec, tiny_checker: CollisionChecker
+) -> None:
+    graph = make_grid(tiny_spec, tiny_checker)
+    pairs = [(HARD_START, HARD_GOAL), (HARD_GOAL, HARD_START), (np.array([2.0, 2.0]), np.array([3.0, 3.0]))]
+    labels = label_paths(tiny_spec, tiny_checker, pairs, graph=graph)
+    for (s, t), path in zip(pairs, labels):
+        assert path is not None
+        assert np.allclose(path[0], s) and np.allclose(path[-1], t)
+        assert tiny_checker.path_is_free(path)
+    # Over the wall and back down: what A* on the same grid finds, shortened; near the continuous optimum.
+    astar = AStarPlanner(graph, tiny_checker).plan(HARD_START, HARD_GOAL)
+    for path in labels[:2]:
+        assert path is not None
+        length = tiny_checker.space.path_length(path)
+        assert HARD_OPTIMUM - 1e-6 <= length <= HARD_OPTIMUM * 1.10
+        assert length == pytest.approx(astar.length, rel=0.03)
+    # Resampled at the dataset's step, as the network's training paths are.
+    first, step = labels[0], tiny_spec.oracle.resample_step
+    assert first is not None and step is not None
+    assert np.linalg.norm(np.diff(first, axis=0), axis=1).max() <= step + 1e-9
+
+
+def test_the_same_labels_by_dijkstra_and_by_astar(
+    tiny_spec: EnvironmentSpec, tiny_checker: CollisionChecker, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    graph = make_grid(tiny_spec, tiny_checker)
+    pairs = [(HARD_START, HARD_GOAL), (np.array([2.0, 18.0]), np.array([18.0, 2.0]))]
+    by_tree = label_paths(tiny_spec, tiny_checker, pairs, graph=graph)
+    monkeypatch.setattr("oraclenet.oracle.labelling.DIJKSTRA_MAX_NODES", 0)  # as on an arm's grid
+    by_astar = label_paths(tiny_spec, tiny_checker, pairs, graph=graph)
+    for a, b in zip(by_tree, by_astar):
+        assert a is not None and b is not None
+        assert tiny_checker.space.path_length(a) == pytest.approx(tiny_checker.space.path_length(b), rel=1e-6)
+
+
+def test_ompl_labels_join_state_and_target() -> None:
+    spec = parse_spec(tiny_raw(oracle={"kind": "ompl", "paths": 20, "ompl_time_s": 0.2, "resample_step": 1.0}))
+    checker = collision_checker(spec)
+    (path,) = label_paths(spec, checker, [(HARD_START, HARD_GOAL)], rng=np.random.default_rng(0))
+    assert path is not None and np.allclose(path[0], HARD_START) and np.allclose(path[-1], HARD_GOAL)
+    assert checker.path_is_free(path)
+
+
+def test_collection_marks_the_learners_mistakes(
+    tiny_model: Checkpoint, tiny_checker: CollisionChecker, tiny_spec: EnvironmentSpec
+) -> None:
+    queries = nontrivial_queries(tiny_checker, 5, np.random.default_rng(0))
+    assert all(not tiny_checker.motion_is_free(s, g) for s, g in queries)
+    still = collect_visits(
+        _Still(tiny_model.policy()),
+        tiny_checker,
+        tiny_spec.planner,
+        queries,
+        stall_fraction=0.1,
+        rng=np.random.default_rng(0),
+    )
+    assert still.queries == 5 and still.connected == 0
+    assert still.visits and all(v.mistake == "stalled" for v in still.visits)
+    real = collect_visits(
+        tiny_model.policy(), tiny_checker, tiny_spec.planner, queries, stall_fraction=0.1, rng=np.random.default_rng(0)
+    )
+    assert all(tiny_checker.is_valid(v.state) for v in real.visits)  # every state is one the learner reached
+    collided = [v for v in real.visits if v.mistake == "collided"]
+    assert all(
+        not (tiny_checker.is_valid(v.proposal) and tiny_checker.motion_is_free(v.state, v.proposal)) for v in collided
+    )
+
+
+def test_a_shard_is_labelled_paths_and_the_same_every_time(tiny_model: Checkpoint) -> None:
+    spec = _aggregating()
+    checker = collision_checker(spec)
+    graph = make_grid(spec, checker)
+    a = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=graph)
+    b = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=graph)
+    assert a.meta["round"] == 1 and a.meta["paths"] == len(a.paths) <= 60
+    assert a.meta["collection"]["queries"] == 30
+    assert len(a.paths) == len(b.paths) and all(np.array_equal(p, q) for p, q in zip(a.paths, b.paths))
+    assert all(checker.path_is_free(p) for p in a.paths)
+    with pytest.raises(ValueError, match="shard 1 does not exist"):
+        collect_shard(spec, tiny_model, 1, 1, checker=checker, graph=graph)
+
+
+def test_a_round_fine_tunes_from_the_models_weights_and_records_its_figures(
+    tiny_model: Checkpoint, tiny_dataset: Dataset
+) -> None:
+    spec = _aggregating()
+    checker = collision_checker(spec)
+    shard = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=make_grid(spec, checker))
+    outcome, record = finetune(spec, tiny_model, tiny_dataset, [shard], 1, checker=checker)
+    assert record["round"] == 1 and record["labelled_paths_this_round"] == len(shard.paths)
+    assert record["base_paths"] == len(tiny_dataset.paths)
+    for when in ("before", "after"):
+        figures = record[when]
+        assert figures["queries"] == 10
+        assert {"no_repair_success_rate", "repaired_step_share", "neural_success_rate", "time_s"} <= set(figures)
+    assert outcome.norm == tiny_model.norm  # the inputs keep their meaning
+    assert outcome.metrics["train_sequences"] > 2 * len(tiny_dataset.train_paths)  # the labelled paths were added
+    # The fine-tuned weights plan: the figures "after" come from them.
+    policy = NumpyPolicy(outcome.network, outcome.norm, outcome.weights)
+    assert policy.stepper(2)(np.stack([HARD_START, HARD_GOAL]), np.stack([HARD_GOAL, HARD_START])).shape == (2, 2)
+    assert PlanOptions().fallback  # the evaluation turned it off itself
