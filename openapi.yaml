@@ -487,6 +487,82 @@ paths:
                 $ref: '#/components/schemas/ErrorResponse'
 components:
   schemas:
+    AggregationSettings:
+      properties:
+        rounds:
+          type: integer
+          maximum: 10.0
+          minimum: 0.0
+          title: Rounds
+          default: 0
+        queries:
+          type: integer
+          maximum: 100000.0
+          minimum: 1.0
+          title: Queries
+          default: 1000
+        max_states:
+          type: integer
+          maximum: 100000.0
+          minimum: 1.0
+          title: Max States
+          default: 4000
+        shards:
+          type: integer
+          maximum: 64.0
+          minimum: 1.0
+          title: Shards
+          default: 1
+        finetune_minutes:
+          type: number
+          maximum: 120.0
+          exclusiveMinimum: 0.0
+          title: Finetune Minutes
+          default: 5.0
+        learning_rate:
+          type: number
+          exclusiveMaximum: 1.0
+          exclusiveMinimum: 0.0
+          title: Learning Rate
+          default: 0.001
+        eval_queries:
+          type: integer
+          maximum: 10000.0
+          minimum: 10.0
+          title: Eval Queries
+          default: 100
+        stall_fraction:
+          type: number
+          exclusiveMaximum: 1.0
+          exclusiveMinimum: 0.0
+          title: Stall Fraction
+          default: 0.1
+        deviation_steps:
+          type: number
+          maximum: 100.0
+          exclusiveMinimum: 0.0
+          title: Deviation Steps
+          default: 1.0
+        seed:
+          type: integer
+          title: Seed
+          default: 1
+      additionalProperties: false
+      type: object
+      title: AggregationSettings
+      description: 'Oracle-labelled data aggregation (DAgger: Ross, Gordon and Bagnell, 2011), `rounds` times after the
+
+        first training. Each round rolls the current model out on `queries` fresh random queries (in `shards`
+
+        parallel jobs), keeps the states where a branch''s proposal collided, stalled, or left the oracle''s
+
+        path, labels up to `max_states` of them with the oracle''s path from the state to the branch''s target
+
+        (shortened and resampled as the dataset''s paths are), adds them to the training data, and fine-tunes
+
+        the model from its own weights for `finetune_minutes` at `learning_rate`. Each round''s figures, on
+
+        `eval_queries` held-apart queries that no straight motion solves, go in the model''s record.'
     BoxObstacle:
       properties:
         type:
@@ -739,6 +815,21 @@ components:
             fallback: rrtconnect
             fallback_time_s: 1.0
             rrtstar_time_s: 1.0
+            shortcut_attempts: 40
+            shortcut_time_s: 0.02
+        aggregation:
+          $ref: '#/components/schemas/AggregationSettings'
+          default:
+            rounds: 0
+            queries: 1000
+            max_states: 4000
+            shards: 1
+            finetune_minutes: 5.0
+            learning_rate: 0.001
+            eval_queries: 100
+            stall_fraction: 0.1
+            deviation_steps: 1.0
+            seed: 1
       additionalProperties: false
       type: object
       required:
@@ -1501,6 +1592,18 @@ components:
           exclusiveMinimum: 0.0
           title: Rrtstar Time S
           default: 1.0
+        shortcut_attempts:
+          type: integer
+          maximum: 10000.0
+          minimum: 0.0
+          title: Shortcut Attempts
+          default: 40
+        shortcut_time_s:
+          type: number
+          maximum: 1.0
+          exclusiveMinimum: 0.0
+          title: Shortcut Time S
+          default: 0.02
       additionalProperties: false
       type: object
       title: PlannerSettings

@@ -52,7 +52,7 @@ class Environment:
                 raise ModelNotTrained(f"environment {self.spec.name!r} has no trained model")
             return OracleNetPlanner(self.model.policy(), self.checker, settings)
         if name == "astar":
-            return AStarPlanner(self.grid, self.checker)
+            return AStarPlanner(self.grid, self.checker, settings=settings)
         if name == "rrtstar":
             return OmplPlanner(self.checker, "rrtstar", settings.rrtstar_time_s)
         if name == "rrtconnect":

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.geometry.paths import resample, rewire
+from oraclenet.geometry.paths import Shortcuts, resample, rewire, shortcut
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.oracle.grid import build_grid
 from oraclenet.oracle.search import sample_node_pairs, shortest_paths
@@ -124,3 +124,44 @@ def test_resample_short_and_degenerate_paths() -> None:
     assert np.allclose(exact[:, 0], [0, 1, 2, 3, 4])
     repeated = resample(np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 0.0], [4.0, 0.0]]), 1.0, SPACE)
     assert np.allclose(repeated[:, 0], [0, 1, 2, 3, 4]) and np.isfinite(repeated).all()
+
+
+def test_shortcuts_cut_the_corner_a_waypoint_sits_on(tiny_checker: CollisionChecker) -> None:
+    # Up the wall's left side, across its top, down the right: rewiring keeps the two corner waypoints
+    # (no straight motion joins the ends), but points inside the segments can be joined below them.
+    path = np.array([[8.0, 2.0], [8.0, 15.0], [12.0, 15.0], [12.0, 2.0]])
+    assert tiny_checker.path_is_free(path)
+    rewired = rewire(path, tiny_checker.motion_is_free)
+    assert len(rewired) == 4
+    space = tiny_checker.space
+    out = shortcut(
+        rewired,
+        tiny_checker.segment_is_free,
+        space,
+        Shortcuts(attempts=200, patience=200, time_s=1.0),
+        np.random.default_rng(0),
+    )
+    assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
+    assert tiny_checker.path_is_free(out)
+    assert space.path_length(out) < space.path_length(rewired) - 1.0
+    assert space.path_length(out) >= HARD_OPTIMUM - 1e-9  # never through the wall
+
+
+def test_shortcuts_keep_to_their_budget(tiny_checker: CollisionChecker) -> None:
+    path = np.array([[8.0, 2.0], [8.0, 15.0], [12.0, 15.0], [12.0, 2.0]])
+    space, free = tiny_checker.space, tiny_checker.segment_is_free
+    assert np.array_equal(shortcut(path, free, space, Shortcuts(attempts=0), np.random.default_rng(0)), path)
+    calls = 0
+
+    def counted(a: np.ndarray, b: np.ndarray) -> bool:
+        nonlocal calls
+        calls += 1
+        return free(a, b)
+
+    shortcut(path, counted, space, Shortcuts(attempts=7, patience=100, time_s=1.0), np.random.default_rng(0))
+    assert calls <= 3 * 7  # three motions checked for each try at most
+    # The same seed cuts the same way: plans stay reproducible.
+    budget = Shortcuts(time_s=10.0)  # the attempts bound it, not the clock
+    a = shortcut(path, free, space, budget, np.random.default_rng(4))
+    b = shortcut(path, free, space, budget, np.random.default_rng(4))
+    assert np.array_equal(a, b)

@@ -94,7 +94,10 @@ def test_oraclenet_invariants_on_many_random_queries(tiny_env: Environment) -> N
         assert result.stats.fallback == (result.planner == "rrtconnect")
         assert result.stats.neural_success != result.stats.fallback
         assert result.stats.collision_checks > 0
-        assert result.stats.waypoints_before_rewire >= len(result.path)
+        # Rewiring and shortcuts only ever shorten what the rollout (or the fallback) found.
+        raw = planner.plan(s, g, PlanOptions(seed=i, rewire=False))
+        assert raw.stats.waypoints_before_rewire == len(raw.path) == result.stats.waypoints_before_rewire
+        assert result.length <= raw.length + 1e-9
         assert result.timings["total_s"] >= 0
         # A query one straight motion solves needs no network: count only the others.
         neural_nontrivial += result.stats.neural_success and not checker.motion_is_free(s, g)

@@ -1,8 +1,11 @@
-"""Operations on waypoint paths: rewiring (shortcuts) and fixed-step resampling."""
+"""Operations on waypoint paths: rewiring between waypoints, shortcuts inside segments, and fixed-step
+resampling."""
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +14,19 @@ from oraclenet.geometry.space import ConfigurationSpace
 
 Array = NDArray[np.float64]
 SegmentCheck = Callable[[Array, Array], bool]
+
+__all__ = ["Shortcuts", "resample", "rewire", "shortcut"]
+
+
+@dataclass(frozen=True)
+class Shortcuts:
+    """The budget of `shortcut`: at most `attempts` tries and `patience` failures in a row, which make the
+    result depend on the seed alone; `time_s` is a safety net for a slow check (or a loaded machine),
+    after which it stops wherever it is."""
+
+    attempts: int = 40
+    patience: int = 10
+    time_s: float = 0.02
 
 
 def rewire(path: Array, segment_is_free: SegmentCheck, bisect: bool = False) -> Array:
@@ -58,6 +74,51 @@ def _greedy(path: Array, segment_is_free: SegmentCheck, bisect: bool) -> Array:
         kept.append(j)
         i = j
     return path[kept]
+
+
+def shortcut(
+    path: Array,
+    segment_is_free: SegmentCheck,
+    space: ConfigurationSpace,
+    budget: Shortcuts,
+    rng: np.random.Generator,
+) -> Array:
+    """Partial shortcuts (as OMPL's simplifier and Geraerts & Overmars): join two random points inside two
+    different segments of the path by a straight motion wherever it is free and shorter, replacing what
+    lay between. `rewire` only joins waypoints; this also cuts the corners a waypoint sits on.
+    `segment_is_free` must check both ends too: a point inside a segment checked at a resolution was
+    never checked itself, nor were the pieces the cut leaves at its ends, so all three new motions are
+    checked, and a valid path stays valid. It only gets shorter, within `budget`, so a plan's time stays
+    bounded too."""
+    if len(path) < 3 or budget.attempts <= 0:
+        return path.copy()
+    out = [q for q in path]
+    deadline = time.perf_counter() + budget.time_s
+    misses = 0
+    for _ in range(budget.attempts):
+        if misses >= budget.patience or time.perf_counter() > deadline or len(out) < 3:
+            break
+        i, j = sorted(rng.choice(len(out) - 1, size=2, replace=False).tolist())
+        a, b = rng.random(2)
+        p = space.wrap(out[i] + a * space.difference(out[i], out[i + 1]))
+        q = space.wrap(out[j] + b * space.difference(out[j], out[j + 1]))
+        section = [p, *out[i + 1 : j + 1], q]
+        before = float(np.sum(space.distance(np.asarray(section[:-1]), np.asarray(section[1:]))))
+        shorter = float(space.distance(p, q)) < before - 1e-9
+        if shorter and segment_is_free(p, q) and segment_is_free(out[i], p) and segment_is_free(q, out[j + 1]):
+            out = [*out[: i + 1], p, q, *out[j + 1 :]]
+            misses = 0
+        else:
+            misses += 1
+    # A cut at a segment's very end leaves a point on top of its neighbour: drop it, keeping both ends.
+    kept = [out[0]]
+    for q in out[1:-1]:
+        if float(space.distance(kept[-1], q)) > 1e-12:
+            kept.append(q)
+    if len(kept) > 1 and float(space.distance(kept[-1], out[-1])) <= 1e-12:
+        kept.pop()
+    kept.append(out[-1])
+    return np.asarray(kept)
 
 
 def resample(path: Array, step: float, space: ConfigurationSpace) -> Array:

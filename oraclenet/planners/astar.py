@@ -9,6 +9,7 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.oracle.grid import GridGraph, entry_node
 from oraclenet.oracle.search import astar
 from oraclenet.planners.common import PlanOptions, PlanResult, PlanRun
+from oraclenet.spec import PlannerSettings
 
 __all__ = ["AStarPlanner"]
 
@@ -21,10 +22,13 @@ class AStarPlanner:
 
     name = "astar"
 
-    def __init__(self, graph: GridGraph, checker: CollisionChecker, neighbours: int = 8) -> None:
+    def __init__(
+        self, graph: GridGraph, checker: CollisionChecker, neighbours: int = 8, settings: PlannerSettings | None = None
+    ) -> None:
         self.graph = graph
         self.checker = checker
         self.neighbours = neighbours
+        self.settings = settings or PlannerSettings()
 
     def _entry(self, q: Array) -> int | None:
         return entry_node(self.graph, q, self.checker.motion_is_free, self.neighbours)
@@ -42,7 +46,8 @@ class AStarPlanner:
         run.clock.lap("search")
         coarse = self.graph.edge_resolution is not None and self.graph.edge_resolution > self.checker.resolution
         return run.finish(
-            path, options.rewire, "" if path is not None else "no grid path", self._recheck if coarse else None
+            path, options.rewire, "" if path is not None else "no grid path", self._recheck if coarse else None,
+            shortcuts=self.settings.shortcuts(), seed=options.seed,
         )
 
     def _recheck(self, path: Array) -> str:

@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
-from oraclenet.geometry.paths import rewire
+from oraclenet.geometry.paths import Shortcuts, rewire, shortcut
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
@@ -145,10 +145,17 @@ class PlanRun:
         self.stats = PlanStats()
 
     def finish(
-        self, path: Array | None, rewired: bool, message: str = "", verify: Callable[[Array], str] | None = None
+        self,
+        path: Array | None,
+        rewired: bool,
+        message: str = "",
+        verify: Callable[[Array], str] | None = None,
+        shortcuts: Shortcuts | None = None,
+        seed: int | None = None,
     ) -> PlanResult:
-        """The result of `path` (None: no path), rewired if asked; `verify` may still refuse the final
-        path by returning why (its time counts in the plan's)."""
+        """The result of `path` (None: no path), rewired if asked (then shortened inside its segments
+        within `shortcuts`, seeded by `seed`); `verify` may still refuse the final path by returning why
+        (its time counts in the plan's)."""
         stats, checker = self.stats, self.checker
         if path is None:
             stats.collision_checks = checker.checks - self.checks0
@@ -157,6 +164,9 @@ class PlanRun:
         stats.waypoints_before_rewire = len(path)
         if rewired:
             path = rewire(path, checker.motion_is_free)
+            if shortcuts is not None:
+                rng = np.random.default_rng(seed)
+                path = shortcut(path, checker.segment_is_free, checker.space, shortcuts, rng)
             self.clock.lap("rewire")
         refusal = verify(path) if verify is not None else ""
         if refusal:

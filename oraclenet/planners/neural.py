@@ -70,7 +70,7 @@ class OracleNetPlanner:
             )
         elif path is None:
             message = "timed out" if stats.timed_out else "the neural rollout did not connect"
-        return run.finish(path, options.rewire, message)
+        return run.finish(path, options.rewire, message, shortcuts=self.settings.shortcuts(), seed=options.seed)
 
     def _budget(self, options: PlanOptions, clock: Clock) -> float:
         budget = self.settings.fallback_time_s

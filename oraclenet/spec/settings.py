@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+from oraclenet.geometry.paths import Shortcuts
 from oraclenet.spec.base import Positive, Strict
 
 __all__ = [
@@ -65,11 +66,12 @@ class OracleSettings(Strict):
 
 
 # Settings added after models were shipped: at their defaults they leave a spec's hashes as they were.
-HASH_NEUTRAL_DEFAULTS = {
+HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     "oracle": {
         "edge_resolution": None, "targets_per_source": None, "shards": 1,
         "ompl_planner": "rrtconnect", "ompl_time_s": 1.0,
-    }
+    },
+    "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02},
 }
 
 
@@ -102,6 +104,13 @@ class PlannerSettings(Strict):
     fallback: Literal["rrtconnect", "none"] = "rrtconnect"
     fallback_time_s: float = Field(default=1.0, gt=0, le=60)
     rrtstar_time_s: float = Field(default=1.0, gt=0, le=600)
+    # After rewiring, shortcuts inside segments (`oraclenet.geometry.paths.shortcut`) for every planner
+    # that rewires: at most this many tries, within this time (0 tries: none).
+    shortcut_attempts: int = Field(default=40, ge=0, le=10_000)
+    shortcut_time_s: float = Field(default=0.02, gt=0, le=1)
+
+    def shortcuts(self) -> Shortcuts:
+        return Shortcuts(attempts=self.shortcut_attempts, time_s=self.shortcut_time_s)
 
 
 class AggregationSettings(Strict):
