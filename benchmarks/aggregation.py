@@ -119,6 +119,37 @@ def report() -> str:
     return "\n".join(lines) + "\n"
 
 
+def shipped_report(models_dir: str) -> str:
+    """The aggregation rounds in the records of the shipped (active) models, as the pipeline wrote them."""
+    from oraclenet.builtins import builtin_names
+
+    lines = [
+        "# Data aggregation rounds of the shipped models",
+        "",
+        "From each active model's own record (`meta.aggregation`), as `oraclenet aggregate ENV` wrote it: every",
+        "round's figures before and after its fine-tune, on the same held-apart queries that no straight",
+        "motion solves, fallback off. Made by `python benchmarks/aggregation.py --shipped`.",
+        "",
+        "| environment | round | labelled paths (round / total) | no-repair success | repaired share | neural success "
+        "| fine-tune (min) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    store = ModelStore(models_dir)
+    for env in builtin_names():
+        model = checkpoint.load(store.active_path(env), builtin_spec(env))
+        for r in model.meta.get("aggregation") or []:
+            b, a = r["before"], r["after"]
+            cells = [
+                env, r["round"], f"{r['labelled_paths_this_round']} / {r['labelled_paths_total']}",
+                f"{b['no_repair_success_rate']:.1%} → {a['no_repair_success_rate']:.1%}",
+                f"{b['repaired_step_share']:.1%} → {a['repaired_step_share']:.1%}",
+                f"{b['neural_success_rate']:.1%} → {a['neural_success_rate']:.1%}",
+                f"{r['finetune']['train_time_s'] / 60:.1f}",
+            ]
+            lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("env", nargs="?")
@@ -131,7 +162,11 @@ def main() -> int:
     parser.add_argument("--models-dir", default="models")
     parser.add_argument("--data-dir", default="data")
     parser.add_argument("--report", action="store_true")
+    parser.add_argument("--shipped", action="store_true", help="the rounds in the shipped models' records")
     args = parser.parse_args()
+    if args.shipped:
+        atomic.write_text(OUT.parent / "aggregation_shipped.md", shipped_report(args.models_dir))
+        return 0
     if args.report:
         atomic.write_text(OUT.parent / "aggregation.md", report())
         return 0

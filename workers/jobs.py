@@ -223,7 +223,11 @@ def finetune(env: str, round_: int, shards: int) -> dict[str, Any]:
         raise ArtifactError(f"round {round_} of {env!r} was collected with {sorted(map(str, collected_by))}, "
                             f"but the active model is {version}: another job moved it")
     base = load_dataset(catalog.dataset_path(spec.name), spec)
-    outcome, record = finetune_model(spec, model, base, labelled, round_, progress=as_progress_fn(0.0, 0.99))
+    done = model.meta.get("aggregation") or []
+    known = done[-1]["after"] if done and done[-1].get("round") == round_ - 1 else None  # this model's figures
+    outcome, record = finetune_model(
+        spec, model, base, labelled, round_, progress=as_progress_fn(0.0, 0.99), before=known
+    )
     history = [*(model.meta.get("aggregation") or []), {**record, "from_version": version}]
     info = {**_job_info(), "dataset": base.meta, "aggregation": history}
     report("saving", 0.999, message="saving the checkpoint", force=True)

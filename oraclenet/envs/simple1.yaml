@@ -6,3 +6,5 @@ obstacles:
   - {type: box, size: [15, 25, 2], pose: {xyz: [72, 28, 0]}}
   - {type: box, size: [25, 15, 2], pose: {xyz: [28, 75, 0]}}
   - {type: box, size: [18, 18, 2], pose: {xyz: [75, 75, 0]}}
+# Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
+aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}

@@ -7,3 +7,5 @@ obstacles:
   - {type: cylinder, radius: 9, pose: {xyz: [80, 20, 0]}}
   - {type: cylinder, radius: 9, pose: {xyz: [22, 80, 0]}}
   - {type: cylinder, radius: 9, pose: {xyz: [78, 80, 0]}}
+# Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
+aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}

@@ -7,3 +7,5 @@ obstacles:
   - {type: box, size: [14, 14, 2], pose: {xyz: [50, 55, 0], rpy: [0, 0, 0.4]}}
   - {type: box, size: [30, 8, 2], pose: {xyz: [25, 80, 0], rpy: [0, 0, -0.3]}}
   - {type: box, size: [8, 25, 2], pose: {xyz: [80, 78, 0], rpy: [0, 0, 0.3]}}
+# Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
+aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}

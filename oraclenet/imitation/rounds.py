@@ -140,9 +140,11 @@ def finetune(
     *,
     checker: CollisionChecker | None = None,
     progress: ProgressFn = ignore,
+    before: dict[str, Any] | None = None,
 ) -> tuple[TrainingOutcome, dict[str, Any]]:
     """Fine-tune `model` on `base` plus every round's `labelled` paths; returns the new weights and the
-    round's record (what was collected, and the figures before and after)."""
+    round's record (what was collected, and the figures before and after). `before`: the model's figures
+    if known already (the previous round's "after"), else they are measured."""
     checker = checker or collision_checker(spec)
     settings = spec.aggregation
     extra = [p for d in labelled for p in d.paths]
@@ -152,7 +154,7 @@ def finetune(
         validation=np.concatenate([base.validation, *[d.validation for d in labelled]]),
         meta=base.meta,
     )
-    before = evaluate(model.policy(), checker, spec)
+    before = before or evaluate(model.policy(), checker, spec)
     outcome = train(
         spec, data, progress, start_from=(model.weights, model.norm), max_minutes=settings.finetune_minutes,
         learning_rate=settings.learning_rate,
@@ -185,11 +187,15 @@ def aggregate(
     checker = collision_checker(spec)
     labelled: list[Dataset] = []
     current = model
+    before: dict[str, Any] | None = None
     for round_ in range(1, spec.aggregation.rounds + 1):
         for shard in range(spec.aggregation.shards):
             part = collect_shard(spec, current, round_, shard, checker=checker, graph=graph, progress=progress)
             labelled.append(part)
-        outcome, record = finetune(spec, current, base, labelled, round_, checker=checker, progress=progress)
+        outcome, record = finetune(
+            spec, current, base, labelled, round_, checker=checker, progress=progress, before=before
+        )
+        before = record["after"]
         yield outcome, record
         current = Checkpoint(
             outcome.network, outcome.dof, outcome.norm, outcome.weights, current.spec_hash, current.spec,

@@ -57,13 +57,19 @@ def test_job_lifecycle(jobs_client: TestClient) -> None:
 
 
 @needs_queue
-def test_pipeline_is_two_jobs(jobs_client: TestClient) -> None:
+def test_a_pipeline_ends_with_the_model_it_makes(jobs_client: TestClient) -> None:
     r = jobs_client.post("/environments/simple1/jobs", json={"kind": "pipeline", "paths": 100})
     assert r.status_code == 202, r.text
-    train = r.json()
-    assert train["kind"] == "train" and len(train["depends_on"]) == 1
-    jobs_client.delete(f"/jobs/{train['depends_on'][0]}")
-    assert jobs_client.get(f"/jobs/{train['id']}").json()["status"] == "canceled"
+    last = r.json()
+    chain = [last]  # back along the dependencies, to the first job
+    while chain[-1]["depends_on"]:
+        (previous,) = chain[-1]["depends_on"]
+        chain.append(jobs_client.get(f"/jobs/{previous}").json())
+    # simple1's spec aggregates 3 rounds after its first training (one shard each).
+    rounds = ["collect", "finetune"] * 3
+    assert [j["kind"] for j in reversed(chain)] == ["dataset_shard", "merge", "train", *rounds]
+    jobs_client.delete(f"/jobs/{chain[-1]['id']}")
+    assert jobs_client.get(f"/jobs/{last['id']}").json()["status"] == "canceled"  # everything waiting on it
 
 
 @needs_queue
