@@ -15,7 +15,7 @@ from oraclenet.oracle import Dataset, make_grid
 from oraclenet.oracle.labelling import label_paths
 from oraclenet.planners import AStarPlanner, PlanOptions
 from oraclenet.robots import collision_checker
-from oraclenet.spec import EnvironmentSpec, parse_spec
+from oraclenet.spec import EnvironmentSpec, PlannerSettings, parse_spec
 from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
 
 Array = NDArray[np.float64]
@@ -53,8 +53,9 @@ def test_grid_labels_are_the_oracles_paths_from_the_state(
         assert path is not None
         assert np.allclose(path[0], s) and np.allclose(path[-1], t)
         assert tiny_checker.path_is_free(path)
-    # Over the wall and back down: what A* on the same grid finds, shortened; near the continuous optimum.
-    astar = AStarPlanner(graph, tiny_checker).plan(HARD_START, HARD_GOAL)
+    # Over the wall and back down: what A* on the same grid finds, rewired as dataset paths are (with no
+    # shortcuts inside segments, which the dataset's paths do not get either); near the continuous optimum.
+    astar = AStarPlanner(graph, tiny_checker, settings=PlannerSettings(shortcut_attempts=0)).plan(HARD_START, HARD_GOAL)
     for path in labels[:2]:
         assert path is not None
         length = tiny_checker.space.path_length(path)
