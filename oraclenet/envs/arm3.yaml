@@ -27,3 +27,5 @@ oracle:
   resample_step: 0.1
 planner:
   max_steps: 200
+# Oracle-labelled data aggregation after the first training (benchmarks/aggregation_shipped.md).
+aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}
