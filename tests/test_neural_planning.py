@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 
 from oraclenet.builtins import builtin_spec
 from oraclenet.environment import Environment
+from oraclenet.imitation import nontrivial_queries
 from oraclenet.learning import ModelStore, Normalisation, NumpyPolicy, PolicyStep, checkpoint
 from oraclenet.planners import OracleNetPlanner, PlanOptions
 
@@ -46,16 +47,6 @@ def simple1() -> Environment:
     return Environment(spec, checkpoint.load(ModelStore(MODELS).active_path("simple1"), spec))
 
 
-def _nontrivial_queries(env: Environment, n: int, seed: int) -> list[tuple[Array, Array]]:
-    checker, rng = env.checker, np.random.default_rng(seed)
-    out: list[tuple[Array, Array]] = []
-    while len(out) < n:
-        s, g = checker.space.sample(rng), checker.space.sample(rng)
-        if checker.is_valid(s) and checker.is_valid(g) and not checker.motion_is_free(s, g):
-            out.append((s, g))
-    return out
-
-
 def _success_rates(env: Environment, policy: NumpyPolicy, queries: list[tuple[Array, Array]]) -> tuple[float, float]:
     """(success with repair, success without repair), the fallback off in both."""
     planner = OracleNetPlanner(policy, env.checker, env.spec.planner)
@@ -75,7 +66,7 @@ def _network_plans(rates: tuple[float, float]) -> bool:
 
 def test_the_shipped_network_plans_nontrivial_queries_alone(simple1: Environment) -> None:
     assert simple1.model is not None
-    queries = _nontrivial_queries(simple1, 40, seed=5)
+    queries = nontrivial_queries(simple1.checker, 40, np.random.default_rng(5))
     assert _network_plans(_success_rates(simple1, simple1.model.policy(), queries))
 
 
@@ -84,5 +75,5 @@ def test_a_policy_of_zeros_or_noise_does_not(simple1: Environment, fake: Callabl
     # The same criterion as above must refuse a policy that has learnt nothing: repair and
     # bidirectional stitching alone do not pass it.
     assert simple1.model is not None
-    queries = _nontrivial_queries(simple1, 40, seed=5)
+    queries = nontrivial_queries(simple1.checker, 40, np.random.default_rng(5))
     assert not _network_plans(_success_rates(simple1, fake(simple1.model.policy()), queries))

@@ -23,7 +23,7 @@ from oraclenet.imitation.collect import Visit, collect_visits, nontrivial_querie
 from oraclenet.learning.checkpoint import Checkpoint
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.learning.training import TrainingOutcome, train
-from oraclenet.oracle.dataset import FORMAT, Dataset, shard_sizes
+from oraclenet.oracle.dataset import FORMAT, Dataset, shard_sizes, validation_mask
 from oraclenet.oracle.grid import GridGraph
 from oraclenet.oracle.labelling import label_paths
 from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult
@@ -89,8 +89,7 @@ def collect_shard(
                 continue
             deviated += 1
         paths.append(path)
-    validation = np.zeros(len(paths), dtype=bool)
-    validation[rng.permutation(len(paths))[: int(round(len(paths) * spec.oracle.validation_fraction))]] = True
+    validation = validation_mask(len(paths), spec.oracle.validation_fraction, rng)
     meta: dict[str, Any] = {
         "format": FORMAT,
         "environment": spec.name,

@@ -113,8 +113,7 @@ def generate_shard(
             "dropped_paths": dropped,
         }
 
-    validation = np.zeros(n, dtype=bool)
-    validation[rng.permutation(n)[: int(round(n * settings.validation_fraction))]] = True
+    validation = validation_mask(n, settings.validation_fraction, rng)
     raw_lengths = [checker.space.path_length(p) for p in raw]
     meta = {
         "format": FORMAT,
@@ -134,6 +133,13 @@ def generate_shard(
     }
     progress(Progress("oracle", 1.0, f"{n} paths in {sum(timings.values()):.1f} s"))
     return Dataset(paths=processed, raw_paths=raw, validation=validation, meta=meta)
+
+
+def validation_mask(n: int, fraction: float, rng: np.random.Generator) -> NDArray[np.bool_]:
+    """Which of `n` paths are held out for validation: a random `fraction` of them."""
+    mask = np.zeros(n, dtype=bool)
+    mask[rng.permutation(n)[: int(round(n * fraction))]] = True
+    return mask
 
 
 def postprocess_paths(

@@ -1,6 +1,6 @@
 """The oracle as a teacher: the optimal (grid) or simplified (OMPL) path from any state to any target,
 shortened and resampled exactly as the dataset's paths are, so a state the learner reached and got wrong
-becomes one more training path (data aggregation, `oraclenet.learning.aggregation`).
+becomes one more training path (data aggregation, `oraclenet.imitation`).
 
 Grid oracle: each target's Dijkstra tree gives the optimal continuation from every free node, so one search
 labels every state aimed at that target; on grids too large for one search per target (an arm's millions
