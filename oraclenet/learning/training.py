@@ -8,6 +8,7 @@ from __future__ import annotations
 import copy
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -87,10 +88,15 @@ def train(
     start_from: tuple[dict[str, torch.Tensor], Normalisation] | None = None,
     max_minutes: float | None = None,
     learning_rate: float | None = None,
+    snapshot: Callable[[float, int, dict[str, torch.Tensor]], None] | None = None,
+    clock: Callable[[], float] = time.perf_counter,
 ) -> TrainingOutcome:
     """Train `spec`'s network on `dataset`, or fine-tune one: `start_from` gives its weights and the
     normalisation they were trained with (kept, so its inputs mean what they meant). `max_minutes` and
-    `learning_rate` override the spec's training settings."""
+    `learning_rate` override the spec's training settings. `snapshot(train_s, epoch, best_weights)` is
+    called after every epoch with what training would return if it stopped there (for learning curves);
+    its own time is not counted as training time. `clock` measures the budget: wall time, or e.g.
+    `time.process_time` for CPU time, which other processes on a shared machine do not eat into."""
     settings = spec.training
     budget_minutes = settings.max_minutes if max_minutes is None else max_minutes
     lr0 = settings.learning_rate if learning_rate is None else learning_rate
@@ -115,8 +121,9 @@ def train(
     optimiser = torch.optim.Adam(model.parameters(), lr=lr0)
     best_val, best_state, best_epoch, stale = math.inf, copy.deepcopy(model.state_dict()), 0, 0
     history: list[dict[str, float]] = []
-    started = time.perf_counter()
+    started = clock()
     budget_s = budget_minutes * 60
+    hook_s = 0.0  # time spent in `snapshot`, taken off the clock
     stopped = "epochs"
     epoch = 0
     for epoch in range(1, settings.epochs + 1):
@@ -126,7 +133,7 @@ def train(
         for b, (x, y, m) in enumerate(batches):
             # Cosine decay over whichever runs out first, the epochs or the time budget: a budgeted run
             # still ends at a small learning rate, where the loss settles.
-            elapsed = time.perf_counter() - started
+            elapsed = clock() - started - hook_s
             done = min(1.0, max((epoch - 1 + b / len(batches)) / settings.epochs, elapsed / budget_s))
             for group in optimiser.param_groups:
                 group["lr"] = lr0 * (0.02 + 0.98 * 0.5 * (1 + math.cos(math.pi * done)))
@@ -151,7 +158,11 @@ def train(
             best_val, best_state, best_epoch, stale = val, copy.deepcopy(model.state_dict()), epoch, 0
         else:
             stale += 1
-        elapsed = time.perf_counter() - started
+        elapsed = clock() - started - hook_s
+        if snapshot is not None:
+            t0 = clock()
+            snapshot(elapsed, epoch, copy.deepcopy(best_state))
+            hook_s += clock() - t0
         done = min(1.0, max(epoch / settings.epochs, elapsed / budget_s))
         eta = elapsed / done * (1 - done)
         progress(Progress("train", done, f"epoch {epoch}", epoch, settings.epochs, train_loss, val, eta))
@@ -166,7 +177,7 @@ def train(
         "best_epoch": best_epoch,
         "epochs_run": epoch,
         "stopped": stopped,
-        "train_time_s": time.perf_counter() - started,
+        "train_time_s": clock() - started - hook_s,
         "train_sequences": len(train_seqs),
         "val_sequences": len(val_seqs),
         "parameters": sum(p.numel() for p in model.parameters()),

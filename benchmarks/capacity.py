@@ -1,0 +1,229 @@
+"""Capacity and data by measurement: which network, how big, and how many oracle paths, at equal CPU
+budget. Each run trains one network from scratch for the same CPU minutes on one core, keeps what training
+would have returned after every epoch, and afterwards measures each of those snapshots on the same
+held-apart queries that no straight motion solves (fallback off): no-repair success and the repaired
+share of branch steps, against training minutes and against the paths the network was trained on.
+
+    # the datasets, as shards made by 2 processes at once (the queue's 2 workers), then merged
+    python benchmarks/capacity.py data difficult3 --paths 20000 --shards 2
+    python benchmarks/capacity.py data difficult3 --paths 100000 --shards 4
+    # one run per compared network (each writes benchmarks/capacity/<env>-<label>.{json,pt})
+    python benchmarks/capacity.py train difficult3 mlp3x256-20k --kind mlp --layers 3 --units 256 \
+        --paths 20000 --minutes 8
+    python benchmarks/capacity.py report           # benchmarks/capacity.md (+ figures) from every run
+
+The commands that made the committed runs are in each run's JSON. Datasets go to `data/capacity/`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from oraclenet import atomic
+from oraclenet.builtins import builtin_spec
+from oraclenet.evaluation import machine
+from oraclenet.imitation import evaluate
+from oraclenet.learning import checkpoint, train
+from oraclenet.learning.network import NumpyPolicy
+from oraclenet.oracle import Dataset, cached_grid, generate_shard, grid_path, load_dataset, merge_shards, save_dataset
+from oraclenet.robots import collision_checker
+from oraclenet.spec import EnvironmentSpec, parse_spec
+
+OUT = Path(__file__).resolve().parent / "capacity"
+DATA = Path("data")
+
+
+def _spec(env: str, paths: int, shards: int, eval_queries: int, network: dict[str, Any] | None = None,
+          minutes: float | None = None) -> EnvironmentSpec:
+    raw = builtin_spec(env).model_dump(mode="json")
+    raw["oracle"].update({"paths": paths, "shards": shards})
+    raw["aggregation"]["eval_queries"] = eval_queries
+    if network is not None:
+        raw["network"].update(network)
+    if minutes is not None:
+        raw["training"].update({"max_minutes": minutes, "epochs": 10_000, "patience": 10_000, "threads": 1})
+    return parse_spec(raw)
+
+
+def _dataset_file(env: str, paths: int) -> Path:
+    return DATA / "capacity" / f"{env}-{paths}.npz"
+
+
+def _shard(job: tuple[str, int, int, int]) -> Dataset:
+    env, paths, shards, shard = job
+    torch.set_num_threads(1)
+    spec = _spec(env, paths, shards, 10)
+    checker = collision_checker(spec)
+    graph = cached_grid(spec, grid_path(DATA, env), checker) if spec.oracle.kind == "grid" else None
+    return generate_shard(spec, shard, checker, graph)
+
+
+def make_data(env: str, paths: int, shards: int, workers: int) -> dict[str, Any]:
+    spec = _spec(env, paths, shards, 10)
+    if spec.oracle.kind == "grid":  # built once, before the shards read it
+        cached_grid(spec, grid_path(DATA, env), collision_checker(spec))
+    started = time.perf_counter()
+    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        parts = pool.map(_shard, [(env, paths, shards, i) for i in range(shards)])
+    wall = time.perf_counter() - started
+    merged = merge_shards(spec, parts)
+    merged.meta["wall_s"] = wall
+    save_dataset(merged, _dataset_file(env, paths))
+    print(f"{env}: {paths} paths in {shards} shards on {workers} processes, {wall:.0f} s wall", flush=True)
+    return merged.meta
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    torch.set_num_threads(1)
+    network = {"kind": args.kind, "layers": args.layers, "units": args.units}
+    data = load_dataset(_dataset_file(args.env, args.paths))
+    spec = _spec(args.env, args.paths, int(data.meta.get("shards", 1)), args.eval_queries, network, args.minutes)
+    snapshots: list[tuple[float, int, dict[str, torch.Tensor]]] = []
+    marks = iter(sorted(args.marks))
+    next_mark = [next(marks, None)]
+
+    def keep(train_s: float, epoch: int, weights: dict[str, torch.Tensor]) -> None:
+        # the first epoch, then the first epoch past each mark (minutes): the curve's points
+        mark = next_mark[0]
+        if not snapshots or (mark is not None and train_s >= mark * 60):
+            snapshots.append((train_s, epoch, weights))
+            while next_mark[0] is not None and train_s >= next_mark[0] * 60:
+                next_mark[0] = next(marks, None)
+
+    # CPU time: the budget each network gets does not depend on what else shares the machine
+    outcome = train(spec, data, snapshot=keep, clock=time.process_time)
+    if snapshots[-1][1] != outcome.metrics["epochs_run"]:
+        snapshots.append((outcome.metrics["train_time_s"], outcome.metrics["epochs_run"], outcome.weights))
+    checker = collision_checker(spec)
+    curve = []
+    for train_s, epoch, weights in snapshots:
+        figures = evaluate(NumpyPolicy(outcome.network, outcome.norm, weights), checker, spec)
+        curve.append({
+            "train_minutes": train_s / 60, "epoch": epoch,
+            "no_repair_success_rate": figures["no_repair_success_rate"],
+            "repaired_step_share": figures["repaired_step_share"],
+            "neural_success_rate": figures["neural_success_rate"],
+            "median_ms": figures["time_s"]["median"] * 1e3, "p99_ms": figures["time_s"]["p99"] * 1e3,
+        })
+        print(f"{args.env} {args.label}: {curve[-1]}", flush=True)
+    metrics = {k: v for k, v in outcome.metrics.items() if k != "history"}
+    result = {
+        "environment": args.env, "label": args.label, "network": network, "paths": args.paths,
+        "budget_minutes": args.minutes, "eval_queries": args.eval_queries, "metrics": metrics,
+        "curve": curve, "machine": machine(), "date": time.strftime("%Y-%m-%d"),
+        "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:]),
+    }
+    OUT.mkdir(parents=True, exist_ok=True)
+    checkpoint.save(checkpoint.to_dict(spec, outcome, {"capacity_benchmark": result}),
+                    OUT / f"{args.env}-{args.label}.pt")
+    atomic.write_text(OUT / f"{args.env}-{args.label}.json", json.dumps(result, indent=2) + "\n")
+    return result
+
+
+def load_runs() -> list[dict[str, Any]]:
+    return [json.loads(p.read_text()) for p in sorted(OUT.glob("*.json"))]
+
+
+def report(runs: list[dict[str, Any]]) -> str:
+    lines = [
+        "# Capacity and data at equal CPU budget",
+        "",
+        "Made by `benchmarks/capacity.py` (each run's command is in its JSON in `benchmarks/capacity/`, beside",
+        "its final checkpoint). Every run trains from scratch on one core for the same budget; each point is",
+        "what training would have returned at that minute, measured on the same held-apart queries that no",
+        "straight motion solves, fallback off. The figures are `capacity-<env>.png`.",
+        "",
+    ]
+    for env in sorted({r["environment"] for r in runs}):
+        mine = [r for r in runs if r["environment"] == env]
+        lines += [
+            f"## {env}",
+            "",
+            "| run | network | parameters | paths | budget (min) | epochs | no-repair success | repaired share "
+            "| neural success | median / p99 (ms) |",
+            "|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for r in mine:
+            n, last = r["network"], r["curve"][-1]
+            lines.append(
+                f"| {r['label']} | {n['kind']} {n['layers']}×{n['units']} | {r['metrics']['parameters']:,} "
+                f"| {r['paths']:,} | {r['budget_minutes']:g} | {r['metrics']['epochs_run']} "
+                f"| {last['no_repair_success_rate']:.1%} | {last['repaired_step_share']:.1%} "
+                f"| {last['neural_success_rate']:.1%} | {last['median_ms']:.1f} / {last['p99_ms']:.1f} |"
+            )
+        lines += ["", "The curves (no-repair success / repaired share at each snapshot):", ""]
+        for r in mine:
+            points = ", ".join(
+                f"{p['train_minutes']:.1f} min: {p['no_repair_success_rate']:.0%} / {p['repaired_step_share']:.1%}"
+                for p in r["curve"]
+            )
+            lines.append(f"- {r['label']}: {points}")
+        lines.append("")
+    machines = sorted({r["machine"] for r in runs})
+    lines += [f"Machine: {'; '.join(machines)}. Two runs shared the 2 cores at a time, one core each.", ""]
+    return "\n".join(lines)
+
+
+def figures(runs: list[dict[str, Any]]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    for env in sorted({r["environment"] for r in runs}):
+        fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+        for r in (r for r in runs if r["environment"] == env):
+            minutes = [p["train_minutes"] for p in r["curve"]]
+            axes[0].plot(minutes, [p["no_repair_success_rate"] for p in r["curve"]], marker="o", label=r["label"])
+            axes[1].plot(minutes, [p["repaired_step_share"] for p in r["curve"]], marker="o", label=r["label"])
+            axes[2].scatter([r["paths"]], [r["curve"][-1]["no_repair_success_rate"]], label=r["label"])
+        axes[0].set(xlabel="training minutes (1 core)", ylabel="no-repair success", title=env)
+        axes[1].set(xlabel="training minutes (1 core)", ylabel="repaired share of branch steps")
+        axes[2].set(xlabel="oracle paths", ylabel="no-repair success at the budget", xscale="log")
+        axes[0].legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(OUT.parent / "figures" / f"capacity-{env}.png", dpi=90)
+        plt.close(fig)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("data")
+    d.add_argument("env")
+    d.add_argument("--paths", type=int, required=True)
+    d.add_argument("--shards", type=int, default=2)
+    d.add_argument("--workers", type=int, default=2)
+    t = sub.add_parser("train")
+    t.add_argument("env")
+    t.add_argument("label")
+    t.add_argument("--kind", choices=["mlp", "lstm"], default="mlp")
+    t.add_argument("--layers", type=int, default=3)
+    t.add_argument("--units", type=int, default=256)
+    t.add_argument("--paths", type=int, default=20000)
+    t.add_argument("--minutes", type=float, default=8.0)
+    t.add_argument("--marks", type=float, nargs="+", default=[1, 2, 4, 6])
+    t.add_argument("--eval-queries", type=int, default=200)
+    sub.add_parser("report")
+    args = parser.parse_args()
+    if args.command == "data":
+        make_data(args.env, args.paths, args.shards, args.workers)
+    elif args.command == "train":
+        run(args)
+    else:
+        runs = load_runs()
+        figures(runs)
+        atomic.write_text(OUT.parent / "capacity.md", report(runs))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The runs behind benchmarks/capacity.md, in two streams (one core each), as they were made (the
+# budgets are CPU minutes, so the two streams and other work on the machine do not change them):
+#   bash benchmarks/capacity_runs.sh a & bash benchmarks/capacity_runs.sh b & wait
+#   python benchmarks/capacity.py report
+set -euo pipefail
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+cap() { .venv/bin/python benchmarks/capacity.py "$@"; }
+case "$1" in
+  a)
+    cap data difficult3 --paths 20000 --shards 2
+    cap data difficult3 --paths 100000 --shards 4
+    cap train difficult3 mlp3x256-20k --kind mlp --layers 3 --units 256 --paths 20000 --minutes 8
+    cap train difficult3 lstm4x256-20k --kind lstm --layers 4 --units 256 --paths 20000 --minutes 8
+    cap train difficult3 mlp3x256-100k --kind mlp --layers 3 --units 256 --paths 100000 --minutes 8
+    cap train difficult3 mlp4x512-20k --kind mlp --layers 4 --units 512 --paths 20000 --minutes 8
+    cap train difficult3 mlp2x128-20k --kind mlp --layers 2 --units 128 --paths 20000 --minutes 8
+    cap data panda_shelf --paths 4000 --shards 2
+    cap train panda_shelf mlp3x256-4k --kind mlp --layers 3 --units 256 --paths 4000 --minutes 6
+    cap train panda_shelf lstm3x256-4k --kind lstm --layers 3 --units 256 --paths 4000 --minutes 6
+    ;;
+  b)
+    cap data arm4 --paths 20000 --shards 2
+    cap data arm4 --paths 60000 --shards 4
+    cap train arm4 mlp3x256-20k --kind mlp --layers 3 --units 256 --paths 20000 --minutes 8
+    cap train arm4 lstm3x256-20k --kind lstm --layers 3 --units 256 --paths 20000 --minutes 8
+    cap train arm4 mlp3x256-60k --kind mlp --layers 3 --units 256 --paths 60000 --minutes 8
+    cap train arm4 mlp4x512-20k --kind mlp --layers 4 --units 512 --paths 20000 --minutes 8
+    cap train panda_shelf mlp4x512-4k --kind mlp --layers 4 --units 512 --paths 4000 --minutes 6
+    ;;
+esac
