@@ -49,3 +49,73 @@ def test_obstacles_not_uniform_across_the_arm_fall_back_to_fcl() -> None:
         # are_valid still answers, one by one through FCL.
         expected = np.array([not checker.robot.collides(checker.scene, q) for q in qs])
         assert np.array_equal(checker.are_valid(qs), expected)
+
+
+MAPS = ["simple1", "simple2", "simple3", "simple4", "difficult1", "difficult2", "difficult3", "difficult4"]
+
+
+def _disc_variant(name: str, radius: float) -> EnvironmentSpec:
+    raw = builtin_spec(name).model_dump(mode="json")
+    raw["robot"]["radius"] = radius
+    raw["obstacles"] += [  # a non-convex polygon and a sphere on the plane, beside the map's own pieces
+        {"type": "polygon", "vertices": [[2, 2], [4, 2], [4, 4], [3, 4], [3, 3], [2, 3]]},
+        {"type": "sphere", "radius": 0.7, "pose": {"xyz": [-5.0, 5.0, 0.0]}},
+    ]
+    return parse_spec(raw)
+
+
+@pytest.mark.parametrize("name", MAPS)
+def test_point_robot_batches_agree_with_fcl(name: str) -> None:
+    """Configurations and swept motions checked at once in numpy: the answers FCL gives one by one."""
+    checker = collision_checker(builtin_spec(name))
+    rng = np.random.default_rng(3)
+    qs = checker.space.sample(rng, 3000)
+    batched = checker.robot.collides_many(checker.scene, qs)
+    assert batched is not None
+    fcl_hits = np.array([checker.robot.collides(checker.scene, q) for q in qs])
+    assert 0.05 < fcl_hits.mean() < 0.95
+    assert np.array_equal(batched, fcl_hits)
+    # Motions of all lengths, from short (grazing an obstacle's edge) to across the map.
+    a = qs[:1500]
+    b = np.clip(a + rng.normal(size=a.shape) * rng.choice([0.1, 1.0, 5.0], size=(len(a), 1)),
+                checker.space.lo, checker.space.hi)
+    swept = checker.robot.sweeps_collide_many(checker.scene, a, b)
+    fcl_swept = np.array([checker.robot.sweep_collides(checker.scene, x, y) for x, y in zip(a, b)])
+    assert 0.05 < fcl_swept.mean() < 0.95
+    assert swept is not None and np.array_equal(swept, fcl_swept)
+
+
+@pytest.mark.parametrize("radius", [0.0, 0.05, 0.3])
+def test_point_robot_batches_never_call_free_what_fcl_calls_colliding(radius: float) -> None:
+    # With a disc of some size, the numpy test grows polygons with square corners: it may refuse a
+    # configuration within the radius of a corner that FCL allows, never the other way round.
+    checker = collision_checker(_disc_variant("difficult3", radius))
+    rng = np.random.default_rng(4)
+    qs = checker.space.sample(rng, 4000)
+    batched = checker.robot.collides_many(checker.scene, qs)
+    assert batched is not None
+    fcl_hits = np.array([checker.robot.collides(checker.scene, q) for q in qs])
+    assert not np.any(fcl_hits & ~batched)
+    assert np.mean(batched != fcl_hits) < 0.01
+    a, b = qs[:2000], qs[2000:]
+    b = a + (b - a) * rng.uniform(0, 0.3, size=(len(a), 1))
+    swept = checker.robot.sweeps_collide_many(checker.scene, a, b)
+    fcl_swept = np.array([checker.robot.sweep_collides(checker.scene, x, y) for x, y in zip(a, b)])
+    assert swept is not None and not np.any(fcl_swept & ~swept)
+    assert np.mean(swept != fcl_swept) < 0.02
+
+
+@pytest.mark.parametrize("name", ["difficult3", "arm4", "panda_shelf"])
+def test_motions_checked_at_once_answer_as_one_at_a_time(name: str) -> None:
+    checker = collision_checker(builtin_spec(name))
+    rng = np.random.default_rng(5)
+    qs = checker.space.sample(rng, 400)
+    valid = qs[checker.are_valid(qs)]
+    a, b = valid[: len(valid) // 2], valid[len(valid) // 2 : 2 * (len(valid) // 2)]
+    b = checker.space.wrap(a + checker.space.difference(a, b) * rng.uniform(0.2, 1.0, size=(len(a), 1)))
+    b_ok = checker.are_valid(b)
+    a, b = a[b_ok], b[b_ok]
+    at_once = checker.motions_are_free(a, b)
+    one_by_one = np.array([checker.motion_is_free(x, y) for x, y in zip(a, b)])
+    assert 0.02 < one_by_one.mean() < 0.98
+    assert np.array_equal(at_once, one_by_one)

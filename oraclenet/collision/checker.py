@@ -15,12 +15,16 @@ from oraclenet.geometry.space import ConfigurationSpace
 __all__ = ["CollisionChecker", "RobotModel"]
 
 BATCH_FROM = 32
+# From how many motions one numpy sweep of all of them beats FCL's one at a time (the point robot).
+SWEEP_BATCH_FROM = 4
+REPAIR_BATCH = 8
 COARSE_POINTS = 8
 
 
 class RobotModel(Protocol):
     dof: int
     self_collides_possible: bool  # whether the robot can collide with itself (so even an empty scene can refuse)
+    numpy_batches: bool  # whether `collides_many` answers in numpy alone (a small batch costs about one call)
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         """Whether the robot at `q` touches an obstacle of `scene`."""
@@ -32,6 +36,12 @@ class RobotModel(Protocol):
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
         """`collides` for every row of `qs` at once, or None where the model has no batched check."""
+        ...
+
+    def sweeps_collide_many(
+        self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]
+    ) -> NDArray[np.bool_] | None:
+        """Exact checks of the motions a[i] → b[i] at once, or None where the model cannot sweep them."""
         ...
 
 
@@ -52,6 +62,13 @@ class CollisionChecker:
         self.checks = 0
         # Nothing to hit: no obstacle, and a robot that cannot hit itself. Bounds alone decide validity.
         self.nothing_to_hit = scene.is_empty and not robot.self_collides_possible
+        # Whether the robot checks batches of configurations at once in this scene (else one by one).
+        self.batched = robot.collides_many(scene, space.lo[None, :].copy()) is not None
+        # Whether a batch costs about one numpy call (then checks are worth gathering into batches).
+        self.cheap_batches = self.batched and robot.numpy_batches
+        self.repair_batch = REPAIR_BATCH if self.cheap_batches else 1  # repair candidates checked together
+        # Whether it sweeps a motion exactly (else motions are checked at the resolution).
+        self.sweeps = robot.sweep_collides(scene, space.lo.copy(), space.lo.copy()) is not None
 
     def is_valid(self, q: ArrayLike) -> bool:
         q = np.asarray(q, dtype=np.float64)
@@ -113,6 +130,48 @@ class CollisionChecker:
             if not self.is_valid(q):
                 return False
         return bool(np.all(self.are_valid(inner[~picked])))
+
+    def motions_are_free(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.bool_]:
+        """`motion_is_free` of every pair of rows a[i] → b[i] (ends already known valid), at once: exactly
+        where the robot sweeps batches, else all interpolated configurations of all motions in one
+        validity batch."""
+        a = np.asarray(a, dtype=np.float64).reshape(-1, self.space.dof)
+        b = np.asarray(b, dtype=np.float64).reshape(-1, self.space.dof)
+        n = len(a)
+        if self.nothing_to_hit or n == 0:
+            return np.ones(n, dtype=bool)
+        if n >= SWEEP_BATCH_FROM:
+            swept = self.robot.sweeps_collide_many(self.scene, a, b)
+            if swept is not None:
+                self.checks += n
+                free: NDArray[np.bool_] = ~swept
+                return free
+        if n > 1 and self.batched and self.robot.numpy_batches and not self.sweeps:
+            # No exact sweep, but cheap batches: a motion is its configurations at the resolution, and
+            # all of them, of every motion, go through one numpy check. (One motion, or FCL checks,
+            # do better one motion at a time: a few spread points usually find a blocked motion's
+            # obstacle first.)
+            inner = [self.space.interpolate(x, y, self.resolution)[1:-1] for x, y in zip(a, b)]
+            sizes = [len(p) for p in inner]
+            if sum(sizes) >= BATCH_FROM:
+                self.checks += n
+                owner = np.repeat(np.arange(n), sizes)
+                ok = self.are_valid(np.concatenate(inner))
+                blocked = np.zeros(n, dtype=bool)
+                blocked[owner[~ok]] = True
+                result: NDArray[np.bool_] = ~blocked
+                return result
+        return np.array([self.motion_is_free(x, y) for x, y in zip(a, b)], dtype=bool)
+
+    def segments_are_free(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.bool_]:
+        """`segment_is_free` of every pair of rows a[i] → b[i], ends included, at once."""
+        a = np.asarray(a, dtype=np.float64).reshape(-1, self.space.dof)
+        b = np.asarray(b, dtype=np.float64).reshape(-1, self.space.dof)
+        ok = self.are_valid(np.concatenate([a, b]))
+        free = ok[: len(a)] & ok[len(a) :]
+        if free.any():
+            free[free] = self.motions_are_free(a[free], b[free])
+        return free
 
     def path_is_free(self, path: ArrayLike) -> bool:
         p = np.asarray(path, dtype=np.float64)

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 
-__all__ = ["Footprint", "assemble_footprint", "links_hit"]
+__all__ = ["Footprint", "assemble_footprint", "links_hit", "segments_hit"]
 
 
 @dataclass(frozen=True)
@@ -70,10 +70,11 @@ def links_hit(
 ) -> NDArray[np.bool_]:
     """(n,) whether any of the n × L links touches an obstacle. `centres` (n, L, 2) and `angles`
     (n, L) place each link; a box link is a rectangle of half sizes (half_length, half_width), a
-    capsule link a segment of half length half_length swept by a disc of radius half_width."""
+    capsule link a segment of half length half_length swept by a disc of radius half_width.
+    `half_lengths` is (L,), or (n, L) where every row's links differ (the point robot's motions)."""
     u = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (n, L, 2) along the link
     v = np.stack([-u[..., 1], u[..., 0]], axis=-1)  # across it
-    a = half_lengths[None, :]
+    a = half_lengths if half_lengths.ndim == 2 else half_lengths[None, :]
     b = half_widths[None, :]
     hit: NDArray[np.bool_] = np.zeros(centres.shape[:2], dtype=bool)
     if len(fp.vertices):
@@ -145,3 +146,39 @@ def _links_near_circles(
         near = ru**2 + rv**2 <= radius**2
     result: NDArray[np.bool_] = near.any(axis=2)
     return result
+
+
+def segments_hit(fp: Footprint, a: Array, b: Array, radius: float) -> NDArray[np.bool_]:
+    """(n,) whether the disc of `radius` swept along a[i] → b[i] (a point where a[i] == b[i]) may touch
+    an obstacle: exact for circles, and for polygons a separating-axis test over every edge normal and
+    the segment's own normal, with the polygon's extents widened by `radius`. That stands for the
+    polygon grown by `radius` with square corners, a superset of the true rounded one: never free where
+    the disc touches, at worst a collision within `radius` of a corner (the point robot's radius is a
+    hair, 1e-6 unless a spec sets one)."""
+    n = len(a)
+    hit: NDArray[np.bool_] = np.zeros(n, dtype=bool)
+    d = b - a
+    if len(fp.vertices):
+        p, k = fp.vertices.shape[:2]
+        normals = fp.normals.reshape(-1, 2).T  # (2, P·K): plain matmuls beat einsum several times
+        lo = fp.extents[..., 0].reshape(-1) - radius
+        hi = fp.extents[..., 1].reshape(-1) + radius
+        pa, pb = a @ normals, b @ normals  # (n, P·K)
+        apart = (np.minimum(pa, pb) > hi) | (np.maximum(pa, pb) < lo)
+        separated = apart.reshape(n, p, k).any(axis=2)  # (n, P)
+        length = np.hypot(d[:, 0], d[:, 1])
+        m = np.divide(np.stack([-d[:, 1], d[:, 0]], axis=1), length[:, None], out=np.zeros_like(d),
+                      where=length[:, None] > 1e-12)
+        pv = (m @ fp.vertices.reshape(-1, 2).T).reshape(n, p, k)
+        pm = np.sum(m * a, axis=1)[:, None]
+        separated |= (pm - radius > pv.max(axis=2)) | (pm + radius < pv.min(axis=2))
+        hit |= ~separated.all(axis=1)
+    if len(fp.circles):
+        c, reach = fp.circles[:, :2], fp.circles[:, 2] + radius
+        dd = np.maximum(np.sum(d * d, axis=1), 1e-24)[:, None]
+        wx = c[None, :, 0] - a[:, :1]  # (n, C)
+        wy = c[None, :, 1] - a[:, 1:]
+        t = np.clip((wx * d[:, :1] + wy * d[:, 1:]) / dd, 0.0, 1.0)
+        gx, gy = wx - t * d[:, :1], wy - t * d[:, 1:]
+        hit |= (gx * gx + gy * gy <= reach[None, :] ** 2).any(axis=1)
+    return hit

@@ -28,6 +28,7 @@ class PlanarArmModel:
     exactly: `sweep_collides` returns None, so the checker tests them at the spec's resolution."""
 
     self_collides_possible = False
+    numpy_batches = True
 
     def __init__(self, robot: PlanarArmRobot) -> None:
         self.dof = len(robot.links)
@@ -94,6 +95,11 @@ class PlanarArmModel:
 
     def sweep_collides(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool | None:
         return None
+
+    def sweeps_collide_many(
+        self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]
+    ) -> NDArray[np.bool_] | None:
+        return None  # no exact sweep: the checker tests motions at the spec's resolution
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
         """Batched in numpy where the scene's cross-section with the plane is exact (see
