@@ -309,3 +309,39 @@ def test_self_collision_counts_even_without_obstacles() -> None:
     assert not checker.is_valid(folded[0]) and not checker.are_valid(np.array(folded)).any()
     free = next(q for q in qs if not checker.robot.collides(checker.scene, q))
     assert not checker.segment_is_free(free, folded[0])
+
+
+def test_the_spheres_cover_every_collision_shape(model: SerialArmModel) -> None:
+    # Points on every shape's surface (its mesh, in the shape's frame) lie inside one of its spheres:
+    # the sphere stage may then clear a pair only where the shapes cannot touch.
+    spheres = model.spheres
+    rng = np.random.default_rng(0)
+    for s, shape in enumerate(model._shapes):
+        points = trimesh.sample.sample_surface(shape.mesh, 400, seed=int(rng.integers(1 << 30)))[0]
+        mine = spheres.shape == s
+        centres, radii = spheres.local[mine, :3], spheres.radius[mine]
+        gaps = np.linalg.norm(points[:, None, :] - centres[None], axis=2) - radii[None]
+        assert gaps.min(axis=1).max() <= 1e-9, f"shape {s} of {shape.link} sticks out of its spheres"
+
+
+def test_the_spheres_clear_most_free_configurations_and_never_a_colliding_one(
+    model: SerialArmModel, scene: Scene
+) -> None:
+    qs = random_configurations(1500, seed=6)
+    exact_calls = 0
+    exact = model._exact
+
+    def counting(*args: Any) -> bool:
+        nonlocal exact_calls
+        exact_calls += 1
+        return exact(*args)
+
+    model._exact = counting  # type: ignore[method-assign,assignment]
+    try:
+        batched = model.collides_many(scene, qs)
+    finally:
+        del model._exact
+    one_by_one = np.array([model.collides(scene, q) for q in qs])
+    np.testing.assert_array_equal(batched, one_by_one)
+    # FCL runs for little more than the colliding configurations: the free ones are cleared in numpy.
+    assert exact_calls <= one_by_one.sum() + 0.25 * (~one_by_one).sum()

@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.scene import Scene
 from oraclenet.geometry.transforms import pose_matrix
+from oraclenet.robots.spheres import SphereModel
 from oraclenet.spec import SerialArmRobot
 
 __all__ = ["SerialArmModel"]
@@ -28,6 +29,8 @@ class SerialArmModel:
     only moves them (so, like the other models, one instance serves one thread). Straight joint-space
     motions are not swept exactly (`sweep_collides` is None): the checker tests them at the spec's
     resolution."""
+
+    numpy_batches = False  # batched kinematics and box tests, but FCL wherever boxes meet
 
     def __init__(self, robot: SerialArmRobot) -> None:
         self.chain = chain = robot.chain()
@@ -97,6 +100,9 @@ class SerialArmModel:
         self._scene: Scene | None = None
         self._test_a, self._test_b, self._n_scene_tests = self._pa, self._pb, 0
         self._scene_high = np.zeros((0, 6))
+        # Spheres covering each shape's box: with the world boxes, the batched check's numpy stage.
+        self.spheres = SphereModel.fit([sh.geometry for sh in self._shapes], self._center[:, :3, 0],
+                                       self._half[:, :3, 0], self.self_pairs)
 
     # -- kinematics -----------------------------------------------------------------------------------
 
@@ -185,21 +191,49 @@ class SerialArmModel:
         hits = np.flatnonzero((low.take(self._test_a, axis=0) <= boxes.take(self._test_b, axis=0)).all(axis=1))
         return self._exact(scene, placed, low, hits.tolist())
 
+    def sweeps_collide_many(
+        self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]
+    ) -> NDArray[np.bool_] | None:
+        return None  # no exact sweep: the checker tests motions at the spec's resolution
+
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
-        """`collides` for every row of `qs`: kinematics and box tests batched, FCL only where boxes meet."""
+        """`collides` for every row of `qs`: kinematics, box tests and sphere tests batched, FCL only for
+        the pairs that neither the boxes nor the spheres clear."""
         qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.dof)
         out = np.zeros(len(qs), dtype=bool)
         scene_high = self._scene_boxes(scene)
+        box_lo, box_hi = scene.box_lo, scene.box_hi
         for start in range(0, len(qs), _CHUNK):
             placed = self.shape_transforms(qs[start : start + _CHUNK])
             low, high = self._boxes(placed)
-            # The same tests, in the same order, as `collides` makes; broadcasting beats `take` at this size.
+            # A pair needs FCL only where both cheap tests meet: the world boxes, and the spheres. The
+            # same tests, in the same order, as `collides` makes; broadcasting beats `take` at this size.
             near = (low[:, :, None] <= scene_high).all(axis=3).reshape(len(low), -1)[:, : self._n_scene_tests]
-            pairs = (low[:, self._pa] <= high[:, self._pb]).all(axis=2)
+            pairs: NDArray[np.bool_] = np.asarray((low[:, self._pa] <= high[:, self._pb]).all(axis=2))
+            self._refine(placed, near, pairs, box_lo, box_hi)
             meet = np.concatenate([near, pairs], axis=1)
             for i in np.flatnonzero(meet.any(axis=1)).tolist():
                 out[start + i] = self._exact(scene, placed[i], low[i], np.flatnonzero(meet[i]).tolist())
         return out
+
+    def _refine(
+        self, placed: NDArray[np.float64], near: NDArray[np.bool_], pairs: NDArray[np.bool_],
+        box_lo: NDArray[np.float64], box_hi: NDArray[np.float64],
+    ) -> None:
+        """Clear, in place, the pairs whose world boxes meet but whose spheres do not touch."""
+        shapes = len(self._shapes)
+        if not (near.any() or pairs.any()):
+            return
+        world = self.spheres.world(placed)
+        if near.shape[1]:
+            config, flat = np.nonzero(near)
+            shape, piece = np.divmod(flat, near.shape[1] // shapes)
+            touch = self.spheres.shapes_touch_boxes(world, config, shape, box_lo[piece], box_hi[piece])
+            near[config[~touch], flat[~touch]] = False
+        if pairs.shape[1]:
+            config, pair = np.nonzero(pairs)
+            touch = self.spheres.pairs_touch(world, config, pair)
+            pairs[config[~touch], pair[~touch]] = False
 
     def _exact(self, scene: Scene, placed: NDArray[np.float64], low: NDArray[np.float64], hits: list[int]) -> bool:
         """FCL on the box tests that met (indices into the tests of `_scene_boxes`)."""
