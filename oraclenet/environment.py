@@ -54,7 +54,7 @@ class Environment:
         if name == "astar":
             return AStarPlanner(self.grid, self.checker, settings=settings)
         if name == "rrtstar":
-            return OmplPlanner(self.checker, "rrtstar", settings.rrtstar_time_s)
+            return OmplPlanner(self.checker, "rrtstar", settings.rrtstar_time_s, settings)
         if name == "rrtconnect":
-            return OmplPlanner(self.checker, "rrtconnect", settings.fallback_time_s)
+            return OmplPlanner(self.checker, "rrtconnect", settings.fallback_time_s, settings)
         raise ValueError(f"unknown planner {name!r}")

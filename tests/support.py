@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.planners import repair_step
+from oraclenet.planners import repair_steps
 
 # A wall x in [9, 11], y in [0, 14] (touching the lower bound, so left and right only meet above it),
 # a disc, and a non-convex L-shaped polygon.
@@ -53,13 +53,9 @@ def random_free_points(checker: CollisionChecker, n: int, rng: np.random.Generat
 def repair(
     checker: CollisionChecker, last: np.ndarray, epsilon: float, tries: int, rng: np.random.Generator
 ) -> np.ndarray | None:
-    """`repair_step` over one checker's validity check, motion check and wrap."""
-    return repair_step(
-        last,
-        is_valid=checker.is_valid,
-        motion_is_free=checker.motion_is_free,
-        wrap=checker.space.wrap,
-        epsilon=epsilon,
-        tries=tries,
-        rng=rng,
+    """`repair_steps` of one configuration over one checker's validity check, motion check and wrap."""
+    out, found = repair_steps(
+        last[None, :], [rng], are_valid=checker.are_valid, motions_are_free=checker.motions_are_free,
+        wrap=checker.space.wrap, epsilon=epsilon, tries=tries, batch=checker.repair_batch,
     )
+    return out[0] if found[0] else None

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import json
+import time
+from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -250,3 +253,51 @@ def test_environment_planners(tiny_spec: Any, tiny_env: Environment) -> None:
     assert tiny_env.grid.shape == (20, 20)
     with pytest.raises(ValueError):
         OmplPlanner(tiny_env.checker, "prm", 1.0)
+
+
+def test_plan_many_answers_each_query_as_plan_does_alone() -> None:
+    # The shipped difficult3 model repairs on these queries: each query draws its repairs from its own
+    # seeded generator, so planning it in a batch or alone gives the same plan.
+    from oraclenet.cli import load_environment
+    from oraclenet.imitation import nontrivial_queries
+
+    env = load_environment("difficult3", str(Path(__file__).resolve().parents[1] / "models"))
+    planner = env.planner("oraclenet")
+    assert isinstance(planner, OracleNetPlanner)
+    queries: list[tuple[Any, Any]] = list(nontrivial_queries(env.checker, 24, np.random.default_rng(2)))
+    queries.insert(5, (np.array([1.0]), queries[0][1]))
+    # Without rewiring, whose shortcuts stop at a time budget that a loaded machine can cut short.
+    options = PlanOptions(fallback=False, rewire=False)
+    answers = planner.plan_many(queries, options, seeds=list(range(len(queries))))
+    assert isinstance(answers[5], QueryError) and answers[5].code == "START_STATE_INVALID"
+    repaired = 0
+    for i, ((s, g), answer) in enumerate(zip(queries, answers)):
+        if i == 5:
+            continue
+        alone = planner.plan(s, g, replace(options, seed=i))
+        assert isinstance(answer, PlanResult)
+        assert (answer.stats.steps, answer.stats.repairs, answer.success) == (
+            alone.stats.steps, alone.stats.repairs, alone.success)
+        assert np.allclose(answer.path, alone.path)
+        repaired += answer.stats.repairs > 0
+    assert repaired >= 3  # the batch's repairs were exercised
+
+
+def test_the_deadline_ends_a_plan_whose_fallback_cannot_succeed(tiny_env: Environment) -> None:
+    # A goal sealed in a cage: the rollout never connects and RRT-Connect would spend its whole budget.
+    walls = [
+        {"type": "box", "size": [1.4, 0.2, 2], "pose": {"xyz": [10, 10.6, 0]}},
+        {"type": "box", "size": [1.4, 0.2, 2], "pose": {"xyz": [10, 9.4, 0]}},
+        {"type": "box", "size": [0.2, 1.4, 2], "pose": {"xyz": [10.6, 10, 0]}},
+        {"type": "box", "size": [0.2, 1.4, 2], "pose": {"xyz": [9.4, 10, 0]}},
+    ]
+    spec = parse_spec(tiny_raw(obstacles=walls, planner={"max_steps": 10, "fallback_time_s": 30.0}))
+    assert tiny_env.model is not None
+    planner = Environment(spec, tiny_env.model).planner("oraclenet")
+    started = time.perf_counter()
+    result = planner.plan([2.0, 2.0], [10.0, 10.0], PlanOptions(timeout_s=0.2, seed=0))
+    elapsed = time.perf_counter() - started
+    assert not result.success and result.stats.fallback
+    # Generous against a loaded machine: without the deadline this would run for 30 s.
+    assert elapsed < 3.0
+    assert spec.planner.deadline() == 31.0  # the default: the fallback's budget and a second

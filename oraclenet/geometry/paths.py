@@ -14,6 +14,8 @@ from oraclenet.geometry.space import ConfigurationSpace
 
 Array = NDArray[np.float64]
 SegmentCheck = Callable[[Array, Array], bool]
+# Motions a[i] -> b[i] checked at once (a checker's `motions_are_free`, or `segments_are_free`).
+MotionsCheck = Callable[[Array, Array], NDArray[np.bool_]]
 
 __all__ = ["Shortcuts", "resample", "rewire", "shortcut"]
 
@@ -29,7 +31,9 @@ class Shortcuts:
     time_s: float = 0.02
 
 
-def rewire(path: Array, segment_is_free: SegmentCheck, bisect: bool = False) -> Array:
+def rewire(
+    path: Array, segment_is_free: SegmentCheck, bisect: bool = False, motions_free: MotionsCheck | None = None
+) -> Array:
     """Drop every node a straight free segment can skip: from each kept node, jump to the farthest
     node it reaches directly.
 
@@ -39,7 +43,12 @@ def rewire(path: Array, segment_is_free: SegmentCheck, bisect: bool = False) -> 
     no node a straight free segment could skip survives, at a fraction of the checks of the exhaustive
     pass alone. Consecutive nodes of a valid path are joined by free segments, so either way the result
     is valid whenever the input was.
+
+    With `motions_free` (a batched check), each kept node checks every later node at once and jumps to
+    the farthest it reaches: the exhaustive pass alone, in one batch per kept node.
     """
+    if motions_free is not None and not bisect:
+        return _farthest(path, motions_free)
     if not bisect:
         return _greedy(_greedy(path, segment_is_free, True), segment_is_free, False)
     return _greedy(path, segment_is_free, True)
@@ -76,12 +85,31 @@ def _greedy(path: Array, segment_is_free: SegmentCheck, bisect: bool) -> Array:
     return path[kept]
 
 
+def _farthest(path: Array, motions_free: MotionsCheck) -> Array:
+    n = len(path)
+    if n <= 2:
+        return path.copy()
+    kept = [0]
+    i = 0
+    while i < n - 1:
+        later = np.arange(i + 2, n)
+        j = i + 1
+        if later.size:
+            free = motions_free(np.repeat(path[i : i + 1], later.size, axis=0), path[later])
+            if free.any():
+                j = int(later[np.flatnonzero(free)[-1]])
+        kept.append(j)
+        i = j
+    return path[kept]
+
+
 def shortcut(
     path: Array,
     segment_is_free: SegmentCheck,
     space: ConfigurationSpace,
     budget: Shortcuts,
     rng: np.random.Generator,
+    segments_free: MotionsCheck | None = None,
 ) -> Array:
     """Partial shortcuts (as OMPL's simplifier and Geraerts & Overmars): join two random points inside two
     different segments of the path by a straight motion wherever it is free and shorter, replacing what
@@ -89,9 +117,15 @@ def shortcut(
     `segment_is_free` must check both ends too: a point inside a segment checked at a resolution was
     never checked itself, nor were the pieces the cut leaves at its ends, so all three new motions are
     checked, and a valid path stays valid. It only gets shorter, within `budget`, so a plan's time stays
-    bounded too."""
+    bounded too.
+
+    With `segments_free` (a batched `segment_is_free`, which checks the ends too), the tries go in rounds
+    of `_ROUND`: every cut of a round is checked at once (its three motions), and the one that saves the
+    most is taken."""
     if len(path) < 3 or budget.attempts <= 0:
         return path.copy()
+    if segments_free is not None:
+        return _tidy(_shortcut_rounds(path, segments_free, space, budget, rng), space)
     out = [q for q in path]
     deadline = time.perf_counter() + budget.time_s
     misses = 0
@@ -110,6 +144,52 @@ def shortcut(
             misses = 0
         else:
             misses += 1
+    return _tidy(out, space)
+
+
+_ROUND = 8
+
+
+def _shortcut_rounds(
+    path: Array, segments_free: MotionsCheck, space: ConfigurationSpace, budget: Shortcuts, rng: np.random.Generator
+) -> list[Array]:
+    out = [q for q in path]
+    deadline = time.perf_counter() + budget.time_s
+    misses = tried = 0
+    while tried < budget.attempts and misses < budget.patience and len(out) >= 3:
+        if time.perf_counter() > deadline:
+            break
+        k = min(_ROUND, budget.attempts - tried)
+        tried += k
+        pts = np.asarray(out)
+        cuts = np.sort(np.stack([rng.choice(len(out) - 1, size=2, replace=False) for _ in range(k)]), axis=1)
+        ab = rng.random((k, 2))
+        i, j = cuts[:, 0], cuts[:, 1]
+        p = space.wrap(pts[i] + ab[:, :1] * space.difference(pts[i], pts[i + 1]))
+        q = space.wrap(pts[j] + ab[:, 1:] * space.difference(pts[j], pts[j + 1]))
+        along = np.concatenate([[0.0], np.cumsum(space.distance(pts[:-1], pts[1:]))])
+        # what the cut replaces: p -> out[i + 1] ... out[j] -> q, measured along the path
+        before = (along[j] - along[i + 1]) + space.distance(p, pts[i + 1]) + space.distance(pts[j], q)
+        saving = before - space.distance(p, q)
+        shorter = saving > 1e-9
+        if not shorter.any():
+            misses += k
+            continue
+        s = np.flatnonzero(shorter)
+        m = len(s)
+        ends = np.concatenate([p[s], pts[i[s]], q[s]])
+        starts = np.concatenate([q[s], p[s], pts[j[s] + 1]])
+        free = segments_free(ends, starts).reshape(3, m).all(axis=0)
+        if not free.any():
+            misses += k
+            continue
+        best = s[np.flatnonzero(free)[np.argmax(saving[s][free])]]
+        out = [*out[: i[best] + 1], p[best], q[best], *out[j[best] + 1 :]]
+        misses = 0
+    return out
+
+
+def _tidy(out: list[Array], space: ConfigurationSpace) -> Array:
     # A cut at a segment's very end leaves a point on top of its neighbour: drop it, keeping both ends.
     kept = [out[0]]
     for q in out[1:-1]:

@@ -78,16 +78,17 @@ def collect_visits(
     """Every proposal the policy makes on `queries`, each marked with its mistake, if one shows."""
     out = Collection()
     step = policy.norm.step
-    settings = RolloutSettings(planner.max_steps, planner.repair_epsilon or step, planner.repair_tries)
+    settings = RolloutSettings(planner.max_steps, planner.repair_epsilon or step, planner.repair_tries,
+                               repair_batch=checker.repair_batch)
 
-    def observe(branch: int, state: Array, target: Array, proposal: Array, taken: bool) -> None:
+    def observe(query: int, branch: int, state: Array, target: Array, proposal: Array, taken: bool) -> None:
         moved = float(np.linalg.norm(policy.norm.difference(state, proposal)))
         mistake = "collided" if not taken else ("stalled" if moved < stall_fraction * step else "")
         out.visits.append(Visit(state, target, proposal, mistake))
 
     for s, g in queries:
         result = rollout(
-            s, g, step=policy.stepper(2), is_valid=checker.is_valid, motion_is_free=checker.motion_is_free,
+            s, g, step=policy.stepper(2), are_valid=checker.are_valid, motions_are_free=checker.motions_are_free,
             wrap=checker.space.wrap, settings=settings, rng=rng, observe=observe,
         )
         out.queries += 1

@@ -5,7 +5,7 @@ and RRT-Connect. `common` holds what they share: options, the typed result, quer
 from oraclenet.planners.astar import AStarPlanner
 from oraclenet.planners.common import PLANNERS, Planner, PlanOptions, PlanResult, PlanStats, validate_query
 from oraclenet.planners.neural import OracleNetPlanner
-from oraclenet.planners.rollout import Rollout, RolloutSettings, repair_step, rollout
+from oraclenet.planners.rollout import Rollout, RolloutSettings, repair_steps, rollout, rollout_many
 from oraclenet.planners.sampling import OmplPlanner
 
 __all__ = [
@@ -20,6 +20,7 @@ __all__ = [
     "Rollout",
     "RolloutSettings",
     "rollout",
-    "repair_step",
+    "rollout_many",
+    "repair_steps",
     "validate_query",
 ]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -36,7 +36,7 @@ class PlanOptions:
     fallback: bool = True
     max_steps: int | None = None  # None: the environment's setting
     seed: int | None = None
-    timeout_s: float | None = None  # a soft budget for the whole plan, checked between steps
+    timeout_s: float | None = None  # the plan's deadline, fallback and rewiring included
 
 
 @dataclass
@@ -130,13 +130,23 @@ class Clock:
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
 
+    def past(self, timeout_s: float | None) -> Callable[[], bool]:
+        """A check of whether `timeout_s` has passed since the clock started (never, for None)."""
+        if timeout_s is None:
+            return lambda: False
+        t_end = self.t0 + timeout_s
+        return lambda: time.perf_counter() > t_end
+
 
 class PlanRun:
     """One plan's bookkeeping: validates the query, times the stages, counts collision checks, and
     builds the result the same way for every planner."""
 
-    def __init__(self, planner: str, checker: CollisionChecker, start: ArrayLike, goal: ArrayLike) -> None:
+    def __init__(
+        self, planner: str, checker: CollisionChecker, start: ArrayLike, goal: ArrayLike, timeout_s: float | None = None
+    ) -> None:
         self.clock = Clock()
+        self.timeout_s = timeout_s
         self.checker = checker
         self.checks0 = checker.checks
         self.start, self.goal = validate_query(checker, start, goal)
@@ -163,10 +173,16 @@ class PlanRun:
             return PlanResult(empty, False, 0.0, self.planner, stats, self.clock.total(), message)
         stats.waypoints_before_rewire = len(path)
         if rewired:
-            path = rewire(path, checker.motion_is_free)
+            batched = checker.cheap_batches
+            path = rewire(path, checker.motion_is_free, motions_free=checker.motions_are_free if batched else None)
+            if shortcuts is not None and self.timeout_s is not None:
+                # within what is left of the deadline (shortcuts only polish a path already found)
+                left = self.timeout_s - self.clock.elapsed()
+                shortcuts = replace(shortcuts, time_s=min(shortcuts.time_s, left)) if left > 0 else None
             if shortcuts is not None:
                 rng = np.random.default_rng(seed)
-                path = shortcut(path, checker.segment_is_free, checker.space, shortcuts, rng)
+                path = shortcut(path, checker.segment_is_free, checker.space, shortcuts, rng,
+                                segments_free=checker.segments_are_free if batched else None)
             self.clock.lap("rewire")
         refusal = verify(path) if verify is not None else ""
         if refusal:

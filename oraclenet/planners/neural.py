@@ -3,14 +3,17 @@ then the RRT-Connect fallback where the rollout does not connect, then rewiring.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from oraclenet.collision.checker import CollisionChecker
+from oraclenet.errors import QueryError
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.oracle.ompl import ompl_plan
 from oraclenet.planners.common import Clock, PlanOptions, PlanResult, PlanRun
-from oraclenet.planners.rollout import RolloutSettings, rollout
+from oraclenet.planners.rollout import Rollout, RolloutSettings, rollout_many
 from oraclenet.spec import PlannerSettings
 
 __all__ = ["OracleNetPlanner"]
@@ -28,15 +31,53 @@ class OracleNetPlanner:
         self.epsilon = settings.repair_epsilon or policy.norm.step
 
     def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
-        run = PlanRun(self.name, self.checker, start, goal)
-        s, g, stats, clock = run.start, run.goal, run.stats, run.clock
+        result = self.plan_many([(start, goal)], options)[0]
+        if isinstance(result, QueryError):
+            raise result
+        return result
+
+    def plan_many(
+        self,
+        queries: Sequence[tuple[ArrayLike, ArrayLike]],
+        options: PlanOptions = PlanOptions(),
+        seeds: Sequence[int | None] | None = None,
+    ) -> list[PlanResult | QueryError]:
+        """Plan every query at once: the rollouts run in lockstep (one network call per step for all
+        their branches, batched checks), then each query takes its own fallback and rewiring. A query
+        that cannot be planned for gets its `QueryError` in its place. `seeds[i]` seeds query i
+        (default: `options.seed`), so a query's plan does not depend on its batch."""
+        runs: list[PlanRun | QueryError] = []
+        for start, goal in queries:
+            try:
+                runs.append(PlanRun(self.name, self.checker, start, goal, self._deadline(options)))
+            except QueryError as e:
+                runs.append(e)
+        valid = [r for r in runs if isinstance(r, PlanRun)]
+        seeds = list(seeds) if seeds is not None else [options.seed] * len(queries)
+        valid_seeds = [seed for seed, r in zip(seeds, runs) if isinstance(r, PlanRun)]
+        checks0 = self.checker.checks
+        rollouts = self._rollouts(valid, valid_seeds, options) if valid else []
+        # The rollout's checks are shared out evenly; each query's own fallback and rewiring are its own.
+        share = (self.checker.checks - checks0) // max(1, len(valid))
+        done = iter(zip(valid, valid_seeds, rollouts))
+        out: list[PlanResult | QueryError] = []
+        for r in runs:
+            if isinstance(r, QueryError):
+                out.append(r)
+                continue
+            run, seed, result = next(done)
+            run.checks0 = self.checker.checks - share
+            out.append(self._finish(run, result, options, seed))
+        return out
+
+    def _rollouts(self, runs: list[PlanRun], seeds: list[int | None], options: PlanOptions) -> list[Rollout]:
         checker = self.checker
-        timeout = options.timeout_s
-        result = rollout(
-            s, g,
-            step=self.policy.stepper(2 if options.bidirectional else 1),
-            is_valid=checker.is_valid,
-            motion_is_free=checker.motion_is_free,
+        clock = runs[0].clock  # the first query's clock starts first: the batch's deadline runs from it
+        results = rollout_many(
+            np.stack([r.start for r in runs]), np.stack([r.goal for r in runs]),
+            step=self.policy.stepper((2 if options.bidirectional else 1) * len(runs)),
+            are_valid=checker.are_valid,
+            motions_are_free=checker.motions_are_free,
             wrap=checker.space.wrap,
             settings=RolloutSettings(
                 max_steps=options.max_steps or self.settings.max_steps,
@@ -44,22 +85,28 @@ class OracleNetPlanner:
                 repair_tries=self.settings.repair_tries,
                 bidirectional=options.bidirectional,
                 repair=options.repair,
+                repair_batch=checker.repair_batch,
             ),
-            rng=np.random.default_rng(options.seed),
-            out_of_time=(lambda: clock.elapsed() > timeout) if timeout is not None else (lambda: False),
+            rngs=[np.random.default_rng(seed) for seed in seeds],
+            out_of_time=clock.past(self._deadline(options)),
         )
+        for run in runs:
+            run.clock.lap("rollout")
+        return results
+
+    def _finish(self, run: PlanRun, result: Rollout, options: PlanOptions, seed: int | None) -> PlanResult:
+        s, g, stats, clock, checker = run.start, run.goal, run.stats, run.clock, self.checker
         stats.steps, stats.proposals, stats.repairs = result.steps, result.proposals, result.repairs
         stats.timed_out, stats.direct = result.timed_out, result.direct
         stats.neural_success = result.path is not None
         path = result.path
-        clock.lap("rollout")
         message = ""
         if path is None and options.fallback and self.settings.fallback != "none" and not stats.timed_out:
             space = checker.space
             fallback = ompl_plan(
                 space.lo, space.hi, s, g,
                 is_valid=checker.is_valid, segment_is_free=checker.segment_is_free, algorithm="rrtconnect",
-                time_s=self._budget(options, clock), seed=options.seed, continuous=space.continuous,
+                time_s=self._budget(options, clock), seed=seed, continuous=space.continuous,
             )
             clock.lap("fallback")
             stats.fallback = True
@@ -70,10 +117,11 @@ class OracleNetPlanner:
             )
         elif path is None:
             message = "timed out" if stats.timed_out else "the neural rollout did not connect"
-        return run.finish(path, options.rewire, message, shortcuts=self.settings.shortcuts(), seed=options.seed)
+        return run.finish(path, options.rewire, message, shortcuts=self.settings.shortcuts(), seed=seed)
+
+    def _deadline(self, options: PlanOptions) -> float:
+        return options.timeout_s if options.timeout_s is not None else self.settings.deadline()
 
     def _budget(self, options: PlanOptions, clock: Clock) -> float:
-        budget = self.settings.fallback_time_s
-        if options.timeout_s is not None:
-            budget = min(budget, max(1e-3, options.timeout_s - clock.elapsed()))
-        return budget
+        """The fallback's time: its own budget, within what is left of the deadline."""
+        return min(self.settings.fallback_time_s, max(1e-4, self._deadline(options) - clock.elapsed()))

@@ -1,16 +1,20 @@
-"""The OracleNet rollout (the paper's Algorithm 1, bidirectional) as a function over injected pieces.
+"""The OracleNet rollout (the paper's Algorithm 1, bidirectional) as functions over injected pieces.
 
 Two branches grow from start and goal, each aiming at the other's head. A proposal that lands in
 collision, or that no free motion reaches, is *repaired*: a random step of ε from the branch's last
 valid waypoint. The rollout stops when one free straight motion joins the two heads.
 
-Nothing here knows a network, a robot or a scene: it is handed a policy step, a validity check, a
-motion check and the c-space's wrap, so any thread can run it over its own pieces.
+`rollout_many` rolls out many queries in lockstep: each step is one network call for every branch of
+every query, one validity batch for all their proposals, one batch of motion checks, and one batch of
+repair candidates for all the proposals that failed. `rollout` is the same for one query.
+
+Nothing here knows a network, a robot or a scene: it is handed a policy step, batched validity and
+motion checks and the c-space's wrap, so any thread can run it over its own pieces.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,14 +22,18 @@ from numpy.typing import NDArray
 
 from oraclenet.learning.network import PolicyStep
 
-__all__ = ["MotionCheck", "Observer", "Rollout", "RolloutSettings", "ValidityCheck", "Wrap", "repair_step", "rollout"]
+__all__ = [
+    "MotionsCheck", "Observer", "Rollout", "RolloutSettings", "ValidityBatch", "Wrap", "repair_steps", "rollout",
+    "rollout_many",
+]
 
 Array = NDArray[np.float64]
-ValidityCheck = Callable[[Array], bool]
-MotionCheck = Callable[[Array, Array], bool]  # for ends already known valid
+Mask = NDArray[np.bool_]
+ValidityBatch = Callable[[Array], Mask]  # (n, dof) -> (n,)
+MotionsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i], ends already known valid
 Wrap = Callable[[Array], Array]  # onto the c-space's continuous axes
-# Told of every proposal: (branch, its head, its target, the proposal, whether it was taken as it was).
-Observer = Callable[[int, Array, Array, Array, bool], None]
+# Told of every proposal: (query, branch, its head, its target, the proposal, whether it was taken as it was).
+Observer = Callable[[int, int, Array, Array, Array, bool], None]
 
 
 @dataclass(frozen=True)
@@ -35,6 +43,9 @@ class RolloutSettings:
     repair_tries: int
     bidirectional: bool = True
     repair: bool = True
+    # Repair candidates drawn and checked together per failed proposal: more than one only pays where
+    # a batch check costs about one check (numpy), else the first free candidate ends the search sooner.
+    repair_batch: int = 1
 
 
 @dataclass(frozen=True)
@@ -50,23 +61,128 @@ class Rollout:
     timed_out: bool = False
 
 
-def repair_step(
-    last: Array,
+def repair_steps(
+    lasts: Array,
+    rngs: Sequence[np.random.Generator],
     *,
-    is_valid: ValidityCheck,
-    motion_is_free: MotionCheck,
+    are_valid: ValidityBatch,
+    motions_are_free: MotionsCheck,
     wrap: Wrap,
     epsilon: float,
     tries: int,
-    rng: np.random.Generator,
-) -> Array | None:
-    """A random configuration at distance `epsilon` from the valid `last`, reached by a free motion."""
-    for _ in range(tries):
-        direction = rng.normal(size=last.shape)
-        candidate = wrap(last + epsilon * direction / np.linalg.norm(direction))
-        if is_valid(candidate) and motion_is_free(last, candidate):
-            return candidate
-    return None
+    batch: int = 1,
+    out_of_time: Callable[[], bool] = lambda: False,
+) -> tuple[Array, Mask]:
+    """For each valid row of `lasts`, a random configuration at distance `epsilon` from it that a free
+    motion reaches, drawn from that row's own generator; (configurations, found) where `found[i]` is
+    False when `tries` candidates all failed, or time ran out (that row of the result is then `lasts[i]`)."""
+    n, dof = lasts.shape
+    out = lasts.copy()
+    found = np.zeros(n, dtype=bool)
+    pending = np.arange(n)
+    tried = 0
+    while pending.size and tried < tries and not (tried and out_of_time()):
+        k = min(max(1, batch), tries - tried)
+        directions = np.stack([rngs[i].normal(size=(k, dof)) for i in pending.tolist()])  # (p, k, dof)
+        steps = epsilon * directions / np.linalg.norm(directions, axis=-1, keepdims=True)
+        candidates = wrap((lasts[pending, None, :] + steps).reshape(-1, dof))
+        ok = are_valid(candidates)
+        if ok.any():
+            sources = np.repeat(lasts[pending], k, axis=0)
+            ok[ok] = motions_are_free(sources[ok], candidates[ok])
+        ok = ok.reshape(-1, k)
+        hit = ok.any(axis=1)
+        first = ok.argmax(axis=1)
+        out[pending[hit]] = candidates.reshape(-1, k, dof)[hit, first[hit]]
+        found[pending[hit]] = True
+        pending = pending[~hit]
+        tried += k
+    return out, found
+
+
+def rollout_many(
+    starts: Array,
+    goals: Array,
+    *,
+    step: PolicyStep,
+    are_valid: ValidityBatch,
+    motions_are_free: MotionsCheck,
+    wrap: Wrap,
+    settings: RolloutSettings,
+    rngs: Sequence[np.random.Generator],
+    out_of_time: Callable[[], bool] = lambda: False,
+    observe: Observer | None = None,
+) -> list[Rollout]:
+    """Roll `step` out for every query (start i, goal i, both valid) until its branches meet.
+
+    `step` must be fresh for this call, with one row per branch: 2 per query (start branch, then goal
+    branch), or 1 without `bidirectional`. Query i repairs with `rngs[i]`, so its result does not
+    depend on which other queries share its batch. `observe`, if given, sees every proposal (data
+    aggregation collects the learner's mistakes with it)."""
+    q, dof = starts.shape
+    results: list[Rollout | None] = [None] * q
+    direct = motions_are_free(starts, goals)
+    for i in np.flatnonzero(direct):
+        results[i] = Rollout(np.stack([starts[i], goals[i]]), direct=True)
+    branches = 2 if settings.bidirectional else 1
+    heads = np.stack([starts, goals], axis=1)[:, :branches].copy()  # (q, branches, dof)
+    trees: list[list[list[Array]]] = [[[starts[i]], [goals[i]]][:branches] for i in range(q)]
+    proposals = np.zeros(q, dtype=np.int64)
+    repairs = np.zeros(q, dtype=np.int64)
+    active = ~direct
+
+    def finish(i: int, path: Array | None, steps: int, timed_out: bool = False) -> None:
+        results[i] = Rollout(path, steps, int(proposals[i]), int(repairs[i]), timed_out=timed_out)
+        active[i] = False
+
+    for n in range(settings.max_steps):
+        if not active.any():
+            break
+        if out_of_time():
+            for i in np.flatnonzero(active):
+                finish(int(i), None, n, timed_out=True)
+            break
+        targets = heads[:, ::-1] if branches == 2 else goals[:, None, :]
+        proposed = wrap(step(heads.reshape(-1, dof), targets.reshape(-1, dof).copy())).reshape(q, branches, dof)
+        rows = np.argwhere(np.repeat(active[:, None], branches, axis=1))  # (query, branch) in order
+        qi, bi = rows[:, 0], rows[:, 1]
+        candidates, from_heads = proposed[qi, bi], heads[qi, bi]
+        taken = are_valid(candidates)
+        if taken.any():
+            taken[taken] = motions_are_free(from_heads[taken], candidates[taken])
+        np.add.at(proposals, qi, 1)
+        if observe is not None:
+            for r in range(len(rows)):
+                observe(int(qi[r]), int(bi[r]), from_heads[r].copy(), targets[qi[r], bi[r]].copy(),
+                        candidates[r].copy(), bool(taken[r]))
+        moved = taken.copy()
+        failed = np.flatnonzero(~taken)
+        if failed.size and not settings.repair:
+            for i in np.unique(qi[failed]):
+                finish(int(i), None, n + 1)
+            moved &= active[qi]
+        elif failed.size:
+            np.add.at(repairs, qi[failed], 1)
+            repaired, found = repair_steps(
+                from_heads[failed], [rngs[i] for i in qi[failed]], are_valid=are_valid,
+                motions_are_free=motions_are_free, wrap=wrap, epsilon=settings.epsilon,
+                tries=settings.repair_tries, batch=settings.repair_batch, out_of_time=out_of_time,
+            )
+            candidates[failed] = repaired
+            moved[failed] = found  # a branch with no way out waits a step; the other may still reach it
+        for r in np.flatnonzero(moved).tolist():
+            heads[qi[r], bi[r]] = candidates[r]
+            trees[int(qi[r])][int(bi[r])].append(candidates[r].copy())
+        live = np.flatnonzero(active)
+        if not live.size:
+            break
+        others = heads[live, 1] if branches == 2 else goals[live]
+        for i in live[motions_are_free(heads[live, 0], others)]:
+            tail = trees[i][1][::-1] if branches == 2 else [goals[i]]
+            finish(int(i), np.stack(trees[i][0] + tail), n + 1)
+    for i in np.flatnonzero(active):
+        finish(int(i), None, settings.max_steps)
+    return [r for r in results if r is not None]
 
 
 def rollout(
@@ -74,50 +190,16 @@ def rollout(
     goal: Array,
     *,
     step: PolicyStep,
-    is_valid: ValidityCheck,
-    motion_is_free: MotionCheck,
+    are_valid: ValidityBatch,
+    motions_are_free: MotionsCheck,
     wrap: Wrap,
     settings: RolloutSettings,
     rng: np.random.Generator,
     out_of_time: Callable[[], bool] = lambda: False,
     observe: Observer | None = None,
 ) -> Rollout:
-    """Roll `step` out from `start` and `goal` (both valid) until the branches meet.
-
-    `step` must be fresh for this rollout, with one row per branch (2, or 1 without `bidirectional`).
-    `observe`, if given, sees every proposal (data aggregation collects the learner's mistakes with it)."""
-    if motion_is_free(start, goal):
-        return Rollout(np.stack([start, goal]), direct=True)
-    branches = 2 if settings.bidirectional else 1
-    heads = np.stack([start, goal])[:branches].copy()
-    trees: list[list[Array]] = [[start], [goal]][:branches]
-    proposals = repairs = 0
-    for n in range(settings.max_steps):
-        if out_of_time():
-            return Rollout(None, n, proposals, repairs, timed_out=True)
-        targets = (heads[::-1] if branches == 2 else goal[None, :]).copy()
-        proposed = wrap(step(heads, targets))
-        for k in range(branches):
-            candidate = proposed[k]
-            proposals += 1
-            taken = is_valid(candidate) and motion_is_free(heads[k], candidate)
-            if observe is not None:
-                observe(k, heads[k].copy(), targets[k].copy(), candidate.copy(), taken)
-            if not taken:
-                if not settings.repair:
-                    return Rollout(None, n + 1, proposals, repairs)
-                repaired = repair_step(
-                    heads[k], is_valid=is_valid, motion_is_free=motion_is_free, wrap=wrap,
-                    epsilon=settings.epsilon, tries=settings.repair_tries, rng=rng,
-                )
-                repairs += 1
-                if repaired is None:
-                    continue  # this branch waits a step; the other may still reach it
-                candidate = repaired
-            heads[k] = candidate
-            trees[k].append(candidate.copy())
-        other = heads[1] if branches == 2 else goal
-        if motion_is_free(heads[0], other):
-            tail = trees[1][::-1] if branches == 2 else [goal]
-            return Rollout(np.stack(trees[0] + tail), n + 1, proposals, repairs)
-    return Rollout(None, settings.max_steps, proposals, repairs)
+    """`rollout_many` of the one query start → goal."""
+    return rollout_many(
+        start[None, :], goal[None, :], step=step, are_valid=are_valid, motions_are_free=motions_are_free,
+        wrap=wrap, settings=settings, rngs=[rng], out_of_time=out_of_time, observe=observe,
+    )[0]

@@ -71,7 +71,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
         "edge_resolution": None, "targets_per_source": None, "shards": 1,
         "ompl_planner": "rrtconnect", "ompl_time_s": 1.0,
     },
-    "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02},
+    "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None},
 }
 
 
@@ -108,6 +108,13 @@ class PlannerSettings(Strict):
     # that rewires: at most this many tries, within this time (0 tries: none).
     shortcut_attempts: int = Field(default=40, ge=0, le=10_000)
     shortcut_time_s: float = Field(default=0.02, gt=0, le=1)
+    # A plan's deadline when the request names none (its `timeout_ms`); None: the fallback's budget plus
+    # one second (`deadline`).
+    deadline_s: float | None = Field(default=None, gt=0, le=60)
+
+    def deadline(self) -> float:
+        """The default deadline of a plan in this environment, fallback included (seconds)."""
+        return self.deadline_s if self.deadline_s is not None else self.fallback_time_s + 1.0
 
     def shortcuts(self) -> Shortcuts:
         return Shortcuts(attempts=self.shortcut_attempts, time_s=self.shortcut_time_s)
