@@ -485,6 +485,50 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+  /plan/batch:
+    post:
+      tags:
+      - planning
+      summary: Plan many queries in one environment at once
+      description: Each query is answered in `results`, in order, with its plan or the error code it would have got alone; the batch itself fails only for what concerns all of it (an unknown environment, no trained model, too many queries). OracleNet steps every query's branches through one network call per step.
+      operationId: plan_batch_plan_batch_post
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/PlanBatchRequest'
+        required: true
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PlanBatchOut'
+        '404':
+          description: no such environment or job
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '409':
+          description: conflict with the current state
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '413':
+          description: request body too large
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '422':
+          description: invalid request, start or goal, or no path found
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
 components:
   schemas:
     AggregationSettings:
@@ -563,6 +607,58 @@ components:
         the model from its own weights for `finetune_minutes` at `learning_rate`. Each round''s figures, on
 
         `eval_queries` held-apart queries that no straight motion solves, go in the model''s record.'
+    BatchItemOut:
+      properties:
+        ok:
+          type: boolean
+          title: Ok
+        plan:
+          anyOf:
+          - $ref: '#/components/schemas/PlanOut'
+          - type: 'null'
+        error:
+          anyOf:
+          - $ref: '#/components/schemas/ErrorDetail'
+          - type: 'null'
+        status:
+          type: integer
+          title: Status
+          description: the status this query alone would have answered with
+      additionalProperties: false
+      type: object
+      required:
+      - ok
+      - status
+      title: BatchItemOut
+      description: 'One query''s answer: its plan, or the error it would have got alone (with the HTTP status).'
+    BatchQuery:
+      properties:
+        start:
+          items:
+            type: number
+          type: array
+          maxItems: 64
+          title: Start
+        goal:
+          items:
+            type: number
+          type: array
+          maxItems: 64
+          title: Goal
+        seed:
+          anyOf:
+          - type: integer
+            maximum: 4294967295.0
+            minimum: 0.0
+          - type: 'null'
+          title: Seed
+          description: 'this query''s seed (default: options.seed)'
+      additionalProperties: false
+      type: object
+      required:
+      - start
+      - goal
+      title: BatchQuery
     BoxObstacle:
       properties:
         type:
@@ -1324,6 +1420,63 @@ components:
         `shards`: the dataset is made in that many independent parts (separate queue jobs, so more
 
         workers make it faster); the result is the same however many run at once.'
+    PlanBatchOut:
+      properties:
+        results:
+          items:
+            $ref: '#/components/schemas/BatchItemOut'
+          type: array
+          title: Results
+        succeeded:
+          type: integer
+          title: Succeeded
+        time_s:
+          type: number
+          title: Time S
+          description: the whole batch's planning time
+      additionalProperties: false
+      type: object
+      required:
+      - results
+      - succeeded
+      - time_s
+      title: PlanBatchOut
+    PlanBatchRequest:
+      properties:
+        environment:
+          type: string
+          maxLength: 64
+          title: Environment
+        queries:
+          items:
+            $ref: '#/components/schemas/BatchQuery'
+          type: array
+          maxItems: 256
+          minItems: 1
+          title: Queries
+          description: at most 256, or the service's lower `max_batch_queries`
+        planner:
+          type: string
+          enum:
+          - oraclenet
+          - astar
+          - rrtstar
+          - rrtconnect
+          title: Planner
+          default: oraclenet
+        options:
+          $ref: '#/components/schemas/PlanOptionsIn'
+          default:
+            bidirectional: true
+            repair: true
+            rewire: true
+            fallback: true
+      additionalProperties: false
+      type: object
+      required:
+      - environment
+      - queries
+      title: PlanBatchRequest
     PlanOptionsIn:
       properties:
         bidirectional:
@@ -1604,6 +1757,13 @@ components:
           exclusiveMinimum: 0.0
           title: Shortcut Time S
           default: 0.02
+        deadline_s:
+          anyOf:
+          - type: number
+            maximum: 60.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Deadline S
       additionalProperties: false
       type: object
       title: PlannerSettings

@@ -28,6 +28,7 @@ class Settings(BaseSettings):
     max_train_minutes: float = 30.0
     max_grid_nodes: int = 3_000_000  # the 4-link arm's 40⁴ grid is 2.56 M
     max_benchmark_queries: int = 2_000
+    max_batch_queries: int = Field(default=256, ge=1, le=256)  # queries of one `POST /plan/batch`
 
     # Jobs (set where they are enqueued).
     job_timeout_s: int = 3_600
@@ -37,6 +38,10 @@ class Settings(BaseSettings):
     retry_interval_s: int = 10
 
     plan_threads: int = 4
+    # Concurrent OracleNet `POST /plan` requests, while every planning thread is busy, are gathered for
+    # at most this long and planned as one batch (0: never batched), at most `plan_batch_max` at once.
+    plan_batch_window_ms: float = Field(default=2.0, ge=0, le=50)
+    plan_batch_max: int = Field(default=64, ge=1, le=1024)
     worker_torch_threads: int = 1
 
     @property

@@ -117,6 +117,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.registry = PlannerRegistry(app.state.catalog)
     app.state.redis = _connect(settings)
     app.state.plan_limiter = None  # made on first use, inside the event loop
+    app.state.batcher = None
     errors.install(app)
     for module in (health, environments, jobs, plan):
         app.include_router(module.router)

@@ -14,6 +14,7 @@ from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 
 from runtime.catalog import Catalog
 from runtime.settings import Settings
+from service.batching import MicroBatcher
 from service.errors import ApiError
 from service.registry import PlannerRegistry
 
@@ -39,10 +40,28 @@ def get_registry(request: Request) -> PlannerRegistry:
 async def in_planning_thread(request: Request, fn: Callable[..., T], *args: Any) -> T:
     """Run CPU-bound planning off the event loop, at most `plan_threads` at once (each thread keeps
     its own collision objects, so the bound also bounds their memory)."""
-    limiter = request.app.state.plan_limiter
-    if limiter is None:
-        limiter = request.app.state.plan_limiter = anyio.CapacityLimiter(request.app.state.settings.plan_threads)
-    return await anyio.to_thread.run_sync(functools.partial(fn, *args), limiter=limiter)
+    return await anyio.to_thread.run_sync(functools.partial(fn, *args), limiter=plan_limiter(request.app.state))
+
+
+def plan_limiter(state: Any) -> anyio.CapacityLimiter:
+    """The app's bound on planning threads, made on first use inside the event loop."""
+    if state.plan_limiter is None:
+        state.plan_limiter = anyio.CapacityLimiter(state.settings.plan_threads)
+    limiter: anyio.CapacityLimiter = state.plan_limiter
+    return limiter
+
+
+def get_batcher(request: Request) -> MicroBatcher | None:
+    """The micro-batcher of concurrent `POST /plan` requests; None when batching is off."""
+    state = request.app.state
+    settings: Settings = state.settings
+    if settings.plan_batch_window_ms <= 0:
+        return None
+    if getattr(state, "batcher", None) is None:
+        state.batcher = MicroBatcher(state.registry, lambda: plan_limiter(state), settings.plan_batch_window_ms / 1e3,
+                                     settings.plan_batch_max)
+    batcher: MicroBatcher = state.batcher
+    return batcher
 
 
 def get_redis(request: Request) -> Any:
@@ -85,4 +104,5 @@ CatalogDep = Annotated[Catalog, Depends(get_catalog)]
 RegistryDep = Annotated[PlannerRegistry, Depends(get_registry)]
 RedisDep = Annotated[Any, Depends(get_redis)]
 QueueDep = Annotated[Any, Depends(get_queue)]
+BatcherDep = Annotated[MicroBatcher | None, Depends(get_batcher)]
 Authorised = Depends(require_api_key)

@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
-from oraclenet.errors import ModelNotTrained
-from oraclenet.planners import PlanOptions, PlanResult, validate_query
+import time
+from dataclasses import replace
+from typing import Any
+
+from oraclenet.errors import ModelNotTrained, OracleNetError, QueryError
+from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult, validate_query
 from oraclenet.spec import EnvironmentSpec
-from service.errors import ApiError
+from service.errors import STATUS_BY_CODE, ApiError, error_body
 from service.registry import PlannerRegistry
 from service.schemas import PlanOptionsIn
 
@@ -24,16 +28,91 @@ def run_plan(
         raise ModelNotTrained(
             f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner `astar`"
         )
-    core_options = PlanOptions(
+    result = env.planner(planner).plan(start, goal, _core_options(options))
+    _refuse_failure(result, spec, options)
+    return result
+
+
+def _core_options(options: PlanOptionsIn) -> PlanOptions:
+    return PlanOptions(
         bidirectional=options.bidirectional, repair=options.repair, rewire=options.rewire,
         fallback=options.fallback, max_steps=options.max_steps, seed=options.seed,
         timeout_s=None if options.timeout_ms is None else options.timeout_ms / 1000,
     )
-    result = env.planner(planner).plan(start, goal, core_options)
+
+
+def run_plan_many(
+    registry: PlannerRegistry,
+    spec: EnvironmentSpec,
+    queries: list[tuple[list[float], list[float], int | None]],
+    options: PlanOptionsIn,
+    planner: str = "oraclenet",
+) -> list[PlanResult | OracleNetError]:
+    """Every query's plan, or the error it would get alone (`run_plan`'s), in order. OracleNet plans them
+    all at once (`OracleNetPlanner.plan_many`: one network call per step for all); the other planners
+    one after another. (query i: start, goal, and its seed, None for `options.seed`.)"""
+    env = registry.environment(spec, need_grid=planner == "astar")
+    if planner == "oraclenet" and env.model is None:
+        untrained: list[PlanResult | OracleNetError] = []
+        for s, g, _ in queries:
+            try:
+                validate_query(env.checker, s, g)  # a bad query is reported as such, trained or not
+                untrained.append(ModelNotTrained(
+                    f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner "
+                    "`astar`"
+                ))
+            except QueryError as e:
+                untrained.append(e)
+        return untrained
+    core = _core_options(options)
+    seeds = [options.seed if seed is None else seed for _, _, seed in queries]
+    chosen = env.planner(planner)
+    answers: list[PlanResult | QueryError]
+    if isinstance(chosen, OracleNetPlanner):
+        answers = chosen.plan_many([(s, g) for s, g, _ in queries], core, seeds=seeds)
+    else:
+        answers = []
+        for (s, g, _), seed in zip(queries, seeds):
+            try:
+                answers.append(chosen.plan(s, g, replace(core, seed=seed)))
+            except QueryError as e:
+                answers.append(e)
+    out: list[PlanResult | OracleNetError] = []
+    for answer in answers:
+        try:
+            if isinstance(answer, QueryError):
+                raise answer
+            _refuse_failure(answer, spec, options)
+            out.append(answer)
+        except (QueryError, ApiError) as e:
+            out.append(e)
+    return out
+
+
+def run_plan_batch(
+    registry: PlannerRegistry,
+    spec: EnvironmentSpec,
+    queries: list[tuple[list[float], list[float], int | None]],
+    planner: str,
+    options: PlanOptionsIn,
+) -> dict[str, Any]:
+    """`POST /plan/batch`'s body: each query answered with its plan or its own error."""
+    started = time.perf_counter()
+    items = []
+    for answer in run_plan_many(registry, spec, queries, options, planner):
+        if isinstance(answer, PlanResult):
+            items.append({"ok": True, "plan": answer.to_dict(), "status": 200})
+        else:
+            code = getattr(answer, "code", "PLANNING_FAILED")
+            items.append({"ok": False, **error_body(code, str(answer)), "status": STATUS_BY_CODE.get(code, 500)})
+    return {"results": items, "succeeded": sum(i["ok"] for i in items), "time_s": time.perf_counter() - started}
+
+
+def _refuse_failure(result: PlanResult, spec: EnvironmentSpec, options: PlanOptionsIn) -> None:
     if not result.success:
-        # TIMED_OUT only when the client's budget was what ended the search; sampling planners that
-        # exhaust their own budget simply found no path.
-        if options.timeout_ms is not None and result.timings.get("total_s", 0.0) * 1e3 >= 0.95 * options.timeout_ms:
-            raise ApiError("TIMED_OUT", f"no path within {options.timeout_ms} ms ({result.message})")
+        # TIMED_OUT only when the deadline (the client's, or the environment's default) was what ended
+        # the search; sampling planners that exhaust their own, shorter budget simply found no path.
+        deadline_ms = options.timeout_ms if options.timeout_ms is not None else spec.planner.deadline() * 1e3
+        if result.timings.get("total_s", 0.0) * 1e3 >= 0.95 * deadline_ms:
+            raise ApiError("TIMED_OUT", f"no path within {deadline_ms:.0f} ms ({result.message})")
         raise ApiError("PLANNING_FAILED", f"{result.planner} found no path: {result.message or 'no solution'}")
-    return result

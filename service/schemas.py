@@ -183,3 +183,34 @@ class PlanOut(_Out):
     stats: PlanStatsOut
     timings: dict[str, float]
     message: str = ""
+
+
+class BatchQuery(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    start: list[float] = Field(max_length=64)
+    goal: list[float] = Field(max_length=64)
+    seed: int | None = Field(default=None, ge=0, le=2**32 - 1, description="this query's seed (default: options.seed)")
+
+
+class PlanBatchRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    environment: str = Field(max_length=64)
+    queries: list[BatchQuery] = Field(min_length=1, max_length=256, description="at most 256, or the service's "
+                                      "lower `max_batch_queries`")
+    planner: PlannerName = "oraclenet"
+    options: PlanOptionsIn = PlanOptionsIn()
+
+
+class BatchItemOut(_Out):
+    """One query's answer: its plan, or the error it would have got alone (with the HTTP status)."""
+
+    ok: bool
+    plan: PlanOut | None = None
+    error: ErrorDetail | None = None
+    status: int = Field(description="the status this query alone would have answered with")
+
+
+class PlanBatchOut(_Out):
+    results: list[BatchItemOut]
+    succeeded: int
+    time_s: float = Field(description="the whole batch's planning time")

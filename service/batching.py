@@ -1,0 +1,97 @@
+"""Micro-batching of concurrent `POST /plan` requests: while planning threads are busy, OracleNet
+requests for the same environment and options are gathered for at most a window (2 ms by default),
+then planned together by one `plan_many` call, whose rollouts step through one network call per step
+and batched collision checks. An idle service plans a request at once: batching never adds the window
+to a lone request's latency.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import anyio
+import anyio.to_thread
+
+from oraclenet.planners import PlanResult
+from oraclenet.spec import EnvironmentSpec
+from service.planning import run_plan_many
+from service.registry import PlannerRegistry
+from service.schemas import PlanOptionsIn
+
+__all__ = ["MicroBatcher"]
+
+
+@dataclass
+class _Open:
+    spec: EnvironmentSpec
+    options: PlanOptionsIn
+    queries: list[tuple[list[float], list[float], int | None]] = field(default_factory=list)
+    futures: list[asyncio.Future[PlanResult]] = field(default_factory=list)
+
+
+class MicroBatcher:
+    def __init__(
+        self, registry: PlannerRegistry, limiter: Callable[[], anyio.CapacityLimiter], window_s: float, max_batch: int
+    ) -> None:
+        self.registry = registry
+        self.limiter = limiter
+        self.window_s = window_s
+        self.max_batch = max_batch
+        self._open: dict[tuple[str, str, str], _Open] = {}
+        self.batches = 0  # batches planned, and the requests in them: what batching achieved
+        self.batched_requests = 0
+
+    async def plan(
+        self, spec: EnvironmentSpec, start: list[float], goal: list[float], options: PlanOptionsIn
+    ) -> PlanResult:
+        """The request's plan, or the error it gets (raised), as `run_plan` would give it alone."""
+        limiter = self.limiter()
+        key = (spec.name, spec.spec_hash(), options.model_dump_json(exclude={"seed"}))
+        batch = self._open.get(key)
+        if batch is None and limiter.borrowed_tokens < limiter.total_tokens:
+            alone: PlanResult = (await self._run(_Open(spec, options, [(start, goal, options.seed)])))[0]
+            return alone
+        loop = asyncio.get_running_loop()
+        future: asyncio.Future[PlanResult] = loop.create_future()
+        if batch is None:
+            batch = self._open[key] = _Open(spec, options)
+            loop.call_later(self.window_s, self._flush, key)
+        batch.queries.append((start, goal, options.seed))
+        batch.futures.append(future)
+        if len(batch.queries) >= self.max_batch:
+            self._flush(key)
+        return await future
+
+    def _flush(self, key: tuple[str, str, str]) -> None:
+        batch = self._open.pop(key, None)
+        if batch is not None:
+            asyncio.ensure_future(self._deliver(batch))
+
+    async def _deliver(self, batch: _Open) -> None:
+        try:
+            answers = await self._run(batch)
+        except Exception as e:  # noqa: BLE001 - handed to every waiting request, which raises it
+            for future in batch.futures:
+                if not future.done():
+                    future.set_exception(e)
+            return
+        for future, answer in zip(batch.futures, answers):
+            if future.done():  # the client went away
+                continue
+            if isinstance(answer, BaseException):
+                future.set_exception(answer)
+            else:
+                future.set_result(answer)
+
+    async def _run(self, batch: _Open) -> list[Any]:
+        self.batches += 1
+        self.batched_requests += len(batch.queries)
+        answers: list[Any] = await anyio.to_thread.run_sync(
+            run_plan_many, self.registry, batch.spec, batch.queries, batch.options, limiter=self.limiter()
+        )
+        if not batch.futures and isinstance(answers[0], BaseException):
+            raise answers[0]  # planned at once: the one answer is raised here
+        return answers

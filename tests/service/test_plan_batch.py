@@ -1,0 +1,111 @@
+"""`POST /plan/batch`: many queries in one request, each answered with its own plan or its own error."""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import numpy as np
+import pytest
+from fastapi.testclient import TestClient
+
+from oraclenet.builtins import builtin_spec
+from oraclenet.imitation import nontrivial_queries
+from oraclenet.robots import collision_checker
+from service.app import create_app
+from tests.service.support import ROOT, error
+
+ENV = "difficult3"
+
+
+@pytest.fixture
+def batch_client(make_settings: Any) -> Iterator[TestClient]:
+    settings = make_settings(max_batch_queries=12)
+    shutil.copytree(ROOT / "models" / ENV, settings.models_dir / ENV)
+    with TestClient(create_app(settings)) as c:
+        yield c
+
+
+def _queries(n: int) -> list[tuple[list[float], list[float]]]:
+    checker = collision_checker(builtin_spec(ENV))
+    return [(s.tolist(), g.tolist()) for s, g in nontrivial_queries(checker, n, np.random.default_rng(11))]
+
+
+def test_each_query_gets_its_own_answer_in_order(batch_client: TestClient) -> None:
+    good = _queries(6)
+    queries: list[dict[str, Any]] = [{"start": s, "goal": g, "seed": i} for i, (s, g) in enumerate(good)]
+    queries.insert(2, {"start": [1.0], "goal": good[0][1]})  # the wrong number of values
+    queries.insert(4, {"start": good[1][0], "goal": [1e6, 1e6]})  # outside the bounds
+    r = batch_client.post("/plan/batch", json={"environment": ENV, "queries": queries})
+    assert r.status_code == 200, r.text
+    body = r.json()
+    results = body["results"]
+    assert len(results) == len(queries)
+    assert results[2] == {"ok": False, "plan": None, "error": results[2]["error"], "status": 422}
+    assert results[2]["error"]["code"] == "START_STATE_INVALID"
+    assert results[4]["error"]["code"] == "GOAL_STATE_INVALID" and results[4]["status"] == 422
+    planned = [r for i, r in enumerate(results) if i not in (2, 4)]
+    assert body["succeeded"] == len(planned) == 6
+    for (s, g), item in zip(good, planned):
+        assert item["ok"] and item["status"] == 200
+        path = item["plan"]["path"]
+        assert path[0] == pytest.approx(s) and path[-1] == pytest.approx(g)
+        assert item["plan"]["stats"]["direct"] is False  # these queries need the network
+
+
+def test_a_query_plans_the_same_alone_as_in_a_batch(batch_client: TestClient) -> None:
+    # Each query repairs from its own seeded generator: its batch-mates do not change its plan.
+    good = _queries(5)
+    options = {"rewire": False}  # its shortcuts stop at a time budget, which a loaded machine can cut short
+    batch = batch_client.post("/plan/batch", json={
+        "environment": ENV, "options": options,
+        "queries": [{"start": s, "goal": g, "seed": 40 + i} for i, (s, g) in enumerate(good)],
+    }).json()["results"]
+    for i, ((s, g), item) in enumerate(zip(good, batch)):
+        alone = batch_client.post("/plan", json={"environment": ENV, "start": s, "goal": g,
+                                                 "options": {**options, "seed": 40 + i}}).json()
+        assert item["plan"]["stats"]["steps"] == alone["stats"]["steps"]
+        assert item["plan"]["stats"]["repairs"] == alone["stats"]["repairs"]
+        assert np.allclose(item["plan"]["path"], alone["path"]) or item["plan"]["stats"]["fallback"]
+
+
+def test_too_many_queries_are_refused_before_any_planning(batch_client: TestClient) -> None:
+    s, g = _queries(1)[0]
+    r = batch_client.post("/plan/batch", json={"environment": ENV, "queries": [{"start": s, "goal": g}] * 13})
+    assert r.status_code == 422 and error(r)["code"] == "LIMIT_EXCEEDED" and error(r)["field"] == "queries"
+
+
+def test_unknown_environment_and_other_planners(batch_client: TestClient) -> None:
+    s, g = _queries(1)[0]
+    r = batch_client.post("/plan/batch", json={"environment": "nowhere", "queries": [{"start": s, "goal": g}]})
+    assert r.status_code == 404 and error(r)["code"] == "UNKNOWN_ENVIRONMENT"
+    r = batch_client.post("/plan/batch", json={"environment": ENV, "planner": "rrtconnect",
+                                               "queries": [{"start": s, "goal": g, "seed": 1}]})
+    assert r.status_code == 200 and r.json()["results"][0]["plan"]["planner"] == "rrtconnect"
+
+
+def test_concurrent_plans_are_micro_batched_and_answered_as_alone(make_settings: Any) -> None:
+    # One planning thread and a wide window: requests that arrive while it is busy share one plan_many.
+    settings = make_settings(plan_threads=1, plan_batch_window_ms=20)
+    shutil.copytree(ROOT / "models" / ENV, settings.models_dir / ENV)
+    queries = _queries(16)
+    # Without rewiring: its shortcuts stop at a time budget, which a loaded machine can cut short.
+    bodies = [{"environment": ENV, "start": s, "goal": g, "options": {"seed": i, "fallback": False, "rewire": False}}
+              for i, (s, g) in enumerate(queries)]
+    bodies.append({"environment": ENV, "start": [-1e6, 0.0], "goal": queries[0][1]})
+    with TestClient(create_app(settings)) as c:
+        with ThreadPoolExecutor(len(bodies)) as pool:
+            answers = list(pool.map(lambda b: c.post("/plan", json=b), bodies))
+        batcher = c.app.state.batcher  # type: ignore[attr-defined]
+        assert batcher.batched_requests == len(bodies)
+        assert batcher.batches < len(bodies)  # some requests shared a batch
+        assert answers[-1].status_code == 422 and error(answers[-1])["code"] == "START_STATE_INVALID"
+        for body, answer in zip(bodies[:-1], answers[:-1]):
+            assert answer.status_code == 200, answer.text
+            alone = c.post("/plan/batch", json={"environment": ENV, "options": body["options"],
+                                                "queries": [{"start": body["start"], "goal": body["goal"]}]})
+            plan = alone.json()["results"][0]["plan"]
+            assert answer.json()["stats"]["repairs"] == plan["stats"]["repairs"]
+            assert np.allclose(answer.json()["path"], plan["path"])
