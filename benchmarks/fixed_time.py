@@ -1,0 +1,146 @@
+"""Fixed time: OracleNet against RRT-Connect as users get it (OMPL's RRT-Connect, OMPL's path simplifier,
+then the same rewiring and shortcuts), on the same random valid queries that no straight motion solves,
+side by side in one process on the same collision checker; then the same queries as one batch
+(`plan_many`), and under deadlines.
+
+    python benchmarks/fixed_time.py simple1 difficult1 difficult3 arm3 arm4 arm6 panda_shelf --queries 100
+
+Writes benchmarks/fixed_time.{json,md}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from oraclenet import atomic
+from oraclenet.cli import load_environment
+from oraclenet.evaluation import machine
+from oraclenet.imitation import nontrivial_queries
+from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult
+
+OUT = Path(__file__).resolve().parent
+# The issue's targets: p99 by robot kind (ms), and the speed ratio of medians against RRT-Connect.
+P99_TARGET_MS = {"point": 5.0, "planar_arm": 20.0, "urdf": 30.0}
+RATIO_TARGET = 10.0
+
+
+def _times(results: list[PlanResult]) -> dict[str, float]:
+    t = np.array([r.timings["total_s"] for r in results]) * 1e3
+    return {"median": float(np.median(t)), "p99": float(np.percentile(t, 99)), "max": float(t.max())}
+
+
+def measure(name: str, queries: int, deadline_ms: float | None) -> dict[str, Any]:
+    env = load_environment(name, "models")
+    checker = env.checker
+    pairs = nontrivial_queries(checker, queries, np.random.default_rng(21))
+    ours_planner = env.planner("oraclenet")
+    assert isinstance(ours_planner, OracleNetPlanner)
+    rrt = env.planner("rrtconnect")
+    for i, (s, g) in enumerate(pairs[:5]):  # warm-up: caches, the first OMPL setup
+        ours_planner.plan(s, g, PlanOptions(seed=i))
+        rrt.plan(s, g, PlanOptions(seed=i))
+    ours, theirs = [], []
+    for i, (s, g) in enumerate(pairs):  # interleaved: both see the same machine load
+        ours.append(ours_planner.plan(s, g, PlanOptions(seed=i)))
+        theirs.append(rrt.plan(s, g, PlanOptions(seed=i)))
+    both = [(a, b) for a, b in zip(ours, theirs) if a.success and b.success]
+    ratios = np.array([a.length / b.length for a, b in both if b.length > 0])
+    t0 = time.perf_counter()
+    batch = ours_planner.plan_many(pairs, PlanOptions(), seeds=list(range(len(pairs))))
+    batch_s = time.perf_counter() - t0
+    one_by_one_s = sum(r.timings["total_s"] for r in ours)
+    kind = env.spec.robot.kind
+    deadline = deadline_ms if deadline_ms is not None else P99_TARGET_MS[kind]
+    timed = [ours_planner.plan(s, g, PlanOptions(seed=i, timeout_s=deadline / 1e3)) for i, (s, g) in enumerate(pairs)]
+    overrun = np.array([r.timings["total_s"] * 1e3 - deadline for r in timed])
+    o, t = _times(ours), _times(theirs)
+    return {
+        "environment": name, "robot": kind, "dof": env.spec.dof, "queries": len(pairs),
+        "oraclenet_ms": o, "rrtconnect_ms": t,
+        "speed_ratio_medians": t["median"] / o["median"],
+        "length_ratio_mean": float(ratios.mean()), "length_ratio_max": float(ratios.max()),
+        "oraclenet_success": float(np.mean([r.success for r in ours])),
+        "oraclenet_neural_success": float(np.mean([r.stats.neural_success for r in ours])),
+        "oraclenet_fallback_rate": float(np.mean([r.stats.fallback for r in ours])),
+        "rrtconnect_success": float(np.mean([r.success for r in theirs])),
+        "batch": {
+            "plans_per_s": len(pairs) / batch_s, "one_by_one_plans_per_s": len(pairs) / one_by_one_s,
+            "gain": one_by_one_s / batch_s,
+            "success": float(np.mean([isinstance(r, PlanResult) and r.success for r in batch])),
+        },
+        "deadline": {
+            "deadline_ms": deadline, "success": float(np.mean([r.success for r in timed])),
+            "overrun_ms_max": float(overrun.max()), "overrun_ms_p99": float(np.percentile(overrun, 99)),
+            "within_5ms": bool(overrun.max() <= 5.0),
+        },
+        "targets": {
+            "speed_ratio": t["median"] / o["median"] >= RATIO_TARGET,
+            "p99": o["p99"] <= P99_TARGET_MS[kind],
+            "max_le_2x_p99": o["max"] <= 2 * o["p99"],
+            "length_le_rrtconnect": float(ratios.mean()) <= 1.0,
+        },
+    }
+
+
+def markdown(rows: list[dict[str, Any]], command: str) -> str:
+    def flag(ok: bool, text: str) -> str:
+        return text if ok else f"**{text}** (missed)"
+
+    lines = [
+        "# Fixed time: OracleNet against RRT-Connect + simplify + rewire",
+        "",
+        f"`{command}` on {machine()}: one process, one plan at a time, the two planners interleaved on the",
+        "same queries (random valid pairs that no straight motion joins) and the same collision checker.",
+        "RRT-Connect is the service's `rrtconnect` planner: OMPL's RRT-Connect, OMPL's simplifier, then the",
+        "same rewiring and shortcuts as OracleNet. Targets: OracleNet ≥ 10× faster (ratio of medians) with",
+        "paths no longer; p99 ≤ 5 ms (2D), ≤ 20 ms (planar arms), ≤ 30 ms (7-DOF); max ≤ 2 × p99.",
+        "",
+        "| env | OracleNet median / p99 / max (ms) | RRT-Connect median / p99 (ms) | speed ratio | length ratio "
+        "(mean / max) | success (neural) | batch: plans/s (× one by one) | deadline: overrun max (ms), success |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        o, t, tg, b, d = r["oraclenet_ms"], r["rrtconnect_ms"], r["targets"], r["batch"], r["deadline"]
+        times = f"{o['median']:.1f} / {o['p99']:.1f} / {o['max']:.1f}"
+        ratio = f"{r['speed_ratio_medians']:.1f}×"
+        length = f"{r['length_ratio_mean']:.3f}"
+        overrun = f"{d['overrun_ms_max']:+.1f}"
+        lines.append(
+            f"| {r['environment']} | {flag(tg['p99'] and tg['max_le_2x_p99'], times)} "
+            f"| {t['median']:.1f} / {t['p99']:.1f} | {flag(tg['speed_ratio'], ratio)} "
+            f"| {flag(tg['length_le_rrtconnect'], length)} / {r['length_ratio_max']:.2f} "
+            f"| {r['oraclenet_success']:.1%} ({r['oraclenet_neural_success']:.1%}) "
+            f"| {b['plans_per_s']:.0f} ({b['gain']:.1f}×) "
+            f"| {flag(d['within_5ms'], overrun)} at {d['deadline_ms']:g} ms, {d['success']:.0%} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("envs", nargs="+")
+    parser.add_argument("--queries", type=int, default=100)
+    parser.add_argument("--deadline-ms", type=float, default=None, help="default: the p99 target of the robot kind")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    command = "python benchmarks/fixed_time.py " + " ".join(sys.argv[1:])
+    rows = []
+    for name in args.envs:
+        rows.append(measure(name, args.queries, args.deadline_ms))
+        print(json.dumps(rows[-1]), flush=True)
+    atomic.write_text(OUT / "fixed_time.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
+                                                         indent=2) + "\n")
+    atomic.write_text(OUT / "fixed_time.md", markdown(rows, command))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
