@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import time
+from collections.abc import Collection
 from datetime import datetime
 from typing import Any
 
@@ -272,3 +273,33 @@ def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:
             cancel(connection, job)
             count += 1
     return count
+
+
+def recover(connection: redis.Redis, queue_name: str, dead_workers: Collection[str] | None = None) -> int:
+    """Hand back the jobs that no live worker runs, as rq's own cleanup of abandoned jobs does (retried
+    if it has retries left, else failed with its cause, and its dependents told), now rather than at
+    rq's 10-minute maintenance. `dead_workers`: only the jobs those workers had started (a worker that
+    died); None, at start, when no worker runs yet: every started job, and a dead scheduler's lock
+    goes too, so the new worker's scheduler moves due retries at once. Returns the jobs handed back."""
+    from rq.registry import StartedJobRegistry
+    from rq.scheduler import RQScheduler
+
+    queue = Queue(queue_name, connection=connection, serializer=JSONSerializer)
+    registry = StartedJobRegistry(queue=queue)
+    expired: dict[str, float] = {}
+    for raw in connection.zrange(registry.key, 0, -1):
+        member = raw.decode() if isinstance(raw, bytes) else str(raw)
+        if dead_workers is not None:
+            try:
+                job = Job.fetch(registry.parse_job_id(member), connection=connection, serializer=JSONSerializer)
+            except NoSuchJobError:
+                continue
+            if job.worker_name not in dead_workers:
+                continue
+        expired[member] = 0.0  # expired long ago: the cleanup below takes it
+    if expired:
+        connection.zadd(registry.key, dict(expired), xx=True)
+        registry.cleanup(timestamp=1.0)
+    if dead_workers is None:
+        connection.delete(RQScheduler.get_locking_key(queue_name))
+    return len(expired)

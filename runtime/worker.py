@@ -23,6 +23,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--url", help="Redis URL (default: the settings' REDIS_URL)")
     parser.add_argument("--queue", help="queue name (default: the settings' queue_name)")
     parser.add_argument("--burst", action="store_true", help="quit when the queue is empty")
+    parser.add_argument("--name", help="the worker's name (default: rq's); the launcher names its workers")
     parser.add_argument("--log-level", default="INFO")
     return parser
 
@@ -48,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     # worker takes the next job (SimpleWorker runs jobs in-process, and cannot run in a thread at all
     # because rq installs signal handlers, which only the main thread may do).
     worker = Worker(
-        [args.queue or settings.queue_name], connection=connection, serializer=JSONSerializer
+        [args.queue or settings.queue_name], connection=connection, serializer=JSONSerializer, name=args.name
     )
     # The scheduler moves retries (Retry(interval=...)) back onto the queue when they are due.
     worker.work(burst=args.burst, with_scheduler=True, logging_level=args.log_level)

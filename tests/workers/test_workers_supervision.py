@@ -1,0 +1,137 @@
+"""`oraclenet up` keeps its state and its children: jobs survive a stop and a restart, a worker killed
+mid-job is restarted and its job handed back, and the embedded Redis is restarted if it dies."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import psutil
+import pytest
+
+from tests.workers.test_workers_launcher import ROOT, _free_port
+
+pytestmark = pytest.mark.skipif(not (ROOT / "models" / "simple1").is_dir(), reason="needs the shipped simple1 model")
+
+
+def _call(method: str, url: str, body: dict[str, Any] | None = None) -> tuple[int, Any]:
+    data = json.dumps(body).encode() if body is not None else None
+    request = urllib.request.Request(url, data=data, method=method, headers={"Content-Type": "application/json"})
+    try:
+        with urllib.request.urlopen(request, timeout=10) as r:
+            return r.status, json.loads(r.read())
+    except urllib.error.HTTPError as e:
+        return e.code, json.loads(e.read() or b"null")
+
+
+def _until(check: Callable[[], bool], timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            if check():
+                return
+        except (urllib.error.URLError, ConnectionError, TimeoutError, OSError):
+            pass
+        time.sleep(0.2)
+    pytest.fail(f"timed out waiting for {what}")
+
+
+@contextmanager
+def _up(tmp_path: Path, workers: int) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
+    port = _free_port()
+    env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
+    env.update(
+        ORACLENET_DATA_DIR=str(tmp_path / "data"), ORACLENET_MODELS_DIR=str(tmp_path / "models"),
+        ORACLENET_WORKER_TORCH_THREADS="1", ORACLENET_RETRY_INTERVAL_S="1", OMP_NUM_THREADS="1",
+        PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
+    )
+    exe = shutil.which("oraclenet", path=os.path.dirname(sys.executable)) or "oraclenet"
+    launcher = subprocess.Popen([exe, "up", "--port", str(port), "--workers", str(workers)], cwd=tmp_path, env=env,
+                                start_new_session=True)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        _until(lambda: _call("GET", f"{base}/health")[0] == 200, 60, "the API")
+        yield base, launcher
+    finally:
+        if launcher.poll() is None:
+            launcher.send_signal(signal.SIGTERM)
+            try:
+                launcher.wait(30)
+            except subprocess.TimeoutExpired:
+                os.killpg(launcher.pid, signal.SIGKILL)
+                launcher.wait()
+
+
+def _job(base: str, job_id: str) -> dict[str, Any]:
+    status, body = _call("GET", f"{base}/jobs/{job_id}")
+    assert status == 200, body
+    return dict(body)
+
+
+def _children(launcher: subprocess.Popen[bytes], marker: str) -> list[psutil.Process]:
+    """The launcher's own children (not their forks: a worker's scheduler and work horse) whose command
+    line holds `marker`."""
+    found = []
+    for p in psutil.Process(launcher.pid).children():
+        try:
+            if p.status() != psutil.STATUS_ZOMBIE and marker in " ".join(p.cmdline()):
+                found.append(p)
+        except psutil.Error:
+            continue  # gone, or a zombie not reaped yet
+    return found
+
+
+def test_jobs_survive_a_stop_and_a_restart(tmp_path: Path) -> None:
+    shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
+    with _up(tmp_path, workers=1) as (base, _):
+        status, done = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
+        assert status == 202, done
+        _until(lambda: _job(base, done["id"])["status"] == "finished", 120, "the benchmark job")
+    with _up(tmp_path, workers=0) as (base, _):
+        assert _job(base, done["id"])["status"] == "finished"
+        status, waiting = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
+        assert status == 202 and _job(base, waiting["id"])["status"] == "queued"
+    with _up(tmp_path, workers=0) as (base, _):  # a second stop, a job queued just before it
+        assert _job(base, done["id"])["status"] == "finished"
+        assert _job(base, waiting["id"])["status"] == "queued"
+    with _up(tmp_path, workers=1) as (base, _):  # and a worker takes it up
+        _until(lambda: _job(base, waiting["id"])["status"] == "finished", 120, "the queued job")
+
+
+def test_a_killed_worker_is_restarted_and_its_job_retried(tmp_path: Path) -> None:
+    shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
+    with _up(tmp_path, workers=1) as (base, launcher):
+        _until(lambda: len(_children(launcher, "-m workers")) == 1, 30, "the worker")
+        status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 400})
+        assert status == 202, job
+        _until(lambda: _job(base, job["id"])["status"] == "started", 60, "the job to start")
+        first = _children(launcher, "-m workers")[0]
+        os.killpg(first.pid, signal.SIGKILL)  # the worker and its work horse, mid-job
+        _until(lambda: any(p.pid != first.pid for p in _children(launcher, "-m workers")), 30, "a new worker")
+        _until(lambda: _job(base, job["id"])["status"] == "finished", 240, "the retried job")
+        assert _call("GET", f"{base}/health")[0] == 200  # the API stayed up throughout
+
+
+def test_a_dead_embedded_redis_is_restarted_with_its_state(tmp_path: Path) -> None:
+    shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
+    with _up(tmp_path, workers=0) as (base, launcher):
+        status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
+        assert status == 202
+        time.sleep(1.5)  # the append-only file is fsynced every second
+        redis = _children(launcher, "redis-server")
+        assert len(redis) == 1
+        redis[0].kill()
+        _until(lambda: any(p.pid != redis[0].pid for p in _children(launcher, "redis-server")), 30, "a new Redis")
+        _until(lambda: _call("GET", f"{base}/jobs/{job['id']}")[0] == 200, 30, "the job, after the restart")
+        assert _job(base, job["id"])["status"] == "queued"
