@@ -39,6 +39,7 @@ class Settings(BaseSettings):
     retry_interval_s: int = 10
 
     plan_threads: int = 4
+    grid_cache_bytes: int = 512 * 2**20  # A* grids the API keeps in memory (least recently used goes first)
     # Concurrent OracleNet `POST /plan` requests, while every planning thread is busy, are gathered for
     # at most this long and planned as one batch (0: never batched), at most `plan_batch_max` at once.
     plan_batch_window_ms: float = Field(default=2.0, ge=0, le=50)

@@ -22,9 +22,11 @@ def run_plan(
     planner: str,
     options: PlanOptionsIn,
 ) -> PlanResult:
-    env = registry.environment(spec, need_grid=planner == "astar")
+    env = registry.environment(spec)
+    validate_query(env.checker, start, goal)  # a bad query is reported as such, before anything heavy
+    if planner == "astar":
+        env = registry.environment(spec, need_grid=True)
     if planner == "oraclenet" and env.model is None:
-        validate_query(env.checker, start, goal)  # a bad query is reported as such, trained or not
         raise ModelNotTrained(
             f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner `astar`"
         )
@@ -51,7 +53,9 @@ def run_plan_many(
     """Every query's plan, or the error it would get alone (`run_plan`'s), in order. OracleNet plans them
     all at once (`OracleNetPlanner.plan_many`: one network call per step for all); the other planners
     one after another. (query i: start, goal, and its seed, None for `options.seed`.)"""
-    env = registry.environment(spec, need_grid=planner == "astar")
+    env = registry.environment(spec)
+    if planner == "astar" and any(_valid(env, s, g) for s, g, _ in queries):
+        env = registry.environment(spec, need_grid=True)
     if planner == "oraclenet" and env.model is None:
         untrained: list[PlanResult | OracleNetError] = []
         for s, g, _ in queries:
@@ -116,3 +120,11 @@ def _refuse_failure(result: PlanResult, spec: EnvironmentSpec, options: PlanOpti
         if result.timings.get("total_s", 0.0) * 1e3 >= 0.95 * deadline_ms:
             raise ApiError("TIMED_OUT", f"no path within {deadline_ms:.0f} ms ({result.message})")
         raise ApiError("PLANNING_FAILED", f"{result.planner} found no path: {result.message or 'no solution'}")
+
+
+def _valid(env: Any, start: list[float], goal: list[float]) -> bool:
+    try:
+        validate_query(env.checker, start, goal)
+    except QueryError:
+        return False
+    return True

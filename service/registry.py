@@ -12,10 +12,10 @@ from oraclenet.environment import Environment
 from oraclenet.errors import ArtifactError
 from oraclenet.learning import checkpoint
 from oraclenet.learning.checkpoint import Checkpoint
-from oraclenet.oracle.grid import GridGraph, cached_grid, grid_key, grid_path
-from oraclenet.robots import collision_checker
+from oraclenet.oracle.grid import GridGraph, grid_key, grid_path, load_grid
 from oraclenet.spec import EnvironmentSpec
 from runtime.catalog import Catalog
+from service.errors import ApiError
 
 log = logging.getLogger("oraclenet.service")
 
@@ -72,12 +72,23 @@ class PlannerRegistry:
         return cached.model
 
     def grid(self, spec: EnvironmentSpec) -> GridGraph:
+        """The environment's A* grid, read from the data folder where a job saved it. A request never
+        builds one (a 40⁴ arm grid takes a minute and a gigabyte): 409 GRID_NOT_BUILT until a
+        `dataset` or `pipeline` job has. Grids read are kept, least recently used first out, within
+        `grid_cache_bytes`."""
         key = f"{spec.name}:{grid_key(spec)}"
         with self._lock:
-            if key not in self._grids:
-                path = grid_path(self.catalog.settings.data_dir, spec.name)
-                self._grids[key] = cached_grid(spec, path, collision_checker(spec))
-            return self._grids[key]
+            graph = self._grids.pop(key, None)
+            if graph is None:
+                graph = load_grid(grid_path(self.catalog.settings.data_dir, spec.name), grid_key(spec))
+                if graph is None:
+                    raise ApiError("GRID_NOT_BUILT", f"environment {spec.name!r} has no A* grid yet: it is built by a "
+                                   "`dataset` or `pipeline` job")
+            self._grids[key] = graph  # most recently used last
+            budget = self.catalog.settings.grid_cache_bytes
+            while len(self._grids) > 1 and sum(grid_bytes(g) for g in self._grids.values()) > budget:
+                self._grids.pop(next(iter(self._grids)))
+            return graph
 
     def environment(self, spec: EnvironmentSpec, need_grid: bool = False) -> Environment:
         """This thread's `Environment` for the spec, with the current model."""
@@ -103,3 +114,9 @@ class PlannerRegistry:
         envs: dict[str, Environment] = getattr(self._local, "envs", None) or {}
         for key in [k for k in envs if k.split(":")[0] == name]:
             del envs[key]
+
+
+def grid_bytes(graph: GridGraph) -> int:
+    """What a grid holds in memory: its free mask and its adjacency's arrays."""
+    a = graph.adjacency
+    return int(graph.free.nbytes + a.data.nbytes + a.indices.nbytes + a.indptr.nbytes)

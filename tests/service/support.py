@@ -83,3 +83,13 @@ def error(response: Any) -> dict[str, Any]:
 def settings_of(client: TestClient) -> Settings:
     settings: Settings = client.app.state.settings  # type: ignore[attr-defined]
     return settings
+
+
+def build_grids(settings: Settings, *names: str) -> None:
+    """Save the A* grids of built-in environments in the settings' data folder, as a dataset job would:
+    the API reads them, and never builds one inside a request."""
+    from oraclenet.builtins import builtin_spec
+    from oraclenet.oracle.grid import cached_grid, grid_path
+
+    for name in names:
+        cached_grid(builtin_spec(name), grid_path(settings.data_dir, name))

@@ -18,8 +18,9 @@ from oraclenet.learning import checkpoint
 from oraclenet.learning.store import ModelStore
 from oraclenet.learning.training import TrainingOutcome
 from oraclenet.oracle.dataset import dataset_path
+from oraclenet.oracle.grid import cached_grid, grid_path
 from oraclenet.robots import collision_checker
-from oraclenet.spec import EnvironmentSpec
+from oraclenet.spec import EnvironmentSpec, parse_spec
 from service.app import create_app
 from tests.service.support import ROOT, error, settings_of
 from tests.support import random_free_points
@@ -46,11 +47,13 @@ def small(**overrides: Any) -> dict[str, Any]:
 
 @pytest.fixture(scope="module")
 def shared_client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
-    """One app for the read-only planning tests, so the A* grid of simple1 is built once."""
-    from tests.service.support import IsolatedSettings
+    """One app for the read-only planning tests, with the A* grid of simple1 built once (by hand, as a
+    dataset job would: requests never build one)."""
+    from tests.service.support import IsolatedSettings, build_grids
 
     root = tmp_path_factory.mktemp("shared")
     settings = IsolatedSettings(data_dir=root / "data", models_dir=root / "models", plan_threads=1)
+    build_grids(settings, "simple1")
     with TestClient(create_app(settings)) as c:
         yield c
 
@@ -263,9 +266,9 @@ def test_plan_oraclenet_with_a_shipped_model(make_settings: Any) -> None:
         listed = {e["name"]: e for e in c.get("/environments").json()["environments"]}
         assert listed[name]["trained"] is True
         assert c.get(f"/environments/{name}").json()["trained"] is True
-        for _ in range(20):  # a free start and goal that A* connects
+        for _ in range(20):  # a free start and goal that RRT-Connect connects
             start, goal = (random_free_points(checker, 2, rng)).tolist()
-            if plan(c, start, goal, env=name, planner="astar").status_code == 200:
+            if plan(c, start, goal, env=name, planner="rrtconnect").status_code == 200:
                 break
         else:
             pytest.fail(f"no connected free start/goal found in {name}")
@@ -358,6 +361,10 @@ ROOM = {
 def test_an_unreachable_goal_is_planning_failed_and_a_spent_budget_is_timed_out(client: TestClient) -> None:
     assert client.post("/environments", json=ROOM).status_code == 201
     query = {"environment": "room", "start": [3, 3], "goal": [14, 14]}
+    r = client.post("/plan", json={**query, "planner": "astar"})
+    # A request never builds a grid: a dataset job does (here, by hand).
+    assert r.status_code == 409 and error(r)["code"] == "GRID_NOT_BUILT"
+    cached_grid(parse_spec(ROOM), grid_path(client.app.state.settings.data_dir, "room"))  # type: ignore[attr-defined]
     r = client.post("/plan", json={**query, "planner": "astar"})
     assert r.status_code == 422 and error(r)["code"] == "PLANNING_FAILED"
     r = client.post("/plan", json={**query, "planner": "rrtconnect", "options": {"timeout_ms": 100}})
