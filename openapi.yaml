@@ -669,10 +669,13 @@ components:
         size:
           prefixItems:
           - type: number
+            maximum: 1000000.0
             exclusiveMinimum: 0.0
           - type: number
+            maximum: 1000000.0
             exclusiveMinimum: 0.0
           - type: number
+            maximum: 1000000.0
             exclusiveMinimum: 0.0
           type: array
           maxItems: 3
@@ -712,6 +715,7 @@ components:
       properties:
         resolution:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Resolution
           default: 0.5
@@ -733,10 +737,12 @@ components:
           default: cylinder
         radius:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Radius
         height:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Height
           default: 2.0
@@ -1211,6 +1217,7 @@ components:
           title: File
         scale:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Scale
           default: 1.0
@@ -1693,10 +1700,12 @@ components:
       properties:
         length:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Length
         width:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Width
       additionalProperties: false
@@ -1776,6 +1785,7 @@ components:
           default: point
         radius:
           type: number
+          maximum: 1000000.0
           minimum: 0.0
           title: Radius
           default: 0.0
@@ -1794,7 +1804,11 @@ components:
           items:
             prefixItems:
             - type: number
+              maximum: 1000000.0
+              minimum: -1000000.0
             - type: number
+              maximum: 1000000.0
+              minimum: -1000000.0
             type: array
             maxItems: 2
             minItems: 2
@@ -1804,6 +1818,7 @@ components:
           title: Vertices
         height:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Height
           default: 2.0
@@ -1829,8 +1844,14 @@ components:
         xyz:
           prefixItems:
           - type: number
+            maximum: 1000000.0
+            minimum: -1000000.0
           - type: number
+            maximum: 1000000.0
+            minimum: -1000000.0
           - type: number
+            maximum: 1000000.0
+            minimum: -1000000.0
           type: array
           maxItems: 3
           minItems: 3
@@ -1842,8 +1863,14 @@ components:
         rpy:
           prefixItems:
           - type: number
+            maximum: 1000000.0
+            minimum: -1000000.0
           - type: number
+            maximum: 1000000.0
+            minimum: -1000000.0
           - type: number
+            maximum: 1000000.0
+            minimum: -1000000.0
           type: array
           maxItems: 3
           minItems: 3
@@ -1967,6 +1994,7 @@ components:
           default: sphere
         radius:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Radius
         pose:

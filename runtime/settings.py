@@ -29,6 +29,8 @@ class Settings(BaseSettings):
     max_train_minutes: float = 30.0
     max_grid_nodes: int = 3_000_000  # the 4-link arm's 40⁴ grid is 2.56 M
     max_benchmark_queries: int = 2_000
+    max_plan_time_s: float = 60.0  # a planner budget or deadline a spec may set
+    max_oracle_cpu_s: float = 4 * 3600.0  # an OMPL oracle's paths × time per path
     max_batch_queries: int = Field(default=256, ge=1, le=256)  # queries of one `POST /plan/batch`
 
     # Jobs (set where they are enqueued).

@@ -25,6 +25,9 @@ MAX_MESH_FACES = 20_000
 MESH_FILE_TYPES = ("stl", "obj", "ply", "off", "glb")
 
 
+MAX_COORDINATE = 1e6  # as the spec's own coordinates (oraclenet.spec.base.MAX_COORDINATE)
+
+
 class MeshError(ValueError):
     """A mesh that cannot be used: unreadable, empty, or over the face cap. The message says which."""
 
@@ -34,6 +37,12 @@ def _capped(mesh: trimesh.Trimesh, what: str) -> trimesh.Trimesh:
         raise MeshError(f"{what} holds no triangles")
     if len(mesh.faces) > MAX_MESH_FACES:
         raise MeshError(f"{what} has {len(mesh.faces)} faces, at most {MAX_MESH_FACES}")
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    if not np.isfinite(vertices).all() or np.abs(vertices).max() > MAX_COORDINATE:
+        raise MeshError(f"{what} has a vertex that is not finite or beyond ±{MAX_COORDINATE:g}")
+    flat = int(np.count_nonzero(np.asarray(mesh.area_faces) <= 1e-12 * max(1.0, float(np.ptp(vertices))) ** 2))
+    if flat:
+        raise MeshError(f"{what} has {flat} face(s) of zero area (degenerate triangles)")
     return mesh
 
 

@@ -12,7 +12,7 @@ import math
 
 from pydantic import Field, field_validator, model_validator
 
-from oraclenet.spec.base import NAME_PATTERN, Strict
+from oraclenet.spec.base import MAX_COORDINATE, MIN_EXTENT, NAME_PATTERN, Strict
 from oraclenet.spec.obstacles import Obstacle
 from oraclenet.spec.robots import PlanarArmRobot, PointRobot, Robot, SerialArmRobot
 from oraclenet.spec.settings import (
@@ -51,6 +51,10 @@ class EnvironmentSpec(Strict):
         for i, (lo, hi) in enumerate(v):
             if not (math.isfinite(lo) and math.isfinite(hi)) or lo >= hi:
                 raise ValueError(f"axis {i}: need finite lo < hi, got [{lo}, {hi}]")
+            if max(abs(lo), abs(hi)) > MAX_COORDINATE or hi - lo < MIN_EXTENT:
+                raise ValueError(
+                    f"axis {i}: [{lo}, {hi}] must lie within ±{MAX_COORDINATE:g} and span at least {MIN_EXTENT:g}"
+                )
         return v
 
     @model_validator(mode="after")

@@ -10,7 +10,7 @@ from pydantic import Field, field_validator, model_validator
 from shapely.geometry import Polygon
 
 from oraclenet.geometry.mesh import MAX_MESH_FACES
-from oraclenet.spec.base import Positive, Strict
+from oraclenet.spec.base import Coordinate, Positive, Strict
 
 __all__ = [
     "BoxObstacle", "CylinderObstacle", "MeshObstacle", "Obstacle", "PolygonObstacle", "Pose", "SphereObstacle",
@@ -20,8 +20,8 @@ __all__ = [
 class Pose(Strict):
     """A rigid pose: translation `xyz` and roll-pitch-yaw `rpy` in radians (URDF convention)."""
 
-    xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    xyz: tuple[Coordinate, Coordinate, Coordinate] = (0.0, 0.0, 0.0)
+    rpy: tuple[Coordinate, Coordinate, Coordinate] = (0.0, 0.0, 0.0)
 
     @field_validator("xyz", "rpy")
     @classmethod
@@ -57,7 +57,7 @@ class PolygonObstacle(Strict):
     """A simple polygon in the xy plane extruded along z by `height`, centred on z = 0 before `pose`."""
 
     type: Literal["polygon"] = "polygon"
-    vertices: list[tuple[float, float]] = Field(min_length=3, max_length=1000)
+    vertices: list[tuple[Coordinate, Coordinate]] = Field(min_length=3, max_length=1000)
     height: Positive = 2.0
     pose: Pose = Pose()
 

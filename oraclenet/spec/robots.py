@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator
 
-from oraclenet.spec.base import Positive, Strict
+from oraclenet.spec.base import MAX_COORDINATE, Positive, Strict
 from oraclenet.spec.obstacles import Pose
 from oraclenet.spec.urdf import Chain, parse_chain
 
@@ -18,7 +18,7 @@ class PointRobot(Strict):
     """A disc (radius 0: a point) translating in the plane; its c-space is (x, y)."""
 
     kind: Literal["point"] = "point"
-    radius: float = Field(default=0.0, ge=0, allow_inf_nan=False)
+    radius: float = Field(default=0.0, ge=0, le=MAX_COORDINATE, allow_inf_nan=False)
 
 
 class PlanarLink(Strict):

@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import contextlib
+import os
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Query, Request, Response, status
@@ -27,11 +28,38 @@ def check_limits(spec: EnvironmentSpec, settings: Settings) -> None:
         ("network.units", spec.network.units, settings.max_units),
         ("training.epochs", spec.training.epochs, settings.max_epochs),
         ("training.max_minutes", spec.training.max_minutes, settings.max_train_minutes),
+        ("training.threads", spec.training.threads, os.cpu_count() or 1),
+        ("training.patience", spec.training.patience, settings.max_epochs),
+        ("planner.rrtstar_time_s", spec.planner.rrtstar_time_s, settings.max_plan_time_s),
+        ("planner.fallback_time_s", spec.planner.fallback_time_s, settings.max_plan_time_s),
+        ("planner.deadline_s", spec.planner.deadline(), settings.max_plan_time_s),
+        # An OMPL oracle's worst case is every path spending its whole budget.
+        ("oracle.paths × oracle.ompl_time_s",
+         spec.oracle.paths * spec.oracle.ompl_time_s if spec.oracle.kind == "ompl" else 0, settings.max_oracle_cpu_s),
+        ("aggregation.rounds × aggregation.finetune_minutes",
+         spec.aggregation.rounds * spec.aggregation.finetune_minutes, settings.max_train_minutes),
     ]
     for field, value, cap in limits:
         if value > cap:
             what = "grid nodes (nodes_per_axis ** dof)" if field == "oracle.nodes_per_axis" else field
             raise ApiError("LIMIT_EXCEEDED", f"{what} is {value}; this server allows at most {cap}", field)
+
+
+FREE_SPACE_SAMPLES = 2000
+
+
+def _refuse_without_free_space(spec: EnvironmentSpec) -> None:
+    """422 where no random configuration of the space is free (an obstacle filling it, an arm that
+    always hits itself): nothing could be planned, and a dataset job would search for free states forever."""
+    import numpy as np
+
+    from oraclenet.robots import collision_checker
+
+    checker = collision_checker(spec)
+    samples = checker.space.sample(np.random.default_rng(0), FREE_SPACE_SAMPLES)
+    if not checker.are_valid(samples).any():
+        raise ApiError("INVALID_SPEC", f"none of {FREE_SPACE_SAMPLES} random configurations is free: the obstacles "
+                       "(or the robot itself) fill the space", "obstacles")
 
 
 def _summary(catalog: CatalogDep, name: str, builtin: bool) -> EnvironmentSummary:
@@ -73,6 +101,7 @@ def create_environment(
         Scene(spec)  # geometry that cannot be built (e.g. unreadable mesh data) fails here, not in a job
     except SpecError as e:
         raise ApiError("INVALID_SPEC", e.message) from e
+    _refuse_without_free_space(spec)
     catalog.create(spec)
     response.headers["Location"] = f"/environments/{spec.name}"
     return get_environment(spec.name, catalog)

@@ -387,3 +387,30 @@ def test_an_arm_environment_draws_its_workspace(client: TestClient) -> None:
     r = client.get("/environments/myarm/render.png")
     assert r.status_code == 200 and r.headers["content-type"] == "image/png"
     assert r.content.startswith(b"\x89PNG")
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        ({"bounds": [[0, 1e308], [0, 100]]}, "bounds"),
+        ({"bounds": [[0, 1e-300], [0, 100]]}, "bounds"),
+        ({"obstacles": [{"type": "box", "size": [1e308, 1e308, 1e308]}]}, "obstacles"),
+        ({"obstacles": [{"type": "box", "size": [1, 1, 1], "pose": {"xyz": [1e308, 0, 0]}}]}, "obstacles"),
+        ({"robot": {"kind": "point", "radius": 1e308}}, "robot"),
+        ({"obstacles": [{"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [2, 0, 0]], "faces": [[0, 1, 2]]}]},
+         "obstacles"),
+        ({"obstacles": [{"type": "box", "size": [500, 500, 2], "pose": {"xyz": [50, 50, 0]}}]}, "obstacles"),
+        ({"training": {"threads": 256}}, "training.threads"),
+        ({"training": {"patience": 10**12}}, "training.patience"),
+        ({"planner": {"rrtstar_time_s": 600}}, "planner.rrtstar_time_s"),
+        ({"oracle": {"kind": "ompl", "paths": 50_000, "ompl_time_s": 60}}, "oracle.paths × oracle.ompl_time_s"),
+    ],
+)
+def test_specs_that_ask_for_the_impossible_are_refused_before_any_work(
+    client: TestClient, change: dict[str, Any], field: str
+) -> None:
+    raw = {**copy.deepcopy(SMALL), "name": "hostile", **change}
+    r = client.post("/environments", json=raw)
+    assert r.status_code == 422, r.text
+    assert error(r)["code"] in ("INVALID_SPEC", "LIMIT_EXCEEDED", "VALIDATION_ERROR")
+    assert field.split(".")[0] in (error(r).get("field") or "") + error(r)["message"]
