@@ -8,7 +8,7 @@ paths:
     get:
       tags:
       - health
-      summary: The process is up
+      summary: The process is up (HEAD too)
       operationId: health_health_get
       responses:
         '200':
@@ -67,12 +67,6 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/EnvironmentDetail'
-        '401':
-          description: missing or wrong bearer token (only when ORACLENET_API_KEY is set)
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/ErrorResponse'
         '409':
           description: conflict with the current state
           content:
@@ -91,8 +85,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
-      security:
-      - HTTPBearer: []
+        '429':
+          description: 'a quota is full (user environments, or jobs not ended yet): try again after Retry-After'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
   /environments/{name}:
     get:
       tags:
@@ -130,8 +128,6 @@ paths:
       - environments
       summary: Delete a user environment with its datasets and models
       operationId: delete_environment_environments__name__delete
-      security:
-      - HTTPBearer: []
       parameters:
       - name: name
         in: path
@@ -142,12 +138,6 @@ paths:
       responses:
         '204':
           description: Successful Response
-        '401':
-          description: missing or wrong bearer token (only when ORACLENET_API_KEY is set)
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/ErrorResponse'
         '403':
           description: forbidden for built-in environments
           content:
@@ -244,8 +234,6 @@ paths:
       - jobs
       summary: Queue dataset generation, training, a benchmark, or a pipeline (dataset then train)
       operationId: submit_job_environments__name__jobs_post
-      security:
-      - HTTPBearer: []
       parameters:
       - name: name
         in: path
@@ -266,12 +254,6 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobOut'
-        '401':
-          description: missing or wrong bearer token (only when ORACLENET_API_KEY is set)
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/ErrorResponse'
         '404':
           description: no such environment or job
           content:
@@ -292,6 +274,12 @@ paths:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
           description: invalid request, start or goal, or no path found
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '429':
+          description: 'a quota is full (user environments, or jobs not ended yet): try again after Retry-After'
           content:
             application/json:
               schema:
@@ -318,6 +306,18 @@ paths:
           minimum: 1
           default: 50
           title: Limit
+      - name: before
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: number
+            maximum: 100000000000.0
+            minimum: 0
+          - type: 'null'
+          description: the previous page's `next_before`
+          title: Before
+        description: the previous page's `next_before`
       responses:
         '200':
           description: Successful Response
@@ -378,10 +378,42 @@ paths:
     delete:
       tags:
       - jobs
-      summary: Cancel a queued job or stop a running one
-      operationId: cancel_job_jobs__job_id__delete
-      security:
-      - HTTPBearer: []
+      summary: 'Forget a job: cancel or stop it if it has not ended, then delete its record (then 404)'
+      operationId: delete_job_jobs__job_id__delete
+      parameters:
+      - name: job_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Job Id
+      responses:
+        '204':
+          description: Successful Response
+        '404':
+          description: no such environment or job
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '422':
+          description: invalid request, start or goal, or no path found
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '503':
+          description: the job queue or model store is unavailable
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+  /jobs/{job_id}/cancel:
+    post:
+      tags:
+      - jobs
+      summary: Cancel a queued job or stop a running one (it stays readable, as canceled or stopped)
+      operationId: cancel_job_jobs__job_id__cancel_post
       parameters:
       - name: job_id
         in: path
@@ -396,12 +428,6 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobOut'
-        '401':
-          description: missing or wrong bearer token (only when ORACLENET_API_KEY is set)
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/ErrorResponse'
         '404':
           description: no such environment or job
           content:
@@ -1030,6 +1056,12 @@ components:
             $ref: '#/components/schemas/JobOut'
           type: array
           title: Jobs
+        next_before:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Next Before
+          description: 'pass as `before` for the next page; null: last page'
       additionalProperties: false
       type: object
       required:
@@ -1103,12 +1135,6 @@ components:
           - type: string
           - type: 'null'
           title: Error
-        traceback:
-          anyOf:
-          - type: string
-          - type: 'null'
-          title: Traceback
-          description: the worker's traceback of a failed job
         enqueued_at:
           anyOf:
           - type: string
@@ -2056,8 +2082,3 @@ components:
       additionalProperties: false
       type: object
       title: TrainingSettings
-  securitySchemes:
-    HTTPBearer:
-      type: http
-      description: required when ORACLENET_API_KEY is set
-      scheme: bearer

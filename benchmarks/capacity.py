@@ -128,6 +128,44 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     return result
 
 
+def shipped(env: str, eval_queries: int) -> dict[str, Any]:
+    """The shipped model (its first training, then its data-aggregation rounds) on the same queries: the
+    "with aggregation" point. Its minutes are those its own record holds (wall time, when it was made)."""
+    from oraclenet.learning import ModelStore
+
+    torch.set_num_threads(1)
+    spec = _spec(env, builtin_spec(env).oracle.paths, builtin_spec(env).oracle.shards, eval_queries)
+    store = ModelStore("models")
+    model = checkpoint.load(store.active_path(env), builtin_spec(env))
+    rounds = model.meta.get("aggregation") or []
+    finetune_s = sum(float(r["finetune"]["train_time_s"]) for r in rounds)
+    # The first training: the version the first round started from, as its record holds it.
+    start = rounds[0]["from_version"] if rounds else store.active_version(env)
+    base_s = next((float(v["metrics"]["train_time_s"]) for v in store.versions(env) if v.get("version") == start),
+                  float(model.metrics.get("train_time_s", 0.0)))
+    figures = evaluate(model.policy(), collision_checker(spec), spec)
+    point = {
+        "train_minutes": (max(base_s, 0.0) + finetune_s) / 60, "epoch": int(model.metrics.get("epochs_run", 0)),
+        "no_repair_success_rate": figures["no_repair_success_rate"],
+        "repaired_step_share": figures["repaired_step_share"],
+        "neural_success_rate": figures["neural_success_rate"],
+        "median_ms": figures["time_s"]["median"] * 1e3, "p99_ms": figures["time_s"]["p99"] * 1e3,
+    }
+    network = {k: model.network.model_dump()[k] for k in ("kind", "layers", "units")}
+    result = {
+        "environment": env, "label": f"shipped (+{len(rounds)} aggregation rounds)", "network": network,
+        "paths": builtin_spec(env).oracle.paths, "budget_minutes": point["train_minutes"],
+        "eval_queries": eval_queries, "metrics": {"parameters": model.metrics.get("parameters"),
+                                                  "epochs_run": point["epoch"]},
+        "curve": [point], "machine": machine(), "date": time.strftime("%Y-%m-%d"),
+        "labelled_paths": rounds[-1]["labelled_paths_total"] if rounds else 0,
+        "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:]),
+    }
+    OUT.mkdir(parents=True, exist_ok=True)
+    atomic.write_text(OUT / f"{env}-shipped.json", json.dumps(result, indent=2) + "\n")
+    return result
+
+
 def load_runs() -> list[dict[str, Any]]:
     return [json.loads(p.read_text()) for p in sorted(OUT.glob("*.json"))]
 
@@ -212,12 +250,17 @@ def main() -> int:
     t.add_argument("--minutes", type=float, default=8.0)
     t.add_argument("--marks", type=float, nargs="+", default=[1, 2, 4, 6])
     t.add_argument("--eval-queries", type=int, default=200)
+    sh = sub.add_parser("shipped")
+    sh.add_argument("env")
+    sh.add_argument("--eval-queries", type=int, default=200)
     sub.add_parser("report")
     args = parser.parse_args()
     if args.command == "data":
         make_data(args.env, args.paths, args.shards, args.workers)
     elif args.command == "train":
         run(args)
+    elif args.command == "shipped":
+        shipped(args.env, args.eval_queries)
     else:
         runs = load_runs()
         figures(runs)

@@ -7,6 +7,7 @@ JSON summaries, so nothing read back from Redis can execute code.
 from __future__ import annotations
 
 import contextlib
+import re
 import time
 from collections.abc import Collection
 from datetime import datetime
@@ -17,7 +18,6 @@ from rq import Callback, Queue, Retry
 from rq.command import send_stop_job_command
 from rq.exceptions import InvalidJobOperation, NoSuchJobError
 from rq.job import Job, JobStatus, validate_job_id
-from rq.registry import BaseRegistry
 from rq.serializers import JSONSerializer
 
 from oraclenet.spec import AggregationSettings, OracleSettings
@@ -37,6 +37,7 @@ FUNCTIONS = {
 }
 # Jobs whose failure must end the jobs waiting on them (rq would leave those deferred forever).
 _FEEDERS = frozenset({"grid", "dataset_shard", "merge", "collect", "train", "finetune"})
+_WRITERS = _FEEDERS  # the job kinds that write an environment's dataset or models
 # The keyword parameters each job function takes (besides `env`).
 PARAMS: dict[str, frozenset[str]] = {
     "dataset": frozenset({"paths"}),
@@ -45,6 +46,10 @@ PARAMS: dict[str, frozenset[str]] = {
     "pipeline": frozenset({"paths"}),
 }
 MAX_JOB_ID = 64
+# Every job the API enqueues, by enqueue time, in sorted sets named after the queue: one of all, one per
+# environment (`job_index`). GET /jobs pages through it; deleting an environment finds all its jobs in it.
+# Kinds that write an environment's dataset or models: one such request at a time per environment.
+EXCLUSIVE = frozenset({"dataset", "train", "pipeline"})
 _ENDED = {JobStatus.FINISHED, JobStatus.FAILED, JobStatus.CANCELED, JobStatus.STOPPED}
 
 
@@ -105,20 +110,61 @@ def enqueue(
 
     if kind in ("dataset", "pipeline"):
         jobs: list[Job] = [one("grid", (env,), {})] if grid else []
-        first = list(jobs)
-        shard_jobs = [one("dataset_shard", (env, i, shards), given, depends_on=first) for i in range(shards)]
-        jobs += shard_jobs
-        jobs.append(one("merge", (env, shards), given, depends_on=shard_jobs))
-        if kind == "pipeline":
-            jobs.append(one("train", (env,), {}, depends_on=[jobs[-1]]))
-            rounds = aggregation or AggregationSettings()
-            for k in range(1, rounds.rounds + 1):
-                n = rounds.shards
-                collects = [one("collect", (env, k, i, n), {}, depends_on=[jobs[-1]]) for i in range(n)]
-                jobs += collects
-                jobs.append(one("finetune", (env, k, n), {}, depends_on=collects))
-        return jobs
-    return [one(kind, (env,), given)]
+        jobs += _dataset_and_training(one, kind, env, shards, given, aggregation, list(jobs))
+    else:
+        jobs = [one(kind, (env,), given)]
+    now = time.time()
+    index = {job.id: now + i * 1e-6 for i, job in enumerate(jobs)}  # in the order they were made
+    with queue.connection.pipeline() as p:
+        p.zadd(job_index(queue), dict(index))
+        p.zadd(job_index(queue, env), dict(index))
+        p.execute()
+    return jobs
+
+
+def _dataset_and_training(
+    one: Any, kind: str, env: str, shards: int, given: dict[str, Any], aggregation: AggregationSettings | None,
+    after: list[Job],
+) -> list[Job]:
+    """The shard and merge jobs of a dataset (after the jobs `after`), and for a pipeline its training
+    and aggregation rounds."""
+    shard_jobs = [one("dataset_shard", (env, i, shards), given, depends_on=after) for i in range(shards)]
+    jobs = [*shard_jobs, one("merge", (env, shards), given, depends_on=shard_jobs)]
+    if kind == "pipeline":
+        jobs.append(one("train", (env,), {}, depends_on=[jobs[-1]]))
+        rounds = aggregation or AggregationSettings()
+        for k in range(1, rounds.rounds + 1):
+            n = rounds.shards
+            collects = [one("collect", (env, k, i, n), {}, depends_on=[jobs[-1]]) for i in range(n)]
+            jobs += [*collects, one("finetune", (env, k, n), {}, depends_on=collects)]
+    return jobs
+
+
+def job_index(queue: Queue, env: str | None = None) -> str:
+    """The key of the queue's index of jobs (of `env`'s jobs, given one)."""
+    return f"oraclenet:{queue.name}:jobs" + (f":{env}" if env is not None else "")
+
+
+def exclusive(queue: Queue, env: str, kind: str) -> str | None:
+    """The id of the unfinished job that keeps a `kind` request for `env` from starting (a dataset,
+    training or pipeline already under way: they write the same files), else None."""
+    if kind not in EXCLUSIVE:
+        return None
+    connection = queue.connection
+    for raw in connection.zrevrange(job_index(queue, env), 0, 199):
+        job = fetch(connection, raw.decode() if isinstance(raw, bytes) else str(raw))
+        if job is not None and job.meta.get("kind") in _WRITERS and job.get_status(refresh=True) not in _ENDED:
+            return str(job.id)
+    return None
+
+
+def pending(queue: Queue, env: str | None = None, newest: int = 1000) -> int:
+    """Jobs not ended yet, of `env` or of all environments, among the `newest` indexed."""
+    connection = queue.connection
+    key = job_index(queue, env)
+    ids = [r.decode() if isinstance(r, bytes) else str(r) for r in connection.zrevrange(key, 0, newest - 1)]
+    jobs = [j for j in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer) if j]
+    return sum(1 for j in jobs if j.get_status(refresh=False) not in _ENDED)
 
 
 def fetch(connection: redis.Redis, job_id: str) -> Job | None:
@@ -135,28 +181,29 @@ def fetch(connection: redis.Redis, job_id: str) -> Job | None:
         return None
 
 
-def list_jobs(queue: Queue, limit: int = 50) -> list[Job]:
-    """Recent jobs of the queue and its registries, newest (by enqueue time) first."""
-    registries: list[BaseRegistry] = [
-        queue.deferred_job_registry,
-        queue.started_job_registry,
-        queue.finished_job_registry,
-        queue.failed_job_registry,
-        queue.canceled_job_registry,
-        queue.scheduled_job_registry,
-    ]
-    ids: list[str] = list(queue.get_job_ids())
-    for registry in registries:
-        ids += registry.get_job_ids()
-    unique = list(dict.fromkeys(ids))
-    jobs = [j for j in Job.fetch_many(unique, connection=queue.connection, serializer=JSONSerializer) if j]
-
-    def key(job: Job) -> float:
-        moment = job.enqueued_at or job.created_at
-        return moment.timestamp() if moment else 0.0
-
-    jobs.sort(key=key, reverse=True)
-    return jobs[: max(0, limit)]
+def list_jobs(queue: Queue, limit: int = 50, before: float | None = None) -> tuple[list[Job], float | None]:
+    """Up to `limit` jobs, newest (by enqueue time) first, enqueued before `before` (a cursor: the
+    previous page's last), read from the index without touching any other job; and the next cursor
+    (None on the last page). Jobs whose records have expired leave the index as they are met."""
+    connection = queue.connection
+    index = job_index(queue)
+    cursor = f"({before}" if before is not None else "+inf"
+    out: list[Job] = []
+    while len(out) < limit:
+        rows: list[Any] = list(connection.zrevrangebyscore(index, cursor, "-inf", start=0, num=limit - len(out),
+                                                           withscores=True))
+        if not rows:
+            return out, None
+        ids = [r.decode() if isinstance(r, bytes) else str(r) for r, _ in rows]
+        found = Job.fetch_many(ids, connection=connection, serializer=JSONSerializer)
+        gone = [i for i, job in zip(ids, found) if job is None]
+        if gone:
+            connection.zrem(index, *gone)
+        out += [job for job in found if job is not None]
+        cursor = f"({rows[-1][1]}"
+    last = connection.zscore(index, out[-1].id) if out else None
+    more = last is not None and connection.zcount(index, "-inf", f"({last}") > 0
+    return out, (float(last) if more and last is not None else None)
 
 
 def cancel(connection: redis.Redis, job: Job) -> None:
@@ -184,6 +231,22 @@ def cancel(connection: redis.Redis, job: Job) -> None:
             if dependent is not None and dependent.get_status(refresh=True) == JobStatus.DEFERRED:
                 cancel(connection, dependent)
         return
+
+
+def forget(queue: Queue, job: Job) -> None:
+    """Cancel or stop `job` if it has not ended, then delete its record and its place in the index
+    (its dependents, already ended by the cancel, keep theirs)."""
+    connection = queue.connection
+    if job.get_status(refresh=True) not in _ENDED:
+        cancel(connection, job)
+    env = job.meta.get("env")
+    with connection.pipeline() as p:
+        p.zrem(job_index(queue), job.id)
+        if isinstance(env, str):
+            p.zrem(job_index(queue, env), job.id)
+        p.execute()
+    with contextlib.suppress(NoSuchJobError, InvalidJobOperation):
+        job.delete(remove_from_queue=True)
 
 
 def end_dependents(connection: redis.Redis, job: Job, reason: str) -> None:
@@ -232,7 +295,7 @@ def job_view(job: Job) -> dict[str, Any]:
             traceback = latest.exc_string
     if status in (JobStatus.FAILED, JobStatus.STOPPED) and traceback:
         lines = [line for line in traceback.strip().splitlines() if line.strip()]
-        error = lines[-1].strip() if lines else None
+        error = without_paths(lines[-1].strip()) if lines else None
     elif status == JobStatus.STOPPED:
         error = "stopped on request"
     elif status == JobStatus.CANCELED:
@@ -264,14 +327,25 @@ def job_view(job: Job) -> dict[str, Any]:
     }
 
 
+_PATH = re.compile(r"(?:/[\w.@+-]+)+/([\w.@+-]+)")
+
+
+def without_paths(text: str) -> str:
+    """`text` with every absolute path cut to its last part: a job's cause, shown to any client, names
+    no folder of this machine (the full traceback stays in the worker's log and the job's record)."""
+    return _PATH.sub(r"\1", text)
+
+
 def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:
     """Cancel or stop every job of `env` that has not ended (before the environment is deleted, so a
     training job cannot recreate its model folder). Returns how many."""
     count = 0
-    for job in list_jobs(queue, limit=1000):
-        if job.meta.get("env") == env and job.get_status(refresh=True) not in _ENDED:
+    ids = [r.decode() if isinstance(r, bytes) else str(r) for r in connection.zrange(job_index(queue, env), 0, -1)]
+    for job in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer):
+        if job is not None and job.get_status(refresh=True) not in _ENDED:
             cancel(connection, job)
             count += 1
+    connection.delete(job_index(queue, env))
     return count
 
 

@@ -31,6 +31,11 @@ class Settings(BaseSettings):
     max_benchmark_queries: int = 2_000
     max_plan_time_s: float = 60.0  # a planner budget or deadline a spec may set
     max_oracle_cpu_s: float = 4 * 3600.0  # an OMPL oracle's paths × time per path
+    # Quotas: 429 QUOTA_EXCEEDED (with Retry-After) beyond them.
+    max_user_environments: int = 100
+    max_pending_jobs: int = 200  # jobs not ended yet, over all environments
+    max_pending_jobs_per_env: int = 60  # a pipeline with 3 aggregation rounds of 2 shards is 13 jobs
+    retry_after_s: int = 30
     max_batch_queries: int = Field(default=256, ge=1, le=256)  # queries of one `POST /plan/batch`
 
     # Jobs (set where they are enqueued).

@@ -123,4 +123,26 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.include_router(module.router)
     app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
     app.add_middleware(ServerTiming)
+    if settings.api_key is None:
+        _declare_no_auth(app)
     return app
+
+
+def _declare_no_auth(app: FastAPI) -> None:
+    """Without ORACLENET_API_KEY no route asks for a key: the document says so (no bearer scheme, no
+    `security` on any operation), as it says the opposite when a key is set."""
+    build = app.openapi
+
+    def openapi() -> dict[str, Any]:
+        if app.openapi_schema is None:
+            schema = build()
+            for item in schema.get("paths", {}).values():
+                for operation in item.values():
+                    if isinstance(operation, dict):
+                        operation.pop("security", None)
+                        operation.get("responses", {}).pop("401", None)
+            schema.get("components", {}).pop("securitySchemes", None)
+            app.openapi_schema = schema
+        return app.openapi_schema
+
+    app.openapi = openapi  # type: ignore[method-assign]

@@ -74,7 +74,7 @@ def get_redis(request: Request) -> Any:
     try:
         connection.ping()
     except (redis.exceptions.RedisError, OSError) as e:
-        raise ApiError("QUEUE_UNAVAILABLE", f"Redis does not answer: {e}") from e
+        raise ApiError("QUEUE_UNAVAILABLE", f"Redis does not answer ({type(e).__name__})") from e
     return connection
 
 

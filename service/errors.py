@@ -36,6 +36,8 @@ STATUS_BY_CODE: dict[str, int] = {
     "VALIDATION_ERROR": 422,
     "LIMIT_EXCEEDED": 422,
     "JOB_NOT_CANCELLABLE": 409,
+    "JOB_CONFLICT": 409,
+    "QUOTA_EXCEEDED": 429,
     "UNAUTHORIZED": 401,
     "PAYLOAD_TOO_LARGE": 413,
     "QUEUE_UNAVAILABLE": 503,
@@ -93,7 +95,8 @@ def install(app: FastAPI) -> None:
         import redis
 
         if isinstance(exc, redis.exceptions.RedisError):  # Redis went away after the readiness check
-            return error_response("QUEUE_UNAVAILABLE", f"Redis failed: {exc}")
+            log.warning("Redis failed: %s", exc)  # its address stays in the log
+            return error_response("QUEUE_UNAVAILABLE", f"Redis failed ({type(exc).__name__})")
         log.exception("unexpected error")
         body = error_body("INTERNAL_ERROR", f"unexpected {type(exc).__name__}; see the server log")
         return JSONResponse(body, status_code=500)

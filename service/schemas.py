@@ -36,6 +36,7 @@ def errors(*statuses: int) -> dict[int | str, dict[str, Any]]:
         409: "conflict with the current state",
         413: "request body too large",
         422: "invalid request, start or goal, or no path found",
+        429: "a quota is full (user environments, or jobs not ended yet): try again after Retry-After",
         503: "the job queue or model store is unavailable",
         504: "the plan ran out of time",
     }
@@ -127,7 +128,6 @@ class JobOut(_Out):
     message: str | None = None
     result: dict[str, Any] | None = None
     error: str | None = None
-    traceback: str | None = Field(default=None, description="the worker's traceback of a failed job")
     enqueued_at: str | None = None
     started_at: str | None = None
     ended_at: str | None = None
@@ -136,6 +136,7 @@ class JobOut(_Out):
 
 class JobList(_Out):
     jobs: list[JobOut]
+    next_before: float | None = Field(default=None, description="pass as `before` for the next page; null: last page")
 
 
 # --- planning -----------------------------------------------------------------------------------

@@ -4,15 +4,18 @@ returns a JSON-serialisable summary. Errors propagate: rq marks the job failed a
 
 from __future__ import annotations
 
+import hashlib
 import math
 import time
 from typing import Any
 
+import numpy as np
 from rq import get_current_job
 
 from oraclenet.errors import ArtifactError
 from oraclenet.learning import checkpoint
 from oraclenet.oracle.dataset import (
+    Dataset,
     aggregation_path,
     generate_dataset,
     generate_shard,
@@ -152,9 +155,15 @@ def train(env: str) -> dict[str, Any]:
         data = generate_dataset(spec, progress=as_progress_fn(0.0, DATASET_SHARE), graph=graph)
         save_dataset(data, path)
         train_start = DATASET_SHARE
+    key = _train_key(spec, data)
+    earlier = _made_from(catalog, spec.name, "train_key", key)
+    if earlier is not None:  # this job ran before (or one with the same inputs): nothing changes
+        report("done", 1.0, message=f"model {earlier} was already trained from these inputs", eta_s=0.0)
+        return _json_safe({"environment": spec.name, "version": earlier, "already_trained": True,  # type: ignore[no-any-return]
+                           "elapsed_s": time.perf_counter() - started})
     outcome = train_model(spec, data, progress=as_progress_fn(train_start, 1.0))
     report("saving", 0.999, message="saving the checkpoint", force=True)
-    info = {**_job_info(), "dataset": data.meta}
+    info = {**_job_info(), "dataset": data.meta, "train_key": key}
     version = catalog.store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info)
     metrics = {k: v for k, v in outcome.metrics.items() if k != "history"}
     summary = {
@@ -167,6 +176,25 @@ def train(env: str) -> dict[str, Any]:
     }
     report("done", 1.0, message=f"model {version}", eta_s=0.0)
     return _json_safe(summary)  # type: ignore[no-any-return]
+
+
+def _train_key(spec: EnvironmentSpec, data: Dataset) -> str:
+    """What a training's result depends on: the spec (its network, training settings and world) and
+    the dataset's paths and validation split (not its record, whose timings differ from run to run).
+    Equal keys, equal models: a second run makes no second model."""
+    digest = hashlib.sha256(spec.spec_hash().encode())
+    digest.update(np.ascontiguousarray(data.validation, dtype=np.bool_).tobytes())
+    for path in data.paths:
+        digest.update(np.ascontiguousarray(path, dtype=np.float64).tobytes())
+    return digest.hexdigest()[:32]
+
+
+def _made_from(catalog: Catalog, env: str, field: str, key: str) -> str | None:
+    """The stored version whose record holds `field` = `key`, if one does."""
+    for info in catalog.store.versions(env):
+        if info.get(field) == key and info.get("version"):
+            return str(info["version"])
+    return None
 
 
 def _same_aggregation_shards(env: str, spec: EnvironmentSpec, shards: int) -> None:
@@ -222,6 +250,12 @@ def finetune(env: str, round_: int, shards: int) -> dict[str, Any]:
     if collected_by != {version}:
         raise ArtifactError(f"round {round_} of {env!r} was collected with {sorted(map(str, collected_by))}, "
                             f"but the active model is {version}: another job moved it")
+    key = f"{version}:round-{round_}"
+    earlier = _made_from(catalog, spec.name, "finetune_key", key)
+    if earlier is not None:  # this round ran before from this model: nothing changes
+        report("done", 1.0, message=f"model {earlier} was already fine-tuned from {version}", eta_s=0.0)
+        return _json_safe({"environment": spec.name, "round": round_, "version": earlier,  # type: ignore[no-any-return]
+                           "from_version": version, "already_trained": True})
     base = load_dataset(catalog.dataset_path(spec.name), spec)
     done = model.meta.get("aggregation") or []
     known = done[-1]["after"] if done and done[-1].get("round") == round_ - 1 else None  # this model's figures
@@ -229,7 +263,7 @@ def finetune(env: str, round_: int, shards: int) -> dict[str, Any]:
         spec, model, base, labelled, round_, progress=as_progress_fn(0.0, 0.99), before=known
     )
     history = [*(model.meta.get("aggregation") or []), {**record, "from_version": version}]
-    info = {**_job_info(), "dataset": base.meta, "aggregation": history}
+    info = {**_job_info(), "dataset": base.meta, "aggregation": history, "finetune_key": key}
     report("saving", 0.999, message="saving the checkpoint", force=True)
     new = catalog.store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info)
     report("done", 1.0, message=f"model {new}", eta_s=0.0)

@@ -80,7 +80,7 @@ def list_environments(catalog: CatalogDep) -> EnvironmentList:
     "",
     status_code=status.HTTP_201_CREATED,
     response_model=EnvironmentDetail,
-    responses=errors(401, 409, 413, 422),
+    responses=errors(401, 409, 413, 422, 429),
     dependencies=[Authorised],
     summary="Create an environment from a spec (geometry inline)",
 )
@@ -95,6 +95,10 @@ def create_environment(
     except SpecError as e:
         raise ApiError("INVALID_SPEC", e.message) from e
     check_limits(spec, settings)
+    users = sum(1 for e in catalog.entries() if not e.builtin)
+    if users >= settings.max_user_environments:
+        raise ApiError("QUOTA_EXCEEDED", f"{users} user environments; at most {settings.max_user_environments}: "
+                       "delete one first", headers={"Retry-After": str(settings.retry_after_s)})
     try:
         from oraclenet.collision.scene import Scene
 

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import logging
 import time
 
 from fastapi import APIRouter, Request, Response
@@ -8,13 +9,16 @@ from oraclenet import __version__
 from service.schemas import Check, HealthOut, ReadyOut
 
 router = APIRouter(tags=["health"])
+log = logging.getLogger("oraclenet.service")
 
 
-@router.get("/health", response_model=HealthOut, summary="The process is up")
+@router.head("/health", include_in_schema=False)
+@router.get("/health", response_model=HealthOut, summary="The process is up (HEAD too)")
 def health(request: Request) -> HealthOut:
     return HealthOut(status="ok", version=__version__, uptime_s=time.monotonic() - request.app.state.started)
 
 
+@router.head("/ready", include_in_schema=False)
 @router.get(
     "/ready",
     response_model=ReadyOut,
@@ -32,13 +36,15 @@ def ready(request: Request, response: Response) -> ReadyOut:
             connection.ping()
             redis_check = Check(ok=True, detail="PING answered")
         except (redis.exceptions.RedisError, OSError) as e:
-            redis_check = Check(ok=False, detail=f"Redis does not answer: {e}")
+            log.warning("/ready: Redis does not answer: %s", e)  # the details (a socket path) stay in the log
+            redis_check = Check(ok=False, detail=f"Redis does not answer ({type(e).__name__})")
     root = request.app.state.settings.models_dir
     try:
         count = sum(1 for p in root.iterdir() if p.is_dir()) if root.exists() else 0
-        store = Check(ok=True, detail=f"{root}: {count} environment folder(s)")
+        store = Check(ok=True, detail=f"{count} environment folder(s)")
     except OSError as e:
-        store = Check(ok=False, detail=f"{root}: {e.strerror}")
+        log.warning("/ready: the model store %s is unreadable: %s", root, e)
+        store = Check(ok=False, detail=f"the model store is unreadable ({e.strerror})")
     out = ReadyOut(ready=redis_check.ok and store.ok, redis=redis_check, model_store=store)
     if not out.ready:
         response.status_code = 503

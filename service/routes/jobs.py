@@ -33,7 +33,7 @@ def _fetch(connection: Any, job_id: str) -> Any:
     "/environments/{name}/jobs",
     status_code=status.HTTP_202_ACCEPTED,
     response_model=JobOut,
-    responses=errors(401, 404, 409, 413, 422, 503),
+    responses=errors(401, 404, 409, 413, 422, 429, 503),
     dependencies=[Authorised],
     summary="Queue dataset generation, training, a benchmark, or a pipeline (dataset then train)",
 )
@@ -58,6 +58,19 @@ def submit_job(
         raise ApiError(
             "LIMIT_EXCEEDED", f"queries is {body.queries}; at most {settings.max_benchmark_queries}", "queries"
         )
+    from runtime.queue import exclusive, pending
+
+    running = exclusive(queue, name, body.kind)
+    if running is not None:
+        raise ApiError("JOB_CONFLICT", f"{name!r} already has a dataset, training or pipeline under way (job "
+                       f"{running}); wait for it or cancel it", "kind", headers={"Location": f"/jobs/{running}"})
+    for scope, count, cap in (
+        (f"environment {name!r}", pending(queue, name), settings.max_pending_jobs_per_env),
+        ("the service", pending(queue), settings.max_pending_jobs),
+    ):
+        if count >= cap:
+            raise ApiError("QUOTA_EXCEEDED", f"{scope} has {count} jobs not ended yet; at most {cap}",
+                           headers={"Retry-After": str(settings.retry_after_s)})
     params: dict[str, Any] = {}
     if body.kind in ("dataset", "pipeline") and body.paths is not None:
         params["paths"] = body.paths
@@ -70,10 +83,15 @@ def submit_job(
 
 
 @router.get("/jobs", response_model=JobList, responses=errors(422, 503), summary="Recent jobs, newest first")
-def list_recent_jobs(queue: QueueDep, limit: Annotated[int, Query(ge=1, le=500)] = 50) -> JobList:
+def list_recent_jobs(
+    queue: QueueDep,
+    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+    before: Annotated[float | None, Query(description="the previous page's `next_before`", ge=0, le=1e11)] = None,
+) -> JobList:
     from runtime.queue import list_jobs
 
-    return JobList(jobs=[_out(j) for j in list_jobs(queue, limit)])
+    jobs, cursor = list_jobs(queue, limit, before)
+    return JobList(jobs=[_out(j) for j in jobs], next_before=cursor)
 
 
 @router.get(
@@ -84,12 +102,12 @@ def get_job(job_id: str, connection: RedisDep) -> JobOut:
     return _out(_fetch(connection, job_id))
 
 
-@router.delete(
-    "/jobs/{job_id}",
+@router.post(
+    "/jobs/{job_id}/cancel",
     response_model=JobOut,
     responses=errors(401, 404, 409, 422, 503),
     dependencies=[Authorised],
-    summary="Cancel a queued job or stop a running one",
+    summary="Cancel a queued job or stop a running one (it stays readable, as canceled or stopped)",
 )
 def cancel_job(job_id: str, connection: RedisDep) -> JobOut:
     from runtime.queue import cancel
@@ -100,3 +118,18 @@ def cancel_job(job_id: str, connection: RedisDep) -> JobOut:
         raise ApiError("JOB_NOT_CANCELLABLE", f"job {job_id} has already ended ({view.status})")
     cancel(connection, job)
     return _out(_fetch(connection, job_id))
+
+
+@router.delete(
+    "/jobs/{job_id}",
+    status_code=status.HTTP_204_NO_CONTENT,
+    response_class=Response,
+    responses=errors(401, 404, 422, 503),
+    dependencies=[Authorised],
+    summary="Forget a job: cancel or stop it if it has not ended, then delete its record (then 404)",
+)
+def delete_job(job_id: str, connection: RedisDep, queue: QueueDep) -> Response:
+    from runtime.queue import forget
+
+    forget(queue, _fetch(connection, job_id))
+    return Response(status_code=status.HTTP_204_NO_CONTENT)

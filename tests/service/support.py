@@ -63,7 +63,7 @@ def clean_queue(url: str, name: str) -> None:
         from runtime.queue import get_queue, list_jobs
 
         queue = get_queue(connection, IsolatedSettings(queue_name=name))
-        for job in list_jobs(queue, 1_000_000):
+        for job in list_jobs(queue, 1_000_000)[0]:
             job.delete(remove_from_queue=True, delete_dependents=True)
     except Exception:  # the keys below are deleted whatever the job API does
         pass

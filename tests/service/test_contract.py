@@ -6,6 +6,7 @@ import importlib.util
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 import pytest
 import yaml
@@ -24,9 +25,11 @@ def test_committed_openapi_matches_the_app(make_settings: MakeSettings) -> None:
     assert committed == served, FIX
 
 
-def test_document_does_not_depend_on_settings(make_settings: MakeSettings) -> None:
+def test_document_does_not_depend_on_settings_but_the_key(make_settings: MakeSettings) -> None:
+    # Only whether a key is set shows (as the bearer scheme): caps, Redis and folders do not.
     keyed = create_app(make_settings(api_key="k", max_paths=10, redis_url=None)).openapi()
-    assert keyed == create_app(make_settings()).openapi()
+    assert keyed == create_app(make_settings(api_key="other")).openapi()
+    assert create_app(make_settings(max_paths=10)).openapi() == create_app(make_settings()).openapi()
 
 
 def _script() -> ModuleType:
@@ -50,3 +53,20 @@ def test_export_script_check_mode(tmp_path: Path, capsys: pytest.CaptureFixture[
     fresh = tmp_path / "fresh.yaml"
     assert script.main(["--output", str(fresh)]) == 0
     assert fresh.read_text() == (ROOT / "openapi.yaml").read_text()  # stable output
+
+
+def test_bearer_auth_is_declared_only_where_it_is_enforced(make_settings: Any) -> None:
+    from fastapi.testclient import TestClient
+
+    from service.app import create_app
+
+    with TestClient(create_app(make_settings())) as open_app:
+        doc = open_app.get("/openapi.json").json()
+        assert "securitySchemes" not in doc.get("components", {})
+        assert not [op for item in doc["paths"].values() for op in item.values() if "security" in op]
+        assert open_app.post("/environments", json={}).status_code == 422  # open: no 401
+    with TestClient(create_app(make_settings(api_key="s3cret"))) as guarded:
+        doc = guarded.get("/openapi.json").json()
+        assert "HTTPBearer" in doc["components"]["securitySchemes"]
+        assert "security" in doc["paths"]["/environments"]["post"]
+        assert guarded.post("/environments", json={}).status_code == 401

@@ -45,13 +45,17 @@ def test_job_lifecycle(jobs_client: TestClient) -> None:
     ids = [j["id"] for j in jobs_client.get("/jobs").json()["jobs"]]
     assert job["id"] in ids
 
-    r = jobs_client.delete(f"/jobs/{job['id']}")
+    r = jobs_client.post(f"/jobs/{job['id']}/cancel")
     assert r.status_code == 200, r.text
     assert r.json()["status"] == "canceled"
     assert jobs_client.get(f"/jobs/{job['id']}").json()["status"] == "canceled"
     assert queue_length(jobs_client) == before
-    r = jobs_client.delete(f"/jobs/{job['id']}")
+    r = jobs_client.post(f"/jobs/{job['id']}/cancel")
     assert r.status_code == 409 and error(r)["code"] == "JOB_NOT_CANCELLABLE"
+    # DELETE forgets it: it is gone from GET and from the list.
+    assert jobs_client.delete(f"/jobs/{job['id']}").status_code == 204
+    assert jobs_client.get(f"/jobs/{job['id']}").status_code == 404
+    assert job["id"] not in [j["id"] for j in jobs_client.get("/jobs").json()["jobs"]]
     r = jobs_client.get("/jobs/no-such-job")
     assert r.status_code == 404 and error(r)["code"] == "UNKNOWN_JOB"
 
@@ -99,3 +103,60 @@ def test_jobs_without_redis(client: TestClient) -> None:
         client.delete("/jobs/abc"),
     ):
         assert r.status_code == 503 and error(r)["code"] == "QUEUE_UNAVAILABLE"
+
+
+@needs_queue
+def test_one_dataset_training_or_pipeline_per_environment_at_a_time(jobs_client: TestClient) -> None:
+    first = jobs_client.post("/environments/simple2/jobs", json={"kind": "pipeline"})
+    assert first.status_code == 202, first.text
+    for kind in ("pipeline", "train", "dataset"):
+        r = jobs_client.post("/environments/simple2/jobs", json={"kind": kind})
+        assert r.status_code == 409 and error(r)["code"] == "JOB_CONFLICT", r.text
+        assert first.json()["id"] in error(r)["message"] or r.headers["location"].startswith("/jobs/")
+    # Another environment, and a read-only benchmark, are not held up.
+    assert jobs_client.post("/environments/simple3/jobs", json={"kind": "train"}).status_code == 202
+    # Once the pipeline is cancelled, the environment takes a new one.
+    for job in jobs_client.get("/jobs", params={"limit": 500}).json()["jobs"]:
+        if job["env"] in ("simple2", "simple3") and job["status"] in ("queued", "deferred"):
+            jobs_client.delete(f"/jobs/{job['id']}")
+    again = jobs_client.post("/environments/simple2/jobs", json={"kind": "train"})
+    assert again.status_code == 202, again.text
+    jobs_client.delete(f"/jobs/{again.json()['id']}")
+
+
+@needs_queue
+def test_jobs_page_newest_first_without_gaps(jobs_client: TestClient) -> None:
+    made = []
+    for env in ("difficult1", "difficult2", "difficult3", "difficult4", "arm3"):
+        r = jobs_client.post(f"/environments/{env}/jobs", json={"kind": "train"})
+        assert r.status_code == 202, r.text
+        made.append(r.json()["id"])
+    seen: list[str] = []
+    before = None
+    while True:
+        page = jobs_client.get("/jobs", params={"limit": 2, **({"before": before} if before else {})}).json()
+        seen += [j["id"] for j in page["jobs"]]
+        before = page["next_before"]
+        if before is None:
+            break
+    assert [i for i in seen if i in made] == made[::-1]
+    assert len(seen) == len(set(seen))
+    for job_id in made:
+        jobs_client.delete(f"/jobs/{job_id}")
+
+
+@needs_queue
+def test_quotas_answer_429_with_retry_after(make_settings: Any, redis_url: str, queue_name: str) -> None:
+    settings = make_settings(redis_url=redis_url, queue_name=queue_name + "-quota", max_pending_jobs=1,
+                             max_user_environments=1)
+    with TestClient(create_app(settings)) as c:
+        assert c.post("/environments/simple1/jobs", json={"kind": "train"}).status_code == 202
+        r = c.post("/environments/simple2/jobs", json={"kind": "train"})
+        assert r.status_code == 429 and error(r)["code"] == "QUOTA_EXCEEDED" and int(r.headers["retry-after"]) > 0
+        small = {"name": "q1", "bounds": [[0, 10], [0, 10]], "obstacles": []}
+        assert c.post("/environments", json=small).status_code == 201
+        r = c.post("/environments", json={**small, "name": "q2"})
+        assert r.status_code == 429 and error(r)["code"] == "QUOTA_EXCEEDED" and int(r.headers["retry-after"]) > 0
+        from tests.service.support import clean_queue
+
+        clean_queue(redis_url, queue_name + "-quota")

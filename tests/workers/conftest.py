@@ -71,7 +71,7 @@ def rq_queue(connection: redis.Redis, settings: Settings) -> Iterator[Any]:
     q = wq.get_queue(connection, settings)
     yield q
     # Remove every key this session made: the jobs (with their results) and the queue's own keys.
-    for job in wq.list_jobs(q, limit=10_000):
+    for job in wq.list_jobs(q, limit=10_000)[0]:
         job.delete()
     for key in connection.scan_iter(match=f"*{settings.queue_name}*"):
         connection.delete(key)

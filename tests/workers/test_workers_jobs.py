@@ -66,10 +66,10 @@ def test_progress_is_reported(tiny_pipeline: dict[str, Any]) -> None:
 
 def test_list_jobs_newest_first(tiny_pipeline: dict[str, Any], rq_queue: Any) -> None:
     dataset_job, train_job = tiny_pipeline["jobs"][0], tiny_pipeline["jobs"][-1]
-    ids = [j.id for j in wq.list_jobs(rq_queue)]
+    ids = [j.id for j in wq.list_jobs(rq_queue)[0]]
     assert dataset_job.id in ids and train_job.id in ids
     assert ids.index(train_job.id) < ids.index(dataset_job.id)
-    assert len(wq.list_jobs(rq_queue, limit=1)) == 1
+    assert len(wq.list_jobs(rq_queue, limit=1)[0]) == 1
 
 
 def test_fetch_validates_ids(connection: Any, tiny_pipeline: dict[str, Any]) -> None:
@@ -212,3 +212,20 @@ def test_a_pipeline_with_an_aggregation_round_ends_with_the_fine_tuned_model(
     assert record["round"] == 1 and record["from_version"] == result["from_version"]
     assert record["labelled_paths_this_round"] == sum(v["result"]["paths"] for v in collects)
     assert record["before"]["queries"] == record["after"]["queries"] == 10
+
+
+def test_a_train_job_run_again_makes_no_second_model(
+    tiny_pipeline: dict[str, Any], submit: Submit, settings: Settings
+) -> None:
+    # The same inputs (spec, dataset paths): the worker finds the model it made and changes nothing.
+    store = ModelStore(settings.models_dir)
+    (first,) = submit("train", "tiny", {})
+    made = wait_for(first, timeout=60)
+    assert made["status"] == "finished", made
+    active, versions = store.active_version("tiny"), [v["version"] for v in store.versions("tiny")]
+    (again,) = submit("train", "tiny", {})
+    view = wait_for(again, timeout=60)
+    assert view["status"] == "finished", view
+    assert view["result"]["already_trained"] is True and view["result"]["version"] == made["result"]["version"]
+    assert store.active_version("tiny") == active
+    assert [v["version"] for v in store.versions("tiny")] == versions
