@@ -2,6 +2,7 @@
 # The runs behind benchmarks/capacity.md, in two streams (one core each), as they were made (the
 # budgets are CPU minutes, so the two streams and other work on the machine do not change them):
 #   bash benchmarks/capacity_runs.sh a & bash benchmarks/capacity_runs.sh b & wait
+#   bash benchmarks/capacity_runs.sh panda
 #   python benchmarks/capacity.py report
 set -euo pipefail
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
@@ -15,9 +16,6 @@ case "$1" in
     cap train difficult3 mlp3x256-100k --kind mlp --layers 3 --units 256 --paths 100000 --minutes 8
     cap train difficult3 mlp4x512-20k --kind mlp --layers 4 --units 512 --paths 20000 --minutes 8
     cap train difficult3 mlp2x128-20k --kind mlp --layers 2 --units 128 --paths 20000 --minutes 8
-    cap data panda_shelf --paths 4000 --shards 2
-    cap train panda_shelf mlp3x256-4k --kind mlp --layers 3 --units 256 --paths 4000 --minutes 6
-    cap train panda_shelf lstm3x256-4k --kind lstm --layers 3 --units 256 --paths 4000 --minutes 6
     ;;
   b)
     cap data arm4 --paths 20000 --shards 2
@@ -26,6 +24,14 @@ case "$1" in
     cap train arm4 lstm3x256-20k --kind lstm --layers 3 --units 256 --paths 20000 --minutes 8
     cap train arm4 mlp3x256-60k --kind mlp --layers 3 --units 256 --paths 60000 --minutes 8
     cap train arm4 mlp4x512-20k --kind mlp --layers 4 --units 512 --paths 20000 --minutes 8
-    cap train panda_shelf mlp4x512-4k --kind mlp --layers 4 --units 512 --paths 4000 --minutes 6
+    ;;
+  panda)  # the shipped spec's 4,000 OMPL paths, then the two networks side by side
+    cap data panda_shelf --paths 4000 --shards 2
+    cap train panda_shelf mlp3x256-4k --kind mlp --layers 3 --units 256 --paths 4000 --minutes 6 &
+    cap train panda_shelf lstm3x256-4k --kind lstm --layers 3 --units 256 --paths 4000 --minutes 6 &
+    wait
+    ;;
+  shipped)  # the shipped models (first training + aggregation rounds) on the same queries
+    for env in difficult3 arm4 panda_shelf; do cap shipped "$env"; done
     ;;
 esac
