@@ -4,6 +4,7 @@ set), N rq worker processes, and the API under uvicorn; Ctrl-C or SIGTERM stops 
 from __future__ import annotations
 
 import contextlib
+import json
 import logging
 import os
 import signal
@@ -176,6 +177,7 @@ def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
 
 BACKOFF_S = (1.0, 2.0, 4.0, 8.0, 16.0, 30.0)  # between restarts of a child that keeps dying
 HEALTHY_S = 60.0  # a child up this long starts its backoff afresh
+TEND_EVERY_S = 3.0  # how often the launcher moves overdue retries and hands back abandoned jobs
 
 
 @dataclass
@@ -226,7 +228,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
     """Run until Ctrl-C or SIGTERM (returns 0). A child that dies (a worker, the API, the embedded
     Redis) is restarted with backoff while the rest keep serving; the jobs a dead worker had started
     are handed back at once (retried, or failed with their cause)."""
-    from runtime.queue import connect, recover
+    from runtime.queue import connect, recover, tend
 
     settings = settings or get_settings()
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")
@@ -236,6 +238,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PROJECT_ROOT), env.get("PYTHONPATH")]))
     server: EmbeddedRedis | None = None
     children: list[_Supervised] = []
+    registry = settings.data_dir / "run" / "workers.json"
+    _end_leftovers(registry)
     try:
         if settings.redis_url is None:
             server = EmbeddedRedis(settings.data_dir / "redis")
@@ -264,6 +268,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
             if child.process is None:
                 child.start()
             child.started = time.monotonic()
+        _note_workers(registry, children)
         log.info("%s on http://%s:%d", ", ".join(f"{c.name} ({c.process.pid if c.process else '-'})"
                                                 for c in children), host, port)
 
@@ -278,8 +283,24 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                         if handed:
                             log.warning("%s had %d job(s) running: handed back", child.name, handed)
 
+        noted = [c.process.pid if c.process else None for c in children]
+        tended = time.monotonic()
         while True:
             _keep_alive(children, on_death)
+            if url and time.monotonic() - tended > TEND_EVERY_S:
+                tended = time.monotonic()
+                try:
+                    alive = {names[i] for i, c in enumerate(c for c in children if c.name.startswith('worker'))
+                             if c.process is not None and c.process.poll() is None and i in names}
+                    done = tend(connect(url), settings.queue_name, alive)
+                    if any(done.values()):
+                        log.warning("moved %(moved)d overdue retries; handed back %(handed_back)d abandoned jobs", done)
+                except Exception as e:  # noqa: BLE001 - Redis restarting: next round
+                    log.debug("tending the queue failed: %s", e)
+            now = [c.process.pid if c.process else None for c in children]
+            if now != noted:  # a child was restarted
+                _note_workers(registry, children)
+                noted = now
             time.sleep(0.2)
     except KeyboardInterrupt:
         log.info("stopping")
@@ -296,6 +317,38 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         signal.signal(signal.SIGINT, previous_int)
     log.info("stopped")
     return 0
+
+
+def _note_workers(registry: Path, children: list[_Supervised]) -> None:
+    """Write down the workers' process groups: if this launcher is killed outright, the next one ends
+    them (and the jobs they still run) before it hands their jobs back."""
+    groups = [c.process.pid for c in children if c.name.startswith("worker") and c.process is not None]
+    registry.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write(registry, json.dumps(groups))
+
+
+def _end_leftovers(registry: Path) -> None:
+    """SIGKILL the process groups of a previous launcher's workers that outlived it (a worker waits for
+    its job on SIGTERM; its job would then run twice, once there and once as the handed-back retry)."""
+    try:
+        groups = json.loads(registry.read_text())
+    except (OSError, ValueError):
+        return
+    for pgid in groups if isinstance(groups, list) else []:
+        try:
+            cmdline = Path(f"/proc/{int(pgid)}/cmdline").read_bytes().replace(b"\0", b" ")
+        except (OSError, ValueError):
+            continue
+        if b"-m workers" in cmdline:  # still ours, not a reused pid
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(int(pgid), signal.SIGKILL)
+                log.warning("ended the workers (group %s) a previous launcher left running", pgid)
+
+
+def atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
 
 def _restart_redis(server: EmbeddedRedis) -> subprocess.Popen[bytes] | None:

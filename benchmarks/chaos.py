@@ -1,0 +1,269 @@
+"""A chaos run: many small pipelines through `oraclenet up` (embedded Redis, 2 workers) while a job's
+work horse, a worker, the embedded Redis or the launcher itself is killed (SIGKILL) at random moments,
+with `/plan` traffic throughout.
+
+    python benchmarks/chaos.py --seconds 180 --kills 50
+
+Then it waits for every job to end and checks: none lost (every submitted job is still readable), each
+ended finished, or failed or canceled with its cause; no environment holds two models made from the
+same inputs (so none was trained twice into a new model, and ACTIVE never moved to a duplicate); every
+stored model loads. Writes benchmarks/chaos.{json,md}; tests/workers/test_workers_chaos.py runs a short
+form (no launcher kills) in CI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import random
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import httpx
+import psutil
+
+ROOT = Path(__file__).resolve().parent.parent
+TARGETS = ("horse", "worker", "redis", "launcher")
+
+
+def tiny_env(name: str) -> dict[str, Any]:
+    return {
+        "name": name, "bounds": [[0, 20], [0, 20]],
+        "obstacles": [{"type": "box", "size": [2, 12, 2], "pose": {"xyz": [10, 8, 0]}}],
+        "oracle": {"nodes_per_axis": 16, "paths": 200}, "network": {"layers": 1, "units": 16},
+        "training": {"epochs": 3, "max_minutes": 0.1, "threads": 1}, "planner": {"fallback_time_s": 0.3},
+    }
+
+
+class Service:
+    """`oraclenet up` on a data folder that outlives it: started again after each launcher kill."""
+
+    def __init__(self, data: Path, models: Path, port: int) -> None:
+        self.data, self.models, self.port = data, models, port
+        self.process: subprocess.Popen[bytes] | None = None
+
+    def start(self) -> None:
+        env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
+        env.update(ORACLENET_DATA_DIR=str(self.data), ORACLENET_MODELS_DIR=str(self.models),
+                   ORACLENET_RETRY_INTERVAL_S="1", ORACLENET_JOB_RETRIES="3", ORACLENET_WORKER_TORCH_THREADS="1",
+                   OMP_NUM_THREADS="1", PYTHONPATH=str(ROOT))
+        exe = shutil.which("oraclenet", path=os.path.dirname(sys.executable)) or "oraclenet"
+        self.process = subprocess.Popen([exe, "up", "--port", str(self.port), "--workers", "2"], env=env,
+                                        start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    def children(self, marker: str) -> list[psutil.Process]:
+        if self.process is None:
+            return []
+        out = []
+        try:
+            for p in psutil.Process(self.process.pid).children():
+                try:
+                    if p.status() != psutil.STATUS_ZOMBIE and marker in " ".join(p.cmdline()):
+                        out.append(p)
+                except psutil.Error:
+                    continue
+        except psutil.Error:
+            pass
+        return out
+
+    def stop(self) -> None:
+        if self.process is not None and self.process.poll() is None:
+            self.process.send_signal(signal.SIGTERM)
+            try:
+                self.process.wait(30)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.process.pid, signal.SIGKILL)
+
+
+def kill(service: Service, target: str, rng: random.Random) -> bool:
+    """SIGKILL one process of the kind `target`; False where none was running."""
+    if target == "launcher":
+        if service.process is None or service.process.poll() is not None:
+            return False
+        service.process.kill()  # its children get SIGTERM (PR_SET_PDEATHSIG) and stop
+        service.process.wait()
+        time.sleep(1.0)
+        service.start()
+        return True
+    if target == "redis":
+        found = service.children("redis-server")
+    elif target == "worker":
+        found = service.children("-m workers")
+    else:  # a work horse: a worker's forked child running a job (not its scheduler)
+        found = []
+        for w in service.children("-m workers"):
+            try:
+                found += [c for c in w.children() if "scheduler" not in " ".join(c.cmdline()).lower()]
+            except psutil.Error:
+                continue
+    if not found:
+        return False
+    try:
+        rng.choice(found).kill()
+    except psutil.Error:
+        return False
+    return True
+
+
+def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed: int = 0,
+          settle_s: float = 240.0) -> dict[str, Any]:
+    rng = random.Random(seed)
+    work = Path(tempfile.mkdtemp(prefix="oraclenet-chaos-"))
+    models = work / "models"
+    shutil.copytree(ROOT / "models" / "simple1", models / "simple1")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = int(s.getsockname()[1])
+    base = f"http://127.0.0.1:{port}"
+    service = Service(work / "data", models, port)
+    service.start()
+    http = httpx.Client(base_url=base, timeout=10)
+
+    def call(method: str, path: str, **kw: Any) -> httpx.Response | None:
+        try:
+            return http.request(method, path, **kw)
+        except httpx.HTTPError:
+            return None
+
+    deadline = time.monotonic() + 90
+    while time.monotonic() < deadline and (r := call("GET", "/health")) is None:
+        time.sleep(0.3)
+    names = [f"chaos{i}" for i in range(envs)]
+    for name in names:
+        call("POST", "/environments", json=tiny_env(name))
+    submitted: dict[str, str] = {}  # job id -> environment
+    plan_ok = plan_all = 0
+    stop = threading.Event()
+
+    def traffic() -> None:
+        nonlocal plan_ok, plan_all
+        with httpx.Client(base_url=base, timeout=5) as h:
+            while not stop.is_set():
+                plan_all += 1
+                try:
+                    r = h.post("/plan", json={"environment": "simple1", "start": [5, 5], "goal": [95, 95]})
+                    plan_ok += r.status_code == 200
+                except httpx.HTTPError:
+                    pass
+                time.sleep(0.02)
+
+    planner = threading.Thread(target=traffic, daemon=True)
+    planner.start()
+    done_kills: list[dict[str, Any]] = []
+    started = time.monotonic()
+    next_kill = started + rng.uniform(1, 2 * seconds / max(kills, 1))
+    while time.monotonic() - started < seconds:
+        name = rng.choice(names)
+        r = call("POST", f"/environments/{name}/jobs", json={"kind": "pipeline"})
+        if r is not None and r.status_code == 202:
+            for job in call("GET", "/jobs", params={"limit": 50}).json()["jobs"]:  # type: ignore[union-attr]
+                if job["env"] == name:
+                    submitted.setdefault(job["id"], name)
+        if time.monotonic() >= next_kill and len(done_kills) < kills:
+            target = rng.choice(targets)
+            if kill(service, target, rng):
+                done_kills.append({"target": target, "at_s": round(time.monotonic() - started, 1)})
+            next_kill = time.monotonic() + rng.uniform(0.5, 2 * seconds / max(kills, 1))
+        time.sleep(0.5)
+    stop.set()
+    planner.join()
+    # Everything ends within the bound: finished, or failed or canceled with its cause.
+    ended: dict[str, dict[str, Any]] = {}
+    settle = time.monotonic() + settle_s
+    while time.monotonic() < settle and len(ended) < len(submitted):
+        for job_id in submitted:
+            if job_id in ended:
+                continue
+            r = call("GET", f"/jobs/{job_id}")
+            if r is not None and r.status_code == 200 and r.json()["status"] in ("finished", "failed", "canceled",
+                                                                                    "stopped"):
+                ended[job_id] = r.json()
+        time.sleep(1.0)
+    lost = [j for j in submitted if (r := call("GET", f"/jobs/{j}")) is not None and r.status_code == 404]
+    unfinished = sorted(set(submitted) - set(ended) - set(lost))
+    stuck = {}
+    for job_id in unfinished:
+        r = call("GET", f"/jobs/{job_id}")
+        if r is not None and r.status_code == 200:
+            v = r.json()
+            stuck[job_id] = {k: v.get(k) for k in ("kind", "env", "status", "stage", "error", "depends_on")}
+    no_cause = [j for j, v in ended.items() if v["status"] in ("failed", "stopped") and not v.get("error")]
+    service.stop()
+    http.close()
+    duplicates, unloadable, versions = _models(models, names)
+    shutil.rmtree(work, ignore_errors=True)
+    return {
+        "seconds": seconds, "kills": done_kills, "kill_count": len(done_kills), "jobs": len(submitted),
+        "statuses": {s: sum(1 for v in ended.values() if v["status"] == s) for s in
+                     ("finished", "failed", "canceled", "stopped")},
+        "lost": lost, "unfinished": unfinished, "stuck": stuck, "failed_without_cause": no_cause,
+        "duplicate_models": duplicates, "unloadable_models": unloadable, "model_versions": versions,
+        "plan_availability": plan_ok / max(plan_all, 1), "plan_requests": plan_all,
+    }
+
+
+def _models(models: Path, names: list[str]) -> tuple[list[str], list[str], int]:
+    """Models made twice from the same inputs (equal train keys within an environment), and any that
+    does not load."""
+    from oraclenet.learning import ModelStore, checkpoint
+
+    store = ModelStore(models)
+    duplicates, unloadable, count = [], [], 0
+    for name in names:
+        seen: dict[str, str] = {}
+        for info in store.versions(name):
+            count += 1
+            key = info.get("train_key") or info.get("finetune_key")
+            if key is not None and key in seen:
+                duplicates.append(f"{name}: {seen[key]} and {info['version']}")
+            if key is not None:
+                seen[key] = info["version"]
+            try:
+                checkpoint.load(store.path(name, info["version"]))
+            except Exception as e:  # noqa: BLE001 - reported, whatever it is
+                unloadable.append(f"{name}/{info['version']}: {e}")
+    return duplicates, unloadable, count
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--seconds", type=float, default=180)
+    parser.add_argument("--kills", type=int, default=50)
+    parser.add_argument("--envs", type=int, default=4)
+    args = parser.parse_args()
+    result = chaos(args.seconds, args.kills, args.envs, TARGETS)
+    result["command"] = "python benchmarks/chaos.py " + " ".join(sys.argv[1:])
+    out = Path(__file__).resolve().parent
+    (out / "chaos.json").write_text(json.dumps(result, indent=2) + "\n")
+    by_target = {t: sum(1 for k in result["kills"] if k["target"] == t) for t in TARGETS}
+    ok = not (result["lost"] or result["unfinished"] or result["duplicate_models"] or result["unloadable_models"]
+              or result["failed_without_cause"])
+    counts = ", ".join(f"{k} {v}" for k, v in by_target.items())
+    (out / "chaos.md").write_text(
+        "# Chaos: kills during pipelines\n\n"
+        f"`{result['command']}`: {result['kill_count']} SIGKILLs ({counts})"
+        f" over {result['seconds']:.0f} s, {result['jobs']} jobs submitted.\n\n"
+        f"- ended: {', '.join(f'{k} {v}' for k, v in result['statuses'].items())}\n"
+        f"- lost: {len(result['lost'])}; not ended within the bound: {len(result['unfinished'])}; failed without a "
+        f"cause: {len(result['failed_without_cause'])} (targets 0)\n"
+        f"- models made twice from the same inputs: {len(result['duplicate_models'])}; models that do not load: "
+        f"{len(result['unloadable_models'])} (of {result['model_versions']}; targets 0)\n"
+        f"- `/plan` availability through the kills: {result['plan_availability']:.2%} of "
+        f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher takes the API down until it is "
+        "started again)\n"
+    )
+    print(json.dumps(result, indent=2))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
