@@ -228,7 +228,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
     """Run until Ctrl-C or SIGTERM (returns 0). A child that dies (a worker, the API, the embedded
     Redis) is restarted with backoff while the rest keep serving; the jobs a dead worker had started
     are handed back at once (retried, or failed with their cause)."""
-    from runtime.queue import connect, recover, tend
+    from runtime.queue import connect
+    from runtime.recovery import recover, tend
 
     settings = settings or get_settings()
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")

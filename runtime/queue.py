@@ -9,7 +9,6 @@ from __future__ import annotations
 import contextlib
 import re
 import time
-from collections.abc import Collection
 from datetime import datetime
 from typing import Any
 
@@ -347,69 +346,3 @@ def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:
             count += 1
     connection.delete(job_index(queue, env))
     return count
-
-
-def recover(connection: redis.Redis, queue_name: str, dead_workers: Collection[str] | None = None) -> int:
-    """Hand back the jobs that no live worker runs, as rq's own cleanup of abandoned jobs does (retried
-    if it has retries left, else failed with its cause, and its dependents told), now rather than at
-    rq's 10-minute maintenance. `dead_workers`: only the jobs those workers had started (a worker that
-    died); None, at start, when no worker runs yet: every started job, and a dead scheduler's lock
-    goes too, so the new worker's scheduler moves due retries at once. Returns the jobs handed back."""
-    from rq.registry import StartedJobRegistry
-    from rq.scheduler import RQScheduler
-
-    queue = Queue(queue_name, connection=connection, serializer=JSONSerializer)
-    registry = StartedJobRegistry(queue=queue)
-    expired: dict[str, float] = {}
-    for raw in connection.zrange(registry.key, 0, -1):
-        member = raw.decode() if isinstance(raw, bytes) else str(raw)
-        if dead_workers is not None:
-            try:
-                job = Job.fetch(registry.parse_job_id(member), connection=connection, serializer=JSONSerializer)
-            except NoSuchJobError:
-                continue
-            if job.worker_name not in dead_workers:
-                continue
-        expired[member] = 0.0  # expired long ago: the cleanup below takes it
-    if expired:
-        connection.zadd(registry.key, dict(expired), xx=True)
-        registry.cleanup(timestamp=1.0)
-    if dead_workers is None:
-        connection.delete(RQScheduler.get_locking_key(queue_name))
-    return len(expired)
-
-
-def tend(
-    connection: redis.Redis, queue_name: str, running: Collection[str] = (), overdue_s: float = 3.0
-) -> dict[str, int]:
-    """What rq's own maintenance would do in minutes, done in seconds (the launcher calls this every few):
-    retries due more than `overdue_s` ago that no scheduler moved (its worker died holding the lock, or
-    Redis restarted under it) are moved onto the queue, and started jobs whose worker is neither
-    registered with rq nor among the `running` workers the caller knows are alive are handed back."""
-    from rq import Worker
-    from rq.registry import ScheduledJobRegistry
-    from rq.scheduler import RQScheduler
-
-    queue = Queue(queue_name, connection=connection, serializer=JSONSerializer)
-    moved = 0
-    due = ScheduledJobRegistry(queue=queue).get_jobs_to_schedule(int(time.time() - overdue_s))  # type: ignore[no-untyped-call]
-    if due:
-        connection.delete(RQScheduler.get_locking_key(queue_name))  # a live scheduler would have moved them
-        scheduler = RQScheduler([queue_name], connection=connection, serializer=JSONSerializer)
-        if scheduler.acquire_locks():  # type: ignore[no-untyped-call]
-            scheduler.enqueue_scheduled_jobs()  # type: ignore[no-untyped-call]
-            scheduler.release_locks()  # type: ignore[no-untyped-call]
-            moved = len(due)
-    live = {w.name for w in Worker.all(connection=connection)} | set(running)
-    from rq.registry import StartedJobRegistry
-
-    registry = StartedJobRegistry(queue=queue)
-    orphans = set()
-    for raw in connection.zrange(registry.key, 0, -1):
-        member = raw.decode() if isinstance(raw, bytes) else str(raw)
-        with contextlib.suppress(NoSuchJobError):
-            job = Job.fetch(registry.parse_job_id(member), connection=connection, serializer=JSONSerializer)
-            if job.worker_name and job.worker_name not in live:
-                orphans.add(job.worker_name)
-    handed = recover(connection, queue_name, orphans) if orphans else 0
-    return {"moved": moved, "handed_back": handed}

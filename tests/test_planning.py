@@ -267,7 +267,7 @@ def test_plan_many_answers_each_query_as_plan_does_alone() -> None:
     queries: list[tuple[Any, Any]] = list(nontrivial_queries(env.checker, 24, np.random.default_rng(2)))
     queries.insert(5, (np.array([1.0]), queries[0][1]))
     # Without rewiring, whose shortcuts stop at a time budget that a loaded machine can cut short.
-    options = PlanOptions(fallback=False, rewire=False)
+    options = PlanOptions(fallback=False, rewire=False, timeout_s=120.0)  # a deadline a loaded machine stays within
     answers = planner.plan_many(queries, options, seeds=list(range(len(queries))))
     assert isinstance(answers[5], QueryError) and answers[5].code == "START_STATE_INVALID"
     repaired = 0
