@@ -17,7 +17,7 @@ __all__ = ["CollisionChecker", "RobotModel"]
 BATCH_FROM = 32
 # From how many motions one numpy sweep of all of them beats FCL's one at a time (the point robot).
 SWEEP_BATCH_FROM = 4
-REPAIR_BATCH = 8
+REPAIR_BATCH = 1
 COARSE_POINTS = 8
 
 
@@ -66,7 +66,11 @@ class CollisionChecker:
         self.batched = robot.collides_many(scene, space.lo[None, :].copy()) is not None
         # Whether a batch costs about one numpy call (then checks are worth gathering into batches).
         self.cheap_batches = self.batched and robot.numpy_batches
-        self.repair_batch = REPAIR_BATCH if self.cheap_batches else 1  # repair candidates checked together
+        # Repair candidates drawn per failed branch and checked together: one, as the first free one ends
+        # the search, and several cost several checks on every robot here (measured: 8 at a time made
+        # the planar arms' plans 5x slower). A batch of plans still checks all its branches' candidates
+        # in one batch (`rollout_many`).
+        self.repair_batch = REPAIR_BATCH
         # Whether it sweeps a motion exactly (else motions are checked at the resolution).
         self.sweeps = robot.sweep_collides(scene, space.lo.copy(), space.lo.copy()) is not None
 
