@@ -32,7 +32,8 @@ class Shortcuts:
 
 
 def rewire(
-    path: Array, segment_is_free: SegmentCheck, bisect: bool = False, motions_free: MotionsCheck | None = None
+    path: Array, segment_is_free: SegmentCheck, bisect: bool = False, motions_free: MotionsCheck | None = None,
+    out_of_time: Callable[[], bool] = lambda: False,
 ) -> Array:
     """Drop every node a straight free segment can skip: from each kept node, jump to the farthest
     node it reaches directly.
@@ -45,22 +46,27 @@ def rewire(
     is valid whenever the input was.
 
     With `motions_free` (a batched check), each kept node checks every later node at once and jumps to
-    the farthest it reaches: the exhaustive pass alone, in one batch per kept node.
+    the farthest it reaches: the exhaustive pass alone, in one batch per kept node. Once `out_of_time`,
+    the rest of the path is kept as it is (still valid): a deadline bounds the rewiring too.
     """
     if motions_free is not None and not bisect:
-        return _farthest(path, motions_free)
+        return _farthest(path, motions_free, out_of_time)
     if not bisect:
-        return _greedy(_greedy(path, segment_is_free, True), segment_is_free, False)
-    return _greedy(path, segment_is_free, True)
+        return _greedy(_greedy(path, segment_is_free, True, out_of_time), segment_is_free, False, out_of_time)
+    return _greedy(path, segment_is_free, True, out_of_time)
 
 
-def _greedy(path: Array, segment_is_free: SegmentCheck, bisect: bool) -> Array:
+def _greedy(
+    path: Array, segment_is_free: SegmentCheck, bisect: bool, out_of_time: Callable[[], bool] = lambda: False
+) -> Array:
     n = len(path)
     if n <= 2:
         return path.copy()
     kept = [0]
     i = 0
     while i < n - 1:
+        if out_of_time():
+            return path[kept + list(range(i + 1, n))]
         if bisect:
             j = i + 1
             if segment_is_free(path[i], path[n - 1]):
@@ -85,13 +91,15 @@ def _greedy(path: Array, segment_is_free: SegmentCheck, bisect: bool) -> Array:
     return path[kept]
 
 
-def _farthest(path: Array, motions_free: MotionsCheck) -> Array:
+def _farthest(path: Array, motions_free: MotionsCheck, out_of_time: Callable[[], bool] = lambda: False) -> Array:
     n = len(path)
     if n <= 2:
         return path.copy()
     kept = [0]
     i = 0
     while i < n - 1:
+        if out_of_time():
+            return path[kept + list(range(i + 1, n))]
         later = np.arange(i + 2, n)
         j = i + 1
         if later.size:

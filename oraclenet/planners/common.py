@@ -174,7 +174,8 @@ class PlanRun:
         stats.waypoints_before_rewire = len(path)
         if rewired:
             batched = checker.cheap_batches
-            path = rewire(path, checker.motion_is_free, motions_free=checker.motions_are_free if batched else None)
+            path = rewire(path, checker.motion_is_free, motions_free=checker.motions_are_free if batched else None,
+                          out_of_time=self.clock.past(self.timeout_s))
             if shortcuts is not None and self.timeout_s is not None:
                 # within what is left of the deadline (shortcuts only polish a path already found)
                 left = self.timeout_s - self.clock.elapsed()

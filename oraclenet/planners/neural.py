@@ -4,6 +4,7 @@ then the RRT-Connect fallback where the rollout does not connect, then rewiring.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -46,6 +47,10 @@ class OracleNetPlanner:
         their branches, batched checks), then each query takes its own fallback and rewiring. A query
         that cannot be planned for gets its `QueryError` in its place. `seeds[i]` seeds query i
         (default: `options.seed`), so a query's plan does not depend on its batch."""
+        if options.timeout_s is None and len(queries) > 1:
+            # Without a deadline of its own, a batch gets what its queries would have one after another:
+            # in lockstep, every query waits for the batch.
+            options = replace(options, timeout_s=self.settings.deadline() * len(queries))
         runs: list[PlanRun | QueryError] = []
         for start, goal in queries:
             try:
