@@ -19,6 +19,10 @@ from oraclenet.spec import PlannerSettings
 
 __all__ = ["OracleNetPlanner"]
 
+# What setting up an OMPL RRT-Connect costs before it searches: with less time than this left, the
+# fallback would only overrun the deadline.
+FALLBACK_MIN_S = 0.02
+
 
 class OracleNetPlanner:
     """Roll the step network out from both ends at once, each branch aiming at the other's head."""
@@ -106,6 +110,8 @@ class OracleNetPlanner:
         stats.neural_success = result.path is not None
         path = result.path
         message = ""
+        if path is None and not stats.timed_out and self._deadline(options) - clock.elapsed() < FALLBACK_MIN_S:
+            stats.timed_out = True  # too little time left for the fallback to start: the deadline is what ended it
         if path is None and options.fallback and self.settings.fallback != "none" and not stats.timed_out:
             space = checker.space
             fallback = ompl_plan(
