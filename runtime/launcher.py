@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from types import FrameType
 
+from oraclenet import atomic
 from runtime.settings import Settings, get_settings
 
 log = logging.getLogger("oraclenet.up")
@@ -326,7 +327,7 @@ def _note_workers(registry: Path, children: list[_Supervised]) -> None:
     them (and the jobs they still run) before it hands their jobs back."""
     groups = [c.process.pid for c in children if c.name.startswith("worker") and c.process is not None]
     registry.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(registry, json.dumps(groups))
+    atomic.write_text(registry, json.dumps(groups))
 
 
 def _end_leftovers(registry: Path) -> None:
@@ -345,12 +346,6 @@ def _end_leftovers(registry: Path) -> None:
             with contextlib.suppress(ProcessLookupError, PermissionError):
                 os.killpg(int(pgid), signal.SIGKILL)
                 log.warning("ended the workers (group %s) a previous launcher left running", pgid)
-
-
-def atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 def _restart_redis(server: EmbeddedRedis) -> subprocess.Popen[bytes] | None:

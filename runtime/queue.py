@@ -139,6 +139,11 @@ def _dataset_and_training(
     return jobs
 
 
+def text(member: Any) -> str:
+    """A member read back from Redis (bytes, as rq's connection returns them) as a string."""
+    return member.decode() if isinstance(member, bytes) else str(member)
+
+
 def job_index(queue: Queue, env: str | None = None) -> str:
     """The key of the queue's index of jobs (of `env`'s jobs, given one)."""
     return f"oraclenet:{queue.name}:jobs" + (f":{env}" if env is not None else "")
@@ -151,7 +156,7 @@ def exclusive(queue: Queue, env: str, kind: str) -> str | None:
         return None
     connection = queue.connection
     for raw in connection.zrevrange(job_index(queue, env), 0, 199):
-        job = fetch(connection, raw.decode() if isinstance(raw, bytes) else str(raw))
+        job = fetch(connection, text(raw))
         if job is not None and job.meta.get("kind") in _WRITERS and job.get_status(refresh=True) not in _ENDED:
             return str(job.id)
     return None
@@ -161,7 +166,7 @@ def pending(queue: Queue, env: str | None = None, newest: int = 1000) -> int:
     """Jobs not ended yet, of `env` or of all environments, among the `newest` indexed."""
     connection = queue.connection
     key = job_index(queue, env)
-    ids = [r.decode() if isinstance(r, bytes) else str(r) for r in connection.zrevrange(key, 0, newest - 1)]
+    ids = [text(r) for r in connection.zrevrange(key, 0, newest - 1)]
     jobs = [j for j in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer) if j]
     return sum(1 for j in jobs if j.get_status(refresh=False) not in _ENDED)
 
@@ -193,7 +198,7 @@ def list_jobs(queue: Queue, limit: int = 50, before: float | None = None) -> tup
                                                            withscores=True))
         if not rows:
             return out, None
-        ids = [r.decode() if isinstance(r, bytes) else str(r) for r, _ in rows]
+        ids = [text(r) for r, _ in rows]
         found = Job.fetch_many(ids, connection=connection, serializer=JSONSerializer)
         gone = [i for i, job in zip(ids, found) if job is None]
         if gone:
@@ -339,7 +344,7 @@ def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:
     """Cancel or stop every job of `env` that has not ended (before the environment is deleted, so a
     training job cannot recreate its model folder). Returns how many."""
     count = 0
-    ids = [r.decode() if isinstance(r, bytes) else str(r) for r in connection.zrange(job_index(queue, env), 0, -1)]
+    ids = [text(r) for r in connection.zrange(job_index(queue, env), 0, -1)]
     for job in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer):
         if job is not None and job.get_status(refresh=True) not in _ENDED:
             cancel(connection, job)

@@ -14,6 +14,8 @@ from rq.exceptions import NoSuchJobError
 from rq.job import Job
 from rq.serializers import JSONSerializer
 
+from runtime.queue import text
+
 __all__ = ["recover", "tend"]
 
 
@@ -30,7 +32,7 @@ def recover(connection: redis.Redis, queue_name: str, dead_workers: Collection[s
     registry = StartedJobRegistry(queue=queue)
     expired: dict[str, float] = {}
     for raw in connection.zrange(registry.key, 0, -1):
-        member = raw.decode() if isinstance(raw, bytes) else str(raw)
+        member = text(raw)
         if dead_workers is not None:
             try:
                 job = Job.fetch(registry.parse_job_id(member), connection=connection, serializer=JSONSerializer)
@@ -74,7 +76,7 @@ def tend(
     registry = StartedJobRegistry(queue=queue)
     orphans = set()
     for raw in connection.zrange(registry.key, 0, -1):
-        member = raw.decode() if isinstance(raw, bytes) else str(raw)
+        member = text(raw)
         with contextlib.suppress(NoSuchJobError):
             job = Job.fetch(registry.parse_job_id(member), connection=connection, serializer=JSONSerializer)
             if job.worker_name and job.worker_name not in live:
