@@ -23,16 +23,24 @@ def run_plan(
     options: PlanOptionsIn,
 ) -> PlanResult:
     env = registry.environment(spec)
-    validate_query(env.checker, start, goal)  # a bad query is reported as such, before anything heavy
+    untrained = planner == "oraclenet" and env.model is None
+    if planner == "astar" or untrained:
+        # A bad query is reported as such before a grid is read, or in place of "not trained" (every
+        # planner validates its own query too, so the common path checks it once).
+        validate_query(env.checker, start, goal)
     if planner == "astar":
         env = registry.environment(spec, need_grid=True)
-    if planner == "oraclenet" and env.model is None:
-        raise ModelNotTrained(
-            f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner `astar`"
-        )
+    if untrained:
+        raise _untrained(spec)
     result = env.planner(planner).plan(start, goal, _core_options(options))
     _refuse_failure(result, spec, options)
     return result
+
+
+def _untrained(spec: EnvironmentSpec) -> ModelNotTrained:
+    return ModelNotTrained(
+        f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner `astar`"
+    )
 
 
 def _core_options(options: PlanOptionsIn) -> PlanOptions:
@@ -61,10 +69,7 @@ def run_plan_many(
         for s, g, _ in queries:
             try:
                 validate_query(env.checker, s, g)  # a bad query is reported as such, trained or not
-                untrained.append(ModelNotTrained(
-                    f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner "
-                    "`astar`"
-                ))
+                untrained.append(_untrained(spec))
             except QueryError as e:
                 untrained.append(e)
         return untrained

@@ -50,15 +50,18 @@ def rewire(
     the rest of the path is kept as it is (still valid): a deadline bounds the rewiring too.
     """
     if motions_free is not None and not bisect:
-        return _farthest(path, motions_free, out_of_time)
+        return _hops(path, _farthest_batched(path, motions_free), out_of_time)
     if not bisect:
-        return _greedy(_greedy(path, segment_is_free, True, out_of_time), segment_is_free, False, out_of_time)
-    return _greedy(path, segment_is_free, True, out_of_time)
+        once = _hops(path, _farthest_bisected(path, segment_is_free), out_of_time)
+        return _hops(once, _farthest_exhaustive(once, segment_is_free), out_of_time)
+    return _hops(path, _farthest_bisected(path, segment_is_free), out_of_time)
 
 
-def _greedy(
-    path: Array, segment_is_free: SegmentCheck, bisect: bool, out_of_time: Callable[[], bool] = lambda: False
-) -> Array:
+Farthest = Callable[[int], int]  # from kept node i, the farthest node a free segment reaches
+
+
+def _hops(path: Array, farthest: Farthest, out_of_time: Callable[[], bool]) -> Array:
+    """Keep node 0, then jump from each kept node to `farthest(i)`; once `out_of_time`, keep the rest."""
     n = len(path)
     if n <= 2:
         return path.copy()
@@ -67,48 +70,49 @@ def _greedy(
     while i < n - 1:
         if out_of_time():
             return path[kept + list(range(i + 1, n))]
-        if bisect:
-            j = i + 1
-            if segment_is_free(path[i], path[n - 1]):
-                j = n - 1
-            else:
-                lo, hi = i + 1, n - 2  # lo: known reachable; hi: highest candidate left
-                while lo < hi:
-                    mid = (lo + hi + 1) // 2
-                    if segment_is_free(path[i], path[mid]):
-                        lo = mid
-                    else:
-                        hi = mid - 1
-                j = lo
-        else:
-            j = i + 1
-            for candidate in range(n - 1, i + 1, -1):
-                if segment_is_free(path[i], path[candidate]):
-                    j = candidate
-                    break
-        kept.append(j)
-        i = j
+        i = farthest(i)
+        kept.append(i)
     return path[kept]
 
 
-def _farthest(path: Array, motions_free: MotionsCheck, out_of_time: Callable[[], bool] = lambda: False) -> Array:
-    n = len(path)
-    if n <= 2:
-        return path.copy()
-    kept = [0]
-    i = 0
-    while i < n - 1:
-        if out_of_time():
-            return path[kept + list(range(i + 1, n))]
-        later = np.arange(i + 2, n)
-        j = i + 1
+def _farthest_bisected(path: Array, segment_is_free: SegmentCheck) -> Farthest:
+    last = len(path) - 1
+
+    def farthest(i: int) -> int:
+        if segment_is_free(path[i], path[last]):
+            return last
+        lo, hi = i + 1, last - 1  # lo: known reachable; hi: highest candidate left
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            if segment_is_free(path[i], path[mid]):
+                lo = mid
+            else:
+                hi = mid - 1
+        return lo
+
+    return farthest
+
+
+def _farthest_exhaustive(path: Array, segment_is_free: SegmentCheck) -> Farthest:
+    def farthest(i: int) -> int:
+        for candidate in range(len(path) - 1, i + 1, -1):
+            if segment_is_free(path[i], path[candidate]):
+                return candidate
+        return i + 1
+
+    return farthest
+
+
+def _farthest_batched(path: Array, motions_free: MotionsCheck) -> Farthest:
+    def farthest(i: int) -> int:
+        later = np.arange(i + 2, len(path))
         if later.size:
             free = motions_free(np.repeat(path[i : i + 1], later.size, axis=0), path[later])
             if free.any():
-                j = int(later[np.flatnonzero(free)[-1]])
-        kept.append(j)
-        i = j
-    return path[kept]
+                return int(later[np.flatnonzero(free)[-1]])
+        return i + 1
+
+    return farthest
 
 
 def shortcut(
