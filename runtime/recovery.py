@@ -1,6 +1,11 @@
 """Recovery of the queue after a crash: hand back the jobs no live worker runs, and move the retries a
 dead scheduler left behind, in seconds rather than at rq's 10-minute maintenance. The launcher calls
-these at start, when a worker dies, and every few seconds (`tend`)."""
+these at start, when a worker dies, and every few seconds (`tend`).
+
+A worker takes a job by moving its id from the queue onto rq's intermediate list; its work horse then
+marks it started and takes it off that list. A worker or horse killed in between leaves the job
+"queued" on the intermediate list, where nothing runs it (rq's maintenance fails it after minutes):
+`requeue_taken` puts such jobs back at the head of the queue."""
 
 from __future__ import annotations
 
@@ -16,7 +21,17 @@ from rq.serializers import JSONSerializer
 
 from runtime.queue import text
 
-__all__ = ["recover", "tend"]
+__all__ = ["recover", "requeue_taken", "tend"]
+
+# Atomic: the id goes back onto the queue only if it is still on the intermediate list and its job still
+# says queued (a horse that marked it started in the meantime keeps it).
+_REQUEUE = """
+if redis.call('HGET', KEYS[3], 'status') ~= 'queued' then return 0 end
+if redis.call('LREM', KEYS[1], 1, ARGV[1]) == 0 then return 0 end
+redis.call('LPUSH', KEYS[2], ARGV[1])
+redis.call('DEL', KEYS[4])
+return 1
+"""
 
 
 def recover(connection: redis.Redis, queue_name: str, dead_workers: Collection[str] | None = None) -> int:
@@ -46,16 +61,39 @@ def recover(connection: redis.Redis, queue_name: str, dead_workers: Collection[s
         registry.cleanup(timestamp=1.0)
     if dead_workers is None:
         connection.delete(RQScheduler.get_locking_key(queue_name))
+        return len(expired) + requeue_taken(connection, queue_name, min_age_s=0.0)
     return len(expired)
 
 
+def requeue_taken(connection: redis.Redis, queue_name: str, min_age_s: float = 10.0) -> int:
+    """Put back at the head of the queue the jobs a worker took off it but whose work horse never
+    marked them started, once they have sat on the intermediate list `min_age_s` since first seen there
+    (a live worker forks and starts in milliseconds; 0 when no worker runs). Returns how many."""
+    queue = Queue(queue_name, connection=connection, serializer=JSONSerializer)
+    taken = queue.intermediate_queue
+    script = connection.register_script(_REQUEUE)
+    moved = 0
+    for job_id in taken.get_job_ids():
+        seen_key = taken.get_first_seen_key(job_id)
+        if min_age_s > 0:
+            taken.set_first_seen(job_id)
+            first = taken.get_first_seen(job_id)
+            if first is None or time.time() - first.timestamp() < min_age_s:
+                continue
+        keys = [taken.key, queue.key, Job.key_for(job_id), seen_key]
+        moved += int(script(keys=keys, args=[job_id]))
+    return moved
+
+
 def tend(
-    connection: redis.Redis, queue_name: str, running: Collection[str] = (), overdue_s: float = 3.0
+    connection: redis.Redis, queue_name: str, running: Collection[str] = (), overdue_s: float = 3.0,
+    intermediate_overdue_s: float = 10.0,
 ) -> dict[str, int]:
     """What rq's own maintenance would do in minutes, done in seconds (the launcher calls this every few):
     retries due more than `overdue_s` ago that no scheduler moved (its worker died holding the lock, or
     Redis restarted under it) are moved onto the queue, and started jobs whose worker is neither
-    registered with rq nor among the `running` workers the caller knows are alive are handed back."""
+    registered with rq nor among the `running` workers the caller knows are alive are handed back, and
+    so are jobs taken off the queue that no horse started within `intermediate_overdue_s`."""
     from rq import Worker
     from rq.registry import ScheduledJobRegistry
     from rq.scheduler import RQScheduler
@@ -82,4 +120,5 @@ def tend(
             if job.worker_name and job.worker_name not in live:
                 orphans.add(job.worker_name)
     handed = recover(connection, queue_name, orphans) if orphans else 0
+    handed += requeue_taken(connection, queue_name, min_age_s=intermediate_overdue_s)
     return {"moved": moved, "handed_back": handed}
