@@ -165,3 +165,36 @@ def test_invalid_environment_names_never_reach_the_file_system(tmp_path: Path, n
 def test_a_name_with_a_trailing_newline_is_refused(tmp_path: Path) -> None:
     with pytest.raises(ValueError):
         ModelStore(tmp_path).active_version("tiny\n")
+
+
+def test_two_runs_of_one_training_that_finish_together_store_one_model(
+    tmp_path: Path, data: dict[str, Any], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A retried job can race the run it replaced (thought dead, still saving): equal keys, one model.
+    import threading
+
+    real_save = checkpoint.save
+
+    def slow_save(d: dict[str, Any], path: Path) -> None:
+        time.sleep(0.2)  # both runs are past their first check before either has saved
+        real_save(d, path)
+
+    monkeypatch.setattr("oraclenet.learning.store.checkpoint.save", slow_save)
+    store = ModelStore(tmp_path)
+    start = threading.Barrier(2)
+    results: list[tuple[str, bool]] = []
+
+    def run() -> None:
+        start.wait()
+        results.append(store.save_once("tiny", data, {"train_key": "k1"}, "train_key"))
+
+    threads = [threading.Thread(target=run) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert sorted(new for _, new in results) == [False, True]
+    assert results[0][0] == results[1][0]
+    assert [v["version"] for v in store.versions("tiny")] == [results[0][0]]
+    again, new = store.save_once("tiny", data, {"train_key": "k2"}, "train_key")
+    assert new and again != results[0][0] and store.active_version("tiny") == again

@@ -156,15 +156,15 @@ def train(env: str) -> dict[str, Any]:
         save_dataset(data, path)
         train_start = DATASET_SHARE
     key = _train_key(spec, data)
-    earlier = _made_from(catalog, spec.name, "train_key", key)
+    earlier = catalog.store.made_from(spec.name, "train_key", key)
     if earlier is not None:  # this job ran before (or one with the same inputs): nothing changes
-        report("done", 1.0, message=f"model {earlier} was already trained from these inputs", eta_s=0.0)
-        return _json_safe({"environment": spec.name, "version": earlier, "already_trained": True,  # type: ignore[no-any-return]
-                           "elapsed_s": time.perf_counter() - started})
+        return _already(spec.name, earlier, "trained from these inputs", elapsed_s=time.perf_counter() - started)
     outcome = train_model(spec, data, progress=as_progress_fn(train_start, 1.0))
     report("saving", 0.999, message="saving the checkpoint", force=True)
     info = {**_job_info(), "dataset": data.meta, "train_key": key}
-    version = catalog.store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info)
+    version, new = catalog.store.save_once(spec.name, checkpoint.to_dict(spec, outcome, info), info, "train_key")
+    if not new:  # another run of the same inputs saved first (a retry racing a run thought dead)
+        return _already(spec.name, version, "trained from these inputs", elapsed_s=time.perf_counter() - started)
     metrics = {k: v for k, v in outcome.metrics.items() if k != "history"}
     summary = {
         "environment": spec.name,
@@ -189,12 +189,10 @@ def _train_key(spec: EnvironmentSpec, data: Dataset) -> str:
     return digest.hexdigest()[:32]
 
 
-def _made_from(catalog: Catalog, env: str, field: str, key: str) -> str | None:
-    """The stored version whose record holds `field` = `key`, if one does."""
-    for info in catalog.store.versions(env):
-        if info.get(field) == key and info.get("version"):
-            return str(info["version"])
-    return None
+def _already(env: str, version: str, how: str, **extra: Any) -> dict[str, Any]:
+    """The summary of a training job whose model exists already: nothing changes."""
+    report("done", 1.0, message=f"model {version} was already {how}", eta_s=0.0)
+    return _json_safe({"environment": env, "version": version, "already_trained": True, **extra})  # type: ignore[no-any-return]
 
 
 def _same_aggregation_shards(env: str, spec: EnvironmentSpec, shards: int) -> None:
@@ -251,11 +249,9 @@ def finetune(env: str, round_: int, shards: int) -> dict[str, Any]:
         raise ArtifactError(f"round {round_} of {env!r} was collected with {sorted(map(str, collected_by))}, "
                             f"but the active model is {version}: another job moved it")
     key = f"{version}:round-{round_}"
-    earlier = _made_from(catalog, spec.name, "finetune_key", key)
+    earlier = catalog.store.made_from(spec.name, "finetune_key", key)
     if earlier is not None:  # this round ran before from this model: nothing changes
-        report("done", 1.0, message=f"model {earlier} was already fine-tuned from {version}", eta_s=0.0)
-        return _json_safe({"environment": spec.name, "round": round_, "version": earlier,  # type: ignore[no-any-return]
-                           "from_version": version, "already_trained": True})
+        return _already(spec.name, earlier, f"fine-tuned from {version}", round=round_, from_version=version)
     base = load_dataset(catalog.dataset_path(spec.name), spec)
     done = model.meta.get("aggregation") or []
     known = done[-1]["after"] if done and done[-1].get("round") == round_ - 1 else None  # this model's figures
@@ -265,7 +261,9 @@ def finetune(env: str, round_: int, shards: int) -> dict[str, Any]:
     history = [*(model.meta.get("aggregation") or []), {**record, "from_version": version}]
     info = {**_job_info(), "dataset": base.meta, "aggregation": history, "finetune_key": key}
     report("saving", 0.999, message="saving the checkpoint", force=True)
-    new = catalog.store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info)
+    new, made = catalog.store.save_once(spec.name, checkpoint.to_dict(spec, outcome, info), info, "finetune_key")
+    if not made:
+        return _already(spec.name, new, f"fine-tuned from {version}", round=round_, from_version=version)
     report("done", 1.0, message=f"model {new}", eta_s=0.0)
     return _json_safe({"environment": spec.name, "round": round_, "version": new, "from_version": version,  # type: ignore[no-any-return]
                        "before": record["before"], "after": record["after"]})

@@ -8,11 +8,14 @@ leaves the previous model active.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import re
 import secrets
 import shutil
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +47,35 @@ class ModelStore:
         atomic.write_text(folder / f"{version}.json", json.dumps(summary, indent=2, default=str) + "\n")
         atomic.write_text(folder / "ACTIVE", version + "\n")
         return version
+
+    def save_once(self, env: str, data: dict[str, Any], info: dict[str, Any], field: str) -> tuple[str, bool]:
+        """Save as `save` does unless a stored version's record already holds `info[field]` (a training
+        key: made from the same inputs). Returns the version and whether it is new. The check and the
+        save hold the environment's lock, so two runs of one job that finish together make one model."""
+        with self._locked(env):
+            earlier = self.made_from(env, field, str(info[field]))
+            if earlier is not None:
+                return earlier, False
+            return self.save(env, data, info), True
+
+    def made_from(self, env: str, field: str, key: str) -> str | None:
+        """The stored version whose record holds `field` = `key`, if one does."""
+        for record in self.versions(env):
+            if record.get(field) == key and record.get("version"):
+                return str(record["version"])
+        return None
+
+    @contextlib.contextmanager
+    def _locked(self, env: str) -> Iterator[None]:
+        """An exclusive lock on `env`'s folder, across processes (flock: released if the holder dies)."""
+        folder = self._dir(env)
+        folder.mkdir(parents=True, exist_ok=True)
+        with open(folder / ".lock", "a") as handle:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(handle, fcntl.LOCK_UN)
 
     def active_version(self, env: str) -> str | None:
         try:
