@@ -47,6 +47,29 @@ def test_rewire_keeps_paths_valid_and_never_lengthens(tiny_checker: CollisionChe
         assert idx == sorted(idx)
 
 
+def test_batched_rewire_finds_the_farthest_node_and_stops_at_the_deadline(empty_checker: CollisionChecker) -> None:
+    zigzag = np.array([[1.0 + 0.5 * i, 1.0 + 3.0 * (i % 2)] for i in range(30)])
+    calls: list[int] = []
+
+    def motions_free(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        calls.append(len(a))
+        return empty_checker.motions_are_free(a, b)
+
+    # In free space the far end is in the first batch of candidates: one check of a few motions.
+    out = rewire(zigzag, empty_checker.segment_is_free, motions_free=motions_free)
+    assert out.shape == (2, 2) and len(calls) == 1 and calls[0] < len(zigzag) - 2
+    # Nothing free: past the deadline after the first batch, the rest of the path is kept as it was,
+    # rather than checking every later node first (tens of milliseconds on an arm).
+    calls.clear()
+
+    def none_free(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        calls.append(len(a))
+        return np.zeros(len(a), dtype=bool)
+
+    out = rewire(zigzag, empty_checker.segment_is_free, motions_free=none_free, out_of_time=lambda margin_s=0.0: bool(calls))
+    assert np.array_equal(out, zigzag) and len(calls) == 1
+
+
 def test_rewire_around_the_wall_is_near_the_continuous_optimum(tiny_checker: CollisionChecker) -> None:
     # A grid path hugging the wall: up the left side, over, down the right side.
     up = [[8.0, y] for y in np.arange(2.0, 15.0, 1.0)]

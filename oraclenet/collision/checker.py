@@ -4,6 +4,7 @@ The checker takes its robot as a `RobotModel` (`oraclenet.robots` makes one from
 
 from __future__ import annotations
 
+import time
 from typing import Protocol
 
 import numpy as np
@@ -73,6 +74,8 @@ class CollisionChecker:
         self.repair_batch = REPAIR_BATCH
         # Whether it sweeps a motion exactly (else motions are checked at the resolution).
         self.sweeps = robot.sweep_collides(scene, space.lo.copy(), space.lo.copy()) is not None
+        # Seconds one configuration's check costs, a running average over batches (`motion_cost_s`).
+        self.config_cost_s = 0.0
 
     def is_valid(self, q: ArrayLike) -> bool:
         q = np.asarray(q, dtype=np.float64)
@@ -94,13 +97,25 @@ class CollisionChecker:
         # A batched check costs a fixed few hundred µs in numpy calls: it pays from a few dozen
         # configurations (a grid, a long motion), not for the handful along one planner step.
         if candidates.size >= BATCH_FROM:
+            began = time.perf_counter()
             hits = self.robot.collides_many(self.scene, qs[candidates])
             if hits is not None:
                 ok[candidates] = ~hits
+                cost = (time.perf_counter() - began) / candidates.size
+                self.config_cost_s = cost if not self.config_cost_s else 0.9 * self.config_cost_s + 0.1 * cost
                 return ok
         for i in candidates:
             ok[i] = not self.robot.collides(self.scene, qs[i])
         return ok
+
+    def motion_cost_s(self, a: ArrayLike, b: ArrayLike) -> float:
+        """About what checking the free motion a → b costs, from the running cost of a configuration
+        (0 until a batch has been timed, and for robots that sweep exactly): what a deadline needs to
+        know before it starts a long check it cannot interrupt."""
+        if self.sweeps or self.nothing_to_hit:
+            return 0.0
+        steps = float(np.linalg.norm(self.space.difference(np.asarray(a, dtype=np.float64), b))) / self.resolution
+        return steps * self.config_cost_s
 
     def segment_is_free(self, a: ArrayLike, b: ArrayLike) -> bool:
         """Whether the straight motion a → b is valid throughout (exactly where the robot can sweep,

@@ -6,6 +6,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,7 +18,19 @@ SegmentCheck = Callable[[Array, Array], bool]
 # Motions a[i] -> b[i] checked at once (a checker's `motions_are_free`, or `segments_are_free`).
 MotionsCheck = Callable[[Array, Array], NDArray[np.bool_]]
 
-__all__ = ["Shortcuts", "resample", "rewire", "shortcut"]
+__all__ = ["Deadline", "Shortcuts", "never", "resample", "rewire", "shortcut"]
+
+
+class Deadline(Protocol):
+    """Whether a deadline has passed, or would have passed `margin_s` seconds from now (the cost of a
+    check about to start, which nothing interrupts once it has)."""
+
+    def __call__(self, margin_s: float = 0.0) -> bool: ...
+
+
+def never(margin_s: float = 0.0) -> bool:
+    """The deadline of a plan that has none."""
+    return False
 
 
 @dataclass(frozen=True)
@@ -33,7 +46,7 @@ class Shortcuts:
 
 def rewire(
     path: Array, segment_is_free: SegmentCheck, bisect: bool = False, motions_free: MotionsCheck | None = None,
-    out_of_time: Callable[[], bool] = lambda: False,
+    out_of_time: Deadline = never,
 ) -> Array:
     """Drop every node a straight free segment can skip: from each kept node, jump to the farthest
     node it reaches directly.
@@ -50,7 +63,7 @@ def rewire(
     the rest of the path is kept as it is (still valid): a deadline bounds the rewiring too.
     """
     if motions_free is not None and not bisect:
-        return _hops(path, _farthest_batched(path, motions_free), out_of_time)
+        return _hops(path, _farthest_batched(path, motions_free, out_of_time), out_of_time)
     if not bisect:
         once = _hops(path, _farthest_bisected(path, segment_is_free), out_of_time)
         return _hops(once, _farthest_exhaustive(once, segment_is_free), out_of_time)
@@ -60,7 +73,7 @@ def rewire(
 Farthest = Callable[[int], int]  # from kept node i, the farthest node a free segment reaches
 
 
-def _hops(path: Array, farthest: Farthest, out_of_time: Callable[[], bool]) -> Array:
+def _hops(path: Array, farthest: Farthest, out_of_time: Deadline) -> Array:
     """Keep node 0, then jump from each kept node to `farthest(i)`; once `out_of_time`, keep the rest."""
     n = len(path)
     if n <= 2:
@@ -103,13 +116,30 @@ def _farthest_exhaustive(path: Array, segment_is_free: SegmentCheck) -> Farthest
     return farthest
 
 
-def _farthest_batched(path: Array, motions_free: MotionsCheck) -> Farthest:
+# Candidates a batched rewiring checks at once, from the far end inwards, so that the first batch with a
+# free motion holds the farthest: first the far end alone (what a good path usually reaches), then
+# batches growing to `_CANDIDATES`, the deadline looked at between them (one batch of every later node of
+# a long arm path costs tens of milliseconds).
+_CANDIDATES = 8
+
+
+def _farthest_batched(path: Array, motions_free: MotionsCheck, out_of_time: Deadline) -> Farthest:
+    took = 0.0  # the last batch's time: a batch that would end past the deadline does not start
+
     def farthest(i: int) -> int:
-        later = np.arange(i + 2, len(path))
-        if later.size:
-            free = motions_free(np.repeat(path[i : i + 1], later.size, axis=0), path[later])
+        nonlocal took
+        later = np.arange(len(path) - 1, i + 1, -1)
+        k, size = 0, 1
+        while k < later.size:
+            if k and out_of_time(took):
+                break
+            chunk = later[k : k + size]
+            began = time.perf_counter()
+            free = motions_free(np.repeat(path[i : i + 1], chunk.size, axis=0), path[chunk])
+            took = time.perf_counter() - began
             if free.any():
-                return int(later[np.flatnonzero(free)[-1]])
+                return int(chunk[np.flatnonzero(free)[0]])
+            k, size = k + size, min(2 * size, _CANDIDATES)
         return i + 1
 
     return farthest
@@ -168,10 +198,15 @@ def _shortcut_rounds(
     out = [q for q in path]
     deadline = time.perf_counter() + budget.time_s
     misses = tried = 0
+    # The last round's time: a round that would end past the deadline does not start. Rounds grow from
+    # one cut to `_ROUND`, so the first, whose cost is not known yet, is cheap.
+    took, size = 0.0, 1
     while tried < budget.attempts and misses < budget.patience and len(out) >= 3:
-        if time.perf_counter() > deadline:
+        began = time.perf_counter()
+        if began + took * 2 > deadline:
             break
-        k = min(_ROUND, budget.attempts - tried)
+        k = min(size, budget.attempts - tried)
+        size = min(2 * size, _ROUND)
         tried += k
         pts = np.asarray(out)
         cuts = np.sort(np.stack([rng.choice(len(out) - 1, size=2, replace=False) for _ in range(k)]), axis=1)
@@ -192,6 +227,7 @@ def _shortcut_rounds(
         ends = np.concatenate([p[s], pts[i[s]], q[s]])
         starts = np.concatenate([q[s], p[s], pts[j[s] + 1]])
         free = segments_free(ends, starts).reshape(3, m).all(axis=0)
+        took = time.perf_counter() - began
         if not free.any():
             misses += k
             continue

@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
-from oraclenet.geometry.paths import Shortcuts, rewire, shortcut
+from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, shortcut
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
@@ -130,12 +130,17 @@ class Clock:
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
 
-    def past(self, timeout_s: float | None) -> Callable[[], bool]:
-        """A check of whether `timeout_s` has passed since the clock started (never, for None)."""
+    def past(self, timeout_s: float | None) -> Deadline:
+        """A check of whether `timeout_s` has passed since the clock started, or would have within a
+        margin (never, for None)."""
         if timeout_s is None:
-            return lambda: False
+            return never
         t_end = self.t0 + timeout_s
-        return lambda: time.perf_counter() > t_end
+
+        def past(margin_s: float = 0.0) -> bool:
+            return time.perf_counter() + margin_s > t_end
+
+        return past
 
 
 class PlanRun:
@@ -172,6 +177,10 @@ class PlanRun:
             empty = np.zeros((0, checker.space.dof))
             return PlanResult(empty, False, 0.0, self.planner, stats, self.clock.total(), message)
         stats.waypoints_before_rewire = len(path)
+        if rewired and self.timeout_s is not None:
+            # Rewiring first checks the motion from start to goal, which nothing interrupts: where the
+            # time left would not cover it, the path goes back as it is (valid, longer) and on time.
+            rewired = self.timeout_s - self.clock.elapsed() > checker.motion_cost_s(path[0], path[-1])
         if rewired:
             batched = checker.cheap_batches
             path = rewire(path, checker.motion_is_free, motions_free=checker.motions_are_free if batched else None,
