@@ -28,22 +28,9 @@ if TYPE_CHECKING:
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# Rules JSON Schema cannot state (bounds lo < hi, a point robot's 2 axes, a simple polygon, the server's
-# caps, a start or goal free in *this* environment) are refused with a documented 422. Schemathesis'
-# positive_data_acceptance check, which by default takes 404 and 409 as business-rule refusals of
-# well-formed data, is told to take 422 as one too, on exactly the operations that have such rules.
-SEMANTIC_422 = [
-    "POST /environments", "POST /environments/{name}/jobs", "POST /plan", "GET /environments/{name}/render.png"
-]
-ACCEPTED = ["2xx", "3xx", "401", "403", "404", "409", "422", "429", "5xx"]
-CONFIG = SchemathesisConfig.from_dict(
-    {
-        "operations": [
-            {"include-name": name, "checks": {"positive_data_acceptance": {"expected-statuses": ACCEPTED}}}
-            for name in SEMANTIC_422
-        ]
-    }
-)
+# The same configuration as a live `schemathesis run` (schemathesis.toml: which operations refuse
+# well-formed data with a documented 422 for rules JSON Schema cannot state).
+CONFIG = SchemathesisConfig.from_path(ROOT / "schemathesis.toml")
 schema = schemathesis.openapi.from_path(ROOT / "openapi.yaml", config=CONFIG)
 # With a key set, the documented bearer scheme is enforced, so the auth checks (a missing or wrong token
 # must be refused with 401) test something; the cases themselves carry the right token.
