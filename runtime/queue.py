@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import re
 import time
+import uuid
 from datetime import datetime
 from typing import Any
 
@@ -109,7 +110,8 @@ def enqueue(
 
     if kind in ("dataset", "pipeline"):
         jobs: list[Job] = [one("grid", (env,), {})] if grid else []
-        jobs += _dataset_and_training(one, kind, env, shards, given, aggregation, list(jobs))
+        run = uuid.uuid4().hex[:16]  # this request's own folder of shards and labelled paths
+        jobs += _dataset_and_training(one, kind, env, shards, {**given, "run": run}, aggregation, list(jobs))
     else:
         jobs = [one(kind, (env,), given)]
     now = time.time()
@@ -132,10 +134,11 @@ def _dataset_and_training(
     if kind == "pipeline":
         jobs.append(one("train", (env,), {}, depends_on=[jobs[-1]]))
         rounds = aggregation or AggregationSettings()
+        run = {"run": given["run"]}
         for k in range(1, rounds.rounds + 1):
             n = rounds.shards
-            collects = [one("collect", (env, k, i, n), {}, depends_on=[jobs[-1]]) for i in range(n)]
-            jobs += [*collects, one("finetune", (env, k, n), {}, depends_on=collects)]
+            collects = [one("collect", (env, k, i, n), run, depends_on=[jobs[-1]]) for i in range(n)]
+            jobs += [*collects, one("finetune", (env, k, n), run, depends_on=collects)]
     return jobs
 
 

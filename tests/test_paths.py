@@ -66,7 +66,10 @@ def test_batched_rewire_finds_the_farthest_node_and_stops_at_the_deadline(empty_
         calls.append(len(a))
         return np.zeros(len(a), dtype=bool)
 
-    out = rewire(zigzag, empty_checker.segment_is_free, motions_free=none_free, out_of_time=lambda margin_s=0.0: bool(calls))
+    def past(margin_s: float = 0.0) -> bool:
+        return bool(calls)
+
+    out = rewire(zigzag, empty_checker.segment_is_free, motions_free=none_free, out_of_time=past)
     assert np.array_equal(out, zigzag) and len(calls) == 1
 
 

@@ -87,8 +87,11 @@ def _same_shards(env: str, spec: EnvironmentSpec, shards: int) -> None:
         )
 
 
-def dataset_shard(env: str, shard: int, shards: int, paths: int | None = None) -> dict[str, Any]:
-    """Make shard `shard` of `shards` of `env`'s dataset (`paths` overrides the spec's total) and save it."""
+def dataset_shard(
+    env: str, shard: int, shards: int, paths: int | None = None, run: str | None = None
+) -> dict[str, Any]:
+    """Make shard `shard` of `shards` of `env`'s dataset (`paths` overrides the spec's total) and save it
+    in the folder of `run` (the request it belongs to)."""
     _set_threads()
     started = time.perf_counter()
     report("starting", 0.0, message=f"dataset shard {shard} of {env}", force=True)
@@ -99,7 +102,7 @@ def dataset_shard(env: str, shard: int, shards: int, paths: int | None = None) -
     if spec.oracle.kind == "grid":  # normally built by the pipeline's grid job; built here if not
         graph = cached_grid(spec, grid_path(settings.data_dir, spec.name))
     part = generate_shard(spec, shard, graph=graph, progress=as_progress_fn(0.0, 1.0), paths=paths)
-    path = shard_path(settings.data_dir, spec.name, shard, spec.oracle.shards)
+    path = shard_path(settings.data_dir, spec.name, shard, spec.oracle.shards, run)
     save_dataset(part, path)  # atomic: the merge never sees half a shard
     report("done", 1.0, message=f"{part.meta['paths']} oracle paths", eta_s=0.0)
     summary: dict[str, Any] = _json_safe({
@@ -109,21 +112,30 @@ def dataset_shard(env: str, shard: int, shards: int, paths: int | None = None) -
     return summary
 
 
-def merge(env: str, shards: int, paths: int | None = None) -> dict[str, Any]:
-    """Merge `env`'s shards into its dataset (the file training reads), then delete the shards."""
+def merge(env: str, shards: int, paths: int | None = None, run: str | None = None) -> dict[str, Any]:
+    """Merge `env`'s shards of `run` into its dataset (the file training reads), then delete the shards.
+    Run again after it succeeded, it finds the dataset of its run in place and changes nothing."""
     report("starting", 0.0, message=f"merging the dataset of {env}", force=True)
     settings = get_settings()
     catalog = Catalog(settings)
     spec = catalog.get(env)
     _same_shards(env, spec, shards)
-    files = [shard_path(settings.data_dir, spec.name, i, shards) for i in range(shards)]
-    data = merge_shards(spec, [load_dataset(f, spec) for f in files])
-    expected = paths or spec.oracle.paths
-    if data.meta["paths"] != expected:
-        raise ArtifactError(f"the shards of {env!r} hold {data.meta['paths']} paths, {expected} asked for")
-    save_dataset(data, catalog.dataset_path(spec.name))
-    for f in files:
-        f.unlink(missing_ok=True)
+    files = [shard_path(settings.data_dir, spec.name, i, shards, run) for i in range(shards)]
+    target = catalog.dataset_path(spec.name)
+    if run is not None and not any(f.exists() for f in files) and target.exists():
+        data = load_dataset(target, spec)
+        if data.meta.get("run") != run:
+            raise ArtifactError(f"the shards of run {run} of {env!r} are gone, and the dataset is another run's")
+    else:
+        data = merge_shards(spec, [load_dataset(f, spec) for f in files])
+        expected = paths or spec.oracle.paths
+        if data.meta["paths"] != expected:
+            raise ArtifactError(f"the shards of {env!r} hold {data.meta['paths']} paths, {expected} asked for")
+        if run is not None:
+            data.meta["run"] = run
+        save_dataset(data, target)
+        for f in files:
+            f.unlink(missing_ok=True)
     report("done", 1.0, message=f"{data.meta['paths']} oracle paths", eta_s=0.0)
     summary: dict[str, Any] = _json_safe({
         "environment": spec.name, "paths": data.meta["paths"], "shards": shards,
@@ -202,7 +214,7 @@ def _same_aggregation_shards(env: str, spec: EnvironmentSpec, shards: int) -> No
         )
 
 
-def collect(env: str, round_: int, shard: int, shards: int) -> dict[str, Any]:
+def collect(env: str, round_: int, shard: int, shards: int, run: str | None = None) -> dict[str, Any]:
     """Data aggregation, round `round_`, shard `shard` of `shards`: the active model plans its share of
     the round's fresh queries, and the oracle labels the states where it went wrong."""
     _set_threads()
@@ -219,14 +231,14 @@ def collect(env: str, round_: int, shard: int, shards: int) -> dict[str, Any]:
         graph = cached_grid(spec, grid_path(catalog.settings.data_dir, spec.name))
     part = collect_shard(spec, model, round_, shard, graph=graph, progress=as_progress_fn(0.0, 1.0))
     part.meta["model_version"] = version
-    path = aggregation_path(catalog.settings.data_dir, spec.name, round_, shard, shards)
+    path = aggregation_path(catalog.settings.data_dir, spec.name, round_, shard, shards, run)
     save_dataset(part, path)
     report("done", 1.0, message=f"{part.meta['paths']} labelled paths", eta_s=0.0)
     return _json_safe({"environment": spec.name, "round": round_, "shard": shard, "path": str(path),  # type: ignore[no-any-return]
                        "model_version": version, **{k: part.meta[k] for k in ("paths", "collection", "timings")}})
 
 
-def finetune(env: str, round_: int, shards: int) -> dict[str, Any]:
+def finetune(env: str, round_: int, shards: int, run: str | None = None) -> dict[str, Any]:
     """Data aggregation, round `round_`: fine-tune the active model on the dataset and every round's
     labelled paths so far, and make the result active, with the round's figures in its record."""
     _set_threads()
@@ -240,7 +252,7 @@ def finetune(env: str, round_: int, shards: int) -> dict[str, Any]:
     version = catalog.store.active_version(spec.name)
     model = checkpoint.load(catalog.store.active_path(spec.name), spec)
     labelled = [
-        load_dataset(aggregation_path(data_dir, spec.name, k, i, shards), spec)
+        load_dataset(aggregation_path(data_dir, spec.name, k, i, shards, run), spec)
         for k in range(1, round_ + 1)
         for i in range(shards)
     ]

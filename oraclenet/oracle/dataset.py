@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import time
 import zipfile
 import zlib
@@ -289,13 +290,31 @@ def _scaled(progress: ProgressFn, i: int, n: int) -> ProgressFn:
     return inner
 
 
-def shard_path(data_dir: str | Path, env: str, shard: int, shards: int) -> Path:
-    return Path(data_dir) / "datasets" / env / "shards" / f"{shard}-of-{shards}.npz"
+_RUN = re.compile(r"[0-9a-f]{1,32}")
 
 
-def aggregation_path(data_dir: str | Path, env: str, round_: int, shard: int, shards: int) -> Path:
-    """Where shard `shard` of data-aggregation round `round_` keeps its labelled paths."""
-    return Path(data_dir) / "datasets" / env / "aggregation" / f"round-{round_}" / f"{shard}-of-{shards}.npz"
+def run_folder(data_dir: str | Path, env: str, run: str | None) -> Path:
+    """The folder of one pipeline's (or dataset request's) own files under `env`'s datasets: `runs/<run>`,
+    so no two requests ever read each other's shards (None: the environment's shared folder, for jobs
+    queued before runs had ids)."""
+    base = Path(data_dir) / "datasets" / env
+    if run is None:
+        return base
+    if not _RUN.fullmatch(run):  # reaches the file system: hex only
+        raise ValueError(f"invalid run id {run!r}")
+    return base / "runs" / run
+
+
+def shard_path(data_dir: str | Path, env: str, shard: int, shards: int, run: str | None = None) -> Path:
+    """Where shard `shard` of `shards` of run `run`'s dataset is kept until the merge."""
+    return run_folder(data_dir, env, run) / "shards" / f"{shard}-of-{shards}.npz"
+
+
+def aggregation_path(
+    data_dir: str | Path, env: str, round_: int, shard: int, shards: int, run: str | None = None
+) -> Path:
+    """Where shard `shard` of data-aggregation round `round_` of run `run` keeps its labelled paths."""
+    return run_folder(data_dir, env, run) / "aggregation" / f"round-{round_}" / f"{shard}-of-{shards}.npz"
 
 
 def dataset_path(data_dir: str | Path, env: str) -> Path:
