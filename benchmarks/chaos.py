@@ -14,6 +14,7 @@ form (no launcher kills) in CI.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import random
@@ -82,6 +83,8 @@ class Service:
                 self.process.wait(30)
             except subprocess.TimeoutExpired:
                 os.killpg(self.process.pid, signal.SIGKILL)
+        with contextlib.suppress(OSError, ValueError, KeyError):  # an API a killed launcher left, unadopted
+            os.kill(int(json.loads((self.data / "run" / "api.json").read_text())["pid"]), signal.SIGKILL)
 
 
 def kill(service: Service, target: str, rng: random.Random) -> bool:
@@ -89,7 +92,7 @@ def kill(service: Service, target: str, rng: random.Random) -> bool:
     if target == "launcher":
         if service.process is None or service.process.poll() is not None:
             return False
-        service.process.kill()  # its children get SIGTERM (PR_SET_PDEATHSIG) and stop
+        service.process.kill()  # workers and Redis get SIGTERM (PR_SET_PDEATHSIG); the API serves on
         service.process.wait()
         time.sleep(1.0)
         service.start()
@@ -258,8 +261,8 @@ def main() -> int:
         f"- models made twice from the same inputs: {len(result['duplicate_models'])}; models that do not load: "
         f"{len(result['unloadable_models'])} (of {result['model_versions']}; targets 0)\n"
         f"- `/plan` availability through the kills: {result['plan_availability']:.2%} of "
-        f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher takes the API down until it is "
-        "started again)\n"
+        f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher leaves its API serving, and the "
+        "next one adopts it)\n"
     )
     print(json.dumps(result, indent=2))
     return 0 if ok else 1

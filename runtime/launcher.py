@@ -156,11 +156,72 @@ def stop_workers(workers: list[subprocess.Popen[bytes]], timeout: float = STOP_T
 
 
 def start_api(host: str, port: int, env: dict[str, str]) -> subprocess.Popen[bytes]:
+    # Unlike the workers, the API outlives a launcher killed outright, so `/plan` keeps answering: the
+    # next launcher adopts it (`_adopt_api`), and one stopped normally stops it.
     command = [sys.executable, "-m", *API_MODULE_ARGS, "--host", host, "--port", str(port)]
-    return subprocess.Popen(command, env=env, start_new_session=True, preexec_fn=_die_with_parent)
+    return subprocess.Popen(command, env=env, start_new_session=True)
 
 
-def stop_api(api: subprocess.Popen[bytes] | None, timeout: float = STOP_TIMEOUT_S) -> None:
+class _Adopted:
+    """An API a previous launcher started (so not our child), watched and stopped as a Popen is."""
+
+    def __init__(self, pid: int) -> None:
+        self.pid = pid
+        self.returncode: int | None = None
+
+    def poll(self) -> int | None:
+        if self.returncode is None and not _alive(self.pid):
+            self.returncode = -1  # not ours to reap: its status is unknown
+        return self.returncode
+
+    def send_signal(self, signum: int) -> None:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(self.pid, signum)
+
+    def kill(self) -> None:
+        self.send_signal(signal.SIGKILL)
+
+    def wait(self, timeout: float | None = None) -> int:
+        deadline = time.monotonic() + (timeout if timeout is not None else 1e9)
+        while self.poll() is None:
+            if time.monotonic() > deadline:
+                raise subprocess.TimeoutExpired(str(self.pid), timeout or 0.0)
+            time.sleep(0.05)
+        return self.returncode or 0
+
+
+def _note_api(path: Path, api: subprocess.Popen[bytes] | _Adopted | None, host: str, port: int) -> None:
+    if api is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic.write_text(path, json.dumps({"pid": api.pid, "host": host, "port": port}))
+
+
+def _adopt_api(path: Path, host: str, port: int, env: dict[str, str]) -> _Adopted | None:
+    """The API a killed launcher left serving, if it serves what this launcher would start: the same
+    command, host, port and Redis. One that differs is stopped, so this launcher's own can bind."""
+    try:
+        noted = json.loads(path.read_text())
+        pid = int(noted["pid"])
+        cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+        environ = dict(
+            item.split(b"=", 1) for item in Path(f"/proc/{pid}/environ").read_bytes().split(b"\0") if b"=" in item
+        )
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    if not _alive(pid) or API_MODULE_ARGS[1].encode() not in cmdline:
+        return None  # gone, or the pid was reused by something else
+    redis_url = environ.get(b"REDIS_URL", b"").decode()
+    same = (noted.get("host"), noted.get("port")) == (host, port) and redis_url == env.get("REDIS_URL", "")
+    api = _Adopted(pid)
+    if same:
+        log.info("adopted the API (pid %s) a previous launcher left serving", pid)
+        return api
+    log.warning("stopping the API (pid %s) a previous launcher left with other settings", pid)
+    stop_api(api)
+    return None
+
+
+def stop_api(api: subprocess.Popen[bytes] | _Adopted | None, timeout: float = STOP_TIMEOUT_S) -> None:
     """SIGINT (uvicorn's graceful shutdown: finish the requests in flight), SIGKILL at `timeout`."""
     if api is None or api.poll() is not None:
         return
@@ -188,7 +249,7 @@ class _Supervised:
 
     name: str
     launch: Callable[[int], subprocess.Popen[bytes] | None]  # the restart count -> the new process
-    process: subprocess.Popen[bytes] | None = None
+    process: subprocess.Popen[bytes] | _Adopted | None = None
     restarts: int = 0
     started: float = 0.0
     due: float | None = None  # when a restart is due, once it died
@@ -229,7 +290,9 @@ def _keep_alive(children: list[_Supervised], on_death: Callable[[_Supervised], N
 def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Settings | None = None) -> int:
     """Run until Ctrl-C or SIGTERM (returns 0). A child that dies (a worker, the API, the embedded
     Redis) is restarted with backoff while the rest keep serving; the jobs a dead worker had started
-    are handed back at once (retried, or failed with their cause)."""
+    are handed back at once (retried, or failed with their cause). Killed outright, the launcher takes
+    its workers and Redis with it but leaves the API answering `/plan`; the next launcher on the same
+    data folder, host and port adopts that API rather than start another."""
     from runtime.queue import connect
     from runtime.recovery import recover, tend
 
@@ -266,12 +329,15 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         if server is not None:
             children.append(_Supervised("the embedded Redis", lambda _: _restart_redis(server), server.process))
         children += [_Supervised(f"worker {i}", worker(i)) for i in range(workers)]
-        children.append(_Supervised("the API", lambda _: start_api(host, port, env)))
+        api_note = settings.data_dir / "run" / "api.json"
+        children.append(_Supervised("the API", lambda _: start_api(host, port, env),
+                                    _adopt_api(api_note, host, port, env)))
         for child in children:
             if child.process is None:
                 child.start()
             child.started = time.monotonic()
         _note_workers(registry, children)
+        _note_api(api_note, children[-1].process, host, port)
         log.info("%s on http://%s:%d", ", ".join(f"{c.name} ({c.process.pid if c.process else '-'})"
                                                 for c in children), host, port)
 
@@ -303,6 +369,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
             now = [c.process.pid if c.process else None for c in children]
             if now != noted:  # a child was restarted
                 _note_workers(registry, children)
+                _note_api(api_note, children[-1].process, host, port)
                 noted = now
             time.sleep(0.2)
     except KeyboardInterrupt:
@@ -313,7 +380,10 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         api = [c.process for c in children if c.name == "the API"]
         stop_api(api[0] if api else None)
-        stop_workers([c.process for c in children if c.name.startswith("worker") and c.process is not None])
+        with contextlib.suppress(OSError):
+            (settings.data_dir / "run" / "api.json").unlink()
+        stop_workers([c.process for c in children
+                      if c.name.startswith("worker") and isinstance(c.process, subprocess.Popen)])
         if server is not None:
             server.stop()
         signal.signal(signal.SIGTERM, previous)

@@ -71,10 +71,15 @@ def get_redis(request: Request) -> Any:
     connection = request.app.state.redis
     if connection is None:
         raise ApiError("QUEUE_UNAVAILABLE", "no Redis is configured (set REDIS_URL, or start with `oraclenet up`)")
-    try:
-        connection.ping()
-    except (redis.exceptions.RedisError, OSError) as e:
-        raise ApiError("QUEUE_UNAVAILABLE", f"Redis does not answer ({type(e).__name__})") from e
+    for attempt in (1, 2):
+        try:
+            connection.ping()
+            return connection
+        except (redis.exceptions.RedisError, OSError) as e:
+            # A restarted Redis leaves the pool's connections dead: the failed one is dropped, and a
+            # second ping opens a new one (only the ping is tried twice: a write might have landed).
+            if attempt == 2:
+                raise ApiError("QUEUE_UNAVAILABLE", f"Redis does not answer ({type(e).__name__})") from e
     return connection
 
 

@@ -3,6 +3,7 @@ mid-job is restarted and its job handed back, and the embedded Redis is restarte
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -48,8 +49,8 @@ def _until(check: Callable[[], bool], timeout: float, what: str) -> None:
 
 
 @contextmanager
-def _up(tmp_path: Path, workers: int) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
-    port = _free_port()
+def _up(tmp_path: Path, workers: int, port: int | None = None) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
+    port = port or _free_port()
     env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
     env.update(
         ORACLENET_DATA_DIR=str(tmp_path / "data"), ORACLENET_MODELS_DIR=str(tmp_path / "models"),
@@ -71,6 +72,13 @@ def _up(tmp_path: Path, workers: int) -> Iterator[tuple[str, subprocess.Popen[by
             except subprocess.TimeoutExpired:
                 os.killpg(launcher.pid, signal.SIGKILL)
                 launcher.wait()
+        _end_api(tmp_path / "data")
+
+
+def _end_api(data: Path) -> None:
+    """SIGKILL an API a killed launcher left serving (it outlives its launcher on purpose)."""
+    with contextlib.suppress(OSError, ValueError, KeyError):
+        os.kill(int(json.loads((data / "run" / "api.json").read_text())["pid"]), signal.SIGKILL)
 
 
 def _job(base: str, job_id: str) -> dict[str, Any]:
@@ -135,3 +143,22 @@ def test_a_dead_embedded_redis_is_restarted_with_its_state(tmp_path: Path) -> No
         _until(lambda: any(p.pid != redis[0].pid for p in _children(launcher, "redis-server")), 30, "a new Redis")
         _until(lambda: _call("GET", f"{base}/jobs/{job['id']}")[0] == 200, 30, "the job, after the restart")
         assert _job(base, job["id"])["status"] == "queued"
+
+
+def test_a_killed_launcher_leaves_plan_answering_and_the_next_one_adopts_the_api(tmp_path: Path) -> None:
+    shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
+    query = {"environment": "simple1", "start": [5, 5], "goal": [95, 95]}
+    port = _free_port()
+    with _up(tmp_path, workers=0, port=port) as (base, launcher):
+        (api,) = _children(launcher, "uvicorn")
+        launcher.kill()  # SIGKILL: nothing of the launcher's own shutdown runs
+        launcher.wait()
+        assert _call("POST", f"{base}/plan", query)[0] == 200  # planning needs neither launcher nor Redis
+    with _up(tmp_path, workers=0, port=port) as (base, launcher):
+        # The adopted API answers at once; the new launcher's Redis takes a moment more.
+        _until(lambda: _call("GET", f"{base}/ready")[0] == 200, 30, "the new launcher's Redis")
+        assert api.is_running() and _children(launcher, "uvicorn") == []  # adopted, not started again
+        assert _call("POST", f"{base}/plan", query)[0] == 200
+        status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
+        assert status == 202, job  # and it reaches the new launcher's Redis
+    api.wait(10)  # stopping the launcher that adopted it stops it too
