@@ -26,6 +26,7 @@ import sys
 import tempfile
 import threading
 import time
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -162,6 +163,10 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
     planner = threading.Thread(target=traffic, daemon=True)
     planner.start()
     done_kills: list[dict[str, Any]] = []
+    # Jobs running at a kill: (the kill's wall time, their start then), and the seconds from that kill to
+    # their next start, for those that were started again (retried or handed back).
+    watched: dict[str, tuple[float, str | None]] = {}
+    restarted: dict[str, float] = {}
     started = time.monotonic()
     next_kill = started + rng.uniform(1, 2 * seconds / max(kills, 1))
     while time.monotonic() - started < seconds:
@@ -173,9 +178,13 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
                     submitted.setdefault(job["id"], name)
         if time.monotonic() >= next_kill and len(done_kills) < kills:
             target = rng.choice(targets)
+            running = {j["id"]: j["started_at"] for j in _jobs(call) if j["status"] == "started"}
             if kill(service, target, rng):
                 done_kills.append({"target": target, "at_s": round(time.monotonic() - started, 1)})
+                for job_id, at in running.items():  # each may have been cut short: when does it start again?
+                    watched.setdefault(job_id, (time.time(), at))
             next_kill = time.monotonic() + rng.uniform(0.5, 2 * seconds / max(kills, 1))
+        _restarts(call, watched, restarted)
         time.sleep(0.5)
     stop.set()
     planner.join()
@@ -190,6 +199,7 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
             if r is not None and r.status_code == 200 and r.json()["status"] in ("finished", "failed", "canceled",
                                                                                     "stopped"):
                 ended[job_id] = r.json()
+        _restarts(call, watched, restarted)
         time.sleep(1.0)
     lost = [j for j in submitted if (r := call("GET", f"/jobs/{j}")) is not None and r.status_code == 404]
     unfinished = sorted(set(submitted) - set(ended) - set(lost))
@@ -211,7 +221,29 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
         "lost": lost, "unfinished": unfinished, "stuck": stuck, "failed_without_cause": no_cause,
         "duplicate_models": duplicates, "unloadable_models": unloadable, "model_versions": versions,
         "plan_availability": plan_ok / max(plan_all, 1), "plan_requests": plan_all,
+        "restarted_after_kill_s": sorted(restarted.values()),
+        "restart_max_s": max(restarted.values(), default=0.0),
     }
+
+
+def _jobs(call: Any) -> list[dict[str, Any]]:
+    r = call("GET", "/jobs", params={"limit": 50})
+    return list(r.json()["jobs"]) if r is not None and r.status_code == 200 else []
+
+
+def _restarts(call: Any, watched: dict[str, tuple[float, str | None]], restarted: dict[str, float]) -> None:
+    """Of the jobs a kill may have cut short, those seen started again since: the seconds from the kill
+    to that start (the job's own `started_at`). Jobs that ended without a new start drop out."""
+    for job_id, (killed_at, before) in list(watched.items()):
+        r = call("GET", f"/jobs/{job_id}")
+        if r is None or r.status_code != 200:
+            continue
+        job = r.json()
+        if job["started_at"] and job["started_at"] != before:
+            restarted[job_id] = max(0.0, datetime.fromisoformat(job["started_at"]).timestamp() - killed_at)
+            del watched[job_id]
+        elif job["status"] in ("finished", "failed", "canceled", "stopped"):
+            del watched[job_id]
 
 
 def _models(models: Path, names: list[str]) -> tuple[list[str], list[str], int]:
@@ -260,6 +292,8 @@ def main() -> int:
         f"cause: {len(result['failed_without_cause'])} (targets 0)\n"
         f"- models made twice from the same inputs: {len(result['duplicate_models'])}; models that do not load: "
         f"{len(result['unloadable_models'])} (of {result['model_versions']}; targets 0)\n"
+        f"- jobs cut short by a kill and started again: {len(result['restarted_after_kill_s'])}, the slowest"
+        f" {result['restart_max_s']:.1f} s after its kill (target ≤ 10 s)\n"
         f"- `/plan` availability through the kills: {result['plan_availability']:.2%} of "
         f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher leaves its API serving, and the "
         "next one adopts it)\n"
