@@ -72,7 +72,7 @@ def _up(tmp_path: Path, workers: int, port: int | None = None) -> Iterator[tuple
             except subprocess.TimeoutExpired:
                 os.killpg(launcher.pid, signal.SIGKILL)
                 launcher.wait()
-        _end_api(tmp_path / "data")
+                _end_api(tmp_path / "data")
 
 
 def _end_api(data: Path) -> None:
@@ -149,6 +149,13 @@ def test_a_killed_launcher_leaves_plan_answering_and_the_next_one_adopts_the_api
     shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
     query = {"environment": "simple1", "start": [5, 5], "goal": [95, 95]}
     port = _free_port()
+    try:
+        _kill_then_adopt(tmp_path, port, query)
+    finally:
+        _end_api(tmp_path / "data")  # had the test failed before the second launcher stopped it
+
+
+def _kill_then_adopt(tmp_path: Path, port: int, query: dict[str, Any]) -> None:
     with _up(tmp_path, workers=0, port=port) as (base, launcher):
         (api,) = _children(launcher, "uvicorn")
         launcher.kill()  # SIGKILL: nothing of the launcher's own shutdown runs
