@@ -65,9 +65,9 @@ def rewire(
     if motions_free is not None and not bisect:
         return _hops(path, _farthest_batched(path, motions_free, out_of_time), out_of_time)
     if not bisect:
-        once = _hops(path, _farthest_bisected(path, segment_is_free), out_of_time)
-        return _hops(once, _farthest_exhaustive(once, segment_is_free), out_of_time)
-    return _hops(path, _farthest_bisected(path, segment_is_free), out_of_time)
+        once = _hops(path, _farthest_bisected(path, segment_is_free, out_of_time), out_of_time)
+        return _hops(once, _farthest_exhaustive(once, segment_is_free, out_of_time), out_of_time)
+    return _hops(path, _farthest_bisected(path, segment_is_free, out_of_time), out_of_time)
 
 
 Farthest = Callable[[int], int]  # from kept node i, the farthest node a free segment reaches
@@ -88,14 +88,14 @@ def _hops(path: Array, farthest: Farthest, out_of_time: Deadline) -> Array:
     return path[kept]
 
 
-def _farthest_bisected(path: Array, segment_is_free: SegmentCheck) -> Farthest:
+def _farthest_bisected(path: Array, segment_is_free: SegmentCheck, out_of_time: Deadline = never) -> Farthest:
     last = len(path) - 1
 
     def farthest(i: int) -> int:
         if segment_is_free(path[i], path[last]):
             return last
         lo, hi = i + 1, last - 1  # lo: known reachable; hi: highest candidate left
-        while lo < hi:
+        while lo < hi and not out_of_time():
             mid = (lo + hi + 1) // 2
             if segment_is_free(path[i], path[mid]):
                 lo = mid
@@ -106,9 +106,11 @@ def _farthest_bisected(path: Array, segment_is_free: SegmentCheck) -> Farthest:
     return farthest
 
 
-def _farthest_exhaustive(path: Array, segment_is_free: SegmentCheck) -> Farthest:
+def _farthest_exhaustive(path: Array, segment_is_free: SegmentCheck, out_of_time: Deadline = never) -> Farthest:
     def farthest(i: int) -> int:
         for candidate in range(len(path) - 1, i + 1, -1):
+            if candidate < len(path) - 1 and out_of_time():
+                break
             if segment_is_free(path[i], path[candidate]):
                 return candidate
         return i + 1
@@ -131,7 +133,7 @@ def _farthest_batched(path: Array, motions_free: MotionsCheck, out_of_time: Dead
         later = np.arange(len(path) - 1, i + 1, -1)
         k, size = 0, 1
         while k < later.size:
-            if k and out_of_time(took):
+            if k and out_of_time(2 * took):  # the next batch is up to twice the last
                 break
             chunk = later[k : k + size]
             began = time.perf_counter()
@@ -171,8 +173,10 @@ def shortcut(
     out = [q for q in path]
     deadline = time.perf_counter() + budget.time_s
     misses = 0
+    took = 0.0  # the last attempt's time: one that would end past the deadline does not start
     for _ in range(budget.attempts):
-        if misses >= budget.patience or time.perf_counter() > deadline or len(out) < 3:
+        began = time.perf_counter()
+        if misses >= budget.patience or began + took > deadline or len(out) < 3:
             break
         i, j = sorted(rng.choice(len(out) - 1, size=2, replace=False).tolist())
         a, b = rng.random(2)
@@ -186,6 +190,7 @@ def shortcut(
             misses = 0
         else:
             misses += 1
+        took = time.perf_counter() - began
     return _tidy(out, space)
 
 

@@ -14,12 +14,14 @@ motion checks and the c-space's wrap, so any thread can run it over its own piec
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from oraclenet.geometry.paths import Deadline, never
 from oraclenet.learning.network import PolicyStep
 
 __all__ = [
@@ -110,7 +112,7 @@ def rollout_many(
     wrap: Wrap,
     settings: RolloutSettings,
     rngs: Sequence[np.random.Generator],
-    out_of_time: Callable[[], bool] = lambda: False,
+    out_of_time: Deadline = never,
     observe: Observer | None = None,
 ) -> list[Rollout]:
     """Roll `step` out for every query (start i, goal i, both valid) until its branches meet.
@@ -135,10 +137,12 @@ def rollout_many(
         results[i] = Rollout(path, steps, int(proposals[i]), int(repairs[i]), timed_out=timed_out)
         active[i] = False
 
+    took = 0.0  # the last step's time: a step that would end past the deadline does not start
     for n in range(settings.max_steps):
         if not active.any():
             break
-        if out_of_time():
+        began = time.perf_counter()
+        if out_of_time(took):
             for i in np.flatnonzero(active):
                 finish(int(i), None, n, timed_out=True)
             break
@@ -180,6 +184,7 @@ def rollout_many(
         for i in live[motions_are_free(heads[live, 0], others)]:
             tail = trees[i][1][::-1] if branches == 2 else [goals[i]]
             finish(int(i), np.stack(trees[i][0] + tail), n + 1)
+        took = time.perf_counter() - began
     for i in np.flatnonzero(active):
         finish(int(i), None, settings.max_steps)
     return [r for r in results if r is not None]
@@ -195,7 +200,7 @@ def rollout(
     wrap: Wrap,
     settings: RolloutSettings,
     rng: np.random.Generator,
-    out_of_time: Callable[[], bool] = lambda: False,
+    out_of_time: Deadline = never,
     observe: Observer | None = None,
 ) -> Rollout:
     """`rollout_many` of the one query start → goal."""
