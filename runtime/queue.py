@@ -158,9 +158,9 @@ def exclusive(queue: Queue, env: str, kind: str) -> str | None:
     if kind not in EXCLUSIVE:
         return None
     connection = queue.connection
-    for raw in connection.zrevrange(job_index(queue, env), 0, 199):
-        job = fetch(connection, text(raw))
-        if job is not None and job.meta.get("kind") in _WRITERS and job.get_status(refresh=True) not in _ENDED:
+    ids = [text(raw) for raw in connection.zrevrange(job_index(queue, env), 0, 199)]
+    for job in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer):  # one round trip
+        if job is not None and job.meta.get("kind") in _WRITERS and job.get_status(refresh=False) not in _ENDED:
             return str(job.id)
     return None
 
