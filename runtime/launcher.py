@@ -122,7 +122,7 @@ def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
 
 
 BACKOFF_S = (1.0, 2.0, 4.0, 8.0, 16.0, 30.0)  # between restarts of a child that keeps dying
-HEALTHY_S = 60.0  # a child up this long starts its backoff afresh
+HEALTHY_S = 10.0  # a child up this long starts its backoff afresh: it was killed, not crash-looping
 TEND_EVERY_S = 3.0  # how often the launcher moves overdue retries and hands back abandoned jobs
 
 
