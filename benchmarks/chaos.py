@@ -179,10 +179,11 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
         if time.monotonic() >= next_kill and len(done_kills) < kills:
             target = rng.choice(targets)
             running = {j["id"]: j["started_at"] for j in _jobs(call) if j["status"] == "started"}
+            killed_at = time.time()
             if kill(service, target, rng):
                 done_kills.append({"target": target, "at_s": round(time.monotonic() - started, 1)})
                 for job_id, at in running.items():  # each may have been cut short: when does it start again?
-                    watched.setdefault(job_id, (time.time(), at))
+                    watched.setdefault(job_id, (killed_at, at))
             next_kill = time.monotonic() + rng.uniform(0.5, 2 * seconds / max(kills, 1))
         _restarts(call, watched, restarted)
         time.sleep(0.5)
@@ -223,6 +224,7 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
         "plan_availability": plan_ok / max(plan_all, 1), "plan_requests": plan_all,
         "restarted_after_kill_s": sorted(restarted.values()),
         "restart_max_s": max(restarted.values(), default=0.0),
+        "restart_median_s": float(sorted(restarted.values())[len(restarted) // 2]) if restarted else 0.0,
     }
 
 
@@ -240,7 +242,9 @@ def _restarts(call: Any, watched: dict[str, tuple[float, str | None]], restarted
             continue
         job = r.json()
         if job["started_at"] and job["started_at"] != before:
-            restarted[job_id] = max(0.0, datetime.fromisoformat(job["started_at"]).timestamp() - killed_at)
+            gap = datetime.fromisoformat(job["started_at"]).timestamp() - killed_at
+            if gap >= 0:  # else it had started again before the kill: not the kill's doing
+                restarted[job_id] = gap
             del watched[job_id]
         elif job["status"] in ("finished", "failed", "canceled", "stopped"):
             del watched[job_id]
@@ -293,7 +297,8 @@ def main() -> int:
         f"- models made twice from the same inputs: {len(result['duplicate_models'])}; models that do not load: "
         f"{len(result['unloadable_models'])} (of {result['model_versions']}; targets 0)\n"
         f"- jobs cut short by a kill and started again: {len(result['restarted_after_kill_s'])}, the slowest"
-        f" {result['restart_max_s']:.1f} s after its kill (target ≤ 10 s)\n"
+        f" {result['restart_max_s']:.1f} s after its kill, median {result['restart_median_s']:.1f} s"
+        " (target ≤ 10 s; a retry waits in the queue for one of the 2 workers)\n"
         f"- `/plan` availability through the kills: {result['plan_availability']:.2%} of "
         f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher leaves its API serving, and the "
         "next one adopts it)\n"
