@@ -29,7 +29,7 @@ _REQUEUE = """
 if redis.call('HGET', KEYS[3], 'status') ~= 'queued' then return 0 end
 if redis.call('LREM', KEYS[1], 1, ARGV[1]) == 0 then return 0 end
 redis.call('LPUSH', KEYS[2], ARGV[1])
-redis.call('DEL', KEYS[4])
+redis.call('HDEL', KEYS[4], ARGV[1])
 return 1
 """
 
@@ -67,20 +67,27 @@ def recover(connection: redis.Redis, queue_name: str, dead_workers: Collection[s
 
 def requeue_taken(connection: redis.Redis, queue_name: str, min_age_s: float = 10.0) -> int:
     """Put back at the head of the queue the jobs a worker took off it but whose work horse never
-    marked them started, once they have sat on the intermediate list `min_age_s` since first seen there
-    (a live worker forks and starts in milliseconds; 0 when no worker runs). Returns how many."""
+    marked them started, once they have sat on the intermediate list `min_age_s` since this function
+    first saw them there (a live worker forks and starts in milliseconds; 0 when no worker runs).
+    Sightings live in a hash of our own, dropped as soon as a job leaves the list, so a job taken again
+    later (a retry) starts afresh. Returns how many."""
     queue = Queue(queue_name, connection=connection, serializer=JSONSerializer)
     taken = queue.intermediate_queue
+    seen = f"oraclenet:{queue_name}:taken-seen"
     script = connection.register_script(_REQUEUE)
+    on_list = taken.get_job_ids()
+    gone = set(map(text, connection.hkeys(seen))) - set(on_list)
+    if gone:
+        connection.hdel(seen, *gone)
+    now = time.time()
     moved = 0
-    for job_id in taken.get_job_ids():
-        seen_key = taken.get_first_seen_key(job_id)
+    for job_id in on_list:
         if min_age_s > 0:
-            taken.set_first_seen(job_id)
-            first = taken.get_first_seen(job_id)
-            if first is None or time.time() - first.timestamp() < min_age_s:
+            connection.hsetnx(seen, job_id, now)
+            first = connection.hget(seen, job_id)
+            if first is None or now - float(first) < min_age_s:
                 continue
-        keys = [taken.key, queue.key, Job.key_for(job_id), seen_key]
+        keys = [taken.key, queue.key, Job.key_for(job_id), seen]
         moved += int(script(keys=keys, args=[job_id]))
     return moved
 

@@ -25,12 +25,22 @@ def _taken(connection: redis.Redis) -> tuple[Queue, str]:
 def test_a_taken_job_that_never_started_goes_back_to_the_queue(connection: redis.Redis) -> None:
     queue, job_id = _taken(connection)
     assert requeue_taken(connection, queue.name, min_age_s=10) == 0  # may be a live worker forking its horse
-    first_seen = queue.intermediate_queue.get_first_seen_key(job_id)
-    connection.set(first_seen, 1.0)  # seen there long ago
+    seen = f"oraclenet:{queue.name}:taken-seen"
+    connection.hset(seen, job_id, 1.0)  # first seen there long ago
     assert tend(connection, queue.name)["handed_back"] == 1
     assert queue.get_job_ids() == [job_id]
     assert queue.intermediate_queue.get_job_ids() == []
-    assert not connection.exists(first_seen)  # a later legitimate take starts with a clean slate
+    assert not connection.hexists(seen, job_id)  # a later legitimate take starts with a clean slate
+
+
+def test_a_job_that_left_the_list_is_forgotten_and_starts_afresh_when_taken_again(connection: redis.Redis) -> None:
+    queue, job_id = _taken(connection)
+    seen = f"oraclenet:{queue.name}:taken-seen"
+    connection.hset(seen, job_id, 1.0)
+    connection.lrem(queue.intermediate_queue_key, 1, job_id)  # its horse started it: off the list
+    assert requeue_taken(connection, queue.name) == 0 and not connection.hexists(seen, job_id)
+    connection.rpush(queue.intermediate_queue_key, job_id)  # taken again later, as a retry is
+    assert requeue_taken(connection, queue.name) == 0  # a fresh sighting, not the old one
     assert queue.fetch_job(job_id).get_status() == JobStatus.QUEUED  # type: ignore[union-attr]
 
 
