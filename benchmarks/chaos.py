@@ -14,7 +14,6 @@ form (no launcher kills) in CI.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import os
 import random
@@ -32,6 +31,8 @@ from typing import Any
 
 import httpx
 import psutil
+
+from runtime.launcher import end_left_api
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS = ("horse", "worker", "redis", "launcher")
@@ -84,8 +85,7 @@ class Service:
                 self.process.wait(30)
             except subprocess.TimeoutExpired:
                 os.killpg(self.process.pid, signal.SIGKILL)
-        with contextlib.suppress(OSError, ValueError, KeyError):  # an API a killed launcher left, unadopted
-            os.kill(int(json.loads((self.data / "run" / "api.json").read_text())["pid"]), signal.SIGKILL)
+        end_left_api(self.data)  # an API a killed launcher left, had none adopted it
 
 
 def kill(service: Service, target: str, rng: random.Random) -> bool:

@@ -73,6 +73,20 @@ def start_api(host: str, port: int, env: dict[str, str]) -> subprocess.Popen[byt
     return subprocess.Popen(command, env=env, start_new_session=True)
 
 
+def api_note(data_dir: Path) -> Path:
+    """Where a launcher notes its API (pid, host, port), for the next launcher to adopt it."""
+    return data_dir / "run" / "api.json"
+
+
+def end_left_api(data_dir: Path) -> None:
+    """SIGKILL the API a killed launcher left serving on `data_dir`, if one still runs there (for tests
+    and benchmarks that kill launchers and start none after)."""
+    with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
+        pid = int(json.loads(api_note(data_dir).read_text())["pid"])
+        if API_MODULE_ARGS[1].encode() in Path(f"/proc/{pid}/cmdline").read_bytes():  # not a reused pid
+            os.kill(pid, signal.SIGKILL)
+
+
 def _note_api(path: Path, api: subprocess.Popen[bytes] | Adopted | None, host: str, port: int) -> None:
     if api is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -212,15 +226,15 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         if server is not None:
             children.append(_Supervised("the embedded Redis", lambda _: _restart_redis(server), server.process))
         children += [_Supervised(f"worker {i}", worker(i)) for i in range(workers)]
-        api_note = settings.data_dir / "run" / "api.json"
+        noted_api = api_note(settings.data_dir)
         children.append(_Supervised("the API", lambda _: start_api(host, port, env),
-                                    _adopt_api(api_note, host, port, env)))
+                                    _adopt_api(noted_api, host, port, env)))
         for child in children:
             if child.process is None:
                 child.start()
             child.started = time.monotonic()
         _note_workers(registry, children)
-        _note_api(api_note, children[-1].process, host, port)
+        _note_api(noted_api, children[-1].process, host, port)
         log.info("%s on http://%s:%d", ", ".join(f"{c.name} ({c.process.pid if c.process else '-'})"
                                                 for c in children), host, port)
 
@@ -252,7 +266,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
             now = [c.process.pid if c.process else None for c in children]
             if now != noted:  # a child was restarted
                 _note_workers(registry, children)
-                _note_api(api_note, children[-1].process, host, port)
+                _note_api(noted_api, children[-1].process, host, port)
                 noted = now
             time.sleep(0.2)
     except KeyboardInterrupt:
@@ -264,7 +278,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         api = [c.process for c in children if c.name == "the API"]
         stop_api(api[0] if api else None)
         with contextlib.suppress(OSError):
-            (settings.data_dir / "run" / "api.json").unlink()
+            api_note(settings.data_dir).unlink()
         stop_workers([c.process for c in children
                       if c.name.startswith("worker") and isinstance(c.process, subprocess.Popen)])
         if server is not None:

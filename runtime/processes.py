@@ -99,7 +99,8 @@ def alive(pid: int) -> bool:
 
 def die_with_parent() -> None:
     """In the child, before exec (Linux): SIGTERM when the launcher dies, even by SIGKILL, which it
-    cannot handle, so no worker or API is ever left orphaned."""
+    cannot handle, so no worker or embedded Redis is ever left orphaned (the API is started without
+    it on purpose: the next launcher adopts it)."""
     with contextlib.suppress(OSError, AttributeError):
         import ctypes
 

@@ -102,7 +102,7 @@ def tend(
     registered with rq nor among the `running` workers the caller knows are alive are handed back, and
     so are jobs taken off the queue that no horse started within `intermediate_overdue_s`."""
     from rq import Worker
-    from rq.registry import ScheduledJobRegistry
+    from rq.registry import ScheduledJobRegistry, StartedJobRegistry
     from rq.scheduler import RQScheduler
 
     queue = Queue(queue_name, connection=connection, serializer=JSONSerializer)
@@ -116,8 +116,6 @@ def tend(
             scheduler.release_locks()  # type: ignore[no-untyped-call]
             moved = len(due)
     live = {w.name for w in Worker.all(connection=connection)} | set(running)
-    from rq.registry import StartedJobRegistry
-
     registry = StartedJobRegistry(queue=queue)
     orphans = set()
     for raw in connection.zrange(registry.key, 0, -1):

@@ -88,7 +88,7 @@ def _hops(path: Array, farthest: Farthest, out_of_time: Deadline) -> Array:
     return path[kept]
 
 
-def _farthest_bisected(path: Array, segment_is_free: SegmentCheck, out_of_time: Deadline = never) -> Farthest:
+def _farthest_bisected(path: Array, segment_is_free: SegmentCheck, out_of_time: Deadline) -> Farthest:
     last = len(path) - 1
 
     def farthest(i: int) -> int:
@@ -106,7 +106,7 @@ def _farthest_bisected(path: Array, segment_is_free: SegmentCheck, out_of_time: 
     return farthest
 
 
-def _farthest_exhaustive(path: Array, segment_is_free: SegmentCheck, out_of_time: Deadline = never) -> Farthest:
+def _farthest_exhaustive(path: Array, segment_is_free: SegmentCheck, out_of_time: Deadline) -> Farthest:
     def farthest(i: int) -> int:
         for candidate in range(len(path) - 1, i + 1, -1):
             if candidate < len(path) - 1 and out_of_time():

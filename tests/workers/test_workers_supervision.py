@@ -3,7 +3,6 @@ mid-job is restarted and its job handed back, and the embedded Redis is restarte
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import shutil
@@ -21,6 +20,7 @@ from typing import Any
 import psutil
 import pytest
 
+from runtime.launcher import end_left_api
 from tests.workers.test_workers_launcher import ROOT, _free_port
 
 pytestmark = pytest.mark.skipif(not (ROOT / "models" / "simple1").is_dir(), reason="needs the shipped simple1 model")
@@ -72,13 +72,7 @@ def _up(tmp_path: Path, workers: int, port: int | None = None) -> Iterator[tuple
             except subprocess.TimeoutExpired:
                 os.killpg(launcher.pid, signal.SIGKILL)
                 launcher.wait()
-                _end_api(tmp_path / "data")
-
-
-def _end_api(data: Path) -> None:
-    """SIGKILL an API a killed launcher left serving (it outlives its launcher on purpose)."""
-    with contextlib.suppress(OSError, ValueError, KeyError):
-        os.kill(int(json.loads((data / "run" / "api.json").read_text())["pid"]), signal.SIGKILL)
+                end_left_api(tmp_path / "data")
 
 
 def _job(base: str, job_id: str) -> dict[str, Any]:
@@ -152,7 +146,7 @@ def test_a_killed_launcher_leaves_plan_answering_and_the_next_one_adopts_the_api
     try:
         _kill_then_adopt(tmp_path, port, query)
     finally:
-        _end_api(tmp_path / "data")  # had the test failed before the second launcher stopped it
+        end_left_api(tmp_path / "data")  # had the test failed before the second launcher stopped it
 
 
 def _kill_then_adopt(tmp_path: Path, port: int, query: dict[str, Any]) -> None:
