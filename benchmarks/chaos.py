@@ -57,7 +57,7 @@ class Service:
     def start(self) -> None:
         env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
         env.update(ORACLENET_DATA_DIR=str(self.data), ORACLENET_MODELS_DIR=str(self.models),
-                   ORACLENET_RETRY_INTERVAL_S="1", ORACLENET_JOB_RETRIES="3", ORACLENET_WORKER_TORCH_THREADS="1",
+                   ORACLENET_JOB_RETRIES="3", ORACLENET_WORKER_TORCH_THREADS="1",
                    OMP_NUM_THREADS="1", PYTHONPATH=str(ROOT))
         exe = shutil.which("oraclenet", path=os.path.dirname(sys.executable)) or "oraclenet"
         self.process = subprocess.Popen([exe, "up", "--port", str(self.port), "--workers", "2"], env=env,
@@ -165,8 +165,8 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
     done_kills: list[dict[str, Any]] = []
     # Jobs running at a kill: (the kill's wall time, their start then), and the seconds from that kill to
     # their next start, for those that were started again (retried or handed back).
-    watched: dict[str, tuple[float, str | None]] = {}
-    restarted: dict[str, float] = {}
+    watched: dict[str, tuple[float, str | None, str]] = {}
+    restarted: dict[str, tuple[float, str]] = {}
     started = time.monotonic()
     next_kill = started + rng.uniform(1, 2 * seconds / max(kills, 1))
     while time.monotonic() - started < seconds:
@@ -177,13 +177,16 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
                 if job["env"] == name:
                     submitted.setdefault(job["id"], name)
         if time.monotonic() >= next_kill and len(done_kills) < kills:
-            target = rng.choice(targets)
             running = {j["id"]: j["started_at"] for j in _jobs(call) if j["status"] == "started"}
             killed_at = time.time()
-            if kill(service, target, rng):
-                done_kills.append({"target": target, "at_s": round(time.monotonic() - started, 1)})
-                for job_id, at in running.items():  # each may have been cut short: when does it start again?
-                    watched.setdefault(job_id, (killed_at, at))
+            # The drawn kind first; where none of it runs (no job between two), another kind, so that
+            # every kill drawn lands.
+            for target in rng.sample(targets, len(targets)):
+                if kill(service, target, rng):
+                    done_kills.append({"target": target, "at_s": round(time.monotonic() - started, 1)})
+                    for job_id, at in running.items():  # each may have been cut short: when does it start again?
+                        watched.setdefault(job_id, (killed_at, at, target))
+                    break
             next_kill = time.monotonic() + rng.uniform(0.5, 2 * seconds / max(kills, 1))
         _restarts(call, watched, restarted)
         time.sleep(0.5)
@@ -222,9 +225,11 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
         "lost": lost, "unfinished": unfinished, "stuck": stuck, "failed_without_cause": no_cause,
         "duplicate_models": duplicates, "unloadable_models": unloadable, "model_versions": versions,
         "plan_availability": plan_ok / max(plan_all, 1), "plan_requests": plan_all,
-        "restarted_after_kill_s": sorted(restarted.values()),
-        "restart_max_s": max(restarted.values(), default=0.0),
-        "restart_median_s": float(sorted(restarted.values())[len(restarted) // 2]) if restarted else 0.0,
+        "restarted_after_kill_s": sorted(gap for gap, _ in restarted.values()),
+        "restarted_after": sorted(([round(gap, 2), target] for gap, target in restarted.values()), reverse=True),
+        "restart_max_s": max((gap for gap, _ in restarted.values()), default=0.0),
+        "restart_median_s": float(sorted(gap for gap, _ in restarted.values())[len(restarted) // 2])
+        if restarted else 0.0,
     }
 
 
@@ -233,10 +238,12 @@ def _jobs(call: Any) -> list[dict[str, Any]]:
     return list(r.json()["jobs"]) if r is not None and r.status_code == 200 else []
 
 
-def _restarts(call: Any, watched: dict[str, tuple[float, str | None]], restarted: dict[str, float]) -> None:
+def _restarts(
+    call: Any, watched: dict[str, tuple[float, str | None, str]], restarted: dict[str, tuple[float, str]]
+) -> None:
     """Of the jobs a kill may have cut short, those seen started again since: the seconds from the kill
     to that start (the job's own `started_at`). Jobs that ended without a new start drop out."""
-    for job_id, (killed_at, before) in list(watched.items()):
+    for job_id, (killed_at, before, target) in list(watched.items()):
         r = call("GET", f"/jobs/{job_id}")
         if r is None or r.status_code != 200:
             continue
@@ -244,7 +251,7 @@ def _restarts(call: Any, watched: dict[str, tuple[float, str | None]], restarted
         if job["started_at"] and job["started_at"] != before:
             gap = datetime.fromisoformat(job["started_at"]).timestamp() - killed_at
             if gap >= 0:  # else it had started again before the kill: not the kill's doing
-                restarted[job_id] = gap
+                restarted[job_id] = (gap, target)
             del watched[job_id]
         elif job["status"] in ("finished", "failed", "canceled", "stopped"):
             del watched[job_id]
@@ -298,7 +305,8 @@ def main() -> int:
         f"{len(result['unloadable_models'])} (of {result['model_versions']}; targets 0)\n"
         f"- jobs cut short by a kill and started again: {len(result['restarted_after_kill_s'])}, the slowest"
         f" {result['restart_max_s']:.1f} s after its kill, median {result['restart_median_s']:.1f} s"
-        " (target ≤ 10 s; a retry waits in the queue for one of the 2 workers)\n"
+        f" (target ≤ 10 s); by the kill that cut them: "
+        f"{', '.join(f'{t} {g:.1f} s' for g, t in result['restarted_after']) or 'none'}\n"
         f"- `/plan` availability through the kills: {result['plan_availability']:.2%} of "
         f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher leaves its API serving, and the "
         "next one adopts it)\n"

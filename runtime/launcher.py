@@ -136,6 +136,8 @@ def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
 
 
 BACKOFF_S = (1.0, 2.0, 4.0, 8.0, 16.0, 30.0)  # between restarts of a child that keeps dying
+# Redis comes back in milliseconds, and every worker and job waits on it: its first restart is at once.
+REDIS_BACKOFF_S = (0.1, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0)
 HEALTHY_S = 10.0  # a child up this long starts its backoff afresh: it was killed, not crash-looping
 TEND_EVERY_S = 3.0  # how often the launcher moves overdue retries and hands back abandoned jobs
 
@@ -150,6 +152,7 @@ class _Supervised:
     restarts: int = 0
     started: float = 0.0
     due: float | None = None  # when a restart is due, once it died
+    backoff: tuple[float, ...] = BACKOFF_S
 
     def start(self) -> None:
         self.process = self.launch(self.restarts)
@@ -169,8 +172,8 @@ def _keep_alive(children: list[_Supervised], on_death: Callable[[_Supervised], N
             continue
         if child.due is None:
             code = child.process.returncode if child.process is not None else None
-            delay = BACKOFF_S[min(child.restarts, len(BACKOFF_S) - 1)]
-            log.error("%s exited with %s: restarting it in %.0f s", child.name, code, delay)
+            delay = child.backoff[min(child.restarts, len(child.backoff) - 1)]
+            log.error("%s exited with %s: restarting it in %.1f s", child.name, code, delay)
             on_death(child)
             child.due = now + delay
         elif now >= child.due:
@@ -179,7 +182,7 @@ def _keep_alive(children: list[_Supervised], on_death: Callable[[_Supervised], N
                 child.start()
             except Exception:  # noqa: BLE001 - a failed start is tried again after the next backoff
                 log.exception("%s did not start", child.name)
-                child.due = now + BACKOFF_S[min(child.restarts, len(BACKOFF_S) - 1)]
+                child.due = now + child.backoff[min(child.restarts, len(child.backoff) - 1)]
                 continue
             log.info("%s restarted (pid %s)", child.name, child.process.pid if child.process else None)
 
@@ -224,7 +227,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
             return launch
 
         if server is not None:
-            children.append(_Supervised("the embedded Redis", lambda _: _restart_redis(server), server.process))
+            children.append(_Supervised("the embedded Redis", lambda _: _restart_redis(server), server.process,
+                                        backoff=REDIS_BACKOFF_S))
         children += [_Supervised(f"worker {i}", worker(i)) for i in range(workers)]
         noted_api = api_note(settings.data_dir)
         children.append(_Supervised("the API", lambda _: start_api(host, port, env),

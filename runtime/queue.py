@@ -98,10 +98,7 @@ def enqueue(
             timeout=settings.job_timeout_s,
             result_ttl=settings.result_ttl_s,
             failure_ttl=settings.failure_ttl_s,
-            # Retry(max=0) is refused by rq: no retries is no Retry.
-            retry=Retry(max=settings.job_retries, interval=settings.retry_interval_s)
-            if settings.job_retries > 0
-            else None,
+            retry=retry_policy(settings),
             depends_on=depends_on or None,
             on_failure=Callback("workers.jobs.on_failure") if job_kind in _FEEDERS else None,
             meta={"kind": job_kind, "env": env, "stage": "queued", "progress": 0.0},
@@ -121,6 +118,15 @@ def enqueue(
         p.zadd(job_index(queue, env), dict(index))
         p.execute()
     return jobs
+
+
+def retry_policy(settings: Settings) -> Retry | None:
+    """How a job cut short (its process killed, or an exception) runs again: `job_retries` times, each
+    retry at the head of the queue, so the next free worker takes it before the backlog. None where no
+    retries are set: rq refuses Retry(max=0)."""
+    if settings.job_retries <= 0:
+        return None
+    return Retry(max=settings.job_retries, interval=settings.retry_interval_s, enqueue_at_front=True)
 
 
 def _dataset_and_training(
@@ -297,7 +303,7 @@ def job_view(job: Job) -> dict[str, Any]:
     latest = job.latest_result()
     if latest is not None:
         if latest.type == latest.Type.SUCCESSFUL and status == JobStatus.FINISHED:
-            result = latest.return_value
+            result = _scrubbed(latest.return_value)
         elif latest.type in (latest.Type.FAILED, latest.Type.STOPPED, latest.Type.MAX_RETRIES_EXCEEDED):
             traceback = latest.exc_string
     if status in (JobStatus.FAILED, JobStatus.STOPPED) and traceback:
@@ -335,6 +341,17 @@ def job_view(job: Job) -> dict[str, Any]:
 
 
 _PATH = re.compile(r"(?:/[\w.@+-]+)+/([\w.@+-]+)")
+
+
+def _scrubbed(value: Any) -> Any:
+    """A job's result with `without_paths` applied to every string in it (the files it wrote)."""
+    if isinstance(value, str):
+        return without_paths(value)
+    if isinstance(value, dict):
+        return {k: _scrubbed(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_scrubbed(v) for v in value]
+    return value
 
 
 def without_paths(text: str) -> str:

@@ -100,7 +100,8 @@ def tend(
     retries due more than `overdue_s` ago that no scheduler moved (its worker died holding the lock, or
     Redis restarted under it) are moved onto the queue, and started jobs whose worker is neither
     registered with rq nor among the `running` workers the caller knows are alive are handed back, and
-    so are jobs taken off the queue that no horse started within `intermediate_overdue_s`."""
+    so are started jobs whose heartbeat expired, and jobs taken off the queue that no horse started
+    within `intermediate_overdue_s`."""
     from rq import Worker
     from rq.registry import ScheduledJobRegistry, StartedJobRegistry
     from rq.scheduler import RQScheduler
@@ -115,8 +116,14 @@ def tend(
             scheduler.enqueue_scheduled_jobs()  # type: ignore[no-untyped-call]
             scheduler.release_locks()  # type: ignore[no-untyped-call]
             moved = len(due)
-    live = {w.name for w in Worker.all(connection=connection)} | set(running)
     registry = StartedJobRegistry(queue=queue)
+    # Started jobs whose worker stopped beating their heartbeat (`runtime.worker.HEARTBEAT_S`): a worker
+    # gone, or a job whose end a Redis restart rolled back (its append-only file keeps all but the last
+    # second), so that it says started though no worker runs it. Retried (at the head) or failed.
+    stale = len(registry.get_expired_job_ids(time.time()))
+    if stale:
+        registry.cleanup()
+    live = {w.name for w in Worker.all(connection=connection)} | set(running)
     orphans = set()
     for raw in connection.zrange(registry.key, 0, -1):
         member = text(raw)
@@ -124,6 +131,6 @@ def tend(
             job = Job.fetch(registry.parse_job_id(member), connection=connection, serializer=JSONSerializer)
             if job.worker_name and job.worker_name not in live:
                 orphans.add(job.worker_name)
-    handed = recover(connection, queue_name, orphans) if orphans else 0
+    handed = stale + (recover(connection, queue_name, orphans) if orphans else 0)
     handed += requeue_taken(connection, queue_name, min_age_s=intermediate_overdue_s)
     return {"moved": moved, "handed_back": handed}

@@ -42,8 +42,10 @@ class Settings(BaseSettings):
     job_timeout_s: int = 3_600
     result_ttl_s: int = 86_400
     failure_ttl_s: int = 7 * 86_400
-    job_retries: int = 1
-    retry_interval_s: int = 10
+    job_retries: int = Field(default=1, ge=0, le=10)
+    # A retry goes back at the head of the queue at once (0 s): a job cut short by a killed process
+    # should run again within seconds, not behind the backlog nor after a scheduler's delay.
+    retry_interval_s: int = Field(default=0, ge=0, le=3_600)
 
     plan_threads: int = 4
     grid_cache_bytes: int = 512 * 2**20  # A* grids the API keeps in memory (least recently used goes first)

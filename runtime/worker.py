@@ -10,12 +10,28 @@ import importlib
 import sys
 
 from rq import Worker
+from rq.job import Job
 from rq.serializers import JSONSerializer
 
 from runtime.queue import FUNCTIONS, connect
 from runtime.settings import get_settings
 
-__all__ = ["build_parser", "main"]
+__all__ = ["HEARTBEAT_S", "ServiceWorker", "build_parser", "main"]
+
+# How often a worker tells Redis its job still runs, and how long past a missed beat the job counts as
+# abandoned (rq's defaults: 30 s, and 60 s more). A job whose worker vanished, or whose last state a
+# Redis restart rolled back, is then handed back within seconds (`runtime.recovery.tend`), not minutes.
+HEARTBEAT_S = 2
+HEARTBEAT_GRACE_S = 5
+
+
+class ServiceWorker(Worker):
+    """rq's forking worker, with a heartbeat short enough that an abandoned job is seen in seconds."""
+
+    def get_heartbeat_ttl(self, job: Job, working_time: float = 0.0) -> int:
+        if job.timeout and job.timeout > 0:
+            return int(min(job.timeout - working_time, self.job_monitoring_interval)) + HEARTBEAT_GRACE_S
+        return int(self.job_monitoring_interval) + HEARTBEAT_GRACE_S
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -48,8 +64,9 @@ def main(argv: list[str] | None = None) -> int:
     # crashes, runs out of memory or is stopped dies alone, its memory goes back to the system, and the
     # worker takes the next job (SimpleWorker runs jobs in-process, and cannot run in a thread at all
     # because rq installs signal handlers, which only the main thread may do).
-    worker = Worker(
-        [args.queue or settings.queue_name], connection=connection, serializer=JSONSerializer, name=args.name
+    worker = ServiceWorker(
+        [args.queue or settings.queue_name], connection=connection, serializer=JSONSerializer, name=args.name,
+        job_monitoring_interval=HEARTBEAT_S,
     )
     # The scheduler moves retries (Retry(interval=...)) back onto the queue when they are due.
     worker.work(burst=args.burst, with_scheduler=True, logging_level=args.log_level)

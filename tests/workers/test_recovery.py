@@ -3,6 +3,7 @@ was killed in between), goes back onto the queue instead of sitting "queued" whe
 
 from __future__ import annotations
 
+import time
 import uuid
 
 import redis
@@ -57,3 +58,49 @@ def test_a_job_its_horse_started_is_left_alone(connection: redis.Redis) -> None:
     job.set_status(JobStatus.STARTED)
     assert requeue_taken(connection, queue.name, min_age_s=0) == 0
     assert queue.get_job_ids() == []
+
+
+def test_a_job_cut_short_runs_again_ahead_of_the_backlog(connection: redis.Redis) -> None:
+    # The retry of a job whose worker died must not wait behind every job queued since (the chaos run
+    # saw one wait 97 s): it goes back at the head, with no delay, for the next free worker.
+    from rq.registry import StartedJobRegistry
+
+    from runtime.queue import retry_policy
+    from runtime.settings import Settings
+
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    cut = queue.enqueue_call("workers.jobs.benchmark", args=("a",), retry=retry_policy(Settings(job_retries=1)))
+    backlog = [queue.enqueue_call("workers.jobs.benchmark", args=(f"b{i}",)).id for i in range(3)]
+    assert connection.lrem(queue.key, 1, cut.id) == 1  # a worker named "gone" took it and started it
+    cut.worker_name = "gone"
+    cut.set_status(JobStatus.STARTED)
+    cut.save()
+    connection.zadd(StartedJobRegistry(queue=queue).key, {f"{cut.id}:run1": time.time() + 600})  # its execution
+    assert recover(connection, queue.name, {"gone"}) == 1
+    assert queue.get_job_ids() == [cut.id, *backlog]
+    assert queue.fetch_job(cut.id).retries_left == 0  # type: ignore[union-attr]
+    assert retry_policy(Settings(job_retries=0)) is None
+
+
+def test_a_started_job_whose_heartbeat_stopped_is_handed_back_though_its_worker_lives(
+    connection: redis.Redis,
+) -> None:
+    # A Redis restart can roll a finished job back to "started" under a worker that lives on and runs
+    # other work: only the missed heartbeat shows it, and it must not wait for rq's 10-minute maintenance.
+    from rq.registry import StartedJobRegistry
+
+    from runtime.queue import retry_policy
+    from runtime.settings import Settings
+
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    job = queue.enqueue_call("workers.jobs.benchmark", args=("a",), retry=retry_policy(Settings(job_retries=1)))
+    assert connection.lrem(queue.key, 1, job.id) == 1
+    job.worker_name = "alive"
+    job.set_status(JobStatus.STARTED)
+    job.save()
+    registry = StartedJobRegistry(queue=queue)
+    connection.zadd(registry.key, {f"{job.id}:run1": time.time() + 600})
+    assert tend(connection, queue.name, running={"alive"})["handed_back"] == 0  # its heartbeat is due later
+    connection.zadd(registry.key, {f"{job.id}:run1": time.time() - 1})  # the last beat's grace has run out
+    assert tend(connection, queue.name, running={"alive"})["handed_back"] == 1
+    assert queue.get_job_ids() == [job.id]

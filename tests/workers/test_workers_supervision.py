@@ -54,7 +54,7 @@ def _up(tmp_path: Path, workers: int, port: int | None = None) -> Iterator[tuple
     env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
     env.update(
         ORACLENET_DATA_DIR=str(tmp_path / "data"), ORACLENET_MODELS_DIR=str(tmp_path / "models"),
-        ORACLENET_WORKER_TORCH_THREADS="1", ORACLENET_RETRY_INTERVAL_S="1", OMP_NUM_THREADS="1",
+        ORACLENET_WORKER_TORCH_THREADS="1", OMP_NUM_THREADS="1",
         PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
     )
     exe = shutil.which("oraclenet", path=os.path.dirname(sys.executable)) or "oraclenet"
