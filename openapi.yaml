@@ -1,7 +1,26 @@
 openapi: 3.1.0
 info:
   title: OracleNet Service
-  description: Motion planning that learns, per static environment, to imitate an optimal oracle planner (OracleNet, Bency, Qureshi, Yip), then answers path requests in near-fixed time.
+  description: 'Motion planning that learns, per static environment, to imitate an optimal oracle planner
+
+    (OracleNet, Bency, Qureshi, Yip), then answers path requests in near-fixed time.
+
+
+    **Versions.** `info.version` is the package''s version. Within one major version the contract only
+
+    grows: new operations, new optional fields, new error codes in `ErrorCode`; clients should ignore
+
+    fields they do not know. Removing or renaming anything takes a new major version.
+
+
+    **Errors.** Every error has one body, `{"error": {"code", "message", "field"}}`; `code` is one of
+
+    `ErrorCode`, and each operation lists the codes it can answer with under each status.
+
+
+    **Auth.** With `ORACLENET_API_KEY` set, the routes that create, delete or enqueue need it as a bearer
+
+    token; without it, none does, and this document then declares no security at all.'
   version: 0.1.0
 paths:
   /health:
@@ -9,7 +28,8 @@ paths:
       tags:
       - health
       summary: The process is up (HEAD too)
-      operationId: health_health_get
+      description: 'Liveness: answers while the process serves, whatever Redis or the model store do.'
+      operationId: health
       responses:
         '200':
           description: Successful Response
@@ -17,12 +37,20 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HealthOut'
+              examples:
+                health:
+                  summary: up
+                  value:
+                    status: ok
+                    version: 0.1.0
+                    uptime_s: 0.0332
   /ready:
     get:
       tags:
       - health
       summary: Redis answers and the model store is readable (503 otherwise, for load balancers)
-      operationId: ready_ready_get
+      description: 'Readiness: each check with a short cause; the details (addresses, folders) stay in the log.'
+      operationId: ready
       responses:
         '200':
           description: Successful Response
@@ -30,18 +58,43 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ReadyOut'
+              examples:
+                ready:
+                  summary: ready
+                  value:
+                    ready: true
+                    redis:
+                      ok: true
+                      detail: PING answered
+                    model_store:
+                      ok: true
+                      detail: 2 environment folder(s)
         '503':
           description: 'not ready: the body says which check failed'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ReadyOut'
+              examples:
+                not_ready:
+                  summary: Redis does not answer
+                  value:
+                    ready: false
+                    redis:
+                      ok: false
+                      detail: Redis does not answer (ConnectionError)
+                    model_store:
+                      ok: true
+                      detail: 2 environment folder(s)
   /environments:
     get:
       tags:
       - environments
       summary: Built-in and user environments
-      operationId: list_environments_environments_get
+      description: 'Every environment this server knows, built-in first, with its robot, its c-space''s dimension and
+
+        whether a trained model serves it (`active_version`).'
+      operationId: listEnvironments
       responses:
         '200':
           description: Successful Response
@@ -49,16 +102,74 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/EnvironmentList'
+              examples:
+                environment_list:
+                  summary: three of the environments
+                  value:
+                    environments:
+                    - name: arm4
+                      builtin: true
+                      description: 'Arm 4: a 4-link planar arm (links 0.8, 0.7, 0.6, 0.5) among five obstacles within its reach, as the paper''s 4-link manipulator; the base joint is continuous.'
+                      robot: planar_arm
+                      dof: 4
+                      trained: true
+                      active_version: 20261216T073413-01214c-47976a2b
+                    - name: difficult3
+                      builtin: true
+                      description: 'Difficult 3: four walls with narrow gaps (6 units) at alternating ends: a switchback maze.'
+                      robot: point
+                      dof: 2
+                      trained: true
+                      active_version: 20261216T012338-3382f9-cef6b44e
+                    - name: corridor
+                      builtin: false
+                      description: ''
+                      robot: point
+                      dof: 2
+                      trained: false
     post:
       tags:
       - environments
       summary: Create an environment from a spec (geometry inline)
-      operationId: create_environment_environments_post
+      description: 'Add a user environment: its bounds, robot (a point, a planar arm or a URDF arm), obstacles with
+
+        their geometry inline, and the settings of its oracle, network, training and planner. It is
+
+        checked (finite, within this server''s caps, with free space to plan in) before it is stored; it
+
+        has no model until a `pipeline` job has trained one. `Location` names the new environment.'
+      operationId: createEnvironment
       requestBody:
         content:
           application/json:
             schema:
               $ref: '#/components/schemas/EnvironmentSpec'
+            examples:
+              environment_spec_2d:
+                summary: a 40 × 40 map with one wall
+                value:
+                  name: corridor
+                  bounds:
+                  - - 0
+                    - 40
+                  - - 0
+                    - 40
+                  obstacles:
+                  - type: box
+                    size:
+                    - 30
+                    - 4
+                    - 2
+                    pose:
+                      xyz:
+                      - 15
+                      - 20
+                      - 0
+                  oracle:
+                    nodes_per_axis: 40
+                    paths: 2000
+                  training:
+                    max_minutes: 2
         required: true
       responses:
         '201':
@@ -67,36 +178,185 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/EnvironmentDetail'
+              examples:
+                environment_created:
+                  summary: the environment as stored
+                  value:
+                    name: corridor
+                    builtin: false
+                    trained: false
+                    spec_hash: 88427548bea156e6
+                    world_hash: 1bbc4d3f688b9aab
+                    spec:
+                      name: corridor
+                      description: ''
+                      robot:
+                        kind: point
+                        radius: 0.0
+                      bounds:
+                      - - 0.0
+                        - 40.0
+                      - - 0.0
+                        - 40.0
+                      obstacles:
+                      - type: box
+                        size:
+                        - 30.0
+                        - 4.0
+                        - 2.0
+                        pose:
+                          xyz:
+                          - 15.0
+                          - 20.0
+                          - 0.0
+                          rpy:
+                          - 0.0
+                          - 0.0
+                          - 0.0
+                      collision:
+                        resolution: 0.5
+                      oracle:
+                        kind: grid
+                        nodes_per_axis: 40
+                        connectivity: full
+                        paths: 2000
+                        shards: 1
+                        ompl_planner: rrtconnect
+                        ompl_time_s: 1.0
+                        validation_fraction: 0.2
+                        shorten: true
+                        resample_step: 2.0
+                        seed: 0
+                      network:
+                        kind: mlp
+                        layers: 3
+                        units: 256
+                        goal_offset: true
+                      training:
+                        epochs: 60
+                        batch_size: 64
+                        learning_rate: 0.003
+                        patience: 8
+                        max_minutes: 2.0
+                        seed: 0
+                        threads: 0
+                      planner:
+                        max_steps: 150
+                        repair_tries: 40
+                        fallback: rrtconnect
+                        fallback_time_s: 1.0
+                        rrtstar_time_s: 1.0
+                        shortcut_attempts: 40
+                        shortcut_time_s: 0.02
+                      aggregation:
+                        rounds: 0
+                        queries: 1000
+                        max_states: 4000
+                        shards: 1
+                        finetune_minutes: 5.0
+                        learning_rate: 0.001
+                        eval_queries: 100
+                        stall_fraction: 0.1
+                        deviation_steps: 1.0
+                        seed: 1
+                    models: []
+          links:
+            getEnvironment:
+              operationId: getEnvironment
+              parameters:
+                name: $response.body#/name
+              description: the environment just created
+            submitJob:
+              operationId: submitJob
+              parameters:
+                name: $response.body#/name
+              description: 'train it: a `pipeline` job makes its dataset, then its model'
+            renderEnvironment:
+              operationId: renderEnvironment
+              parameters:
+                name: $response.body#/name
+              description: draw it
+            deleteEnvironment:
+              operationId: deleteEnvironment
+              parameters:
+                name: $response.body#/name
+              description: delete it, with its datasets, models and jobs
         '409':
-          description: conflict with the current state
+          description: '`ENVIRONMENT_EXISTS`: an environment of that name exists already'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                ENVIRONMENT_EXISTS:
+                  summary: ENVIRONMENT_EXISTS
+                  value:
+                    error:
+                      code: ENVIRONMENT_EXISTS
+                      message: an environment named 'corridor' exists already
         '413':
-          description: request body too large
+          description: '`PAYLOAD_TOO_LARGE`: the request body is over the server''s limit'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                PAYLOAD_TOO_LARGE:
+                  summary: PAYLOAD_TOO_LARGE
+                  value:
+                    error:
+                      code: PAYLOAD_TOO_LARGE
+                      message: request bodies are limited to 8388608 bytes
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`INVALID_SPEC`: the spec does not describe a usable environment; `VALIDATION_ERROR`: the request does not match its schema; `LIMIT_EXCEEDED`: a number above this server''s caps'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                INVALID_SPEC:
+                  summary: INVALID_SPEC
+                  value:
+                    error:
+                      code: INVALID_SPEC
+                      message: 'none of 2000 random configurations is free: the obstacles (or the robot itself) fill the space'
+                      field: obstacles
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
+                LIMIT_EXCEEDED:
+                  summary: LIMIT_EXCEEDED
+                  value:
+                    error:
+                      code: LIMIT_EXCEEDED
+                      message: paths is 5000000; at most 2000000
+                      field: paths
         '429':
-          description: 'a quota is full (user environments, or jobs not ended yet): try again after Retry-After'
+          description: '`QUOTA_EXCEEDED`: a quota is full: try again after `Retry-After` seconds'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                QUOTA_EXCEEDED:
+                  summary: QUOTA_EXCEEDED
+                  value:
+                    error:
+                      code: QUOTA_EXCEEDED
+                      message: environment 'corridor' has 60 jobs not ended yet; at most 60
   /environments/{name}:
     get:
       tags:
       - environments
       summary: An environment's spec and models
-      operationId: get_environment_environments__name__get
+      description: 'The environment''s full spec, its hashes (the spec''s, and the world''s that models are tied to),
+
+        and every stored model version with its training figures; `active` marks the one that serves.'
+      operationId: getEnvironment
       parameters:
       - name: name
         in: path
@@ -111,23 +371,226 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/EnvironmentDetail'
+              examples:
+                environment_detail:
+                  summary: a built-in environment, with its model versions
+                  value:
+                    name: arm4
+                    builtin: true
+                    trained: true
+                    spec_hash: 70b8565f2d71d53a
+                    world_hash: fca05d1a3098b220
+                    spec:
+                      name: arm4
+                      description: 'Arm 4: a 4-link planar arm (links 0.8, 0.7, 0.6, 0.5) among five obstacles within its reach, as the paper''s 4-link manipulator; the base joint is continuous.'
+                      robot:
+                        kind: planar_arm
+                        base:
+                        - 0.0
+                        - 0.0
+                        links:
+                        - length: 0.8
+                          width: 0.1
+                        - length: 0.7
+                          width: 0.1
+                        - length: 0.6
+                          width: 0.1
+                        - length: 0.5
+                          width: 0.1
+                        link_shape: box
+                      bounds:
+                      - - 0.0
+                        - 6.2832
+                      - - -3.1416
+                        - 3.1416
+                      - - -3.1416
+                        - 3.1416
+                      - - -3.1416
+                        - 3.1416
+                      obstacles:
+                      - type: box
+                        size:
+                        - 0.5
+                        - 0.5
+                        - 2.0
+                        pose:
+                          xyz:
+                          - 1.6
+                          - 1.1
+                          - 0.0
+                          rpy:
+                          - 0.0
+                          - 0.0
+                          - 0.0
+                      - type: cylinder
+                        radius: 0.35
+                        height: 2.0
+                        pose:
+                          xyz:
+                          - -1.5
+                          - 1.0
+                          - 0.0
+                          rpy:
+                          - 0.0
+                          - 0.0
+                          - 0.0
+                      - type: box
+                        size:
+                        - 0.6
+                        - 0.3
+                        - 2.0
+                        pose:
+                          xyz:
+                          - 0.3
+                          - -1.8
+                          - 0.0
+                          rpy:
+                          - 0.0
+                          - 0.0
+                          - 0.4
+                      - type: cylinder
+                        radius: 0.25
+                        height: 2.0
+                        pose:
+                          xyz:
+                          - -1.3
+                          - -1.5
+                          - 0.0
+                          rpy:
+                          - 0.0
+                          - 0.0
+                          - 0.0
+                      - type: box
+                        size:
+                        - 0.3
+                        - 0.8
+                        - 2.0
+                        pose:
+                          xyz:
+                          - 2.2
+                          - -0.6
+                          - 0.0
+                          rpy:
+                          - 0.0
+                          - 0.0
+                          - 0.0
+                      continuous:
+                      - true
+                      - false
+                      - false
+                      - false
+                      collision:
+                        resolution: 0.05
+                      oracle:
+                        kind: grid
+                        nodes_per_axis: 40
+                        connectivity: orthogonal
+                        edge_resolution: 0.08
+                        paths: 20000
+                        targets_per_source: 200
+                        shards: 2
+                        ompl_planner: rrtconnect
+                        ompl_time_s: 1.0
+                        validation_fraction: 0.2
+                        shorten: true
+                        resample_step: 0.1
+                        seed: 0
+                      network:
+                        kind: mlp
+                        layers: 3
+                        units: 256
+                        goal_offset: true
+                      training:
+                        epochs: 60
+                        batch_size: 64
+                        learning_rate: 0.003
+                        patience: 8
+                        max_minutes: 12.0
+                        seed: 0
+                        threads: 0
+                      planner:
+                        max_steps: 200
+                        repair_tries: 40
+                        fallback: rrtconnect
+                        fallback_time_s: 1.0
+                        rrtstar_time_s: 1.0
+                        shortcut_attempts: 40
+                        shortcut_time_s: 0.02
+                      aggregation:
+                        rounds: 0
+                        queries: 1000
+                        max_states: 4000
+                        shards: 1
+                        finetune_minutes: 5.0
+                        learning_rate: 0.001
+                        eval_queries: 100
+                        stall_fraction: 0.1
+                        deviation_steps: 1.0
+                        seed: 1
+                    models:
+                    - version: 20261212T230554-84e726-70b8565f
+                      active: false
+                      spec_hash: 70b8565f2d71d53a
+                      best_val_loss: 0.0293
+                      train_time_s: 696.5042
+                      epochs_run: 18
+                      command: oraclenet train arm4 --threads 1
+                    - version: 20261212T234420-0ccf88-80cfdca5
+                      active: false
+                      spec_hash: 80cfdca51a0ba373
+                      best_val_loss: 0.0283
+                      train_time_s: 1196.8376
+                      epochs_run: 47
+                      command: oraclenet train arm4 --threads 1 --max-minutes 20
+                    - version: 20261216T072507-010f28-47976a2b
+                      active: false
+                      spec_hash: 47976a2b1437bbfe
+                      best_val_loss: 0.0257
+                      train_time_s: 222.9451
+                      epochs_run: 11
+                      command: oraclenet aggregate arm4 --rounds 2 --minutes 4 --queries 600 --max-states 1500 --threads 1
+                    - version: 20261216T073413-01214c-47976a2b
+                      active: true
+                      spec_hash: 47976a2b1437bbfe
+                      best_val_loss: 0.0275
+                      train_time_s: 243.4028
+                      epochs_run: 8
+                      command: oraclenet aggregate arm4 --rounds 2 --minutes 4 --queries 600 --max-states 1500 --threads 1
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:
             application/json:
+              examples:
+                UNKNOWN_ENVIRONMENT:
+                  summary: UNKNOWN_ENVIRONMENT
+                  value:
+                    error:
+                      code: UNKNOWN_ENVIRONMENT
+                      message: no environment named 'corridor'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
+              examples:
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
     delete:
       tags:
       - environments
       summary: Delete a user environment with its datasets and models
-      operationId: delete_environment_environments__name__delete
+      description: 'Cancel every job of the environment, then delete its spec, datasets and models. Built-in
+
+        environments cannot be deleted (403).'
+      operationId: deleteEnvironment
       parameters:
       - name: name
         in: path
@@ -139,29 +602,56 @@ paths:
         '204':
           description: Successful Response
         '403':
-          description: forbidden for built-in environments
+          description: '`BUILTIN_ENVIRONMENT`: built-in environments cannot be replaced or deleted'
           content:
             application/json:
+              examples:
+                BUILTIN_ENVIRONMENT:
+                  summary: BUILTIN_ENVIRONMENT
+                  value:
+                    error:
+                      code: BUILTIN_ENVIRONMENT
+                      message: '''simple1'' is a built-in environment and cannot be deleted'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:
             application/json:
+              examples:
+                UNKNOWN_ENVIRONMENT:
+                  summary: UNKNOWN_ENVIRONMENT
+                  value:
+                    error:
+                      code: UNKNOWN_ENVIRONMENT
+                      message: no environment named 'corridor'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
+              examples:
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
   /environments/{name}/render.png:
     get:
       tags:
       - environments
-      summary: Draw a 2D environment, and the planned path when start and goal are given
-      operationId: render_environment_environments__name__render_png_get
+      summary: Draw an environment, and the planned path when start and goal are given
+      description: 'A PNG of the environment: the map of a point robot''s world, or a planar arm in its workspace
+
+        (a URDF arm in a fixed 3D view with its end-effector''s trace). Given both `start` and `goal`, the
+
+        path `planner` finds is drawn over it, as `POST /plan` would answer it.'
+      operationId: renderEnvironment
       parameters:
       - name: name
         in: path
@@ -205,27 +695,105 @@ paths:
           content:
             image/png: {}
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:
             application/json:
+              examples:
+                UNKNOWN_ENVIRONMENT:
+                  summary: UNKNOWN_ENVIRONMENT
+                  value:
+                    error:
+                      code: UNKNOWN_ENVIRONMENT
+                      message: no environment named 'corridor'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '409':
-          description: conflict with the current state
+          description: '`MODEL_NOT_TRAINED`: the environment has no trained model yet: submit a pipeline; `GRID_NOT_BUILT`: A* needs the environment''s grid, which a dataset job builds'
           content:
             application/json:
+              examples:
+                MODEL_NOT_TRAINED:
+                  summary: MODEL_NOT_TRAINED
+                  value:
+                    error:
+                      code: MODEL_NOT_TRAINED
+                      message: 'environment ''corridor'' has no trained model yet: submit a `pipeline` job, or use planner `astar`'
+                GRID_NOT_BUILT:
+                  summary: GRID_NOT_BUILT
+                  value:
+                    error:
+                      code: GRID_NOT_BUILT
+                      message: 'environment ''corridor'' has no A* grid yet: it is built by a `dataset` or `pipeline` job'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`START_STATE_INVALID`: the start is not a configuration of this c-space (size, bounds, NaN); `GOAL_STATE_INVALID`: the goal is not a configuration of this c-space (size, bounds, NaN); `START_STATE_IN_COLLISION`: the start is in collision; `GOAL_STATE_IN_COLLISION`: the goal is in collision; `PLANNING_FAILED`: the planner found no path (e.g. start and goal in different components); `VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
+              examples:
+                START_STATE_INVALID:
+                  summary: START_STATE_INVALID
+                  value:
+                    error:
+                      code: START_STATE_INVALID
+                      message: start has 3 values; this c-space has 2
+                GOAL_STATE_INVALID:
+                  summary: GOAL_STATE_INVALID
+                  value:
+                    error:
+                      code: GOAL_STATE_INVALID
+                      message: 'goal [120.0, 50.0] is outside the bounds [[0.0, 100.0], [0.0, 100.0]]: axis 0 (a joint, for an arm) is 120.0, beyond its limits [0.0, 100.0]'
+                START_STATE_IN_COLLISION:
+                  summary: START_STATE_IN_COLLISION
+                  value:
+                    error:
+                      code: START_STATE_IN_COLLISION
+                      message: start [0.3, 0.5, -0.4, 0.2] is in collision
+                GOAL_STATE_IN_COLLISION:
+                  summary: GOAL_STATE_IN_COLLISION
+                  value:
+                    error:
+                      code: GOAL_STATE_IN_COLLISION
+                      message: goal [50.0, 50.0] is in collision
+                PLANNING_FAILED:
+                  summary: PLANNING_FAILED
+                  value:
+                    error:
+                      code: PLANNING_FAILED
+                      message: 'astar found no path: start and goal are not connected on the grid'
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '503':
+          description: '`ARTIFACT_INVALID`: a stored model or dataset cannot be read'
+          content:
+            application/json:
+              examples:
+                ARTIFACT_INVALID:
+                  summary: ARTIFACT_INVALID
+                  value:
+                    error:
+                      code: ARTIFACT_INVALID
+                      message: model 20261216T091322-a937b3-b0243407 of 'corridor' does not load
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '504':
-          description: the plan ran out of time
+          description: '`TIMED_OUT`: no path within the deadline (`timeout_ms`, or the environment''s default)'
           content:
             application/json:
+              examples:
+                TIMED_OUT:
+                  summary: TIMED_OUT
+                  value:
+                    error:
+                      code: TIMED_OUT
+                      message: no path within 5 ms (deadline reached)
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
   /environments/{name}/jobs:
@@ -233,7 +801,16 @@ paths:
       tags:
       - jobs
       summary: Queue dataset generation, training, a benchmark, or a pipeline (dataset then train)
-      operationId: submit_job_environments__name__jobs_post
+      description: 'Queue work on an environment''s rq workers. A `pipeline` runs the oracle''s dataset (as shards),
+
+        merges it, trains the network and runs the spec''s data-aggregation rounds; the answer, and
+
+        `Location`, are its last job, whose `depends_on` leads back through the others. One dataset,
+
+        training or pipeline per environment at a time (409 `JOB_CONFLICT` names the running one).
+
+        A finished job run again changes nothing: the same inputs never make a second model.'
+      operationId: submitJob
       parameters:
       - name: name
         in: path
@@ -247,6 +824,16 @@ paths:
           application/json:
             schema:
               $ref: '#/components/schemas/JobRequest'
+            examples:
+              job_request_pipeline:
+                summary: dataset, training and aggregation rounds
+                value:
+                  kind: pipeline
+              job_request_benchmark:
+                summary: Table I's columns over 200 queries
+                value:
+                  kind: benchmark
+                  queries: 200
       responses:
         '202':
           description: Successful Response
@@ -254,40 +841,136 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobOut'
+              examples:
+                job_deferred:
+                  summary: 'a pipeline''s answer: its last job, waiting for those it depends on'
+                  value:
+                    id: 65e226ca-1f35-4117-ad46-01e3ed2f3ba1
+                    kind: train
+                    env: corridor
+                    status: deferred
+                    stage: queued
+                    progress: 0.0
+                    depends_on:
+                    - a04e428f-e10f-4473-a026-e593a3ad67b3
+                job_queued:
+                  summary: 'queued: the pipeline''s first job'
+                  value:
+                    id: 261bd0ff-4cd8-4b96-a468-ba2ebe24bc13
+                    kind: dataset_shard
+                    env: corridor
+                    status: queued
+                    stage: queued
+                    progress: 0.0
+                    enqueued_at: '2026-12-16T09:32:27.452813+00:00'
+                    depends_on: []
+          links:
+            getJob:
+              operationId: getJob
+              parameters:
+                job_id: $response.body#/id
+              description: poll the job (for a pipeline, its last stage) until it has ended
+            cancelJob:
+              operationId: cancelJob
+              parameters:
+                job_id: $response.body#/id
+              description: cancel it while it waits, or stop it while it runs
+            deleteJob:
+              operationId: deleteJob
+              parameters:
+                job_id: $response.body#/id
+              description: forget it
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:
             application/json:
+              examples:
+                UNKNOWN_ENVIRONMENT:
+                  summary: UNKNOWN_ENVIRONMENT
+                  value:
+                    error:
+                      code: UNKNOWN_ENVIRONMENT
+                      message: no environment named 'corridor'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '409':
-          description: conflict with the current state
+          description: '`MODEL_NOT_TRAINED`: the environment has no trained model yet: submit a pipeline; `JOB_CONFLICT`: the environment already has a dataset, training or pipeline under way'
           content:
             application/json:
+              examples:
+                MODEL_NOT_TRAINED:
+                  summary: MODEL_NOT_TRAINED
+                  value:
+                    error:
+                      code: MODEL_NOT_TRAINED
+                      message: 'environment ''corridor'' has no trained model yet: submit a `pipeline` job, or use planner `astar`'
+                JOB_CONFLICT:
+                  summary: JOB_CONFLICT
+                  value:
+                    error:
+                      code: JOB_CONFLICT
+                      message: '''corridor'' already has a dataset, training or pipeline under way (job 6f1c2a8e-3b7d-4e52-9a10-2c4d5e6f7a8b); wait for it or cancel it'
+                      field: kind
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '413':
-          description: request body too large
+          description: '`PAYLOAD_TOO_LARGE`: the request body is over the server''s limit'
           content:
             application/json:
+              examples:
+                PAYLOAD_TOO_LARGE:
+                  summary: PAYLOAD_TOO_LARGE
+                  value:
+                    error:
+                      code: PAYLOAD_TOO_LARGE
+                      message: request bodies are limited to 8388608 bytes
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`VALIDATION_ERROR`: the request does not match its schema; `LIMIT_EXCEEDED`: a number above this server''s caps'
           content:
             application/json:
+              examples:
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
+                LIMIT_EXCEEDED:
+                  summary: LIMIT_EXCEEDED
+                  value:
+                    error:
+                      code: LIMIT_EXCEEDED
+                      message: paths is 5000000; at most 2000000
+                      field: paths
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '429':
-          description: 'a quota is full (user environments, or jobs not ended yet): try again after Retry-After'
+          description: '`QUOTA_EXCEEDED`: a quota is full: try again after `Retry-After` seconds'
           content:
             application/json:
+              examples:
+                QUOTA_EXCEEDED:
+                  summary: QUOTA_EXCEEDED
+                  value:
+                    error:
+                      code: QUOTA_EXCEEDED
+                      message: environment 'corridor' has 60 jobs not ended yet; at most 60
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '503':
-          description: the job queue or model store is unavailable
+          description: '`QUEUE_UNAVAILABLE`: Redis (the job queue) does not answer'
           content:
             application/json:
+              examples:
+                QUEUE_UNAVAILABLE:
+                  summary: QUEUE_UNAVAILABLE
+                  value:
+                    error:
+                      code: QUEUE_UNAVAILABLE
+                      message: Redis does not answer (ConnectionError)
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
   /jobs:
@@ -295,7 +978,8 @@ paths:
       tags:
       - jobs
       summary: Recent jobs, newest first
-      operationId: list_recent_jobs_jobs_get
+      description: Jobs of every environment, newest first, `limit` a page; `next_before` fetches the next.
+      operationId: listJobs
       parameters:
       - name: limit
         in: query
@@ -325,16 +1009,58 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobList'
+              examples:
+                job_list:
+                  summary: the newest two jobs
+                  value:
+                    jobs:
+                    - id: 88260fca-99fd-4e2f-8e04-ab1e67c11439
+                      kind: benchmark
+                      env: corridor
+                      status: failed
+                      stage: starting
+                      progress: 0.0
+                      message: benchmark of corridor
+                      error: 'oraclenet.errors.ArtifactError: the active model 20261216T093245-27d43d-88427548 of ''corridor'' is missing'
+                      enqueued_at: '2026-12-16T09:32:45.973621+00:00'
+                      started_at: '2026-12-16T09:32:45.987581+00:00'
+                      ended_at: '2026-12-16T09:32:46.000653+00:00'
+                      depends_on: []
+                    - id: a5a1fa90-e0f2-46ec-9ed7-213f0c9c8656
+                      kind: benchmark
+                      env: corridor
+                      status: canceled
+                      stage: queued
+                      progress: 0.0
+                      error: canceled before it ran
+                      enqueued_at: '2026-12-16T09:32:45.940118+00:00'
+                      depends_on: []
+                    next_before: 1797413565.9407
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
+              examples:
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '503':
-          description: the job queue or model store is unavailable
+          description: '`QUEUE_UNAVAILABLE`: Redis (the job queue) does not answer'
           content:
             application/json:
+              examples:
+                QUEUE_UNAVAILABLE:
+                  summary: QUEUE_UNAVAILABLE
+                  value:
+                    error:
+                      code: QUEUE_UNAVAILABLE
+                      message: Redis does not answer (ConnectionError)
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
   /jobs/{job_id}:
@@ -342,7 +1068,12 @@ paths:
       tags:
       - jobs
       summary: Status, stage, progress, loss, ETA, result or error of a job
-      operationId: get_job_jobs__job_id__get
+      description: 'A job as it stands: `deferred` while the jobs it depends on run, `queued`, `started` (with
+
+        stage, progress, loss and ETA as it trains), then `finished` with its result, or `failed`,
+
+        `canceled` or `stopped` with its cause in `error`.'
+      operationId: getJob
       parameters:
       - name: job_id
         in: path
@@ -357,29 +1088,157 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobOut'
+              examples:
+                job_queued:
+                  summary: 'queued: the pipeline''s first job'
+                  value:
+                    id: 261bd0ff-4cd8-4b96-a468-ba2ebe24bc13
+                    kind: dataset_shard
+                    env: corridor
+                    status: queued
+                    stage: queued
+                    progress: 0.0
+                    enqueued_at: '2026-12-16T09:32:27.452813+00:00'
+                    depends_on: []
+                job_deferred:
+                  summary: 'a pipeline''s answer: its last job, waiting for those it depends on'
+                  value:
+                    id: 65e226ca-1f35-4117-ad46-01e3ed2f3ba1
+                    kind: train
+                    env: corridor
+                    status: deferred
+                    stage: queued
+                    progress: 0.0
+                    depends_on:
+                    - a04e428f-e10f-4473-a026-e593a3ad67b3
+                job_started:
+                  summary: 'training: stage, epoch, loss and ETA'
+                  value:
+                    id: 65e226ca-1f35-4117-ad46-01e3ed2f3ba1
+                    kind: train
+                    env: corridor
+                    status: started
+                    stage: train
+                    progress: 0.5
+                    loss: 0.0204
+                    val_loss: 0.0185
+                    epoch: 30
+                    epochs: 60
+                    eta_s: 7.327
+                    message: epoch 30
+                    enqueued_at: '2026-12-16T09:32:28.262760+00:00'
+                    started_at: '2026-12-16T09:32:28.276116+00:00'
+                    depends_on:
+                    - a04e428f-e10f-4473-a026-e593a3ad67b3
+                job_finished:
+                  summary: finished, with its result
+                  value:
+                    id: 65e226ca-1f35-4117-ad46-01e3ed2f3ba1
+                    kind: train
+                    env: corridor
+                    status: finished
+                    stage: done
+                    progress: 1.0
+                    loss: 0.0103
+                    val_loss: 0.013
+                    epoch: 60
+                    epochs: 60
+                    eta_s: 0.0
+                    message: model 20261216T093245-27d43d-88427548
+                    result:
+                      environment: corridor
+                      version: 20261216T093245-27d43d-88427548
+                      best_val_loss: 0.013
+                      metrics:
+                        best_val_loss: 0.013
+                        best_epoch: 60
+                        epochs_run: 60
+                        stopped: epochs
+                        train_time_s: 15.1342
+                        train_sequences: 480
+                        val_sequences: 120
+                        parameters: 133890
+                        threads: 1
+                      dataset_generated: false
+                      elapsed_s: 17.5753
+                    enqueued_at: '2026-12-16T09:32:28.262760+00:00'
+                    started_at: '2026-12-16T09:32:28.276842+00:00'
+                    ended_at: '2026-12-16T09:32:45.853254+00:00'
+                    depends_on:
+                    - a04e428f-e10f-4473-a026-e593a3ad67b3
+                job_failed:
+                  summary: failed, with its cause
+                  value:
+                    id: 88260fca-99fd-4e2f-8e04-ab1e67c11439
+                    kind: benchmark
+                    env: corridor
+                    status: failed
+                    stage: starting
+                    progress: 0.0
+                    message: benchmark of corridor
+                    error: 'oraclenet.errors.ArtifactError: the active model 20261216T093245-27d43d-88427548 of ''corridor'' is missing'
+                    enqueued_at: '2026-12-16T09:32:45.973621+00:00'
+                    started_at: '2026-12-16T09:32:45.987581+00:00'
+                    ended_at: '2026-12-16T09:32:46.000653+00:00'
+                    depends_on: []
+                job_canceled:
+                  summary: canceled before it ran
+                  value:
+                    id: a5a1fa90-e0f2-46ec-9ed7-213f0c9c8656
+                    kind: benchmark
+                    env: corridor
+                    status: canceled
+                    stage: queued
+                    progress: 0.0
+                    error: canceled before it ran
+                    enqueued_at: '2026-12-16T09:32:45.940118+00:00'
+                    depends_on: []
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
           content:
             application/json:
+              examples:
+                UNKNOWN_JOB:
+                  summary: UNKNOWN_JOB
+                  value:
+                    error:
+                      code: UNKNOWN_JOB
+                      message: no job with id '6f1c2a8e-3b7d-4e52-9a10-2c4d5e6f7a8b'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
+              examples:
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '503':
-          description: the job queue or model store is unavailable
+          description: '`QUEUE_UNAVAILABLE`: Redis (the job queue) does not answer'
           content:
             application/json:
+              examples:
+                QUEUE_UNAVAILABLE:
+                  summary: QUEUE_UNAVAILABLE
+                  value:
+                    error:
+                      code: QUEUE_UNAVAILABLE
+                      message: Redis does not answer (ConnectionError)
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
     delete:
       tags:
       - jobs
       summary: 'Forget a job: cancel or stop it if it has not ended, then delete its record (then 404)'
-      operationId: delete_job_jobs__job_id__delete
+      description: 'Cancel or stop the job if it has not ended, then delete its record: `getJob` answers 404 after.'
+      operationId: deleteJob
       parameters:
       - name: job_id
         in: path
@@ -391,21 +1250,43 @@ paths:
         '204':
           description: Successful Response
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
           content:
             application/json:
+              examples:
+                UNKNOWN_JOB:
+                  summary: UNKNOWN_JOB
+                  value:
+                    error:
+                      code: UNKNOWN_JOB
+                      message: no job with id '6f1c2a8e-3b7d-4e52-9a10-2c4d5e6f7a8b'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
+              examples:
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '503':
-          description: the job queue or model store is unavailable
+          description: '`QUEUE_UNAVAILABLE`: Redis (the job queue) does not answer'
           content:
             application/json:
+              examples:
+                QUEUE_UNAVAILABLE:
+                  summary: QUEUE_UNAVAILABLE
+                  value:
+                    error:
+                      code: QUEUE_UNAVAILABLE
+                      message: Redis does not answer (ConnectionError)
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
   /jobs/{job_id}/cancel:
@@ -413,7 +1294,10 @@ paths:
       tags:
       - jobs
       summary: Cancel a queued job or stop a running one (it stays readable, as canceled or stopped)
-      operationId: cancel_job_jobs__job_id__cancel_post
+      description: 'Cancel a job that waits, or stop one that runs; the jobs that depend on it end too, with the
+
+        cause. A job that has already ended answers 409 `JOB_NOT_CANCELLABLE`.'
+      operationId: cancelJob
       parameters:
       - name: job_id
         in: path
@@ -428,28 +1312,70 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobOut'
+              examples:
+                job_canceled:
+                  summary: canceled before it ran
+                  value:
+                    id: a5a1fa90-e0f2-46ec-9ed7-213f0c9c8656
+                    kind: benchmark
+                    env: corridor
+                    status: canceled
+                    stage: queued
+                    progress: 0.0
+                    error: canceled before it ran
+                    enqueued_at: '2026-12-16T09:32:45.940118+00:00'
+                    depends_on: []
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
           content:
             application/json:
+              examples:
+                UNKNOWN_JOB:
+                  summary: UNKNOWN_JOB
+                  value:
+                    error:
+                      code: UNKNOWN_JOB
+                      message: no job with id '6f1c2a8e-3b7d-4e52-9a10-2c4d5e6f7a8b'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '409':
-          description: conflict with the current state
+          description: '`JOB_NOT_CANCELLABLE`: the job has already ended'
           content:
             application/json:
+              examples:
+                JOB_NOT_CANCELLABLE:
+                  summary: JOB_NOT_CANCELLABLE
+                  value:
+                    error:
+                      code: JOB_NOT_CANCELLABLE
+                      message: job 6f1c2a8e-3b7d-4e52-9a10-2c4d5e6f7a8b has already ended (finished)
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
+              examples:
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '503':
-          description: the job queue or model store is unavailable
+          description: '`QUEUE_UNAVAILABLE`: Redis (the job queue) does not answer'
           content:
             application/json:
+              examples:
+                QUEUE_UNAVAILABLE:
+                  summary: QUEUE_UNAVAILABLE
+                  value:
+                    error:
+                      code: QUEUE_UNAVAILABLE
+                      message: Redis does not answer (ConnectionError)
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
   /plan:
@@ -457,7 +1383,18 @@ paths:
       tags:
       - planning
       summary: Plan a path between two configurations
-      operationId: plan_plan_post
+      description: 'Plan from `start` to `goal` in a built-in or user environment. The default planner, OracleNet,
+
+        rolls the environment''s trained network out from both ends, repairs waypoints that land in
+
+        collision, and rewires the stitched path; `stats` says how much of the answer was the network''s
+
+        (`direct` when one straight motion sufficed, `fallback` when RRT-Connect had to finish it).
+
+        `astar`, `rrtstar` and `rrtconnect` plan the same query with the oracle and the sampling planners.
+
+        With `Accept: image/png` the answer is the path drawn over the environment (2D and planar arms).'
+      operationId: plan
       parameters:
       - name: accept
         in: header
@@ -473,6 +1410,41 @@ paths:
           application/json:
             schema:
               $ref: '#/components/schemas/PlanRequest'
+            examples:
+              plan_2d_request:
+                summary: a point robot on the paper's difficult3 map
+                value:
+                  environment: difficult3
+                  start:
+                  - 5
+                  - 5
+                  goal:
+                  - 95
+                  - 95
+              plan_arm_request:
+                summary: the planar 4-link arm, in joint space (radians)
+                value:
+                  environment: arm4
+                  start:
+                  - 0.3
+                  - 1.2
+                  - -0.4
+                  - 0.2
+                  goal:
+                  - 3.5
+                  - -0.6
+                  - 0.8
+                  - -0.3
+              plan_user_request:
+                summary: on a user environment, once its pipeline has trained it
+                value:
+                  environment: corridor
+                  start:
+                  - 5
+                  - 35
+                  goal:
+                  - 5
+                  - 5
       responses:
         '200':
           description: 'the plan as JSON, or drawn as PNG with `Accept: image/png`'
@@ -480,35 +1452,264 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/PlanOut'
+              examples:
+                plan_2d_response:
+                  summary: its plan
+                  value:
+                    path:
+                    - - 5.0
+                      - 5.0
+                    - - 94.5259
+                      - 17.7067
+                    - - 94.514
+                      - 21.015
+                    - - 94.3486
+                      - 21.5638
+                    - - 93.8954
+                      - 22.3218
+                    - - 80.3942
+                      - 29.3671
+                    - - 69.2523
+                      - 34.9602
+                    - - 5.296
+                      - 38.0255
+                    - - 5.4119
+                      - 41.6224
+                    - - 22.1232
+                      - 52.6743
+                    - - 24.9495
+                      - 53.9081
+                    - - 40.9792
+                      - 54.8198
+                    - - 94.3309
+                      - 57.4043
+                    - - 94.3724
+                      - 62.114
+                    - - 55.2506
+                      - 69.0802
+                    - - 5.5312
+                      - 77.4626
+                    - - 5.4942
+                      - 82.5082
+                    - - 95.0
+                      - 95.0
+                    success: true
+                    length: 473.3883
+                    planner: oraclenet
+                    stats:
+                      steps: 112
+                      proposals: 224
+                      repairs: 0
+                      collision_checks: 2423
+                      waypoints_before_rewire: 226
+                      neural_success: true
+                      fallback: false
+                      timed_out: false
+                      direct: false
+                    timings:
+                      validate_s: 0.0003
+                      rollout_s: 0.0584
+                      rewire_s: 0.0671
+                      total_s: 0.1259
+                    message: ''
+                plan_arm_response:
+                  summary: its plan
+                  value:
+                    path:
+                    - - 0.3
+                      - 1.2
+                      - -0.4
+                      - 0.2
+                    - - 1.0503
+                      - 1.1322
+                      - 1.2102
+                      - 0.2011
+                    - - 1.0725
+                      - 1.1312
+                      - 1.2077
+                      - 0.1998
+                    - - 1.3861
+                      - 1.1089
+                      - 1.1728
+                      - 0.1791
+                    - - 2.075
+                      - 1.0588
+                      - 1.0961
+                      - 0.1335
+                    - - 3.5
+                      - -0.6
+                      - 0.8
+                      - -0.3
+                    success: true
+                    length: 5.0625
+                    planner: oraclenet
+                    stats:
+                      steps: 28
+                      proposals: 56
+                      repairs: 2
+                      collision_checks: 3799
+                      waypoints_before_rewire: 58
+                      neural_success: true
+                      fallback: false
+                      timed_out: false
+                      direct: false
+                    timings:
+                      validate_s: 0.0006
+                      rollout_s: 0.0613
+                      rewire_s: 0.0586
+                      total_s: 0.1205
+                    message: ''
+                plan_user_response:
+                  summary: its plan
+                  value:
+                    path:
+                    - - 5.0
+                      - 35.0
+                    - - 30.0803
+                      - 22.0906
+                    - - 30.1677
+                      - 17.5235
+                    - - 24.4411
+                      - 14.4609
+                    - - 7.6845
+                      - 6.2854
+                    - - 5.1878
+                      - 5.0888
+                    - - 5.0
+                      - 5.0
+                    success: true
+                    length: 60.8908
+                    planner: oraclenet
+                    stats:
+                      steps: 18
+                      proposals: 36
+                      repairs: 3
+                      collision_checks: 496
+                      waypoints_before_rewire: 38
+                      neural_success: true
+                      fallback: false
+                      timed_out: false
+                      direct: false
+                    timings:
+                      validate_s: 0.0002
+                      rollout_s: 0.0109
+                      rewire_s: 0.011
+                      total_s: 0.0221
+                    message: ''
             image/png: {}
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:
             application/json:
+              examples:
+                UNKNOWN_ENVIRONMENT:
+                  summary: UNKNOWN_ENVIRONMENT
+                  value:
+                    error:
+                      code: UNKNOWN_ENVIRONMENT
+                      message: no environment named 'corridor'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '409':
-          description: conflict with the current state
+          description: '`MODEL_NOT_TRAINED`: the environment has no trained model yet: submit a pipeline; `GRID_NOT_BUILT`: A* needs the environment''s grid, which a dataset job builds'
           content:
             application/json:
+              examples:
+                MODEL_NOT_TRAINED:
+                  summary: MODEL_NOT_TRAINED
+                  value:
+                    error:
+                      code: MODEL_NOT_TRAINED
+                      message: 'environment ''corridor'' has no trained model yet: submit a `pipeline` job, or use planner `astar`'
+                GRID_NOT_BUILT:
+                  summary: GRID_NOT_BUILT
+                  value:
+                    error:
+                      code: GRID_NOT_BUILT
+                      message: 'environment ''corridor'' has no A* grid yet: it is built by a `dataset` or `pipeline` job'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '413':
-          description: request body too large
+          description: '`PAYLOAD_TOO_LARGE`: the request body is over the server''s limit'
           content:
             application/json:
+              examples:
+                PAYLOAD_TOO_LARGE:
+                  summary: PAYLOAD_TOO_LARGE
+                  value:
+                    error:
+                      code: PAYLOAD_TOO_LARGE
+                      message: request bodies are limited to 8388608 bytes
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`START_STATE_INVALID`: the start is not a configuration of this c-space (size, bounds, NaN); `GOAL_STATE_INVALID`: the goal is not a configuration of this c-space (size, bounds, NaN); `START_STATE_IN_COLLISION`: the start is in collision; `GOAL_STATE_IN_COLLISION`: the goal is in collision; `PLANNING_FAILED`: the planner found no path (e.g. start and goal in different components); `VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
+              examples:
+                START_STATE_INVALID:
+                  summary: START_STATE_INVALID
+                  value:
+                    error:
+                      code: START_STATE_INVALID
+                      message: start has 3 values; this c-space has 2
+                GOAL_STATE_INVALID:
+                  summary: GOAL_STATE_INVALID
+                  value:
+                    error:
+                      code: GOAL_STATE_INVALID
+                      message: 'goal [120.0, 50.0] is outside the bounds [[0.0, 100.0], [0.0, 100.0]]: axis 0 (a joint, for an arm) is 120.0, beyond its limits [0.0, 100.0]'
+                START_STATE_IN_COLLISION:
+                  summary: START_STATE_IN_COLLISION
+                  value:
+                    error:
+                      code: START_STATE_IN_COLLISION
+                      message: start [0.3, 0.5, -0.4, 0.2] is in collision
+                GOAL_STATE_IN_COLLISION:
+                  summary: GOAL_STATE_IN_COLLISION
+                  value:
+                    error:
+                      code: GOAL_STATE_IN_COLLISION
+                      message: goal [50.0, 50.0] is in collision
+                PLANNING_FAILED:
+                  summary: PLANNING_FAILED
+                  value:
+                    error:
+                      code: PLANNING_FAILED
+                      message: 'astar found no path: start and goal are not connected on the grid'
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+        '503':
+          description: '`ARTIFACT_INVALID`: a stored model or dataset cannot be read'
+          content:
+            application/json:
+              examples:
+                ARTIFACT_INVALID:
+                  summary: ARTIFACT_INVALID
+                  value:
+                    error:
+                      code: ARTIFACT_INVALID
+                      message: model 20261216T091322-a937b3-b0243407 of 'corridor' does not load
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '504':
-          description: the plan ran out of time
+          description: '`TIMED_OUT`: no path within the deadline (`timeout_ms`, or the environment''s default)'
           content:
             application/json:
+              examples:
+                TIMED_OUT:
+                  summary: TIMED_OUT
+                  value:
+                    error:
+                      code: TIMED_OUT
+                      message: no path within 5 ms (deadline reached)
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
   /plan/batch:
@@ -517,12 +1718,30 @@ paths:
       - planning
       summary: Plan many queries in one environment at once
       description: Each query is answered in `results`, in order, with its plan or the error code it would have got alone; the batch itself fails only for what concerns all of it (an unknown environment, no trained model, too many queries). OracleNet steps every query's branches through one network call per step.
-      operationId: plan_batch_plan_batch_post
+      operationId: planBatch
       requestBody:
         content:
           application/json:
             schema:
               $ref: '#/components/schemas/PlanBatchRequest'
+            examples:
+              plan_batch_request:
+                summary: two queries on difficult3
+                value:
+                  environment: difficult3
+                  queries:
+                  - start:
+                    - 5
+                    - 5
+                    goal:
+                    - 95
+                    - 95
+                  - start:
+                    - 5
+                    - 95
+                    goal:
+                    - 95
+                    - 5
         required: true
       responses:
         '200':
@@ -531,30 +1750,196 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/PlanBatchOut'
+              examples:
+                plan_batch_response:
+                  summary: each query's plan, in order
+                  value:
+                    results:
+                    - ok: true
+                      plan:
+                        path:
+                        - - 5.0
+                          - 5.0
+                        - - 94.5259
+                          - 17.7067
+                        - - 94.513
+                          - 21.289
+                        - - 93.6663
+                          - 22.7048
+                        - - 69.2523
+                          - 34.9602
+                        - - 5.296
+                          - 38.0255
+                        - - 5.4119
+                          - 41.6224
+                        - - 22.1232
+                          - 52.6743
+                        - - 25.2978
+                          - 54.0602
+                        - - 94.3309
+                          - 57.4043
+                        - - 94.3757
+                          - 62.4841
+                        - - 5.5312
+                          - 77.4626
+                        - - 5.4942
+                          - 82.5082
+                        - - 95.0
+                          - 95.0
+                        success: true
+                        length: 473.8114
+                        planner: oraclenet
+                        stats:
+                          steps: 112
+                          proposals: 224
+                          repairs: 0
+                          collision_checks: 2128
+                          waypoints_before_rewire: 226
+                          neural_success: true
+                          fallback: false
+                          timed_out: false
+                          direct: false
+                        timings:
+                          validate_s: 0.0003
+                          rollout_s: 0.0943
+                          rewire_s: 0.0601
+                          total_s: 0.1547
+                        message: ''
+                      status: 200
+                    - ok: true
+                      plan:
+                        path:
+                        - - 5.0
+                          - 95.0
+                        - - 5.5203
+                          - 78.4438
+                        - - 6.4507
+                          - 77.4737
+                        - - 94.6628
+                          - 62.0208
+                        - - 94.6129
+                          - 60.6825
+                        - - 94.412
+                          - 59.356
+                        - - 94.1537
+                          - 57.9411
+                        - - 94.1306
+                          - 57.9037
+                        - - 79.1563
+                          - 56.5355
+                        - - 28.0205
+                          - 54.1061
+                        - - 5.5557
+                          - 42.454
+                        - - 5.6034
+                          - 37.2991
+                        - - 72.8217
+                          - 25.3191
+                        - - 94.5036
+                          - 21.9864
+                        - - 95.0
+                          - 5.0
+                        success: true
+                        length: 315.5268
+                        planner: oraclenet
+                        stats:
+                          steps: 82
+                          proposals: 164
+                          repairs: 5
+                          collision_checks: 1747
+                          waypoints_before_rewire: 166
+                          neural_success: true
+                          fallback: false
+                          timed_out: false
+                          direct: false
+                        timings:
+                          validate_s: 0.0001
+                          rollout_s: 0.0942
+                          rewire_s: 0.1025
+                          total_s: 0.1968
+                        message: ''
+                      status: 200
+                    succeeded: 2
+                    time_s: 0.2498
         '404':
-          description: no such environment or job
+          description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                UNKNOWN_ENVIRONMENT:
+                  summary: UNKNOWN_ENVIRONMENT
+                  value:
+                    error:
+                      code: UNKNOWN_ENVIRONMENT
+                      message: no environment named 'corridor'
         '409':
-          description: conflict with the current state
+          description: '`MODEL_NOT_TRAINED`: the environment has no trained model yet: submit a pipeline; `GRID_NOT_BUILT`: A* needs the environment''s grid, which a dataset job builds'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                MODEL_NOT_TRAINED:
+                  summary: MODEL_NOT_TRAINED
+                  value:
+                    error:
+                      code: MODEL_NOT_TRAINED
+                      message: 'environment ''corridor'' has no trained model yet: submit a `pipeline` job, or use planner `astar`'
+                GRID_NOT_BUILT:
+                  summary: GRID_NOT_BUILT
+                  value:
+                    error:
+                      code: GRID_NOT_BUILT
+                      message: 'environment ''corridor'' has no A* grid yet: it is built by a `dataset` or `pipeline` job'
         '413':
-          description: request body too large
+          description: '`PAYLOAD_TOO_LARGE`: the request body is over the server''s limit'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                PAYLOAD_TOO_LARGE:
+                  summary: PAYLOAD_TOO_LARGE
+                  value:
+                    error:
+                      code: PAYLOAD_TOO_LARGE
+                      message: request bodies are limited to 8388608 bytes
         '422':
-          description: invalid request, start or goal, or no path found
+          description: '`VALIDATION_ERROR`: the request does not match its schema; `LIMIT_EXCEEDED`: a number above this server''s caps'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                VALIDATION_ERROR:
+                  summary: VALIDATION_ERROR
+                  value:
+                    error:
+                      code: VALIDATION_ERROR
+                      message: 'start: Field required'
+                      field: start
+                LIMIT_EXCEEDED:
+                  summary: LIMIT_EXCEEDED
+                  value:
+                    error:
+                      code: LIMIT_EXCEEDED
+                      message: paths is 5000000; at most 2000000
+                      field: paths
+        '503':
+          description: '`ARTIFACT_INVALID`: a stored model or dataset cannot be read'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
+              examples:
+                ARTIFACT_INVALID:
+                  summary: ARTIFACT_INVALID
+                  value:
+                    error:
+                      code: ARTIFACT_INVALID
+                      message: model 20261216T091322-a937b3-b0243407 of 'corridor' does not load
 components:
   schemas:
     AggregationSettings:
@@ -853,9 +2238,7 @@ components:
           - $ref: '#/components/schemas/PlanarArmRobot'
           - $ref: '#/components/schemas/SerialArmRobot'
           title: Robot
-          default:
-            kind: point
-            radius: 0.0
+          description: 'default: a point robot of radius 0'
           discriminator:
             propertyName: kind
             mapping:
@@ -998,17 +2381,50 @@ components:
       - robot
       - dof
       - trained
-      - active_version
       title: EnvironmentSummary
+    ErrorCode:
+      type: string
+      enum:
+      - START_STATE_INVALID
+      - GOAL_STATE_INVALID
+      - START_STATE_IN_COLLISION
+      - GOAL_STATE_IN_COLLISION
+      - PLANNING_FAILED
+      - TIMED_OUT
+      - MODEL_NOT_TRAINED
+      - GRID_NOT_BUILT
+      - UNKNOWN_ENVIRONMENT
+      - UNKNOWN_JOB
+      - ENVIRONMENT_EXISTS
+      - BUILTIN_ENVIRONMENT
+      - INVALID_SPEC
+      - VALIDATION_ERROR
+      - LIMIT_EXCEEDED
+      - JOB_NOT_CANCELLABLE
+      - JOB_CONFLICT
+      - QUOTA_EXCEEDED
+      - UNAUTHORIZED
+      - PAYLOAD_TOO_LARGE
+      - QUEUE_UNAVAILABLE
+      - ARTIFACT_INVALID
+      - NOT_FOUND
+      - METHOD_NOT_ALLOWED
+      - NOT_ACCEPTABLE
+      - INTERNAL_ERROR
+      - HTTP_ERROR
+      title: ErrorCode
+      description: 'Every `error.code` the API answers with (the OpenAPI document lists them as an enum, and each
+
+        operation the ones it can return under each status).'
     ErrorDetail:
       properties:
         code:
-          type: string
-          title: Code
-          description: machine-readable, e.g. START_STATE_IN_COLLISION
+          $ref: '#/components/schemas/ErrorCode'
+          description: 'machine-readable and stable: what went wrong'
         message:
           type: string
           title: Message
+          description: 'for people: what was wrong and, where it helps, what to do'
         field:
           anyOf:
           - type: string
@@ -1030,6 +2446,11 @@ components:
       required:
       - error
       title: ErrorResponse
+      description: 'Every error: one body shape, whatever the status.'
+      examples:
+      - error:
+          code: UNKNOWN_ENVIRONMENT
+          message: no environment named 'corridor'
     HealthOut:
       properties:
         status:
@@ -2082,3 +3503,12 @@ components:
       additionalProperties: false
       type: object
       title: TrainingSettings
+tags:
+- name: planning
+  description: 'Paths between configurations: one query, or a batch.'
+- name: environments
+  description: 'Built-in and user environments: specs, models, drawings.'
+- name: jobs
+  description: Datasets, training, benchmarks and pipelines on the rq workers.
+- name: health
+  description: Liveness and readiness, for load balancers.

@@ -85,6 +85,27 @@ class ServerTiming:
         await self.app(scope, receive, timed)
 
 
+DESCRIPTION = """Motion planning that learns, per static environment, to imitate an optimal oracle planner
+(OracleNet, Bency, Qureshi, Yip), then answers path requests in near-fixed time.
+
+**Versions.** `info.version` is the package's version. Within one major version the contract only
+grows: new operations, new optional fields, new error codes in `ErrorCode`; clients should ignore
+fields they do not know. Removing or renaming anything takes a new major version.
+
+**Errors.** Every error has one body, `{"error": {"code", "message", "field"}}`; `code` is one of
+`ErrorCode`, and each operation lists the codes it can answer with under each status.
+
+**Auth.** With `ORACLENET_API_KEY` set, the routes that create, delete or enqueue need it as a bearer
+token; without it, none does, and this document then declares no security at all."""
+
+TAGS = [
+    {"name": "planning", "description": "Paths between configurations: one query, or a batch."},
+    {"name": "environments", "description": "Built-in and user environments: specs, models, drawings."},
+    {"name": "jobs", "description": "Datasets, training, benchmarks and pipelines on the rq workers."},
+    {"name": "health", "description": "Liveness and readiness, for load balancers."},
+]
+
+
 def _connect(settings: Settings) -> Any:
     if settings.redis_url is None:
         return None
@@ -105,10 +126,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app = FastAPI(
         title="OracleNet Service",
         version=__version__,
-        description=(
-            "Motion planning that learns, per static environment, to imitate an optimal oracle planner "
-            "(OracleNet, Bency, Qureshi, Yip), then answers path requests in near-fixed time."
-        ),
+        description=DESCRIPTION,
+        openapi_tags=TAGS,
         lifespan=lifespan,
     )
     app.state.settings = settings

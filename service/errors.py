@@ -7,6 +7,7 @@ machine-readable (the planning ones follow MoveIt's names).
 from __future__ import annotations
 
 import logging
+from enum import StrEnum
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -19,33 +20,74 @@ from oraclenet.errors import OracleNetError
 
 log = logging.getLogger("oraclenet.service")
 
-STATUS_BY_CODE: dict[str, int] = {
-    "START_STATE_INVALID": 422,
-    "GOAL_STATE_INVALID": 422,
-    "START_STATE_IN_COLLISION": 422,
-    "GOAL_STATE_IN_COLLISION": 422,
-    "PLANNING_FAILED": 422,
-    "TIMED_OUT": 504,
-    "MODEL_NOT_TRAINED": 409,
-    "GRID_NOT_BUILT": 409,
-    "UNKNOWN_ENVIRONMENT": 404,
-    "UNKNOWN_JOB": 404,
-    "ENVIRONMENT_EXISTS": 409,
-    "BUILTIN_ENVIRONMENT": 403,
-    "INVALID_SPEC": 422,
-    "VALIDATION_ERROR": 422,
-    "LIMIT_EXCEEDED": 422,
-    "JOB_NOT_CANCELLABLE": 409,
-    "JOB_CONFLICT": 409,
-    "QUOTA_EXCEEDED": 429,
-    "UNAUTHORIZED": 401,
-    "PAYLOAD_TOO_LARGE": 413,
-    "QUEUE_UNAVAILABLE": 503,
-    "ARTIFACT_INVALID": 503,
-    "NOT_FOUND": 404,
-    "METHOD_NOT_ALLOWED": 405,
-    "NOT_ACCEPTABLE": 406,
+class ErrorCode(StrEnum):
+    """Every `error.code` the API answers with (the OpenAPI document lists them as an enum, and each
+    operation the ones it can return under each status)."""
+
+    START_STATE_INVALID = "START_STATE_INVALID"
+    GOAL_STATE_INVALID = "GOAL_STATE_INVALID"
+    START_STATE_IN_COLLISION = "START_STATE_IN_COLLISION"
+    GOAL_STATE_IN_COLLISION = "GOAL_STATE_IN_COLLISION"
+    PLANNING_FAILED = "PLANNING_FAILED"
+    TIMED_OUT = "TIMED_OUT"
+    MODEL_NOT_TRAINED = "MODEL_NOT_TRAINED"
+    GRID_NOT_BUILT = "GRID_NOT_BUILT"
+    UNKNOWN_ENVIRONMENT = "UNKNOWN_ENVIRONMENT"
+    UNKNOWN_JOB = "UNKNOWN_JOB"
+    ENVIRONMENT_EXISTS = "ENVIRONMENT_EXISTS"
+    BUILTIN_ENVIRONMENT = "BUILTIN_ENVIRONMENT"
+    INVALID_SPEC = "INVALID_SPEC"
+    VALIDATION_ERROR = "VALIDATION_ERROR"
+    LIMIT_EXCEEDED = "LIMIT_EXCEEDED"
+    JOB_NOT_CANCELLABLE = "JOB_NOT_CANCELLABLE"
+    JOB_CONFLICT = "JOB_CONFLICT"
+    QUOTA_EXCEEDED = "QUOTA_EXCEEDED"
+    UNAUTHORIZED = "UNAUTHORIZED"
+    PAYLOAD_TOO_LARGE = "PAYLOAD_TOO_LARGE"
+    QUEUE_UNAVAILABLE = "QUEUE_UNAVAILABLE"
+    ARTIFACT_INVALID = "ARTIFACT_INVALID"
+    NOT_FOUND = "NOT_FOUND"
+    METHOD_NOT_ALLOWED = "METHOD_NOT_ALLOWED"
+    NOT_ACCEPTABLE = "NOT_ACCEPTABLE"
+    INTERNAL_ERROR = "INTERNAL_ERROR"
+    HTTP_ERROR = "HTTP_ERROR"
+
+
+# Each code's status and what it means. HTTP_ERROR is any other status the framework raises itself.
+CODES: dict[ErrorCode, tuple[int, str]] = {
+    ErrorCode.START_STATE_INVALID: (422, "the start is not a configuration of this c-space (size, bounds, NaN)"),
+    ErrorCode.GOAL_STATE_INVALID: (422, "the goal is not a configuration of this c-space (size, bounds, NaN)"),
+    ErrorCode.START_STATE_IN_COLLISION: (422, "the start is in collision"),
+    ErrorCode.GOAL_STATE_IN_COLLISION: (422, "the goal is in collision"),
+    ErrorCode.PLANNING_FAILED: (422, "the planner found no path (e.g. start and goal in different components)"),
+    ErrorCode.TIMED_OUT: (504, "no path within the deadline (`timeout_ms`, or the environment's default)"),
+    ErrorCode.MODEL_NOT_TRAINED: (409, "the environment has no trained model yet: submit a pipeline"),
+    ErrorCode.GRID_NOT_BUILT: (409, "A* needs the environment's grid, which a dataset job builds"),
+    ErrorCode.UNKNOWN_ENVIRONMENT: (404, "no environment of that name"),
+    ErrorCode.UNKNOWN_JOB: (404, "no job of that id (or it was deleted)"),
+    ErrorCode.ENVIRONMENT_EXISTS: (409, "an environment of that name exists already"),
+    ErrorCode.BUILTIN_ENVIRONMENT: (403, "built-in environments cannot be replaced or deleted"),
+    ErrorCode.INVALID_SPEC: (422, "the spec does not describe a usable environment"),
+    ErrorCode.VALIDATION_ERROR: (422, "the request does not match its schema"),
+    ErrorCode.LIMIT_EXCEEDED: (422, "a number above this server's caps"),
+    ErrorCode.JOB_NOT_CANCELLABLE: (409, "the job has already ended"),
+    ErrorCode.JOB_CONFLICT: (409, "the environment already has a dataset, training or pipeline under way"),
+    ErrorCode.QUOTA_EXCEEDED: (429, "a quota is full: try again after `Retry-After` seconds"),
+    ErrorCode.UNAUTHORIZED: (401, "a missing or wrong bearer token (only when ORACLENET_API_KEY is set)"),
+    ErrorCode.PAYLOAD_TOO_LARGE: (413, "the request body is over the server's limit"),
+    ErrorCode.QUEUE_UNAVAILABLE: (503, "Redis (the job queue) does not answer"),
+    ErrorCode.ARTIFACT_INVALID: (503, "a stored model or dataset cannot be read"),
+    ErrorCode.NOT_FOUND: (404, "no such route"),
+    ErrorCode.METHOD_NOT_ALLOWED: (405, "the route does not take this method (`Allow` lists those it does)"),
+    ErrorCode.NOT_ACCEPTABLE: (406, "the Accept header names no type this route produces"),
+    ErrorCode.INTERNAL_ERROR: (500, "a bug: the server log has the traceback"),
 }
+# What a start and goal can be refused for, wherever a route takes them.
+QUERY_CODES = (
+    ErrorCode.START_STATE_INVALID, ErrorCode.GOAL_STATE_INVALID, ErrorCode.START_STATE_IN_COLLISION,
+    ErrorCode.GOAL_STATE_IN_COLLISION,
+)
+STATUS_BY_CODE: dict[str, int] = {code.value: status for code, (status, _) in CODES.items()}
 
 _METHODS = {"get", "put", "post", "delete", "options", "head", "patch", "trace"}
 
@@ -75,8 +117,11 @@ def error_response(
 def install(app: FastAPI) -> None:
     @app.exception_handler(OracleNetError)
     async def _core(_: Request, exc: OracleNetError) -> JSONResponse:
+        from runtime.queue import without_paths
+
         field = getattr(exc, "field", None)
-        return error_response(exc.code, exc.message, field, getattr(exc, "headers", None))
+        # A core error may name a file (a checkpoint that does not load): clients get its last part only.
+        return error_response(exc.code, without_paths(exc.message), field, getattr(exc, "headers", None))
 
     @app.exception_handler(RequestValidationError)
     async def _validation(_: Request, exc: RequestValidationError) -> JSONResponse:
@@ -98,7 +143,7 @@ def install(app: FastAPI) -> None:
             log.warning("Redis failed: %s", exc)  # its address stays in the log
             return error_response("QUEUE_UNAVAILABLE", f"Redis failed ({type(exc).__name__})")
         log.exception("unexpected error")
-        body = error_body("INTERNAL_ERROR", f"unexpected {type(exc).__name__}; see the server log")
+        body = error_body(ErrorCode.INTERNAL_ERROR, f"unexpected {type(exc).__name__}; see the server log")
         return JSONResponse(body, status_code=500)
 
     @app.exception_handler(StarletteHTTPException)
@@ -114,6 +159,6 @@ def install(app: FastAPI) -> None:
             }
             headers = {**(headers or {}), "Allow": ", ".join(sorted(methods))}
         code = {404: "NOT_FOUND", 405: "METHOD_NOT_ALLOWED", 406: "NOT_ACCEPTABLE", 413: "PAYLOAD_TOO_LARGE"}.get(
-            exc.status_code, "HTTP_ERROR"
+            exc.status_code, ErrorCode.HTTP_ERROR
         )
         return JSONResponse(error_body(code, str(exc.detail)), status_code=exc.status_code, headers=headers)

@@ -7,6 +7,13 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from oraclenet.spec import EnvironmentSpec
+from service.errors import CODES, ErrorCode
+from service.examples import error_example
+
+
+# Requests are strict: `true` is not a seed, nor "5" a step count (lax pydantic would coerce both,
+# and accept what the document refuses).
+_REQUEST = ConfigDict(extra="forbid", strict=True)
 
 
 class _Out(BaseModel):
@@ -17,30 +24,35 @@ class _Out(BaseModel):
 
 
 class ErrorDetail(_Out):
-    code: str = Field(description="machine-readable, e.g. START_STATE_IN_COLLISION")
-    message: str
+    code: ErrorCode = Field(description="machine-readable and stable: what went wrong")
+    message: str = Field(description="for people: what was wrong and, where it helps, what to do")
     field: str | None = Field(default=None, description="the request field at fault, dotted")
 
 
 class ErrorResponse(_Out):
+    """Every error: one body shape, whatever the status."""
+
+    model_config = ConfigDict(
+        extra="forbid", json_schema_extra={"examples": [error_example(ErrorCode.UNKNOWN_ENVIRONMENT)["value"]]}
+    )
     error: ErrorDetail
 
 
-def errors(*statuses: int) -> dict[int | str, dict[str, Any]]:
-    """The `responses=` entry documenting error statuses of a route."""
-    descriptions = {
-        401: "missing or wrong bearer token (only when ORACLENET_API_KEY is set)",
-        403: "forbidden for built-in environments",
-        404: "no such environment or job",
-        406: "the Accept header names no type this route produces",
-        409: "conflict with the current state",
-        413: "request body too large",
-        422: "invalid request, start or goal, or no path found",
-        429: "a quota is full (user environments, or jobs not ended yet): try again after Retry-After",
-        503: "the job queue or model store is unavailable",
-        504: "the plan ran out of time",
-    }
-    return {s: {"model": ErrorResponse, "description": descriptions.get(s, "error")} for s in statuses}
+def errors(*codes: ErrorCode) -> dict[int | str, dict[str, Any]]:
+    """The `responses=` entry of a route's errors: under each status the codes the route can answer
+    with there, each with an example body."""
+    by_status: dict[int, list[ErrorCode]] = {}
+    for code in codes:
+        by_status.setdefault(CODES[code][0], []).append(code)
+    out: dict[int | str, dict[str, Any]] = {}
+    for status in sorted(by_status):
+        listed = by_status[status]
+        out[status] = {
+            "model": ErrorResponse,
+            "description": "; ".join(f"`{c.value}`: {CODES[c][1]}" for c in listed),
+            "content": {"application/json": {"examples": {c.value: error_example(c) for c in listed}}},
+        }
+    return out
 
 
 # --- health -------------------------------------------------------------------------------------
@@ -73,7 +85,7 @@ class EnvironmentSummary(_Out):
     robot: str
     dof: int
     trained: bool
-    active_version: str | None
+    active_version: str | None = None
 
 
 class EnvironmentList(_Out):
@@ -107,7 +119,7 @@ JobKind = Literal["dataset", "train", "benchmark", "pipeline"]
 
 
 class JobRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = _REQUEST
     kind: JobKind
     paths: int | None = Field(default=None, ge=10, description="dataset size (default: the spec's)")
     queries: int = Field(default=100, ge=1, description="benchmark queries")
@@ -145,7 +157,7 @@ PlannerName = Literal["oraclenet", "astar", "rrtstar", "rrtconnect"]
 
 
 class PlanOptionsIn(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = _REQUEST
     bidirectional: bool = True
     repair: bool = True
     rewire: bool = True
@@ -156,7 +168,7 @@ class PlanOptionsIn(BaseModel):
 
 
 class PlanRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = _REQUEST
     environment: str = Field(max_length=64)
     start: list[float] = Field(max_length=64)
     goal: list[float] = Field(max_length=64)
@@ -187,14 +199,14 @@ class PlanOut(_Out):
 
 
 class BatchQuery(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = _REQUEST
     start: list[float] = Field(max_length=64)
     goal: list[float] = Field(max_length=64)
     seed: int | None = Field(default=None, ge=0, le=2**32 - 1, description="this query's seed (default: options.seed)")
 
 
 class PlanBatchRequest(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = _REQUEST
     environment: str = Field(max_length=64)
     queries: list[BatchQuery] = Field(min_length=1, max_length=256, description="at most 256, or the service's "
                                       "lower `max_batch_queries`")

@@ -33,7 +33,8 @@ _NO_AGGREGATION = AggregationSettings().model_dump(mode="json")
 class EnvironmentSpec(Strict):
     name: str = Field(pattern=NAME_PATTERN)
     description: str = Field(default="", max_length=2000)
-    robot: Robot = PointRobot()
+    # A factory, not an instance: a default object on a union makes OpenAPI client generators give up.
+    robot: Robot = Field(default_factory=PointRobot, description="default: a point robot of radius 0")
     bounds: list[tuple[float, float]] = Field(min_length=1, max_length=32)
     obstacles: list[Obstacle] = Field(default_factory=list, max_length=2000)
     # Per c-space axis: whether it wraps around (a continuous joint). None: no axis wraps.

@@ -4,13 +4,15 @@ import contextlib
 import os
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Query, Request, Response, status
+from fastapi import APIRouter, Body, Query, Request, Response, status
 
 from oraclenet.errors import SpecError
 from oraclenet.spec import EnvironmentSpec, parse_spec
 from runtime.settings import Settings
 from service.deps import Authorised, CatalogDep, RegistryDep, SettingsDep, in_planning_thread
-from service.errors import ApiError
+from service.errors import QUERY_CODES, ApiError
+from service.errors import ErrorCode as E
+from service.examples import examples
 from service.rendering import PNG, render_png
 from service.schemas import EnvironmentDetail, EnvironmentList, EnvironmentSummary, ModelVersion, errors
 
@@ -71,8 +73,16 @@ def _summary(catalog: CatalogDep, name: str, builtin: bool) -> EnvironmentSummar
     )
 
 
-@router.get("", response_model=EnvironmentList, summary="Built-in and user environments")
+@router.get(
+    "",
+    response_model=EnvironmentList,
+    responses={200: {"content": {"application/json": {"examples": examples("environment_list")}}}},
+    operation_id="listEnvironments",
+    summary="Built-in and user environments",
+)
 def list_environments(catalog: CatalogDep) -> EnvironmentList:
+    """Every environment this server knows, built-in first, with its robot, its c-space's dimension and
+    whether a trained model serves it (`active_version`)."""
     return EnvironmentList(environments=[_summary(catalog, e.name, e.builtin) for e in catalog.entries()])
 
 
@@ -80,13 +90,47 @@ def list_environments(catalog: CatalogDep) -> EnvironmentList:
     "",
     status_code=status.HTTP_201_CREATED,
     response_model=EnvironmentDetail,
-    responses=errors(401, 409, 413, 422, 429),
+    responses={
+        201: {
+            "content": {"application/json": {"examples": examples("environment_created")}},
+            "links": {
+                "getEnvironment": {
+                    "operationId": "getEnvironment", "parameters": {"name": "$response.body#/name"},
+                    "description": "the environment just created",
+                },
+                "submitJob": {
+                    "operationId": "submitJob", "parameters": {"name": "$response.body#/name"},
+                    "description": "train it: a `pipeline` job makes its dataset, then its model",
+                },
+                "renderEnvironment": {
+                    "operationId": "renderEnvironment", "parameters": {"name": "$response.body#/name"},
+                    "description": "draw it",
+                },
+                "deleteEnvironment": {
+                    "operationId": "deleteEnvironment", "parameters": {"name": "$response.body#/name"},
+                    "description": "delete it, with its datasets, models and jobs",
+                },
+            },
+        },
+        **errors(
+            E.UNAUTHORIZED, E.ENVIRONMENT_EXISTS, E.PAYLOAD_TOO_LARGE, E.INVALID_SPEC, E.VALIDATION_ERROR,
+            E.LIMIT_EXCEEDED, E.QUOTA_EXCEEDED,
+        ),
+    },
     dependencies=[Authorised],
+    operation_id="createEnvironment",
     summary="Create an environment from a spec (geometry inline)",
 )
 def create_environment(
-    spec: EnvironmentSpec, catalog: CatalogDep, settings: SettingsDep, response: Response
+    spec: Annotated[EnvironmentSpec, Body(openapi_examples=examples("environment_spec_2d"))],
+    catalog: CatalogDep,
+    settings: SettingsDep,
+    response: Response,
 ) -> EnvironmentDetail:
+    """Add a user environment: its bounds, robot (a point, a planar arm or a URDF arm), obstacles with
+    their geometry inline, and the settings of its oracle, network, training and planner. It is
+    checked (finite, within this server's caps, with free space to plan in) before it is stored; it
+    has no model until a `pipeline` job has trained one. `Location` names the new environment."""
     for i, obstacle in enumerate(spec.obstacles):  # before parse_spec, which refuses them without naming the field
         if getattr(obstacle, "file", None) is not None:
             raise ApiError("INVALID_SPEC", "file paths are not accepted; send the mesh inline", f"obstacles.{i}.file")
@@ -112,9 +156,18 @@ def create_environment(
 
 
 @router.get(
-    "/{name}", response_model=EnvironmentDetail, responses=errors(404, 422), summary="An environment's spec and models"
+    "/{name}",
+    response_model=EnvironmentDetail,
+    responses={
+        200: {"content": {"application/json": {"examples": examples("environment_detail")}}},
+        **errors(E.UNKNOWN_ENVIRONMENT, E.VALIDATION_ERROR),
+    },
+    operation_id="getEnvironment",
+    summary="An environment's spec and models",
 )
 def get_environment(name: str, catalog: CatalogDep) -> EnvironmentDetail:
+    """The environment's full spec, its hashes (the spec's, and the world's that models are tied to),
+    and every stored model version with its training figures; `active` marks the one that serves."""
     spec = catalog.get(name)
     models = []
     for info in catalog.store.versions(name):
@@ -136,11 +189,14 @@ def get_environment(name: str, catalog: CatalogDep) -> EnvironmentDetail:
 @router.delete(
     "/{name}",
     status_code=status.HTTP_204_NO_CONTENT,
-    responses=errors(401, 403, 404, 422),
+    responses=errors(E.UNAUTHORIZED, E.BUILTIN_ENVIRONMENT, E.UNKNOWN_ENVIRONMENT, E.VALIDATION_ERROR),
     dependencies=[Authorised],
+    operation_id="deleteEnvironment",
     summary="Delete a user environment with its datasets and models",
 )
 def delete_environment(name: str, request: Request, catalog: CatalogDep, registry: RegistryDep) -> Response:
+    """Cancel every job of the environment, then delete its spec, datasets and models. Built-in
+    environments cannot be deleted (403)."""
     if catalog.is_builtin(name):
         catalog.delete(name)  # raises BUILTIN_ENVIRONMENT
     catalog.get(name)  # 404 before touching the queue
@@ -175,8 +231,15 @@ def _point(text: str | None, which: str) -> list[float] | None:
 @router.get(
     "/{name}/render.png",
     response_class=Response,
-    responses={200: {"content": {PNG: {}}, "description": "a PNG drawing"}, **errors(404, 409, 422, 504)},
-    summary="Draw a 2D environment, and the planned path when start and goal are given",
+    responses={
+        200: {"content": {PNG: {}}, "description": "a PNG drawing"},
+        **errors(
+            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, *QUERY_CODES, E.PLANNING_FAILED,
+            E.VALIDATION_ERROR, E.ARTIFACT_INVALID, E.TIMED_OUT,
+        ),
+    },
+    operation_id="renderEnvironment",
+    summary="Draw an environment, and the planned path when start and goal are given",
 )
 async def render_environment(
     request: Request,
@@ -187,6 +250,9 @@ async def render_environment(
     goal: Annotated[str | None, Query(description="comma-separated, e.g. 90,90", max_length=512)] = None,
     planner: Annotated[str, Query(pattern="^(oraclenet|astar|rrtstar|rrtconnect)$")] = "oraclenet",
 ) -> Response:
+    """A PNG of the environment: the map of a point robot's world, or a planar arm in its workspace
+    (a URDF arm in a fixed 3D view with its end-effector's trace). Given both `start` and `goal`, the
+    path `planner` finds is drawn over it, as `POST /plan` would answer it."""
     spec = catalog.get(name)
     s, g = _point(start, "start"), _point(goal, "goal")
     if (s is None) != (g is None):

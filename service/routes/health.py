@@ -6,6 +6,7 @@ import time
 from fastapi import APIRouter, Request, Response
 
 from oraclenet import __version__
+from service.examples import examples
 from service.schemas import Check, HealthOut, ReadyOut
 
 router = APIRouter(tags=["health"])
@@ -13,8 +14,15 @@ log = logging.getLogger("oraclenet.service")
 
 
 @router.head("/health", include_in_schema=False)
-@router.get("/health", response_model=HealthOut, summary="The process is up (HEAD too)")
+@router.get(
+    "/health",
+    response_model=HealthOut,
+    responses={200: {"content": {"application/json": {"examples": examples("health")}}}},
+    operation_id="health",
+    summary="The process is up (HEAD too)",
+)
 def health(request: Request) -> HealthOut:
+    """Liveness: answers while the process serves, whatever Redis or the model store do."""
     return HealthOut(status="ok", version=__version__, uptime_s=time.monotonic() - request.app.state.started)
 
 
@@ -22,10 +30,18 @@ def health(request: Request) -> HealthOut:
 @router.get(
     "/ready",
     response_model=ReadyOut,
-    responses={503: {"model": ReadyOut, "description": "not ready: the body says which check failed"}},
+    responses={
+        200: {"content": {"application/json": {"examples": examples("ready")}}},
+        503: {
+            "model": ReadyOut, "description": "not ready: the body says which check failed",
+            "content": {"application/json": {"examples": examples("not_ready")}},
+        },
+    },
+    operation_id="ready",
     summary="Redis answers and the model store is readable (503 otherwise, for load balancers)",
 )
 def ready(request: Request, response: Response) -> ReadyOut:
+    """Readiness: each check with a short cause; the details (addresses, folders) stay in the log."""
     import redis
 
     connection = request.app.state.redis

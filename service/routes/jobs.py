@@ -2,10 +2,12 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Query, Response, status
+from fastapi import APIRouter, Body, Query, Response, status
 
 from service.deps import Authorised, CatalogDep, QueueDep, RedisDep, SettingsDep
 from service.errors import ApiError
+from service.errors import ErrorCode as E
+from service.examples import examples
 from service.schemas import JobList, JobOut, JobRequest, errors
 
 router = APIRouter(tags=["jobs"])
@@ -33,13 +35,46 @@ def _fetch(connection: Any, job_id: str) -> Any:
     "/environments/{name}/jobs",
     status_code=status.HTTP_202_ACCEPTED,
     response_model=JobOut,
-    responses=errors(401, 404, 409, 413, 422, 429, 503),
+    responses={
+        202: {
+            "content": {"application/json": {"examples": examples("job_deferred", "job_queued")}},
+            "links": {
+                "getJob": {
+                    "operationId": "getJob", "parameters": {"job_id": "$response.body#/id"},
+                    "description": "poll the job (for a pipeline, its last stage) until it has ended",
+                },
+                "cancelJob": {
+                    "operationId": "cancelJob", "parameters": {"job_id": "$response.body#/id"},
+                    "description": "cancel it while it waits, or stop it while it runs",
+                },
+                "deleteJob": {
+                    "operationId": "deleteJob", "parameters": {"job_id": "$response.body#/id"},
+                    "description": "forget it",
+                },
+            },
+        },
+        **errors(
+            E.UNAUTHORIZED, E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.JOB_CONFLICT, E.PAYLOAD_TOO_LARGE,
+            E.VALIDATION_ERROR, E.LIMIT_EXCEEDED, E.QUOTA_EXCEEDED, E.QUEUE_UNAVAILABLE,
+        ),
+    },
     dependencies=[Authorised],
+    operation_id="submitJob",
     summary="Queue dataset generation, training, a benchmark, or a pipeline (dataset then train)",
 )
 def submit_job(
-    name: str, body: JobRequest, catalog: CatalogDep, settings: SettingsDep, queue: QueueDep, response: Response
+    name: str,
+    body: Annotated[JobRequest, Body(openapi_examples=examples("job_request_pipeline", "job_request_benchmark"))],
+    catalog: CatalogDep,
+    settings: SettingsDep,
+    queue: QueueDep,
+    response: Response,
 ) -> JobOut:
+    """Queue work on an environment's rq workers. A `pipeline` runs the oracle's dataset (as shards),
+    merges it, trains the network and runs the spec's data-aggregation rounds; the answer, and
+    `Location`, are its last job, whose `depends_on` leads back through the others. One dataset,
+    training or pipeline per environment at a time (409 `JOB_CONFLICT` names the running one).
+    A finished job run again changes nothing: the same inputs never make a second model."""
     from runtime.queue import enqueue
 
     spec = catalog.get(name)  # 404 before anything reaches the queue
@@ -82,12 +117,22 @@ def submit_job(
     return _out(last)
 
 
-@router.get("/jobs", response_model=JobList, responses=errors(422, 503), summary="Recent jobs, newest first")
+@router.get(
+    "/jobs",
+    response_model=JobList,
+    responses={
+        200: {"content": {"application/json": {"examples": examples("job_list")}}},
+        **errors(E.VALIDATION_ERROR, E.QUEUE_UNAVAILABLE),
+    },
+    operation_id="listJobs",
+    summary="Recent jobs, newest first",
+)
 def list_recent_jobs(
     queue: QueueDep,
     limit: Annotated[int, Query(ge=1, le=500)] = 50,
     before: Annotated[float | None, Query(description="the previous page's `next_before`", ge=0, le=1e11)] = None,
 ) -> JobList:
+    """Jobs of every environment, newest first, `limit` a page; `next_before` fetches the next."""
     from runtime.queue import list_jobs
 
     jobs, cursor = list_jobs(queue, limit, before)
@@ -95,21 +140,38 @@ def list_recent_jobs(
 
 
 @router.get(
-    "/jobs/{job_id}", response_model=JobOut, responses=errors(404, 422, 503),
+    "/jobs/{job_id}",
+    response_model=JobOut,
+    responses={
+        200: {"content": {"application/json": {"examples": examples(
+            "job_queued", "job_deferred", "job_started", "job_finished", "job_failed", "job_canceled",
+        )}}},
+        **errors(E.UNKNOWN_JOB, E.VALIDATION_ERROR, E.QUEUE_UNAVAILABLE),
+    },
+    operation_id="getJob",
     summary="Status, stage, progress, loss, ETA, result or error of a job",
 )
 def get_job(job_id: str, connection: RedisDep) -> JobOut:
+    """A job as it stands: `deferred` while the jobs it depends on run, `queued`, `started` (with
+    stage, progress, loss and ETA as it trains), then `finished` with its result, or `failed`,
+    `canceled` or `stopped` with its cause in `error`."""
     return _out(_fetch(connection, job_id))
 
 
 @router.post(
     "/jobs/{job_id}/cancel",
     response_model=JobOut,
-    responses=errors(401, 404, 409, 422, 503),
+    responses={
+        200: {"content": {"application/json": {"examples": examples("job_canceled")}}},
+        **errors(E.UNAUTHORIZED, E.UNKNOWN_JOB, E.JOB_NOT_CANCELLABLE, E.VALIDATION_ERROR, E.QUEUE_UNAVAILABLE),
+    },
     dependencies=[Authorised],
+    operation_id="cancelJob",
     summary="Cancel a queued job or stop a running one (it stays readable, as canceled or stopped)",
 )
 def cancel_job(job_id: str, connection: RedisDep) -> JobOut:
+    """Cancel a job that waits, or stop one that runs; the jobs that depend on it end too, with the
+    cause. A job that has already ended answers 409 `JOB_NOT_CANCELLABLE`."""
     from runtime.queue import cancel
 
     job = _fetch(connection, job_id)
@@ -124,11 +186,13 @@ def cancel_job(job_id: str, connection: RedisDep) -> JobOut:
     "/jobs/{job_id}",
     status_code=status.HTTP_204_NO_CONTENT,
     response_class=Response,
-    responses=errors(401, 404, 422, 503),
+    responses=errors(E.UNAUTHORIZED, E.UNKNOWN_JOB, E.VALIDATION_ERROR, E.QUEUE_UNAVAILABLE),
     dependencies=[Authorised],
+    operation_id="deleteJob",
     summary="Forget a job: cancel or stop it if it has not ended, then delete its record (then 404)",
 )
 def delete_job(job_id: str, connection: RedisDep, queue: QueueDep) -> Response:
+    """Cancel or stop the job if it has not ended, then delete its record: `getJob` answers 404 after."""
     from runtime.queue import forget
 
     forget(queue, _fetch(connection, job_id))

@@ -2,11 +2,13 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Header, Request
+from fastapi import APIRouter, Body, Header, Request
 from fastapi.responses import JSONResponse, Response
 
 from service.deps import BatcherDep, CatalogDep, RegistryDep, SettingsDep, in_planning_thread
-from service.errors import ApiError
+from service.errors import QUERY_CODES, ApiError
+from service.errors import ErrorCode as E
+from service.examples import examples
 from service.planning import run_plan, run_plan_batch
 from service.rendering import PNG, render_result
 from service.schemas import PlanBatchOut, PlanBatchRequest, PlanOut, PlanRequest, errors
@@ -26,19 +28,39 @@ def _wants_png(accept: str | None) -> bool:
     "/plan",
     response_model=PlanOut,
     responses={
-        200: {"content": {PNG: {}}, "description": "the plan as JSON, or drawn as PNG with `Accept: image/png`"},
-        **errors(404, 409, 413, 422, 504),
+        200: {
+            "content": {
+                "application/json": {
+                    "examples": examples("plan_2d_response", "plan_arm_response", "plan_user_response"),
+                },
+                PNG: {},
+            },
+            "description": "the plan as JSON, or drawn as PNG with `Accept: image/png`",
+        },
+        **errors(
+            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PAYLOAD_TOO_LARGE, *QUERY_CODES,
+            E.PLANNING_FAILED, E.VALIDATION_ERROR, E.ARTIFACT_INVALID, E.TIMED_OUT,
+        ),
     },
+    operation_id="plan",
     summary="Plan a path between two configurations",
 )
 async def plan(
     request: Request,
-    body: PlanRequest,
+    body: Annotated[
+        PlanRequest, Body(openapi_examples=examples("plan_2d_request", "plan_arm_request", "plan_user_request"))
+    ],
     catalog: CatalogDep,
     registry: RegistryDep,
     batcher: BatcherDep,
     accept: Annotated[str | None, Header()] = None,
 ) -> Any:
+    """Plan from `start` to `goal` in a built-in or user environment. The default planner, OracleNet,
+    rolls the environment's trained network out from both ends, repairs waypoints that land in
+    collision, and rewires the stitched path; `stats` says how much of the answer was the network's
+    (`direct` when one straight motion sufficed, `fallback` when RRT-Connect had to finish it).
+    `astar`, `rrtstar` and `rrtconnect` plan the same query with the oracle and the sampling planners.
+    With `Accept: image/png` the answer is the path drawn over the environment (2D and planar arms)."""
     spec = catalog.get(body.environment)
     if batcher is not None and body.planner == "oraclenet":
         result = await batcher.plan(spec, body.start, body.goal, body.options)
@@ -55,14 +77,23 @@ async def plan(
 @router.post(
     "/plan/batch",
     response_model=PlanBatchOut,
-    responses=errors(404, 409, 413, 422),
+    responses={
+        200: {"content": {"application/json": {"examples": examples("plan_batch_response")}}},
+        **errors(
+            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PAYLOAD_TOO_LARGE, E.VALIDATION_ERROR,
+            E.LIMIT_EXCEEDED, E.ARTIFACT_INVALID,
+        ),
+    },
+    operation_id="planBatch",
     summary="Plan many queries in one environment at once",
     description="Each query is answered in `results`, in order, with its plan or the error code it would have "
     "got alone; the batch itself fails only for what concerns all of it (an unknown environment, no trained "
     "model, too many queries). OracleNet steps every query's branches through one network call per step.",
 )
 async def plan_batch(
-    request: Request, body: PlanBatchRequest, catalog: CatalogDep, registry: RegistryDep, settings: SettingsDep
+    request: Request,
+    body: Annotated[PlanBatchRequest, Body(openapi_examples=examples("plan_batch_request"))],
+    catalog: CatalogDep, registry: RegistryDep, settings: SettingsDep
 ) -> Any:
     if len(body.queries) > settings.max_batch_queries:
         raise ApiError("LIMIT_EXCEEDED", f"{len(body.queries)} queries; at most {settings.max_batch_queries} a batch",

@@ -57,3 +57,25 @@ def test_api_conforms_to_openapi_yaml(case: OpenApiCase, app: Any) -> None:
     # go to the app in-process. (`case.operation.schema` is parametrize's copy of `schema`.)
     case.operation.schema.app = app
     case.call_and_validate(app=app, headers=AUTH)
+
+
+def test_stateful_workflows_follow_the_links(app: Any) -> None:
+    # Schemathesis' stateful mode chains calls through the document's links (create an environment,
+    # then get, render, train or delete it; submit a job, then get, cancel or delete it), so the
+    # responses of one step must carry what the next one needs.
+    from hypothesis import settings as hypothesis_settings
+
+    base = schema.as_state_machine()
+    assert base.bundles, "no links in openapi.yaml: stateful tests would have nothing to follow"
+
+    class Workflow(base):  # type: ignore[misc,valid-type]
+        def get_call_kwargs(self, case: Any) -> dict[str, Any]:
+            case.operation.schema.app = app
+            return {"app": app, "headers": AUTH}
+
+    Workflow.run(
+        settings=hypothesis_settings(
+            max_examples=25, stateful_step_count=6, deadline=None,
+            suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+        )
+    )
