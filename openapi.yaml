@@ -43,7 +43,7 @@ paths:
                   value:
                     status: ok
                     version: 0.1.0
-                    uptime_s: 0.0332
+                    uptime_s: 0.1549
   /ready:
     get:
       tags:
@@ -133,17 +133,24 @@ paths:
       summary: Create an environment from a spec (geometry inline)
       description: 'Add a user environment: its bounds, robot (a point, a planar arm or a URDF arm), obstacles with
 
-        their geometry inline, and the settings of its oracle, network, training and planner. It is
+        their geometry inline, and the settings of its oracle, network, training and planner; or an
 
-        checked (finite, within this server''s caps, with free space to plan in) before it is stored; it
+        occupancy map (a ROS `map_server` image or a MovingAI `.map`, in base64), whose occupied cells
 
-        has no model until a `pipeline` job has trained one. `Location` names the new environment.'
+        become boxes. It is checked (finite, within this server''s caps, with free space to plan in)
+
+        before it is stored; it has no model until a `pipeline` job has trained one. `Location` names
+
+        the new environment.'
       operationId: createEnvironment
       requestBody:
         content:
           application/json:
             schema:
-              $ref: '#/components/schemas/EnvironmentSpec'
+              anyOf:
+              - $ref: '#/components/schemas/EnvironmentSpec'
+              - $ref: '#/components/schemas/EnvironmentFromMap'
+              title: Body
             examples:
               environment_spec_2d:
                 summary: a 40 × 40 map with one wall
@@ -168,6 +175,15 @@ paths:
                   oracle:
                     nodes_per_axis: 40
                     paths: 2000
+                  training:
+                    max_minutes: 2
+              environment_from_map:
+                summary: 'a MovingAI map (base64): its walls become boxes'
+                value:
+                  name: walled
+                  occupancy:
+                    format: movingai
+                    data: dHlwZSBvY3RpbGUKaGVpZ2h0IDEyCndpZHRoIDE2Cm1hcAouLi4uLi4uLi4uLi4uLi4uCi4uLi4uLi4uLi4uLi4uLi4KLi4uLi4uLkBALi4uLi4uLgouLi4uLi4uQEAuLi4uLi4uCi4uLi4uLi5AQC4uLi4uLi4KLi4uLi4uLkBALi4uLi4uLgouLi4uLi4uQEAuLi4uLi4uCi4uLi4uLi5AQC4uLi4uLi4KLi4uLi4uLkBALi4uLi4uLgouLi4uLi4uQEAuLi4uLi4uCi4uLi4uLi4uLi4uLi4uLi4KLi4uLi4uLi4uLi4uLi4uLgo=
                   training:
                     max_minutes: 2
         required: true
@@ -845,24 +861,24 @@ paths:
                 job_deferred:
                   summary: 'a pipeline''s answer: its last job, waiting for those it depends on'
                   value:
-                    id: 65e226ca-1f35-4117-ad46-01e3ed2f3ba1
+                    id: 1d63b064-0cac-43dd-b2b4-3607ae398851
                     kind: train
                     env: corridor
                     status: deferred
                     stage: queued
                     progress: 0.0
                     depends_on:
-                    - a04e428f-e10f-4473-a026-e593a3ad67b3
+                    - d3fe8b29-bdfa-4a6d-908c-91fdbf8fb18a
                 job_queued:
                   summary: 'queued: the pipeline''s first job'
                   value:
-                    id: 261bd0ff-4cd8-4b96-a468-ba2ebe24bc13
+                    id: d04ce4d1-1641-4def-81a4-b257034c9472
                     kind: dataset_shard
                     env: corridor
                     status: queued
                     stage: queued
                     progress: 0.0
-                    enqueued_at: '2026-12-16T09:32:27.452813+00:00'
+                    enqueued_at: '2026-12-16T10:14:55.168411+00:00'
                     depends_on: []
           links:
             getJob:
@@ -1014,28 +1030,28 @@ paths:
                   summary: the newest two jobs
                   value:
                     jobs:
-                    - id: 88260fca-99fd-4e2f-8e04-ab1e67c11439
+                    - id: 643721ee-e235-448e-a9f4-57b64007b141
                       kind: benchmark
                       env: corridor
                       status: failed
                       stage: starting
                       progress: 0.0
                       message: benchmark of corridor
-                      error: 'oraclenet.errors.ArtifactError: the active model 20261216T093245-27d43d-88427548 of ''corridor'' is missing'
-                      enqueued_at: '2026-12-16T09:32:45.973621+00:00'
-                      started_at: '2026-12-16T09:32:45.987581+00:00'
-                      ended_at: '2026-12-16T09:32:46.000653+00:00'
+                      error: 'oraclenet.errors.ArtifactError: the active model 20261216T101557-9da58c-88427548 of ''corridor'' is missing'
+                      enqueued_at: '2026-12-16T10:15:57.926628+00:00'
+                      started_at: '2026-12-16T10:15:57.980244+00:00'
+                      ended_at: '2026-12-16T10:15:58.115361+00:00'
                       depends_on: []
-                    - id: a5a1fa90-e0f2-46ec-9ed7-213f0c9c8656
+                    - id: 53172b4d-c16a-4bc6-ad09-4de338a44dbd
                       kind: benchmark
                       env: corridor
                       status: canceled
                       stage: queued
                       progress: 0.0
                       error: canceled before it ran
-                      enqueued_at: '2026-12-16T09:32:45.940118+00:00'
+                      enqueued_at: '2026-12-16T10:15:57.824196+00:00'
                       depends_on: []
-                    next_before: 1797413565.9407
+                    next_before: 1797416157.8281
         '422':
           description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
@@ -1092,29 +1108,29 @@ paths:
                 job_queued:
                   summary: 'queued: the pipeline''s first job'
                   value:
-                    id: 261bd0ff-4cd8-4b96-a468-ba2ebe24bc13
+                    id: d04ce4d1-1641-4def-81a4-b257034c9472
                     kind: dataset_shard
                     env: corridor
                     status: queued
                     stage: queued
                     progress: 0.0
-                    enqueued_at: '2026-12-16T09:32:27.452813+00:00'
+                    enqueued_at: '2026-12-16T10:14:55.168411+00:00'
                     depends_on: []
                 job_deferred:
                   summary: 'a pipeline''s answer: its last job, waiting for those it depends on'
                   value:
-                    id: 65e226ca-1f35-4117-ad46-01e3ed2f3ba1
+                    id: 1d63b064-0cac-43dd-b2b4-3607ae398851
                     kind: train
                     env: corridor
                     status: deferred
                     stage: queued
                     progress: 0.0
                     depends_on:
-                    - a04e428f-e10f-4473-a026-e593a3ad67b3
+                    - d3fe8b29-bdfa-4a6d-908c-91fdbf8fb18a
                 job_started:
                   summary: 'training: stage, epoch, loss and ETA'
                   value:
-                    id: 65e226ca-1f35-4117-ad46-01e3ed2f3ba1
+                    id: 1d63b064-0cac-43dd-b2b4-3607ae398851
                     kind: train
                     env: corridor
                     status: started
@@ -1124,16 +1140,16 @@ paths:
                     val_loss: 0.0185
                     epoch: 30
                     epochs: 60
-                    eta_s: 7.327
+                    eta_s: 24.3544
                     message: epoch 30
-                    enqueued_at: '2026-12-16T09:32:28.262760+00:00'
-                    started_at: '2026-12-16T09:32:28.276116+00:00'
+                    enqueued_at: '2026-12-16T10:14:57.260339+00:00'
+                    started_at: '2026-12-16T10:14:57.276180+00:00'
                     depends_on:
-                    - a04e428f-e10f-4473-a026-e593a3ad67b3
+                    - d3fe8b29-bdfa-4a6d-908c-91fdbf8fb18a
                 job_finished:
                   summary: finished, with its result
                   value:
-                    id: 65e226ca-1f35-4117-ad46-01e3ed2f3ba1
+                    id: 1d63b064-0cac-43dd-b2b4-3607ae398851
                     kind: train
                     env: corridor
                     status: finished
@@ -1144,54 +1160,54 @@ paths:
                     epoch: 60
                     epochs: 60
                     eta_s: 0.0
-                    message: model 20261216T093245-27d43d-88427548
+                    message: model 20261216T101557-9da58c-88427548
                     result:
                       environment: corridor
-                      version: 20261216T093245-27d43d-88427548
+                      version: 20261216T101557-9da58c-88427548
                       best_val_loss: 0.013
                       metrics:
                         best_val_loss: 0.013
                         best_epoch: 60
                         epochs_run: 60
                         stopped: epochs
-                        train_time_s: 15.1342
+                        train_time_s: 50.8675
                         train_sequences: 480
                         val_sequences: 120
                         parameters: 133890
                         threads: 1
                       dataset_generated: false
-                      elapsed_s: 17.5753
-                    enqueued_at: '2026-12-16T09:32:28.262760+00:00'
-                    started_at: '2026-12-16T09:32:28.276842+00:00'
-                    ended_at: '2026-12-16T09:32:45.853254+00:00'
+                      elapsed_s: 59.9513
+                    enqueued_at: '2026-12-16T10:14:57.260339+00:00'
+                    started_at: '2026-12-16T10:14:57.280070+00:00'
+                    ended_at: '2026-12-16T10:15:57.236923+00:00'
                     depends_on:
-                    - a04e428f-e10f-4473-a026-e593a3ad67b3
+                    - d3fe8b29-bdfa-4a6d-908c-91fdbf8fb18a
                 job_failed:
                   summary: failed, with its cause
                   value:
-                    id: 88260fca-99fd-4e2f-8e04-ab1e67c11439
+                    id: 643721ee-e235-448e-a9f4-57b64007b141
                     kind: benchmark
                     env: corridor
                     status: failed
                     stage: starting
                     progress: 0.0
                     message: benchmark of corridor
-                    error: 'oraclenet.errors.ArtifactError: the active model 20261216T093245-27d43d-88427548 of ''corridor'' is missing'
-                    enqueued_at: '2026-12-16T09:32:45.973621+00:00'
-                    started_at: '2026-12-16T09:32:45.987581+00:00'
-                    ended_at: '2026-12-16T09:32:46.000653+00:00'
+                    error: 'oraclenet.errors.ArtifactError: the active model 20261216T101557-9da58c-88427548 of ''corridor'' is missing'
+                    enqueued_at: '2026-12-16T10:15:57.926628+00:00'
+                    started_at: '2026-12-16T10:15:57.980244+00:00'
+                    ended_at: '2026-12-16T10:15:58.115361+00:00'
                     depends_on: []
                 job_canceled:
                   summary: canceled before it ran
                   value:
-                    id: a5a1fa90-e0f2-46ec-9ed7-213f0c9c8656
+                    id: 53172b4d-c16a-4bc6-ad09-4de338a44dbd
                     kind: benchmark
                     env: corridor
                     status: canceled
                     stage: queued
                     progress: 0.0
                     error: canceled before it ran
-                    enqueued_at: '2026-12-16T09:32:45.940118+00:00'
+                    enqueued_at: '2026-12-16T10:15:57.824196+00:00'
                     depends_on: []
         '404':
           description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
@@ -1316,14 +1332,14 @@ paths:
                 job_canceled:
                   summary: canceled before it ran
                   value:
-                    id: a5a1fa90-e0f2-46ec-9ed7-213f0c9c8656
+                    id: 53172b4d-c16a-4bc6-ad09-4de338a44dbd
                     kind: benchmark
                     env: corridor
                     status: canceled
                     stage: queued
                     progress: 0.0
                     error: canceled before it ran
-                    enqueued_at: '2026-12-16T09:32:45.940118+00:00'
+                    enqueued_at: '2026-12-16T10:15:57.824196+00:00'
                     depends_on: []
         '404':
           description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
@@ -1461,10 +1477,8 @@ paths:
                       - 5.0
                     - - 94.5259
                       - 17.7067
-                    - - 94.514
-                      - 21.015
-                    - - 94.3486
-                      - 21.5638
+                    - - 94.513
+                      - 21.289
                     - - 93.8954
                       - 22.3218
                     - - 80.3942
@@ -1483,10 +1497,8 @@ paths:
                       - 54.8198
                     - - 94.3309
                       - 57.4043
-                    - - 94.3724
-                      - 62.114
-                    - - 55.2506
-                      - 69.0802
+                    - - 94.3757
+                      - 62.4841
                     - - 5.5312
                       - 77.4626
                     - - 5.4942
@@ -1494,13 +1506,13 @@ paths:
                     - - 95.0
                       - 95.0
                     success: true
-                    length: 473.3883
+                    length: 473.7194
                     planner: oraclenet
                     stats:
                       steps: 112
                       proposals: 224
                       repairs: 0
-                      collision_checks: 2423
+                      collision_checks: 2198
                       waypoints_before_rewire: 226
                       neural_success: true
                       fallback: false
@@ -1508,9 +1520,9 @@ paths:
                       direct: false
                     timings:
                       validate_s: 0.0003
-                      rollout_s: 0.0584
-                      rewire_s: 0.0671
-                      total_s: 0.1259
+                      rollout_s: 0.1908
+                      rewire_s: 0.1908
+                      total_s: 0.382
                     message: ''
                 plan_arm_response:
                   summary: its plan
@@ -1524,14 +1536,10 @@ paths:
                       - 1.1322
                       - 1.2102
                       - 0.2011
-                    - - 1.0725
-                      - 1.1312
-                      - 1.2077
-                      - 0.1998
-                    - - 1.3861
-                      - 1.1089
-                      - 1.1728
-                      - 0.1791
+                    - - 1.0913
+                      - 1.1303
+                      - 1.2057
+                      - 0.1987
                     - - 2.075
                       - 1.0588
                       - 1.0961
@@ -1547,17 +1555,17 @@ paths:
                       steps: 28
                       proposals: 56
                       repairs: 2
-                      collision_checks: 3799
+                      collision_checks: 3382
                       waypoints_before_rewire: 58
                       neural_success: true
                       fallback: false
                       timed_out: false
                       direct: false
                     timings:
-                      validate_s: 0.0006
-                      rollout_s: 0.0613
-                      rewire_s: 0.0586
-                      total_s: 0.1205
+                      validate_s: 0.0139
+                      rollout_s: 0.1466
+                      rewire_s: 0.1744
+                      total_s: 0.335
                     message: ''
                 plan_user_response:
                   summary: its plan
@@ -1567,34 +1575,30 @@ paths:
                       - 35.0
                     - - 30.0803
                       - 22.0906
-                    - - 30.1677
-                      - 17.5235
-                    - - 24.4411
-                      - 14.4609
-                    - - 7.6845
-                      - 6.2854
-                    - - 5.1878
-                      - 5.0888
+                    - - 30.173
+                      - 17.2428
+                    - - 9.6367
+                      - 7.1925
                     - - 5.0
                       - 5.0
                     success: true
-                    length: 60.8908
+                    length: 61.049
                     planner: oraclenet
                     stats:
                       steps: 18
                       proposals: 36
                       repairs: 3
-                      collision_checks: 496
+                      collision_checks: 199
                       waypoints_before_rewire: 38
                       neural_success: true
                       fallback: false
                       timed_out: false
                       direct: false
                     timings:
-                      validate_s: 0.0002
-                      rollout_s: 0.0109
-                      rewire_s: 0.011
-                      total_s: 0.0221
+                      validate_s: 0.0004
+                      rollout_s: 0.0522
+                      rewire_s: 0.019
+                      total_s: 0.0716
                     message: ''
             image/png: {}
         '404':
@@ -1782,18 +1786,22 @@ paths:
                           - 62.4841
                         - - 5.5312
                           - 77.4626
-                        - - 5.4942
-                          - 82.5082
+                        - - 5.495
+                          - 82.4044
+                        - - 5.5827
+                          - 82.5116
+                        - - 89.5888
+                          - 94.2448
                         - - 95.0
                           - 95.0
                         success: true
-                        length: 473.8114
+                        length: 473.758
                         planner: oraclenet
                         stats:
                           steps: 112
                           proposals: 224
                           repairs: 0
-                          collision_checks: 2128
+                          collision_checks: 2328
                           waypoints_before_rewire: 226
                           neural_success: true
                           fallback: false
@@ -1801,9 +1809,9 @@ paths:
                           direct: false
                         timings:
                           validate_s: 0.0003
-                          rollout_s: 0.0943
-                          rewire_s: 0.0601
-                          total_s: 0.1547
+                          rollout_s: 0.281
+                          rewire_s: 0.1968
+                          total_s: 0.4782
                         message: ''
                       status: 200
                     - ok: true
@@ -1815,52 +1823,46 @@ paths:
                           - 78.4438
                         - - 6.4507
                           - 77.4737
-                        - - 94.6628
-                          - 62.0208
-                        - - 94.6129
-                          - 60.6825
-                        - - 94.412
-                          - 59.356
-                        - - 94.1537
-                          - 57.9411
-                        - - 94.1306
-                          - 57.9037
-                        - - 79.1563
-                          - 56.5355
-                        - - 28.0205
-                          - 54.1061
-                        - - 5.5557
-                          - 42.454
-                        - - 5.6034
-                          - 37.2991
-                        - - 72.8217
-                          - 25.3191
+                        - - 94.6492
+                          - 62.011
+                        - - 94.5373
+                          - 58.5278
+                        - - 93.6525
+                          - 57.2605
+                        - - 29.1668
+                          - 45.588
+                        - - 5.5516
+                          - 42.1799
+                        - - 5.753
+                          - 37.2227
+                        - - 72.9344
+                          - 24.383
                         - - 94.5036
                           - 21.9864
                         - - 95.0
                           - 5.0
                         success: true
-                        length: 315.5268
+                        length: 313.9305
                         planner: oraclenet
                         stats:
-                          steps: 82
-                          proposals: 164
-                          repairs: 5
-                          collision_checks: 1747
-                          waypoints_before_rewire: 166
+                          steps: 77
+                          proposals: 154
+                          repairs: 3
+                          collision_checks: 1355
+                          waypoints_before_rewire: 156
                           neural_success: true
                           fallback: false
                           timed_out: false
                           direct: false
                         timings:
                           validate_s: 0.0001
-                          rollout_s: 0.0942
-                          rewire_s: 0.1025
-                          total_s: 0.1968
+                          rollout_s: 0.2808
+                          rewire_s: 0.2912
+                          total_s: 0.5722
                         message: ''
                       status: 200
                     succeeded: 2
-                    time_s: 0.2498
+                    time_s: 0.7047
         '404':
           description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:
@@ -2209,6 +2211,65 @@ components:
       - spec
       - models
       title: EnvironmentDetail
+    EnvironmentFromMap:
+      properties:
+        name:
+          type: string
+          pattern: ^[a-z0-9][a-z0-9_-]{0,62}$
+          title: Name
+        description:
+          type: string
+          maxLength: 2000
+          title: Description
+          default: ''
+        occupancy:
+          $ref: '#/components/schemas/OccupancySource'
+        robot_radius:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Robot Radius
+          default: 0.0
+        oracle:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Oracle
+          description: oracle settings, over the import's defaults
+        training:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Training
+        network:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Network
+        planner:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Planner
+        aggregation:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Aggregation
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      - occupancy
+      title: EnvironmentFromMap
+      description: 'An environment made from an occupancy map: its occupied cells merged into boxes, its bounds the
+
+        map''s, a point robot; the other settings as in a spec (defaults where left out).'
     EnvironmentList:
       properties:
         environments:
@@ -2767,6 +2828,66 @@ components:
         benchmark it learned faster on 2 CPU cores and needed far fewer repairs
 
         (benchmarks/network_comparison.md).'
+    OccupancySource:
+      properties:
+        format:
+          type: string
+          enum:
+          - ros
+          - movingai
+          title: Format
+        data:
+          type: string
+          maxLength: 1500000
+          title: Data
+          description: 'the file''s bytes in base64: the image, or the .map text'
+        resolution:
+          type: number
+          maximum: 1000.0
+          exclusiveMinimum: 0.0
+          title: Resolution
+          description: 'ros: metres a cell'
+          default: 1.0
+        origin:
+          items:
+            type: number
+          type: array
+          maxItems: 3
+          minItems: 2
+          title: Origin
+          description: 'ros: the lower-left corner [x, y, yaw]; yaw must be 0'
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+        occupied_thresh:
+          type: number
+          maximum: 1.0
+          minimum: 0.0
+          title: Occupied Thresh
+          description: 'ros: occupied above this'
+          default: 0.65
+        free_thresh:
+          type: number
+          maximum: 1.0
+          minimum: 0.0
+          title: Free Thresh
+          description: 'ros: free below this (between: unknown, counted as occupied)'
+          default: 0.196
+        negate:
+          type: boolean
+          title: Negate
+          description: 'ros: white is occupied'
+          default: false
+      additionalProperties: false
+      type: object
+      required:
+      - format
+      - data
+      title: OccupancySource
+      description: 'An occupancy map file: a ROS `map_server` image (PGM or PNG) with its YAML''s values, or a
+
+        MovingAI `.map` grid.'
     OracleSettings:
       properties:
         kind:

@@ -325,6 +325,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     p.set_defaults(func=cmd_aggregate)
 
+    from oraclenet.occupancy.command import add_parsers
+
+    add_parsers(sub)  # import-map, benchmark-scen
+
     p = sub.add_parser("plan", help="plan one path")
     p.add_argument("env")
     p.add_argument("--start", type=_point, required=True, help="comma-separated configuration")

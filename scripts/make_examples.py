@@ -11,6 +11,7 @@ stage's view taken as the job reaches it. Numbers are rounded so the examples st
 
 from __future__ import annotations
 
+import base64
 import json
 import os
 import sys
@@ -37,6 +38,15 @@ CORRIDOR = {
     "bounds": [[0, 40], [0, 40]],
     "obstacles": [{"type": "box", "size": [30, 4, 2], "pose": {"xyz": [15, 20, 0]}}],
     "oracle": {"nodes_per_axis": 40, "paths": 2000},
+    "training": {"max_minutes": 2},
+}
+# A 16 × 12 MovingAI map with one wall ('@'), as `POST /environments` takes it.
+WALL_MAP = "type octile\nheight 12\nwidth 16\nmap\n" + "".join(
+    ("." * 7 + "@@" + "." * 7 if 2 <= r < 10 else "." * 16) + "\n" for r in range(12)
+)
+FROM_MAP = {
+    "name": "walled",
+    "occupancy": {"format": "movingai", "data": base64.b64encode(WALL_MAP.encode()).decode()},
     "training": {"max_minutes": 2},
 }
 PIPELINE = {"kind": "pipeline"}
@@ -105,6 +115,9 @@ def main() -> int:
     out["plan_batch_response"] = ex("each query's plan, in order", call("POST", "/plan/batch", 200, json=BATCH))
     out["environment_spec_2d"] = ex("a 40 × 40 map with one wall", CORRIDOR)
     out["environment_created"] = ex("the environment as stored", call("POST", "/environments", 201, json=CORRIDOR))
+    out["environment_from_map"] = ex("a MovingAI map (base64): its walls become boxes", FROM_MAP)
+    call("POST", "/environments", 201, json=FROM_MAP)
+    call("DELETE", "/environments/walled", 204)
     detail = call("GET", "/environments/arm4", 200)
     out["environment_detail"] = ex("a built-in environment, with its model versions", detail)
     listed = call("GET", "/environments", 200)

@@ -6,10 +6,9 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from oraclenet.spec import EnvironmentSpec
+from oraclenet.spec import NAME_PATTERN, EnvironmentSpec
 from service.errors import CODES, ErrorCode
 from service.examples import error_example
-
 
 # Requests are strict: `true` is not a seed, nor "5" a step count (lax pydantic would coerce both,
 # and accept what the document refuses).
@@ -111,6 +110,38 @@ class EnvironmentDetail(_Out):
     world_hash: str
     spec: EnvironmentSpec
     models: list[ModelVersion]
+
+
+class OccupancySource(BaseModel):
+    """An occupancy map file: a ROS `map_server` image (PGM or PNG) with its YAML's values, or a
+    MovingAI `.map` grid."""
+
+    model_config = _REQUEST
+    format: Literal["ros", "movingai"]
+    data: str = Field(max_length=1_500_000, description="the file's bytes in base64: the image, or the .map text")
+    resolution: float = Field(default=1.0, gt=0, le=1000, description="ros: metres a cell")
+    origin: list[float] = Field(default=[0.0, 0.0, 0.0], min_length=2, max_length=3,
+                                description="ros: the lower-left corner [x, y, yaw]; yaw must be 0")
+    occupied_thresh: float = Field(default=0.65, ge=0, le=1, description="ros: occupied above this")
+    free_thresh: float = Field(default=0.196, ge=0, le=1, description="ros: free below this (between: unknown, "
+                               "counted as occupied)")
+    negate: bool = Field(default=False, description="ros: white is occupied")
+
+
+class EnvironmentFromMap(BaseModel):
+    """An environment made from an occupancy map: its occupied cells merged into boxes, its bounds the
+    map's, a point robot; the other settings as in a spec (defaults where left out)."""
+
+    model_config = _REQUEST
+    name: str = Field(pattern=NAME_PATTERN)
+    description: str = Field(default="", max_length=2000)
+    occupancy: OccupancySource
+    robot_radius: float = Field(default=0.0, ge=0, le=1000)
+    oracle: dict[str, Any] | None = Field(default=None, description="oracle settings, over the import's defaults")
+    training: dict[str, Any] | None = None
+    network: dict[str, Any] | None = None
+    planner: dict[str, Any] | None = None
+    aggregation: dict[str, Any] | None = None
 
 
 # --- jobs ---------------------------------------------------------------------------------------

@@ -14,7 +14,14 @@ from service.errors import QUERY_CODES, ApiError
 from service.errors import ErrorCode as E
 from service.examples import examples
 from service.rendering import PNG, render_png
-from service.schemas import EnvironmentDetail, EnvironmentList, EnvironmentSummary, ModelVersion, errors
+from service.schemas import (
+    EnvironmentDetail,
+    EnvironmentFromMap,
+    EnvironmentList,
+    EnvironmentSummary,
+    ModelVersion,
+    errors,
+)
 
 router = APIRouter(prefix="/environments", tags=["environments"])
 
@@ -45,6 +52,33 @@ def check_limits(spec: EnvironmentSpec, settings: Settings) -> None:
         if value > cap:
             what = "grid nodes (nodes_per_axis ** dof)" if field == "oracle.nodes_per_axis" else field
             raise ApiError("LIMIT_EXCEEDED", f"{what} is {value}; this server allows at most {cap}", field)
+
+
+def _spec_from_map(body: EnvironmentFromMap) -> EnvironmentSpec:
+    """The spec an occupancy map makes, with the body's settings over the import's defaults."""
+    import base64
+    import binascii
+
+    from oraclenet.occupancy import read_movingai, read_ros, spec_from_map
+
+    source = body.occupancy
+    try:
+        raw = base64.b64decode(source.data, validate=True)
+    except (binascii.Error, ValueError):
+        raise ApiError("INVALID_SPEC", "occupancy.data is not base64", "occupancy.data") from None
+    try:
+        if source.format == "movingai":
+            grid = read_movingai(raw.decode("latin-1"))
+        else:
+            grid = read_ros(raw, source.model_dump(exclude={"format", "data"}))
+        data = spec_from_map(grid, body.name, body.description, body.robot_radius)
+        for key in ("oracle", "training", "network", "planner", "aggregation"):
+            given = getattr(body, key)
+            if given:
+                data[key] = {**data.get(key, {}), **given}
+        return parse_spec(data)
+    except SpecError as e:
+        raise ApiError("INVALID_SPEC", e.message, "occupancy") from e
 
 
 FREE_SPACE_SAMPLES = 2000
@@ -122,15 +156,21 @@ def list_environments(catalog: CatalogDep) -> EnvironmentList:
     summary="Create an environment from a spec (geometry inline)",
 )
 def create_environment(
-    spec: Annotated[EnvironmentSpec, Body(openapi_examples=examples("environment_spec_2d"))],
+    body: Annotated[
+        EnvironmentSpec | EnvironmentFromMap,
+        Body(openapi_examples=examples("environment_spec_2d", "environment_from_map")),
+    ],
     catalog: CatalogDep,
     settings: SettingsDep,
     response: Response,
 ) -> EnvironmentDetail:
     """Add a user environment: its bounds, robot (a point, a planar arm or a URDF arm), obstacles with
-    their geometry inline, and the settings of its oracle, network, training and planner. It is
-    checked (finite, within this server's caps, with free space to plan in) before it is stored; it
-    has no model until a `pipeline` job has trained one. `Location` names the new environment."""
+    their geometry inline, and the settings of its oracle, network, training and planner; or an
+    occupancy map (a ROS `map_server` image or a MovingAI `.map`, in base64), whose occupied cells
+    become boxes. It is checked (finite, within this server's caps, with free space to plan in)
+    before it is stored; it has no model until a `pipeline` job has trained one. `Location` names
+    the new environment."""
+    spec = body if isinstance(body, EnvironmentSpec) else _spec_from_map(body)
     for i, obstacle in enumerate(spec.obstacles):  # before parse_spec, which refuses them without naming the field
         if getattr(obstacle, "file", None) is not None:
             raise ApiError("INVALID_SPEC", "file paths are not accepted; send the mesh inline", f"obstacles.{i}.file")
