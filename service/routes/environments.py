@@ -136,6 +136,17 @@ def list_environments(catalog: CatalogDep) -> EnvironmentList:
                     "operationId": "submitJob", "parameters": {"name": "$response.body#/name"},
                     "description": "train it: a `pipeline` job makes its dataset, then its model",
                 },
+                "plan": {
+                    "operationId": "plan",
+                    "requestBody": {
+                        "environment": "$response.body#/name",
+                        "start": ["$response.body#/spec/bounds/0/0", "$response.body#/spec/bounds/1/0"],
+                        "goal": ["$response.body#/spec/bounds/0/1", "$response.body#/spec/bounds/1/1"],
+                        "planner": "astar",
+                    },
+                    "description": "plan across it, corner to corner (a 2D environment; A* once its grid is built, "
+                    "OracleNet once trained)",
+                },
                 "renderEnvironment": {
                     "operationId": "renderEnvironment", "parameters": {"name": "$response.body#/name"},
                     "description": "draw it",

@@ -178,12 +178,13 @@ def test_links_chain_a_created_environment_and_a_submitted_job() -> None:
     created = doc["paths"]["/environments"]["post"]["responses"]["201"]["links"]
     submitted = doc["paths"]["/environments/{name}/jobs"]["post"]["responses"]["202"]["links"]
     assert {link["operationId"] for link in created.values()} == {
-        "getEnvironment", "submitJob", "renderEnvironment", "deleteEnvironment"}
+        "getEnvironment", "plan", "submitJob", "renderEnvironment", "deleteEnvironment"}
+    assert created["plan"]["requestBody"]["environment"] == "$response.body#/name"
     assert {link["operationId"] for link in submitted.values()} == {"getJob", "cancelJob", "deleteJob"}
     for link in [*created.values(), *submitted.values()]:
         target = by_id[link["operationId"]]
         names = {p["name"] for p in target.get("parameters", []) if p["in"] == "path"}
-        assert set(link["parameters"]) == names, link
+        assert set(link.get("parameters", {})) == names, link
 
 
 def test_the_committed_document_passes_openapi_spec_validator() -> None:
