@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
+import shutil
 import subprocess
 import sys
 import time
@@ -33,7 +34,8 @@ from oraclenet.occupancy.scenarios import octile_distances
 from oraclenet.spec import parse_spec
 
 OUT = Path(__file__).resolve().parent
-FOLDER = OUT / "maps"
+ROOT = OUT.parent
+FOLDER = Path("benchmarks") / "maps"  # relative to ROOT, where the commands run
 
 
 def map_text(occupied: np.ndarray) -> str:
@@ -90,15 +92,15 @@ def write_scenarios(occupied: np.ndarray, count: int, seed: int) -> str:
 
 def run(command: list[str]) -> str:
     print("$", shlex.join(command), flush=True)
-    return subprocess.run(command, check=True, capture_output=True, text=True).stdout
+    return subprocess.run(command, check=True, capture_output=True, text=True, cwd=ROOT).stdout
 
 
 def scenarios(minutes: float, paths: int) -> dict[str, Any]:
-    FOLDER.mkdir(exist_ok=True)
+    (ROOT / FOLDER).mkdir(exist_ok=True)
     occupied = random_rooms(64, 1)
-    (FOLDER / "rooms.map").write_text(map_text(occupied))
-    (FOLDER / "rooms.scen").write_text(write_scenarios(occupied, 200, 2))
-    exe = str(Path(sys.executable).with_name("oraclenet"))
+    (ROOT / FOLDER / "rooms.map").write_text(map_text(occupied))
+    (ROOT / FOLDER / "rooms.scen").write_text(write_scenarios(occupied, 200, 2))
+    exe = shutil.which("oraclenet", path=str(Path(sys.executable).parent)) or "oraclenet"
     models, data = str(FOLDER / "models"), str(FOLDER / "data")
     spec = str(FOLDER / "rooms.yaml")
     commands = [
@@ -109,12 +111,12 @@ def scenarios(minutes: float, paths: int) -> dict[str, Any]:
     ]
     for command in commands:
         run(command)
-    out: dict[str, Any] = {"commands": [shlex.join(c) for c in commands]}
+    out: dict[str, Any] = {"commands": [shlex.join(["oraclenet", *c[1:]]) for c in commands]}
     for planner in ("oraclenet", "astar"):
         command = [exe, "--models-dir", models, "benchmark-scen", str(FOLDER / "rooms.map"),
                    str(FOLDER / "rooms.scen"), "--spec", spec, "--planner", planner, "--json"]
         out[planner] = json.loads(run(command))
-        out["commands"].append(shlex.join(command))
+        out["commands"].append(shlex.join(["oraclenet", *command[1:]]))
     return out
 
 
