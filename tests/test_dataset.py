@@ -237,3 +237,11 @@ def test_paths_of_a_coarsely_checked_grid_that_clip_are_redrawn() -> None:
     assert len(data.paths) == 60 and data.meta["dropped_paths"] > 0
     fine = generate_dataset(parse_spec({**raw, "oracle": oracle}))
     assert len(fine.paths) == 60 and fine.meta["dropped_paths"] == 0  # checked at the resolution already
+
+
+def test_files_written_atomically_are_readable_by_others(tmp_path: Path) -> None:
+    # A spec or a model written for the service must not come out private to its writer (mkstemp's 0600).
+    from oraclenet import atomic
+
+    atomic.write_text(tmp_path / "spec.yaml", "name: x\n")
+    assert (tmp_path / "spec.yaml").stat().st_mode & 0o777 == 0o644
