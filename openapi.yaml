@@ -147,7 +147,7 @@ paths:
         content:
           application/json:
             schema:
-              anyOf:
+              oneOf:
               - $ref: '#/components/schemas/EnvironmentSpec'
               - $ref: '#/components/schemas/EnvironmentFromMap'
               title: Body

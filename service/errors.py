@@ -114,6 +114,21 @@ def error_response(
     return JSONResponse(error_body(code, message, field), status_code=status, headers=headers)
 
 
+# The tags of request bodies that take one of several shapes (`service.schemas.NewEnvironment`).
+BODY_TAGS = frozenset({"spec", "map"})
+
+
+def _where(loc: Any) -> str:
+    """An error's location as the client wrote it: dotted, without `body` and without the tag of the
+    body's shape (`POST /environments` takes a spec or a map)."""
+    parts = [str(p) for p in loc]
+    if parts[:1] == ["body"]:
+        parts = parts[1:]
+        if parts[:1] and parts[0] in BODY_TAGS:
+            parts = parts[1:]
+    return ".".join(parts)
+
+
 def install(app: FastAPI) -> None:
     @app.exception_handler(OracleNetError)
     async def _core(_: Request, exc: OracleNetError) -> JSONResponse:
@@ -126,12 +141,8 @@ def install(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _validation(_: Request, exc: RequestValidationError) -> JSONResponse:
         first = exc.errors()[0] if exc.errors() else {"loc": (), "msg": "invalid request"}
-        loc = [str(p) for p in first.get("loc", ()) if p not in ("body",)]
-        field = ".".join(loc) or None
-        parts = []
-        for e in exc.errors()[:5]:
-            where = ".".join(str(p) for p in e.get("loc", ()) if p != "body") or "body"
-            parts.append(f"{where}: {e.get('msg')}")
+        field = _where(first.get("loc", ())) or None
+        parts = [f"{_where(e.get('loc', ())) or 'body'}: {e.get('msg')}" for e in exc.errors()[:5]]
         message = "; ".join(parts)
         return error_response("VALIDATION_ERROR", message, field)
 

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag
 
 from oraclenet.spec import NAME_PATTERN, EnvironmentSpec
 from service.errors import CODES, ErrorCode
@@ -142,6 +142,19 @@ class EnvironmentFromMap(BaseModel):
     network: dict[str, Any] | None = None
     planner: dict[str, Any] | None = None
     aggregation: dict[str, Any] | None = None
+
+
+def _spec_or_map(value: Any) -> str:
+    return "map" if isinstance(value, dict) and "occupancy" in value else "spec"
+
+
+# The body of `POST /environments`: a spec, or a map (told apart by `occupancy`, so that a bad spec is
+# reported against the spec's fields alone, not against both shapes). The tags are service.errors'
+# BODY_TAGS, which it drops from an error's location.
+NewEnvironment = Annotated[
+    Annotated[EnvironmentSpec, Tag("spec")] | Annotated[EnvironmentFromMap, Tag("map")],
+    Discriminator(_spec_or_map),
+]
 
 
 # --- jobs ---------------------------------------------------------------------------------------

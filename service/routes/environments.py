@@ -20,6 +20,7 @@ from service.schemas import (
     EnvironmentList,
     EnvironmentSummary,
     ModelVersion,
+    NewEnvironment,
     errors,
 )
 
@@ -167,10 +168,7 @@ def list_environments(catalog: CatalogDep) -> EnvironmentList:
     summary="Create an environment from a spec (geometry inline)",
 )
 def create_environment(
-    body: Annotated[
-        EnvironmentSpec | EnvironmentFromMap,
-        Body(openapi_examples=examples("environment_spec_2d", "environment_from_map")),
-    ],
+    body: Annotated[NewEnvironment, Body(openapi_examples=examples("environment_spec_2d", "environment_from_map"))],
     catalog: CatalogDep,
     settings: SettingsDep,
     response: Response,
