@@ -51,7 +51,9 @@ def test_an_arm_plans_in_joint_space(client: TestClient, name: str) -> None:
     summary = next(e for e in client.get("/environments").json()["environments"] if e["name"] == name)
     assert summary["trained"] and summary["dof"] == builtin_spec(name).dof
     start, goal = _query(name)
-    r = _plan(client, name, start, goal)
+    # Seeded: the 7-DOF arm's network needs the fallback on a few percent of hard queries (Table II), and
+    # an unseeded repair walk would make this test fail on those draws, not when the network breaks.
+    r = client.post("/plan", json={"environment": name, "start": start, "goal": goal, "options": {"seed": 0}})
     assert r.status_code == 200, r.text
     body = r.json()
     assert body["success"] and len(body["path"][0]) == len(start)
