@@ -209,10 +209,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
     try:
         if settings.redis_url is None:
             server = EmbeddedRedis(settings.data_dir / "redis")
-            server.start()
             env["REDIS_URL"] = server.url
-            # Ours alone, and no worker runs yet: what the state says is started was abandoned.
-            handed = recover(connect(server.url), settings.queue_name)
+            handed = _start_and_recover(server, lambda: recover(connect(server.url), settings.queue_name))
             if handed:
                 log.warning("%d job(s) were running when the service last stopped: handed back", handed)
         else:
@@ -290,6 +288,25 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         signal.signal(signal.SIGTERM, previous)
         signal.signal(signal.SIGINT, previous_int)
     log.info("stopped")
+    return 0
+
+
+def _start_and_recover(server: EmbeddedRedis, recover_all: Callable[[], int], tries: int = 20) -> int:
+    """Start the embedded Redis and hand back what its state says was running (ours alone, and no
+    worker runs yet, so every started job was abandoned). Redis dying meanwhile (killed, say) is not
+    the launcher's end: it is started again and the recovery tried again, `tries` times."""
+    import redis
+
+    for attempt in range(1, tries + 1):
+        try:
+            if not server.alive():
+                server.start()
+            return recover_all()
+        except (redis.RedisError, OSError, RuntimeError) as e:
+            if attempt == tries:
+                raise
+            log.warning("the embedded Redis failed while starting (%s): trying again", e)
+            time.sleep(0.2)
     return 0
 
 

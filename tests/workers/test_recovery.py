@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import time
 import uuid
+from pathlib import Path
 
 import redis
 from rq import Queue
@@ -104,3 +105,28 @@ def test_a_started_job_whose_heartbeat_stopped_is_handed_back_though_its_worker_
     connection.zadd(registry.key, {f"{job.id}:run1": time.time() - 1})  # the last beat's grace has run out
     assert tend(connection, queue.name, running={"alive"})["handed_back"] == 1
     assert queue.get_job_ids() == [job.id]
+
+
+def test_a_redis_that_dies_while_the_launcher_starts_is_started_again(tmp_path: Path) -> None:
+    # The chaos run found a launcher gone for good: Redis killed between its start and the recovery of
+    # the jobs its state held, and the launcher's start failed with it.
+    from runtime.launcher import _start_and_recover
+    from runtime.processes import EmbeddedRedis
+
+    server = EmbeddedRedis(tmp_path / "redis")
+    calls: list[bool] = []
+
+    def recover_all() -> int:
+        calls.append(server.alive())
+        if len(calls) == 1:
+            assert server.process is not None
+            server.process.kill()  # dies under the first recovery
+            server.process.wait()
+            raise redis.ConnectionError("Connection closed by server.")
+        return int(redis.Redis(unix_socket_path=str(server.socket)).ping())
+
+    try:
+        assert _start_and_recover(server, recover_all) == 1
+        assert calls == [True, True] and server.alive()
+    finally:
+        server.stop()
