@@ -287,6 +287,16 @@ paths:
               parameters:
                 name: $response.body#/name
               description: 'train it: a `pipeline` job makes its dataset, then its model'
+            renderEnvironment:
+              operationId: renderEnvironment
+              parameters:
+                name: $response.body#/name
+              description: draw it
+            deleteEnvironment:
+              operationId: deleteEnvironment
+              parameters:
+                name: $response.body#/name
+              description: delete it, with its datasets, models and jobs
             plan:
               operationId: plan
               requestBody:
@@ -299,16 +309,6 @@ paths:
                 - $response.body#/spec/bounds/1/1
                 planner: astar
               description: plan across it, corner to corner (a 2D environment; A* once its grid is built, OracleNet once trained)
-            renderEnvironment:
-              operationId: renderEnvironment
-              parameters:
-                name: $response.body#/name
-              description: draw it
-            deleteEnvironment:
-              operationId: deleteEnvironment
-              parameters:
-                name: $response.body#/name
-              description: delete it, with its datasets, models and jobs
         '409':
           description: '`ENVIRONMENT_EXISTS`: an environment of that name exists already'
           content:

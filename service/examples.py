@@ -15,7 +15,7 @@ from typing import Any
 
 from service.errors import ErrorCode, error_body
 
-__all__ = ["ERROR_MESSAGES", "error_example", "example", "examples"]
+__all__ = ["ERROR_MESSAGES", "error_example", "example", "examples", "json_content"]
 
 EXAMPLES_FILE = Path(__file__).with_name("examples.json")
 
@@ -86,3 +86,8 @@ def examples(*names: str) -> dict[str, dict[str, Any]]:
     """OpenAPI Example objects by name, for `openapi_examples=` or a response's `examples` (those the
     file holds: the contract test fails where one is missing)."""
     return {name: example(name) for name in names if name in _stored()}
+
+
+def json_content(*names: str) -> dict[str, Any]:
+    """A response's `content` entry: JSON bodies with these stored examples."""
+    return {"application/json": {"examples": examples(*names)}}

@@ -54,6 +54,15 @@ def errors(*codes: ErrorCode) -> dict[int | str, dict[str, Any]]:
     return out
 
 
+def links(parameter: str, source: str, described: dict[str, str]) -> dict[str, dict[str, Any]]:
+    """OpenAPI links from a response to each operation of `described` (its id -> what it does next),
+    passing `source`, a runtime expression into the response, as its path parameter `parameter`."""
+    return {
+        operation: {"operationId": operation, "parameters": {parameter: source}, "description": description}
+        for operation, description in described.items()
+    }
+
+
 # --- health -------------------------------------------------------------------------------------
 
 

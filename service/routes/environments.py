@@ -12,7 +12,7 @@ from runtime.settings import Settings
 from service.deps import Authorised, CatalogDep, RegistryDep, SettingsDep, in_planning_thread
 from service.errors import QUERY_CODES, ApiError
 from service.errors import ErrorCode as E
-from service.examples import examples
+from service.examples import examples, json_content
 from service.rendering import PNG, render_png
 from service.schemas import (
     EnvironmentDetail,
@@ -22,6 +22,7 @@ from service.schemas import (
     ModelVersion,
     NewEnvironment,
     errors,
+    links,
 )
 
 router = APIRouter(prefix="/environments", tags=["environments"])
@@ -111,7 +112,7 @@ def _summary(catalog: CatalogDep, name: str, builtin: bool) -> EnvironmentSummar
 @router.get(
     "",
     response_model=EnvironmentList,
-    responses={200: {"content": {"application/json": {"examples": examples("environment_list")}}}},
+    responses={200: {"content": json_content("environment_list")}},
     operation_id="listEnvironments",
     summary="Built-in and user environments",
 )
@@ -127,16 +128,14 @@ def list_environments(catalog: CatalogDep) -> EnvironmentList:
     response_model=EnvironmentDetail,
     responses={
         201: {
-            "content": {"application/json": {"examples": examples("environment_created")}},
+            "content": json_content("environment_created"),
             "links": {
-                "getEnvironment": {
-                    "operationId": "getEnvironment", "parameters": {"name": "$response.body#/name"},
-                    "description": "the environment just created",
-                },
-                "submitJob": {
-                    "operationId": "submitJob", "parameters": {"name": "$response.body#/name"},
-                    "description": "train it: a `pipeline` job makes its dataset, then its model",
-                },
+                **links("name", "$response.body#/name", {
+                    "getEnvironment": "the environment just created",
+                    "submitJob": "train it: a `pipeline` job makes its dataset, then its model",
+                    "renderEnvironment": "draw it",
+                    "deleteEnvironment": "delete it, with its datasets, models and jobs",
+                }),
                 "plan": {
                     "operationId": "plan",
                     "requestBody": {
@@ -147,14 +146,6 @@ def list_environments(catalog: CatalogDep) -> EnvironmentList:
                     },
                     "description": "plan across it, corner to corner (a 2D environment; A* once its grid is built, "
                     "OracleNet once trained)",
-                },
-                "renderEnvironment": {
-                    "operationId": "renderEnvironment", "parameters": {"name": "$response.body#/name"},
-                    "description": "draw it",
-                },
-                "deleteEnvironment": {
-                    "operationId": "deleteEnvironment", "parameters": {"name": "$response.body#/name"},
-                    "description": "delete it, with its datasets, models and jobs",
                 },
             },
         },
@@ -208,7 +199,7 @@ def create_environment(
     "/{name}",
     response_model=EnvironmentDetail,
     responses={
-        200: {"content": {"application/json": {"examples": examples("environment_detail")}}},
+        200: {"content": json_content("environment_detail")},
         **errors(E.UNKNOWN_ENVIRONMENT, E.VALIDATION_ERROR),
     },
     operation_id="getEnvironment",

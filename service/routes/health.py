@@ -6,7 +6,7 @@ import time
 from fastapi import APIRouter, Request, Response
 
 from oraclenet import __version__
-from service.examples import examples
+from service.examples import json_content
 from service.schemas import Check, HealthOut, ReadyOut
 
 router = APIRouter(tags=["health"])
@@ -17,7 +17,7 @@ log = logging.getLogger("oraclenet.service")
 @router.get(
     "/health",
     response_model=HealthOut,
-    responses={200: {"content": {"application/json": {"examples": examples("health")}}}},
+    responses={200: {"content": json_content("health")}},
     operation_id="health",
     summary="The process is up (HEAD too)",
 )
@@ -31,10 +31,10 @@ def health(request: Request) -> HealthOut:
     "/ready",
     response_model=ReadyOut,
     responses={
-        200: {"content": {"application/json": {"examples": examples("ready")}}},
+        200: {"content": json_content("ready")},
         503: {
             "model": ReadyOut, "description": "not ready: the body says which check failed",
-            "content": {"application/json": {"examples": examples("not_ready")}},
+            "content": json_content("not_ready"),
         },
     },
     operation_id="ready",

@@ -7,8 +7,8 @@ from fastapi import APIRouter, Body, Query, Response, status
 from service.deps import Authorised, CatalogDep, QueueDep, RedisDep, SettingsDep
 from service.errors import ApiError
 from service.errors import ErrorCode as E
-from service.examples import examples
-from service.schemas import JobList, JobOut, JobRequest, errors
+from service.examples import examples, json_content
+from service.schemas import JobList, JobOut, JobRequest, errors, links
 
 router = APIRouter(tags=["jobs"])
 
@@ -37,21 +37,12 @@ def _fetch(connection: Any, job_id: str) -> Any:
     response_model=JobOut,
     responses={
         202: {
-            "content": {"application/json": {"examples": examples("job_deferred", "job_queued")}},
-            "links": {
-                "getJob": {
-                    "operationId": "getJob", "parameters": {"job_id": "$response.body#/id"},
-                    "description": "poll the job (for a pipeline, its last stage) until it has ended",
-                },
-                "cancelJob": {
-                    "operationId": "cancelJob", "parameters": {"job_id": "$response.body#/id"},
-                    "description": "cancel it while it waits, or stop it while it runs",
-                },
-                "deleteJob": {
-                    "operationId": "deleteJob", "parameters": {"job_id": "$response.body#/id"},
-                    "description": "forget it",
-                },
-            },
+            "content": json_content("job_deferred", "job_queued"),
+            "links": links("job_id", "$response.body#/id", {
+                "getJob": "poll the job (for a pipeline, its last stage) until it has ended",
+                "cancelJob": "cancel it while it waits, or stop it while it runs",
+                "deleteJob": "forget it",
+            }),
         },
         **errors(
             E.UNAUTHORIZED, E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.JOB_CONFLICT, E.PAYLOAD_TOO_LARGE,
@@ -121,7 +112,7 @@ def submit_job(
     "/jobs",
     response_model=JobList,
     responses={
-        200: {"content": {"application/json": {"examples": examples("job_list")}}},
+        200: {"content": json_content("job_list")},
         **errors(E.VALIDATION_ERROR, E.QUEUE_UNAVAILABLE),
     },
     operation_id="listJobs",
@@ -143,9 +134,9 @@ def list_recent_jobs(
     "/jobs/{job_id}",
     response_model=JobOut,
     responses={
-        200: {"content": {"application/json": {"examples": examples(
+        200: {"content": json_content(
             "job_queued", "job_deferred", "job_started", "job_finished", "job_failed", "job_canceled",
-        )}}},
+        )},
         **errors(E.UNKNOWN_JOB, E.VALIDATION_ERROR, E.QUEUE_UNAVAILABLE),
     },
     operation_id="getJob",
@@ -162,7 +153,7 @@ def get_job(job_id: str, connection: RedisDep) -> JobOut:
     "/jobs/{job_id}/cancel",
     response_model=JobOut,
     responses={
-        200: {"content": {"application/json": {"examples": examples("job_canceled")}}},
+        200: {"content": json_content("job_canceled")},
         **errors(E.UNAUTHORIZED, E.UNKNOWN_JOB, E.JOB_NOT_CANCELLABLE, E.VALIDATION_ERROR, E.QUEUE_UNAVAILABLE),
     },
     dependencies=[Authorised],

@@ -8,7 +8,7 @@ from fastapi.responses import JSONResponse, Response
 from service.deps import BatcherDep, CatalogDep, RegistryDep, SettingsDep, in_planning_thread
 from service.errors import QUERY_CODES, ApiError
 from service.errors import ErrorCode as E
-from service.examples import examples
+from service.examples import examples, json_content
 from service.planning import run_plan, run_plan_batch
 from service.rendering import PNG, render_result
 from service.schemas import PlanBatchOut, PlanBatchRequest, PlanOut, PlanRequest, errors
@@ -30,9 +30,7 @@ def _wants_png(accept: str | None) -> bool:
     responses={
         200: {
             "content": {
-                "application/json": {
-                    "examples": examples("plan_2d_response", "plan_arm_response", "plan_user_response"),
-                },
+                **json_content("plan_2d_response", "plan_arm_response", "plan_user_response"),
                 PNG: {},
             },
             "description": "the plan as JSON, or drawn as PNG with `Accept: image/png`",
@@ -78,7 +76,7 @@ async def plan(
     "/plan/batch",
     response_model=PlanBatchOut,
     responses={
-        200: {"content": {"application/json": {"examples": examples("plan_batch_response")}}},
+        200: {"content": json_content("plan_batch_response")},
         **errors(
             E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PAYLOAD_TOO_LARGE, E.VALIDATION_ERROR,
             E.LIMIT_EXCEEDED, E.ARTIFACT_INVALID,
