@@ -57,12 +57,9 @@ def spec_from_map(
         raise SpecError("every cell of the map is occupied: there is nowhere to plan")
     rows, cols = grid.shape
     res = grid.resolution
-    x0, y0 = grid.origin
     obstacles = []
     for r0, c0, r1, c1 in boxes:
-        # Row 0 is the top of the map; y grows upwards in the world.
-        cx = x0 + (c0 + c1) / 2 * res
-        cy = y0 + (rows - (r0 + r1) / 2) * res
+        cx, cy = grid.world((c0 + c1) / 2, (r0 + r1) / 2)
         obstacles.append({"type": "box", "size": [(c1 - c0) * res, (r1 - r0) * res, 2.0],
                           "pose": {"xyz": [cx, cy, 0.0]}})
     nodes = nodes_per_axis or min(2 * max(rows, cols), MAX_NODES_PER_AXIS)

@@ -34,6 +34,12 @@ class OccupancyMap:
         rows, cols = self.occupied.shape
         return int(rows), int(cols)
 
+    def world(self, col: float, row: float) -> tuple[float, float]:
+        """The world point at (fractional) cell coordinates: column from the left, row from the top
+        (y grows upwards in the world). A cell's centre is `world(c + 0.5, r + 0.5)`."""
+        x0, y0 = self.origin
+        return x0 + col * self.resolution, y0 + (self.shape[0] - row) * self.resolution
+
     @property
     def bounds(self) -> list[tuple[float, float]]:
         rows, cols = self.shape

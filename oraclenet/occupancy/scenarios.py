@@ -33,8 +33,6 @@ def read_scen(text: str, grid: OccupancyMap) -> list[Scenario]:
     """The scenarios of a `.scen` file (`version 1`, then bucket, map, width, height, start x, start y,
     goal x, goal y, optimal length per line; x is the column, y the row from the top) on `grid`."""
     rows, cols = grid.shape
-    res = grid.resolution
-    x0, y0 = grid.origin
     out = []
     for number, line in enumerate(text.splitlines(), start=1):
         parts = line.split()
@@ -50,11 +48,8 @@ def read_scen(text: str, grid: OccupancyMap) -> list[Scenario]:
             raise SpecError(f"line {number} is for a {width} × {height} map; this map is {cols} × {rows}")
         if not all(0 <= x < cols for x in (sx, gx)) or not all(0 <= y < rows for y in (sy, gy)):
             raise SpecError(f"line {number} has a cell outside the map")
-
-        def centre(x: int, y: int) -> tuple[float, float]:
-            return x0 + (x + 0.5) * res, y0 + (rows - y - 0.5) * res
-
-        out.append(Scenario(bucket, centre(sx, sy), centre(gx, gy), optimal * res))
+        start, goal = grid.world(sx + 0.5, sy + 0.5), grid.world(gx + 0.5, gy + 0.5)
+        out.append(Scenario(bucket, start, goal, optimal * grid.resolution))
     return out
 
 
