@@ -16,7 +16,7 @@ from runtime.catalog import Catalog
 from runtime.settings import Settings, get_settings
 from service import errors
 from service.registry import PlannerRegistry
-from service.routes import environments, health, jobs, plan
+from service.routes import environments, health, jobs, plan, viewer
 
 
 class BodyLimit:
@@ -138,8 +138,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.plan_limiter = None  # made on first use, inside the event loop
     app.state.batcher = None
     errors.install(app)
-    for module in (health, environments, jobs, plan):
+    for module in (health, environments, jobs, plan, viewer):
         app.include_router(module.router)
+    viewer.mount(app)
     app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
     app.add_middleware(ServerTiming)
     if settings.api_key is None:
