@@ -92,6 +92,14 @@ def requeue_taken(connection: redis.Redis, queue_name: str, min_age_s: float = 1
     return moved
 
 
+def _still_started(connection: redis.Redis, job_id: str) -> bool:
+    try:
+        job = Job.fetch(job_id, connection=connection, serializer=JSONSerializer)
+    except NoSuchJobError:
+        return False
+    return job.get_status(refresh=False) == "started"
+
+
 def tend(
     connection: redis.Redis, queue_name: str, running: Collection[str] = (), overdue_s: float = 3.0,
     intermediate_overdue_s: float = 10.0,
@@ -120,8 +128,9 @@ def tend(
     # Started jobs whose worker stopped beating their heartbeat (`runtime.worker.HEARTBEAT_S`): a worker
     # gone, or a job whose end a Redis restart rolled back (its append-only file keeps all but the last
     # second), so that it says started though no worker runs it. Retried (at the head) or failed.
-    stale = len(registry.get_expired_job_ids(time.time()))
-    if stale:
+    expired = registry.get_expired_job_ids(time.time())
+    stale = sum(1 for job_id in expired if _still_started(connection, job_id))  # cleanup skips ended ones
+    if expired:
         registry.cleanup()
     live = {w.name for w in Worker.all(connection=connection)} | set(running)
     orphans = set()

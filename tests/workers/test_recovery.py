@@ -107,6 +107,21 @@ def test_a_started_job_whose_heartbeat_stopped_is_handed_back_though_its_worker_
     assert queue.get_job_ids() == [job.id]
 
 
+def test_a_lapsed_entry_of_a_job_that_already_ended_is_not_counted_as_handed_back(connection: redis.Redis) -> None:
+    # rq's cleanup leaves a finished job be; the launcher's log line must not claim it handed one back.
+    from rq.registry import StartedJobRegistry
+
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    job = queue.enqueue_call("workers.jobs.benchmark", args=("a",))
+    assert connection.lrem(queue.key, 1, job.id) == 1
+    job.worker_name = "alive"
+    job.set_status(JobStatus.FINISHED)
+    job.save()
+    connection.zadd(StartedJobRegistry(queue=queue).key, {f"{job.id}:run1": time.time() - 1})
+    assert tend(connection, queue.name, running={"alive"})["handed_back"] == 0
+    assert job.get_status(refresh=True) == JobStatus.FINISHED and queue.get_job_ids() == []
+
+
 def test_a_redis_that_dies_while_the_launcher_starts_is_started_again(tmp_path: Path) -> None:
     # The chaos run found a launcher gone for good: Redis killed between its start and the recovery of
     # the jobs its state held, and the launcher's start failed with it.
