@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from oraclenet.errors import SpecError
 
-__all__ = ["MAX_CELLS", "MOVINGAI_BLOCKED", "OccupancyMap", "load_map", "read_movingai", "read_ros"]
+__all__ = ["MAX_CELLS", "MOVINGAI_BLOCKED", "OccupancyMap", "load_map", "read_map", "read_movingai", "read_ros"]
 
 MAX_CELLS = 4096 * 4096  # a map larger than this is refused before it is decoded
 MOVINGAI_BLOCKED = frozenset("@OTW")  # out of bounds, trees and water block; '.', 'G', 'S' are passable
@@ -120,6 +120,18 @@ def read_ros(image: bytes, meta: str | dict[str, Any]) -> OccupancyMap:
     return OccupancyMap(occupied, resolution, (origin[0], origin[1]))
 
 
+def read_map(data: bytes, format: str, meta: str | dict[str, Any] | None = None) -> OccupancyMap:
+    """A map from its file's bytes: `movingai` (the `.map` text), or `ros` (the image, with `meta`, its
+    YAML's text or values). The one place a format's name picks its reader (files, the API)."""
+    if format == "movingai":
+        return read_movingai(data.decode("latin-1"))
+    if format == "ros":
+        if meta is None:
+            raise SpecError("a ROS map image needs its YAML (resolution, origin, thresholds)")
+        return read_ros(data, meta)
+    raise SpecError(f"unknown map format {format!r}: movingai or ros")
+
+
 def load_map(path: str, meta_path: str | None = None) -> OccupancyMap:
     """A map file: MovingAI where it ends in `.map`, else a ROS image with its YAML (`meta_path`, or the
     YAML itself given as `path`, whose `image` is read beside it)."""
@@ -128,14 +140,14 @@ def load_map(path: str, meta_path: str | None = None) -> OccupancyMap:
     file = Path(path)
     try:
         if file.suffix.lower() == ".map":
-            return read_movingai(file.read_text(encoding="latin-1"))
+            return read_map(file.read_bytes(), "movingai")
         if file.suffix.lower() in (".yaml", ".yml"):
             info = yaml.safe_load(file.read_text())
             if not isinstance(info, dict) or "image" not in info:
                 raise SpecError(f"{file.name} names no `image`")
-            return read_ros((file.parent / str(info["image"])).read_bytes(), info)
+            return read_map((file.parent / str(info["image"])).read_bytes(), "ros", info)
         if meta_path is None:
             raise SpecError("a ROS map image needs its YAML (--yaml)")
-        return read_ros(file.read_bytes(), Path(meta_path).read_text())
+        return read_map(file.read_bytes(), "ros", Path(meta_path).read_text())
     except OSError as e:
         raise SpecError(f"cannot read {e.filename}: {e.strerror}") from None

@@ -61,7 +61,7 @@ def _spec_from_map(body: EnvironmentFromMap) -> EnvironmentSpec:
     import base64
     import binascii
 
-    from oraclenet.occupancy import read_movingai, read_ros, spec_from_map
+    from oraclenet.occupancy import read_map, spec_from_map
 
     source = body.occupancy
     try:
@@ -69,10 +69,7 @@ def _spec_from_map(body: EnvironmentFromMap) -> EnvironmentSpec:
     except (binascii.Error, ValueError):
         raise ApiError("INVALID_SPEC", "occupancy.data is not base64", "occupancy.data") from None
     try:
-        if source.format == "movingai":
-            grid = read_movingai(raw.decode("latin-1"))
-        else:
-            grid = read_ros(raw, source.model_dump(exclude={"format", "data"}))
+        grid = read_map(raw, source.format, source.model_dump(exclude={"format", "data"}))
         data = spec_from_map(grid, body.name, body.description, body.robot_radius)
         for key in ("oracle", "training", "network", "planner", "aggregation"):
             given = getattr(body, key)
