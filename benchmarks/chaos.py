@@ -50,8 +50,8 @@ def tiny_env(name: str) -> dict[str, Any]:
 class Service:
     """`oraclenet up` on a data folder that outlives it: started again after each launcher kill."""
 
-    def __init__(self, data: Path, models: Path, port: int) -> None:
-        self.data, self.models, self.port = data, models, port
+    def __init__(self, data: Path, models: Path, port: int, workers: int = 2) -> None:
+        self.data, self.models, self.port, self.workers_n = data, models, port, workers
         self.process: subprocess.Popen[bytes] | None = None
 
     def start(self) -> None:
@@ -60,8 +60,17 @@ class Service:
                    ORACLENET_JOB_RETRIES="3", ORACLENET_WORKER_TORCH_THREADS="1",
                    OMP_NUM_THREADS="1", PYTHONPATH=str(ROOT))
         exe = shutil.which("oraclenet", path=os.path.dirname(sys.executable)) or "oraclenet"
-        self.process = subprocess.Popen([exe, "up", "--port", str(self.port), "--workers", "2"], env=env,
-                                        start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        command = [exe, "up", "--port", str(self.port), "--workers", str(self.workers_n)]
+        self.process = subprocess.Popen(command, env=env, start_new_session=True, stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.DEVNULL)
+
+    def workers(self) -> list[psutil.Process]:
+        """The launcher's workers, as it notes them (not its warm spare, which holds no job)."""
+        try:
+            noted = set(json.loads((self.data / "run" / "workers.json").read_text()))
+        except (OSError, ValueError):
+            return []
+        return [p for p in self.children("-m workers") if p.pid in noted]
 
     def children(self, marker: str) -> list[psutil.Process]:
         if self.process is None:
@@ -101,10 +110,10 @@ def kill(service: Service, target: str, rng: random.Random) -> bool:
     if target == "redis":
         found = service.children("redis-server")
     elif target == "worker":
-        found = service.children("-m workers")
+        found = service.workers()
     else:  # a work horse: a worker's forked child running a job (not its scheduler)
         found = []
-        for w in service.children("-m workers"):
+        for w in service.workers():
             try:
                 found += [c for c in w.children() if "scheduler" not in " ".join(c.cmdline()).lower()]
             except psutil.Error:

@@ -19,6 +19,7 @@ from types import FrameType
 from oraclenet import atomic
 from runtime.processes import Adopted, EmbeddedRedis, alive, die_with_parent
 from runtime.settings import Settings, get_settings
+from runtime.standby import Standby
 
 log = logging.getLogger("oraclenet.up")
 # What the launcher runs, each with `python -m`; the Dockerfile and compose run the same (tests/test_docker.py).
@@ -28,12 +29,14 @@ STOP_TIMEOUT_S = 8.0
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 
 
-def start_worker(env: dict[str, str], name: str) -> subprocess.Popen[bytes]:
+def start_worker(env: dict[str, str], name: str | None) -> subprocess.Popen[bytes]:
+    """Worker `name`; None: a spare (`runtime.standby`) that waits for its name on stdin."""
     # In its own session: a Ctrl-C in the terminal reaches only this process, which then stops the
     # workers itself (in order, with a timeout) rather than racing their own signal handling.
+    named = ["--name", name] if name is not None else ["--standby"]
     return subprocess.Popen(
-        [sys.executable, "-m", *WORKER_MODULE_ARGS, "--name", name], env=env, start_new_session=True,
-        preexec_fn=die_with_parent,
+        [sys.executable, "-m", *WORKER_MODULE_ARGS, *named], env=env, start_new_session=True,
+        preexec_fn=die_with_parent, stdin=subprocess.PIPE if name is None else None,
     )
 
 
@@ -138,7 +141,9 @@ def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
 BACKOFF_S = (1.0, 2.0, 4.0, 8.0, 16.0, 30.0)  # between restarts of a child that keeps dying
 # Redis comes back in milliseconds, and every worker and job waits on it: its first restart is at once.
 REDIS_BACKOFF_S = (0.1, 1.0, 2.0, 4.0, 8.0, 16.0, 30.0)
+KILLED_RESTART_S = 0.2  # a child killed by a signal comes back this soon, its backoff unchanged
 HEALTHY_S = 10.0  # a child up this long starts its backoff afresh: it was killed, not crash-looping
+SPARE_AFTER_S = 5.0  # the spare starts once the workers are up, not competing with their start
 TEND_EVERY_S = 3.0  # how often the launcher moves overdue retries and hands back abandoned jobs
 
 
@@ -153,6 +158,7 @@ class _Supervised:
     started: float = 0.0
     due: float | None = None  # when a restart is due, once it died
     backoff: tuple[float, ...] = BACKOFF_S
+    killed: bool = False  # its last death was by a signal
 
     def start(self) -> None:
         self.process = self.launch(self.restarts)
@@ -172,12 +178,15 @@ def _keep_alive(children: list[_Supervised], on_death: Callable[[_Supervised], N
             continue
         if child.due is None:
             code = child.process.returncode if child.process is not None else None
-            delay = child.backoff[min(child.restarts, len(child.backoff) - 1)]
+            # Killed by a signal (an operator, the OOM killer, a chaos test) is not a crash loop: start it
+            # again at once, and keep the backoff, which grows, for children that exit on their own.
+            child.killed = code is not None and code < 0
+            delay = KILLED_RESTART_S if child.killed else child.backoff[min(child.restarts, len(child.backoff) - 1)]
             log.error("%s exited with %s: restarting it in %.1f s", child.name, code, delay)
             on_death(child)
             child.due = now + delay
         elif now >= child.due:
-            child.restarts += 1
+            child.restarts += 0 if child.killed else 1
             try:
                 child.start()
             except Exception:  # noqa: BLE001 - a failed start is tried again after the next backoff
@@ -218,10 +227,18 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         url = env.get("REDIS_URL") or settings.redis_url
         names: dict[int, str] = {}
 
+        spare = Standby(lambda: start_worker(env, None)) if settings.worker_standby and url else None
+
+        launches: dict[int, int] = {}
+
         def worker(i: int) -> Callable[[int], subprocess.Popen[bytes]]:
             def launch(restarts: int) -> subprocess.Popen[bytes]:
-                names[i] = f"oraclenet-{os.getpid()}-{i}" + (f".{restarts}" if restarts else "")
-                return start_worker(env, names[i])
+                # A name never used before: rq refuses a worker whose name a killed one still holds (its
+                # key lives on for minutes), and the restart count starts afresh after a healthy run.
+                launches[i] = launches.get(i, -1) + 1
+                names[i] = f"oraclenet-{os.getpid()}-{i}" + (f".{launches[i]}" if launches[i] else "")
+                promoted = spare.promote(names[i]) if spare is not None else None
+                return promoted or start_worker(env, names[i])
             return launch
 
         if server is not None:
@@ -252,9 +269,11 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                             log.warning("%s had %d job(s) running: handed back", child.name, handed)
 
         noted = [c.process.pid if c.process else None for c in children]
-        tended = time.monotonic()
+        tended = tended_start = time.monotonic()
         while True:
             _keep_alive(children, on_death)
+            if spare is not None and time.monotonic() - tended_start > SPARE_AFTER_S:
+                spare.refill()
             if url and time.monotonic() - tended > TEND_EVERY_S:
                 tended = time.monotonic()
                 try:
@@ -281,6 +300,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         stop_api(api[0] if api else None)
         with contextlib.suppress(OSError):
             api_note(settings.data_dir).unlink()
+        if spare is not None:
+            spare.stop()
         stop_workers([c.process for c in children
                       if c.name.startswith("worker") and isinstance(c.process, subprocess.Popen)])
         if server is not None:

@@ -97,14 +97,15 @@ def alive(pid: int) -> bool:
         return True
 
 
-def die_with_parent() -> None:
-    """In the child, before exec (Linux): SIGTERM when the launcher dies, even by SIGKILL, which it
+def die_with_parent(sig: int = signal.SIGTERM) -> None:
+    """In the child, before exec (Linux): `sig` when the launcher dies, even by SIGKILL, which it
     cannot handle, so no worker or embedded Redis is ever left orphaned (the API is started without
-    it on purpose: the next launcher adopts it)."""
+    it on purpose: the next launcher adopts it). A worker's work horse uses it too (SIGKILL), for its
+    worker: the setting does not survive a fork."""
     with contextlib.suppress(OSError, AttributeError):
         import ctypes
 
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # 1: PR_SET_PDEATHSIG
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, sig)  # 1: PR_SET_PDEATHSIG
 
 
 class Adopted:

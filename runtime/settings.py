@@ -54,6 +54,8 @@ class Settings(BaseSettings):
     plan_batch_window_ms: float = Field(default=2.0, ge=0, le=50)
     plan_batch_max: int = Field(default=64, ge=1, le=1024)
     worker_torch_threads: int = 1
+    # `oraclenet up` keeps one warm spare worker (imports done) to replace a worker that dies at once.
+    worker_standby: bool = True
 
     @property
     def user_envs_dir(self) -> Path:

@@ -7,12 +7,16 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
+import signal
 import sys
 
 from rq import Worker
 from rq.job import Job
+from rq.queue import Queue
 from rq.serializers import JSONSerializer
 
+from runtime.processes import die_with_parent
 from runtime.queue import FUNCTIONS, connect
 from runtime.settings import get_settings
 
@@ -26,7 +30,18 @@ HEARTBEAT_GRACE_S = 5
 
 
 class ServiceWorker(Worker):
-    """rq's forking worker, with a heartbeat short enough that an abandoned job is seen in seconds."""
+    """rq's forking worker, with a heartbeat short enough that an abandoned job is seen in seconds, and
+    work horses that die with their worker."""
+
+    def main_work_horse(self, job: Job, queue: Queue) -> None:
+        # rq puts the horse in a process group of its own, so a SIGKILL of the worker's group misses
+        # it, and a parent-death signal does not survive the fork: a worker killed mid-job would leave
+        # its horse running the job on, while the launcher hands the job back and it runs a second time.
+        parent = os.getppid()
+        die_with_parent(signal.SIGKILL)
+        if os.getppid() != parent:  # the worker died before the signal was armed
+            os._exit(1)
+        super().main_work_horse(job, queue)
 
     def get_heartbeat_ttl(self, job: Job, working_time: float = 0.0) -> int:
         if job.timeout and job.timeout > 0:
@@ -40,6 +55,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--queue", help="queue name (default: the settings' queue_name)")
     parser.add_argument("--burst", action="store_true", help="quit when the queue is empty")
     parser.add_argument("--name", help="the worker's name (default: rq's); the launcher names its workers")
+    parser.add_argument("--standby", action="store_true",
+                        help="import everything, then wait for the worker's name on stdin (the launcher's spare)")
     parser.add_argument("--log-level", default="INFO")
     return parser
 
@@ -59,13 +76,18 @@ def main(argv: list[str] | None = None) -> int:
 
     if settings.worker_torch_threads > 0:
         torch.set_num_threads(settings.worker_torch_threads)
+    name = args.name
+    if args.standby:  # warm now: wait until the launcher needs a worker
+        name = sys.stdin.readline().strip()
+        if not name:
+            return 0  # stdin closed without a name: not needed after all
     connection = connect(url)
     # The forking rq.Worker on purpose: each job runs in its own work horse process, so a training that
     # crashes, runs out of memory or is stopped dies alone, its memory goes back to the system, and the
     # worker takes the next job (SimpleWorker runs jobs in-process, and cannot run in a thread at all
     # because rq installs signal handlers, which only the main thread may do).
     worker = ServiceWorker(
-        [args.queue or settings.queue_name], connection=connection, serializer=JSONSerializer, name=args.name,
+        [args.queue or settings.queue_name], connection=connection, serializer=JSONSerializer, name=name,
         job_monitoring_interval=HEARTBEAT_S,
     )
     # The scheduler moves retries (Retry(interval=...)) back onto the queue when they are due.

@@ -111,16 +111,34 @@ def test_jobs_survive_a_stop_and_a_restart(tmp_path: Path) -> None:
         _until(lambda: _job(base, waiting["id"])["status"] == "finished", 120, "the queued job")
 
 
-def test_a_killed_worker_is_restarted_and_its_job_retried(tmp_path: Path) -> None:
+def _workers(tmp_path: Path) -> set[int]:
+    """The launcher's workers, as it notes them (its spare holds no job, and is not one)."""
+    try:
+        return set(json.loads((tmp_path / "data" / "run" / "workers.json").read_text()))
+    except (OSError, ValueError):
+        return set()
+
+
+def test_a_killed_worker_is_replaced_by_the_warm_spare_and_its_job_retried(tmp_path: Path) -> None:
     shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
     with _up(tmp_path, workers=1) as (base, launcher):
-        _until(lambda: len(_children(launcher, "-m workers")) == 1, 30, "the worker")
+        def spares() -> list[psutil.Process]:
+            return [p for p in _children(launcher, "-m workers --standby") if p.pid not in _workers(tmp_path)]
+
+        _until(lambda: len(_workers(tmp_path)) == 1 and len(spares()) == 1, 60, "the worker and its spare")
+        (spare,) = spares()
+        (first,) = _workers(tmp_path)
+        before = {p.pid for p in psutil.Process(first).children()}  # its scheduler
         status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 400})
         assert status == 202, job
         _until(lambda: _job(base, job["id"])["status"] == "started", 60, "the job to start")
-        first = _children(launcher, "-m workers")[0]
-        os.killpg(first.pid, signal.SIGKILL)  # the worker and its work horse, mid-job
-        _until(lambda: any(p.pid != first.pid for p in _children(launcher, "-m workers")), 30, "a new worker")
+        (horse,) = [p for p in psutil.Process(first).children() if p.pid not in before]
+        os.killpg(first, signal.SIGKILL)  # the worker's group, mid-job: rq's horse is in a group of its own
+        # The horse dies with its worker, so the job does not run on there while its retry runs it again.
+        _until(lambda: not horse.is_running() or horse.status() == psutil.STATUS_ZOMBIE, 10, "the horse to die")
+        # The spare, already warm, takes the dead worker's place (no cold start), and a new spare follows.
+        _until(lambda: _workers(tmp_path) == {spare.pid}, 30, "the spare to take over")
+        _until(lambda: len(spares()) == 1 and spares()[0].pid != spare.pid, 60, "a new spare")
         _until(lambda: _job(base, job["id"])["status"] == "finished", 240, "the retried job")
         assert _call("GET", f"{base}/health")[0] == 200  # the API stayed up throughout
 
