@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import base64
 import io
+from pathlib import Path
 
 import numpy as np
 from fastapi.testclient import TestClient
@@ -59,3 +60,21 @@ def test_bad_occupancy_data_is_a_422_naming_the_problem(client: TestClient) -> N
     r = client.post("/environments", json={"name": "bad", "occupancy": {"format": "ros", "data": _b64(b"nope")}})
     assert r.status_code == 422 and error(r)["code"] == "INVALID_SPEC" and "cannot be read" in error(r)["message"]
     assert client.get("/environments/bad").status_code == 404  # nothing stored
+
+
+def test_an_uploaded_map_trains_through_the_pipeline_and_plans(tmp_path: Path) -> None:
+    # The same route, the same rq pipeline (grid, shards, merge, train) as any spec, on a live service.
+    from tests.workers.test_workers_supervision import _call, _job, _until, _up
+
+    with _up(tmp_path, workers=1) as (base, _):
+        body = {"name": "walled", "occupancy": {"format": "movingai", "data": _b64(WALL.encode())},
+                "oracle": {"paths": 300}, "training": {"max_minutes": 0.1, "threads": 1}}
+        status, created = _call("POST", f"{base}/environments", body)
+        assert status == 201, created
+        status, job = _call("POST", f"{base}/environments/walled/jobs", {"kind": "pipeline"})
+        assert status == 202, job
+        _until(lambda: _job(base, job["id"])["status"] in ("finished", "failed"), 240, "the pipeline")
+        assert _job(base, job["id"])["status"] == "finished", _job(base, job["id"])
+        status, plan = _call("POST", f"{base}/plan", {"environment": "walled", "start": [2, 6], "goal": [14, 6]})
+        assert status == 200 and plan["success"] and plan["planner"] == "oraclenet", plan
+        assert not plan["stats"]["direct"]  # the wall is in the way: the network planned around it
