@@ -73,7 +73,7 @@ class Launcher:
         # Warm: its imports done, it waits on its stdin and uses no more CPU.
         before = sum(spares[0].cpu_times()[:2])
         time.sleep(1.0)
-        return spares[0].status() == "sleeping" and sum(spares[0].cpu_times()[:2]) - before < 0.01
+        return bool(spares[0].status() == "sleeping" and sum(spares[0].cpu_times()[:2]) - before < 0.01)
 
     def round(self) -> float:
         _until(self.ready, 120)
