@@ -38,12 +38,16 @@ ROOT = Path(__file__).resolve().parent.parent
 TARGETS = ("horse", "worker", "redis", "launcher")
 
 
-def tiny_env(name: str) -> dict[str, Any]:
+def tiny_env(name: str, train_s: float | None = None) -> dict[str, Any]:
+    """A spec that trains in a moment (3 epochs), or, given `train_s`, for that many seconds."""
+    training: dict[str, Any] = {"epochs": 3, "max_minutes": 0.1, "threads": 1}
+    if train_s is not None:
+        training = {"epochs": 500, "patience": 500, "max_minutes": train_s / 60, "threads": 1}  # the caps
     return {
         "name": name, "bounds": [[0, 20], [0, 20]],
         "obstacles": [{"type": "box", "size": [2, 12, 2], "pose": {"xyz": [10, 8, 0]}}],
         "oracle": {"nodes_per_axis": 16, "paths": 200}, "network": {"layers": 1, "units": 16},
-        "training": {"epochs": 3, "max_minutes": 0.1, "threads": 1}, "planner": {"fallback_time_s": 0.3},
+        "training": training, "planner": {"fallback_time_s": 0.3},
     }
 
 
@@ -128,7 +132,10 @@ def kill(service: Service, target: str, rng: random.Random) -> bool:
 
 
 def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed: int = 0,
-          settle_s: float = 240.0) -> dict[str, Any]:
+          settle_s: float = 240.0, train_s: float | None = None) -> dict[str, Any]:
+    """With `train_s`, every pipeline asks for a dataset of its own size, so that its training has new
+    inputs and runs `train_s` seconds (else a pipeline run again on the same inputs returns at once, its
+    model made): the kills then find long jobs running."""
     rng = random.Random(seed)
     work = Path(tempfile.mkdtemp(prefix="oraclenet-chaos-"))
     models = work / "models"
@@ -152,7 +159,9 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
         time.sleep(0.3)
     names = [f"chaos{i}" for i in range(envs)]
     for name in names:
-        call("POST", "/environments", json=tiny_env(name))
+        made = call("POST", "/environments", json=tiny_env(name, train_s))
+        if made is None or made.status_code != 201:
+            raise RuntimeError(f"the chaos environment {name} was refused: {made.text if made else 'no answer'}")
     submitted: dict[str, str] = {}  # job id -> environment
     plan_ok = plan_all = 0
     stop = threading.Event()
@@ -181,7 +190,10 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
     next_kill = started + rng.uniform(1, 2 * seconds / max(kills, 1))
     while time.monotonic() - started < seconds:
         name = rng.choice(names)
-        r = call("POST", f"/environments/{name}/jobs", json={"kind": "pipeline"})
+        request: dict[str, Any] = {"kind": "pipeline"}
+        if train_s is not None:
+            request["paths"] = rng.randint(150, 600)
+        r = call("POST", f"/environments/{name}/jobs", json=request)
         if r is not None and r.status_code == 202:
             for job in call("GET", "/jobs", params={"limit": 50}).json()["jobs"]:  # type: ignore[union-attr]
                 if job["env"] == name:
@@ -304,8 +316,10 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=180)
     parser.add_argument("--kills", type=int, default=50)
     parser.add_argument("--envs", type=int, default=4)
+    parser.add_argument("--train-seconds", type=float, default=None,
+                        help="each pipeline trains anew for this long (default: 3 epochs, reused when unchanged)")
     args = parser.parse_args()
-    result = chaos(args.seconds, args.kills, args.envs, TARGETS)
+    result = chaos(args.seconds, args.kills, args.envs, TARGETS, train_s=args.train_seconds)
     result["command"] = "python benchmarks/chaos.py " + " ".join(sys.argv[1:])
     out = Path(__file__).resolve().parent
     (out / "chaos.json").write_text(json.dumps(result, indent=2) + "\n")
