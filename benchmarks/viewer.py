@@ -148,7 +148,8 @@ def main() -> None:
     wall_ms: list[float] = []
     server_ms: list[float] = []
     errors: list[dict[str, Any]] = []
-    with service(["difficult3", "arm4", "panda_shelf"]) as base, browser_page(base, "difficult3") as page:
+    shipped = sorted(p.name for p in (ROOT / "models").iterdir() if p.is_dir())  # as `make run` lists them
+    with service(shipped) as base, browser_page(base, "difficult3") as page:
         click_plan(page, (5, 5), (95, 95))  # warm-up: the first plan loads the model
         for start, goal in _queries(args.clicks, args.seed):
             t0 = time.perf_counter()
