@@ -32,7 +32,7 @@ from typing import Any
 import httpx
 import psutil
 
-from runtime.launcher import end_left_api
+from runtime.launcher import end_left_api, noted_workers
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS = ("horse", "worker", "redis", "launcher")
@@ -49,6 +49,12 @@ def tiny_env(name: str, train_s: float | None = None) -> dict[str, Any]:
         "oracle": {"nodes_per_axis": 16, "paths": 200}, "network": {"layers": 1, "units": 16},
         "training": training, "planner": {"fallback_time_s": 0.3},
     }
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
 
 
 class Service:
@@ -70,10 +76,7 @@ class Service:
 
     def workers(self) -> list[psutil.Process]:
         """The launcher's workers, as it notes them (not its warm spare, which holds no job)."""
-        try:
-            noted = set(json.loads((self.data / "run" / "workers.json").read_text()))
-        except (OSError, ValueError):
-            return []
+        noted = set(noted_workers(self.data))
         return [p for p in self.children("-m workers") if p.pid in noted]
 
     def children(self, marker: str) -> list[psutil.Process]:
@@ -140,9 +143,7 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
     work = Path(tempfile.mkdtemp(prefix="oraclenet-chaos-"))
     models = work / "models"
     shutil.copytree(ROOT / "models" / "simple1", models / "simple1")
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = int(s.getsockname()[1])
+    port = free_port()
     base = f"http://127.0.0.1:{port}"
     service = Service(work / "data", models, port)
     service.start()

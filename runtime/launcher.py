@@ -152,16 +152,19 @@ class _Supervised:
     """A child process the launcher keeps running: restarted with backoff whenever it dies."""
 
     name: str
-    launch: Callable[[int], subprocess.Popen[bytes] | None]  # the restart count -> the new process
+    # Its launch count (0 first, never repeated) -> the new process.
+    launch: Callable[[int], subprocess.Popen[bytes] | None]
     process: subprocess.Popen[bytes] | Adopted | None = None
-    restarts: int = 0
+    restarts: int = 0  # in a row, for the backoff
+    launches: int = 0
     started: float = 0.0
     due: float | None = None  # when a restart is due, once it died
     backoff: tuple[float, ...] = BACKOFF_S
     killed: bool = False  # its last death was by a signal
 
     def start(self) -> None:
-        self.process = self.launch(self.restarts)
+        self.process = self.launch(self.launches)
+        self.launches += 1
         self.started, self.due = time.monotonic(), None
 
     def dead(self) -> bool:
@@ -186,7 +189,8 @@ def _keep_alive(children: list[_Supervised], on_death: Callable[[_Supervised], N
             on_death(child)
             child.due = now + delay
         elif now >= child.due:
-            child.restarts += 0 if child.killed else 1
+            if not child.killed:
+                child.restarts += 1
             try:
                 child.start()
             except Exception:  # noqa: BLE001 - a failed start is tried again after the next backoff
@@ -213,8 +217,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PROJECT_ROOT), env.get("PYTHONPATH")]))
     server: EmbeddedRedis | None = None
     children: list[_Supervised] = []
-    registry = settings.data_dir / "run" / "workers.json"
-    _end_leftovers(registry)
+    registry = workers_note(settings.data_dir)
+    _end_leftovers(settings.data_dir)
     try:
         if settings.redis_url is None:
             server = EmbeddedRedis(settings.data_dir / "redis")
@@ -229,14 +233,11 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
 
         spare = Standby(lambda: start_worker(env, None)) if settings.worker_standby and url else None
 
-        launches: dict[int, int] = {}
-
         def worker(i: int) -> Callable[[int], subprocess.Popen[bytes]]:
-            def launch(restarts: int) -> subprocess.Popen[bytes]:
-                # A name never used before: rq refuses a worker whose name a killed one still holds (its
-                # key lives on for minutes), and the restart count starts afresh after a healthy run.
-                launches[i] = launches.get(i, -1) + 1
-                names[i] = f"oraclenet-{os.getpid()}-{i}" + (f".{launches[i]}" if launches[i] else "")
+            def launch(n: int) -> subprocess.Popen[bytes]:
+                # Named by its launch count, never by the restart count, which starts afresh after a
+                # healthy run: rq refuses a worker whose name a killed one still holds (for minutes).
+                names[i] = f"oraclenet-{os.getpid()}-{i}" + (f".{n}" if n else "")
                 promoted = spare.promote(names[i]) if spare is not None else None
                 return promoted or start_worker(env, names[i])
             return launch
@@ -269,10 +270,10 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                             log.warning("%s had %d job(s) running: handed back", child.name, handed)
 
         noted = [c.process.pid if c.process else None for c in children]
-        tended = tended_start = time.monotonic()
+        tended = began = time.monotonic()
         while True:
             _keep_alive(children, on_death)
-            if spare is not None and time.monotonic() - tended_start > SPARE_AFTER_S:
+            if spare is not None and time.monotonic() - began > SPARE_AFTER_S:
                 spare.refill()
             if url and time.monotonic() - tended > TEND_EVERY_S:
                 tended = time.monotonic()
@@ -339,21 +340,30 @@ def _note_workers(registry: Path, children: list[_Supervised]) -> None:
     atomic.write_text(registry, json.dumps(groups))
 
 
-def _end_leftovers(registry: Path) -> None:
+def workers_note(data_dir: Path) -> Path:
+    """Where a launcher notes its workers' process groups (its warm spare is not among them)."""
+    return data_dir / "run" / "workers.json"
+
+
+def noted_workers(data_dir: Path) -> list[int]:
+    """The process groups (= pids) of the workers the launcher on `data_dir` last noted; [] if none."""
+    try:
+        return [int(g) for g in json.loads(workers_note(data_dir).read_text())]
+    except (OSError, ValueError, TypeError):  # none yet, or not what a launcher writes
+        return []
+
+
+def _end_leftovers(data_dir: Path) -> None:
     """SIGKILL the process groups of a previous launcher's workers that outlived it (a worker waits for
     its job on SIGTERM; its job would then run twice, once there and once as the handed-back retry)."""
-    try:
-        groups = json.loads(registry.read_text())
-    except (OSError, ValueError):
-        return
-    for pgid in groups if isinstance(groups, list) else []:
+    for pgid in noted_workers(data_dir):
         try:
-            cmdline = Path(f"/proc/{int(pgid)}/cmdline").read_bytes().replace(b"\0", b" ")
-        except (OSError, ValueError):
+            cmdline = Path(f"/proc/{pgid}/cmdline").read_bytes().replace(b"\0", b" ")
+        except OSError:
             continue
         if b"-m workers" in cmdline:  # still ours, not a reused pid
             with contextlib.suppress(ProcessLookupError, PermissionError):
-                os.killpg(int(pgid), signal.SIGKILL)
+                os.killpg(pgid, signal.SIGKILL)
                 log.warning("ended the workers (group %s) a previous launcher left running", pgid)
 
 

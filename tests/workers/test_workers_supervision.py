@@ -20,7 +20,7 @@ from typing import Any
 import psutil
 import pytest
 
-from runtime.launcher import end_left_api
+from runtime.launcher import end_left_api, noted_workers
 from tests.workers.test_workers_launcher import ROOT, _free_port
 
 pytestmark = pytest.mark.skipif(not (ROOT / "models" / "simple1").is_dir(), reason="needs the shipped simple1 model")
@@ -113,10 +113,7 @@ def test_jobs_survive_a_stop_and_a_restart(tmp_path: Path) -> None:
 
 def _workers(tmp_path: Path) -> set[int]:
     """The launcher's workers, as it notes them (its spare holds no job, and is not one)."""
-    try:
-        return set(json.loads((tmp_path / "data" / "run" / "workers.json").read_text()))
-    except (OSError, ValueError):
-        return set()
+    return set(noted_workers(tmp_path / "data"))
 
 
 def test_a_killed_worker_is_replaced_by_the_warm_spare_and_its_job_retried(tmp_path: Path) -> None:
