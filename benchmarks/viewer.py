@@ -15,10 +15,8 @@ import json
 import os
 import platform
 import shutil
-import socket
 import statistics
 import subprocess
-import sys
 import tempfile
 import time
 import urllib.request
@@ -28,6 +26,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from benchmarks.chaos import Service, free_port
 
 ROOT = Path(__file__).resolve().parents[1]
 # Debian's package; playwright's own browser download cannot run here (closed network).
@@ -81,12 +81,6 @@ def click_plan(page: Any, start: tuple[float, float], goal: tuple[float, float])
     return response.request.post_data_json, response.json(), ms
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
 @contextmanager
 def service(models: list[str], workers: int = 1) -> Iterator[str]:
     """`oraclenet up` on a temporary folder, with copies of the named shipped models."""
@@ -94,14 +88,9 @@ def service(models: list[str], workers: int = 1) -> Iterator[str]:
         root = Path(tmp)
         for name in models:
             shutil.copytree(ROOT / "models" / name, root / "models" / name)
-        port = _free_port()
-        env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
-        env.update(ORACLENET_DATA_DIR=str(root / "data"), ORACLENET_MODELS_DIR=str(root / "models"),
-                   ORACLENET_WORKER_TORCH_THREADS="1", OMP_NUM_THREADS="1", PYTHONPATH=str(ROOT))
-        exe = shutil.which("oraclenet", path=os.path.dirname(sys.executable)) or "oraclenet"
-        process = subprocess.Popen([exe, "up", "--port", str(port), "--workers", str(workers)], cwd=root, env=env,
-                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-        base = f"http://127.0.0.1:{port}"
+        launcher = Service(root / "data", root / "models", free_port(), workers=workers)
+        launcher.start()
+        base = f"http://127.0.0.1:{launcher.port}"
         try:
             deadline = time.monotonic() + 60
             while True:
@@ -109,16 +98,12 @@ def service(models: list[str], workers: int = 1) -> Iterator[str]:
                     with urllib.request.urlopen(f"{base}/health", timeout=2):
                         break
                 except OSError:
-                    if time.monotonic() > deadline or process.poll() is not None:
+                    if time.monotonic() > deadline or launcher.process is None or launcher.process.poll() is not None:
                         raise RuntimeError("oraclenet up did not answer within 60 s") from None
                     time.sleep(0.3)
             yield base
         finally:
-            process.terminate()
-            try:
-                process.wait(30)
-            except subprocess.TimeoutExpired:
-                process.kill()
+            launcher.stop()
 
 
 def _queries(n: int, seed: int) -> list[tuple[tuple[float, float], tuple[float, float]]]:

@@ -15,7 +15,6 @@ import json
 import os
 import platform
 import signal
-import socket
 import statistics
 import tempfile
 import time
@@ -25,7 +24,7 @@ from typing import Any
 
 import httpx
 
-from benchmarks.chaos import Service
+from benchmarks.chaos import Service, free_port
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -50,9 +49,7 @@ class Launcher:
         models = self.work / "models"
         models.mkdir()
         os.symlink(ROOT / "models" / "simple1", models / "simple1")
-        with socket.socket() as s:
-            s.bind(("127.0.0.1", 0))
-            self.port = int(s.getsockname()[1])
+        self.port = free_port()
         os.environ["ORACLENET_WORKER_STANDBY"] = "true" if spare else "false"
         self.service = Service(self.work / "data", models, self.port, workers=1)
         self.service.start()

@@ -14,18 +14,18 @@ import re
 import shutil
 import subprocess
 import sys
-import time
 import urllib.request
 from pathlib import Path
 
 import pytest
 
 from tests.workers.test_workers_launcher import _free_port
-from tests.workers.test_workers_supervision import _up
+from tests.workers.test_workers_supervision import _job, _until, _up
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 BIN = Path(sys.executable).parent
+ENDED = ("finished", "failed", "canceled", "stopped")
 MODELS = ("simple1", "difficult3", "arm3", "arm4", "arm6", "panda_shelf")
 
 pytestmark = pytest.mark.skipif(not all((ROOT / "models" / m).is_dir() for m in MODELS),
@@ -103,23 +103,12 @@ def test_the_curl_walk_through_and_the_viewer_address_against_a_live_service(tmp
             else:
                 body = json.loads(output)
                 assert body.get("error") is None, (command, body)
-                if "/jobs/" in command:
-                    _until_ended(base, job_id)
+                if "/jobs/" in command:  # the walk-through plans on its new environment next
+                    polled = str(job_id)
+                    _until(lambda: _job(base, polled)["status"] in ENDED, 420, "the README's pipeline")  # noqa: B023
+                    assert _job(base, polled)["status"] == "finished", _job(base, polled)
         with urllib.request.urlopen(f"{base}/", timeout=10) as r:  # the README's viewer address
             assert r.url.endswith("/ui/") and b"<title>OracleNet viewer</title>" in r.read()
-
-
-def _until_ended(base: str, job_id: str | None) -> None:
-    """The walk-through plans on its new environment next: wait for the pipeline it polled."""
-    deadline = time.monotonic() + 420
-    while time.monotonic() < deadline:
-        with urllib.request.urlopen(f"{base}/jobs/{job_id}", timeout=10) as r:
-            job = json.loads(r.read())
-        if job["status"] in ("finished", "failed", "canceled", "stopped"):
-            assert job["status"] == "finished", job
-            return
-        time.sleep(1)
-    pytest.fail(f"the README's pipeline {job_id} did not end within 7 min")
 
 
 def test_the_command_line_lines(tmp_path: Path) -> None:

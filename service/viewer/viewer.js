@@ -510,12 +510,15 @@ async function plan() {
   page.clickedAt = null;
 }
 
+// Where a mouse event is on a canvas, in the canvas's own pixels (it may be drawn scaled).
+function canvasPixel(event, canvas) {
+  const box = canvas.getBoundingClientRect();
+  return [((event.clientX - box.left) * canvas.width) / box.width, ((event.clientY - box.top) * canvas.height) / box.height];
+}
+
 function clicked(event) {
   if (!page.view || !page.view.clickable) return;
-  const canvas = event.currentTarget;
-  const box = canvas.getBoundingClientRect();
-  const u = ((event.clientX - box.left) * canvas.width) / box.width;
-  const v = ((event.clientY - box.top) * canvas.height) / box.height;
+  const [u, v] = canvasPixel(event, event.currentTarget);
   // A click on the map's edge means the edge: clamp what a pixel's rounding puts just outside.
   const bounds = page.environment.spec.bounds;
   const point = page.view.toWorld(u, v).map((c, i) => Math.min(bounds[i][1], Math.max(bounds[i][0], Math.round(c * 100) / 100)));
@@ -639,9 +642,7 @@ function redrawDrawing() {
 }
 
 function drawingPoint(event) {
-  const canvas = $("#draw");
-  const box = canvas.getBoundingClientRect();
-  const [x, y] = drawingFrame().world(((event.clientX - box.left) * canvas.width) / box.width, ((event.clientY - box.top) * canvas.height) / box.height);
+  const [x, y] = drawingFrame().world(...canvasPixel(event, $("#draw")));
   const w = Number($("#new-width").value) || 100, h = Number($("#new-height").value) || 100;
   return [Math.min(w, Math.max(0, x)), Math.min(h, Math.max(0, y))];
 }

@@ -8,8 +8,6 @@ import json
 import os
 import shutil
 import time
-import urllib.error
-import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -17,7 +15,7 @@ from typing import Any
 import pytest
 
 from benchmarks.viewer import CHROMIUM, browser_page, click_plan, click_world, open_environment
-from tests.workers.test_workers_supervision import _up
+from tests.workers.test_workers_supervision import _call, _up
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ("difficult3", "arm4", "panda_shelf")
@@ -56,13 +54,6 @@ def page(live: str) -> Iterator[Any]:
         yield p
 
 
-def _post(base: str, path: str, body: dict[str, Any]) -> Any:
-    request = urllib.request.Request(base + path, data=json.dumps(body).encode(), method="POST",
-                                     headers={"content-type": "application/json"})
-    with urllib.request.urlopen(request, timeout=30) as r:
-        return json.loads(r.read())
-
-
 def _pixel(page: Any, canvas: str, u: float, v: float) -> tuple[int, int, int]:
     rgba = page.evaluate(
         "([sel, u, v]) => Array.from(document.querySelector(sel).getContext('2d')"
@@ -77,8 +68,8 @@ def test_clicking_a_start_and_a_goal_draws_the_path_the_api_answers(page: Any, l
     assert answer["success"] and not answer["stats"]["direct"]
 
     # The same request, made directly: the seed makes it the same path, so the page shows the API's answer.
-    again = _post(live, "/plan", sent)
-    assert again["path"] == answer["path"]
+    status, again = _call("POST", f"{live}/plan", sent)
+    assert status == 200 and again["path"] == answer["path"]
 
     drawn = page.evaluate("window.oraclenetViewer.drawn.a")
     assert drawn["planner"] == "oraclenet" and len(drawn["pixels"]) == len(answer["path"]) > 2
@@ -112,13 +103,8 @@ def test_an_error_shows_the_apis_code_and_message(page: Any, live: str) -> None:
     page.wait_for_selector("#error:not([hidden])")
     assert refused.value.status == 422
     assert page.inner_text("#error-code") == "START_STATE_IN_COLLISION"
-    try:  # the same request, made directly
-        _post(live, "/plan", refused.value.request.post_data_json)
-    except urllib.error.HTTPError as e:
-        expected = json.loads(e.read())["error"]["message"]
-    else:  # pragma: no cover
-        pytest.fail("the API planned from inside a wall")
-    assert expected in page.inner_text("#error-message")
+    status, direct = _call("POST", f"{live}/plan", refused.value.request.post_data_json)  # made directly
+    assert status == 422 and direct["error"]["message"] in page.inner_text("#error-message")
     assert page.locator("#results tbody tr").count() == 0
 
 
