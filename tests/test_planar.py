@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from oraclenet.builtins import builtin_spec
-from oraclenet.robots import collision_checker
+from oraclenet.robots import PlanarArmModel, collision_checker
 from oraclenet.spec import EnvironmentSpec, parse_spec
 
 
@@ -27,12 +27,16 @@ def _variant(spec: EnvironmentSpec, shape: str) -> EnvironmentSpec:
 @pytest.mark.parametrize("shape", ["box", "capsule"])
 def test_batched_check_equals_fcl_one_by_one(name: str, shape: str) -> None:
     checker = collision_checker(_variant(builtin_spec(name), shape))
+    robot = checker.robot
+    assert isinstance(robot, PlanarArmModel)
     qs = checker.space.sample(np.random.default_rng(1), 1500)
-    batched = checker.robot.collides_many(checker.scene, qs)
+    batched = robot.collides_many(checker.scene, qs)
     assert batched is not None
-    one_by_one = np.array([checker.robot.collides(checker.scene, q) for q in qs])
+    one_by_one = np.array([robot.collides_fcl(checker.scene, q) for q in qs])
     assert 0.05 < one_by_one.mean() < 0.95  # both answers occur
     assert np.array_equal(batched, one_by_one)
+    # One configuration at a time, the box links' plain-float check answers as FCL does too.
+    assert np.array_equal([robot.collides(checker.scene, q) for q in qs], one_by_one)
 
 
 def test_obstacles_not_uniform_across_the_arm_fall_back_to_fcl() -> None:

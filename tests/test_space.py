@@ -57,7 +57,8 @@ def test_without_continuous_axes_nothing_changes() -> None:
     a, b = np.array([1.0, 1.0]), np.array([19.0, 2.0])
     assert np.array_equal(plain.difference(a, b), b - a)
     pts = plain.interpolate(a, b, 0.5)
-    assert np.array_equal(pts, a + np.linspace(0, 1, len(pts))[:, None] * (b - a))
+    np.testing.assert_allclose(pts, a + np.linspace(0, 1, len(pts))[:, None] * (b - a), rtol=0, atol=1e-12)
+    assert np.array_equal(pts[0], a) and np.linalg.norm(pts[-1] - b) < 1e-12
     with pytest.raises(ValueError, match="2π"):
         ConfigurationSpace([[0, 20], [0, 20]], [True, False])
 

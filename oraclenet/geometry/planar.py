@@ -13,13 +13,14 @@ Obstacles become convex polygons (boxes, and each convex piece of a polygon obst
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 
-__all__ = ["Footprint", "assemble_footprint", "links_hit", "segments_hit"]
+__all__ = ["Footprint", "assemble_footprint", "links_hit", "rectangle_hits", "segments_hit"]
 
 
 @dataclass(frozen=True)
@@ -35,6 +36,25 @@ class Footprint:
     @property
     def is_empty(self) -> bool:
         return len(self.vertices) == 0 and len(self.circles) == 0
+
+    @cached_property
+    def polygon_rows(self) -> list[_PolygonRow]:
+        """The polygons as plain floats, for checks of one configuration (`rectangle_hits`)."""
+        rows = []
+        for v, n, e in zip(self.vertices.tolist(), self.normals.tolist(), self.extents.tolist()):
+            xs, ys = [p[0] for p in v], [p[1] for p in v]
+            axes = tuple((nx, ny, lo, hi) for (nx, ny), (lo, hi) in zip(n, e) if nx or ny)
+            rows.append((min(xs), min(ys), max(xs), max(ys), tuple((x, y) for x, y in v), axes))
+        return rows
+
+    @cached_property
+    def circle_rows(self) -> list[tuple[float, float, float]]:
+        return [(x, y, r) for x, y, r in self.circles.tolist()]
+
+
+# lo x, lo y, hi x, hi y, the vertices, and each edge's normal with the polygon's extent along it
+_Vertices = tuple[tuple[float, float], ...]
+_PolygonRow = tuple[float, float, float, float, _Vertices, tuple[tuple[float, float, float, float], ...]]
 
 
 def assemble_footprint(polygons: list[Array], circles: list[tuple[float, float, float]]) -> Footprint:
@@ -71,81 +91,159 @@ def links_hit(
     """(n,) whether any of the n × L links touches an obstacle. `centres` (n, L, 2) and `angles`
     (n, L) place each link; a box link is a rectangle of half sizes (half_length, half_width), a
     capsule link a segment of half length half_length swept by a disc of radius half_width.
-    `half_lengths` is (L,), or (n, L) where every row's links differ (the point robot's motions)."""
-    u = np.stack([np.cos(angles), np.sin(angles)], axis=-1)  # (n, L, 2) along the link
-    v = np.stack([-u[..., 1], u[..., 0]], axis=-1)  # across it
-    a = half_lengths if half_lengths.ndim == 2 else half_lengths[None, :]
-    b = half_widths[None, :]
-    hit: NDArray[np.bool_] = np.zeros(centres.shape[:2], dtype=bool)
+    `half_lengths` is (L,), or (n, L) where every row's links differ.
+
+    Most links are nowhere near most obstacles: their bounding boxes apart decide those pairs, and
+    the exact tests run only on the pairs whose boxes overlap (a few in ten on the built-in arms)."""
+    n, links = angles.shape
+    cos, sin = np.cos(angles).ravel(), np.sin(angles).ravel()
+    a = np.broadcast_to(half_lengths, (n, links)).ravel()
+    b = np.broadcast_to(half_widths, (n, links)).ravel()
+    cx, cy = centres[..., 0].ravel(), centres[..., 1].ravel()
+    ac, as_ = a * np.abs(cos), a * np.abs(sin)
+    if capsule:
+        ex, ey = ac + b, as_ + b
+    else:
+        ex, ey = ac + b * np.abs(sin), as_ + b * np.abs(cos)
+    ex, ey = ex + _BOX_PAD, ey + _BOX_PAD
+    hit = np.zeros(n * links, dtype=bool)
+    link = _Links(cx, cy, cos, sin, a, b)
     if len(fp.vertices):
-        near = (_capsules_near_polygons if capsule else _rectangles_overlap_polygons)(fp, centres, u, v, a, b)
-        hit = np.logical_or(hit, near)
+        lo, hi = fp.vertices.min(axis=1), fp.vertices.max(axis=1)  # (P, 2)
+        li, pi = _overlapping(cx, cy, ex, ey, lo, hi)
+        if li.size:
+            near = (_capsules_near_polygons if capsule else _rectangles_overlap_polygons)(fp, link.take(li), pi)
+            hit[li[near]] = True
     if len(fp.circles):
-        hit = np.logical_or(hit, _links_near_circles(fp.circles, centres, u, v, a, b, capsule))
-    result: NDArray[np.bool_] = np.any(hit, axis=1)
+        c = fp.circles
+        li, ci = _overlapping(cx, cy, ex, ey, c[:, :2] - c[:, 2:], c[:, :2] + c[:, 2:])
+        if li.size:
+            hit[li[_links_near_circles(c[ci], link.take(li), capsule)]] = True
+    result: NDArray[np.bool_] = np.any(hit.reshape(n, links), axis=1)
     return result
 
 
-def _interval_separated(lo1: Array, hi1: Array, lo2: Array, hi2: Array) -> NDArray[np.bool_]:
-    out: NDArray[np.bool_] = np.logical_or(hi1 < lo2, hi2 < lo1)
-    return out
+# Bounding boxes are padded by this much so that rounding never calls apart a pair the exact test
+# calls touching (the exact tests decide every pair whose padded boxes overlap).
+_BOX_PAD = 1e-9
 
 
-def _rectangles_overlap_polygons(fp: Footprint, c: Array, u: Array, v: Array, a: Array, b: Array) -> NDArray[np.bool_]:
-    """Separating axis test over the rectangle's two axes and every polygon edge normal."""
-    V, N = fp.vertices, fp.normals
-    separated = np.zeros((*c.shape[:2], len(V)), dtype=bool)  # (n, L, P)
-    for axis, half in ((u, a), (v, b)):
-        proj = np.einsum("nld,pkd->nlpk", axis, V)
-        centre = np.einsum("nld,nld->nl", axis, c)[..., None]
-        separated |= _interval_separated(
-            proj.min(axis=3), proj.max(axis=3), (centre - half[..., None]), (centre + half[..., None])
-        )
-    centre = np.einsum("nld,pkd->nlpk", c, N)
-    reach = a[..., None, None] * np.abs(np.einsum("nld,pkd->nlpk", u, N)) + b[..., None, None] * np.abs(
-        np.einsum("nld,pkd->nlpk", v, N)
-    )
-    lo, hi = fp.extents[..., 0], fp.extents[..., 1]
-    separated = np.logical_or(separated, _interval_separated(centre - reach, centre + reach, lo, hi).any(axis=3))
-    result: NDArray[np.bool_] = np.any(~separated, axis=2)
+@dataclass(frozen=True)
+class _Links:
+    """Flat per-link arrays: centre, direction (cos, sin), half length and half width."""
+
+    cx: Array
+    cy: Array
+    cos: Array
+    sin: Array
+    a: Array
+    b: Array
+
+    def take(self, i: NDArray[np.intp]) -> _Links:
+        return _Links(self.cx[i], self.cy[i], self.cos[i], self.sin[i], self.a[i], self.b[i])
+
+
+def _overlapping(
+    cx: Array, cy: Array, ex: Array, ey: Array, lo: Array, hi: Array
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Indices (link, obstacle) of every pair whose bounding boxes overlap."""
+    over = (cx[:, None] - ex[:, None] <= hi[None, :, 0]) & (cx[:, None] + ex[:, None] >= lo[None, :, 0])
+    over &= (cy[:, None] - ey[:, None] <= hi[None, :, 1]) & (cy[:, None] + ey[:, None] >= lo[None, :, 1])
+    li, oi = np.nonzero(over)
+    return li, oi
+
+
+def _rectangles_overlap_polygons(fp: Footprint, k: _Links, pi: NDArray[np.intp]) -> NDArray[np.bool_]:
+    """Separating axis test of each link with its polygon: the rectangle's two axes and every polygon
+    edge normal. One row per (link, polygon) pair."""
+    V, N, E = fp.vertices[pi], fp.normals[pi], fp.extents[pi]  # (m, K, 2)
+    vx, vy = V[..., 0], V[..., 1]
+    cos, sin = k.cos[:, None], k.sin[:, None]
+    pu = vx * cos + vy * sin  # the polygon on the link's axis
+    cu = (k.cx * k.cos + k.cy * k.sin)[:, None]
+    a, b = k.a[:, None], k.b[:, None]
+    separated = (pu.max(axis=1, keepdims=True) < cu - a) | (pu.min(axis=1, keepdims=True) > cu + a)
+    pv = vy * cos - vx * sin  # across it
+    cv = (k.cy * k.cos - k.cx * k.sin)[:, None]
+    separated |= (pv.max(axis=1, keepdims=True) < cv - b) | (pv.min(axis=1, keepdims=True) > cv + b)
+    nx, ny = N[..., 0], N[..., 1]
+    centre = nx * k.cx[:, None] + ny * k.cy[:, None]
+    reach = a * np.abs(nx * cos + ny * sin) + b * np.abs(ny * cos - nx * sin)
+    separated |= ((centre + reach < E[..., 0]) | (centre - reach > E[..., 1])).any(axis=1, keepdims=True)
+    result: NDArray[np.bool_] = ~separated[:, 0]
     return result
 
 
-def _capsules_near_polygons(fp: Footprint, c: Array, u: Array, v: Array, a: Array, r: Array) -> NDArray[np.bool_]:
+def _capsules_near_polygons(fp: Footprint, k: _Links, pi: NDArray[np.intp]) -> NDArray[np.bool_]:
     """A capsule touches a convex polygon when its core segment crosses it or comes within r of it.
     Apart, the nearest points are a polygon vertex and the segment, or a segment end and an edge."""
-    V = fp.vertices
-    crossing = _rectangles_overlap_polygons(fp, c, u, v, a, np.zeros_like(r))  # the bare segment
-    p0 = c - a[..., None] * u
-    p1 = c + a[..., None] * u
-    d = V[None, None] - p0[:, :, None, None, :]  # (n, L, P, K, 2)
-    seg = (p1 - p0)[:, :, None, None, :]
+    crossing = _rectangles_overlap_polygons(fp, _Links(k.cx, k.cy, k.cos, k.sin, k.a, np.zeros_like(k.b)), pi)
+    V = fp.vertices[pi]  # (m, K, 2)
+    u = np.stack([k.cos, k.sin], axis=1)
+    p0 = np.stack([k.cx, k.cy], axis=1) - k.a[:, None] * u
+    seg = (2 * k.a[:, None] * u)[:, None, :]  # (m, 1, 2)
+    d = V - p0[:, None, :]
     t = np.clip(np.sum(d * seg, axis=-1) / np.maximum(np.sum(seg * seg, axis=-1), 1e-24), 0.0, 1.0)
-    gap = np.sum((d - t[..., None] * seg) ** 2, axis=-1).min(axis=3)  # (n, L, P), squared
-    e = (np.roll(V, -1, axis=1) - V)[None, None]
-    for p in (p0, p1):
-        w = p[:, :, None, None, :] - V[None, None]
-        s = np.clip(np.sum(w * e, axis=-1) / np.maximum(np.sum(e * e, axis=-1), 1e-24), 0.0, 1.0)
-        gap = np.minimum(gap, np.sum((w - s[..., None] * e) ** 2, axis=-1).min(axis=3))
-    result: NDArray[np.bool_] = crossing | (gap <= r[..., None] ** 2).any(axis=2)
+    gap = np.sum((d - t[..., None] * seg) ** 2, axis=-1).min(axis=1)  # (m,), squared
+    e = np.roll(V, -1, axis=1) - V
+    ee = np.maximum(np.sum(e * e, axis=-1), 1e-24)
+    for p in (p0, p0 + seg[:, 0]):
+        w = p[:, None, :] - V
+        s = np.clip(np.sum(w * e, axis=-1) / ee, 0.0, 1.0)
+        gap = np.minimum(gap, np.sum((w - s[..., None] * e) ** 2, axis=-1).min(axis=1))
+    result: NDArray[np.bool_] = crossing | (gap <= k.b**2)
     return result
 
 
-def _links_near_circles(
-    circles: Array, c: Array, u: Array, v: Array, a: Array, b: Array, capsule: bool
-) -> NDArray[np.bool_]:
-    d = circles[None, None, :, :2] - c[:, :, None, :]  # (n, L, C, 2)
-    du = np.einsum("nlcd,nld->nlc", d, u)
-    dv = np.einsum("nlcd,nld->nlc", d, v)
-    radius = circles[None, None, :, 2]
-    ru = du - np.clip(du, -a[..., None], a[..., None])
+def _links_near_circles(circles: Array, k: _Links, capsule: bool) -> NDArray[np.bool_]:
+    """One row per (link, circle) pair."""
+    dx, dy = circles[:, 0] - k.cx, circles[:, 1] - k.cy
+    du = dx * k.cos + dy * k.sin
+    dv = dy * k.cos - dx * k.sin
+    radius = circles[:, 2]
+    ru = du - np.clip(du, -k.a, k.a)
     if capsule:
-        near = ru**2 + dv**2 <= (radius + b[..., None]) ** 2
+        near: NDArray[np.bool_] = ru**2 + dv**2 <= (radius + k.b) ** 2
     else:
-        rv = dv - np.clip(dv, -b[..., None], b[..., None])
+        rv = dv - np.clip(dv, -k.b, k.b)
         near = ru**2 + rv**2 <= radius**2
-    result: NDArray[np.bool_] = near.any(axis=2)
-    return result
+    return near
+
+
+def rectangle_hits(fp: Footprint, cx: float, cy: float, cos: float, sin: float, a: float, b: float) -> bool:
+    """`links_hit` for one rectangle (centre, direction, half length and half width) in plain floats:
+    for a single configuration, Python's arithmetic beats a dozen numpy calls and FCL's per-call
+    overhead. The same tests, in the same order of operations, as the batched version."""
+    ex = a * abs(cos) + b * abs(sin) + _BOX_PAD
+    ey = a * abs(sin) + b * abs(cos) + _BOX_PAD
+    for lox, loy, hix, hiy, vertices, axes in fp.polygon_rows:
+        if cx - ex > hix or cx + ex < lox or cy - ey > hiy or cy + ey < loy:
+            continue
+        cu = cx * cos + cy * sin
+        pu = [x * cos + y * sin for x, y in vertices]
+        if max(pu) < cu - a or min(pu) > cu + a:
+            continue
+        cv = cy * cos - cx * sin
+        pv = [y * cos - x * sin for x, y in vertices]
+        if max(pv) < cv - b or min(pv) > cv + b:
+            continue
+        for nx, ny, lo, hi in axes:
+            centre = nx * cx + ny * cy
+            reach = a * abs(nx * cos + ny * sin) + b * abs(ny * cos - nx * sin)
+            if centre + reach < lo or centre - reach > hi:
+                break
+        else:
+            return True
+    for x, y, r in fp.circle_rows:
+        if cx - ex > x + r or cx + ex < x - r or cy - ey > y + r or cy + ey < y - r:
+            continue
+        dx, dy = x - cx, y - cy
+        du, dv = dx * cos + dy * sin, dy * cos - dx * sin
+        ru = du - min(max(du, -a), a)
+        rv = dv - min(max(dv, -b), b)
+        if ru * ru + rv * rv <= r * r:
+            return True
+    return False
 
 
 def segments_hit(fp: Footprint, a: Array, b: Array, radius: float) -> NDArray[np.bool_]:

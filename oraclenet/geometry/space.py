@@ -6,6 +6,7 @@ displacement between two configurations is the shortest signed angle, in (−π,
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -39,12 +40,18 @@ class ConfigurationSpace:
             raise ValueError("a continuous axis must span exactly 2π")
         self.continuous: NDArray[np.bool_] = flags
         self.wraps = bool(flags.any())  # False: the plain box, on the fast paths of old
+        # Every axis wraps (the planar arms): whole arrays, without a mask (a planner calls these
+        # tens of thousands of times a second, and the mask's indexing cost more than the arithmetic).
+        self._all_wrap = bool(flags.all())
 
     def wrap(self, q: ArrayLike) -> Array:
         """`q` with continuous axes mapped back into [lo, hi); other axes as they are."""
         q = np.asarray(q, dtype=np.float64)
         if not self.wraps:
             return q
+        if self._all_wrap:
+            wrapped: Array = self.lo + np.mod(q - self.lo, TWO_PI)
+            return wrapped
         c = self.continuous
         out = q.copy()
         out[..., c] = self.lo[c] + np.mod(q[..., c] - self.lo[c], TWO_PI)
@@ -63,6 +70,8 @@ class ConfigurationSpace:
     def difference(self, a: ArrayLike, b: ArrayLike) -> Array:
         """The displacement that takes `a` to `b` (the shortest way round on continuous axes)."""
         d: Array = np.asarray(b, dtype=np.float64) - np.asarray(a, dtype=np.float64)
+        if self._all_wrap:
+            return wrap_angle(d)
         if self.wraps:
             d[..., self.continuous] = wrap_angle(d[..., self.continuous])
         return d
@@ -74,8 +83,8 @@ class ConfigurationSpace:
         """Configurations from `a` to `b` inclusive, at most `resolution` apart."""
         a = np.asarray(a, dtype=np.float64)
         delta = self.difference(a, b)
-        n = max(1, int(np.ceil(float(np.linalg.norm(delta)) / resolution)))
-        t = np.linspace(0.0, 1.0, n + 1)[:, None]
+        n = max(1, math.ceil(math.sqrt(float(delta @ delta)) / resolution))
+        t = (np.arange(n + 1, dtype=np.float64) / n)[:, None]  # linspace's checks cost more than this
         if not self.wraps:
             return a + t * delta
         out = self.wrap(a + t * delta)

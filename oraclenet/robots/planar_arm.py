@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.scene import Scene
-from oraclenet.geometry.planar import links_hit
+from oraclenet.geometry.planar import links_hit, rectangle_hits
 from oraclenet.spec import PlanarArmRobot
 
 __all__ = ["PlanarArmModel"]
@@ -68,6 +68,26 @@ class PlanarArmModel:
         return out
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
+        fp = None if self.capsule else scene.planar_footprint(_ARM_THICKNESS / 2)
+        if fp is None:
+            return self.collides_fcl(scene, q)
+        # The batched check's exact 2D tests, one link at a time in plain floats: about twice as fast
+        # as FCL for one configuration (no transform to build per link).
+        x, y = self.base
+        theta = 0.0
+        for length, half_width, angle in zip(self._links, self._half_widths, q.tolist()):
+            theta += angle
+            c, s = math.cos(theta), math.sin(theta)
+            hx, hy = length * c / 2, length * s / 2
+            cx, cy = x + hx, y + hy
+            if rectangle_hits(fp, cx, cy, c, s, length / 2, half_width):
+                return True
+            x, y = cx + hx, cy + hy
+        return False
+
+    def collides_fcl(self, scene: Scene, q: NDArray[np.float64]) -> bool:
+        """`collides` by FCL, link by link: the reference the 2D tests are compared with, and the
+        check wherever the scene has no exact cross-section with the plane."""
         # Plain floats: for one configuration this beats numpy's per-call overhead several times over.
         x, y = self.base
         theta = 0.0
