@@ -1,13 +1,17 @@
 """Planning throughput of the service under load: 1, 8, 32 and 64 concurrent clients, on `POST /plan`
 (with micro-batching on, and off) and on `POST /plan/batch`, for `simple1`, `difficult3` and `arm4`.
 
-    python benchmarks/service_load.py --seconds 8
+    python benchmarks/service_load.py --seconds 8 --plan-threads 1 2 4
 
 For each setting a fresh API process (uvicorn, the committed models, no Redis: planning needs none)
-listens on a free loopback port; the clients are asyncio tasks of one httpx client in this process, each
-sending its next request when the last is answered. Queries are random valid pairs (direct ones
-included: what a client asks). Client and server share the machine's 2 cores, so these are the
-service's figures with its load generator beside it. Writes benchmarks/service_load.{json,md}.
+listens on a free loopback port. The clients are asyncio tasks in this process, each on its own
+keep-alive connection, sending its next request when the last is answered. They speak HTTP/1.1 over
+bare asyncio streams (as wrk does) rather than through httpx, whose client costs about as much CPU per
+request as the service's own HTTP layer: on 2 shared cores the load generator would otherwise measure
+itself. Queries are random valid pairs (direct ones included: what a client asks). Client and server
+still share the machine's 2 cores, so these are the service's figures with its load generator beside
+it. `--plan-threads` runs the micro-batched `plan` mode once per planning-thread count
+(`ORACLENET_PLAN_THREADS`); the other modes use the first. Writes benchmarks/service_load.{json,md}.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from oraclenet import atomic
 from oraclenet.builtins import builtin_spec
 from oraclenet.environment import Environment
 from oraclenet.evaluation.runner import machine, random_queries
+from runtime.settings import Settings
 
 ROOT = Path(__file__).resolve().parent.parent
 BATCH = 64  # queries per `POST /plan/batch`
@@ -42,10 +47,11 @@ def _port() -> int:
         return int(s.getsockname()[1])
 
 
-def _serve(port: int, batching: bool) -> subprocess.Popen[bytes]:
+def _serve(port: int, batching: bool, threads: int) -> subprocess.Popen[bytes]:
     env = {k: v for k, v in os.environ.items() if k != "REDIS_URL"}
     env.update({"ORACLENET_MODELS_DIR": str(ROOT / "models"), "ORACLENET_DATA_DIR": str(ROOT / "data" / "bench"),
-                "ORACLENET_PLAN_BATCH_WINDOW_MS": "2" if batching else "0", "OMP_NUM_THREADS": "1"})
+                "ORACLENET_PLAN_BATCH_WINDOW_MS": "2" if batching else "0", "OMP_NUM_THREADS": "1",
+                "ORACLENET_PLAN_THREADS": str(threads)})
     cmd = [sys.executable, "-m", "uvicorn", "service.app:create_app", "--factory", "--port", str(port),
            "--log-level", "warning", "--no-access-log"]
     return subprocess.Popen(cmd, env=env, cwd=ROOT)
@@ -63,69 +69,95 @@ async def _wait(base: str) -> None:
     raise RuntimeError("the API did not start")
 
 
-async def _load(base: str, env: str, queries: list[Any], clients: int, seconds: float, batch: bool) -> dict[str, Any]:
+class _Connection:
+    """One keep-alive HTTP/1.1 connection: a request out, its status and JSON body back."""
+
+    def __init__(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter, host: str) -> None:
+        self.reader, self.writer, self.host = reader, writer, host
+
+    @classmethod
+    async def open(cls, host: str, port: int) -> _Connection:
+        reader, writer = await asyncio.open_connection(host, port)
+        return cls(reader, writer, f"{host}:{port}")
+
+    async def post(self, path: str, body: bytes) -> tuple[int, Any]:
+        self.writer.write(f"POST {path} HTTP/1.1\r\nHost: {self.host}\r\nContent-Type: application/json\r\n"
+                          f"Content-Length: {len(body)}\r\n\r\n".encode() + body)
+        head = await self.reader.readuntil(b"\r\n\r\n")
+        lines = head.decode("latin-1").split("\r\n")
+        status = int(lines[0].split()[1])
+        length = next(int(line.split(":", 1)[1]) for line in lines[1:] if line.lower().startswith("content-length:"))
+        return status, json.loads(await self.reader.readexactly(length))
+
+    def close(self) -> None:
+        self.writer.close()
+
+
+async def _load(port: int, env: str, queries: list[Any], clients: int, seconds: float, batch: bool) -> dict[str, Any]:
     latencies: list[float] = []
     errors: dict[str, int] = {}
     plans = 0
-    limits = httpx.Limits(max_connections=clients + 4, max_keepalive_connections=clients + 4)
-    async with httpx.AsyncClient(base_url=base, timeout=60, limits=limits) as http:
-        for s, g in queries[:10]:  # warm-up: the model, each thread's checker
-            await http.post("/plan", json={"environment": env, "start": s, "goal": g})
-        stop = time.perf_counter() + seconds
+    singles = [json.dumps({"environment": env, "start": s, "goal": g}).encode() for s, g in queries]
+    batches = [json.dumps({"environment": env, "queries": [
+        {"start": s, "goal": g} for s, g in (queries[(i + j) % len(queries)] for j in range(BATCH))]}).encode()
+        for i in range(0, len(queries), BATCH)]
+    connections = [await _Connection.open("127.0.0.1", port) for _ in range(clients)]
+    for body in singles[:10]:  # warm-up: the model, each thread's checker
+        await connections[0].post("/plan", body)
+    stop = time.perf_counter() + seconds
 
-        async def client(k: int) -> None:
-            nonlocal plans
-            i = k * 7919
-            while time.perf_counter() < stop:
-                t0 = time.perf_counter()
-                try:
-                    if batch:
-                        chunk = [queries[(i + j) % len(queries)] for j in range(BATCH)]
-                        r = await http.post("/plan/batch", json={
-                            "environment": env, "queries": [{"start": s, "goal": g} for s, g in chunk]})
-                        ok = r.status_code == 200
-                        if ok:
-                            for item in r.json()["results"]:
-                                if not item["ok"]:
-                                    errors[item["error"]["code"]] = errors.get(item["error"]["code"], 0) + 1
-                            plans += sum(item["ok"] for item in r.json()["results"])
-                        i += BATCH
-                    else:
-                        s, g = queries[i % len(queries)]
-                        r = await http.post("/plan", json={"environment": env, "start": s, "goal": g})
-                        ok = r.status_code == 200
-                        plans += ok
-                        i += 1
-                except httpx.HTTPError as e:
-                    errors[type(e).__name__] = errors.get(type(e).__name__, 0) + 1
-                    continue
-                if not ok:
-                    code = r.json().get("error", {}).get("code", str(r.status_code))
-                    errors[code] = errors.get(code, 0) + 1
-                latencies.append((time.perf_counter() - t0) * 1e3)
+    async def client(k: int, http: _Connection) -> None:
+        nonlocal plans
+        i = k * 7919
+        while time.perf_counter() < stop:
+            t0 = time.perf_counter()
+            try:
+                if batch:
+                    status, answer = await http.post("/plan/batch", batches[i % len(batches)])
+                    if status == 200:
+                        for item in answer["results"]:
+                            if not item["ok"]:
+                                errors[item["error"]["code"]] = errors.get(item["error"]["code"], 0) + 1
+                        plans += sum(item["ok"] for item in answer["results"])
+                else:
+                    status, answer = await http.post("/plan", singles[i % len(singles)])
+                    plans += status == 200
+                i += 1
+            except (OSError, asyncio.IncompleteReadError, ValueError) as e:
+                errors[type(e).__name__] = errors.get(type(e).__name__, 0) + 1
+                return  # the connection is in an unknown state
+            if status != 200:
+                code = answer.get("error", {}).get("code", str(status))
+                errors[code] = errors.get(code, 0) + 1
+            latencies.append((time.perf_counter() - t0) * 1e3)
 
-        started = time.perf_counter()
-        await asyncio.gather(*(client(k) for k in range(clients)))
-        wall = time.perf_counter() - started
+    started = time.perf_counter()
+    try:
+        await asyncio.gather(*(client(k, c) for k, c in enumerate(connections)))
+    finally:
+        for c in connections:
+            c.close()
+    wall = time.perf_counter() - started
     lat = np.array(latencies) if latencies else np.zeros(1)
     return {"plans_per_s": plans / wall, "requests": len(latencies), "errors": errors,
             "p50_ms": float(np.median(lat)), "p99_ms": float(np.percentile(lat, 99))}
 
 
-def run(envs: list[str], clients: list[int], seconds: float) -> list[dict[str, Any]]:
+def run(envs: list[str], clients: list[int], seconds: float, threads: list[int]) -> list[dict[str, Any]]:
     rows = []
-    for mode in ("plan", "plan-unbatched", "batch"):
+    settings = [("plan", t) for t in threads] + [("plan-unbatched", threads[0]), ("batch", threads[0])]
+    for mode, n_threads in settings:
         port = _port()
-        server = _serve(port, batching=mode != "plan-unbatched")
-        base = f"http://127.0.0.1:{port}"
+        server = _serve(port, batching=mode != "plan-unbatched", threads=n_threads)
         try:
-            asyncio.run(_wait(base))
+            asyncio.run(_wait(f"http://127.0.0.1:{port}"))
             for env in envs:
                 pairs = random_queries(Environment(builtin_spec(env)), 400, np.random.default_rng(5))
                 queries = [(s.tolist(), g.tolist()) for s, g in pairs]
                 for n in clients:
-                    figures = asyncio.run(_load(base, env, queries, n, seconds, batch=mode == "batch"))
-                    rows.append({"mode": mode, "environment": env, "clients": n, **figures})
+                    figures = asyncio.run(_load(port, env, queries, n, seconds, batch=mode == "batch"))
+                    rows.append({"mode": mode, "plan_threads": n_threads, "environment": env, "clients": n,
+                                 **figures})
                     print(json.dumps(rows[-1]), flush=True)
         finally:
             server.terminate()
@@ -143,8 +175,8 @@ def markdown(rows: list[dict[str, Any]], command: str) -> str:
         "Targets at 32 clients: ≥ 1,000 plans/s on simple1 and ≥ 300 on difficult3 (`POST /plan`), ≥ 5,000",
         "on simple1 (batch).",
         "",
-        "| env | mode | clients | plans/s | p50 (ms) | p99 (ms) | errors | target |",
-        "|---|---|---|---|---|---|---|---|",
+        "| env | mode | planning threads | clients | plans/s | p50 (ms) | p99 (ms) | errors | target |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         target = TARGETS.get((r["environment"], "batch" if r["mode"] == "batch" else "plan"))
@@ -153,8 +185,8 @@ def markdown(rows: list[dict[str, Any]], command: str) -> str:
             met = r["plans_per_s"] >= target
             verdict = f"≥ {target}: " + ("met" if met else f"**missed** ({r['plans_per_s']:.0f})")
         errors = ", ".join(f"{k} {v}" for k, v in r["errors"].items()) or "0"
-        lines.append(f"| {r['environment']} | {r['mode']} | {r['clients']} | {r['plans_per_s']:.0f} | "
-                     f"{r['p50_ms']:.1f} | {r['p99_ms']:.1f} | {errors} | {verdict} |")
+        lines.append(f"| {r['environment']} | {r['mode']} | {r['plan_threads']} | {r['clients']} | "
+                     f"{r['plans_per_s']:.0f} | {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | {errors} | {verdict} |")
     return "\n".join(lines) + "\n"
 
 
@@ -163,9 +195,11 @@ def main() -> int:
     parser.add_argument("--envs", nargs="+", default=["simple1", "difficult3", "arm4"])
     parser.add_argument("--clients", type=int, nargs="+", default=[1, 8, 32, 64])
     parser.add_argument("--seconds", type=float, default=8.0)
+    parser.add_argument("--plan-threads", type=int, nargs="+", default=[Settings().plan_threads],
+                        help="planning threads of the API (the `plan` mode once per value; the others use the first)")
     args = parser.parse_args()
     command = "python benchmarks/service_load.py " + " ".join(sys.argv[1:])
-    rows = run(args.envs, args.clients, args.seconds)
+    rows = run(args.envs, args.clients, args.seconds, args.plan_threads)
     out = Path(__file__).resolve().parent
     atomic.write_text(out / "service_load.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
                                                            indent=2) + "\n")

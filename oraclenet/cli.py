@@ -188,13 +188,16 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     for outcome, record in aggregate(spec, model, dataset, graph=graph, progress=ProgressBar()):
         history.append({**record, "from_version": version})
         info = {"command": command, "code": _code_version(), "dataset": dataset.meta, "aggregation": history}
-        version = store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info)
+        made = store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info, activate=record["kept"])
         b, a = record["before"], record["after"]
         print(
             f"{spec.name} round {record['round']}: +{record['labelled_paths_this_round']} labelled paths; "
             f"no-repair success {b['no_repair_success_rate']:.1%} -> {a['no_repair_success_rate']:.1%}, repaired "
-            f"share {b['repaired_step_share']:.1%} -> {a['repaired_step_share']:.1%}; model {version}"
+            f"share {b['repaired_step_share']:.1%} -> {a['repaired_step_share']:.1%}; model {made} "
+            + ("(active)" if record["kept"] else f"(not made active, {version} stays: {record['kept_why']})")
         )
+        if record["kept"]:
+            version = made
     return 0
 
 

@@ -9,7 +9,7 @@ import pytest
 from numpy.typing import NDArray
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.imitation import collect_shard, collect_visits, finetune, nontrivial_queries
+from oraclenet.imitation import collect_shard, collect_visits, finetune, improves, nontrivial_queries
 from oraclenet.learning import Checkpoint, NumpyPolicy, PolicyStep
 from oraclenet.oracle import Dataset, make_grid
 from oraclenet.oracle.labelling import label_paths
@@ -146,3 +146,16 @@ def test_a_round_fine_tunes_from_the_models_weights_and_records_its_figures(
     policy = NumpyPolicy(outcome.network, outcome.norm, outcome.weights)
     assert policy.stepper(2)(np.stack([HARD_START, HARD_GOAL]), np.stack([HARD_GOAL, HARD_START])).shape == (2, 2)
     assert PlanOptions().fallback  # the evaluation turned it off itself
+    assert (record["kept"], record["kept_why"]) == improves(record["before"], record["after"])
+
+
+def test_a_round_that_does_worse_is_not_kept() -> None:
+    # DAgger keeps the best policy on validation, not the last: a round that repairs more, or succeeds
+    # less, must not replace the model it came from.
+    before = {"neural_success_rate": 0.99, "repaired_step_share": 0.156}
+    assert improves(before, {"neural_success_rate": 0.99, "repaired_step_share": 0.12})[0]
+    assert improves(before, dict(before))[0]
+    kept, why = improves(before, {"neural_success_rate": 0.99, "repaired_step_share": 0.193})
+    assert not kept and "repaired share 15.6% -> 19.3%" in why
+    kept, why = improves(before, {"neural_success_rate": 0.97, "repaired_step_share": 0.10})
+    assert not kept and "neural success 99.0% -> 97.0%" in why

@@ -82,6 +82,18 @@ def test_a_new_version_becomes_active_and_old_ones_stay_listed(
     assert (tmp_path / "tiny" / f"{v1}.pt").exists()
 
 
+def test_a_version_saved_without_activating_leaves_the_active_one_serving(
+    tmp_path: Path, data: dict[str, Any], clock: list[int]
+) -> None:
+    # A fine-tuning round that did worse is stored for the record, but the model it came from serves on.
+    store = ModelStore(tmp_path)
+    v1 = store.save("tiny", data)
+    v2 = store.save("tiny", data, activate=False)
+    assert store.active_version("tiny") == v1
+    assert [(v["version"], v["active"]) for v in store.versions("tiny")] == [(v1, True), (v2, False)]
+    assert (tmp_path / "tiny" / f"{v2}.pt").exists()
+
+
 def test_two_saves_in_the_same_second_keep_both_versions(
     tmp_path: Path, data: dict[str, Any], monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -240,7 +240,8 @@ def collect(env: str, round_: int, shard: int, shards: int, run: str | None = No
 
 def finetune(env: str, round_: int, shards: int, run: str | None = None) -> dict[str, Any]:
     """Data aggregation, round `round_`: fine-tune the active model on the dataset and every round's
-    labelled paths so far, and make the result active, with the round's figures in its record."""
+    labelled paths so far, with the round's figures in the new model's record. The new model becomes
+    active only where it does no worse on the held-apart queries (`oraclenet.imitation.improves`)."""
     _set_threads()
     from oraclenet.imitation import finetune as finetune_model
 
@@ -273,11 +274,14 @@ def finetune(env: str, round_: int, shards: int, run: str | None = None) -> dict
     history = [*(model.meta.get("aggregation") or []), {**record, "from_version": version}]
     info = {**_job_info(), "dataset": base.meta, "aggregation": history, "finetune_key": key}
     report("saving", 0.999, message="saving the checkpoint", force=True)
-    new, made = catalog.store.save_once(spec.name, checkpoint.to_dict(spec, outcome, info), info, "finetune_key")
+    new, made = catalog.store.save_once(spec.name, checkpoint.to_dict(spec, outcome, info), info, "finetune_key",
+                                        activate=record["kept"])
     if not made:
         return _already(spec.name, new, f"fine-tuned from {version}", round=round_, from_version=version)
-    report("done", 1.0, message=f"model {new}", eta_s=0.0)
+    report("done", 1.0, message=f"model {new}" + ("" if record["kept"] else f", not made active: {record['kept_why']}"),
+           eta_s=0.0)
     return _json_safe({"environment": spec.name, "round": round_, "version": new, "from_version": version,  # type: ignore[no-any-return]
+                       "active": record["kept"], "why": record["kept_why"],
                        "before": record["before"], "after": record["after"]})
 
 

@@ -3,8 +3,9 @@ and gets wrong, and the model is fine-tuned on them, round after round. `collect
 and marks its mistakes; `rounds` labels, aggregates and fine-tunes."""
 
 from oraclenet.imitation.collect import Collection, Visit, collect_visits, nontrivial_queries
-from oraclenet.imitation.rounds import aggregate, collect_shard, evaluate, finetune
+from oraclenet.imitation.rounds import aggregate, collect_shard, evaluate, finetune, improves
 
 __all__ = [
-    "Collection", "Visit", "aggregate", "collect_shard", "collect_visits", "evaluate", "finetune", "nontrivial_queries",
+    "Collection", "Visit", "aggregate", "collect_shard", "collect_visits", "evaluate", "finetune", "improves",
+    "nontrivial_queries",
 ]

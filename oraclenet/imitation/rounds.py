@@ -6,6 +6,10 @@
 2. `finetune`: the base dataset and every round's labelled paths so far, aggregated, fine-tune the model
    from its own weights; the round's figures (before and after, on held-apart queries that need the
    network) go with the new model.
+
+A round's model replaces the one it came from only where it does no worse on those queries (`improves`):
+as in DAgger itself, which returns the best of its policies on validation, not the last. A round that
+made the model worse is stored with its figures, but the model it came from stays active.
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ from oraclenet.progress import Progress, ProgressFn, ignore
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
 
-__all__ = ["aggregate", "collect_shard", "evaluate", "finetune"]
+__all__ = ["aggregate", "collect_shard", "evaluate", "finetune", "improves"]
 
 Array = NDArray[np.float64]
 # The held-apart evaluation queries of every round come from this stream (collection uses others).
@@ -130,6 +134,21 @@ def evaluate(policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSp
     return nontrivial(ours, bare)
 
 
+def improves(before: dict[str, Any], after: dict[str, Any]) -> tuple[bool, str]:
+    """Whether a round's figures (`evaluate`'s, on the same held-apart queries) keep its model: neural
+    success no lower and the repaired share of branch steps no higher. The reason, in words, either way."""
+    b_ok, a_ok = float(before["neural_success_rate"]), float(after["neural_success_rate"])
+    b_rep, a_rep = float(before["repaired_step_share"]), float(after["repaired_step_share"])
+    worse = []
+    if a_ok < b_ok:
+        worse.append(f"neural success {b_ok:.1%} -> {a_ok:.1%}")
+    if a_rep > b_rep:
+        worse.append(f"repaired share {b_rep:.1%} -> {a_rep:.1%}")
+    if worse:
+        return False, "worse on the held-apart queries: " + ", ".join(worse)
+    return True, f"no worse: neural success {b_ok:.1%} -> {a_ok:.1%}, repaired share {b_rep:.1%} -> {a_rep:.1%}"
+
+
 def finetune(
     spec: EnvironmentSpec,
     model: Checkpoint,
@@ -142,8 +161,9 @@ def finetune(
     before: dict[str, Any] | None = None,
 ) -> tuple[TrainingOutcome, dict[str, Any]]:
     """Fine-tune `model` on `base` plus every round's `labelled` paths; returns the new weights and the
-    round's record (what was collected, and the figures before and after). `before`: the model's figures
-    if known already (the previous round's "after"), else they are measured."""
+    round's record (what was collected, the figures before and after, and whether the new model is
+    `kept`: `improves`). `before`: the model's figures if known already (the previous round's "after"),
+    else they are measured."""
     checker = checker or collision_checker(spec)
     settings = spec.aggregation
     extra = [p for d in labelled for p in d.paths]
@@ -160,6 +180,7 @@ def finetune(
     )
     after = evaluate(NumpyPolicy(outcome.network, outcome.norm, outcome.weights), checker, spec)
     this_round = [d.meta for d in labelled if d.meta.get("round") == round_]
+    kept, why = improves(before, after)
     record = {
         "round": round_,
         "labelled_paths_this_round": sum(int(m["paths"]) for m in this_round),
@@ -169,6 +190,8 @@ def finetune(
         "finetune": {k: v for k, v in outcome.metrics.items() if k != "history"},
         "before": before,
         "after": after,
+        "kept": kept,
+        "kept_why": why,
     }
     return outcome, record
 
@@ -182,7 +205,8 @@ def aggregate(
     progress: ProgressFn = ignore,
 ) -> Iterator[tuple[TrainingOutcome, dict[str, Any]]]:
     """Every round of `spec.aggregation` in this process, one after the other (the CLI's way; the queue
-    runs each round's shards as separate jobs). Yields each round's weights and record as it ends."""
+    runs each round's shards as separate jobs). Yields each round's weights and record as it ends; the
+    next round starts from the last model kept."""
     checker = collision_checker(spec)
     labelled: list[Dataset] = []
     current = model
@@ -194,8 +218,10 @@ def aggregate(
         outcome, record = finetune(
             spec, current, base, labelled, round_, checker=checker, progress=progress, before=before
         )
-        before = record["after"]
         yield outcome, record
+        if not record["kept"]:
+            continue
+        before = record["after"]
         current = Checkpoint(
             outcome.network, outcome.dof, outcome.norm, outcome.weights, current.spec_hash, current.spec,
             outcome.metrics, current.meta,

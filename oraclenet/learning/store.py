@@ -36,8 +36,9 @@ class ModelStore:
             raise ValueError(f"invalid environment name {env!r}")
         return self.root / env
 
-    def save(self, env: str, data: dict[str, Any], info: dict[str, Any] | None = None) -> str:
-        """Store a checkpoint dict as a new version and make it active; return the version."""
+    def save(self, env: str, data: dict[str, Any], info: dict[str, Any] | None = None, activate: bool = True) -> str:
+        """Store a checkpoint dict as a new version and make it active (unless not `activate`: then it is
+        kept beside the active one, e.g. a fine-tuning round that did worse); return the version."""
         # The random part keeps two saves within one second apart.
         stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
         version = f"{stamp}-{secrets.token_hex(3)}-{str(data['spec_hash'])[:8]}"
@@ -45,10 +46,13 @@ class ModelStore:
         checkpoint.save(data, folder / f"{version}.pt")
         summary = {"version": version, "spec_hash": data["spec_hash"], "metrics": data["metrics"], **(info or {})}
         atomic.write_text(folder / f"{version}.json", json.dumps(summary, indent=2, default=str) + "\n")
-        atomic.write_text(folder / "ACTIVE", version + "\n")
+        if activate:
+            atomic.write_text(folder / "ACTIVE", version + "\n")
         return version
 
-    def save_once(self, env: str, data: dict[str, Any], info: dict[str, Any], field: str) -> tuple[str, bool]:
+    def save_once(
+        self, env: str, data: dict[str, Any], info: dict[str, Any], field: str, activate: bool = True
+    ) -> tuple[str, bool]:
         """Save as `save` does unless a stored version's record already holds `info[field]` (a training
         key: made from the same inputs). Returns the version and whether it is new. The check and the
         save hold the environment's lock, so two runs of one job that finish together make one model."""
@@ -56,7 +60,7 @@ class ModelStore:
             earlier = self.made_from(env, field, str(info[field]))
             if earlier is not None:
                 return earlier, False
-            return self.save(env, data, info), True
+            return self.save(env, data, info, activate), True
 
     def made_from(self, env: str, field: str, key: str) -> str | None:
         """The stored version whose record holds `field` = `key`, if one does."""

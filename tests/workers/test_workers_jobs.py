@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from oraclenet.environment import Environment
+from oraclenet.imitation import improves
 from oraclenet.learning import checkpoint
 from oraclenet.learning.store import ModelStore
 from runtime import queue as wq
@@ -206,10 +207,14 @@ def test_a_pipeline_with_an_aggregation_round_ends_with_the_fine_tuned_model(
     result = final["result"]
     assert result["from_version"] == train_view["result"]["version"]
     store = ModelStore(settings.models_dir)
-    assert store.active_version("tinyagg") == result["version"] != result["from_version"]
-    model = checkpoint.load(store.active_path("tinyagg"), Catalog(settings).get("tinyagg"))
+    assert result["version"] != result["from_version"]
+    # The fine-tuned model is active where it did no worse on the held-apart queries; else the first stays.
+    assert result["active"] == improves(result["before"], result["after"])[0]
+    assert store.active_version("tinyagg") == (result["version"] if result["active"] else result["from_version"])
+    model = checkpoint.load(store.path("tinyagg", result["version"]), Catalog(settings).get("tinyagg"))
     (record,) = model.meta["aggregation"]
     assert record["round"] == 1 and record["from_version"] == result["from_version"]
+    assert record["kept"] == result["active"]
     assert record["labelled_paths_this_round"] == sum(v["result"]["paths"] for v in collects)
     assert record["before"]["queries"] == record["after"]["queries"] == 10
 
