@@ -47,7 +47,9 @@ class Settings(BaseSettings):
     # should run again within seconds, not behind the backlog nor after a scheduler's delay.
     retry_interval_s: int = Field(default=0, ge=0, le=3_600)
 
-    plan_threads: int = 4
+    # OracleNet's planning threads in the API, and the other planners' and drawings' (service.deps.plan_limiter).
+    plan_threads: int = Field(default=1, ge=1, le=64)
+    other_plan_threads: int = Field(default=2, ge=1, le=64)
     grid_cache_bytes: int = 512 * 2**20  # A* grids the API keeps in memory (least recently used goes first)
     # Concurrent OracleNet `POST /plan` requests, while every planning thread is busy, are gathered for
     # at most this long and planned as one batch (0: never batched), at most `plan_batch_max` at once.

@@ -135,7 +135,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.catalog = Catalog(settings)
     app.state.registry = PlannerRegistry(app.state.catalog)
     app.state.redis = _connect(settings)
-    app.state.plan_limiter = None  # made on first use, inside the event loop
+    app.state.plan_limiters = {}  # made on first use, inside the event loop
     app.state.batcher = None
     errors.install(app)
     for module in (health, environments, jobs, plan, viewer):

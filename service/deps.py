@@ -1,11 +1,15 @@
-"""Dependencies the routes declare with `Annotated`: settings, catalog, planners, queue, auth."""
+"""Dependencies the routes declare with `Annotated`: settings, catalog, planners, queue, auth.
+
+The ones that only read the app's state are `async def`: FastAPI runs a plain `def` dependency in a
+worker thread, a hop per dependency (and a wait for the GIL behind the planning threads) for what is an
+attribute read. Only what blocks (a Redis ping) stays `def`."""
 
 from __future__ import annotations
 
 import functools
 import secrets
 from collections.abc import Callable
-from typing import Annotated, Any, TypeVar
+from typing import Annotated, Any, Literal, TypeVar
 
 import anyio
 import anyio.to_thread
@@ -22,36 +26,48 @@ T = TypeVar("T")
 _bearer = HTTPBearer(auto_error=False, description="required when ORACLENET_API_KEY is set")
 
 
-def get_settings(request: Request) -> Settings:
+async def get_settings(request: Request) -> Settings:
     settings: Settings = request.app.state.settings
     return settings
 
 
-def get_catalog(request: Request) -> Catalog:
+async def get_catalog(request: Request) -> Catalog:
     catalog: Catalog = request.app.state.catalog
     return catalog
 
 
-def get_registry(request: Request) -> PlannerRegistry:
+async def get_registry(request: Request) -> PlannerRegistry:
     registry: PlannerRegistry = request.app.state.registry
     return registry
 
 
-async def in_planning_thread(request: Request, fn: Callable[..., T], *args: Any) -> T:
-    """Run CPU-bound planning off the event loop, at most `plan_threads` at once (each thread keeps
-    its own collision objects, so the bound also bounds their memory)."""
-    return await anyio.to_thread.run_sync(functools.partial(fn, *args), limiter=plan_limiter(request.app.state))
+Lane = Literal["oraclenet", "other"]
 
 
-def plan_limiter(state: Any) -> anyio.CapacityLimiter:
-    """The app's bound on planning threads, made on first use inside the event loop."""
-    if state.plan_limiter is None:
-        state.plan_limiter = anyio.CapacityLimiter(state.settings.plan_threads)
-    limiter: anyio.CapacityLimiter = state.plan_limiter
-    return limiter
+async def in_planning_thread(request: Request, fn: Callable[..., T], *args: Any, lane: Lane = "other") -> T:
+    """Run CPU-bound planning off the event loop, in `lane`'s threads: OracleNet's (`plan_threads`) or
+    the other planners' and drawings' (`other_plan_threads`). Each thread keeps its own collision
+    objects, so the bounds also bound their memory."""
+    return await anyio.to_thread.run_sync(functools.partial(fn, *args), limiter=plan_limiter(request.app.state, lane))
 
 
-def get_batcher(request: Request) -> MicroBatcher | None:
+def plan_limiter(state: Any, lane: Lane = "oraclenet") -> anyio.CapacityLimiter:
+    """The app's bound on `lane`'s planning threads, made on first use inside the event loop.
+
+    OracleNet has a lane of its own, one thread by default: its plans are a few milliseconds of Python,
+    so more threads only take turns at the GIL (measured: 2 or 4 threads gave 35-60% fewer plans/s under
+    load than one, `benchmarks/service_load.md`), while with one, requests that arrive while it is busy
+    are micro-batched. A* and the sampling planners take up to seconds a request: their own lane keeps
+    them from holding OracleNet's queue."""
+    limiters: dict[str, anyio.CapacityLimiter] = state.plan_limiters
+    if lane not in limiters:
+        settings: Settings = state.settings
+        threads = settings.plan_threads if lane == "oraclenet" else settings.other_plan_threads
+        limiters[lane] = anyio.CapacityLimiter(threads)
+    return limiters[lane]
+
+
+async def get_batcher(request: Request) -> MicroBatcher | None:
     """The micro-batcher of concurrent `POST /plan` requests; None when batching is off."""
     state = request.app.state
     settings: Settings = state.settings
@@ -89,7 +105,7 @@ def get_queue(request: Request, connection: Annotated[Any, Depends(get_redis)]) 
     return make_queue(connection, request.app.state.settings)
 
 
-def require_api_key(
+async def require_api_key(
     settings: Annotated[Settings, Depends(get_settings)],
     credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
 ) -> None:

@@ -64,7 +64,8 @@ async def plan(
         result = await batcher.plan(spec, body.start, body.goal, body.options)
     else:
         result = await in_planning_thread(
-            request, run_plan, registry, spec, body.start, body.goal, body.planner, body.options
+            request, run_plan, registry, spec, body.start, body.goal, body.planner, body.options,
+            lane="oraclenet" if body.planner == "oraclenet" else "other",
         )
     if _wants_png(accept):
         png = await in_planning_thread(request, render_result, registry, spec, result, body.start, body.goal)
@@ -98,4 +99,5 @@ async def plan_batch(
                        "queries")
     spec = catalog.get(body.environment)
     queries = [(q.start, q.goal, q.seed) for q in body.queries]
-    return await in_planning_thread(request, run_plan_batch, registry, spec, queries, body.planner, body.options)
+    return await in_planning_thread(request, run_plan_batch, registry, spec, queries, body.planner, body.options,
+                                    lane="oraclenet" if body.planner == "oraclenet" else "other")

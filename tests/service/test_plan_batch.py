@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+import time
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -109,3 +110,24 @@ def test_concurrent_plans_are_micro_batched_and_answered_as_alone(make_settings:
             plan = alone.json()["results"][0]["plan"]
             assert answer.json()["stats"]["repairs"] == plan["stats"]["repairs"]
             assert np.allclose(answer.json()["path"], plan["path"])
+
+
+def test_a_slow_planner_does_not_hold_oraclenets_thread(make_settings: Any) -> None:
+    # One thread in each lane: an RRT* request, which plans for its whole budget, is under way in the
+    # other planners' lane while an OracleNet request comes in and is answered (sharing one lane, it
+    # would wait behind RRT*).
+    settings = make_settings(plan_threads=1, other_plan_threads=1)
+    shutil.copytree(ROOT / "models" / ENV, settings.models_dir / ENV)
+    (s, g), = _queries(1)
+    budget_s = builtin_spec(ENV).planner.rrtstar_time_s
+    with TestClient(create_app(settings)) as c, ThreadPoolExecutor(1) as pool:
+        slow = pool.submit(c.post, "/plan", json={"environment": ENV, "start": s, "goal": g, "planner": "rrtstar"})
+        limiters = c.app.state.plan_limiters  # type: ignore[attr-defined]
+        deadline = time.monotonic() + budget_s / 2
+        while not sum(lane.borrowed_tokens for lane in limiters.values()) and time.monotonic() < deadline:
+            time.sleep(0.005)
+        assert sum(lane.borrowed_tokens for lane in limiters.values()) == 1  # RRT* is planning
+        answer = c.post("/plan", json={"environment": ENV, "start": s, "goal": g})
+        assert answer.status_code == 200 and answer.json()["planner"] == "oraclenet"
+        assert not slow.done()
+        assert slow.result().status_code == 200
