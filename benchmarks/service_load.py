@@ -143,7 +143,9 @@ async def _load(port: int, env: str, queries: list[Any], clients: int, seconds: 
             "p50_ms": float(np.median(lat)), "p99_ms": float(np.percentile(lat, 99))}
 
 
-def run(envs: list[str], clients: list[int], seconds: float, threads: list[int]) -> list[dict[str, Any]]:
+def run(
+    envs: list[str], clients: list[int], seconds: float, threads: list[int], batch_clients: list[int]
+) -> list[dict[str, Any]]:
     rows = []
     settings = [("plan", t) for t in threads] + [("plan-unbatched", threads[0]), ("batch", threads[0])]
     for mode, n_threads in settings:
@@ -154,7 +156,7 @@ def run(envs: list[str], clients: list[int], seconds: float, threads: list[int])
             for env in envs:
                 pairs = random_queries(Environment(builtin_spec(env)), 400, np.random.default_rng(5))
                 queries = [(s.tolist(), g.tolist()) for s, g in pairs]
-                for n in clients:
+                for n in batch_clients if mode == "batch" else clients:
                     figures = asyncio.run(_load(port, env, queries, n, seconds, batch=mode == "batch"))
                     rows.append({"mode": mode, "plan_threads": n_threads, "environment": env, "clients": n,
                                  **figures})
@@ -197,9 +199,11 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=8.0)
     parser.add_argument("--plan-threads", type=int, nargs="+", default=[Settings().plan_threads],
                         help="planning threads of the API (the `plan` mode once per value; the others use the first)")
+    parser.add_argument("--batch-clients", type=int, nargs="+", default=[1, 8, 32],
+                        help="clients of the batch mode (each request is 64 plans: arm4's take seconds)")
     args = parser.parse_args()
     command = "python benchmarks/service_load.py " + " ".join(sys.argv[1:])
-    rows = run(args.envs, args.clients, args.seconds, args.plan_threads)
+    rows = run(args.envs, args.clients, args.seconds, args.plan_threads, args.batch_clients)
     out = Path(__file__).resolve().parent
     atomic.write_text(out / "service_load.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
                                                            indent=2) + "\n")

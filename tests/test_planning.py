@@ -301,3 +301,28 @@ def test_the_deadline_ends_a_plan_whose_fallback_cannot_succeed(tiny_env: Enviro
     # Generous against a loaded machine: without the deadline this would run for 30 s.
     assert elapsed < 3.0
     assert spec.planner.deadline() == 31.0  # the default: the fallback's budget and a second
+
+
+def test_plan_many_shortens_each_path_as_plan_does_alone() -> None:
+    # A batch checks every query's shortcuts in one call a round; each query still draws its cuts from
+    # its own seeded generator, so with a time budget that does not bind, its path is the one it gets
+    # alone, rewired and shortened.
+    from oraclenet.cli import load_environment
+    from oraclenet.imitation import nontrivial_queries
+
+    env = load_environment("difficult3", str(Path(__file__).resolve().parents[1] / "models"))
+    model = env.model
+    assert model is not None
+    settings = env.spec.planner.model_copy(update={"shortcut_time_s": 1.0})
+    planner = OracleNetPlanner(model.policy(), env.checker, settings)
+    queries: list[tuple[Any, Any]] = list(nontrivial_queries(env.checker, 16, np.random.default_rng(4)))
+    options = PlanOptions(fallback=False, timeout_s=120.0)
+    answers = planner.plan_many(queries, options, seeds=list(range(len(queries))))
+    shortened = 0
+    for i, ((s, g), answer) in enumerate(zip(queries, answers)):
+        alone = planner.plan(s, g, replace(options, seed=i))
+        assert isinstance(answer, PlanResult) and answer.success == alone.success
+        assert answer.path.shape == alone.path.shape and np.allclose(answer.path, alone.path)
+        bare = planner.plan(s, g, replace(options, seed=i, rewire=False))
+        shortened += answer.length < bare.length - 1e-9
+    assert shortened >= len(queries) // 2  # rewiring and shortcuts did shorten the batch's paths

@@ -4,7 +4,7 @@ resampling."""
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -18,7 +18,7 @@ SegmentCheck = Callable[[Array, Array], bool]
 # Motions a[i] -> b[i] checked at once (a checker's `motions_are_free`, or `segments_are_free`).
 MotionsCheck = Callable[[Array, Array], NDArray[np.bool_]]
 
-__all__ = ["Deadline", "Shortcuts", "never", "resample", "rewire", "shortcut"]
+__all__ = ["Deadline", "Shortcuts", "never", "resample", "rewire", "shortcut", "shortcut_many"]
 
 
 class Deadline(Protocol):
@@ -169,7 +169,7 @@ def shortcut(
     if len(path) < 3 or budget.attempts <= 0:
         return path.copy()
     if segments_free is not None:
-        return _tidy(_shortcut_rounds(path, segments_free, space, budget, rng), space)
+        return shortcut_many([path], segments_free, space, [budget], [rng])[0]
     out = [q for q in path]
     deadline = time.perf_counter() + budget.time_s
     misses = 0
@@ -197,49 +197,104 @@ def shortcut(
 _ROUND = 8
 
 
-def _shortcut_rounds(
-    path: Array, segments_free: MotionsCheck, space: ConfigurationSpace, budget: Shortcuts, rng: np.random.Generator
+def shortcut_many(
+    paths: Sequence[Array],
+    segments_free: MotionsCheck,
+    space: ConfigurationSpace,
+    budgets: Sequence[Shortcuts],
+    rngs: Sequence[np.random.Generator],
 ) -> list[Array]:
-    out = [q for q in path]
-    deadline = time.perf_counter() + budget.time_s
-    misses = tried = 0
-    # The last round's time: a round that would end past the deadline does not start. Rounds grow from
-    # one cut to `_ROUND`, so the first, whose cost is not known yet, is cheap.
-    took, size = 0.0, 1
-    while tried < budget.attempts and misses < budget.patience and len(out) >= 3:
-        began = time.perf_counter()
-        if began + took * 2 > deadline:
-            break
-        k = min(size, budget.attempts - tried)
-        size = min(2 * size, _ROUND)
-        tried += k
-        pts = np.asarray(out)
-        cuts = np.sort(np.stack([rng.choice(len(out) - 1, size=2, replace=False) for _ in range(k)]), axis=1)
-        ab = rng.random((k, 2))
-        i, j = cuts[:, 0], cuts[:, 1]
-        p = space.wrap(pts[i] + ab[:, :1] * space.difference(pts[i], pts[i + 1]))
-        q = space.wrap(pts[j] + ab[:, 1:] * space.difference(pts[j], pts[j + 1]))
-        along = np.concatenate([[0.0], np.cumsum(space.distance(pts[:-1], pts[1:]))])
-        # what the cut replaces: p -> out[i + 1] ... out[j] -> q, measured along the path
-        before = (along[j] - along[i + 1]) + space.distance(p, pts[i + 1]) + space.distance(pts[j], q)
-        saving = before - space.distance(p, q)
-        shorter = saving > 1e-9
-        if not shorter.any():
-            misses += k
-            continue
-        s = np.flatnonzero(shorter)
-        m = len(s)
-        ends = np.concatenate([p[s], pts[i[s]], q[s]])
-        starts = np.concatenate([q[s], p[s], pts[j[s] + 1]])
-        free = segments_free(ends, starts).reshape(3, m).all(axis=0)
-        took = time.perf_counter() - began
-        if not free.any():
-            misses += k
-            continue
-        best = s[np.flatnonzero(free)[np.argmax(saving[s][free])]]
-        out = [*out[: i[best] + 1], p[best], q[best], *out[j[best] + 1 :]]
-        misses = 0
+    """`shortcut` of many paths with a batched check: each round checks every path's cuts in one call
+    (a batch of plans pays one check's fixed cost a round, not one per path). Each path draws from its
+    own generator exactly as it would alone, so short of its time budget (which the rounds' time counts
+    against), its result does not depend on the batch."""
+    out = [p.copy() for p in paths]
+    todo = [i for i, (p, b) in enumerate(zip(paths, budgets)) if len(p) >= 3 and b.attempts > 0]
+    cut = _shortcut_rounds([paths[i] for i in todo], segments_free, space, [budgets[i] for i in todo],
+                           [rngs[i] for i in todo])
+    for i, kept in zip(todo, cut):
+        out[i] = _tidy(kept, space)
     return out
+
+
+@dataclass
+class _Cutting:
+    """One path's state across `_shortcut_rounds`."""
+
+    out: list[Array]
+    budget: Shortcuts
+    rng: np.random.Generator
+    deadline: float
+    misses: int = 0
+    tried: int = 0
+    size: int = 1  # cuts in its next round: from one to `_ROUND`, so the first, of unknown cost, is cheap
+    stopped: bool = False
+
+    def going(self) -> bool:
+        return (not self.stopped and self.tried < self.budget.attempts and self.misses < self.budget.patience
+                and len(self.out) >= 3)
+
+
+def _shortcut_rounds(
+    paths: Sequence[Array], segments_free: MotionsCheck, space: ConfigurationSpace, budgets: Sequence[Shortcuts],
+    rngs: Sequence[np.random.Generator],
+) -> list[list[Array]]:
+    now = time.perf_counter()
+    states = [_Cutting([q for q in p], b, r, now + b.time_s) for p, b, r in zip(paths, budgets, rngs)]
+    # The last checked round's time: a round that would end past a path's deadline does not start.
+    took = 0.0
+    while True:
+        began = time.perf_counter()
+        active = []
+        for st in states:
+            if st.going():
+                if began + took * 2 > st.deadline:
+                    st.stopped = True
+                else:
+                    active.append(st)
+        if not active:
+            break
+        tries = []  # (state, cuts, p, q, saving, which of them are shorter)
+        ends: list[Array] = []
+        starts: list[Array] = []
+        for st in active:
+            k = min(st.size, st.budget.attempts - st.tried)
+            st.size = min(2 * st.size, _ROUND)
+            st.tried += k
+            pts = np.asarray(st.out)
+            cuts = np.sort(np.stack([st.rng.choice(len(st.out) - 1, size=2, replace=False) for _ in range(k)]), axis=1)
+            ab = st.rng.random((k, 2))
+            i, j = cuts[:, 0], cuts[:, 1]
+            p = space.wrap(pts[i] + ab[:, :1] * space.difference(pts[i], pts[i + 1]))
+            q = space.wrap(pts[j] + ab[:, 1:] * space.difference(pts[j], pts[j + 1]))
+            along = np.concatenate([[0.0], np.cumsum(space.distance(pts[:-1], pts[1:]))])
+            # what the cut replaces: p -> out[i + 1] ... out[j] -> q, measured along the path
+            before = (along[j] - along[i + 1]) + space.distance(p, pts[i + 1]) + space.distance(pts[j], q)
+            saving = before - space.distance(p, q)
+            s = np.flatnonzero(saving > 1e-9)
+            if not s.size:
+                st.misses += k
+                continue
+            tries.append((st, k, i, j, p, q, saving, s))
+            # a cut's three motions: p -> q, and the pieces it leaves at its ends
+            ends += [p[s], pts[i[s]], q[s]]
+            starts += [q[s], p[s], pts[j[s] + 1]]
+        if not tries:
+            continue
+        free_all = segments_free(np.concatenate(ends), np.concatenate(starts))
+        took = time.perf_counter() - began
+        offset = 0
+        for st, k, i, j, p, q, saving, s in tries:
+            m = len(s)
+            free = free_all[offset : offset + 3 * m].reshape(3, m).all(axis=0)
+            offset += 3 * m
+            if not free.any():
+                st.misses += k
+                continue
+            best = s[np.flatnonzero(free)[np.argmax(saving[s][free])]]
+            st.out = [*st.out[: i[best] + 1], p[best], q[best], *st.out[j[best] + 1 :]]
+            st.misses = 0
+    return [st.out for st in states]
 
 
 def _tidy(out: list[Array], space: ConfigurationSpace) -> Array:

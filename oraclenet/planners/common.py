@@ -170,33 +170,51 @@ class PlanRun:
     ) -> PlanResult:
         """The result of `path` (None: no path), rewired if asked (then shortened inside its segments
         within `shortcuts`, seeded by `seed`); `verify` may still refuse the final path by returning why
-        (its time counts in the plan's)."""
-        stats, checker = self.stats, self.checker
+        (its time counts in the plan's). `rewire`, `shortcut` and `complete`, one after the other."""
         if path is None:
-            stats.collision_checks = checker.checks - self.checks0
-            empty = np.zeros((0, checker.space.dof))
-            return PlanResult(empty, False, 0.0, self.planner, stats, self.clock.total(), message)
-        stats.waypoints_before_rewire = len(path)
+            return self.complete(None, message)
+        path, budget = self.rewire(path, rewired, shortcuts)
+        if budget is not None:
+            checker = self.checker
+            path = shortcut(path, checker.segment_is_free, checker.space, budget, np.random.default_rng(seed),
+                            segments_free=checker.segments_are_free if checker.cheap_batches else None)
+            self.clock.lap("rewire")
+        return self.complete(path, message, verify)
+
+    def rewire(self, path: Array, rewired: bool, shortcuts: Shortcuts | None) -> tuple[Array, Shortcuts | None]:
+        """`path` rewired if asked, and the budget its shortcuts get within what is left of the deadline
+        (None: none). Shortcuts are left to the caller, so that a batch of plans can check theirs at once
+        (`oraclenet.geometry.paths.shortcut_many`)."""
+        checker = self.checker
+        self.stats.waypoints_before_rewire = len(path)
         if rewired and self.timeout_s is not None:
             # Rewiring first checks the motion from start to goal, which nothing interrupts: where the
             # time left would not cover it, the path goes back as it is (valid, longer) and on time.
             rewired = self.timeout_s - self.clock.elapsed() > checker.motion_cost_s(path[0], path[-1])
-        if rewired:
-            batched = checker.cheap_batches
-            path = rewire(path, checker.motion_is_free, motions_free=checker.motions_are_free if batched else None,
-                          out_of_time=self.clock.past(self.timeout_s))
-            if shortcuts is not None and self.timeout_s is not None:
-                # within what is left of the deadline (shortcuts only polish a path already found)
-                left = self.timeout_s - self.clock.elapsed()
-                shortcuts = replace(shortcuts, time_s=min(shortcuts.time_s, left)) if left > 0 else None
-            if shortcuts is not None:
-                rng = np.random.default_rng(seed)
-                path = shortcut(path, checker.segment_is_free, checker.space, shortcuts, rng,
-                                segments_free=checker.segments_are_free if batched else None)
-            self.clock.lap("rewire")
-        refusal = verify(path) if verify is not None else ""
-        if refusal:
-            self.clock.lap("verify")
-            return self.finish(None, False, refusal)
+        if not rewired:
+            return path, None
+        batched = checker.cheap_batches
+        path = rewire(path, checker.motion_is_free, motions_free=checker.motions_are_free if batched else None,
+                      out_of_time=self.clock.past(self.timeout_s))
+        self.clock.lap("rewire")
+        if shortcuts is not None and self.timeout_s is not None:
+            # within what is left of the deadline (shortcuts only polish a path already found)
+            left = self.timeout_s - self.clock.elapsed()
+            shortcuts = replace(shortcuts, time_s=min(shortcuts.time_s, left)) if left > 0 else None
+        return path, shortcuts
+
+    def complete(
+        self, path: Array | None, message: str = "", verify: Callable[[Array], str] | None = None
+    ) -> PlanResult:
+        """The result of the final `path` (None: no path), unless `verify` refuses it."""
+        stats, checker = self.stats, self.checker
+        if path is not None and verify is not None:
+            refusal = verify(path)
+            if refusal:
+                self.clock.lap("verify")
+                path, message = None, refusal
         stats.collision_checks = checker.checks - self.checks0
+        if path is None:
+            empty = np.zeros((0, checker.space.dof))
+            return PlanResult(empty, False, 0.0, self.planner, stats, self.clock.total(), message)
         return PlanResult(path, True, checker.space.path_length(path), self.planner, stats, self.clock.total(), message)

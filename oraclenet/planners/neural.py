@@ -7,10 +7,11 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
+from oraclenet.geometry.paths import Shortcuts, shortcut, shortcut_many
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.oracle.ompl import ompl_plan
 from oraclenet.planners.common import Clock, PlanOptions, PlanResult, PlanRun
@@ -18,6 +19,8 @@ from oraclenet.planners.rollout import Rollout, RolloutSettings, rollout_many
 from oraclenet.spec import PlannerSettings
 
 __all__ = ["OracleNetPlanner"]
+
+Array = NDArray[np.float64]
 
 # What setting up an OMPL RRT-Connect costs before it searches: with less time than this left, the
 # fallback would only overrun the deadline.
@@ -68,15 +71,50 @@ class OracleNetPlanner:
         rollouts = self._rollouts(valid, valid_seeds, options) if valid else []
         # The rollout's checks are shared out evenly; each query's own fallback and rewiring are its own.
         share = (self.checker.checks - checks0) // max(1, len(valid))
-        done = iter(zip(valid, valid_seeds, rollouts))
-        out: list[PlanResult | QueryError] = []
-        for r in runs:
-            if isinstance(r, QueryError):
-                out.append(r)
-                continue
-            run, seed, result = next(done)
-            run.checks0 = self.checker.checks - share
-            out.append(self._finish(run, result, options, seed))
+        finished = iter(self._finish_many(valid, rollouts, options, valid_seeds, share))
+        return [r if isinstance(r, QueryError) else next(finished) for r in runs]
+
+    def _finish_many(
+        self, runs: list[PlanRun], rollouts: list[Rollout], options: PlanOptions, seeds: list[int | None], share: int
+    ) -> list[PlanResult]:
+        """Each query's fallback and rewiring, then every query's shortcuts at once (one batched check a
+        round for all, where the checker batches cheaply), then each result. `share`: each query's part
+        of the rollout's checks."""
+        checker = self.checker
+        own: list[int] = []
+        prepared: list[tuple[Array | None, str, Shortcuts | None]] = []
+        for run, result, seed in zip(runs, rollouts, seeds):
+            before = checker.checks
+            path, message = self._fallback(run, result, options, seed)
+            budget = None
+            if path is not None:
+                path, budget = run.rewire(path, options.rewire, self.settings.shortcuts())
+            prepared.append((path, message, budget))
+            own.append(checker.checks - before)
+        before = checker.checks
+        cut: list[int] = []
+        paths: list[Array] = []
+        budgets: list[Shortcuts] = []
+        for i, (path, _, budget) in enumerate(prepared):
+            if path is not None and budget is not None:
+                cut.append(i)
+                paths.append(path)
+                budgets.append(budget)
+        rngs = [np.random.default_rng(seeds[i]) for i in cut]
+        if checker.cheap_batches:
+            together = shortcut_many(paths, checker.segments_are_free, checker.space, budgets, rngs)
+        else:  # FCL checks one motion at a time: nothing to gain from a batch
+            together = [shortcut(p, checker.segment_is_free, checker.space, b, r)
+                        for p, b, r in zip(paths, budgets, rngs)]
+        shortened = dict(zip(cut, together))
+        cut_share = (checker.checks - before) // max(1, len(cut))
+        out = []
+        for i, (run, (path, message, _)) in enumerate(zip(runs, prepared)):
+            if i in shortened:
+                path = shortened[i]
+                run.clock.lap("rewire")
+            run.checks0 = checker.checks - share - own[i] - (cut_share if i in shortened else 0)
+            out.append(run.complete(path, message))
         return out
 
     def _rollouts(self, runs: list[PlanRun], seeds: list[int | None], options: PlanOptions) -> list[Rollout]:
@@ -103,7 +141,11 @@ class OracleNetPlanner:
             run.clock.lap("rollout")
         return results
 
-    def _finish(self, run: PlanRun, result: Rollout, options: PlanOptions, seed: int | None) -> PlanResult:
+    def _fallback(
+        self, run: PlanRun, result: Rollout, options: PlanOptions, seed: int | None
+    ) -> tuple[Array | None, str]:
+        """The rollout's path, or RRT-Connect's where it did not connect (if the fallback is on and time
+        is left), with the message the result will carry; the rollout's figures go in the stats."""
         s, g, stats, clock, checker = run.start, run.goal, run.stats, run.clock, self.checker
         stats.steps, stats.proposals, stats.repairs = result.steps, result.proposals, result.repairs
         stats.timed_out, stats.direct = result.timed_out, result.direct
@@ -128,7 +170,7 @@ class OracleNetPlanner:
             )
         elif path is None:
             message = "timed out" if stats.timed_out else "the neural rollout did not connect"
-        return run.finish(path, options.rewire, message, shortcuts=self.settings.shortcuts(), seed=seed)
+        return path, message
 
     def _deadline(self, options: PlanOptions) -> float:
         return options.timeout_s if options.timeout_s is not None else self.settings.deadline()
