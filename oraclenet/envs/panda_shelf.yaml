@@ -47,7 +47,10 @@ oracle:
   shards: 2
   resample_step: 0.1
 planner:
-  max_steps: 200
+  # A rollout that has not connected after 200 steps is nearly always stuck against a board, repairing
+  # most of its steps; given more, most still connect: of 5 such queries in 300 (fallback off), 3
+  # connected within 400 steps and 4 within 800, each in 0.2-0.7 s, against RRT-Connect taking over.
+  max_steps: 800
   # The shelf's narrow compartments: RRT-Connect, when it has to take over, sometimes needs more than
   # the default 1 s (with 1 s, 2 of 1,000 benchmark queries went unsolved).
   fallback_time_s: 5.0
