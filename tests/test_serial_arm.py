@@ -120,6 +120,31 @@ def test_single_and_batched_collision_checks_agree(model: SerialArmModel, scene:
     assert 0.2 < one_by_one.mean() < 0.8  # both kinds are exercised
 
 
+def test_a_sphere_centre_inside_a_solid_box_is_a_collision_without_fcl(
+    shelf: EnvironmentSpec, model: SerialArmModel, scene: Scene, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # The shelf's boards are unrotated boxes: where a primitive link's sphere centre lies inside one, the
+    # batched check answers "colliding" with no FCL call, and every such answer is FCL's own.
+    qs = random_configurations(600, seed=5)
+    fcl_says = np.array([model.collides(scene, q) for q in qs])
+    asked: list[int] = []
+    exact = model._exact
+
+    def counted(*args: Any) -> bool:
+        asked.append(1)
+        return exact(*args)
+
+    monkeypatch.setattr(model, "_exact", counted)
+    np.testing.assert_array_equal(model.collides_many(scene, qs), fcl_says)
+    assert len(asked) < 0.8 * fcl_says.sum()  # many collisions were certain without FCL
+    # A tilted box is not its own bounding box: nothing inside that box is certain (one piece a box here).
+    raw = shelf.model_dump(mode="json")
+    raw["obstacles"][LOWER_BOARD]["pose"]["rpy"] = [0.0, 0.0, 0.3]
+    tilted = Scene(parse_spec(raw))
+    assert not tilted.solid_box[LOWER_BOARD] and tilted.solid_box.sum() == len(tilted.solid_box) - 1
+    np.testing.assert_array_equal(model.collides_many(tilted, qs), [model.collides(tilted, q) for q in qs])
+
+
 def test_the_base_pose_places_the_arm(model: SerialArmModel) -> None:
     moved = arm(shelf_raw(base={"xyz": [1.0, -2.0, 0.5], "rpy": [0.0, 0.0, math.pi / 2]}))
     x, y, z = model.end_effector(HOME)[0]

@@ -67,6 +67,11 @@ class ObstacleGeometry:
     pieces: tuple[fcl.CollisionObject, ...]
     boxes: NDArray[np.float64]
     footprint: Polygon | None  # its outline in the xy plane, for 2D drawing
+    solid_box: bool = False  # its one piece is exactly its box (unrotated): a point inside that box is inside it
+
+
+# The pieces' boxes are this much larger than the pieces: they only preselect pieces for the exact test.
+BOX_PAD = 1e-6
 
 
 def _box_of(points: NDArray[np.float64], matrix: NDArray[np.float64], pad: float = 0.0) -> NDArray[np.float64]:
@@ -117,9 +122,9 @@ def build_obstacle(obstacle: Obstacle) -> ObstacleGeometry:
         boxes = [_box_of(np.asarray(mesh.vertices, float), matrix)]
     mesh = mesh.copy()
     mesh.apply_transform(matrix)
-    # A hair of padding: the boxes only preselect pieces for the exact FCL test.
-    padded = np.array(boxes) + np.r_[-np.ones(3), np.ones(3)] * 1e-6
-    return ObstacleGeometry(mesh=mesh, pieces=tuple(pieces), boxes=padded, footprint=_footprint(mesh))
+    padded = np.array(boxes) + np.r_[-np.ones(3), np.ones(3)] * BOX_PAD
+    solid = isinstance(obstacle, BoxObstacle) and not any(obstacle.pose.rpy)
+    return ObstacleGeometry(mesh=mesh, pieces=tuple(pieces), boxes=padded, footprint=_footprint(mesh), solid_box=solid)
 
 
 def _footprint(mesh: trimesh.Trimesh) -> Polygon | None:
@@ -158,6 +163,9 @@ class Scene:
         boxes = np.concatenate([o.boxes for o in self.obstacles]) if objects else np.zeros((0, 6))
         self.box_lo: NDArray[np.float64] = boxes[:, :3].copy()
         self.box_hi: NDArray[np.float64] = boxes[:, 3:].copy()
+        # Per piece: whether it is exactly its box (less the padding), so a point inside it is in collision.
+        solid = [o.solid_box for o in self.obstacles for _ in o.pieces]
+        self.solid_box: NDArray[np.bool_] = np.array(solid, dtype=bool)
         self._boxes = [tuple(float(v) for v in row) for row in boxes]
         self._request = fcl.CollisionRequest()
         self._obstacle_specs = tuple(spec.obstacles)

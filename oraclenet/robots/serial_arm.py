@@ -8,7 +8,7 @@ import numpy as np
 import trimesh
 from numpy.typing import ArrayLike, NDArray
 
-from oraclenet.collision.scene import Scene
+from oraclenet.collision.scene import BOX_PAD, Scene
 from oraclenet.geometry.transforms import pose_matrix
 from oraclenet.robots.spheres import SphereModel
 from oraclenet.spec import SerialArmRobot
@@ -208,32 +208,45 @@ class SerialArmModel:
             low, high = self._boxes(placed)
             # A pair needs FCL only where both cheap tests meet: the world boxes, and the spheres. The
             # same tests, in the same order, as `collides` makes; broadcasting beats `take` at this size.
-            near = (low[:, :, None] <= scene_high).all(axis=3).reshape(len(low), -1)[:, : self._n_scene_tests]
-            pairs: NDArray[np.bool_] = np.asarray((low[:, self._pa] <= high[:, self._pb]).all(axis=2))
-            self._refine(placed, near, pairs, box_lo, box_hi)
+            near = _all_le(low[:, :, None], scene_high).reshape(len(low), -1)[:, : self._n_scene_tests]
+            pairs = _all_le(low[:, self._pa], high[:, self._pb])
+            certain = self._refine(placed, near, pairs, box_lo, box_hi, scene.solid_box)
+            out[start : start + len(certain)] = certain
             meet = np.concatenate([near, pairs], axis=1)
-            for i in np.flatnonzero(meet.any(axis=1)).tolist():
+            for i in np.flatnonzero(meet.any(axis=1) & ~certain).tolist():
                 out[start + i] = self._exact(scene, placed[i], low[i], np.flatnonzero(meet[i]).tolist())
         return out
 
     def _refine(
         self, placed: NDArray[np.float64], near: NDArray[np.bool_], pairs: NDArray[np.bool_],
-        box_lo: NDArray[np.float64], box_hi: NDArray[np.float64],
-    ) -> None:
-        """Clear, in place, the pairs whose world boxes meet but whose spheres do not touch."""
+        box_lo: NDArray[np.float64], box_hi: NDArray[np.float64], solid: NDArray[np.bool_],
+    ) -> NDArray[np.bool_]:
+        """Clear, in place, the pairs whose world boxes meet but whose spheres do not touch; return the
+        configurations certainly in collision: a sphere centre inside a shape and inside a scene piece
+        that is exactly its box (`Scene.solid_box`) is a point of both, and needs no FCL."""
         shapes = len(self._shapes)
+        certain = np.zeros(len(placed), dtype=bool)
         if not (near.any() or pairs.any()):
-            return
+            return certain
         world = self.spheres.world(placed)
         if near.shape[1]:
             config, flat = np.nonzero(near)
             shape, piece = np.divmod(flat, near.shape[1] // shapes)
             touch = self.spheres.shapes_touch_boxes(world, config, shape, box_lo[piece], box_hi[piece])
             near[config[~touch], flat[~touch]] = False
+            ask = np.flatnonzero(touch & solid[piece])
+            if ask.size:
+                # The boxes are padded: inside the padded box by more than the padding is inside the piece.
+                margin = 2 * BOX_PAD
+                inside = self.spheres.centres_inside_boxes(
+                    world, config[ask], shape[ask], box_lo[piece[ask]] + margin, box_hi[piece[ask]] - margin
+                )
+                certain[config[ask[inside]]] = True
         if pairs.shape[1]:
             config, pair = np.nonzero(pairs)
             touch = self.spheres.pairs_touch(world, config, pair)
             pairs[config[~touch], pair[~touch]] = False
+        return certain
 
     def _exact(self, scene: Scene, placed: NDArray[np.float64], low: NDArray[np.float64], hits: list[int]) -> bool:
         """FCL on the box tests that met (indices into the tests of `_scene_boxes`)."""
@@ -285,3 +298,12 @@ class SerialArmModel:
         self._move(a, placed, moved)
         self._move(b, placed, moved)
         return bool(fcl.collide(self._objects[a], self._objects[b], self._request, fcl.CollisionResult()))
+
+
+def _all_le(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """`(a <= b).all(axis=-1)` for the 6 box columns, one column at a time: numpy reduces a short last
+    axis slowly, and this is the batched check's largest array."""
+    out: NDArray[np.bool_] = a[..., 0] <= b[..., 0]
+    for k in range(1, a.shape[-1]):
+        out &= a[..., k] <= b[..., k]
+    return out

@@ -64,6 +64,9 @@ class SphereModel:
     pair_b: NDArray[np.intp]
     shape_start: NDArray[np.intp]  # where each shape's spheres begin
     pair_start: NDArray[np.intp]  # where each shape pair's sphere pairs begin
+    # Per shape: whether its spheres' centres lie inside it (a sphere, a cylinder, a box: their slices'
+    # centres are on the axis or inside the box). A mesh's bounding box slices may centre outside it.
+    inner: NDArray[np.bool_]
 
     @classmethod
     def fit(
@@ -71,6 +74,7 @@ class SphereModel:
         self_pairs: tuple[tuple[int, int], ...],
     ) -> SphereModel:
         shape, local, radius = [], [], []
+        inner = np.array([isinstance(g, fcl.Sphere | fcl.Cylinder | fcl.Box) for g in geometries], dtype=bool)
         for s, (g, c, h) in enumerate(zip(geometries, centers, halves)):
             cs, rs = cover_shape(g, c, h)
             shape += [s] * len(rs)
@@ -85,6 +89,7 @@ class SphereModel:
             shapes, np.array(local).reshape(-1, 4), np.array(radius), np.array(pa, dtype=np.intp),
             np.array(pb, dtype=np.intp), np.array([o[0] for o in of], dtype=np.intp),
             np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp) if counts else np.zeros(0, np.intp),
+            inner,
         )
 
     def world(self, placed: Array) -> Array:
@@ -103,6 +108,24 @@ class SphereModel:
         gap = c - np.clip(c, lo[owner], hi[owner])
         hit = np.einsum("kd,kd->k", gap, gap) <= self.radius[spheres] ** 2
         return _any_per_group(hit, starts, len(shape))
+
+    def centres_inside_boxes(
+        self, world: Array, config: NDArray[np.intp], shape: NDArray[np.intp], lo: Array, hi: Array
+    ) -> NDArray[np.bool_]:
+        """(k,) whether a sphere centre of shape[i] in configuration config[i] lies strictly inside the box
+        (lo[i], hi[i]), for shapes whose centres are inside them (`inner`; False for the others): True is
+        certain, that shape meets whatever solid fills that box."""
+        out = np.zeros(len(shape), dtype=bool)
+        keep = np.flatnonzero(self.inner[shape])
+        if not keep.size:
+            return out
+        config, shape, lo, hi = config[keep], shape[keep], lo[keep], hi[keep]
+        counts = np.diff(np.append(self.shape_start, len(self.shape)))[shape]
+        spheres, owner, starts = _expand(self.shape_start[shape], counts)
+        c = world[config[owner], spheres]
+        inside = np.all((c > lo[owner]) & (c < hi[owner]), axis=1)
+        out[keep] = _any_per_group(inside, starts, len(shape))
+        return out
 
     def pairs_touch(self, world: Array, config: NDArray[np.intp], pair: NDArray[np.intp]) -> NDArray[np.bool_]:
         """(k,) whether the spheres of self pair[i] touch each other in configuration config[i]."""
