@@ -1,7 +1,7 @@
 """Planning throughput of the service under load: 1, 8, 32 and 64 concurrent clients, on `POST /plan`
 (with micro-batching on, and off) and on `POST /plan/batch`, for `simple1`, `difficult3` and `arm4`.
 
-    python benchmarks/service_load.py --seconds 8 --plan-threads 1 2 4
+    python benchmarks/service_load.py --seconds 6 --plan-threads 1 2 4 --api-processes 1 2
 
 For each setting a fresh API process (uvicorn, the committed models, no Redis: planning needs none)
 listens on a free loopback port. The clients are asyncio tasks in this process, each on its own
@@ -11,7 +11,8 @@ request as the service's own HTTP layer: on 2 shared cores the load generator wo
 itself. Queries are random valid pairs (direct ones included: what a client asks). Client and server
 still share the machine's 2 cores, so these are the service's figures with its load generator beside
 it. `--plan-threads` runs the micro-batched `plan` mode once per planning-thread count
-(`ORACLENET_PLAN_THREADS`); the other modes use the first. Writes benchmarks/service_load.{json,md}.
+(`ORACLENET_PLAN_THREADS`); the other modes use the first. `--api-processes` runs `plan` and `batch`
+again with that many uvicorn workers. Writes benchmarks/service_load.{json,md}.
 """
 
 from __future__ import annotations
@@ -47,13 +48,13 @@ def _port() -> int:
         return int(s.getsockname()[1])
 
 
-def _serve(port: int, batching: bool, threads: int) -> subprocess.Popen[bytes]:
+def _serve(port: int, batching: bool, threads: int, processes: int) -> subprocess.Popen[bytes]:
     env = {k: v for k, v in os.environ.items() if k != "REDIS_URL"}
     env.update({"ORACLENET_MODELS_DIR": str(ROOT / "models"), "ORACLENET_DATA_DIR": str(ROOT / "data" / "bench"),
                 "ORACLENET_PLAN_BATCH_WINDOW_MS": "2" if batching else "0", "OMP_NUM_THREADS": "1",
                 "ORACLENET_PLAN_THREADS": str(threads)})
     cmd = [sys.executable, "-m", "uvicorn", "service.app:create_app", "--factory", "--port", str(port),
-           "--log-level", "warning", "--no-access-log"]
+           "--log-level", "warning", "--no-access-log", "--workers", str(processes)]
     return subprocess.Popen(cmd, env=env, cwd=ROOT)
 
 
@@ -144,13 +145,16 @@ async def _load(port: int, env: str, queries: list[Any], clients: int, seconds: 
 
 
 def run(
-    envs: list[str], clients: list[int], seconds: float, threads: list[int], batch_clients: list[int]
+    envs: list[str], clients: list[int], seconds: float, threads: list[int], batch_clients: list[int],
+    processes: list[int],
 ) -> list[dict[str, Any]]:
     rows = []
-    settings = [("plan", t) for t in threads] + [("plan-unbatched", threads[0]), ("batch", threads[0])]
-    for mode, n_threads in settings:
+    more = [p for p in processes if p != 1]
+    settings = [("plan", t, 1) for t in threads] + [("plan", threads[0], p) for p in more]
+    settings += [("plan-unbatched", threads[0], 1), ("batch", threads[0], 1)] + [("batch", threads[0], p) for p in more]
+    for mode, n_threads, n_processes in settings:
         port = _port()
-        server = _serve(port, batching=mode != "plan-unbatched", threads=n_threads)
+        server = _serve(port, batching=mode != "plan-unbatched", threads=n_threads, processes=n_processes)
         try:
             asyncio.run(_wait(f"http://127.0.0.1:{port}"))
             for env in envs:
@@ -158,8 +162,8 @@ def run(
                 queries = [(s.tolist(), g.tolist()) for s, g in pairs]
                 for n in batch_clients if mode == "batch" else clients:
                     figures = asyncio.run(_load(port, env, queries, n, seconds, batch=mode == "batch"))
-                    rows.append({"mode": mode, "plan_threads": n_threads, "environment": env, "clients": n,
-                                 **figures})
+                    rows.append({"mode": mode, "plan_threads": n_threads, "api_processes": n_processes,
+                                 "environment": env, "clients": n, **figures})
                     print(json.dumps(rows[-1]), flush=True)
         finally:
             server.terminate()
@@ -175,11 +179,12 @@ def markdown(rows: list[dict[str, Any]], command: str) -> str:
         "`plan-unbatched` the same with batching off (`ORACLENET_PLAN_BATCH_WINDOW_MS=0`), `batch` is",
         f"`POST /plan/batch` with {BATCH} queries a request (latency is per request; throughput counts plans).",
         "Targets at 32 clients: ≥ 1,000 plans/s on simple1 and ≥ 300 on difficult3 (`POST /plan`), ≥ 5,000",
-        "on simple1 (batch). `planning threads` is the API's OracleNet lane (`ORACLENET_PLAN_THREADS`); the",
-        "clients speak HTTP/1.1 on bare asyncio streams, each on its own keep-alive connection.",
+        "on simple1 (batch). `planning threads` is the API's OracleNet lane (`ORACLENET_PLAN_THREADS`), `API",
+        "processes` uvicorn's workers (`ORACLENET_API_PROCESSES`, about 470 MB each); the clients speak HTTP/1.1",
+        "on bare asyncio streams, each on its own keep-alive connection.",
         "",
-        "| env | mode | planning threads | clients | plans/s | p50 (ms) | p99 (ms) | errors | target |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| env | mode | API processes | planning threads | clients | plans/s | p50 (ms) | p99 (ms) | errors | target |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         target = TARGETS.get((r["environment"], "batch" if r["mode"] == "batch" else "plan"))
@@ -188,8 +193,9 @@ def markdown(rows: list[dict[str, Any]], command: str) -> str:
             met = r["plans_per_s"] >= target
             verdict = f"≥ {target}: " + ("met" if met else f"**missed** ({r['plans_per_s']:.0f})")
         errors = ", ".join(f"{k} {v}" for k, v in r["errors"].items()) or "0"
-        lines.append(f"| {r['environment']} | {r['mode']} | {r['plan_threads']} | {r['clients']} | "
-                     f"{r['plans_per_s']:.0f} | {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | {errors} | {verdict} |")
+        lines.append(f"| {r['environment']} | {r['mode']} | {r.get('api_processes', 1)} | {r['plan_threads']} | "
+                     f"{r['clients']} | {r['plans_per_s']:.0f} | {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | {errors} | "
+                     f"{verdict} |")
     return "\n".join(lines) + "\n"
 
 
@@ -202,9 +208,11 @@ def main() -> int:
                         help="planning threads of the API (the `plan` mode once per value; the others use the first)")
     parser.add_argument("--batch-clients", type=int, nargs="+", default=[1, 8, 32],
                         help="clients of the batch mode (each request is 64 plans: arm4's take seconds)")
+    parser.add_argument("--api-processes", type=int, nargs="+", default=[1],
+                        help="uvicorn worker processes: the `plan` and `batch` modes again for each value other than 1")
     args = parser.parse_args()
     command = "python benchmarks/service_load.py " + " ".join(sys.argv[1:])
-    rows = run(args.envs, args.clients, args.seconds, args.plan_threads, args.batch_clients)
+    rows = run(args.envs, args.clients, args.seconds, args.plan_threads, args.batch_clients, args.api_processes)
     out = Path(__file__).resolve().parent
     atomic.write_text(out / "service_load.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
                                                            indent=2) + "\n")

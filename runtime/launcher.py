@@ -17,7 +17,7 @@ from pathlib import Path
 from types import FrameType
 
 from oraclenet import atomic
-from runtime.processes import Adopted, EmbeddedRedis, alive, die_with_parent
+from runtime.processes import Adopted, EmbeddedRedis, alive, die_with_parent, kill_group
 from runtime.settings import Settings, get_settings
 from runtime.standby import Standby
 
@@ -69,10 +69,14 @@ def stop_workers(workers: list[subprocess.Popen[bytes]], timeout: float = STOP_T
             w.wait()
 
 
-def start_api(host: str, port: int, env: dict[str, str]) -> subprocess.Popen[bytes]:
+def start_api(host: str, port: int, env: dict[str, str], processes: int = 1) -> subprocess.Popen[bytes]:
     # Unlike the workers, the API outlives a launcher killed outright, so `/plan` keeps answering: the
-    # next launcher adopts it (`_adopt_api`), and one stopped normally stops it.
+    # next launcher adopts it (`_adopt_api`), and one stopped normally stops it. In a session of its
+    # own, it is a process group: with several processes (uvicorn's manager and its workers), killing
+    # the group kills them all.
     command = [sys.executable, "-m", *API_MODULE_ARGS, "--host", host, "--port", str(port)]
+    if processes > 1:
+        command += ["--workers", str(processes)]
     return subprocess.Popen(command, env=env, start_new_session=True)
 
 
@@ -87,18 +91,20 @@ def end_left_api(data_dir: Path) -> None:
     with contextlib.suppress(OSError, ValueError, KeyError, TypeError):
         pid = int(json.loads(api_note(data_dir).read_text())["pid"])
         if API_MODULE_ARGS[1].encode() in Path(f"/proc/{pid}/cmdline").read_bytes():  # not a reused pid
-            os.kill(pid, signal.SIGKILL)
+            kill_group(pid)
 
 
-def _note_api(path: Path, api: subprocess.Popen[bytes] | Adopted | None, host: str, port: int) -> None:
+def _note_api(
+    path: Path, api: subprocess.Popen[bytes] | Adopted | None, host: str, port: int, processes: int
+) -> None:
     if api is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
-        atomic.write_text(path, json.dumps({"pid": api.pid, "host": host, "port": port}))
+        atomic.write_text(path, json.dumps({"pid": api.pid, "host": host, "port": port, "processes": processes}))
 
 
-def _adopt_api(path: Path, host: str, port: int, env: dict[str, str]) -> Adopted | None:
+def _adopt_api(path: Path, host: str, port: int, env: dict[str, str], processes: int) -> Adopted | None:
     """The API a killed launcher left serving, if it serves what this launcher would start: the same
-    command, host, port and Redis. One that differs is stopped, so this launcher's own can bind."""
+    command, host, port, processes and Redis. One that differs is stopped, so this launcher's own can bind."""
     try:
         noted = json.loads(path.read_text())
         pid = int(noted["pid"])
@@ -111,7 +117,8 @@ def _adopt_api(path: Path, host: str, port: int, env: dict[str, str]) -> Adopted
     if not alive(pid) or API_MODULE_ARGS[1].encode() not in cmdline:
         return None  # gone, or the pid was reused by something else
     redis_url = environ.get(b"REDIS_URL", b"").decode()
-    same = (noted.get("host"), noted.get("port")) == (host, port) and redis_url == env.get("REDIS_URL", "")
+    same = (noted.get("host"), noted.get("port"), noted.get("processes", 1)) == (host, port, processes)
+    same = same and redis_url == env.get("REDIS_URL", "")
     api = Adopted(pid)
     if same:
         log.info("adopted the API (pid %s) a previous launcher left serving", pid)
@@ -130,7 +137,7 @@ def stop_api(api: subprocess.Popen[bytes] | Adopted | None, timeout: float = STO
         api.wait(timeout)
     except subprocess.TimeoutExpired:
         log.warning("the API did not stop in %.0f s: killing it", timeout)
-        api.kill()
+        kill_group(api.pid)
         api.wait()
 
 
@@ -247,14 +254,15 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                                         backoff=REDIS_BACKOFF_S))
         children += [_Supervised(f"worker {i}", worker(i)) for i in range(workers)]
         noted_api = api_note(settings.data_dir)
-        children.append(_Supervised("the API", lambda _: start_api(host, port, env),
-                                    _adopt_api(noted_api, host, port, env)))
+        processes = settings.api_processes
+        children.append(_Supervised("the API", lambda _: start_api(host, port, env, processes),
+                                    _adopt_api(noted_api, host, port, env, processes)))
         for child in children:
             if child.process is None:
                 child.start()
             child.started = time.monotonic()
         _note_workers(registry, children)
-        _note_api(noted_api, children[-1].process, host, port)
+        _note_api(noted_api, children[-1].process, host, port, processes)
         log.info("%s on http://%s:%d", ", ".join(f"{c.name} ({c.process.pid if c.process else '-'})"
                                                 for c in children), host, port)
 
@@ -288,7 +296,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
             now = [c.process.pid if c.process else None for c in children]
             if now != noted:  # a child was restarted
                 _note_workers(registry, children)
-                _note_api(noted_api, children[-1].process, host, port)
+                _note_api(noted_api, children[-1].process, host, port, processes)
                 noted = now
             time.sleep(0.2)
     except KeyboardInterrupt:

@@ -12,7 +12,7 @@ import tempfile
 import time
 from pathlib import Path
 
-__all__ = ["Adopted", "EmbeddedRedis", "alive", "die_with_parent"]
+__all__ = ["Adopted", "EmbeddedRedis", "alive", "die_with_parent", "kill_group"]
 
 log = logging.getLogger("oraclenet.up")
 
@@ -108,6 +108,16 @@ def die_with_parent(sig: int = signal.SIGTERM) -> None:
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, sig)  # 1: PR_SET_PDEATHSIG
 
 
+def kill_group(pid: int) -> None:
+    """SIGKILL the process group `pid` leads (a process started in a session of its own, and every
+    process it started: uvicorn's workers), or `pid` alone where it leads none."""
+    try:
+        os.killpg(pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(pid, signal.SIGKILL)
+
+
 class Adopted:
     """An API a previous launcher started (so not our child), watched and stopped as a Popen is."""
 
@@ -125,7 +135,7 @@ class Adopted:
             os.kill(self.pid, signum)
 
     def kill(self) -> None:
-        self.send_signal(signal.SIGKILL)
+        kill_group(self.pid)
 
     def wait(self, timeout: float | None = None) -> int:
         deadline = time.monotonic() + (timeout if timeout is not None else 1e9)

@@ -56,13 +56,15 @@ def _gone(p: psutil.Process) -> bool:
 
 
 @pytest.mark.skipif(not (ROOT / "service" / "app.py").exists(), reason="service/app.py is not written yet")
-def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path) -> None:
+@pytest.mark.parametrize("api_processes", [1, 2])
+def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path, api_processes: int) -> None:
     port = _free_port()
     env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
     env.update(
         ORACLENET_DATA_DIR=str(tmp_path / "data"),
         ORACLENET_MODELS_DIR=str(tmp_path / "models"),
         ORACLENET_WORKER_TORCH_THREADS="1",
+        ORACLENET_API_PROCESSES=str(api_processes),
         OMP_NUM_THREADS="1",
         # Importable from any folder even where the editable install predates service/ and workers/.
         PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
@@ -95,6 +97,10 @@ def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path) -> Non
         assert any("-m workers" in c for c in cmdlines), cmdlines
         assert any("uvicorn" in c for c in cmdlines), cmdlines
         assert any("redis-server" in c for c in cmdlines), cmdlines
+        (api,) = [p for p, c in zip(procs, cmdlines) if "uvicorn" in c]
+        serving = [p for p in api.children() if "spawn_main" in " ".join(p.cmdline())]
+        # One process serves itself; with more, uvicorn's manager forks that many, all stopped below.
+        assert len(serving) == (api_processes if api_processes > 1 else 0), [p.cmdline() for p in serving]
         assert (tmp_path / "data" / "redis").is_dir()
 
         launcher.send_signal(signal.SIGINT)
