@@ -48,7 +48,7 @@ class Settings(BaseSettings):
     retry_interval_s: int = Field(default=0, ge=0, le=3_600)
 
     # API processes under `oraclenet up` (uvicorn's --workers): each plans on its own core, with its own
-    # model cache, at the cost of its memory (about 470 MB each, mostly torch). 2 on 2 cores gave 2.2-2.9x
+    # model cache, at the cost of its memory (about 470 MB each, mostly torch). 2 on 2 cores gave 1.7-4.2x
     # the plans/s of 1 at 32 clients (benchmarks/service_load.md).
     api_processes: int = Field(default=1, ge=1, le=64)
     # OracleNet's planning threads in the API, and the other planners' and drawings' (service.deps.plan_limiter).
