@@ -64,8 +64,7 @@ def stop_workers(workers: list[subprocess.Popen[bytes]], timeout: float = STOP_T
     for w in workers:
         if w.poll() is None:
             log.warning("worker %s did not stop in %.0f s: killing it", w.pid, timeout)
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(w.pid, signal.SIGKILL)  # its session: the worker and its scheduler
+            kill_group(w.pid)  # its session: the worker and its scheduler
             w.wait()
 
 
@@ -268,8 +267,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
 
         def on_death(child: _Supervised) -> None:
             if child.process is not None and child.name.startswith("worker"):
-                with contextlib.suppress(ProcessLookupError, PermissionError):
-                    os.killpg(child.process.pid, signal.SIGKILL)  # its work horse too: no job runs twice
+                kill_group(child.process.pid)  # its work horse too: no job runs twice
                 i = int(child.name.split()[1])
                 if url:
                     with contextlib.suppress(Exception):

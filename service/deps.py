@@ -44,6 +44,11 @@ async def get_registry(request: Request) -> PlannerRegistry:
 Lane = Literal["oraclenet", "other"]
 
 
+def lane_of(planner: str) -> Lane:
+    """The planning lane a planner's requests run in (`plan_limiter`)."""
+    return "oraclenet" if planner == "oraclenet" else "other"
+
+
 async def in_planning_thread(request: Request, fn: Callable[..., T], *args: Any, lane: Lane = "other") -> T:
     """Run CPU-bound planning off the event loop, in `lane`'s threads: OracleNet's (`plan_threads`) or
     the other planners' and drawings' (`other_plan_threads`). Each thread keeps its own collision

@@ -254,7 +254,7 @@ def _shortcut_rounds(
                     active.append(st)
         if not active:
             break
-        tries = []  # (state, cuts, p, q, saving, which of them are shorter)
+        tries = []  # (state, its cuts this round, their segments i and j, ends p and q, savings, the shorter ones)
         ends: list[Array] = []
         starts: list[Array] = []
         for st in active:

@@ -38,13 +38,20 @@ class Footprint:
         return len(self.vertices) == 0 and len(self.circles) == 0
 
     @cached_property
+    def polygon_bounds(self) -> tuple[Array, Array]:
+        """(lo, hi), each (P, 2): every polygon's axis-aligned bounding box."""
+        return self.vertices.min(axis=1), self.vertices.max(axis=1)
+
+    @cached_property
     def polygon_rows(self) -> list[_PolygonRow]:
         """The polygons as plain floats, for checks of one configuration (`rectangle_hits`)."""
         rows = []
-        for v, n, e in zip(self.vertices.tolist(), self.normals.tolist(), self.extents.tolist()):
-            xs, ys = [p[0] for p in v], [p[1] for p in v]
-            axes = tuple((nx, ny, lo, hi) for (nx, ny), (lo, hi) in zip(n, e) if nx or ny)
-            rows.append((min(xs), min(ys), max(xs), max(ys), tuple((x, y) for x, y in v), axes))
+        lo, hi = (b.tolist() for b in self.polygon_bounds)
+        for v, n, e, (lox, loy), (hix, hiy) in zip(
+            self.vertices.tolist(), self.normals.tolist(), self.extents.tolist(), lo, hi
+        ):
+            axes = tuple((nx, ny, a, b) for (nx, ny), (a, b) in zip(n, e) if nx or ny)
+            rows.append((lox, loy, hix, hiy, tuple((x, y) for x, y in v), axes))
         return rows
 
     @cached_property
@@ -109,8 +116,7 @@ def links_hit(
     hit = np.zeros(n * links, dtype=bool)
     link = _Links(cx, cy, cos, sin, a, b)
     if len(fp.vertices):
-        lo, hi = fp.vertices.min(axis=1), fp.vertices.max(axis=1)  # (P, 2)
-        li, pi = _overlapping(cx, cy, ex, ey, lo, hi)
+        li, pi = _overlapping(cx, cy, ex, ey, *fp.polygon_bounds)
         if li.size:
             near = (_capsules_near_polygons if capsule else _rectangles_overlap_polygons)(fp, link.take(li), pi)
             hit[li[near]] = True

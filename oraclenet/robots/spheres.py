@@ -102,8 +102,7 @@ class SphereModel:
     ) -> NDArray[np.bool_]:
         """(k,) whether the spheres of shape[i] in configuration config[i] touch the box [lo[i], hi[i]];
         False is certain: that shape clears that box. Only the k pairs asked about are computed."""
-        counts = np.diff(np.append(self.shape_start, len(self.shape)))[shape]
-        spheres, owner, starts = _expand(self.shape_start[shape], counts)
+        spheres, owner, starts = self._spheres_of(shape)
         c = world[config[owner], spheres]
         gap = c - np.clip(c, lo[owner], hi[owner])
         hit = np.einsum("kd,kd->k", gap, gap) <= self.radius[spheres] ** 2
@@ -120,12 +119,16 @@ class SphereModel:
         if not keep.size:
             return out
         config, shape, lo, hi = config[keep], shape[keep], lo[keep], hi[keep]
-        counts = np.diff(np.append(self.shape_start, len(self.shape)))[shape]
-        spheres, owner, starts = _expand(self.shape_start[shape], counts)
+        spheres, owner, starts = self._spheres_of(shape)
         c = world[config[owner], spheres]
         inside = np.all((c > lo[owner]) & (c < hi[owner]), axis=1)
         out[keep] = _any_per_group(inside, starts, len(shape))
         return out
+
+    def _spheres_of(self, shape: NDArray[np.intp]) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+        """The spheres of every shape[i], flat: (sphere rows, their i, where each i's rows start)."""
+        counts = np.diff(np.append(self.shape_start, len(self.shape)))[shape]
+        return _expand(self.shape_start[shape], counts)
 
     def pairs_touch(self, world: Array, config: NDArray[np.intp], pair: NDArray[np.intp]) -> NDArray[np.bool_]:
         """(k,) whether the spheres of self pair[i] touch each other in configuration config[i]."""

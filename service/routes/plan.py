@@ -5,7 +5,7 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Body, Header, Request
 from fastapi.responses import JSONResponse, Response
 
-from service.deps import BatcherDep, CatalogDep, RegistryDep, SettingsDep, in_planning_thread
+from service.deps import BatcherDep, CatalogDep, RegistryDep, SettingsDep, in_planning_thread, lane_of
 from service.errors import QUERY_CODES, ApiError
 from service.errors import ErrorCode as E
 from service.examples import examples, json_content
@@ -65,7 +65,7 @@ async def plan(
     else:
         result = await in_planning_thread(
             request, run_plan, registry, spec, body.start, body.goal, body.planner, body.options,
-            lane="oraclenet" if body.planner == "oraclenet" else "other",
+            lane=lane_of(body.planner),
         )
     if _wants_png(accept):
         png = await in_planning_thread(request, render_result, registry, spec, result, body.start, body.goal)
@@ -100,4 +100,4 @@ async def plan_batch(
     spec = catalog.get(body.environment)
     queries = [(q.start, q.goal, q.seed) for q in body.queries]
     return await in_planning_thread(request, run_plan_batch, registry, spec, queries, body.planner, body.options,
-                                    lane="oraclenet" if body.planner == "oraclenet" else "other")
+                                    lane=lane_of(body.planner))
