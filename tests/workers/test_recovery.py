@@ -145,3 +145,30 @@ def test_a_redis_that_dies_while_the_launcher_starts_is_started_again(tmp_path: 
         assert calls == [True, True] and server.alive()
     finally:
         server.stop()
+
+
+def test_a_new_redis_waits_for_the_one_a_killed_launcher_left_shutting_down(tmp_path: Path) -> None:
+    # CI found the next launcher's Redis unreachable: the left one, ending on its SIGTERM after its
+    # launcher died, deleted the socket file that by then was the new server's.
+    import os
+    import signal
+    import threading
+
+    from runtime.processes import EmbeddedRedis
+
+    left, new = EmbeddedRedis(tmp_path / "redis"), EmbeddedRedis(tmp_path / "redis")
+    left.start()
+    assert left.process is not None
+    redis.Redis(unix_socket_path=str(left.socket)).set("kept", "1")
+    os.kill(left.process.pid, signal.SIGSTOP)  # slow to end: its SIGTERM waits until it runs again
+    os.kill(left.process.pid, signal.SIGTERM)
+    threading.Timer(1.0, os.kill, (left.process.pid, signal.SIGCONT)).start()
+    try:
+        new.start()
+        left.process.wait(10)
+        fresh = redis.Redis(unix_socket_path=str(new.socket))  # a client that connects only now
+        assert fresh.get("kept") == b"1"
+    finally:
+        new.stop()
+        if left.process.poll() is None:
+            left.process.kill()
