@@ -185,7 +185,8 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     history = list(model.meta.get("aggregation") or [])
     command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
     version = store.active_version(spec.name)
-    for outcome, record in aggregate(spec, model, dataset, graph=graph, progress=ProgressBar()):
+    first = max((int(r["round"]) for r in history), default=0) + 1
+    for outcome, record in aggregate(spec, model, dataset, graph=graph, first_round=first, progress=ProgressBar()):
         history.append({**record, "from_version": version})
         info = {"command": command, "code": _code_version(), "dataset": dataset.meta, "aggregation": history}
         made = store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info, activate=record["kept"])

@@ -9,7 +9,7 @@ import pytest
 from numpy.typing import NDArray
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.imitation import collect_shard, collect_visits, finetune, improves, nontrivial_queries
+from oraclenet.imitation import aggregate, collect_shard, collect_visits, finetune, improves, nontrivial_queries
 from oraclenet.learning import Checkpoint, NumpyPolicy, PolicyStep
 from oraclenet.oracle import Dataset, make_grid
 from oraclenet.oracle.labelling import label_paths
@@ -147,6 +147,21 @@ def test_a_round_fine_tunes_from_the_models_weights_and_records_its_figures(
     assert policy.stepper(2)(np.stack([HARD_START, HARD_GOAL]), np.stack([HARD_GOAL, HARD_START])).shape == (2, 2)
     assert PlanOptions().fallback  # the evaluation turned it off itself
     assert (record["kept"], record["kept_why"]) == improves(record["before"], record["after"])
+
+
+def test_rounds_on_a_model_that_had_rounds_go_on_after_them_on_new_queries(
+    tiny_model: Checkpoint, tiny_dataset: Dataset
+) -> None:
+    # `oraclenet aggregate` on a shipped model that went through rounds 1 and 2: numbered 1 again, its
+    # round would roll out on round 1's very queries (a round's number seeds them), not on fresh ones.
+    spec = _aggregating()
+    checker = collision_checker(spec)
+    graph = make_grid(spec, checker)
+    ((_, record),) = list(aggregate(spec, tiny_model, tiny_dataset, graph=graph, first_round=3))
+    assert record["round"] == 3
+    first, third = (collect_shard(spec, tiny_model, n, 0, checker=checker, graph=graph) for n in (1, 3))
+    assert not (len(first.paths) == len(third.paths) and all(np.array_equal(p, q) for p, q in zip(first.paths,
+                                                                                                third.paths)))
 
 
 def test_a_round_that_does_worse_is_not_kept() -> None:

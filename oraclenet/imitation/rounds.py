@@ -202,16 +202,18 @@ def aggregate(
     base: Dataset,
     *,
     graph: GridGraph | None = None,
+    first_round: int = 1,
     progress: ProgressFn = ignore,
 ) -> Iterator[tuple[TrainingOutcome, dict[str, Any]]]:
     """Every round of `spec.aggregation` in this process, one after the other (the CLI's way; the queue
     runs each round's shards as separate jobs). Yields each round's weights and record as it ends; the
-    next round starts from the last model kept."""
+    next round starts from the last model kept. Rounds are numbered from `first_round`: a model that
+    already went through rounds goes on after them, on queries of its own (a round's number seeds them)."""
     checker = collision_checker(spec)
     labelled: list[Dataset] = []
     current = model
     before: dict[str, Any] | None = None
-    for round_ in range(1, spec.aggregation.rounds + 1):
+    for round_ in range(first_round, first_round + spec.aggregation.rounds):
         for shard in range(spec.aggregation.shards):
             part = collect_shard(spec, current, round_, shard, checker=checker, graph=graph, progress=progress)
             labelled.append(part)
