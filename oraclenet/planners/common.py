@@ -18,13 +18,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
-from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, shortcut
+from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, shortcut, shortcut_many
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
 
 __all__ = [
-    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "validate_query",
+    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "shortcut_paths",
+    "validate_query",
 ]
 
 
@@ -175,9 +176,7 @@ class PlanRun:
             return self.complete(None, message)
         path, budget = self.rewire(path, rewired, shortcuts)
         if budget is not None:
-            checker = self.checker
-            path = shortcut(path, checker.segment_is_free, checker.space, budget, np.random.default_rng(seed),
-                            segments_free=checker.segments_are_free if checker.cheap_batches else None)
+            (path,) = shortcut_paths(self.checker, [path], [budget], [np.random.default_rng(seed)])
             self.clock.lap("rewire")
         return self.complete(path, message, verify)
 
@@ -218,3 +217,13 @@ class PlanRun:
             empty = np.zeros((0, checker.space.dof))
             return PlanResult(empty, False, 0.0, self.planner, stats, self.clock.total(), message)
         return PlanResult(path, True, checker.space.path_length(path), self.planner, stats, self.clock.total(), message)
+
+
+def shortcut_paths(
+    checker: CollisionChecker, paths: list[Array], budgets: list[Shortcuts], rngs: list[np.random.Generator]
+) -> list[Array]:
+    """Each path's partial shortcuts within its budget: every path's cuts of a round in one batched check
+    where the checker batches cheaply; one motion at a time where it does not (FCL: nothing to gain)."""
+    if checker.cheap_batches:
+        return shortcut_many(paths, checker.segments_are_free, checker.space, budgets, rngs)
+    return [shortcut(p, checker.segment_is_free, checker.space, b, r) for p, b, r in zip(paths, budgets, rngs)]

@@ -11,10 +11,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
-from oraclenet.geometry.paths import Shortcuts, shortcut, shortcut_many
+from oraclenet.geometry.paths import Shortcuts
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.oracle.ompl import ompl_plan
-from oraclenet.planners.common import Clock, PlanOptions, PlanResult, PlanRun
+from oraclenet.planners.common import Clock, PlanOptions, PlanResult, PlanRun, shortcut_paths
 from oraclenet.planners.rollout import Rollout, RolloutSettings, rollout_many
 from oraclenet.spec import PlannerSettings
 
@@ -101,11 +101,7 @@ class OracleNetPlanner:
                 paths.append(path)
                 budgets.append(budget)
         rngs = [np.random.default_rng(seeds[i]) for i in cut]
-        if checker.cheap_batches:
-            together = shortcut_many(paths, checker.segments_are_free, checker.space, budgets, rngs)
-        else:  # FCL checks one motion at a time: nothing to gain from a batch
-            together = [shortcut(p, checker.segment_is_free, checker.space, b, r)
-                        for p, b, r in zip(paths, budgets, rngs)]
+        together = shortcut_paths(checker, paths, budgets, rngs)
         shortened = dict(zip(cut, together))
         cut_share = (checker.checks - before) // max(1, len(cut))
         out = []
