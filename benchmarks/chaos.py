@@ -25,6 +25,7 @@ import sys
 import tempfile
 import threading
 import time
+from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -184,9 +185,10 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
     done_kills: list[dict[str, Any]] = []
     # Jobs running at a kill: (the kill's wall time, their start then), and the seconds from that kill to
     # their next start, for those that were started again (retried or handed back).
-    # Per job: the first kill, its start then, and the last kill's target and time.
-    watched: dict[str, tuple[float, str | None, str, float]] = {}
-    restarted: dict[str, tuple[float, str, float]] = {}  # from the first kill, the last kill's target, from the last
+    # Per job: the kill that cut it (its time, its target, seconds into the run), its start then, and
+    # the last kill since (its target, its time): later kills may delay the start again.
+    watched: dict[str, _Watch] = {}
+    restarted: dict[str, _Restart] = {}
     started = time.monotonic()
     next_kill = started + rng.uniform(1, 2 * seconds / max(kills, 1))
     while time.monotonic() - started < seconds:
@@ -209,11 +211,12 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
             for target in [drawn, *rng.sample(others, len(others))]:
                 if kill(service, target, rng):
                     done_kills.append({"target": target, "at_s": round(time.monotonic() - started, 1)})
+                    at_s = done_kills[-1]["at_s"]
                     for job_id, at in running.items():  # each may have been cut short: when does it start again?
-                        first = watched.get(job_id, (killed_at,))[0]
-                        watched[job_id] = (first, at, target, killed_at)
-                    for job_id, entry in watched.items():  # waiting to start again: this kill may delay it too
-                        watched[job_id] = (entry[0], entry[1], target, killed_at)
+                        if job_id not in watched:
+                            watched[job_id] = _Watch(killed_at, target, at_s, at, target, killed_at)
+                    for entry in watched.values():  # waiting to start again: this kill may delay it too
+                        entry.last_target, entry.last_kill = target, killed_at
                     break
             next_kill = time.monotonic() + rng.uniform(0.5, 2 * seconds / max(kills, 1))
         _restarts(call, watched, restarted)
@@ -253,13 +256,14 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
         "lost": lost, "unfinished": unfinished, "stuck": stuck, "failed_without_cause": no_cause,
         "duplicate_models": duplicates, "unloadable_models": unloadable, "model_versions": versions,
         "plan_availability": plan_ok / max(plan_all, 1), "plan_requests": plan_all,
-        "restarted_after_kill_s": sorted(gap for gap, _, _ in restarted.values()),
-        # [from the first kill, from the last kill before it started again, that last kill's target]
-        "restarted_after": sorted(([round(gap, 2), round(last, 2), target] for gap, target, last in restarted.values()),
-                                  reverse=True),
-        "restart_max_s": max((gap for gap, _, _ in restarted.values()), default=0.0),
-        "restart_after_last_kill_max_s": max((last for _, _, last in restarted.values()), default=0.0),
-        "restart_median_s": float(sorted(gap for gap, _, _ in restarted.values())[len(restarted) // 2])
+        "restarted_after_kill_s": sorted(r.gap for r in restarted.values()),
+        # [from the kill that cut it, from the last kill before it started again, that last kill's target,
+        #  the cutting kill's target, seconds into the run of the cutting kill]
+        "restarted_after": sorted(([round(r.gap, 2), round(r.from_last, 2), r.last_target, r.target, r.at_s]
+                                   for r in restarted.values()), reverse=True),
+        "restart_max_s": max((r.gap for r in restarted.values()), default=0.0),
+        "restart_after_last_kill_max_s": max((r.from_last for r in restarted.values()), default=0.0),
+        "restart_median_s": float(sorted(r.gap for r in restarted.values())[len(restarted) // 2])
         if restarted else 0.0,
     }
 
@@ -270,20 +274,39 @@ def _jobs(call: Any) -> list[dict[str, Any]]:
     return list(r.json()["jobs"]) if r is not None and r.status_code == 200 else []
 
 
-def _restarts(
-    call: Any, watched: dict[str, tuple[float, str | None, str, float]], restarted: dict[str, tuple[float, str, float]]
-) -> None:
+@dataclass
+class _Watch:
+    """A job running at a kill, until it is seen started again."""
+
+    killed_at: float
+    target: str
+    at_s: float
+    started_at: str | None
+    last_target: str
+    last_kill: float
+
+
+@dataclass(frozen=True)
+class _Restart:
+    gap: float  # from the kill that cut it short to its next start
+    target: str
+    at_s: float
+    last_target: str
+    from_last: float  # from the last kill before that start
+
+
+def _restarts(call: Any, watched: dict[str, _Watch], restarted: dict[str, _Restart]) -> None:
     """Of the jobs a kill may have cut short, those seen started again since: the seconds from the kill
     to that start (the job's own `started_at`). Jobs that ended without a new start drop out."""
-    for job_id, (killed_at, before, target, last_kill) in list(watched.items()):
+    for job_id, w in list(watched.items()):
         r = call("GET", f"/jobs/{job_id}")
         if r is None or r.status_code != 200:
             continue
         job = r.json()
-        if job["started_at"] and job["started_at"] != before:
-            gap = datetime.fromisoformat(job["started_at"]).timestamp() - killed_at
-            if gap >= 0:  # else it had started again before the kill: not the kill's doing
-                restarted[job_id] = (gap, target, datetime.fromisoformat(job["started_at"]).timestamp() - last_kill)
+        if job["started_at"] and job["started_at"] != w.started_at:
+            again = datetime.fromisoformat(job["started_at"]).timestamp()
+            if again >= w.killed_at:  # else it had started again before the kill: not the kill's doing
+                restarted[job_id] = _Restart(again - w.killed_at, w.target, w.at_s, w.last_target, again - w.last_kill)
             del watched[job_id]
         elif job["status"] in ("finished", "failed", "canceled", "stopped"):
             del watched[job_id]
@@ -310,6 +333,11 @@ def _models(models: Path, names: list[str]) -> tuple[list[str], list[str], int]:
             except Exception as e:  # noqa: BLE001 - reported, whatever it is
                 unloadable.append(f"{name}/{info['version']}: {e}")
     return duplicates, unloadable, count
+
+
+def _restart_line(restart: list[Any]) -> str:
+    gap, last, last_target, target, at_s = restart
+    return f"{gap:.1f} s ({target} at {at_s:.0f} s) / {last:.1f} s ({last_target})"
 
 
 def main() -> int:
@@ -340,8 +368,9 @@ def main() -> int:
         f"- jobs cut short by a kill and started again: {len(result['restarted_after_kill_s'])}, the slowest"
         f" {result['restart_max_s']:.1f} s after its kill, median {result['restart_median_s']:.1f} s"
         f"; from the last kill before each started again, at most {result['restart_after_last_kill_max_s']:.1f} s"
-        f" (target ≤ 10 s). Each, from its first kill / its last kill (that kill): "
-        f"{', '.join(f'{g:.1f} / {last:.1f} s ({t})' for g, last, t in result['restarted_after']) or 'none'}\n"
+        f" (target ≤ 10 s). Each, from the kill that cut it (that kill, seconds into the run) / from the last"
+        " kill before it started again (that kill): "
+        f"{', '.join(_restart_line(r) for r in result['restarted_after']) or 'none'}\n"
         f"- `/plan` availability through the kills: {result['plan_availability']:.2%} of "
         f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher leaves its API serving, and the "
         "next one adopts it)\n"
