@@ -11,7 +11,7 @@ import re
 import time
 import uuid
 from datetime import datetime
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import redis
 from rq import Callback, Queue, Retry
@@ -20,8 +20,10 @@ from rq.exceptions import InvalidJobOperation, NoSuchJobError
 from rq.job import Job, JobStatus, validate_job_id
 from rq.serializers import JSONSerializer
 
-from oraclenet.spec import AggregationSettings, OracleSettings
 from runtime.settings import Settings
+
+if TYPE_CHECKING:  # the launcher imports this module: not the core's specs (and their meshes) at its start
+    from oraclenet.spec import AggregationSettings, OracleSettings
 
 KINDS = ("dataset", "train", "benchmark", "pipeline")
 # What runs: a "dataset" is a grid job (grid oracles only), one job per shard and a merge job; a
@@ -77,6 +79,8 @@ def enqueue(
     train job that depends on the merge, then, for each of `aggregation.rounds`, its collect shards and
     the fine-tune that depends on them. Returns the jobs in the order they will run (the pipeline's last
     is its final model). Raises ValueError for an unknown kind or parameter."""
+    from oraclenet.spec import OracleSettings
+
     oracle = oracle or OracleSettings()
     shards = oracle.shards
     grid = oracle.kind == "grid" and shards > 1
@@ -139,6 +143,8 @@ def _dataset_and_training(
     jobs = [*shard_jobs, one("merge", (env, shards), given, depends_on=shard_jobs)]
     if kind == "pipeline":
         jobs.append(one("train", (env,), {}, depends_on=[jobs[-1]]))
+        from oraclenet.spec import AggregationSettings
+
         rounds = aggregation or AggregationSettings()
         run = {"run": given["run"]}
         for k in range(1, rounds.rounds + 1):

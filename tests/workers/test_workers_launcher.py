@@ -116,3 +116,12 @@ def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path, api_pr
         for p in procs + _redis_servers_of(tmp_path / "data" / "redis"):
             if not _gone(p):
                 p.kill()
+
+
+def test_the_launcher_starts_without_importing_torch_or_the_core() -> None:
+    # After a crash the launcher is started again while jobs wait for its Redis and workers: importing
+    # torch and the core's specs first cost it 4 s here (3.3 s of them before it even started Redis).
+    code = ("import sys, oraclenet.cli, runtime.launcher, runtime.recovery, runtime.queue; "
+            "print(sorted(m for m in ('torch', 'trimesh', 'oraclenet.spec', 'fcl') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
+    assert out.stdout.strip() == "[]"
