@@ -182,12 +182,14 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     model = checkpoint.load(store.active_path(spec.name), base)
     dataset = load_dataset(_dataset_path(args.data_dir, spec.name), spec)
     graph = cached_grid(spec, grid_path(args.data_dir, spec.name)) if spec.oracle.kind == "grid" else None
-    history = list(model.meta.get("aggregation") or [])
+    # Each model's record holds the rounds of its own lineage, as the pipeline's fine-tune jobs write it:
+    # a round that was not kept is in its own model's record, not in those made after it.
+    lineage = list(model.meta.get("aggregation") or [])
     command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
     version = store.active_version(spec.name)
-    first = max((int(r["round"]) for r in history), default=0) + 1
+    first = max((int(r["round"]) for r in lineage), default=0) + 1
     for outcome, record in aggregate(spec, model, dataset, graph=graph, first_round=first, progress=ProgressBar()):
-        history.append({**record, "from_version": version})
+        history = [*lineage, {**record, "from_version": version}]
         info = {"command": command, "code": _code_version(), "dataset": dataset.meta, "aggregation": history}
         made = store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info, activate=record["kept"])
         b, a = record["before"], record["after"]
@@ -198,7 +200,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
             + ("(active)" if record["kept"] else f"(not made active, {version} stays: {record['kept_why']})")
         )
         if record["kept"]:
-            version = made
+            version, lineage = made, history
     return 0
 
 

@@ -177,3 +177,31 @@ def test_plan_an_arm_with_its_shipped_model(tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     rc, _, err = run("--models-dir", models, "plan", "arm3", "--start", "0.3,0.2", "--goal", "3.6,-0.5,0.9")
     assert rc != 0 and "this c-space has 3" in err
+
+
+def test_aggregate_records_each_models_own_lineage_and_numbers_rounds_after_it(
+    trained: dict[str, str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A round that was not kept belongs in its own model's record, not in the next kept model's (as the
+    # pipeline's jobs write it); a second `aggregate` goes on from the rounds the model already had.
+    import shutil
+
+    import oraclenet.imitation.rounds as rounds
+
+    root = Path(trained["root"])
+    for folder in ("data", "models"):
+        shutil.copytree(root / folder, tmp_path / folder)
+    dirs = ["--data-dir", str(tmp_path / "data"), "--models-dir", str(tmp_path / "models")]
+    verdicts = iter([(False, "forced: not kept"), (True, "forced: kept"), (True, "forced: kept")])
+    monkeypatch.setattr(rounds, "improves", lambda before, after: next(verdicts))
+    small = ["--minutes", "0.02", "--queries", "10", "--max-states", "20"]
+    rc, out, err = run(*dirs, "aggregate", trained["spec"], "--rounds", "2", *small)
+    assert rc == 0, err
+    assert "round 1:" in out and "not made active" in out and "round 2:" in out
+    store = ModelStore(tmp_path / "models")
+    (active,) = [info for info in store.versions("clitiny") if info["active"]]
+    assert [(r["round"], r["kept"]) for r in active["aggregation"]] == [(2, True)]
+    rc, out, err = run(*dirs, "aggregate", trained["spec"], "--rounds", "1", *small)
+    assert rc == 0 and "round 3:" in out, err
+    (active,) = [info for info in store.versions("clitiny") if info["active"]]
+    assert [r["round"] for r in active["aggregation"]] == [2, 3]
