@@ -262,7 +262,10 @@ def _shortcut_rounds(
             st.size = min(2 * st.size, _ROUND)
             st.tried += k
             pts = np.asarray(st.out)
-            cuts = np.sort(np.stack([st.rng.choice(len(st.out) - 1, size=2, replace=False) for _ in range(k)]), axis=1)
+            # two different segments a cut: drawn for all k at once (a `choice` each cost more than the check)
+            first = st.rng.integers(0, len(st.out) - 1, size=k)
+            other = st.rng.integers(0, len(st.out) - 2, size=k)
+            cuts = np.sort(np.stack([first, other + (other >= first)], axis=1), axis=1)
             ab = st.rng.random((k, 2))
             i, j = cuts[:, 0], cuts[:, 1]
             p = space.wrap(pts[i] + ab[:, :1] * space.difference(pts[i], pts[i + 1]))
