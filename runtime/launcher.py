@@ -11,7 +11,7 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import FrameType
@@ -19,7 +19,7 @@ from types import FrameType
 from oraclenet import atomic
 from runtime.processes import Adopted, EmbeddedRedis, alive, die_with_parent, kill_group
 from runtime.settings import Settings, get_settings
-from runtime.standby import Standby
+from runtime.standby import Standby, spare_note
 
 log = logging.getLogger("oraclenet.up")
 # What the launcher runs, each with `python -m`; the Dockerfile and compose run the same (tests/test_docker.py).
@@ -32,11 +32,12 @@ PROJECT_ROOT = Path(__file__).resolve().parent.parent
 def start_worker(env: dict[str, str], name: str | None) -> subprocess.Popen[bytes]:
     """Worker `name`; None: a spare (`runtime.standby`) that waits for its name on stdin."""
     # In its own session: a Ctrl-C in the terminal reaches only this process, which then stops the
-    # workers itself (in order, with a timeout) rather than racing their own signal handling.
+    # workers itself (in order, with a timeout) rather than racing their own signal handling. A spare
+    # outlives a launcher killed outright, for the next one to adopt (it arms the signal once named).
     named = ["--name", name] if name is not None else ["--standby"]
     return subprocess.Popen(
         [sys.executable, "-m", *WORKER_MODULE_ARGS, *named], env=env, start_new_session=True,
-        preexec_fn=die_with_parent, stdin=subprocess.PIPE if name is None else None,
+        preexec_fn=die_with_parent if name is not None else None, stdin=subprocess.PIPE if name is None else None,
     )
 
 
@@ -44,7 +45,7 @@ def start_workers(n: int, env: dict[str, str]) -> list[subprocess.Popen[bytes]]:
     return [start_worker(env, f"oraclenet-{os.getpid()}-{i}") for i in range(n)]
 
 
-def stop_workers(workers: list[subprocess.Popen[bytes]], timeout: float = STOP_TIMEOUT_S) -> None:
+def stop_workers(workers: Sequence[subprocess.Popen[bytes] | Adopted], timeout: float = STOP_TIMEOUT_S) -> None:
     """SIGTERM (rq's warm shutdown), then a second SIGTERM after a moment (cold shutdown: rq kills the
     job's work horse), then SIGKILL for any left at `timeout`."""
     for w in workers:
@@ -159,7 +160,7 @@ class _Supervised:
 
     name: str
     # Its launch count (0 first, never repeated) -> the new process.
-    launch: Callable[[int], subprocess.Popen[bytes] | None]
+    launch: Callable[[int], subprocess.Popen[bytes] | Adopted | None]
     process: subprocess.Popen[bytes] | Adopted | None = None
     restarts: int = 0  # in a row, for the backoff
     launches: int = 0
@@ -237,10 +238,13 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         url = env.get("REDIS_URL") or settings.redis_url
         names: dict[int, str] = {}
 
-        spare = Standby(lambda: start_worker(env, None)) if settings.worker_standby and url else None
+        spare = Standby(lambda: start_worker(env, None), spare_note(settings.data_dir)) \
+            if settings.worker_standby and url else None
+        if spare is not None and url:
+            spare.adopt(url)  # a killed launcher's spare, warm already: the first worker
 
-        def worker(i: int) -> Callable[[int], subprocess.Popen[bytes]]:
-            def launch(n: int) -> subprocess.Popen[bytes]:
+        def worker(i: int) -> Callable[[int], subprocess.Popen[bytes] | Adopted]:
+            def launch(n: int) -> subprocess.Popen[bytes] | Adopted:
                 # Named by its launch count, never by the restart count, which starts afresh after a
                 # healthy run: rq refuses a worker whose name a killed one still holds (for minutes).
                 names[i] = f"oraclenet-{os.getpid()}-{i}" + (f".{n}" if n else "")
@@ -309,8 +313,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
             api_note(settings.data_dir).unlink()
         if spare is not None:
             spare.stop()
-        stop_workers([c.process for c in children
-                      if c.name.startswith("worker") and isinstance(c.process, subprocess.Popen)])
+        stop_workers([c.process for c in children if c.name.startswith("worker") and c.process is not None])
         if server is not None:
             server.stop()
         signal.signal(signal.SIGTERM, previous)

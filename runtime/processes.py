@@ -152,7 +152,8 @@ def kill_group(pid: int) -> None:
 
 
 class Adopted:
-    """An API a previous launcher started (so not our child), watched and stopped as a Popen is."""
+    """A process a previous launcher started (its API, its spare worker; so not our child), watched and
+    stopped as a Popen is."""
 
     def __init__(self, pid: int) -> None:
         self.pid = pid
@@ -166,6 +167,9 @@ class Adopted:
     def send_signal(self, signum: int) -> None:
         with contextlib.suppress(ProcessLookupError):
             os.kill(self.pid, signum)
+
+    def terminate(self) -> None:
+        self.send_signal(signal.SIGTERM)
 
     def kill(self) -> None:
         kill_group(self.pid)

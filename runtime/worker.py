@@ -78,9 +78,18 @@ def main(argv: list[str] | None = None) -> int:
         torch.set_num_threads(settings.worker_torch_threads)
     name = args.name
     if args.standby:  # warm now: wait until the launcher needs a worker
-        name = sys.stdin.readline().strip()
+        from runtime.standby import spare_note, wait_for_name
+
+        parent = os.getppid()
+        name = wait_for_name(spare_note(settings.data_dir), os.getpid(), sys.stdin.readline)
         if not name:
-            return 0  # stdin closed without a name: not needed after all
+            return 0  # neither its launcher nor a next one needed it
+        if os.getppid() == parent:
+            # A worker now, it dies with the launcher that named it, as the workers it starts do (a spare
+            # holds no job, so it was started without): no job of its runs on past that launcher.
+            die_with_parent()
+            if os.getppid() != parent:  # the launcher died before the signal was armed
+                return 0
     connection = connect(url)
     # The forking rq.Worker on purpose: each job runs in its own work horse process, so a training that
     # crashes, runs out of memory or is stopped dies alone, its memory goes back to the system, and the

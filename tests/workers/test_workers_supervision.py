@@ -178,3 +178,32 @@ def _kill_then_adopt(tmp_path: Path, port: int, query: dict[str, Any]) -> None:
         status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
         assert status == 202, job  # and it reaches the new launcher's Redis
     api.wait(10)  # stopping the launcher that adopted it stops it too
+
+
+def test_the_spare_a_killed_launcher_left_is_the_next_launchers_first_worker(tmp_path: Path) -> None:
+    # A launcher kill took every worker with it, and the next launcher's started cold: the jobs the kill
+    # cut short waited 10-15 s for them (benchmarks/chaos.md). The spare, which holds no job, waits.
+    shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
+    port = _free_port()
+    try:
+        with _up(tmp_path, workers=1, port=port) as (base, launcher):
+            def spares() -> list[psutil.Process]:
+                return [p for p in _children(launcher, "-m workers --standby") if p.pid not in _workers(tmp_path)]
+
+            _until(lambda: len(_workers(tmp_path)) == 1 and len(spares()) == 1, 60, "the worker and its spare")
+            (spare,) = spares()
+            (worker,) = _workers(tmp_path)
+            launcher.kill()
+            launcher.wait()
+        _until(lambda: not psutil.pid_exists(worker) or psutil.Process(worker).status() == psutil.STATUS_ZOMBIE,
+               30, "the worker to die with its launcher")
+        assert spare.is_running()
+        with _up(tmp_path, workers=1, port=port) as (base, launcher):
+            _until(lambda: _workers(tmp_path) == {spare.pid}, 30, "the spare to be adopted as the worker")
+            _until(lambda: _call("GET", f"{base}/ready")[0] == 200, 30, "the new launcher's Redis")
+            status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
+            assert status == 202, job
+            _until(lambda: _job(base, job["id"])["status"] == "finished", 120, "the job, on the adopted worker")
+        spare.wait(30)  # stopping the launcher that adopted it stops it too
+    finally:
+        end_left_api(tmp_path / "data")
