@@ -248,6 +248,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                 # Named by its launch count, never by the restart count, which starts afresh after a
                 # healthy run: rq refuses a worker whose name a killed one still holds (for minutes).
                 names[i] = f"oraclenet-{os.getpid()}-{i}" + (f".{n}" if n else "")
+                if spare is not None and isinstance(spare.process, Adopted):
+                    _note_workers(registry, children, also=spare.process.pid)
                 promoted = spare.promote(names[i]) if spare is not None else None
                 return promoted or start_worker(env, names[i])
             return launch
@@ -341,10 +343,12 @@ def _start_and_recover(server: EmbeddedRedis, recover_all: Callable[[], int], tr
     return 0
 
 
-def _note_workers(registry: Path, children: list[_Supervised]) -> None:
+def _note_workers(registry: Path, children: list[_Supervised], also: int | None = None) -> None:
     """Write down the workers' process groups: if this launcher is killed outright, the next one ends
-    them (and the jobs they still run) before it hands their jobs back."""
+    them (and the jobs they still run) before it hands their jobs back. `also`: an adopted spare about
+    to be named a worker (no parent-death signal ties it to this launcher: it must be noted first)."""
     groups = [c.process.pid for c in children if c.name.startswith("worker") and c.process is not None]
+    groups += [also] if also is not None else []
     registry.parent.mkdir(parents=True, exist_ok=True)
     atomic.write_text(registry, json.dumps(groups))
 
