@@ -86,7 +86,7 @@ def profile(env_name: str, queries: int) -> dict[str, Any]:
     planner.policy.stepper = lambda batch: prof.wrap("network", stepper(batch))  # type: ignore[method-assign]
     patches = [
         (rollout_module, "repair_steps", "repair"), (common, "rewire", "rewire"), (common, "shortcut", "rewire"),
-        (neural, "shortcut", "rewire"), (neural, "shortcut_many", "rewire"), (neural, "ompl_plan", "fallback"),
+        (common, "shortcut_many", "rewire"), (neural, "ompl_plan", "fallback"),
     ]
     originals = [(mod, attr, getattr(mod, attr)) for mod, attr, _ in patches]
     for mod, attr, stage in patches:

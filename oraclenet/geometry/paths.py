@@ -153,7 +153,6 @@ def shortcut(
     space: ConfigurationSpace,
     budget: Shortcuts,
     rng: np.random.Generator,
-    segments_free: MotionsCheck | None = None,
 ) -> Array:
     """Partial shortcuts (as OMPL's simplifier and Geraerts & Overmars): join two random points inside two
     different segments of the path by a straight motion wherever it is free and shorter, replacing what
@@ -161,15 +160,9 @@ def shortcut(
     `segment_is_free` must check both ends too: a point inside a segment checked at a resolution was
     never checked itself, nor were the pieces the cut leaves at its ends, so all three new motions are
     checked, and a valid path stays valid. It only gets shorter, within `budget`, so a plan's time stays
-    bounded too.
-
-    With `segments_free` (a batched `segment_is_free`, which checks the ends too), the tries go in rounds
-    of `_ROUND`: every cut of a round is checked at once (its three motions), and the one that saves the
-    most is taken."""
+    bounded too. One motion is checked at a time; `shortcut_many` checks each round's cuts at once."""
     if len(path) < 3 or budget.attempts <= 0:
         return path.copy()
-    if segments_free is not None:
-        return shortcut_many([path], segments_free, space, [budget], [rng])[0]
     out = [q for q in path]
     deadline = time.perf_counter() + budget.time_s
     misses = 0
@@ -204,7 +197,9 @@ def shortcut_many(
     budgets: Sequence[Shortcuts],
     rngs: Sequence[np.random.Generator],
 ) -> list[Array]:
-    """`shortcut` of many paths with a batched check: each round checks every path's cuts in one call
+    """`shortcut` of many paths with a batched check (`segments_free`, which checks the ends too): the tries
+    go in rounds of up to `_ROUND` cuts a path, of which the one that saves the most is taken, and each
+    round checks every path's cuts (their three motions each) in one call
     (a batch of plans pays one check's fixed cost a round, not one per path). Each path draws from its
     own generator exactly as it would alone, so short of its time budget (which the rounds' time counts
     against), its result does not depend on the batch."""
