@@ -17,7 +17,7 @@ from pathlib import Path
 from types import FrameType
 
 from oraclenet import atomic
-from runtime.processes import Adopted, EmbeddedRedis, alive, die_with_parent, kill_group
+from runtime.processes import Adopted, EmbeddedRedis, alive, die_with_parent, kill_group, started_as
 from runtime.settings import Settings, get_settings
 from runtime.standby import Standby, spare_note
 
@@ -108,15 +108,11 @@ def _adopt_api(path: Path, host: str, port: int, env: dict[str, str], processes:
     try:
         noted = json.loads(path.read_text())
         pid = int(noted["pid"])
-        cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
-        environ = dict(
-            item.split(b"=", 1) for item in Path(f"/proc/{pid}/environ").read_bytes().split(b"\0") if b"=" in item
-        )
+        cmdline, redis_url = started_as(pid)
     except (OSError, ValueError, KeyError, TypeError):
         return None
     if not alive(pid) or API_MODULE_ARGS[1].encode() not in cmdline:
         return None  # gone, or the pid was reused by something else
-    redis_url = environ.get(b"REDIS_URL", b"").decode()
     same = (noted.get("host"), noted.get("port"), noted.get("processes", 1)) == (host, port, processes)
     same = same and redis_url == env.get("REDIS_URL", "")
     api = Adopted(pid)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from oraclenet import atomic
 
-__all__ = ["Adopted", "EmbeddedRedis", "alive", "die_with_parent", "kill_group"]
+__all__ = ["Adopted", "EmbeddedRedis", "alive", "die_with_parent", "kill_group", "started_as"]
 
 log = logging.getLogger("oraclenet.up")
 
@@ -80,10 +80,8 @@ class EmbeddedRedis:
             cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
         except (OSError, ValueError):
             return
-        if self.process is not None and self.process.pid == pid and self.process.poll() is not None:
-            return  # our own, already dead (a restart after it died)
         if b"redis-server" not in cmdline or str(self.folder.resolve()).encode() not in cmdline:
-            return  # a reused pid
+            return  # gone (a zombie's command line is empty), or a reused pid
         for sig in (None, signal.SIGTERM, signal.SIGKILL):  # nothing acknowledged is lost: every write is fsynced
             if sig is not None:
                 log.warning("the embedded Redis (pid %s) a previous launcher left has not ended: %s", pid, sig.name)
@@ -139,6 +137,16 @@ def die_with_parent(sig: int = signal.SIGTERM) -> None:
         import ctypes
 
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, sig)  # 1: PR_SET_PDEATHSIG
+
+
+def started_as(pid: int) -> tuple[list[bytes], str]:
+    """The command line of the process `pid`, split, and the `REDIS_URL` it was started with ("" if
+    none), from /proc: what a launcher checks before it adopts a process a killed one left. Raises
+    OSError where there is no such process."""
+    cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+    items = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
+    environ = dict(item.split(b"=", 1) for item in items if b"=" in item)
+    return cmdline, environ.get(b"REDIS_URL", b"").decode()
 
 
 def kill_group(pid: int) -> None:

@@ -20,7 +20,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from oraclenet import atomic
-from runtime.processes import Adopted, alive
+from runtime.processes import Adopted, alive, started_as
 
 __all__ = ["ORPHAN_WAIT_S", "Standby", "handover", "spare_note", "wait_for_name"]
 
@@ -87,16 +87,13 @@ class Standby:
             return False
         try:
             pid = int(json.loads(self._note.read_text())["pid"])
-            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
-            environ = dict(
-                item.split(b"=", 1) for item in Path(f"/proc/{pid}/environ").read_bytes().split(b"\0") if b"=" in item
-            )
+            cmdline, its_redis = started_as(pid)
         except (OSError, ValueError, KeyError, TypeError):
             return False
         if not alive(pid) or b"--standby" not in cmdline or b"workers" not in cmdline:
             return False  # gone, or the pid was reused
         spare = Adopted(pid)
-        if environ.get(b"REDIS_URL", b"").decode() != redis_url:
+        if its_redis != redis_url:
             log.warning("stopping the spare worker (pid %s) a previous launcher left for another Redis", pid)
             spare.terminate()
             return False
