@@ -1,8 +1,11 @@
 """Micro-batching of concurrent `POST /plan` requests: while planning threads are busy, OracleNet
-requests for the same environment and options are gathered for at most a window (2 ms by default),
-then planned together by one `plan_many` call, whose rollouts step through one network call per step
-and batched collision checks. An idle service plans a request at once: batching never adds the window
-to a lone request's latency.
+requests for the same environment and options join one open batch, which is planned by one
+`plan_many` call (one network call per step for all its rollouts, batched collision checks) as soon
+as its window (2 ms by default) has passed and a planning thread is free. Until then every request
+that arrives joins it, so a busy service plans everything that queued up behind one plan at once: a
+batch closed at the window's end, still waiting for its thread, would hold only the few requests of
+those 2 ms (measured: 32 clients on `simple1` then gave fewer plans/s than no batching at all).
+An idle service plans a request at once: batching never adds the window to a lone request's latency.
 """
 
 from __future__ import annotations
@@ -40,7 +43,8 @@ class MicroBatcher:
         self.limiter = limiter
         self.window_s = window_s
         self.max_batch = max_batch
-        self._open: dict[tuple[str, str, str], _Open] = {}
+        self._open: dict[tuple[str, str, str], _Open] = {}  # the batch still taking requests, per key
+        self._pending: set[asyncio.Task[None]] = set()  # the loop holds its tasks weakly
         self.batches = 0  # batches planned, and the requests in them: what batching achieved
         self.batched_requests = 0
 
@@ -58,21 +62,25 @@ class MicroBatcher:
         future: asyncio.Future[PlanResult] = loop.create_future()
         if batch is None:
             batch = self._open[key] = _Open(spec, options)
-            loop.call_later(self.window_s, self._flush, key)
+            task = asyncio.ensure_future(self._deliver(key, batch, limiter))
+            self._pending.add(task)
+            task.add_done_callback(self._pending.discard)
         batch.queries.append((start, goal, options.seed))
         batch.futures.append(future)
         if len(batch.queries) >= self.max_batch:
-            self._flush(key)
+            self._close(key, batch)  # full: it waits for its thread, and newcomers open the next
         return await future
 
-    def _flush(self, key: tuple[str, str, str]) -> None:
-        batch = self._open.pop(key, None)
-        if batch is not None:
-            asyncio.ensure_future(self._deliver(batch))
+    def _close(self, key: tuple[str, str, str], batch: _Open) -> None:
+        if self._open.get(key) is batch:
+            del self._open[key]
 
-    async def _deliver(self, batch: _Open) -> None:
+    async def _deliver(self, key: tuple[str, str, str], batch: _Open, limiter: anyio.CapacityLimiter) -> None:
+        await asyncio.sleep(self.window_s)
         try:
-            answers = await self._run(batch)
+            async with limiter:  # a free planning thread, held for the batch's plan
+                self._close(key, batch)
+                answers = await self._plan(batch, None)
         except Exception as e:  # noqa: BLE001 - handed to every waiting request, which raises it
             for future in batch.futures:
                 if not future.done():
@@ -87,11 +95,17 @@ class MicroBatcher:
                 future.set_result(answer)
 
     async def _run(self, batch: _Open) -> list[Any]:
+        """A lone request's plan, at once, in a planning thread of the lane."""
+        answers = await self._plan(batch, self.limiter())
+        if isinstance(answers[0], BaseException):
+            raise answers[0]
+        return answers
+
+    async def _plan(self, batch: _Open, limiter: anyio.CapacityLimiter | None) -> list[Any]:
+        """`run_plan_many` in a thread; `limiter` None where the caller already holds the lane's token."""
         self.batches += 1
         self.batched_requests += len(batch.queries)
         answers: list[Any] = await anyio.to_thread.run_sync(
-            run_plan_many, self.registry, batch.spec, batch.queries, batch.options, limiter=self.limiter()
+            run_plan_many, self.registry, batch.spec, batch.queries, batch.options, limiter=limiter
         )
-        if not batch.futures and isinstance(answers[0], BaseException):
-            raise answers[0]  # planned at once: the one answer is raised here
         return answers

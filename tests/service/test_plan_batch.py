@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+import threading
 import time
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
@@ -16,6 +17,7 @@ from oraclenet.builtins import builtin_spec
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.robots import collision_checker
 from service.app import create_app
+from service.planning import run_plan_many
 from tests.service.support import ROOT, error
 
 ENV = "difficult3"
@@ -110,6 +112,40 @@ def test_concurrent_plans_are_micro_batched_and_answered_as_alone(make_settings:
             plan = alone.json()["results"][0]["plan"]
             assert answer.json()["stats"]["repairs"] == plan["stats"]["repairs"]
             assert np.allclose(answer.json()["path"], plan["path"])
+
+
+def test_requests_queued_behind_a_busy_thread_share_its_next_batch(
+    make_settings: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A 1 ms window, and requests 30 ms apart while the one planning thread is held: each arrives long
+    # after the window that opened the batch, and still joins it, because the batch takes requests
+    # until a thread is free to plan it (closed at the window's end, it would hold one request).
+    settings = make_settings(plan_threads=1, plan_batch_window_ms=1)
+    shutil.copytree(ROOT / "models" / ENV, settings.models_dir / ENV)
+    release = threading.Event()
+    sizes: list[int] = []
+
+    def held(registry: Any, spec: Any, queries: list[Any], *args: Any, **kwargs: Any) -> Any:
+        sizes.append(len(queries))
+        if len(sizes) == 1:
+            release.wait(30)
+        return run_plan_many(registry, spec, queries, *args, **kwargs)
+
+    monkeypatch.setattr("service.batching.run_plan_many", held)
+    bodies = [{"environment": ENV, "start": s, "goal": g, "options": {"seed": i}}
+              for i, (s, g) in enumerate(_queries(7))]
+    with TestClient(create_app(settings)) as c, ThreadPoolExecutor(len(bodies)) as pool:
+        first = pool.submit(c.post, "/plan", json=bodies[0])
+        while not sizes:
+            time.sleep(0.005)
+        queued = []
+        for body in bodies[1:]:
+            queued.append(pool.submit(c.post, "/plan", json=body))
+            time.sleep(0.03)
+        release.set()
+        answers = [first.result()] + [f.result() for f in queued]
+    assert [a.status_code for a in answers] == [200] * len(bodies)
+    assert sizes == [1, len(bodies) - 1]
 
 
 def test_a_slow_planner_does_not_hold_oraclenets_thread(make_settings: Any) -> None:
