@@ -171,8 +171,12 @@ def _kill_then_adopt(tmp_path: Path, port: int, query: dict[str, Any]) -> None:
         launcher.wait()
         assert _call("POST", f"{base}/plan", query)[0] == 200  # planning needs neither launcher nor Redis
     with _up(tmp_path, workers=0, port=port) as (base, launcher):
-        # The adopted API answers at once; the new launcher's Redis takes a moment more.
-        _until(lambda: _call("GET", f"{base}/ready")[0] == 200, 30, "the new launcher's Redis")
+        # The adopted API answers at once; the new launcher's Redis takes a moment more. Until the killed
+        # launcher's Redis has finished shutting down, that one may still answer on the same socket (a
+        # full test run saw /ready say 200, then 503 on the next request), and the new launcher starts
+        # its own only once it has.
+        _until(lambda: bool(_children(launcher, "redis-server")) and _call("GET", f"{base}/ready")[0] == 200, 30,
+               "the new launcher's Redis")
         assert api.is_running() and _children(launcher, "uvicorn") == []  # adopted, not started again
         assert _call("POST", f"{base}/plan", query)[0] == 200
         status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
