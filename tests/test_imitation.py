@@ -28,7 +28,7 @@ class _Still(NumpyPolicy):
         self.network, self.norm = real.network, real.norm
 
     def stepper(self, batch: int) -> PolicyStep:
-        return lambda x, goal: x.copy()
+        return lambda x, goal, rows=None: x.copy()
 
 
 def _aggregating(**settings: object) -> EnvironmentSpec:

@@ -90,3 +90,25 @@ def test_network_shapes() -> None:
         assert out.shape == (4, 9, 2)
         assert (state is None) == (kind == "mlp")
     assert input_size(NetworkSettings(kind="lstm", layers=1, units=4, goal_offset=False), 3) == 6
+
+
+def test_a_branch_stepped_alone_continues_its_own_lstm_state() -> None:
+    # A rollout steps only the branches still searching: branch 1 skips steps 2-3 while the others
+    # go on, and must then continue from its own state of step 1, as the sequence without those steps.
+    torch.manual_seed(1)
+    network = NetworkSettings(kind="lstm", layers=2, units=8)
+    model = StepNetwork(network, 2).eval()
+    rng = np.random.default_rng(1)
+    xs = rng.uniform(0, 10, size=(3, 5, 2))
+    goals = np.full_like(xs, 9.0)
+    step = NumpyPolicy(network, NORM, model.state_dict()).stepper(3)
+    some = np.array([0, 2])
+    step(xs[:, 0], goals[:, 0])
+    step(xs[some, 1], goals[some, 1], some)
+    step(xs[some, 2], goals[some, 2], some)
+    last = step(xs[:, 3], goals[:, 3])
+    whole = _torch_waypoints(model, xs[:, :4], goals[:, :4], True)
+    skipped = _torch_waypoints(model, xs[1:2, [0, 3]], goals[1:2, [0, 3]], True)
+    assert np.allclose(last[some], whole[some, 3], atol=1e-5)
+    assert np.allclose(last[1], skipped[0, 1], atol=1e-5)
+    assert not np.allclose(last[1], whole[1, 3], atol=1e-4)  # its skipped steps would have changed it

@@ -29,7 +29,7 @@ class _FakePolicy(NumpyPolicy):
 
     def stepper(self, batch: int) -> PolicyStep:
         rng = np.random.default_rng(batch)
-        return lambda x, goal: self._move(x, rng)
+        return lambda x, goal, rows=None: self._move(x, rng)
 
 
 def _zeros(real: NumpyPolicy) -> NumpyPolicy:

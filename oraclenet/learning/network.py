@@ -7,9 +7,8 @@ overhead would dominate the plan time.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import torch
@@ -21,8 +20,16 @@ from oraclenet.spec import NetworkSettings
 
 Array = NDArray[np.float64]
 State = tuple[torch.Tensor, torch.Tensor] | None
-# One step of a policy for a batch of branches: (heads, targets) -> next waypoints, carrying any state.
-PolicyStep = Callable[[Array, Array], Array]
+Rows = NDArray[np.intp]
+
+
+class PolicyStep(Protocol):
+    """One step of a policy for a batch of branches: (heads, targets) -> next waypoints, carrying any
+    state. `rows`, if given, says which of the stepper's branches the rows of `heads` are: a rollout
+    steps only the branches still searching, so branches that are done cost no network time."""
+
+    def __call__(self, x: Array, goal: Array, rows: Rows | None = None) -> Array: ...
+
 
 __all__ = ["Normalisation", "NumpyPolicy", "PolicyStep", "StepNetwork", "input_size"]
 
@@ -129,30 +136,35 @@ class NumpyPolicy:
 
     def stepper(self, batch: int) -> PolicyStep:
         """A step function for `batch` branches, with its LSTM state starting at zero and carried from
-        call to call: row i of its input continues row i of the previous call."""
+        call to call: row i of its input continues row i of the previous call (or branch `rows[i]`'s
+        state, where the call names its rows; the other branches' state waits).
+
+        The products stay in float64, though training's are float32 and would take half the time: a
+        row's float32 product depends in its last bits on how many rows share the call, and a
+        rollout amplifies those bits, so a query would no longer plan the same alone as in a batch."""
         units = self.network.units
         h = [np.zeros((batch, units)) for _ in self.layers]
         c = [np.zeros((batch, units)) for _ in self.layers]
 
-        def step(x: Array, goal: Array) -> Array:
-            return self._step(x, goal, h, c)
+        def step(x: Array, goal: Array, rows: Rows | None = None) -> Array:
+            return self._step(x, goal, h, c, slice(None) if rows is None else rows)
 
         return step
 
-    def _step(self, x: Array, goal: Array, h: list[Array], c: list[Array]) -> Array:
+    def _step(self, x: Array, goal: Array, h: list[Array], c: list[Array], rows: Rows | slice) -> Array:
         """The next waypoint for each row of `x` (batch, dof), aiming at the same row of `goal`."""
         z = self.norm.features(x, goal, self.network.goal_offset)
         if self.network.kind == "lstm":
             units = self.network.units
             for i, (w_ih, w_hh, b) in enumerate(self.layers):
-                gates = z @ w_ih + h[i] @ w_hh + b
+                gates = z @ w_ih + h[i][rows] @ w_hh + b
                 ig = _sigmoid(gates[:, :units])
                 fg = _sigmoid(gates[:, units : 2 * units])
                 gg = np.tanh(gates[:, 2 * units : 3 * units])
                 og = _sigmoid(gates[:, 3 * units :])
-                c[i] = fg * c[i] + ig * gg
-                h[i] = og * np.tanh(c[i])
-                z = h[i]
+                cell = fg * c[i][rows] + ig * gg
+                z = og * np.tanh(cell)
+                c[i][rows], h[i][rows] = cell, z
         else:
             for w_, _, b in self.layers:
                 z = np.maximum(z @ w_ + b, 0.0)

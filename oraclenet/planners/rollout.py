@@ -121,7 +121,7 @@ def rollout_many(
     branch), or 1 without `bidirectional`. Query i repairs with `rngs[i]`, so its result does not
     depend on which other queries share its batch. `observe`, if given, sees every proposal (data
     aggregation collects the learner's mistakes with it)."""
-    q, dof = starts.shape
+    q = starts.shape[0]
     results: list[Rollout | None] = [None] * q
     direct = motions_are_free(starts, goals)
     for i in np.flatnonzero(direct):
@@ -147,10 +147,10 @@ def rollout_many(
                 finish(int(i), None, n, timed_out=True)
             break
         targets = heads[:, ::-1] if branches == 2 else goals[:, None, :]
-        proposed = wrap(step(heads.reshape(-1, dof), targets.reshape(-1, dof).copy())).reshape(q, branches, dof)
         rows = np.argwhere(np.repeat(active[:, None], branches, axis=1))  # (query, branch) in order
         qi, bi = rows[:, 0], rows[:, 1]
-        candidates, from_heads = proposed[qi, bi], heads[qi, bi]
+        from_heads = heads[qi, bi]
+        candidates = wrap(step(from_heads, targets[qi, bi], qi * branches + bi))  # only branches still searching
         taken = are_valid(candidates)
         if taken.any():
             taken[taken] = motions_are_free(from_heads[taken], candidates[taken])
