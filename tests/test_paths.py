@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.geometry.paths import Shortcuts, resample, rewire, shortcut
+from oraclenet.geometry.paths import Shortcuts, never, resample, rewire, rewire_many, shortcut
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.oracle.grid import build_grid
 from oraclenet.oracle.search import sample_node_pairs, shortest_paths
@@ -71,6 +71,28 @@ def test_batched_rewire_finds_the_farthest_node_and_stops_at_the_deadline(empty_
 
     out = rewire(zigzag, empty_checker.segment_is_free, motions_free=none_free, out_of_time=past)
     assert np.array_equal(out, zigzag) and len(calls) == 1
+
+
+def test_paths_rewired_together_get_what_each_gets_alone_in_fewer_checks(tiny_checker: CollisionChecker) -> None:
+    # A batch of plans rewires its paths at once: one call a round for every path's candidates, not one
+    # a path, and no path's result may depend on the others.
+    graph = build_grid(tiny_checker, 20, "full")
+    pairs = sample_node_pairs(graph, 30, np.random.default_rng(6))
+    paths = [graph.coordinates(nodes) for nodes in shortest_paths(graph, pairs)]
+    paths += [paths[0][:2], paths[1][:1]]  # too short to rewire: copies
+    calls: list[int] = []
+
+    def counted(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        calls.append(len(a))
+        return tiny_checker.motions_are_free(a, b)
+
+    alone = [rewire(p, tiny_checker.motion_is_free, motions_free=counted) for p in paths]
+    calls_alone = len(calls)
+    calls.clear()
+    together = rewire_many(paths, counted, [never] * len(paths))
+    assert all(np.array_equal(a, t) for a, t in zip(alone, together))
+    assert sum(calls) > len(paths) and len(calls) < calls_alone / 5
+    assert any(len(t) < len(p) for t, p in zip(together, paths))
 
 
 def test_rewire_around_the_wall_is_near_the_continuous_optimum(tiny_checker: CollisionChecker) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -18,7 +18,7 @@ SegmentCheck = Callable[[Array, Array], bool]
 # Motions a[i] -> b[i] checked at once (a checker's `motions_are_free`, or `segments_are_free`).
 MotionsCheck = Callable[[Array, Array], NDArray[np.bool_]]
 
-__all__ = ["Deadline", "Shortcuts", "never", "resample", "rewire", "shortcut", "shortcut_many"]
+__all__ = ["Deadline", "Shortcuts", "never", "resample", "rewire", "rewire_many", "shortcut", "shortcut_many"]
 
 
 class Deadline(Protocol):
@@ -63,7 +63,7 @@ def rewire(
     the rest of the path is kept as it is (still valid): a deadline bounds the rewiring too.
     """
     if motions_free is not None and not bisect:
-        return _hops(path, _farthest_batched(path, motions_free, out_of_time), out_of_time)
+        return rewire_many([path], motions_free, [out_of_time])[0]
     if not bisect:
         once = _hops(path, _farthest_bisected(path, segment_is_free, out_of_time), out_of_time)
         return _hops(once, _farthest_exhaustive(once, segment_is_free, out_of_time), out_of_time)
@@ -125,26 +125,73 @@ def _farthest_exhaustive(path: Array, segment_is_free: SegmentCheck, out_of_time
 _CANDIDATES = 8
 
 
-def _farthest_batched(path: Array, motions_free: MotionsCheck, out_of_time: Deadline) -> Farthest:
-    took = 0.0  # the last batch's time: a batch that would end past the deadline does not start
+@dataclass
+class _Hopping:
+    """One path's state across `rewire_many`'s rounds."""
 
-    def farthest(i: int) -> int:
-        nonlocal took
-        later = np.arange(len(path) - 1, i + 1, -1)
-        k, size = 0, 1
-        while k < later.size:
-            if k and out_of_time(2 * took):  # the next batch is up to twice the last
-                break
-            chunk = later[k : k + size]
-            began = time.perf_counter()
-            free = motions_free(np.repeat(path[i : i + 1], chunk.size, axis=0), path[chunk])
-            took = time.perf_counter() - began
+    path: Array
+    out_of_time: Deadline
+    kept: list[int] = field(default_factory=lambda: [0])
+    checked: int = 0  # candidates of the last kept node checked so far
+    size: int = 1  # candidates in its next batch
+    chunk: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, np.intp))  # those of this round
+    done: bool = False
+    stopped: bool = False
+
+    def candidates(self) -> NDArray[np.intp]:
+        """The nodes the last kept one might reach directly, farthest first (its successor is reached)."""
+        return np.arange(len(self.path) - 1, self.kept[-1] + 1, -1)
+
+    def jump(self, j: int) -> None:
+        self.kept.append(j)
+        self.checked, self.size = 0, 1
+        self.done = j == len(self.path) - 1
+
+    def result(self) -> Array:
+        """The kept nodes, then (where the deadline stopped it) the rest of the path as it was."""
+        last = self.kept[-1]
+        return self.path[self.kept if self.done else self.kept + list(range(last + 1, len(self.path)))]
+
+
+def rewire_many(paths: Sequence[Array], motions_free: MotionsCheck, deadlines: Sequence[Deadline]) -> list[Array]:
+    """`rewire` with a batched check, of many paths at once: from each kept node, jump to the farthest
+    node it reaches directly (the exhaustive pass, whose result every kept node's candidates decide).
+    Each round checks one batch of candidates of every path's last kept node in one call, so a batch of
+    plans pays one check's fixed cost a round, not one per path; each path's result is what it would get
+    alone. A path whose deadline would pass within the round (twice the last round's time) stops there,
+    and keeps the rest of its path as it was (still valid)."""
+    states = [_Hopping(p, d, done=len(p) <= 2) for p, d in zip(paths, deadlines)]
+    took = 0.0
+    while True:
+        going: list[_Hopping] = []
+        for st in states:
+            while not st.done and st.kept[-1] + 2 == len(st.path):
+                st.jump(len(st.path) - 1)  # the last node's successor: nothing to check
+            if st.done or st.stopped:
+                continue
+            if st.out_of_time(2 * took):
+                st.stopped = True
+                continue
+            st.chunk = st.candidates()[st.checked : st.checked + st.size]
+            going.append(st)
+        if not going:
+            break
+        began = time.perf_counter()
+        froms = np.concatenate([np.repeat(st.path[st.kept[-1]][None, :], len(st.chunk), axis=0) for st in going])
+        free_all = motions_free(froms, np.concatenate([st.path[st.chunk] for st in going]))
+        took = time.perf_counter() - began
+        offset = 0
+        for st in going:
+            free = free_all[offset : offset + len(st.chunk)]
+            offset += len(st.chunk)
             if free.any():
-                return int(chunk[np.flatnonzero(free)[0]])
-            k, size = k + size, min(2 * size, _CANDIDATES)
-        return i + 1
-
-    return farthest
+                st.jump(int(st.chunk[np.flatnonzero(free)[0]]))
+                continue
+            st.checked += len(st.chunk)
+            st.size = min(2 * st.size, _CANDIDATES)
+            if st.checked >= len(st.candidates()):
+                st.jump(st.kept[-1] + 1)
+    return [st.path.copy() if len(st.path) <= 2 else st.result() for st in states]
 
 
 def shortcut(

@@ -18,14 +18,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
-from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, shortcut, shortcut_many
+from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
 
 __all__ = [
-    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "shortcut_paths",
-    "validate_query",
+    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "rewire_paths",
+    "shortcut_paths", "validate_query",
 ]
 
 
@@ -183,24 +183,30 @@ class PlanRun:
     def rewire(self, path: Array, rewired: bool, shortcuts: Shortcuts | None) -> tuple[Array, Shortcuts | None]:
         """`path` rewired if asked, and the budget its shortcuts get within what is left of the deadline
         (None: none). Shortcuts are left to the caller, so that a batch of plans can check theirs at once
-        (`oraclenet.geometry.paths.shortcut_many`)."""
-        checker = self.checker
+        (`oraclenet.geometry.paths.shortcut_many`); `rewires`, `rewire_paths` and `rewired` are the same
+        steps for a batch of plans, whose rewiring is checked at once too."""
+        if not self.rewires(path, rewired):
+            return path, None
+        (path,) = rewire_paths(self.checker, [path], [self.clock.past(self.timeout_s)])
+        return path, self.rewired(shortcuts)
+
+    def rewires(self, path: Array, rewired: bool) -> bool:
+        """Whether `path` is to be rewired: if asked, and where a deadline leaves time for it."""
         self.stats.waypoints_before_rewire = len(path)
         if rewired and self.timeout_s is not None:
             # Rewiring first checks the motion from start to goal, which nothing interrupts: where the
             # time left would not cover it, the path goes back as it is (valid, longer) and on time.
-            rewired = self.timeout_s - self.clock.elapsed() > checker.motion_cost_s(path[0], path[-1])
-        if not rewired:
-            return path, None
-        batched = checker.cheap_batches
-        path = rewire(path, checker.motion_is_free, motions_free=checker.motions_are_free if batched else None,
-                      out_of_time=self.clock.past(self.timeout_s))
+            rewired = self.timeout_s - self.clock.elapsed() > self.checker.motion_cost_s(path[0], path[-1])
+        return rewired
+
+    def rewired(self, shortcuts: Shortcuts | None) -> Shortcuts | None:
+        """The rewiring's time noted; the budget of the shortcuts after it, within what is left."""
         self.clock.lap("rewire")
         if shortcuts is not None and self.timeout_s is not None:
             # within what is left of the deadline (shortcuts only polish a path already found)
             left = self.timeout_s - self.clock.elapsed()
             shortcuts = replace(shortcuts, time_s=min(shortcuts.time_s, left)) if left > 0 else None
-        return path, shortcuts
+        return shortcuts
 
     def complete(
         self, path: Array | None, message: str = "", verify: Callable[[Array], str] | None = None
@@ -217,6 +223,15 @@ class PlanRun:
             empty = np.zeros((0, checker.space.dof))
             return PlanResult(empty, False, 0.0, self.planner, stats, self.clock.total(), message)
         return PlanResult(path, True, checker.space.path_length(path), self.planner, stats, self.clock.total(), message)
+
+
+def rewire_paths(checker: CollisionChecker, paths: list[Array], deadlines: list[Deadline]) -> list[Array]:
+    """Each path rewired within its deadline: every path's candidates of a round in one batched check
+    where the checker batches cheaply; bisection then the exhaustive pass, one motion at a time, where
+    it does not (FCL: a batch costs what its motions do alone)."""
+    if checker.cheap_batches:
+        return rewire_many(paths, checker.motions_are_free, deadlines)
+    return [rewire(p, checker.motion_is_free, out_of_time=d) for p, d in zip(paths, deadlines)]
 
 
 def shortcut_paths(

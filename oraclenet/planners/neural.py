@@ -14,7 +14,7 @@ from oraclenet.errors import QueryError
 from oraclenet.geometry.paths import Shortcuts
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.oracle.ompl import ompl_plan
-from oraclenet.planners.common import Clock, PlanOptions, PlanResult, PlanRun, shortcut_paths
+from oraclenet.planners.common import Clock, PlanOptions, PlanResult, PlanRun, rewire_paths, shortcut_paths
 from oraclenet.planners.rollout import Rollout, RolloutSettings, rollout_many
 from oraclenet.spec import PlannerSettings
 
@@ -77,20 +77,33 @@ class OracleNetPlanner:
     def _finish_many(
         self, runs: list[PlanRun], rollouts: list[Rollout], options: PlanOptions, seeds: list[int | None], share: int
     ) -> list[PlanResult]:
-        """Each query's fallback and rewiring, then every query's shortcuts at once (one batched check a
-        round for all, where the checker batches cheaply), then each result. `share`: each query's part
-        of the rollout's checks."""
+        """Each query's fallback, then every query's rewiring and then its shortcuts at once (one batched
+        check a round for all, where the checker batches cheaply), then each result. `share`: each
+        query's part of the rollout's checks."""
         checker = self.checker
         own: list[int] = []
-        prepared: list[tuple[Array | None, str, Shortcuts | None]] = []
+        found: list[tuple[Array | None, str]] = []
         for run, result, seed in zip(runs, rollouts, seeds):
             before = checker.checks
-            path, message = self._fallback(run, result, options, seed)
-            budget = None
-            if path is not None:
-                path, budget = run.rewire(path, options.rewire, self.settings.shortcuts())
-            prepared.append((path, message, budget))
+            found.append(self._fallback(run, result, options, seed))
             own.append(checker.checks - before)
+        todo: list[int] = []
+        found_paths: list[Array] = []
+        for i, (path, _) in enumerate(found):
+            if path is not None and runs[i].rewires(path, options.rewire):
+                todo.append(i)
+                found_paths.append(path)
+        before = checker.checks
+        deadlines = [runs[i].clock.past(runs[i].timeout_s) for i in todo]
+        rewired = dict(zip(todo, rewire_paths(checker, found_paths, deadlines)))
+        rewire_share = (checker.checks - before) // max(1, len(todo))
+        prepared: list[tuple[Array | None, str, Shortcuts | None]] = []
+        for i, (run, (path, message)) in enumerate(zip(runs, found)):
+            budget = None
+            if i in rewired:
+                path, budget = rewired[i], run.rewired(self.settings.shortcuts())
+                own[i] += rewire_share
+            prepared.append((path, message, budget))
         before = checker.checks
         cut: list[int] = []
         paths: list[Array] = []
