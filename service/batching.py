@@ -53,7 +53,9 @@ class MicroBatcher:
     ) -> PlanResult:
         """The request's plan, or the error it gets (raised), as `run_plan` would give it alone."""
         limiter = self.limiter()
-        key = (spec.name, spec.spec_hash(), options.model_dump_json(exclude={"seed"}))
+        # the spec's hash as the registry keeps it per spec object: hashing a spec anew costs more than
+        # the rest of a request's handling (py-spy: 11% of the event loop's time at 32 clients)
+        key = (spec.name, self.registry.keys(spec)[1], options.model_dump_json(exclude={"seed"}))
         batch = self._open.get(key)
         if batch is None and limiter.borrowed_tokens < limiter.total_tokens:
             alone: PlanResult = (await self._run(_Open(spec, options, [(start, goal, options.seed)])))[0]

@@ -35,7 +35,7 @@ class PlannerRegistry:
         self._local = threading.local()
         self._keys: dict[int, tuple[EnvironmentSpec, str, str]] = {}
 
-    def _key(self, spec: EnvironmentSpec) -> tuple[str, str]:
+    def keys(self, spec: EnvironmentSpec) -> tuple[str, str]:
         """(model key, environment key) of a spec, hashed once per spec object (the catalog hands out
         one object per version of a spec); the object is held so its id is never reused."""
         known = self._keys.get(id(spec))
@@ -53,7 +53,7 @@ class PlannerRegistry:
         version = self.catalog.store.active_version(spec.name)
         if version is None:
             return None
-        key = self._key(spec)[0]
+        key = self.keys(spec)[0]
         cached = self._models.get(key)
         if cached is not None and cached.version == version:
             return cached.model
@@ -95,7 +95,7 @@ class PlannerRegistry:
         model = self.model(spec)
         envs: dict[str, Environment] = getattr(self._local, "envs", None) or {}
         self._local.envs = envs
-        key = self._key(spec)[1]  # the full spec: planner settings live in the Environment
+        key = self.keys(spec)[1]  # the full spec: planner settings live in the Environment
         env = envs.get(key)
         if env is None or env.model is not model:
             env = Environment(spec, model, self.grid(spec) if need_grid else None)
