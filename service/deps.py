@@ -60,9 +60,9 @@ def plan_limiter(state: Any, lane: Lane = "oraclenet") -> anyio.CapacityLimiter:
     """The app's bound on `lane`'s planning threads, made on first use inside the event loop.
 
     OracleNet has a lane of its own, one thread by default: its plans are a few milliseconds of Python,
-    so more threads only take turns at the GIL (measured: 2 or 4 threads gave 35-60% fewer plans/s under
-    load than one, `benchmarks/service_load.md`), while with one, requests that arrive while it is busy
-    are micro-batched. A* and the sampling planners take up to seconds a request: their own lane keeps
+    so more threads only take turns at the GIL (measured: 2 or 4 threads gave 18-60% fewer plans/s at
+    32 clients than one, `benchmarks/service_load.md`), while with one, requests that arrive while it
+    is busy are micro-batched. A* and the sampling planners take up to seconds a request: their own lane keeps
     them from holding OracleNet's queue."""
     limiters: dict[str, anyio.CapacityLimiter] = state.plan_limiters
     if lane not in limiters:
