@@ -73,6 +73,10 @@ class MicroBatcher:
             self._close(key, batch)  # full: it waits for its thread, and newcomers open the next
         return await future
 
+    def waiting(self) -> int:
+        """Requests in batches still taking more (not yet planning)."""
+        return sum(len(batch.queries) for batch in self._open.values())
+
     def _close(self, key: tuple[str, str, str], batch: _Open) -> None:
         if self._open.get(key) is batch:
             del self._open[key]

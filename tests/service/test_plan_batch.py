@@ -142,6 +142,10 @@ def test_requests_queued_behind_a_busy_thread_share_its_next_batch(
         for body in bodies[1:]:
             queued.append(pool.submit(c.post, "/plan", json=body))
             time.sleep(0.03)
+        batcher = c.app.state.batcher  # type: ignore[attr-defined]
+        deadline = time.monotonic() + 30
+        while batcher.waiting() < len(queued) and time.monotonic() < deadline:  # a loaded machine hands them slowly
+            time.sleep(0.005)
         release.set()
         answers = [first.result()] + [f.result() for f in queued]
     assert [a.status_code for a in answers] == [200] * len(bodies)
