@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -16,6 +18,7 @@ from oraclenet.evaluation import (
     summary,
     targets_missed,
     times,
+    write_table,
 )
 from oraclenet.planners import PlanResult, PlanStats
 
@@ -146,3 +149,16 @@ def test_nontrivial_targets_name_each_miss() -> None:
         "max 3.3 × p99",
         "a path 1.31 × A*'s",
     ]
+
+
+def test_a_table_merged_from_two_machines_says_which_row_ran_where(tmp_path: Path) -> None:
+    # Rows are merged in from runs on other days: a header naming only today's machine would claim the
+    # older rows' times for it.
+    shipped = json.loads((Path(__file__).parents[1] / "benchmarks" / "table1.json").read_text())
+    old, new = dict(shipped[0], machine="CPU A, 2 cores"), dict(shipped[1], machine="CPU B, 2 cores")
+    write_table(tmp_path, "table1", [old])
+    write_table(tmp_path, "table1", [new])
+    text = (tmp_path / "table1.md").read_text()
+    assert f"CPU A, 2 cores ({old['environment']}); CPU B, 2 cores ({new['environment']})" in text
+    write_table(tmp_path, "table1", [dict(old, machine="CPU B, 2 cores")])
+    assert "on CPU B, 2 cores. Times" in (tmp_path / "table1.md").read_text()

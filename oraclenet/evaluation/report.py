@@ -116,19 +116,34 @@ def nontrivial_table(rows: list[dict[str, Any]]) -> str:
     ]
     return _markdown(columns, body)
 
-def write_table(out: Path, table_name: str, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Merge `rows` into `out/<table_name>.json` (a row per environment, the newest kept) and write its
-    Markdown beside it; returns the merged rows. Benchmarks of several environments may run at once: a
-    lock file serialises the merges."""
-    header = (
+def _machines(rows: list[dict[str, Any]]) -> str:
+    """Where the rows were measured: rows are merged in from runs on other days, maybe other machines."""
+    def of(row: dict[str, Any]) -> str:
+        return str(row.get("machine", "an unrecorded machine"))
+
+    names = sorted({of(r) for r in rows})
+    if len(names) <= 1:
+        return names[0] if names else machine()
+    each = "; ".join(f"{m} ({', '.join(r['environment'] for r in rows if of(r) == m)})" for m in names)
+    return each + ", so times compare within a row, and across rows only of one machine"
+
+
+def _header(table_name: str, rows: list[dict[str, Any]]) -> str:
+    return (
         f"# {table_name}: OracleNet against A* and RRT*\n\n"
-        f"Measured with `oraclenet benchmark` on {machine()}. Times are mean (std) seconds per plan; ratios are "
-        "mean (std) of per-query path-length ratios (below 1: OracleNet is shorter). *paper* rows are the "
-        "paper's figures (a Titan Xp GPU machine, Keras). RRT* and A* ran on the first `rrtstar_queries` and "
+        f"Measured with `oraclenet benchmark` on {_machines(rows)}. Times are mean (std) seconds per plan; "
+        "ratios are mean (std) of per-query path-length ratios (below 1: OracleNet is shorter). *paper* rows are "
+        "the paper's figures (a Titan Xp GPU machine, Keras). RRT* and A* ran on the first `rrtstar_queries` and "
         "`astar_queries` queries of each row, RRT* with the budget `rrtstar_budget_s` (see the JSON).\n\n"
         "The first table is over **all** queries, the direct ones included (one free straight motion joins "
         "start and goal: no network step runs). The second counts only what needs the network.\n\n"
     )
+
+
+def write_table(out: Path, table_name: str, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Merge `rows` into `out/<table_name>.json` (a row per environment, the newest kept) and write its
+    Markdown beside it; returns the merged rows. Benchmarks of several environments may run at once: a
+    lock file serialises the merges."""
     table = out / f"{table_name}.json"
     out.mkdir(parents=True, exist_ok=True)
     with open(out / f".{table_name}.lock", "w") as lock:  # benchmarks of several environments may run at once
@@ -146,7 +161,8 @@ def write_table(out: Path, table_name: str, rows: list[dict[str, Any]]) -> list[
         )
         atomic.write_text(
             out / f"{table_name}.md",
-            header + markdown_table(merged) + nontrivial + nontrivial_table(merged) + offline + offline_table(merged),
+            _header(table_name, merged) + markdown_table(merged) + nontrivial + nontrivial_table(merged) + offline
+            + offline_table(merged),
         )
         if len(merged) > 1 and any(r.get("robot", "point") != "point" for r in merged):
             atomic.write_bytes(out / "figures" / f"{table_name}-time-vs-dimension.png", time_vs_dimension(merged))
