@@ -52,15 +52,18 @@ def test_numpy_policy_matches_torch_step_by_step(kind: Literal["lstm", "mlp"], l
         assert np.allclose(fresh, expected[:, -1], atol=1e-5)
 
 
-def test_steppers_of_one_policy_keep_their_own_state() -> None:
-    # One policy serves every thread: two rollouts interleaved must each get what it would alone.
-    torch.manual_seed(0)
+def _lstm(seed: int, branches: int) -> tuple[StepNetwork, NumpyPolicy, NDArray[np.float64], NDArray[np.float64]]:
+    """A small random LSTM, its numpy policy, and 5 waypoints of `branches` sequences aiming at (9, 9)."""
+    torch.manual_seed(seed)
     network = NetworkSettings(kind="lstm", layers=2, units=8)
     model = StepNetwork(network, 2).eval()
-    rng = np.random.default_rng(0)
-    xs = rng.uniform(0, 10, size=(2, 5, 2))
-    goals = np.full_like(xs, 9.0)
-    policy = NumpyPolicy(network, NORM, model.state_dict())
+    xs = np.random.default_rng(seed).uniform(0, 10, size=(branches, 5, 2))
+    return model, NumpyPolicy(network, NORM, model.state_dict()), xs, np.full_like(xs, 9.0)
+
+
+def test_steppers_of_one_policy_keep_their_own_state() -> None:
+    # One policy serves every thread: two rollouts interleaved must each get what it would alone.
+    model, policy, xs, goals = _lstm(0, 2)
     first, second = policy.stepper(1), policy.stepper(1)
     for t in range(5):
         a = first(xs[:1, t], goals[:1, t])
@@ -95,13 +98,8 @@ def test_network_shapes() -> None:
 def test_a_branch_stepped_alone_continues_its_own_lstm_state() -> None:
     # A rollout steps only the branches still searching: branch 1 skips steps 2-3 while the others
     # go on, and must then continue from its own state of step 1, as the sequence without those steps.
-    torch.manual_seed(1)
-    network = NetworkSettings(kind="lstm", layers=2, units=8)
-    model = StepNetwork(network, 2).eval()
-    rng = np.random.default_rng(1)
-    xs = rng.uniform(0, 10, size=(3, 5, 2))
-    goals = np.full_like(xs, 9.0)
-    step = NumpyPolicy(network, NORM, model.state_dict()).stepper(3)
+    model, policy, xs, goals = _lstm(1, 3)
+    step = policy.stepper(3)
     some = np.array([0, 2])
     step(xs[:, 0], goals[:, 0])
     step(xs[some, 1], goals[some, 1], some)
