@@ -165,7 +165,7 @@ def rewire_many(paths: Sequence[Array], motions_free: MotionsCheck, deadlines: S
     while True:
         going: list[_Hopping] = []
         for st in states:
-            while not st.done and st.kept[-1] + 2 == len(st.path):
+            if not st.done and st.kept[-1] + 2 == len(st.path):
                 st.jump(len(st.path) - 1)  # the last node's successor: nothing to check
             if st.done or st.stopped:
                 continue
@@ -189,7 +189,7 @@ def rewire_many(paths: Sequence[Array], motions_free: MotionsCheck, deadlines: S
                 continue
             st.checked += len(st.chunk)
             st.size = min(2 * st.size, _CANDIDATES)
-            if st.checked >= len(st.candidates()):
+            if st.checked >= len(st.path) - 2 - st.kept[-1]:  # every candidate blocked: on to the successor
                 st.jump(st.kept[-1] + 1)
     return [st.path.copy() if len(st.path) <= 2 else st.result() for st in states]
 
