@@ -33,7 +33,8 @@ from typing import Any
 import httpx
 import psutil
 
-from runtime.launcher import end_left_api, noted_workers
+from runtime.adoption import end_leftovers, noted_workers
+from runtime.processes import noted_redis
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS = ("horse", "worker", "redis", "launcher")
@@ -76,24 +77,34 @@ class Service:
                                         stderr=subprocess.DEVNULL)
 
     def workers(self) -> list[psutil.Process]:
-        """The launcher's workers, as it notes them (not its warm spare, which holds no job)."""
-        noted = set(noted_workers(self.data))
-        return [p for p in self.children("-m workers") if p.pid in noted]
+        """The launcher's workers, as it notes them (not its warm spare, which holds no job): its own
+        children, or a killed launcher's that it adopted."""
+        return self._running(noted_workers(self.data), "-m workers")
+
+    def redis(self) -> list[psutil.Process]:
+        noted = noted_redis(self.data / "redis")
+        return self._running([noted[0]] if noted else [], "redis-server")
+
+    @staticmethod
+    def _running(pids: list[int], marker: str) -> list[psutil.Process]:
+        out = []
+        for pid in pids:
+            try:
+                p = psutil.Process(pid)
+                if p.status() != psutil.STATUS_ZOMBIE and marker in " ".join(p.cmdline()):
+                    out.append(p)
+            except psutil.Error:
+                continue
+        return out
 
     def children(self, marker: str) -> list[psutil.Process]:
+        """The current launcher's own children whose command line holds `marker`."""
         if self.process is None:
             return []
-        out = []
         try:
-            for p in psutil.Process(self.process.pid).children():
-                try:
-                    if p.status() != psutil.STATUS_ZOMBIE and marker in " ".join(p.cmdline()):
-                        out.append(p)
-                except psutil.Error:
-                    continue
+            return self._running([p.pid for p in psutil.Process(self.process.pid).children()], marker)
         except psutil.Error:
-            pass
-        return out
+            return []
 
     def stop(self) -> None:
         if self.process is not None and self.process.poll() is None:
@@ -102,7 +113,7 @@ class Service:
                 self.process.wait(30)
             except subprocess.TimeoutExpired:
                 os.killpg(self.process.pid, signal.SIGKILL)
-        end_left_api(self.data)  # an API a killed launcher left, had none adopted it
+        end_leftovers(self.data)  # what a killed launcher left, had none adopted it
 
 
 def kill(service: Service, target: str, rng: random.Random) -> bool:
@@ -110,13 +121,13 @@ def kill(service: Service, target: str, rng: random.Random) -> bool:
     if target == "launcher":
         if service.process is None or service.process.poll() is not None:
             return False
-        service.process.kill()  # workers and Redis get SIGTERM (PR_SET_PDEATHSIG); the API serves on
+        service.process.kill()  # its children go on; the next launcher adopts them
         service.process.wait()
         time.sleep(1.0)
         service.start()
         return True
     if target == "redis":
-        found = service.children("redis-server")
+        found = service.redis()
     elif target == "worker":
         found = service.workers()
     else:  # a work horse: a worker's forked child running a job (not its scheduler)

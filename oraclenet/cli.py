@@ -284,9 +284,14 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
 
 
 def cmd_up(args: argparse.Namespace) -> int:
+    from runtime.adoption import LauncherRunning
     from runtime.launcher import up
 
-    return up(args.host, args.port, args.workers)
+    try:
+        return up(args.host, args.port, args.workers)
+    except LauncherRunning as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
 
 
 def cmd_worker(args: argparse.Namespace) -> int:

@@ -4,6 +4,7 @@ launcher left serving, watched as a child is."""
 from __future__ import annotations
 
 import contextlib
+import json
 import logging
 import os
 import signal
@@ -14,7 +15,7 @@ from pathlib import Path
 
 from oraclenet import atomic
 
-__all__ = ["Adopted", "EmbeddedRedis", "alive", "die_with_parent", "kill_group", "started_as"]
+__all__ = ["Adopted", "EmbeddedRedis", "alive", "die_with_parent", "kill_group", "noted_redis", "started_as"]
 
 log = logging.getLogger("oraclenet.up")
 
@@ -24,7 +25,11 @@ class EmbeddedRedis:
     its state is an append-only file in `folder`, fsynced at every write and replayed at start, so a
     stop, a crash or a restart loses nothing the service was told was done (with `everysec`, a kill
     lost queue entries of the last second: benchmarks/chaos.md). Its unix socket has a fixed path, so a
-    restarted server is found where the API and the workers already look."""
+    restarted server is found where the API and the workers already look.
+
+    It outlives a launcher killed outright, as the workers that depend on it do, and the next launcher
+    on the same folder adopts it (`adopt`) rather than start another: a launcher's death then cuts no job
+    short. Its pid and socket are noted in `note`."""
 
     def __init__(self, folder: Path) -> None:
         self.folder = folder
@@ -32,15 +37,39 @@ class EmbeddedRedis:
         if len(str(socket_path)) > 100:  # the kernel's limit for a unix socket path is 107 bytes
             socket_path = Path(tempfile.mkdtemp(prefix="oraclenet-redis-")) / "redis.sock"
         self.socket = socket_path
-        self.process: subprocess.Popen[bytes] | None = None
+        self.process: subprocess.Popen[bytes] | Adopted | None = None
 
     @property
     def url(self) -> str:
         return f"unix://{self.socket}"
 
     @property
-    def pid_note(self) -> Path:
-        return self.folder / "server.pid"
+    def note(self) -> Path:
+        return self.folder / "server.json"  # read by `noted_redis`
+
+    def noted(self) -> tuple[int, Path] | None:
+        """The pid and socket of the server last started on this folder, if it still runs there."""
+        return noted_redis(self.folder)
+
+    def adopt(self) -> bool:
+        """Take over the server a killed launcher left running on this folder, if it answers."""
+        import redis
+
+        noted = self.noted()
+        if noted is None:
+            return False
+        pid, socket_path = noted
+        client = redis.Redis(unix_socket_path=str(socket_path), socket_timeout=2.0)
+        try:
+            if not client.ping():
+                return False
+        except (redis.RedisError, OSError):
+            return False  # shutting down, or stuck: `start` ends it before it starts another
+        finally:
+            client.close()
+        self.socket, self.process = socket_path, Adopted(pid)
+        log.info("adopted the embedded Redis (pid %s) a previous launcher left, on %s", pid, self.url)
+        return True
 
     def start(self, timeout_s: float = 20.0) -> None:
         import redis
@@ -55,8 +84,8 @@ class EmbeddedRedis:
             "--appendonly", "yes", "--appendfsync", "always", "--save", "", "--daemonize", "no",
             "--logfile", str((self.folder / "redis.log").resolve()),
         ]
-        self.process = subprocess.Popen(command, start_new_session=True, preexec_fn=die_with_parent)
-        atomic.write_text(self.pid_note, str(self.process.pid))
+        self.process = subprocess.Popen(command, start_new_session=True)
+        atomic.write_text(self.note, json.dumps({"pid": self.process.pid, "socket": str(self.socket)}))
         deadline = time.monotonic() + timeout_s
         client = redis.Redis(unix_socket_path=str(self.socket))
         while time.monotonic() < deadline:
@@ -71,17 +100,14 @@ class EmbeddedRedis:
         raise RuntimeError(f"redis-server did not answer within {timeout_s:.0f} s: see {self.folder}/redis.log")
 
     def _end_previous(self, timeout_s: float = 10.0) -> None:
-        """Wait for the server a killed launcher left on this folder to end before this one starts. It
-        got SIGTERM when that launcher died and may still be shutting down; a Redis that shuts down
+        """End the server still noted on this folder (one that did not answer `adopt`, or one being
+        replaced) before this one starts. It may be shutting down already; a Redis that shuts down
         deletes its socket file, which by then would be this server's (no client could connect any
         more, the CI run of 2026-12-16 found), and meanwhile both would write the append-only file."""
-        try:
-            pid = int(self.pid_note.read_text())
-            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
-        except (OSError, ValueError):
+        noted = self.noted()
+        if noted is None:
             return
-        if b"redis-server" not in cmdline or str(self.folder.resolve()).encode() not in cmdline:
-            return  # gone (a zombie's command line is empty), or a reused pid
+        pid = noted[0]
         for sig in (None, signal.SIGTERM, signal.SIGKILL):  # nothing acknowledged is lost: every write is fsynced
             if sig is not None:
                 log.warning("the embedded Redis (pid %s) a previous launcher left has not ended: %s", pid, sig.name)
@@ -109,6 +135,19 @@ class EmbeddedRedis:
             self.process.wait()
 
 
+def noted_redis(folder: Path) -> tuple[int, Path] | None:
+    """The pid and socket of the embedded Redis last started on `folder`, if it still runs there."""
+    try:
+        noted = json.loads((folder / "server.json").read_text())
+        pid, socket_path = int(noted["pid"]), Path(noted["socket"])
+        cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    if b"redis-server" not in cmdline or str(folder.resolve()).encode() not in cmdline or not alive(pid):
+        return None  # gone (a zombie's command line is empty), or a reused pid
+    return pid, socket_path
+
+
 def alive(pid: int) -> bool:
     try:
         waited, _ = os.waitpid(pid, os.WNOHANG)  # reaps it if it is our child
@@ -129,10 +168,9 @@ def alive(pid: int) -> bool:
 
 
 def die_with_parent(sig: int = signal.SIGTERM) -> None:
-    """In the child, before exec (Linux): `sig` when the launcher dies, even by SIGKILL, which it
-    cannot handle, so no worker or embedded Redis is ever left orphaned (the API is started without
-    it on purpose: the next launcher adopts it). A worker's work horse uses it too (SIGKILL), for its
-    worker: the setting does not survive a fork."""
+    """In the calling process (Linux): `sig` when its parent dies, even by SIGKILL, which the parent
+    cannot handle. A worker's work horse arms it (SIGKILL), so that no job runs on past its worker; the
+    launcher's own children are started without it on purpose: the next launcher adopts them."""
     with contextlib.suppress(OSError, AttributeError):
         import ctypes
 
@@ -160,8 +198,8 @@ def kill_group(pid: int) -> None:
 
 
 class Adopted:
-    """A process a previous launcher started (its API, its spare worker; so not our child), watched and
-    stopped as a Popen is."""
+    """A process a previous launcher started (its API, Redis, workers, spare; so not our child), watched
+    and stopped as a Popen is."""
 
     def __init__(self, pid: int) -> None:
         self.pid = pid

@@ -34,12 +34,16 @@ return 1
 """
 
 
-def recover(connection: redis.Redis, queue_name: str, dead_workers: Collection[str] | None = None) -> int:
+def recover(
+    connection: redis.Redis, queue_name: str, dead_workers: Collection[str] | None = None,
+    running: Collection[str] = (),
+) -> int:
     """Hand back the jobs that no live worker runs, as rq's own cleanup of abandoned jobs does (retried
     if it has retries left, else failed with its cause, and its dependents told), now rather than at
     rq's 10-minute maintenance. `dead_workers`: only the jobs those workers had started (a worker that
-    died); None, at start, when no worker runs yet: every started job, and a dead scheduler's lock
-    goes too, so the new worker's scheduler moves due retries at once. Returns the jobs handed back."""
+    died). None, at start: every started job but those of the `running` workers (a killed launcher's,
+    adopted). Where none runs, a dead scheduler's lock goes too, so the new worker's scheduler moves
+    due retries at once, and so do jobs a worker took but never started. Returns the jobs handed back."""
     from rq.registry import StartedJobRegistry
     from rq.scheduler import RQScheduler
 
@@ -48,18 +52,19 @@ def recover(connection: redis.Redis, queue_name: str, dead_workers: Collection[s
     expired: dict[str, float] = {}
     for raw in connection.zrange(registry.key, 0, -1):
         member = text(raw)
-        if dead_workers is not None:
+        if dead_workers is not None or running:
             try:
                 job = Job.fetch(registry.parse_job_id(member), connection=connection, serializer=JSONSerializer)
             except NoSuchJobError:
                 continue
-            if job.worker_name not in dead_workers:
+            runs_on = job.worker_name not in dead_workers if dead_workers is not None else job.worker_name in running
+            if runs_on:
                 continue
         expired[member] = 0.0  # expired long ago: the cleanup below takes it
     if expired:
         connection.zadd(registry.key, dict(expired), xx=True)
         registry.cleanup(timestamp=1.0)
-    if dead_workers is None:
+    if dead_workers is None and not running:
         connection.delete(RQScheduler.get_locking_key(queue_name))
         return len(expired) + requeue_taken(connection, queue_name, min_age_s=0.0)
     return len(expired)

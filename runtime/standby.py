@@ -4,10 +4,9 @@ are busy. The launcher therefore keeps one spare that has already imported every
 stdin for a name; a dead worker's slot is filled by promoting the spare at once, and a new spare is
 started behind it.
 
-A spare holds no job, so unlike a worker it may outlive a launcher killed outright. It then waits a
-while for a name in a hand-over file (`handover`) beside its note (`note`), and the next launcher on the
-same data folder adopts it as its first worker instead of starting one cold (the chaos run found the
-jobs a launcher kill cut short waiting 10-15 s for cold workers)."""
+Like the workers, a spare outlives a launcher killed outright (`runtime.adoption`). Its stdin went with
+that launcher, so it then waits a while for a name in a hand-over file (`handover`) beside its note
+(`note`), and the next launcher on the same data folder adopts it as its spare, and names it there."""
 
 from __future__ import annotations
 

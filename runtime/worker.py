@@ -80,16 +80,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.standby:  # warm now: wait until the launcher needs a worker
         from runtime.standby import spare_note, wait_for_name
 
-        parent = os.getppid()
         name = wait_for_name(spare_note(settings.data_dir), os.getpid(), sys.stdin.readline)
         if not name:
             return 0  # neither its launcher nor a next one needed it
-        if os.getppid() == parent:
-            # A worker now, it dies with the launcher that named it, as the workers it starts do (a spare
-            # holds no job, so it was started without): no job of its runs on past that launcher.
-            die_with_parent()
-            if os.getppid() != parent:  # the launcher died before the signal was armed
-                return 0
     connection = connect(url)
     # The forking rq.Worker on purpose: each job runs in its own work horse process, so a training that
     # crashes, runs out of memory or is stopped dies alone, its memory goes back to the system, and the

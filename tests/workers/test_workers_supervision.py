@@ -20,7 +20,7 @@ from typing import Any
 import psutil
 import pytest
 
-from runtime.launcher import end_left_api, noted_workers
+from runtime.adoption import end_leftovers, launcher_note, noted_workers
 from tests.workers.test_workers_launcher import ROOT, _free_port
 
 pytestmark = pytest.mark.skipif(not (ROOT / "models" / "simple1").is_dir(), reason="needs the shipped simple1 model")
@@ -63,6 +63,9 @@ def _up(tmp_path: Path, workers: int, port: int | None = None) -> Iterator[tuple
     base = f"http://127.0.0.1:{port}"
     try:
         _until(lambda: _call("GET", f"{base}/health")[0] == 200, 60, "the API")
+        # An API a killed launcher left answers at once: this launcher is up once it notes itself.
+        note = launcher_note(tmp_path / "data")
+        _until(lambda: json.loads(note.read_text())["pid"] == launcher.pid, 60, "the launcher")
         yield base, launcher
     finally:
         if launcher.poll() is None:
@@ -72,7 +75,15 @@ def _up(tmp_path: Path, workers: int, port: int | None = None) -> Iterator[tuple
             except subprocess.TimeoutExpired:
                 os.killpg(launcher.pid, signal.SIGKILL)
                 launcher.wait()
-                end_left_api(tmp_path / "data")
+                end_leftovers(tmp_path / "data")
+
+
+def _gone(process: psutil.Process) -> bool:
+    """Ended: an orphan's zombie waits for init to reap it, and psutil's wait waits for that too."""
+    try:
+        return not process.is_running() or process.status() == psutil.STATUS_ZOMBIE
+    except psutil.Error:
+        return True
 
 
 def _job(base: str, job_id: str) -> dict[str, Any]:
@@ -154,39 +165,39 @@ def test_a_dead_embedded_redis_is_restarted_with_its_state(tmp_path: Path) -> No
         assert _job(base, job["id"])["status"] == "queued"
 
 
-def test_a_killed_launcher_leaves_plan_answering_and_the_next_one_adopts_the_api(tmp_path: Path) -> None:
+def test_a_killed_launcher_leaves_plan_answering_and_the_next_one_adopts_the_api_and_redis(tmp_path: Path) -> None:
     shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
     query = {"environment": "simple1", "start": [5, 5], "goal": [95, 95]}
     port = _free_port()
     try:
         _kill_then_adopt(tmp_path, port, query)
     finally:
-        end_left_api(tmp_path / "data")  # had the test failed before the second launcher stopped it
+        end_leftovers(tmp_path / "data")  # had the test failed before the second launcher stopped them
 
 
 def _kill_then_adopt(tmp_path: Path, port: int, query: dict[str, Any]) -> None:
     with _up(tmp_path, workers=0, port=port) as (base, launcher):
         (api,) = _children(launcher, "uvicorn")
+        (redis,) = _children(launcher, "redis-server")
         launcher.kill()  # SIGKILL: nothing of the launcher's own shutdown runs
         launcher.wait()
-        assert _call("POST", f"{base}/plan", query)[0] == 200  # planning needs neither launcher nor Redis
-    with _up(tmp_path, workers=0, port=port) as (base, launcher):
-        # The adopted API answers at once; the new launcher's Redis takes a moment more. Until the killed
-        # launcher's Redis has finished shutting down, that one may still answer on the same socket (a
-        # full test run saw /ready say 200, then 503 on the next request), and the new launcher starts
-        # its own only once it has.
-        _until(lambda: bool(_children(launcher, "redis-server")) and _call("GET", f"{base}/ready")[0] == 200, 30,
-               "the new launcher's Redis")
-        assert api.is_running() and _children(launcher, "uvicorn") == []  # adopted, not started again
         assert _call("POST", f"{base}/plan", query)[0] == 200
-        status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
-        assert status == 202, job  # and it reaches the new launcher's Redis
-    api.wait(10)  # stopping the launcher that adopted it stops it too
+        status, queued = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
+        assert status == 202, queued  # with no launcher, the jobs API still reaches its Redis
+    with _up(tmp_path, workers=0, port=port) as (base, launcher):
+        _until(lambda: _call("GET", f"{base}/ready")[0] == 200, 30, "the adopted Redis")
+        # Adopted, not started again: the same processes, and none of the new launcher's own.
+        assert api.is_running() and _children(launcher, "uvicorn") == []
+        assert redis.is_running() and _children(launcher, "redis-server") == []
+        assert _call("POST", f"{base}/plan", query)[0] == 200
+        assert _job(base, queued["id"])["status"] == "queued"
+    # Stopping the launcher that adopted them stops them too.
+    _until(lambda: _gone(api) and _gone(redis), 10, "the adopted API and Redis to stop")
 
 
-def test_the_spare_a_killed_launcher_left_is_the_next_launchers_first_worker(tmp_path: Path) -> None:
-    # A launcher kill took every worker with it, and the next launcher's started cold: the jobs the kill
-    # cut short waited 10-15 s for them (benchmarks/chaos.md). The spare, which holds no job, waits.
+def test_a_killed_launchers_worker_finishes_its_job_and_the_next_launcher_adopts_it(tmp_path: Path) -> None:
+    # A launcher kill used to take its workers with it: the jobs they ran were cut short and started
+    # again 10-20 s later, once the next launcher's workers were up (benchmarks/chaos.md).
     shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
     port = _free_port()
     try:
@@ -197,17 +208,25 @@ def test_the_spare_a_killed_launcher_left_is_the_next_launchers_first_worker(tmp
             _until(lambda: len(_workers(tmp_path)) == 1 and len(spares()) == 1, 60, "the worker and its spare")
             (spare,) = spares()
             (worker,) = _workers(tmp_path)
+            status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 150})
+            assert status == 202, job
+            _until(lambda: _job(base, job["id"])["status"] == "started", 60, "the job to start")
             launcher.kill()
             launcher.wait()
-        _until(lambda: not psutil.pid_exists(worker) or psutil.Process(worker).status() == psutil.STATUS_ZOMBIE,
-               30, "the worker to die with its launcher")
-        assert spare.is_running()
+            # With no launcher at all, the job runs on where it was and ends.
+            _until(lambda: _job(base, job["id"])["status"] == "finished", 240, "the job, with no launcher")
+            ran = _job(base, job["id"])
+        assert psutil.Process(worker).is_running() and spare.is_running()
         with _up(tmp_path, workers=1, port=port) as (base, launcher):
-            _until(lambda: _workers(tmp_path) == {spare.pid}, 30, "the spare to be adopted as the worker")
-            _until(lambda: _call("GET", f"{base}/ready")[0] == 200, 30, "the new launcher's Redis")
-            status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
-            assert status == 202, job
-            _until(lambda: _job(base, job["id"])["status"] == "finished", 120, "the job, on the adopted worker")
-        spare.wait(30)  # stopping the launcher that adopted it stops it too
+            _until(lambda: _call("GET", f"{base}/ready")[0] == 200, 30, "the adopted Redis")
+            assert _workers(tmp_path) == {worker}  # adopted as it was, its spare still a spare
+            time.sleep(1.0)  # a round or two of supervision and queue tending
+            assert _children(launcher, "-m workers") == []  # the new launcher started none
+            assert _job(base, job["id"]) == ran  # not handed back nor run again
+            status, second = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 2})
+            assert status == 202, second
+            _until(lambda: _job(base, second["id"])["status"] == "finished", 120, "a job, on the adopted worker")
+        # Stopping the launcher that adopted them stops them too.
+        _until(lambda: _gone(psutil.Process(worker)) and _gone(spare), 30, "the adopted worker and spare to stop")
     finally:
-        end_left_api(tmp_path / "data")
+        end_leftovers(tmp_path / "data")
