@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import platform
 import random
 import shutil
 import signal
@@ -25,6 +26,7 @@ import sys
 import tempfile
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
@@ -35,6 +37,7 @@ import psutil
 
 from runtime.adoption import end_leftovers, noted_workers
 from runtime.processes import noted_redis
+from runtime.queue import text
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS = ("horse", "worker", "redis", "launcher")
@@ -105,6 +108,24 @@ class Service:
             return self._running([p.pid for p in psutil.Process(self.process.pid).children()], marker)
         except psutil.Error:
             return []
+
+    def heartbeat(self, job_id: str) -> float | None:
+        """When the worker running `job_id` last told Redis it still runs (rq's `last_heartbeat`, every
+        `runtime.worker.HEARTBEAT_S`), as a Unix time; None where Redis or the beat is missing."""
+        import redis
+        from rq.utils import utcparse
+
+        noted = noted_redis(self.data / "redis")
+        if noted is None:
+            return None
+        client = redis.Redis(unix_socket_path=str(noted[1]), socket_timeout=1.0)
+        try:
+            raw = client.hget(f"rq:job:{job_id}", "last_heartbeat")
+        except (redis.RedisError, OSError):
+            return None
+        finally:
+            client.close()
+        return utcparse(text(raw)).timestamp() if raw else None  # rq writes UTC, and parses it so
 
     def stop(self) -> None:
         if self.process is not None and self.process.poll() is None:
@@ -230,7 +251,7 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
                         entry.last_target, entry.last_kill = target, killed_at
                     break
             next_kill = time.monotonic() + rng.uniform(0.5, 2 * seconds / max(kills, 1))
-        _restarts(call, watched, restarted)
+        _restarts(call, watched, restarted, service.heartbeat)
         time.sleep(0.5)
     stop.set()
     planner.join()
@@ -245,7 +266,7 @@ def chaos(seconds: float, kills: int, envs: int, targets: tuple[str, ...], seed:
             if r is not None and r.status_code == 200 and r.json()["status"] in ("finished", "failed", "canceled",
                                                                                     "stopped"):
                 ended[job_id] = r.json()
-        _restarts(call, watched, restarted)
+        _restarts(call, watched, restarted, service.heartbeat)
         time.sleep(1.0)
     lost = [j for j in submitted if (r := call("GET", f"/jobs/{j}")) is not None and r.status_code == 404]
     unfinished = sorted(set(submitted) - set(ended) - set(lost))
@@ -285,6 +306,11 @@ def _jobs(call: Any) -> list[dict[str, Any]]:
     return list(r.json()["jobs"]) if r is not None and r.status_code == 200 else []
 
 
+# A heartbeat this long after a kill was written by a run the kill did not end (a dead horse's worker
+# sees it die at once and beats no more for it).
+_BEAT_MARGIN_S = 0.5
+
+
 @dataclass
 class _Watch:
     """A job running at a kill, until it is seen started again."""
@@ -306,15 +332,22 @@ class _Restart:
     from_last: float  # from the last kill before that start
 
 
-def _restarts(call: Any, watched: dict[str, _Watch], restarted: dict[str, _Restart]) -> None:
+def _restarts(
+    call: Any, watched: dict[str, _Watch], restarted: dict[str, _Restart], heartbeat: Callable[[str], float | None]
+) -> None:
     """Of the jobs a kill may have cut short, those seen started again since: the seconds from the kill
-    to that start (the job's own `started_at`). Jobs that ended without a new start drop out."""
+    to that start (the job's own `started_at`). Jobs that ended without a new start drop out, and so do
+    jobs whose run beat its heartbeat after the kill: that kill did not cut them (a launcher's does
+    not), and the next kill that finds them running watches them again."""
     for job_id, w in list(watched.items()):
         r = call("GET", f"/jobs/{job_id}")
         if r is None or r.status_code != 200:
             continue
         job = r.json()
-        if job["started_at"] and job["started_at"] != w.started_at:
+        beat = heartbeat(job_id) if job["status"] == "started" and job["started_at"] == w.started_at else None
+        if beat is not None and beat > w.killed_at + _BEAT_MARGIN_S:
+            del watched[job_id]
+        elif job["started_at"] and job["started_at"] != w.started_at:
             again = datetime.fromisoformat(job["started_at"]).timestamp()
             if again >= w.killed_at:  # else it had started again before the kill: not the kill's doing
                 restarted[job_id] = _Restart(again - w.killed_at, w.target, w.at_s, w.last_target, again - w.last_kill)
@@ -346,9 +379,43 @@ def _models(models: Path, names: list[str]) -> tuple[list[str], list[str], int]:
     return duplicates, unloadable, count
 
 
+def _cut_by(result: dict[str, Any]) -> str:
+    """How many of each kind of kill cut a job short, against how many of that kind there were."""
+    kills = {t: sum(1 for k in result["kills"] if k["target"] == t) for t in TARGETS}
+    cut = {t: sum(1 for r in result["restarted_after"] if r[3] == t) for t in TARGETS}
+    return ", ".join(f"{cut[t]} by the {kills[t]} {t} kills" for t in TARGETS if kills[t])
+
+
 def _restart_line(restart: list[Any]) -> str:
     gap, last, last_target, target, at_s = restart
     return f"{gap:.1f} s ({target} at {at_s:.0f} s) / {last:.1f} s ({last_target})"
+
+
+def markdown(result: dict[str, Any]) -> str:
+    """benchmarks/chaos.md, from a run's result (`chaos`, with its command)."""
+    by_target = {t: sum(1 for k in result["kills"] if k["target"] == t) for t in TARGETS}
+    counts = ", ".join(f"{k} {v}" for k, v in by_target.items())
+    return (
+        "# Chaos: kills during pipelines\n\n"
+        f"`{result['command']}`: {result['kill_count']} SIGKILLs ({counts})"
+        f" over {result['seconds']:.0f} s, {result['jobs']} jobs submitted. Machine: {result.get('machine', '?')}."
+        "\n\n"
+        f"- ended: {', '.join(f'{k} {v}' for k, v in result['statuses'].items())}\n"
+        f"- lost: {len(result['lost'])}; not ended within the bound: {len(result['unfinished'])}; failed without a "
+        f"cause: {len(result['failed_without_cause'])} (targets 0)\n"
+        f"- models made twice from the same inputs: {len(result['duplicate_models'])}; models that do not load: "
+        f"{len(result['unloadable_models'])} (of {result['model_versions']}; targets 0)\n"
+        f"- jobs cut short by a kill and started again: {len(result['restarted_after_kill_s'])} "
+        f"({_cut_by(result)}; the kill that cut a job is the first after which its run beat no heartbeat), the"
+        f" slowest {result['restart_max_s']:.1f} s after the kill that cut it (target ≤ 10 s: "
+        f"{'met' if result['restart_max_s'] <= 10 else 'missed'}), median {result['restart_median_s']:.1f} s; from"
+        f" the last kill before each started again, at most {result['restart_after_last_kill_max_s']:.1f} s."
+        " Each, from the kill that cut it (that kill, seconds into the run) / from the last kill before it started"
+        f" again (that kill): {', '.join(_restart_line(r) for r in result['restarted_after']) or 'none'}\n"
+        f"- `/plan` availability through the kills: {result['plan_availability']:.2%} of "
+        f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher leaves its API serving, and the "
+        "next one adopts it)\n"
+    )
 
 
 def main() -> int:
@@ -361,31 +428,13 @@ def main() -> int:
     args = parser.parse_args()
     result = chaos(args.seconds, args.kills, args.envs, TARGETS, train_s=args.train_seconds)
     result["command"] = "python benchmarks/chaos.py " + " ".join(sys.argv[1:])
+    result["machine"] = f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, load at the end " \
+                        f"{os.getloadavg()[0]:.1f}"
     out = Path(__file__).resolve().parent
     (out / "chaos.json").write_text(json.dumps(result, indent=2) + "\n")
-    by_target = {t: sum(1 for k in result["kills"] if k["target"] == t) for t in TARGETS}
     ok = not (result["lost"] or result["unfinished"] or result["duplicate_models"] or result["unloadable_models"]
               or result["failed_without_cause"])
-    counts = ", ".join(f"{k} {v}" for k, v in by_target.items())
-    (out / "chaos.md").write_text(
-        "# Chaos: kills during pipelines\n\n"
-        f"`{result['command']}`: {result['kill_count']} SIGKILLs ({counts})"
-        f" over {result['seconds']:.0f} s, {result['jobs']} jobs submitted.\n\n"
-        f"- ended: {', '.join(f'{k} {v}' for k, v in result['statuses'].items())}\n"
-        f"- lost: {len(result['lost'])}; not ended within the bound: {len(result['unfinished'])}; failed without a "
-        f"cause: {len(result['failed_without_cause'])} (targets 0)\n"
-        f"- models made twice from the same inputs: {len(result['duplicate_models'])}; models that do not load: "
-        f"{len(result['unloadable_models'])} (of {result['model_versions']}; targets 0)\n"
-        f"- jobs cut short by a kill and started again: {len(result['restarted_after_kill_s'])}, the slowest"
-        f" {result['restart_max_s']:.1f} s after its kill, median {result['restart_median_s']:.1f} s"
-        f"; from the last kill before each started again, at most {result['restart_after_last_kill_max_s']:.1f} s"
-        f" (target ≤ 10 s). Each, from the kill that cut it (that kill, seconds into the run) / from the last"
-        " kill before it started again (that kill): "
-        f"{', '.join(_restart_line(r) for r in result['restarted_after']) or 'none'}\n"
-        f"- `/plan` availability through the kills: {result['plan_availability']:.2%} of "
-        f"{result['plan_requests']} requests (target ≥ 99.9%; a killed launcher leaves its API serving, and the "
-        "next one adopts it)\n"
-    )
+    (out / "chaos.md").write_text(markdown(result))
     print(json.dumps(result, indent=2))
     return 0 if ok else 1
 
