@@ -257,7 +257,9 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                             log.warning("%s had %d job(s) running: handed back", child.name, handed)
 
         pids = [c.process.pid if c.process else None for c in children]
-        tended = began = time.monotonic()
+        tended = time.monotonic()
+        # Adopted workers are up already: nothing to compete with, so the spare starts at once.
+        spare_from = tended + (SPARE_AFTER_S if len(kept) < workers else 0.0)
         while True:
             _keep_alive(children, on_death)
             now = [c.process.pid if c.process else None for c in children]
@@ -266,7 +268,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                 if api.process is not None:
                     note_api(noted_api, api.process.pid, host, port, processes)
                 pids = now
-            if spare is not None and time.monotonic() - began > SPARE_AFTER_S:
+            if spare is not None and time.monotonic() >= spare_from:
                 spare.refill()
             if url and time.monotonic() - tended > TEND_EVERY_S:
                 tended = time.monotonic()
