@@ -42,9 +42,9 @@ DATA = Path("data")
 
 
 def _spec(env: str, paths: int, shards: int, eval_queries: int, network: dict[str, Any] | None = None,
-          minutes: float | None = None) -> EnvironmentSpec:
+          minutes: float | None = None, clearance: float | None = None) -> EnvironmentSpec:
     raw = builtin_spec(env).model_dump(mode="json")
-    raw["oracle"].update({"paths": paths, "shards": shards})
+    raw["oracle"].update({"paths": paths, "shards": shards, "clearance": clearance})
     raw["aggregation"]["eval_queries"] = eval_queries
     if network is not None:
         raw["network"].update(network)
@@ -53,30 +53,30 @@ def _spec(env: str, paths: int, shards: int, eval_queries: int, network: dict[st
     return parse_spec(raw)
 
 
-def _dataset_file(env: str, paths: int) -> Path:
-    return DATA / "capacity" / f"{env}-{paths}.npz"
+def _dataset_file(env: str, paths: int, clearance: float | None = None) -> Path:
+    return DATA / "capacity" / (f"{env}-{paths}.npz" if clearance is None else f"{env}-{paths}-clear{clearance:g}.npz")
 
 
-def _shard(job: tuple[str, int, int, int]) -> Dataset:
-    env, paths, shards, shard = job
+def _shard(job: tuple[str, int, int, int, float | None]) -> Dataset:
+    env, paths, shards, shard, clearance = job
     torch.set_num_threads(1)
-    spec = _spec(env, paths, shards, 10)
+    spec = _spec(env, paths, shards, 10, clearance=clearance)
     checker = collision_checker(spec)
     graph = cached_grid(spec, grid_path(DATA, env), checker) if spec.oracle.kind == "grid" else None
     return generate_shard(spec, shard, checker, graph)
 
 
-def make_data(env: str, paths: int, shards: int, workers: int) -> dict[str, Any]:
-    spec = _spec(env, paths, shards, 10)
+def make_data(env: str, paths: int, shards: int, workers: int, clearance: float | None = None) -> dict[str, Any]:
+    spec = _spec(env, paths, shards, 10, clearance=clearance)
     if spec.oracle.kind == "grid":  # built once, before the shards read it
         cached_grid(spec, grid_path(DATA, env), collision_checker(spec))
     started = time.perf_counter()
     with multiprocessing.get_context("spawn").Pool(workers) as pool:
-        parts = pool.map(_shard, [(env, paths, shards, i) for i in range(shards)])
+        parts = pool.map(_shard, [(env, paths, shards, i, clearance) for i in range(shards)])
     wall = time.perf_counter() - started
     merged = merge_shards(spec, parts)
     merged.meta["wall_s"] = wall
-    save_dataset(merged, _dataset_file(env, paths))
+    save_dataset(merged, _dataset_file(env, paths, clearance))
     print(f"{env}: {paths} paths in {shards} shards on {workers} processes, {wall:.0f} s wall", flush=True)
     return merged.meta
 
@@ -84,8 +84,9 @@ def make_data(env: str, paths: int, shards: int, workers: int) -> dict[str, Any]
 def run(args: argparse.Namespace) -> dict[str, Any]:
     torch.set_num_threads(1)
     network = {"kind": args.kind, "layers": args.layers, "units": args.units}
-    data = load_dataset(_dataset_file(args.env, args.paths))
-    spec = _spec(args.env, args.paths, int(data.meta.get("shards", 1)), args.eval_queries, network, args.minutes)
+    data = load_dataset(_dataset_file(args.env, args.paths, args.clearance))
+    spec = _spec(args.env, args.paths, int(data.meta.get("shards", 1)), args.eval_queries, network, args.minutes,
+                 args.clearance)
     snapshots: list[tuple[float, int, dict[str, torch.Tensor]]] = []
     marks = iter(sorted(args.marks))
     next_mark = [next(marks, None)]
@@ -117,6 +118,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     metrics = {k: v for k, v in outcome.metrics.items() if k != "history"}
     result = {
         "environment": args.env, "label": args.label, "network": network, "paths": args.paths,
+        "clearance": args.clearance,
         "budget_minutes": args.minutes, "eval_queries": args.eval_queries, "metrics": metrics,
         "curve": curve, "machine": machine(), "date": time.strftime("%Y-%m-%d"),
         "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:]),
@@ -240,6 +242,7 @@ def main() -> int:
     d.add_argument("--paths", type=int, required=True)
     d.add_argument("--shards", type=int, default=2)
     d.add_argument("--workers", type=int, default=2)
+    d.add_argument("--clearance", type=float, default=None, help="oracle paths that keep this distance")
     t = sub.add_parser("train")
     t.add_argument("env")
     t.add_argument("label")
@@ -250,13 +253,14 @@ def main() -> int:
     t.add_argument("--minutes", type=float, default=8.0)
     t.add_argument("--marks", type=float, nargs="+", default=[1, 2, 4, 6])
     t.add_argument("--eval-queries", type=int, default=200)
+    t.add_argument("--clearance", type=float, default=None, help="train on the dataset made with this clearance")
     sh = sub.add_parser("shipped")
     sh.add_argument("env")
     sh.add_argument("--eval-queries", type=int, default=200)
     sub.add_parser("report")
     args = parser.parse_args()
     if args.command == "data":
-        make_data(args.env, args.paths, args.shards, args.workers)
+        make_data(args.env, args.paths, args.shards, args.workers, args.clearance)
     elif args.command == "train":
         run(args)
     elif args.command == "shipped":

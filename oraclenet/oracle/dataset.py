@@ -19,6 +19,7 @@ from oraclenet import __version__, atomic
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import ArtifactError
 from oraclenet.geometry.paths import resample, rewire
+from oraclenet.oracle.clearance import with_clearance
 from oraclenet.oracle.grid import GridGraph, make_grid
 from oraclenet.oracle.search import sample_node_pairs, sample_source_targets, shortest_paths
 from oraclenet.progress import Progress, ProgressFn, ignore
@@ -82,6 +83,10 @@ def generate_shard(
         t0 = time.perf_counter()
         graph = make_grid(spec, checker, progress)
         timings["grid_s"] = time.perf_counter() - t0
+    clear = None
+    if graph is not None and settings.clearance is not None:
+        graph, cmap = with_clearance(graph, settings.clearance)  # a copy: the cached grid keeps true lengths
+        clear = cmap.segment_is_clear
     # A grid whose edges were checked more coarsely than the collision resolution may hold paths that
     # clip an obstacle between its checks: once shortened, those are checked again at the resolution,
     # dropped, and drawn anew.
@@ -100,7 +105,7 @@ def generate_shard(
             batch = _ompl_paths(spec, checker, need, rng, progress)
         timings["oracle_s"] += time.perf_counter() - t0
         t0 = time.perf_counter()
-        done = postprocess_paths(spec, checker, batch, progress, checker.path_is_free if coarse else None)
+        done = postprocess_paths(spec, checker, batch, progress, checker.path_is_free if coarse else None, clear)
         kept = [(r, p) for r, p in zip(batch, done) if p is not None]
         dropped += len(batch) - len(kept)
         if not kept and dropped > 10 * n:
@@ -149,14 +154,19 @@ def postprocess_paths(
     raw: list[Array],
     progress: ProgressFn,
     verify: Callable[[Array], bool] | None = None,
+    clear: Callable[[Array, Array], bool] | None = None,
 ) -> list[Array | None]:
     """Shorten (rewire) and resample the oracle's paths, as the spec asks; None for a path that
-    `verify` refuses once shortened (checked before resampling: resampled points lie on its segments)."""
+    `verify` refuses once shortened (checked before resampling: resampled points lie on its segments).
+    `clear`: a shortcut must also pass it (`oraclenet.oracle.clearance`)."""
     settings = spec.oracle
     processed: list[Array | None] = []
+    def free(a: Array, b: Array) -> bool:
+        return (clear is None or clear(a, b)) and checker.motion_is_free(a, b)
+
     for i, p in enumerate(raw):
         if settings.shorten:
-            p = rewire(p, checker.motion_is_free, bisect=True)
+            p = rewire(p, free, bisect=True)
         if verify is not None and not verify(p):
             processed.append(None)
             continue

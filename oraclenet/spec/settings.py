@@ -57,11 +57,16 @@ class OracleSettings(Strict):
     shorten: bool = True
     resample_step: float | None = Field(default=2.0, gt=0)
     seed: int = 0
+    # Grid oracle: prefer paths that keep this c-space distance from obstacles (`oraclenet.oracle.clearance`);
+    # None: the optimal paths.
+    clearance: float | None = Field(default=None, gt=0, le=1e6)
 
     @model_validator(mode="after")
     def _every_shard_has_paths(self) -> OracleSettings:
         if self.shards > self.paths:
             raise ValueError(f"shards ({self.shards}) cannot exceed paths ({self.paths}): a shard would be empty")
+        if self.clearance is not None and self.kind != "grid":
+            raise ValueError("clearance needs the grid oracle (kind: grid)")
         return self
 
 
@@ -69,7 +74,7 @@ class OracleSettings(Strict):
 HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     "oracle": {
         "edge_resolution": None, "targets_per_source": None, "shards": 1,
-        "ompl_planner": "rrtconnect", "ompl_time_s": 1.0,
+        "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None,
     },
     "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None},
 }
