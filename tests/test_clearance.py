@@ -10,10 +10,11 @@ from oraclenet.errors import SpecError
 from oraclenet.oracle.clearance import clearance_map, with_clearance
 from oraclenet.oracle.dataset import generate_shard
 from oraclenet.oracle.grid import make_grid
+from oraclenet.oracle.labelling import label_paths
 from oraclenet.progress import ignore
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec, parse_spec
-from tests.support import tiny_raw
+from tests.support import random_free_points, tiny_raw
 
 
 def _spec(clearance: float | None, paths: int = 120) -> EnvironmentSpec:
@@ -68,3 +69,20 @@ def test_clearance_needs_the_grid_oracle_and_its_default_keeps_the_hash() -> Non
         parse_spec(tiny_raw(oracle={"kind": "ompl", "paths": 10, "clearance": 1.0}))
     assert parse_spec(tiny_raw()).spec_hash() == _spec(None, 300).spec_hash()
     assert _spec(2.0, 300).dataset_hash() != _spec(None, 300).dataset_hash()
+
+
+def test_aggregation_labels_keep_their_distance_as_the_dataset_does() -> None:
+    plain, clear = _spec(None), _spec(2.0)
+    checker = collision_checker(plain)
+    graph = make_grid(plain, checker, ignore)
+    cmap = clearance_map(graph, 2.0)
+    rng = np.random.default_rng(3)
+    points = random_free_points(checker, 80, rng)
+    pairs = [(points[i], points[i + 40]) for i in range(40)]
+
+    def near_share(spec: EnvironmentSpec) -> float:
+        labels = [p for p in label_paths(spec, checker, pairs, graph=graph) if p is not None and len(p) > 4]
+        assert all(checker.path_is_free(p) for p in labels)
+        return float(np.mean(cmap.at(np.concatenate([p[2:-2] for p in labels])) < 1.5))
+
+    assert near_share(clear) < near_share(plain) / 2

@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from scipy.sparse.csgraph import dijkstra
 
 from oraclenet.collision.checker import CollisionChecker
+from oraclenet.oracle.clearance import with_clearance
 from oraclenet.oracle.dataset import postprocess_paths
 from oraclenet.oracle.grid import GridGraph, entry_node
 from oraclenet.oracle.ompl import ompl_plan
@@ -45,16 +46,21 @@ def label_paths(
     a training path: shortened and resampled as `spec.oracle` asks."""
     if not pairs:
         return []
+    clear = None
     if spec.oracle.kind == "grid":
         if graph is None:
             raise ValueError("a grid oracle labels with its grid: pass `graph`")
+        if spec.oracle.clearance is not None:  # as the dataset's paths keep their distance, so do the labels
+            graph, cmap = with_clearance(graph, spec.oracle.clearance)
+            clear = cmap.segment_is_clear
         raw = _grid_labels(graph, checker, pairs)
     else:
         raw = _ompl_labels(spec, checker, pairs, rng or np.random.default_rng(0))
     edges = spec.oracle.edge_resolution
     coarse = spec.oracle.kind == "grid" and edges is not None and edges > checker.resolution
     found = [(i, p) for i, p in enumerate(raw) if p is not None]
-    done = postprocess_paths(spec, checker, [p for _, p in found], progress, checker.path_is_free if coarse else None)
+    done = postprocess_paths(spec, checker, [p for _, p in found], progress, checker.path_is_free if coarse else None,
+                             clear)
     out: list[Array | None] = [None] * len(pairs)
     for (i, _), p in zip(found, done):
         out[i] = p
