@@ -177,7 +177,10 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
     settings = settings or get_settings()
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")
     folder_lock = hold_folder(settings.data_dir)  # raises where another launcher runs on it
-    previous = signal.signal(signal.SIGTERM, _raise_interrupt)  # SIGTERM stops cleanly, as Ctrl-C does
+    # SIGTERM and SIGHUP (its terminal closed) stop cleanly, as Ctrl-C does: only a launcher killed
+    # outright leaves its children running.
+    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    previous_hup = signal.signal(signal.SIGHUP, _raise_interrupt)
     env = dict(os.environ)  # the children's environment (they read it through their own Settings)
     # The children import the same service and workers packages as this process, wherever it was started.
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PROJECT_ROOT), env.get("PYTHONPATH")]))
@@ -287,6 +290,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         # A second Ctrl-C must not cut the shutdown short: it would orphan the workers.
         previous_int = signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)
         stop_api(next((c.process for c in children if c.name == "the API"), None))
         with contextlib.suppress(OSError):
             api_note(settings.data_dir).unlink()
@@ -299,6 +303,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
             server.stop()
         os.close(folder_lock)
         signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGHUP, previous_hup)
         signal.signal(signal.SIGINT, previous_int)
     log.info("stopped")
     return 0

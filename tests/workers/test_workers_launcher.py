@@ -56,8 +56,10 @@ def _gone(p: psutil.Process) -> bool:
 
 
 @pytest.mark.skipif(not (ROOT / "service" / "app.py").exists(), reason="service/app.py is not written yet")
-@pytest.mark.parametrize("api_processes", [1, 2])
-def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path, api_processes: int) -> None:
+# Ctrl-C, and a closed terminal (SIGHUP), stop everything: only a launcher killed outright leaves its
+# children running, for the next one to adopt.
+@pytest.mark.parametrize(("api_processes", "stop"), [(1, signal.SIGINT), (2, signal.SIGINT), (1, signal.SIGHUP)])
+def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path, api_processes: int, stop: int) -> None:
     port = _free_port()
     env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
     env.update(
@@ -103,7 +105,7 @@ def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path, api_pr
         assert len(serving) == (api_processes if api_processes > 1 else 0), [p.cmdline() for p in serving]
         assert (tmp_path / "data" / "redis").is_dir()
 
-        launcher.send_signal(signal.SIGINT)
+        launcher.send_signal(stop)
         assert launcher.wait(15) == 0
         deadline = time.monotonic() + 10
         while not all(_gone(p) for p in procs) and time.monotonic() < deadline:
