@@ -133,12 +133,13 @@ def _is_worker(pid: int) -> tuple[bool, str]:
     return alive(pid) and b"-m" in cmdline and _WORKER_MARKER in cmdline, its_redis
 
 
-def adopt_workers(data_dir: Path, redis_url: str, wanted: int) -> list[NotedWorker]:
-    """The workers a killed launcher left running on `redis_url` (at most `wanted`, in its order): they
-    go on with their jobs, now this launcher's. The rest of its workers are told to stop: one that
-    uses another Redis is killed with its work horse (its jobs are handed back where it started them),
-    and one more than `wanted` gets rq's warm shutdown, finishing its job first."""
+def adopt_workers(data_dir: Path, redis_url: str, wanted: int) -> tuple[list[NotedWorker], list[NotedWorker]]:
+    """The workers a killed launcher left running on `redis_url` (at most `wanted`, in its order), which
+    go on with their jobs, now this launcher's; and those told to stop after their job (rq's warm
+    shutdown), being more than `wanted`: their jobs are not to be handed back either. A worker that
+    uses another Redis is killed with its work horse (its jobs are handed back where it started them)."""
     kept: list[NotedWorker] = []
+    draining: list[NotedWorker] = []
     for worker in _read_workers(data_dir):
         ours, its_redis = _is_worker(worker.pid)
         if not ours:
@@ -155,7 +156,8 @@ def adopt_workers(data_dir: Path, redis_url: str, wanted: int) -> list[NotedWork
                      worker.pid)
             with contextlib.suppress(ProcessLookupError):
                 os.kill(worker.pid, signal.SIGTERM)
-    return kept
+            draining.append(worker)
+    return kept, draining
 
 
 def end_leftovers(data_dir: Path) -> None:

@@ -196,11 +196,11 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         else:
             log.info("using the Redis at REDIS_URL; starting none")
         url = env.get("REDIS_URL") or settings.redis_url or ""
-        kept = adopt_workers(settings.data_dir, url, workers)
+        kept, draining = adopt_workers(settings.data_dir, url, workers)
         names: dict[int, str] = {i: w.name for i, w in enumerate(kept)}
         if server is not None:
             embedded = server
-            running = set(names.values())
+            running = {w.name for w in kept + draining}  # their jobs run on: none is handed back
             handed = _start_and_recover(embedded, lambda: recover(connect(embedded.url), settings.queue_name,
                                                                   running=running))
             if handed:

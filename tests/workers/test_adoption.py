@@ -64,27 +64,28 @@ def test_a_worker_on_the_same_redis_is_adopted_with_its_name(
     tmp_path: Path, fake_worker: subprocess.Popen[bytes]
 ) -> None:
     note_workers(workers_note(tmp_path), [NotedWorker(fake_worker.pid, "oraclenet-1-0")])
-    assert adopt_workers(tmp_path, MINE, wanted=1) == [NotedWorker(fake_worker.pid, "oraclenet-1-0")]
+    assert adopt_workers(tmp_path, MINE, wanted=1) == ([NotedWorker(fake_worker.pid, "oraclenet-1-0")], [])
     assert fake_worker.poll() is None
 
 
 def test_a_worker_on_another_redis_is_ended(tmp_path: Path, fake_worker: subprocess.Popen[bytes]) -> None:
     note_workers(workers_note(tmp_path), [NotedWorker(fake_worker.pid, "oraclenet-1-0")])
-    assert adopt_workers(tmp_path, "unix:///tmp/another.sock", wanted=1) == []
+    assert adopt_workers(tmp_path, "unix:///tmp/another.sock", wanted=1) == ([], [])
     assert fake_worker.wait(5) == -signal.SIGKILL
 
 
 def test_a_worker_beyond_those_wanted_is_told_to_stop(tmp_path: Path, fake_worker: subprocess.Popen[bytes]) -> None:
     note_workers(workers_note(tmp_path), [NotedWorker(fake_worker.pid, "oraclenet-1-0")])
-    assert adopt_workers(tmp_path, MINE, wanted=0) == []
-    assert fake_worker.wait(5) == -signal.SIGTERM  # rq's warm shutdown: a real worker finishes its job first
+    # rq's warm shutdown: a real worker finishes its job first, so the caller must not hand that job back
+    assert adopt_workers(tmp_path, MINE, wanted=0) == ([], [NotedWorker(fake_worker.pid, "oraclenet-1-0")])
+    assert fake_worker.wait(5) == -signal.SIGTERM
 
 
 def test_a_noted_pid_that_now_runs_something_else_is_left_alone(tmp_path: Path) -> None:
     other = subprocess.Popen(["sleep", "30"])
     try:
         note_workers(workers_note(tmp_path), [NotedWorker(other.pid, "oraclenet-1-0"), NotedWorker(2**22 + 7, "x")])
-        assert adopt_workers(tmp_path, MINE, wanted=2) == []
+        assert adopt_workers(tmp_path, MINE, wanted=2) == ([], [])
         assert not _gone(other.pid, timeout=0.5)
     finally:
         other.kill()

@@ -83,6 +83,28 @@ def test_a_job_cut_short_runs_again_ahead_of_the_backlog(connection: redis.Redis
     assert retry_policy(Settings(job_retries=0)) is None
 
 
+def test_at_start_the_jobs_of_adopted_workers_run_on_and_the_others_are_handed_back(connection: redis.Redis) -> None:
+    # A killed launcher's workers outlive it: the next launcher adopts some (their jobs run on, and
+    # handing them back would run them twice) while the rest died with nobody to hand back their jobs.
+    from rq.registry import StartedJobRegistry
+
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    registry = StartedJobRegistry(queue=queue)
+    jobs = {}
+    for worker in ("adopted", "draining", "dead"):
+        job = queue.enqueue_call("workers.jobs.benchmark", args=(worker,))
+        assert connection.lrem(queue.key, 1, job.id) == 1
+        job.worker_name = worker
+        job.set_status(JobStatus.STARTED)
+        job.save()
+        connection.zadd(registry.key, {f"{job.id}:run1": time.time() + 600})
+        jobs[worker] = job
+    assert recover(connection, queue.name, running={"adopted", "draining"}) == 1
+    assert queue.get_job_ids() == []  # no retries: the dead worker's job failed with its cause
+    assert jobs["dead"].get_status(refresh=True) == JobStatus.FAILED
+    assert {jobs[w].get_status(refresh=True) for w in ("adopted", "draining")} == {JobStatus.STARTED}
+
+
 def test_a_started_job_whose_heartbeat_stopped_is_handed_back_though_its_worker_lives(
     connection: redis.Redis,
 ) -> None:
