@@ -55,9 +55,26 @@ EXCLUSIVE = frozenset({"dataset", "train", "pipeline"})
 _ENDED = {JobStatus.FINISHED, JobStatus.FAILED, JobStatus.CANCELED, JobStatus.STOPPED}
 
 
-def connect(url: str) -> redis.Redis:
-    """A client for `url`: redis://, rediss:// or unix:///path/to/socket (bytes, as rq needs)."""
-    return redis.Redis.from_url(url, socket_connect_timeout=5, health_check_interval=30)
+# How long a worker's client keeps trying while Redis is away: 0.05, 0.1, ... 1 s apart, about 10 s in all.
+# A killed embedded Redis is back in about a second; without retries (redis-py gives a client made from a
+# URL none), the first refused connection crashed the worker, and its job started over seconds later.
+PATIENT_RETRIES = 14
+
+
+def connect(url: str, patient: bool = False) -> redis.Redis:
+    """A client for `url`: redis://, rediss:// or unix:///path/to/socket (bytes, as rq needs). `patient`
+    (the workers): commands wait out a Redis restart; otherwise (the API) they fail at once, and the
+    caller answers 503."""
+    if not patient:
+        return redis.Redis.from_url(url, socket_connect_timeout=5, health_check_interval=30)
+    from redis.backoff import ExponentialBackoff
+    from redis.retry import Retry
+
+    retry = Retry(ExponentialBackoff(cap=1.0, base=0.05), PATIENT_RETRIES)
+    return redis.Redis.from_url(
+        url, socket_connect_timeout=5, health_check_interval=30, retry=retry,
+        retry_on_error=[redis.ConnectionError, redis.TimeoutError],
+    )
 
 
 def get_queue(connection: redis.Redis, settings: Settings) -> Queue:

@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
         name = wait_for_name(spare_note(settings.data_dir), os.getpid(), sys.stdin.readline)
         if not name:
             return 0  # neither its launcher nor a next one needed it
-    connection = connect(url)
+    connection = connect(url, patient=True)  # a Redis restart is waited out, not a crash
     # The forking rq.Worker on purpose: each job runs in its own work horse process, so a training that
     # crashes, runs out of memory or is stopped dies alone, its memory goes back to the system, and the
     # worker takes the next job (SimpleWorker runs jobs in-process, and cannot run in a thread at all

@@ -14,6 +14,7 @@ import urllib.error
 import urllib.request
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
@@ -163,6 +164,28 @@ def test_a_dead_embedded_redis_is_restarted_with_its_state(tmp_path: Path) -> No
         _until(lambda: any(p.pid != redis[0].pid for p in _children(launcher, "redis-server")), 30, "a new Redis")
         _until(lambda: _call("GET", f"{base}/jobs/{job['id']}")[0] == 200, 30, "the job, after the restart")
         assert _job(base, job["id"])["status"] == "queued"
+
+
+def test_a_job_runs_on_through_a_redis_restart(tmp_path: Path) -> None:
+    # A worker's client gave up on the first refused connection, so a Redis kill crashed every busy
+    # worker and its job started over seconds later (benchmarks/chaos.md): it now waits Redis out.
+    shutil.copytree(ROOT / "models" / "simple1", tmp_path / "models" / "simple1")
+    with _up(tmp_path, workers=1) as (base, launcher):
+        _until(lambda: len(_workers(tmp_path)) == 1, 60, "the worker")
+        (worker,) = _workers(tmp_path)
+        status, job = _call("POST", f"{base}/environments/simple1/jobs", {"kind": "benchmark", "queries": 150})
+        assert status == 202, job
+        _until(lambda: _job(base, job["id"])["status"] == "started", 60, "the job to start")
+        started_at = datetime.fromisoformat(_job(base, job["id"])["started_at"])
+        (redis,) = _children(launcher, "redis-server")
+        redis.kill()
+        # Meanwhile the API answers 503 (it does not wait for Redis); the job waits it out.
+        _until(lambda: _call("GET", f"{base}/jobs/{job['id']}")[1].get("status") == "finished", 240, "the job")
+        # Not started again: rq writes started_at twice, in the worker and then in the work horse, a few
+        # milliseconds apart; a retry would start seconds later.
+        again = datetime.fromisoformat(_job(base, job["id"])["started_at"])
+        assert abs((again - started_at).total_seconds()) < 1.0, (started_at, again)
+        assert _workers(tmp_path) == {worker} and psutil.Process(worker).is_running()
 
 
 def test_a_killed_launcher_leaves_plan_answering_and_the_next_one_adopts_the_api_and_redis(tmp_path: Path) -> None:
