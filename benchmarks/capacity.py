@@ -168,6 +168,36 @@ def shipped(env: str, eval_queries: int) -> dict[str, Any]:
     return result
 
 
+def lengths(env: str, labels: list[str], queries: int) -> None:
+    """The path length each run's final checkpoint gives, against A* (rewired and shortcut alike), on the
+    same non-trivial queries, fallback off: a run that repairs less may still take longer ways round.
+    Written into each run's JSON as `length_vs_astar`."""
+    import numpy as np
+
+    from oraclenet.cli import load_environment
+    from oraclenet.imitation import nontrivial_queries
+    from oraclenet.planners import OracleNetPlanner, PlanOptions
+
+    torch.set_num_threads(1)
+    environment = load_environment(env, "models")
+    checker = environment.checker
+    pairs = nontrivial_queries(checker, queries, np.random.default_rng(11))
+    astar = environment.planner("astar")
+    reference = [astar.plan(s, g, PlanOptions(seed=i)).length for i, (s, g) in enumerate(pairs)]
+    for label in labels:
+        model = checkpoint.load(OUT / f"{env}-{label}.pt")
+        planner = OracleNetPlanner(model.policy(), checker, builtin_spec(env).planner)
+        results = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(pairs)]
+        ratios = np.array([r.length / ref for r, ref in zip(results, reference) if r.success and ref > 0])
+        figures = {"queries": len(pairs), "solved": len(ratios), "mean": float(ratios.mean()),
+                   "max": float(ratios.max()), "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:])}
+        path = OUT / f"{env}-{label}.json"
+        result = json.loads(path.read_text())
+        result["length_vs_astar"] = figures
+        atomic.write_text(path, json.dumps(result, indent=2) + "\n")
+        print(f"{env} {label}: length vs A* mean {figures['mean']:.4f}, max {figures['max']:.3f}", flush=True)
+
+
 def load_runs() -> list[dict[str, Any]]:
     return [json.loads(p.read_text()) for p in sorted(OUT.glob("*.json"))]
 
@@ -187,18 +217,24 @@ def report(runs: list[dict[str, Any]]) -> str:
         lines += [
             f"## {env}",
             "",
-            "| run | network | parameters | paths | budget (min) | epochs | no-repair success | repaired share "
-            "| neural success | median / p99 (ms) |",
-            "|---|---|---|---|---|---|---|---|---|---|",
+            "| run | network | parameters | oracle | paths | budget (min) | epochs | no-repair success "
+            "| repaired share | neural success | median / p99 (ms) | length vs A* (mean / max) | machine |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
         ]
         for r in mine:
             n, last = r["network"], r["curve"][-1]
+            oracle = f"clearance {r['clearance']:g}" if r.get("clearance") else "optimal"
+            length = r.get("length_vs_astar")
+            lengths_cell = f"{length['mean']:.3f} / {length['max']:.3f}" if length else "–"
             lines.append(
                 f"| {r['label']} | {n['kind']} {n['layers']}×{n['units']} | {r['metrics']['parameters']:,} "
-                f"| {r['paths']:,} | {r['budget_minutes']:g} | {r['metrics']['epochs_run']} "
+                f"| {oracle} | {r['paths']:,} | {r['budget_minutes']:g} | {r['metrics']['epochs_run']} "
                 f"| {last['no_repair_success_rate']:.1%} | {last['repaired_step_share']:.1%} "
-                f"| {last['neural_success_rate']:.1%} | {last['median_ms']:.1f} / {last['p99_ms']:.1f} |"
+                f"| {last['neural_success_rate']:.1%} | {last['median_ms']:.1f} / {last['p99_ms']:.1f} "
+                f"| {lengths_cell} "
+                f"| {r['machine'].split(',')[0]} |"
             )
+        lines += _clearance_lines(mine)
         lines += ["", "The curves (no-repair success / repaired share at each snapshot):", ""]
         for r in mine:
             points = ", ".join(
@@ -208,8 +244,31 @@ def report(runs: list[dict[str, Any]]) -> str:
             lines.append(f"- {r['label']}: {points}")
         lines.append("")
     machines = sorted({r["machine"] for r in runs})
-    lines += [f"Machine: {'; '.join(machines)}. Two runs shared the 2 cores at a time, one core each.", ""]
+    lines += [f"Machines: {'; '.join(machines)}. Two runs shared the 2 cores at a time, one core each. Budgets are"
+              " CPU minutes, so a slower machine does less in the same budget: compare rows of one machine.", ""]
     return "\n".join(lines)
+
+
+def _clearance_lines(runs: list[dict[str, Any]]) -> list[str]:
+    """Each run on oracle paths with a clearance against its twin on optimal paths (same network, paths,
+    budget and machine): what keeping the distance buys, and what it costs in length."""
+    out = []
+    for r in runs:
+        if not r.get("clearance"):
+            continue
+        twin = next((o for o in runs if not o.get("clearance") and o["network"] == r["network"]
+                     and o["paths"] == r["paths"] and o["budget_minutes"] == r["budget_minutes"]
+                     and o["machine"] == r["machine"]), None)
+        if twin is None:
+            continue
+        a, b = twin["curve"][-1], r["curve"][-1]
+        la, lb = twin.get("length_vs_astar"), r.get("length_vs_astar")
+        length = f"; length vs A* {la['mean']:.3f} → {lb['mean']:.3f} (worst {la['max']:.3f} → {lb['max']:.3f})" \
+            if la and lb else ""
+        out.append(f"- clearance {r['clearance']:g} ({r['label']}) against optimal paths ({twin['label']}), same"
+                   f" budget: no-repair success {a['no_repair_success_rate']:.1%} → {b['no_repair_success_rate']:.1%},"
+                   f" repaired share {a['repaired_step_share']:.1%} → {b['repaired_step_share']:.1%}{length}")
+    return [""] + out if out else []
 
 
 def figures(runs: list[dict[str, Any]]) -> None:
@@ -257,6 +316,10 @@ def main() -> int:
     sh = sub.add_parser("shipped")
     sh.add_argument("env")
     sh.add_argument("--eval-queries", type=int, default=200)
+    ln = sub.add_parser("lengths")
+    ln.add_argument("env")
+    ln.add_argument("labels", nargs="+")
+    ln.add_argument("--queries", type=int, default=300)
     sub.add_parser("report")
     args = parser.parse_args()
     if args.command == "data":
@@ -265,6 +328,8 @@ def main() -> int:
         run(args)
     elif args.command == "shipped":
         shipped(args.env, args.eval_queries)
+    elif args.command == "lengths":
+        lengths(args.env, args.labels, args.queries)
     else:
         runs = load_runs()
         figures(runs)

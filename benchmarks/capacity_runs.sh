@@ -3,6 +3,7 @@
 # budgets are CPU minutes, so the two streams and other work on the machine do not change them):
 #   bash benchmarks/capacity_runs.sh a & bash benchmarks/capacity_runs.sh b & wait
 #   bash benchmarks/capacity_runs.sh panda
+#   bash benchmarks/capacity_runs.sh clearance
 #   python benchmarks/capacity.py report
 set -euo pipefail
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
@@ -30,6 +31,18 @@ case "$1" in
     cap train panda_shelf mlp3x256-4k --kind mlp --layers 3 --units 256 --paths 4000 --minutes 6 &
     cap train panda_shelf lstm3x256-4k --kind lstm --layers 3 --units 256 --paths 4000 --minutes 6 &
     wait
+    ;;
+  clearance)  # optimal oracle paths against paths that keep their distance (oracle.clearance), on this
+    # machine side by side (the first runs above came from another), then their planned lengths against A*
+    cap data difficult3 --paths 20000 --shards 2 --workers 1
+    cap data difficult3 --paths 20000 --shards 2 --clearance 2
+    cap data difficult3 --paths 20000 --shards 2 --workers 1 --clearance 1
+    cap train difficult3 mlp3x256-20k-epyc --kind mlp --layers 3 --units 256 --paths 20000 --minutes 8 &
+    cap train difficult3 mlp3x256-20k-clear2 --kind mlp --layers 3 --units 256 --paths 20000 --minutes 8 \
+      --clearance 2 &
+    wait
+    cap train difficult3 mlp3x256-20k-clear1 --kind mlp --layers 3 --units 256 --paths 20000 --minutes 8 --clearance 1
+    cap lengths difficult3 mlp3x256-20k-epyc mlp3x256-20k-clear2 mlp3x256-20k-clear1
     ;;
   shipped)  # the shipped models (first training + aggregation rounds) on the same queries
     for env in difficult3 arm4 panda_shelf; do cap shipped "$env"; done
