@@ -40,6 +40,10 @@ class OracleSettings(Strict):
 
     `shards`: the dataset is made in that many independent parts (separate queue jobs, so more
     workers make it faster); the result is the same however many run at once.
+
+    `clearance` (grid oracle): paths that keep that c-space distance from obstacles where there is room,
+    instead of grazing them; the network then lands fewer steps inside obstacles, and its paths are a
+    little longer (benchmarks/capacity.md measures both). None: optimal paths.
     """
 
     kind: Literal["grid", "ompl"] = "grid"
@@ -57,8 +61,6 @@ class OracleSettings(Strict):
     shorten: bool = True
     resample_step: float | None = Field(default=2.0, gt=0)
     seed: int = 0
-    # Grid oracle: prefer paths that keep this c-space distance from obstacles (`oraclenet.oracle.clearance`);
-    # None: the optimal paths.
     clearance: float | None = Field(default=None, gt=0, le=1e6)
 
     @model_validator(mode="after")
