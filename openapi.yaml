@@ -2981,6 +2981,13 @@ components:
           type: integer
           title: Seed
           default: 0
+        clearance:
+          anyOf:
+          - type: number
+            maximum: 1000000.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Clearance
       additionalProperties: false
       type: object
       title: OracleSettings
@@ -3006,7 +3013,14 @@ components:
 
         `shards`: the dataset is made in that many independent parts (separate queue jobs, so more
 
-        workers make it faster); the result is the same however many run at once.'
+        workers make it faster); the result is the same however many run at once.
+
+
+        `clearance` (grid oracle): paths that keep that c-space distance from obstacles where there is room,
+
+        instead of grazing them; the network then lands fewer steps inside obstacles, and its paths are a
+
+        little longer (benchmarks/capacity.md measures both). None: optimal paths.'
     PlanBatchOut:
       properties:
         results:
