@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import random
 import shutil
 import signal
@@ -35,6 +34,7 @@ from typing import Any
 import httpx
 import psutil
 
+from oraclenet.evaluation import machine
 from runtime.adoption import end_leftovers, noted_workers
 from runtime.processes import noted_redis
 from runtime.queue import text
@@ -428,8 +428,7 @@ def main() -> int:
     args = parser.parse_args()
     result = chaos(args.seconds, args.kills, args.envs, TARGETS, train_s=args.train_seconds)
     result["command"] = "python benchmarks/chaos.py " + " ".join(sys.argv[1:])
-    result["machine"] = f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, load at the end " \
-                        f"{os.getloadavg()[0]:.1f}"
+    result["machine"] = f"{machine()}, load at the end {os.getloadavg()[0]:.1f}"
     out = Path(__file__).resolve().parent
     (out / "chaos.json").write_text(json.dumps(result, indent=2) + "\n")
     ok = not (result["lost"] or result["unfinished"] or result["duplicate_models"] or result["unloadable_models"]
