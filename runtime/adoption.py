@@ -25,7 +25,7 @@ __all__ = [
 
 log = logging.getLogger("oraclenet.up")
 
-API_MARKER = b"service.app:create_app"  # in the API's command line (`runtime.launcher.API_MODULE_ARGS`)
+API_MARKER = b"service.app:create_app"  # the API's app factory, in its command line (`runtime.launcher`)
 _WORKER_MARKER = b"workers"  # `python -m workers`
 
 
