@@ -43,6 +43,14 @@ case "$1" in
     wait
     cap train difficult3 mlp3x256-20k-clear1 --kind mlp --layers 3 --units 256 --paths 20000 --minutes 8 --clearance 1
     cap lengths difficult3 mlp3x256-20k-epyc mlp3x256-20k-clear2 mlp3x256-20k-clear1
+    # and on difficult1, the map whose repaired share misses the target
+    cap data difficult1 --paths 20000 --shards 2 --workers 1
+    cap data difficult1 --paths 20000 --shards 2 --workers 1 --clearance 2
+    cap train difficult1 mlp3x256-20k --kind mlp --layers 3 --units 256 --paths 20000 --minutes 8 &
+    cap train difficult1 mlp3x256-20k-clear2 --kind mlp --layers 3 --units 256 --paths 20000 --minutes 8 \
+      --clearance 2 &
+    wait
+    cap lengths difficult1 mlp3x256-20k mlp3x256-20k-clear2
     ;;
   shipped)  # the shipped models (first training + aggregation rounds) on the same queries
     for env in difficult3 arm4 panda_shelf; do cap shipped "$env"; done
