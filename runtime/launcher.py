@@ -212,9 +212,13 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         if spare is not None:
             spare.adopt(url)  # a killed launcher's spare, warm already: the next worker to start
 
+        def named_workers() -> list[tuple[subprocess.Popen[bytes] | Adopted, str]]:
+            """Each worker's process and rq name, where it has both."""
+            return [(c.process, names[_slot(c)]) for c in children
+                    if c.name.startswith("worker") and c.process is not None and _slot(c) in names]
+
         def note(also: NotedWorker | None = None) -> None:
-            noted = [NotedWorker(c.process.pid, names[_slot(c)]) for c in children
-                     if c.name.startswith("worker") and c.process is not None and _slot(c) in names]
+            noted = [NotedWorker(process.pid, name) for process, name in named_workers()]
             note_workers(registry, noted + ([also] if also is not None else []))
 
         def worker(i: int) -> Callable[[int], subprocess.Popen[bytes] | Adopted]:
@@ -277,8 +281,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
             if url and time.monotonic() - tended > TEND_EVERY_S:
                 tended = time.monotonic()
                 try:
-                    alive = {names[_slot(c)] for c in children if c.name.startswith("worker")
-                             and c.process is not None and c.process.poll() is None and _slot(c) in names}
+                    alive = {name for process, name in named_workers() if process.poll() is None}
                     done = tend(connect(url), settings.queue_name, alive)
                     if any(done.values()):
                         log.warning("moved %(moved)d overdue retries; handed back %(handed_back)d abandoned jobs", done)

@@ -15,7 +15,9 @@ from pathlib import Path
 
 from oraclenet import atomic
 
-__all__ = ["Adopted", "EmbeddedRedis", "alive", "die_with_parent", "kill_group", "noted_redis", "started_as"]
+__all__ = [
+    "Adopted", "EmbeddedRedis", "alive", "die_with_parent", "kill_group", "noted_redis", "redis_note", "started_as",
+]
 
 log = logging.getLogger("oraclenet.up")
 
@@ -45,7 +47,7 @@ class EmbeddedRedis:
 
     @property
     def note(self) -> Path:
-        return self.folder / "server.json"  # read by `noted_redis`
+        return redis_note(self.folder)
 
     def noted(self) -> tuple[int, Path] | None:
         """The pid and socket of the server last started on this folder, if it still runs there."""
@@ -135,10 +137,15 @@ class EmbeddedRedis:
             self.process.wait()
 
 
+def redis_note(folder: Path) -> Path:
+    """Where an embedded Redis started on `folder` is noted (pid and socket)."""
+    return folder / "server.json"
+
+
 def noted_redis(folder: Path) -> tuple[int, Path] | None:
     """The pid and socket of the embedded Redis last started on `folder`, if it still runs there."""
     try:
-        noted = json.loads((folder / "server.json").read_text())
+        noted = json.loads(redis_note(folder).read_text())
         pid, socket_path = int(noted["pid"]), Path(noted["socket"])
         cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
     except (OSError, ValueError, KeyError, TypeError):

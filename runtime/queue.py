@@ -65,16 +65,14 @@ def connect(url: str, patient: bool = False) -> redis.Redis:
     """A client for `url`: redis://, rediss:// or unix:///path/to/socket (bytes, as rq needs). `patient`
     (the workers): commands wait out a Redis restart; otherwise (the API) they fail at once, and the
     caller answers 503."""
-    if not patient:
-        return redis.Redis.from_url(url, socket_connect_timeout=5, health_check_interval=30)
-    from redis.backoff import ExponentialBackoff
-    from redis.retry import Retry
+    options: dict[str, Any] = {}
+    if patient:
+        from redis.backoff import ExponentialBackoff
+        from redis.retry import Retry
 
-    retry = Retry(ExponentialBackoff(cap=1.0, base=0.05), PATIENT_RETRIES)
-    return redis.Redis.from_url(
-        url, socket_connect_timeout=5, health_check_interval=30, retry=retry,
-        retry_on_error=[redis.ConnectionError, redis.TimeoutError],
-    )
+        options = {"retry": Retry(ExponentialBackoff(cap=1.0, base=0.05), PATIENT_RETRIES),
+                   "retry_on_error": [redis.ConnectionError, redis.TimeoutError]}
+    return redis.Redis.from_url(url, socket_connect_timeout=5, health_check_interval=30, **options)
 
 
 def get_queue(connection: redis.Redis, settings: Settings) -> Queue:

@@ -12,6 +12,7 @@ true lengths: only the oracle's choice among paths changes."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
@@ -21,7 +22,7 @@ from scipy import ndimage
 
 from oraclenet.oracle.grid import GridGraph
 
-__all__ = ["PENALTY", "ClearanceMap", "clearance_map", "with_clearance"]
+__all__ = ["PENALTY", "ClearanceMap", "clearance_map", "oracle_graph", "with_clearance"]
 
 PENALTY = 2.0  # an edge at contact costs (1 + PENALTY) times its length
 
@@ -85,3 +86,14 @@ def with_clearance(graph: GridGraph, clearance: float) -> tuple[GridGraph, Clear
     factor = 1.0 + PENALTY * np.clip(1.0 - near / clearance, 0.0, 1.0)
     weighted = sp.coo_matrix((coo.data * factor, (coo.row, coo.col)), shape=coo.shape).tocsr()
     return replace(graph, adjacency=weighted, _node_coordinates=graph._node_coordinates), cmap
+
+
+def oracle_graph(
+    graph: GridGraph, clearance: float | None
+) -> tuple[GridGraph, Callable[[Array, Array], bool] | None]:
+    """The grid the oracle searches and the check its shortcuts must also pass: `graph` and None without a
+    clearance (the dataset and the aggregation labels both take theirs from here)."""
+    if clearance is None:
+        return graph, None
+    weighted, cmap = with_clearance(graph, clearance)
+    return weighted, cmap.segment_is_clear

@@ -19,7 +19,7 @@ from oraclenet import __version__, atomic
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import ArtifactError
 from oraclenet.geometry.paths import resample, rewire
-from oraclenet.oracle.clearance import with_clearance
+from oraclenet.oracle.clearance import oracle_graph
 from oraclenet.oracle.grid import GridGraph, make_grid
 from oraclenet.oracle.search import sample_node_pairs, sample_source_targets, shortest_paths
 from oraclenet.progress import Progress, ProgressFn, ignore
@@ -84,9 +84,8 @@ def generate_shard(
         graph = make_grid(spec, checker, progress)
         timings["grid_s"] = time.perf_counter() - t0
     clear = None
-    if graph is not None and settings.clearance is not None:
-        graph, cmap = with_clearance(graph, settings.clearance)  # a copy: the cached grid keeps true lengths
-        clear = cmap.segment_is_clear
+    if graph is not None:  # with a clearance, a copy: the cached grid keeps true lengths
+        graph, clear = oracle_graph(graph, settings.clearance)
     # A grid whose edges were checked more coarsely than the collision resolution may hold paths that
     # clip an obstacle between its checks: once shortened, those are checked again at the resolution,
     # dropped, and drawn anew.
@@ -161,6 +160,7 @@ def postprocess_paths(
     `clear`: a shortcut must also pass it (`oraclenet.oracle.clearance`)."""
     settings = spec.oracle
     processed: list[Array | None] = []
+
     def free(a: Array, b: Array) -> bool:
         return (clear is None or clear(a, b)) and checker.motion_is_free(a, b)
 

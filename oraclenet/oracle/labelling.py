@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from scipy.sparse.csgraph import dijkstra
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.oracle.clearance import with_clearance
+from oraclenet.oracle.clearance import oracle_graph
 from oraclenet.oracle.dataset import postprocess_paths
 from oraclenet.oracle.grid import GridGraph, entry_node
 from oraclenet.oracle.ompl import ompl_plan
@@ -50,9 +50,7 @@ def label_paths(
     if spec.oracle.kind == "grid":
         if graph is None:
             raise ValueError("a grid oracle labels with its grid: pass `graph`")
-        if spec.oracle.clearance is not None:  # as the dataset's paths keep their distance, so do the labels
-            graph, cmap = with_clearance(graph, spec.oracle.clearance)
-            clear = cmap.segment_is_clear
+        graph, clear = oracle_graph(graph, spec.oracle.clearance)  # as the dataset's paths, so the labels
         raw = _grid_labels(graph, checker, pairs)
     else:
         raw = _ompl_labels(spec, checker, pairs, rng or np.random.default_rng(0))
