@@ -168,6 +168,19 @@ def shipped(env: str, eval_queries: int) -> dict[str, Any]:
     return result
 
 
+def planned_lengths(planner: Any, pairs: list[tuple[Any, Any]], reference: list[float]) -> dict[str, Any]:
+    """`planner`'s paths on `pairs` (fallback off; seeded per query) against `reference` lengths: the mean
+    and worst ratio over the solved queries, and its no-repair success there."""
+    import numpy as np
+
+    from oraclenet.planners import PlanOptions
+
+    results = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(pairs)]
+    ratios = np.array([r.length / ref for r, ref in zip(results, reference) if r.success and ref > 0])
+    return {"queries": len(pairs), "solved": len(ratios), "mean": float(ratios.mean()), "max": float(ratios.max()),
+            "no_repair": float(np.mean([r.success and r.stats.repairs == 0 for r in results]))}
+
+
 def lengths(env: str, labels: list[str], queries: int) -> None:
     """The path length each run's final checkpoint gives, against A* (rewired and shortcut alike), on the
     same non-trivial queries, fallback off: a run that repairs less may still take longer ways round.
@@ -187,10 +200,8 @@ def lengths(env: str, labels: list[str], queries: int) -> None:
     for label in labels:
         model = checkpoint.load(OUT / f"{env}-{label}.pt")
         planner = OracleNetPlanner(model.policy(), checker, builtin_spec(env).planner)
-        results = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(pairs)]
-        ratios = np.array([r.length / ref for r, ref in zip(results, reference) if r.success and ref > 0])
-        figures = {"queries": len(pairs), "solved": len(ratios), "mean": float(ratios.mean()),
-                   "max": float(ratios.max()), "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:])}
+        figures = {**planned_lengths(planner, pairs, reference),
+                   "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:])}
         path = OUT / f"{env}-{label}.json"
         result = json.loads(path.read_text())
         result["length_vs_astar"] = figures

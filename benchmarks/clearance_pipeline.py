@@ -1,6 +1,7 @@
 """A built-in map's pipeline on oracle paths with a clearance (`oracle.clearance`), against the shipped
 model: the first training and every aggregation round on the same held-apart queries (each model's own
-record), and the planned length against A* on the same non-trivial queries, fallback off.
+record), and the planned length against A* on the same non-trivial queries, fallback off. It compares
+two model stores before a clearance ships; `model_swap.py` compares two versions of one store after.
 
     mkdir -p /tmp/d1c && python - <<'EOF'     # the built-in spec with a clearance of 2
     import yaml; raw = yaml.safe_load(open("oraclenet/envs/difficult1.yaml"))
@@ -10,7 +11,7 @@ record), and the planned length against A* on the same non-trivial queries, fall
     O="--data-dir /tmp/d1c/data --models-dir /tmp/d1c/models"
     oraclenet $O dataset /tmp/d1c/difficult1.yaml && oraclenet $O train /tmp/d1c/difficult1.yaml --threads 1 \
         && oraclenet $O aggregate /tmp/d1c/difficult1.yaml --threads 1
-    python benchmarks/clearance_pipeline.py difficult1 /tmp/d1c/models /tmp/d1c/difficult1.yaml
+    python -m benchmarks.clearance_pipeline difficult1 /tmp/d1c/models /tmp/d1c/difficult1.yaml
 
 Writes benchmarks/clearance_<env>.{json,md}.
 """
@@ -26,6 +27,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from benchmarks.capacity import planned_lengths
 from oraclenet import atomic
 from oraclenet.cli import load_environment
 from oraclenet.evaluation import machine
@@ -61,14 +63,11 @@ def main() -> int:
     for label, store in (("shipped", shipped_store), ("clearance", ours_store)):
         model = checkpoint.load(store.active_path(args.env))
         planner = OracleNetPlanner(model.policy(), checker, spec.planner)
-        results = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(pairs)]
-        ratios = np.array([r.length / ref for r, ref in zip(results, reference) if r.success and ref > 0])
-        lengths[label] = {"mean": float(ratios.mean()), "max": float(ratios.max()), "solved": len(ratios),
-                          "no_repair": float(np.mean([r.success and r.stats.repairs == 0 for r in results]))}
+        lengths[label] = planned_lengths(planner, pairs, reference)
     result = {
         "environment": args.env, "clearance": spec.oracle.clearance, "queries": len(pairs), "machine": machine(),
         "rounds": {"shipped": _rounds(shipped_store, args.env), "clearance": _rounds(ours_store, args.env)},
-        "length_vs_astar": lengths, "command": "python benchmarks/clearance_pipeline.py " + " ".join(sys.argv[1:]),
+        "length_vs_astar": lengths, "command": "python -m benchmarks.clearance_pipeline " + " ".join(sys.argv[1:]),
     }
     atomic.write_text(OUT / f"clearance_{args.env}.json", json.dumps(result, indent=2) + "\n")
     lines = [

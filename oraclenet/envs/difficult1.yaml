@@ -26,5 +26,8 @@ obstacles:
   - {type: box, size: [10.0, 12.4, 2], pose: {xyz: [88.5, 49.0, 0]}}
   - {type: box, size: [10.7, 12.4, 2], pose: {xyz: [88.3, 69.8, 0]}}
   - {type: box, size: [9.4, 10.1, 2], pose: {xyz: [91.3, 91.5, 0]}}
+# Oracle paths keep a distance of 2 from the boxes: imitating optimal, obstacle-grazing paths puts
+# about half the steps near a corner inside it (benchmarks/clearance_difficult1.md).
+oracle: {clearance: 2}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
