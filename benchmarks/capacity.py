@@ -168,17 +168,34 @@ def shipped(env: str, eval_queries: int) -> dict[str, Any]:
     return result
 
 
-def planned_lengths(planner: Any, pairs: list[tuple[Any, Any]], reference: list[float]) -> dict[str, Any]:
-    """`planner`'s paths on `pairs` (fallback off; seeded per query) against `reference` lengths: the mean
-    and worst ratio over the solved queries, and its no-repair success there."""
+def planned_lengths(
+    planners: dict[str, Any], pairs: list[tuple[Any, Any]], reference: list[float]
+) -> dict[str, dict[str, Any]]:
+    """Each planner's paths on `pairs` (fallback off; seeded per query), the planners taking turns query by
+    query so that a change in the machine's load falls on all alike, against `reference` lengths: the mean
+    and worst ratio over the solved queries, no-repair success, and the plan time (median, p99, in ms)."""
+    import time
+
     import numpy as np
 
     from oraclenet.planners import PlanOptions
 
-    results = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(pairs)]
-    ratios = np.array([r.length / ref for r, ref in zip(results, reference) if r.success and ref > 0])
-    return {"queries": len(pairs), "solved": len(ratios), "mean": float(ratios.mean()), "max": float(ratios.max()),
-            "no_repair": float(np.mean([r.success and r.stats.repairs == 0 for r in results]))}
+    results: dict[str, list[Any]] = {label: [] for label in planners}
+    spent: dict[str, list[float]] = {label: [] for label in planners}
+    for i, (s, g) in enumerate(pairs):
+        for label, planner in planners.items():
+            began = time.perf_counter()
+            results[label].append(planner.plan(s, g, PlanOptions(seed=i, fallback=False)))
+            spent[label].append((time.perf_counter() - began) * 1e3)
+    out = {}
+    for label, done in results.items():
+        ratios = np.array([r.length / ref for r, ref in zip(done, reference) if r.success and ref > 0])
+        out[label] = {"queries": len(pairs), "solved": len(ratios), "mean": float(ratios.mean()),
+                      "max": float(ratios.max()),
+                      "no_repair": float(np.mean([r.success and r.stats.repairs == 0 for r in done])),
+                      "time_ms": {"median": float(np.median(spent[label])),
+                                  "p99": float(np.percentile(spent[label], 99))}}
+    return out
 
 
 def lengths(env: str, labels: list[str], queries: int) -> None:
@@ -197,11 +214,10 @@ def lengths(env: str, labels: list[str], queries: int) -> None:
     pairs = nontrivial_queries(checker, queries, np.random.default_rng(11))
     astar = environment.planner("astar")
     reference = [astar.plan(s, g, PlanOptions(seed=i)).length for i, (s, g) in enumerate(pairs)]
-    for label in labels:
-        model = checkpoint.load(OUT / f"{env}-{label}.pt")
-        planner = OracleNetPlanner(model.policy(), checker, builtin_spec(env).planner)
-        figures = {**planned_lengths(planner, pairs, reference),
-                   "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:])}
+    planners = {label: OracleNetPlanner(checkpoint.load(OUT / f"{env}-{label}.pt").policy(), checker,
+                                        builtin_spec(env).planner) for label in labels}
+    for label, measured in planned_lengths(planners, pairs, reference).items():
+        figures = {**measured, "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:])}
         path = OUT / f"{env}-{label}.json"
         result = json.loads(path.read_text())
         result["length_vs_astar"] = figures

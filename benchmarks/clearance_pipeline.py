@@ -59,11 +59,9 @@ def main() -> int:
     astar = environment.planner("astar")
     reference = [astar.plan(s, g, PlanOptions(seed=i)).length for i, (s, g) in enumerate(pairs)]
     spec = load_spec(args.spec)
-    lengths = {}
-    for label, store in (("shipped", shipped_store), ("clearance", ours_store)):
-        model = checkpoint.load(store.active_path(args.env))
-        planner = OracleNetPlanner(model.policy(), checker, spec.planner)
-        lengths[label] = planned_lengths(planner, pairs, reference)
+    planners = {label: OracleNetPlanner(checkpoint.load(store.active_path(args.env)).policy(), checker, spec.planner)
+                for label, store in (("shipped", shipped_store), ("clearance", ours_store))}
+    lengths = planned_lengths(planners, pairs, reference)
     result = {
         "environment": args.env, "clearance": spec.oracle.clearance, "queries": len(pairs), "machine": machine(),
         "rounds": {"shipped": _rounds(shipped_store, args.env), "clearance": _rounds(ours_store, args.env)},

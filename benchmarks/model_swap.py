@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -67,25 +68,27 @@ def main() -> int:
     astar = environment.planner("astar")
     reference = [astar.plan(s, g, PlanOptions(seed=i)).length for i, (s, g) in enumerate(pairs)]
     settings = builtin_spec(args.env).planner
+    versions = {"before": args.before, "after": after}
+    planners = {label: OracleNetPlanner(checkpoint.load(store.path(args.env, v)).policy(), checker, settings)
+                for label, v in versions.items()}
+    measured = planned_lengths(planners, pairs, reference)
     models: dict[str, Any] = {}
-    for label, version in (("before", args.before), ("after", after)):
-        record = _record(store, args.env, version)
-        path = store.path(args.env, version)
-        planner = OracleNetPlanner(checkpoint.load(path).policy(), checker, settings)
-        trained_on = torch.load(path, weights_only=True)["spec"]  # the spec the checkpoint was made from
+    for label, version in versions.items():
+        trained_on = torch.load(store.path(args.env, version), weights_only=True)["spec"]  # what it was made from
         models[label] = {
             "version": version,
             "clearance": (trained_on.get("oracle") or {}).get("clearance"),
-            "rounds": list(record.get("aggregation") or []),
-            "length_vs_astar": planned_lengths(planner, pairs, reference),
+            "rounds": list(_record(store, args.env, version).get("aggregation") or []),
+            "length_vs_astar": measured[label],
         }
     result = {"environment": args.env, "queries": len(pairs), "machine": machine(), "models": models,
+              "load_average_1min": os.getloadavg()[0],  # the other work on the cores, at the end
               "command": "python -m benchmarks.model_swap " + " ".join(sys.argv[1:])}
     atomic.write_text(OUT / f"swap_{args.env}.json", json.dumps(result, indent=2) + "\n")
     lines = [
         f"# {args.env}: the shipped model against the one it replaced",
         "",
-        f"`{result['command']}` on {result['machine']}.",
+        f"`{result['command']}` on {result['machine']} (load average {result['load_average_1min']:.1f} at the end).",
         "",
         "| model | version | oracle clearance |",
         "|---|---|---|",
@@ -100,11 +103,14 @@ def main() -> int:
     ]
     for label, m in models.items():
         lines += _rounds_table(label, m["rounds"])
-    lines += ["", f"On the same {len(pairs)} other non-trivial queries, fallback off:", "",
-              "| model | no-repair success | planned length vs A*, mean | worst |", "|---|---|---|---|"]
+    lines += ["", f"On the same {len(pairs)} other non-trivial queries, fallback off, the two models taking turns",
+              "query by query (one process, one plan at a time):", "",
+              "| model | no-repair success | planned length vs A*, mean | worst | plan median / p99 (ms) |",
+              "|---|---|---|---|---|"]
     for label, m in models.items():
         f = m["length_vs_astar"]
-        lines.append(f"| {label} | {f['no_repair']:.1%} | {f['mean']:.3f} | {f['max']:.3f} |")
+        lines.append(f"| {label} | {f['no_repair']:.1%} | {f['mean']:.3f} | {f['max']:.3f} | "
+                     f"{f['time_ms']['median']:.1f} / {f['time_ms']['p99']:.1f} |")
     atomic.write_text(OUT / f"swap_{args.env}.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

@@ -255,12 +255,15 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         log.info("%s on http://%s:%d", ", ".join(f"{c.name} ({c.process.pid if c.process else '-'})"
                                                 for c in children), host, port)
 
+        # One client for the launcher's life: it reconnects by itself once a restarted Redis answers.
+        client = connect(url) if url else None
+
         def on_death(child: _Supervised) -> None:
             if child.process is not None and child.name.startswith("worker"):
                 kill_group(child.process.pid)  # its work horse too: no job runs twice
-                if url and _slot(child) in names:
+                if client is not None and _slot(child) in names:
                     with contextlib.suppress(Exception):
-                        handed = recover(connect(url), settings.queue_name, {names[_slot(child)]})
+                        handed = recover(client, settings.queue_name, {names[_slot(child)]})
                         if handed:
                             log.warning("%s had %d job(s) running: handed back", child.name, handed)
 
@@ -278,11 +281,11 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                 pids = now
             if spare is not None and time.monotonic() >= spare_from:
                 spare.refill()
-            if url and time.monotonic() - tended > TEND_EVERY_S:
+            if client is not None and time.monotonic() - tended > TEND_EVERY_S:
                 tended = time.monotonic()
                 try:
                     alive = {name for process, name in named_workers() if process.poll() is None}
-                    done = tend(connect(url), settings.queue_name, alive)
+                    done = tend(client, settings.queue_name, alive)
                     if any(done.values()):
                         log.warning("moved %(moved)d overdue retries; handed back %(handed_back)d abandoned jobs", done)
                 except Exception as e:  # noqa: BLE001 - Redis restarting: next round

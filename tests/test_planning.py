@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import time
 from dataclasses import replace
@@ -256,18 +257,24 @@ def test_environment_planners(tiny_spec: Any, tiny_env: Environment) -> None:
 
 
 def test_plan_many_answers_each_query_as_plan_does_alone() -> None:
-    # The shipped difficult3 model repairs on these queries: each query draws its repairs from its own
-    # seeded generator, so planning it in a batch or alone gives the same plan.
+    # Each query draws its repairs from its own seeded generator, so planning it in a batch or alone gives
+    # the same plan. The shipped difficult3 model seldom repairs, so the batch mixes queries it repairs
+    # on (found by planning alone) with ones it does not.
     from oraclenet.cli import load_environment
     from oraclenet.imitation import nontrivial_queries
 
     env = load_environment("difficult3", str(Path(__file__).resolve().parents[1] / "models"))
     planner = env.planner("oraclenet")
     assert isinstance(planner, OracleNetPlanner)
-    queries: list[tuple[Any, Any]] = list(nontrivial_queries(env.checker, 24, np.random.default_rng(2)))
-    queries.insert(5, (np.array([1.0]), queries[0][1]))
     # Without rewiring, whose shortcuts stop at a time budget that a loaded machine can cut short.
     options = PlanOptions(fallback=False, rewire=False, timeout_s=120.0)  # a deadline a loaded machine stays within
+    drawn = nontrivial_queries(env.checker, 300, np.random.default_rng(2))
+    # The first proposal the network lands in an obstacle does not depend on the seed: so neither does
+    # whether a query repairs at all.
+    repairs = (q for q in drawn if planner.plan(*q, replace(options, seed=0)).stats.repairs)
+    repairing = list(itertools.islice(repairs, 8))
+    queries: list[tuple[Any, Any]] = [q for pair in zip(repairing, drawn[:16:2]) for q in pair] + drawn[1:16:2]
+    queries.insert(5, (np.array([1.0]), queries[0][1]))
     answers = planner.plan_many(queries, options, seeds=list(range(len(queries))))
     assert isinstance(answers[5], QueryError) and answers[5].code == "START_STATE_INVALID"
     repaired = 0
