@@ -121,7 +121,11 @@ def test_oraclenet_unidirectional_and_without_rewire_keep_invariants(tiny_env: E
 
 
 def test_oraclenet_same_seed_same_path(tiny_env: Environment) -> None:
-    planner = tiny_env.planner("oraclenet")
+    # Shortcuts stop at a time budget as well as at a count: one a loaded machine cannot cut short, so
+    # only the seed decides.
+    assert tiny_env.model is not None
+    settings = tiny_env.spec.planner.model_copy(update={"shortcut_time_s": 1.0})
+    planner = OracleNetPlanner(tiny_env.model.policy(), tiny_env.checker, settings)
     a = planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=5))
     b = planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=5))
     assert a.planner == b.planner and np.array_equal(a.path, b.path)

@@ -8,5 +8,8 @@ obstacles:
   - {type: box, size: [94, 4, 2], pose: {xyz: [53, 80, 0]}}
   - {type: cylinder, radius: 4, pose: {xyz: [30, 50, 0]}}
   - {type: cylinder, radius: 4, pose: {xyz: [70, 30, 0]}}
+# Oracle paths keep a distance of 2 from obstacles: imitating optimal, obstacle-grazing paths puts
+# many steps near a corner inside it (benchmarks/capacity.md, clearance).
+oracle: {clearance: 2}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
