@@ -9,7 +9,7 @@ obstacles:
   - {type: cylinder, radius: 4, pose: {xyz: [30, 50, 0]}}
   - {type: cylinder, radius: 4, pose: {xyz: [70, 30, 0]}}
 # Oracle paths keep a distance of 2 from obstacles: imitating optimal, obstacle-grazing paths puts
-# many steps near a corner inside it (benchmarks/capacity.md, clearance).
+# many steps near a corner inside it (benchmarks/swap_difficult3.md).
 oracle: {clearance: 2}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}

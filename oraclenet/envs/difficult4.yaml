@@ -8,5 +8,8 @@ obstacles:
     vertices: [[30, 30], [70, 30], [70, 70], [30, 70], [30, 64], [64, 64], [64, 36], [30, 36]]
   - {type: box, size: [4, 20, 2], pose: {xyz: [78, 50, 0]}}
   - {type: box, size: [12, 4, 2], pose: {xyz: [92, 50, 0]}}
+# Oracle paths keep a distance of 2 from obstacles: imitating optimal, obstacle-grazing paths puts
+# many steps near a corner inside it (benchmarks/swap_difficult4.md).
+oracle: {clearance: 2}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}

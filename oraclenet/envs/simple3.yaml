@@ -8,7 +8,7 @@ obstacles:
   - {type: box, size: [10, 30, 2], pose: {xyz: [70, 75, 0]}}
   - {type: cylinder, radius: 6, pose: {xyz: [50, 45, 0]}}
 # Oracle paths keep a distance of 2 from obstacles: imitating optimal, obstacle-grazing paths puts
-# many steps near a corner inside it (benchmarks/capacity.md, clearance).
+# many steps near a corner inside it (benchmarks/swap_simple3.md).
 oracle: {clearance: 2}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}

@@ -8,7 +8,7 @@ obstacles:
   - {type: box, size: [30, 8, 2], pose: {xyz: [25, 80, 0], rpy: [0, 0, -0.3]}}
   - {type: box, size: [8, 25, 2], pose: {xyz: [80, 78, 0], rpy: [0, 0, 0.3]}}
 # Oracle paths keep a distance of 2 from obstacles: imitating optimal, obstacle-grazing paths puts
-# many steps near a corner inside it (benchmarks/capacity.md, clearance).
+# many steps near a corner inside it (benchmarks/swap_simple4.md).
 oracle: {clearance: 2}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
