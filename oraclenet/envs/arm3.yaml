@@ -25,6 +25,9 @@ oracle:
   targets_per_source: 100
   shards: 2
   resample_step: 0.1
+  # Paths keep 0.25 rad (two grid cells) from obstacles and joint limits: imitated grazing paths
+  # put many steps inside an obstacle (benchmarks/swap_arm3.md).
+  clearance: 0.25
 planner:
   max_steps: 200
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation_shipped.md).
