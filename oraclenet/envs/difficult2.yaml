@@ -10,5 +10,8 @@ obstacles:
     vertices: [[15, 60], [22, 60], [22, 83], [50, 83], [50, 90], [15, 90]]
   - type: polygon   # a U opening downwards
     vertices: [[58, 58], [92, 58], [92, 90], [85, 90], [85, 65], [65, 65], [65, 90], [58, 90]]
+# Oracle paths keep a distance of 2 from obstacles: imitating optimal, obstacle-grazing paths puts
+# many steps near a corner inside it (benchmarks/swap_difficult2.md).
+oracle: {clearance: 2}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
