@@ -27,5 +27,8 @@ oracle:
   targets_per_source: 200
   shards: 2
   resample_step: 0.1
+  # Paths keep 0.31 rad (two grid cells) from obstacles and joint limits, as arm3's keep theirs
+  # (benchmarks/swap_arm3.md).
+  clearance: 0.31
 planner:
   max_steps: 200
