@@ -28,6 +28,7 @@ import numpy as np
 import torch
 
 from benchmarks.capacity import planned_lengths
+from benchmarks.model_swap import rounds_table
 from oraclenet import atomic
 from oraclenet.cli import load_environment
 from oraclenet.evaluation import machine
@@ -80,14 +81,7 @@ def main() -> int:
         "|---|---|---|---|---|",
     ]
     for label, rounds in result["rounds"].items():
-        if rounds:
-            first = rounds[0]["before"]
-            lines.append(f"| {label} | first training | {first['no_repair_success_rate']:.1%} | "
-                         f"{first['repaired_step_share']:.1%} | {first['neural_success_rate']:.1%} |")
-        for r in rounds:
-            a = r["after"]
-            lines.append(f"| {label} | {r['round']} | {a['no_repair_success_rate']:.1%} | "
-                         f"{a['repaired_step_share']:.1%} | {a['neural_success_rate']:.1%} |")
+        lines += rounds_table(label, rounds)
     lines += ["", f"Planned length against A* on {len(pairs)} other non-trivial queries (fallback off):", "",
               "| model | mean | worst | no-repair success there |", "|---|---|---|---|"]
     for label, figures in lengths.items():

@@ -37,7 +37,8 @@ def _record(store: ModelStore, env: str, version: str) -> dict[str, Any]:
     return record
 
 
-def _rounds_table(label: str, rounds: list[dict[str, Any]]) -> list[str]:
+def rounds_table(label: str, rounds: list[dict[str, Any]]) -> list[str]:
+    """Markdown rows of a model's record: its first training, then each aggregation round's figures after."""
     lines = []
     if rounds:
         first = rounds[0]["before"]
@@ -102,7 +103,7 @@ def main() -> int:
         "|---|---|---|---|---|",
     ]
     for label, m in models.items():
-        lines += _rounds_table(label, m["rounds"])
+        lines += rounds_table(label, m["rounds"])
     lines += ["", f"On the same {len(pairs)} other non-trivial queries, fallback off, the two models taking turns",
               "query by query (one process, one plan at a time):", "",
               "| model | no-repair success | planned length vs A*, mean | worst | plan median / p99 (ms) |",
