@@ -22,7 +22,6 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import torch
@@ -40,11 +39,6 @@ from oraclenet.spec import load_spec
 OUT = Path(__file__).resolve().parent
 
 
-def _rounds(store: ModelStore, env: str) -> list[dict[str, Any]]:
-    meta = json.loads((store.root / env / f"{store.active_version(env)}.json").read_text())
-    return list(meta.get("aggregation") or [])
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("env")
@@ -60,12 +54,13 @@ def main() -> int:
     astar = environment.planner("astar")
     reference = [astar.plan(s, g, PlanOptions(seed=i)).length for i, (s, g) in enumerate(pairs)]
     spec = load_spec(args.spec)
-    planners = {label: OracleNetPlanner(checkpoint.load(store.active_path(args.env)).policy(), checker, spec.planner)
-                for label, store in (("shipped", shipped_store), ("clearance", ours_store))}
+    loaded = {label: checkpoint.load(store.active_path(args.env))
+              for label, store in (("shipped", shipped_store), ("clearance", ours_store))}
+    planners = {label: OracleNetPlanner(model.policy(), checker, spec.planner) for label, model in loaded.items()}
     lengths = planned_lengths(planners, pairs, reference)
     result = {
         "environment": args.env, "clearance": spec.oracle.clearance, "queries": len(pairs), "machine": machine(),
-        "rounds": {"shipped": _rounds(shipped_store, args.env), "clearance": _rounds(ours_store, args.env)},
+        "rounds": {label: list(model.meta.get("aggregation") or []) for label, model in loaded.items()},
         "length_vs_astar": lengths, "command": "python -m benchmarks.clearance_pipeline " + " ".join(sys.argv[1:]),
     }
     atomic.write_text(OUT / f"clearance_{args.env}.json", json.dumps(result, indent=2) + "\n")

@@ -32,11 +32,6 @@ from oraclenet.planners import OracleNetPlanner, PlanOptions
 OUT = Path(__file__).resolve().parent
 
 
-def _record(store: ModelStore, env: str, version: str) -> dict[str, Any]:
-    record: dict[str, Any] = json.loads((store.root / env / f"{version}.json").read_text())
-    return record
-
-
 def rounds_table(label: str, rounds: list[dict[str, Any]]) -> list[str]:
     """Markdown rows of a model's record: its first training, then each aggregation round's figures after."""
     lines = []
@@ -70,18 +65,19 @@ def main() -> int:
     reference = [astar.plan(s, g, PlanOptions(seed=i)).length for i, (s, g) in enumerate(pairs)]
     settings = builtin_spec(args.env).planner
     versions = {"before": args.before, "after": after}
-    planners = {label: OracleNetPlanner(checkpoint.load(store.path(args.env, v)).policy(), checker, settings)
-                for label, v in versions.items()}
+    # Each checkpoint is self-describing: the spec it was trained from and its rounds come with the weights.
+    loaded = {label: checkpoint.load(store.path(args.env, v)) for label, v in versions.items()}
+    planners = {label: OracleNetPlanner(model.policy(), checker, settings) for label, model in loaded.items()}
     measured = planned_lengths(planners, pairs, reference)
-    models: dict[str, Any] = {}
-    for label, version in versions.items():
-        trained_on = torch.load(store.path(args.env, version), weights_only=True)["spec"]  # what it was made from
-        models[label] = {
-            "version": version,
-            "clearance": (trained_on.get("oracle") or {}).get("clearance"),
-            "rounds": list(_record(store, args.env, version).get("aggregation") or []),
+    models = {
+        label: {
+            "version": versions[label],
+            "clearance": (model.spec.get("oracle") or {}).get("clearance"),
+            "rounds": list(model.meta.get("aggregation") or []),
             "length_vs_astar": measured[label],
         }
+        for label, model in loaded.items()
+    }
     result = {"environment": args.env, "queries": len(pairs), "machine": machine(), "models": models,
               "load_average_1min": os.getloadavg()[0],  # the other work on the cores, at the end
               "command": "python -m benchmarks.model_swap " + " ".join(sys.argv[1:])}
