@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from oraclenet.builtins import builtin_spec
-from oraclenet.robots import PlanarArmModel, collision_checker
+from oraclenet.collision import CollisionChecker
+from oraclenet.robots import PlanarArmModel, PointRobotModel, collision_checker
 from oraclenet.spec import EnvironmentSpec, parse_spec
 
 
@@ -68,45 +69,55 @@ def _disc_variant(name: str, radius: float) -> EnvironmentSpec:
     return parse_spec(raw)
 
 
+def _point_robot(checker: CollisionChecker) -> PointRobotModel:
+    assert isinstance(checker.robot, PointRobotModel)
+    return checker.robot
+
+
 @pytest.mark.parametrize("name", MAPS)
-def test_point_robot_batches_agree_with_fcl(name: str) -> None:
-    """Configurations and swept motions checked at once in numpy: the answers FCL gives one by one."""
+def test_point_robot_checks_agree_with_fcl(name: str) -> None:
+    """Configurations and swept motions, checked at once or one at a time by the compiled capsule
+    test: the answers FCL gives one by one."""
     checker = collision_checker(builtin_spec(name))
+    robot = _point_robot(checker)
     rng = np.random.default_rng(3)
     qs = checker.space.sample(rng, 3000)
-    batched = checker.robot.collides_many(checker.scene, qs)
+    batched = robot.collides_many(checker.scene, qs)
     assert batched is not None
-    fcl_hits = np.array([checker.robot.collides(checker.scene, q) for q in qs])
+    fcl_hits = np.array([robot.collides_fcl(checker.scene, q) for q in qs])
     assert 0.05 < fcl_hits.mean() < 0.95
     assert np.array_equal(batched, fcl_hits)
+    assert np.array_equal([robot.collides(checker.scene, q) for q in qs], fcl_hits)
     # Motions of all lengths, from short (grazing an obstacle's edge) to across the map.
     a = qs[:1500]
     b = np.clip(a + rng.normal(size=a.shape) * rng.choice([0.1, 1.0, 5.0], size=(len(a), 1)),
                 checker.space.lo, checker.space.hi)
-    swept = checker.robot.sweeps_collide_many(checker.scene, a, b)
-    fcl_swept = np.array([checker.robot.sweep_collides(checker.scene, x, y) for x, y in zip(a, b)])
+    swept = robot.sweeps_collide_many(checker.scene, a, b)
+    fcl_swept = np.array([robot.sweep_collides_fcl(checker.scene, x, y) for x, y in zip(a, b)])
     assert 0.05 < fcl_swept.mean() < 0.95
     assert swept is not None and np.array_equal(swept, fcl_swept)
+    assert np.array_equal([bool(robot.sweep_collides(checker.scene, x, y)) for x, y in zip(a, b)], fcl_swept)
 
 
 @pytest.mark.parametrize("radius", [0.0, 0.05, 0.3])
-def test_point_robot_batches_never_call_free_what_fcl_calls_colliding(radius: float) -> None:
-    # With a disc of some size, the numpy test grows polygons with square corners: it may refuse a
-    # configuration within the radius of a corner that FCL allows, never the other way round.
+def test_point_robot_discs_are_checked_exactly_and_never_called_free_when_fcl_collides(radius: float) -> None:
+    # A disc of some size near a polygon's corner: the capsule test rounds the corner as FCL does.
+    # Its padding of a hair may refuse a touch FCL allows, never the other way round.
     checker = collision_checker(_disc_variant("difficult3", radius))
+    robot = _point_robot(checker)
     rng = np.random.default_rng(4)
     qs = checker.space.sample(rng, 4000)
-    batched = checker.robot.collides_many(checker.scene, qs)
+    batched = robot.collides_many(checker.scene, qs)
     assert batched is not None
-    fcl_hits = np.array([checker.robot.collides(checker.scene, q) for q in qs])
+    fcl_hits = np.array([robot.collides_fcl(checker.scene, q) for q in qs])
     assert not np.any(fcl_hits & ~batched)
-    assert np.mean(batched != fcl_hits) < 0.01
+    assert np.mean(batched != fcl_hits) < 1e-3
     a, b = qs[:2000], qs[2000:]
     b = a + (b - a) * rng.uniform(0, 0.3, size=(len(a), 1))
-    swept = checker.robot.sweeps_collide_many(checker.scene, a, b)
-    fcl_swept = np.array([checker.robot.sweep_collides(checker.scene, x, y) for x, y in zip(a, b)])
+    swept = robot.sweeps_collide_many(checker.scene, a, b)
+    fcl_swept = np.array([robot.sweep_collides_fcl(checker.scene, x, y) for x, y in zip(a, b)])
     assert swept is not None and not np.any(fcl_swept & ~swept)
-    assert np.mean(swept != fcl_swept) < 0.02
+    assert np.mean(swept != fcl_swept) < 1e-3
 
 
 @pytest.mark.parametrize("name", ["difficult3", "arm4", "panda_shelf"])
@@ -123,3 +134,31 @@ def test_motions_checked_at_once_answer_as_one_at_a_time(name: str) -> None:
     one_by_one = np.array([checker.motion_is_free(x, y) for x, y in zip(a, b)])
     assert 0.02 < one_by_one.mean() < 0.98
     assert np.array_equal(at_once, one_by_one)
+
+
+@pytest.mark.parametrize("name", ["arm3", "arm4", "arm6"])
+@pytest.mark.parametrize("shape", ["box", "capsule"])
+def test_compiled_arm_motions_answer_as_their_configurations_checked_one_by_one(name: str, shape: str) -> None:
+    """A planar arm's motion is checked in one compiled loop; the reference is every configuration the
+    c-space interpolates along it at the resolution, checked by FCL."""
+    checker = collision_checker(_variant(builtin_spec(name), shape))
+    robot = checker.robot
+    assert isinstance(robot, PlanarArmModel) and checker.compiled_motions
+    rng = np.random.default_rng(6)
+    qs = checker.space.sample(rng, 1200)
+    valid = qs[checker.are_valid(qs)]
+    half = len(valid) // 2
+    a = valid[:half]
+    # short and long motions, across the continuous base joint's seam too
+    b = checker.space.wrap(a + checker.space.difference(a, valid[half : 2 * half]) * rng.choice([0.05, 0.3, 1.0],
+                                                                                              size=(half, 1)))
+    keep = checker.are_valid(b)
+    a, b = a[keep], b[keep]
+    compiled = checker.motions_are_free(a, b)
+    reference = np.array([
+        not any(robot.collides_fcl(checker.scene, q) for q in checker.space.interpolate(x, y, checker.resolution))
+        for x, y in zip(a, b)
+    ])
+    assert 0.1 < reference.mean() < 0.9
+    assert np.array_equal(compiled, reference)
+    assert np.array_equal([checker.motion_is_free(x, y) for x, y in zip(a, b)], reference)

@@ -16,7 +16,7 @@ from oraclenet.geometry.space import ConfigurationSpace
 __all__ = ["CollisionChecker", "RobotModel"]
 
 BATCH_FROM = 32
-# From how many motions one numpy sweep of all of them beats FCL's one at a time (the point robot).
+# From how many motions one numpy sweep of all of them beats FCL's one at a time.
 SWEEP_BATCH_FROM = 4
 REPAIR_BATCH = 1
 COARSE_POINTS = 8
@@ -26,6 +26,9 @@ class RobotModel(Protocol):
     dof: int
     self_collides_possible: bool  # whether the robot can collide with itself (so even an empty scene can refuse)
     numpy_batches: bool  # whether `collides_many` answers in numpy alone (a small batch costs about one call)
+    # From how many configurations (or motions) a batched check beats checking them one at a time:
+    # 1 where one compiled loop decides both, so any batch goes to it.
+    batch_from: int
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         """Whether the robot at `q` touches an obstacle of `scene`."""
@@ -37,6 +40,14 @@ class RobotModel(Protocol):
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
         """`collides` for every row of `qs` at once, or None where the model has no batched check."""
+        ...
+
+    def motions_collide(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        """Whether each motion a[i] → b[i] (ends valid) hits something at some configuration of
+        `space.interpolate(a[i], b[i], resolution)`, in one compiled call; None where the model has none."""
         ...
 
     def sweeps_collide_many(
@@ -74,6 +85,10 @@ class CollisionChecker:
         self.repair_batch = REPAIR_BATCH
         # Whether it sweeps a motion exactly (else motions are checked at the resolution).
         self.sweeps = robot.sweep_collides(scene, space.lo.copy(), space.lo.copy()) is not None
+        # Whether it checks motions at the resolution in one compiled call (else point by point here).
+        self.compiled_motions = not self.sweeps and robot.motions_collide(
+            scene, space, resolution, space.lo[None, :].copy(), space.lo[None, :].copy()
+        ) is not None
         # Seconds one configuration's check costs, a running average over batches (`motion_cost_s`).
         self.config_cost_s = 0.0
 
@@ -94,9 +109,9 @@ class CollisionChecker:
             return ok
         candidates = np.flatnonzero(ok)
         self.checks += int(candidates.size)
-        # A batched check costs a fixed few hundred µs in numpy calls: it pays from a few dozen
+        # A batched numpy check costs a fixed few hundred µs in numpy calls: it pays from a few dozen
         # configurations (a grid, a long motion), not for the handful along one planner step.
-        if candidates.size >= BATCH_FROM:
+        if candidates.size >= self.robot.batch_from:
             began = time.perf_counter()
             hits = self.robot.collides_many(self.scene, qs[candidates])
             if hits is not None:
@@ -136,6 +151,9 @@ class CollisionChecker:
         swept = self.robot.sweep_collides(self.scene, a, b)
         if swept is not None:
             return not swept
+        if self.compiled_motions:
+            hits = self.robot.motions_collide(self.scene, self.space, self.resolution, a[None, :], b[None, :])
+            return hits is not None and not hits[0]
         inner = self.space.interpolate(a, b, self.resolution)[1:-1]
         if len(inner) <= COARSE_POINTS:
             return bool(np.all(self.are_valid(inner)))
@@ -159,7 +177,13 @@ class CollisionChecker:
         n = len(a)
         if self.nothing_to_hit or n == 0:
             return np.ones(n, dtype=bool)
-        if n >= SWEEP_BATCH_FROM:
+        if self.compiled_motions:
+            hits = self.robot.motions_collide(self.scene, self.space, self.resolution, a, b)
+            if hits is not None:
+                self.checks += n
+                compiled: NDArray[np.bool_] = ~hits
+                return compiled
+        if n >= min(SWEEP_BATCH_FROM, self.robot.batch_from):
             swept = self.robot.sweeps_collide_many(self.scene, a, b)
             if swept is not None:
                 self.checks += n
@@ -172,7 +196,7 @@ class CollisionChecker:
             # obstacle first.)
             inner = [self.space.interpolate(x, y, self.resolution)[1:-1] for x, y in zip(a, b)]
             sizes = [len(p) for p in inner]
-            if sum(sizes) >= BATCH_FROM:
+            if sum(sizes) >= self.robot.batch_from:
                 self.checks += n
                 owner = np.repeat(np.arange(n), sizes)
                 ok = self.are_valid(np.concatenate(inner))

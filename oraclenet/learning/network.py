@@ -165,11 +165,25 @@ class NumpyPolicy:
                 cell = fg * c[i][rows] + ig * gg
                 z = og * np.tanh(cell)
                 c[i][rows], h[i][rows] = cell, z
+        elif len(z) < _GEMM_FROM:
+            # A rollout's two branches: one matrix-vector product a row beats a two-row matrix product
+            # (OpenBLAS takes about twice as long for two rows as for one, in float64 at 256 units).
+            rows_out = []
+            for r in z:
+                for w_, _, b in self.layers:
+                    r = np.maximum(r @ w_ + b, 0.0)
+                rows_out.append(r)
+            z = np.stack(rows_out)
         else:
             for w_, _, b in self.layers:
                 z = np.maximum(z @ w_ + b, 0.0)
         out: Array = z @ self.head_w + self.head_b
         return x + out * self.norm.step
+
+
+# From how many rows one matrix product a layer beats one matrix-vector product a row (measured: equal
+# at 4 rows, the product 3x faster at 64).
+_GEMM_FROM = 4
 
 
 def _sigmoid(x: Array) -> Array:

@@ -1,4 +1,5 @@
-"""The planar n-link arm: forward kinematics in the plane, FCL per link, and a batched exact check in numpy."""
+"""The planar n-link arm: forward kinematics in the plane, and an exact compiled check of one configuration
+or a batch (`oraclenet.geometry.chains`) wherever the scene has an exact cross-section, FCL per link elsewhere."""
 
 from __future__ import annotations
 
@@ -9,7 +10,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.scene import Scene
-from oraclenet.geometry.planar import links_hit, rectangle_hits
+from oraclenet.geometry.chains import chain_hits, chain_motions_hit, chains_hit
+from oraclenet.geometry.planar import Footprint
+from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PlanarArmRobot
 
 __all__ = ["PlanarArmModel"]
@@ -29,6 +32,7 @@ class PlanarArmModel:
 
     self_collides_possible = False
     numpy_batches = True
+    batch_from = 1  # one compiled loop checks one configuration or many
 
     def __init__(self, robot: PlanarArmRobot) -> None:
         self.dof = len(robot.links)
@@ -38,6 +42,7 @@ class PlanarArmModel:
         self.capsule = robot.link_shape == "capsule"
         self._links = [float(v) for v in self.lengths]
         self._half_widths = [float(v) / 2 for v in self.widths]
+        self._half_widths_array = self.widths / 2
         self._objects: list[fcl.CollisionObject] = []
         for length, width in zip(self._links, self.widths.tolist()):
             shape = fcl.Capsule(width / 2, length) if self.capsule else fcl.Box(length, width, _ARM_THICKNESS)
@@ -67,23 +72,15 @@ class PlanarArmModel:
         out[..., 2] = np.cumsum(qs, axis=1)
         return out
 
+    def _footprint(self, scene: Scene) -> Footprint | None:
+        band = float(self.widths.max()) / 2 if self.capsule else _ARM_THICKNESS / 2
+        return scene.planar_footprint(band, self.capsule)
+
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
-        fp = None if self.capsule else scene.planar_footprint(_ARM_THICKNESS / 2)
+        fp = self._footprint(scene)
         if fp is None:
             return self.collides_fcl(scene, q)
-        # The batched check's exact 2D tests, one link at a time in plain floats: about twice as fast
-        # as FCL for one configuration (no transform to build per link).
-        x, y = self.base
-        theta = 0.0
-        for length, half_width, angle in zip(self._links, self._half_widths, q.tolist()):
-            theta += angle
-            c, s = math.cos(theta), math.sin(theta)
-            hx, hy = length * c / 2, length * s / 2
-            cx, cy = x + hx, y + hy
-            if rectangle_hits(fp, cx, cy, c, s, length / 2, half_width):
-                return True
-            x, y = cx + hx, cy + hy
-        return False
+        return chain_hits(fp, self.base, self.lengths, self._half_widths_array, self.capsule, q)
 
     def collides_fcl(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         """`collides` by FCL, link by link: the reference the 2D tests are compared with, and the
@@ -121,23 +118,22 @@ class PlanarArmModel:
     ) -> NDArray[np.bool_] | None:
         return None  # no exact sweep: the checker tests motions at the spec's resolution
 
-    def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
-        """Batched in numpy where the scene's cross-section with the plane is exact (see
-        `oraclenet.geometry.planar`); None otherwise, and the caller checks one by one with FCL."""
-        band = float(self.widths.max()) / 2 if self.capsule else _ARM_THICKNESS / 2
-        fp = scene.planar_footprint(band, self.capsule)
+    def motions_collide(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        """Motions at the resolution, compiled with the links' check (None where the scene has no exact
+        cross-section: the checker then checks their configurations one by one with FCL)."""
+        fp = self._footprint(scene)
         if fp is None:
             return None
-        qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.dof)
-        out = np.zeros(len(qs), dtype=bool)
-        if fp.is_empty:
-            return out
-        half_lengths, half_widths = self.lengths / 2, self.widths / 2
-        # Chunks keep the (configurations × links × polygons × vertices) temporaries near 10 MB.
-        chunk = max(1, 200_000 // (self.dof * max(1, fp.vertices.shape[0] * fp.vertices.shape[1])))
-        for start in range(0, len(qs), chunk):
-            frames = self.link_frames(qs[start : start + chunk])
-            out[start : start + chunk] = links_hit(
-                fp, frames[..., :2], frames[..., 2], half_lengths, half_widths, self.capsule
-            )
-        return out
+        return chain_motions_hit(fp, self.base, self.lengths, self._half_widths_array, self.capsule, a, b, resolution,
+                                 space.lo, space.hi, space.continuous)
+
+    def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
+        """Compiled where the scene's cross-section with the plane is exact (see
+        `oraclenet.geometry.planar`); None otherwise, and the caller checks one by one with FCL."""
+        fp = self._footprint(scene)
+        if fp is None:
+            return None
+        return chains_hit(fp, self.base, self.lengths, self._half_widths_array, self.capsule, qs)

@@ -1,9 +1,9 @@
 """The point robot: a disc in the plane z = 0, whose straight motions sweep capsules.
 
-One configuration or one motion is checked by FCL (a single FCL call beats numpy's per-call overhead);
-batches of them are checked at once in numpy against the obstacles' cross-section with the plane,
-conservative by at most the radius at a corner (`oraclenet.geometry.planar.segments_hit`), wherever
-the scene has an exact cross-section."""
+Wherever the scene has an exact cross-section with the plane (every obstacle a prism or cylinder
+through it), every check, one configuration, one motion or a batch, is the same compiled capsule test
+(`oraclenet.geometry.capsules`), exact to a hair of padding. Elsewhere (a tilted box, a mesh) FCL
+checks them one at a time."""
 
 from __future__ import annotations
 
@@ -14,7 +14,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from oraclenet.collision.scene import Scene
-from oraclenet.geometry.planar import segments_hit
+from oraclenet.geometry.capsules import capsule_hits, capsules_hit
+from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PointRobot
 
 __all__ = ["PointRobotModel"]
@@ -22,18 +23,18 @@ __all__ = ["PointRobotModel"]
 _SIN45 = math.sqrt(0.5)
 # FCL needs a positive radius; this is far below any resolution a spec may set.
 _POINT_RADIUS = 1e-6
-# The numpy check's disc is this much larger than FCL's: where the two round differently at a touch,
-# numpy errs on the side of a collision.
+# The compiled check's disc is this much larger than FCL's: where the two round differently at a
+# touch, it errs on the side of a collision.
 _PAD = 1e-9
-_CHUNK = 4096  # motions per numpy call: temporaries of a few MB for a map of a hundred pieces
 
 
 class PointRobotModel:
-    """A disc in the plane z = 0. Its straight motions sweep capsules, which FCL checks exactly."""
+    """A disc in the plane z = 0. Its straight motions sweep capsules."""
 
     dof = 2
     self_collides_possible = False
     numpy_batches = True
+    batch_from = 1  # one compiled loop checks one capsule or many
 
     def __init__(self, robot: PointRobot) -> None:
         self.radius = max(robot.radius, _POINT_RADIUS)
@@ -41,15 +42,30 @@ class PointRobotModel:
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         x, y, r = float(q[0]), float(q[1]), self.radius
+        fp = scene.planar_footprint(r, capsules=True)
+        if fp is not None:
+            return capsule_hits(fp, x, y, x, y, r + _PAD)
+        return self.collides_fcl(scene, q)
+
+    def collides_fcl(self, scene: Scene, q: NDArray[np.float64]) -> bool:
+        """`collides` by FCL, in any scene: the reference the compiled check is tested against."""
+        x, y, r = float(q[0]), float(q[1]), self.radius
         self._disc.setTranslation(np.array([x, y, 0.0]))
         return scene.collides(self._disc, (x - r, y - r, -r), (x + r, y + r, r))
 
     def sweep_collides(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool | None:
+        fp = scene.planar_footprint(self.radius, capsules=True)
+        if fp is not None:
+            return capsule_hits(fp, float(a[0]), float(a[1]), float(b[0]), float(b[1]), self.radius + _PAD)
+        return self.sweep_collides_fcl(scene, a, b)
+
+    def sweep_collides_fcl(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+        """`sweep_collides` by FCL, in any scene (the reference, as `collides_fcl`)."""
         ax, ay, bx, by = float(a[0]), float(a[1]), float(b[0]), float(b[1])
         dx, dy = bx - ax, by - ay
         length = math.hypot(dx, dy)
         if length < 1e-12:
-            return self.collides(scene, a)
+            return self.collides_fcl(scene, a)
         r = self.radius
         lo = (min(ax, bx) - r, min(ay, by) - r, -r)
         hi = (max(ax, bx) + r, max(ay, by) + r, r)
@@ -59,6 +75,12 @@ class PointRobotModel:
         centre = np.array([(ax + bx) / 2, (ay + by) / 2, 0.0])
         capsule = fcl.CollisionObject(fcl.Capsule(r, length), fcl.Transform(quat, centre))
         return scene.collides(capsule, lo, hi)
+
+    def motions_collide(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        return None  # no compiled motion check at the resolution: its motions are swept exactly
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
         """Every row of `qs` at once: a disc is a capsule of no length. None where the scene has no
@@ -77,9 +99,4 @@ class PointRobotModel:
         fp = scene.planar_footprint(self.radius, capsules=True)
         if fp is None:
             return None
-        out = np.zeros(len(a), dtype=bool)
-        if fp.is_empty or not len(a):
-            return out
-        for i in range(0, len(a), _CHUNK):
-            out[i : i + _CHUNK] = segments_hit(fp, a[i : i + _CHUNK], b[i : i + _CHUNK], self.radius + _PAD)
-        return out
+        return capsules_hit(fp, a, b, self.radius + _PAD)

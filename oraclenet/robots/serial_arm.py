@@ -9,6 +9,7 @@ import trimesh
 from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.scene import BOX_PAD, Scene
+from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.geometry.transforms import pose_matrix
 from oraclenet.robots.spheres import SphereModel
 from oraclenet.spec import SerialArmRobot
@@ -31,6 +32,7 @@ class SerialArmModel:
     resolution."""
 
     numpy_batches = False  # batched kinematics and box tests, but FCL wherever boxes meet
+    batch_from = 32  # numpy's fixed cost pays from a few dozen configurations
 
     def __init__(self, robot: SerialArmRobot) -> None:
         self.chain = chain = robot.chain()
@@ -195,6 +197,12 @@ class SerialArmModel:
         self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]
     ) -> NDArray[np.bool_] | None:
         return None  # no exact sweep: the checker tests motions at the spec's resolution
+
+    def motions_collide(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        return None  # no compiled motion check at the resolution
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
         """`collides` for every row of `qs`: kinematics, box tests and sphere tests batched, FCL only for

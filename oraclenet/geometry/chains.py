@@ -1,0 +1,191 @@
+"""Planar arms (chains of box or capsule links from a base in the plane z = 0) against a planar
+footprint, exactly, compiled.
+
+The same tests as `oraclenet.geometry.planar` (separating axes for a box link and a polygon, the
+nearest point of a box link to a circle; a capsule link is the capsule test of
+`oraclenet.geometry.capsules`), with the forward kinematics, as loops that stop at the first link that
+touches: one configuration costs about a microsecond a link, and a batch no more a configuration, so
+a planner checks one configuration as cheaply as a grid checks millions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from oraclenet.geometry.capsules import capsule_kernel
+from oraclenet.geometry.planar import Footprint
+
+__all__ = ["chain_hits", "chain_motions_hit", "chains_hit"]
+
+Array = NDArray[np.float64]
+
+# The padding `oraclenet.geometry.planar` gives bounding boxes, so a touch is decided by the exact test.
+_BOX_PAD = 1e-9
+_TWO_PI = 2.0 * math.pi
+# A blocked motion is usually blocked along a stretch: this many points spread along it are checked
+# first, so most blocked motions stop within the first few checks.
+_SPREAD = 8
+
+
+def chain_hits(
+    fp: Footprint, base: tuple[float, float], lengths: Array, half_widths: Array, capsule: bool, q: Array
+) -> bool:
+    """Whether the arm at joint angles `q` (angles accumulate from the base) touches an obstacle."""
+    lo, hi = fp.polygon_bounds
+    return bool(_chain_hits(fp.vertices, fp.normals, fp.extents, lo, hi, fp.circles, base[0], base[1], lengths,
+                            half_widths, capsule, np.ascontiguousarray(q, dtype=np.float64)))
+
+
+def chains_hit(
+    fp: Footprint, base: tuple[float, float], lengths: Array, half_widths: Array, capsule: bool, qs: Array
+) -> NDArray[np.bool_]:
+    """(n,) `chain_hits` of every row of `qs`, in one compiled loop."""
+    qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, len(lengths))
+    out = np.zeros(len(qs), dtype=np.bool_)
+    lo, hi = fp.polygon_bounds
+    _chains_hit(fp.vertices, fp.normals, fp.extents, lo, hi, fp.circles, base[0], base[1], lengths, half_widths,
+                capsule, qs, out)
+    return out
+
+
+def chain_motions_hit(
+    fp: Footprint, base: tuple[float, float], lengths: Array, half_widths: Array, capsule: bool,
+    a: Array, b: Array, resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_],
+) -> NDArray[np.bool_]:
+    """(n,) whether the straight joint-space motion a[i] → b[i] (ends already valid) touches an
+    obstacle or leaves the bounds at some configuration of `ConfigurationSpace.interpolate`'s (at most
+    `resolution` apart, the shortest way round on `continuous` axes), in one compiled loop that stops
+    each motion at its first touch."""
+    dof = len(lengths)
+    a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, dof)
+    b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, dof)
+    out = np.zeros(len(a), dtype=np.bool_)
+    box_lo, box_hi = fp.polygon_bounds
+    _chain_motions_hit(fp.vertices, fp.normals, fp.extents, box_lo, box_hi, fp.circles, base[0], base[1], lengths,
+                       half_widths, capsule, a, b, resolution, lo, hi, continuous, out)
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _rectangle_hits(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    cx: float, cy: float, cos: float, sin: float, a: float, b: float,
+) -> bool:
+    """A rectangle (centre, direction, half length `a` and half width `b`) against the footprint:
+    `oraclenet.geometry.planar.rectangle_hits`, compiled."""
+    ex = a * abs(cos) + b * abs(sin) + _BOX_PAD
+    ey = a * abs(sin) + b * abs(cos) + _BOX_PAD
+    k_max = vertices.shape[1]
+    for p in range(vertices.shape[0]):
+        if cx - ex > box_hi[p, 0] or cx + ex < box_lo[p, 0] or cy - ey > box_hi[p, 1] or cy + ey < box_lo[p, 1]:
+            continue
+        cu, cv = cx * cos + cy * sin, cy * cos - cx * sin
+        u_lo, u_hi, v_lo, v_hi = math.inf, -math.inf, math.inf, -math.inf
+        for k in range(k_max):
+            x, y = vertices[p, k, 0], vertices[p, k, 1]
+            u, v = x * cos + y * sin, y * cos - x * sin
+            u_lo, u_hi, v_lo, v_hi = min(u_lo, u), max(u_hi, u), min(v_lo, v), max(v_hi, v)
+        if u_hi < cu - a or u_lo > cu + a or v_hi < cv - b or v_lo > cv + b:
+            continue
+        separated = False
+        for k in range(k_max):
+            nx, ny = normals[p, k, 0], normals[p, k, 1]
+            if nx == 0.0 and ny == 0.0:
+                continue
+            centre = nx * cx + ny * cy
+            reach = a * abs(nx * cos + ny * sin) + b * abs(ny * cos - nx * sin)
+            if centre + reach < extents[p, k, 0] or centre - reach > extents[p, k, 1]:
+                separated = True
+                break
+        if not separated:
+            return True
+    for c in range(circles.shape[0]):
+        x, y, r = circles[c, 0], circles[c, 1], circles[c, 2]
+        if cx - ex > x + r or cx + ex < x - r or cy - ey > y + r or cy + ey < y - r:
+            continue
+        dx, dy = x - cx, y - cy
+        du, dv = dx * cos + dy * sin, dy * cos - dx * sin
+        ru = du - min(max(du, -a), a)
+        rv = dv - min(max(dv, -b), b)
+        if ru * ru + rv * rv <= r * r:
+            return True
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _chain_hits(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, q: Array,
+) -> bool:
+    x, y, theta = base_x, base_y, 0.0
+    for i in range(lengths.shape[0]):
+        theta += q[i]
+        c, s = math.cos(theta), math.sin(theta)
+        hx, hy = lengths[i] * c / 2, lengths[i] * s / 2
+        cx, cy = x + hx, y + hy
+        if capsule:
+            hit = capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, x, y, cx + hx, cy + hy,
+                                half_widths[i] + _BOX_PAD)
+        else:
+            hit = _rectangle_hits(vertices, normals, extents, box_lo, box_hi, circles, cx, cy, c, s,
+                                  lengths[i] / 2, half_widths[i])
+        if hit:
+            return True
+        x, y = cx + hx, cy + hy
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _chains_hit(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, qs: Array,
+    out: NDArray[np.bool_],
+) -> None:
+    for n in range(qs.shape[0]):
+        out[n] = _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                             half_widths, capsule, qs[n])
+
+
+@njit(cache=True, nogil=True)
+def _chain_motions_hit(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
+    resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], out: NDArray[np.bool_],
+) -> None:
+    dof = a.shape[1]
+    delta = np.empty(dof)
+    q = np.empty(dof)
+    for m in range(a.shape[0]):
+        total = 0.0
+        for d in range(dof):
+            dd = b[m, d] - a[m, d]
+            if continuous[d]:
+                dd = dd - _TWO_PI * math.ceil((dd - math.pi) / _TWO_PI)
+            delta[d] = dd
+            total += dd * dd
+        n = max(1, math.ceil(math.sqrt(total) / resolution))
+        stride = max(1, (n - 1) // _SPREAD)
+        hit = False
+        for spread in (True, False):
+            for i in range(1, n):
+                if (((i - 1) % stride) == stride // 2) != spread:
+                    continue
+                t = i / n
+                for d in range(dof):
+                    v = a[m, d] + t * delta[d]
+                    if continuous[d]:
+                        v = lo[d] + (v - lo[d]) % _TWO_PI
+                    if not (lo[d] <= v <= hi[d]):
+                        hit = True
+                    q[d] = v
+                if hit or _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                      half_widths, capsule, q):
+                    hit = True
+                    break
+            if hit:
+                break
+        out[m] = hit
