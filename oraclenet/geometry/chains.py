@@ -1,11 +1,11 @@
 """Planar arms (chains of box or capsule links from a base in the plane z = 0) against a planar
 footprint, exactly, compiled.
 
-The same tests as `oraclenet.geometry.planar` (separating axes for a box link and a polygon, the
-nearest point of a box link to a circle; a capsule link is the capsule test of
-`oraclenet.geometry.capsules`), with the forward kinematics, as loops that stop at the first link that
-touches: one configuration costs about a microsecond a link, and a batch no more a configuration, so
-a planner checks one configuration as cheaply as a grid checks millions.
+Separating axes decide a box link against a polygon, and its nearest point to a circle; a capsule
+link is the capsule test of `oraclenet.geometry.capsules`. With the forward kinematics, they run as
+loops that stop at the first link that touches: one configuration costs about a microsecond a link,
+and a batch no more a configuration, so a planner checks one configuration as cheaply as a grid
+checks millions.
 """
 
 from __future__ import annotations
@@ -23,7 +23,8 @@ __all__ = ["chain_hits", "chain_motions_hit", "chains_hit"]
 
 Array = NDArray[np.float64]
 
-# The padding `oraclenet.geometry.planar` gives bounding boxes, so a touch is decided by the exact test.
+# Bounding boxes are padded by this much so that rounding never calls apart a pair the exact test
+# calls touching; a capsule link's radius too, where FCL rounds the other way at a touch.
 _BOX_PAD = 1e-9
 _TWO_PI = 2.0 * math.pi
 # A blocked motion is usually blocked along a stretch: this many points spread along it are checked
@@ -76,7 +77,8 @@ def _rectangle_hits(
     cx: float, cy: float, cos: float, sin: float, a: float, b: float,
 ) -> bool:
     """A rectangle (centre, direction, half length `a` and half width `b`) against the footprint:
-    `oraclenet.geometry.planar.rectangle_hits`, compiled."""
+    the separating-axis test of the rectangle's two axes and every polygon edge normal, then the
+    nearest point of the rectangle to each circle."""
     ex = a * abs(cos) + b * abs(sin) + _BOX_PAD
     ey = a * abs(sin) + b * abs(cos) + _BOX_PAD
     k_max = vertices.shape[1]
