@@ -21,6 +21,7 @@ from oraclenet.collision.scene import Scene
 from oraclenet.errors import SpecError
 from oraclenet.render.arm3d import png_serial_arm
 from oraclenet.robots import SerialArmModel, collision_checker
+from oraclenet.robots.sphere_stage import CERTAIN, CLEAR, UNKNOWN
 from oraclenet.spec import EnvironmentSpec, SerialArmRobot, load_spec, parse_spec
 
 ENVS = Path(__file__).resolve().parents[1] / "oraclenet" / "envs"
@@ -115,9 +116,10 @@ def test_batched_forward_kinematics_equals_yourdfpy_for_every_link(model: Serial
 
 def test_single_and_batched_collision_checks_agree(model: SerialArmModel, scene: Scene) -> None:
     qs = np.vstack([random_configurations(300, seed=2), HOME, IN_BOARD, FOLDED, HAND_ON_FOREARM])
-    one_by_one = np.array([model.collides(scene, q) for q in qs])
-    np.testing.assert_array_equal(model.collides_many(scene, qs), one_by_one)
-    assert 0.2 < one_by_one.mean() < 0.8  # both kinds are exercised
+    fcl_says = np.array([model.collides_fcl(scene, q) for q in qs])
+    np.testing.assert_array_equal(model.collides_many(scene, qs), fcl_says)
+    np.testing.assert_array_equal([model.collides(scene, q) for q in qs], fcl_says)
+    assert 0.2 < fcl_says.mean() < 0.8  # both kinds are exercised
 
 
 def test_a_sphere_centre_inside_a_solid_box_is_a_collision_without_fcl(
@@ -126,7 +128,7 @@ def test_a_sphere_centre_inside_a_solid_box_is_a_collision_without_fcl(
     # The shelf's boards are unrotated boxes: where a primitive link's sphere centre lies inside one, the
     # batched check answers "colliding" with no FCL call, and every such answer is FCL's own.
     qs = random_configurations(600, seed=5)
-    fcl_says = np.array([model.collides(scene, q) for q in qs])
+    fcl_says = np.array([model.collides_fcl(scene, q) for q in qs])
     asked: list[int] = []
     exact = model._exact
 
@@ -142,7 +144,7 @@ def test_a_sphere_centre_inside_a_solid_box_is_a_collision_without_fcl(
     raw["obstacles"][LOWER_BOARD]["pose"]["rpy"] = [0.0, 0.0, 0.3]
     tilted = Scene(parse_spec(raw))
     assert not tilted.solid_box[LOWER_BOARD] and tilted.solid_box.sum() == len(tilted.solid_box) - 1
-    np.testing.assert_array_equal(model.collides_many(tilted, qs), [model.collides(tilted, q) for q in qs])
+    np.testing.assert_array_equal(model.collides_many(tilted, qs), [model.collides_fcl(tilted, q) for q in qs])
 
 
 def test_the_base_pose_places_the_arm(model: SerialArmModel) -> None:
@@ -366,7 +368,42 @@ def test_the_spheres_clear_most_free_configurations_and_never_a_colliding_one(
         batched = model.collides_many(scene, qs)
     finally:
         del model._exact
-    one_by_one = np.array([model.collides(scene, q) for q in qs])
+    one_by_one = np.array([model.collides_fcl(scene, q) for q in qs])
     np.testing.assert_array_equal(batched, one_by_one)
-    # FCL runs for little more than the colliding configurations: the free ones are cleared in numpy.
+    # FCL runs for little more than the colliding configurations: the free ones are cleared by spheres.
     assert exact_calls <= one_by_one.sum() + 0.25 * (~one_by_one).sum()
+
+
+def test_the_compiled_sphere_stage_decides_most_configurations_and_never_wrongly(
+    model: SerialArmModel, scene: Scene
+) -> None:
+    # Its verdicts, checked against FCL: CLEAR only where FCL finds no contact, CERTAIN only where it
+    # finds one; and it decides most configurations (else every check would still pay for FCL).
+    qs = np.vstack([random_configurations(2000, seed=7), HOME, IN_BOARD, FOLDED, HAND_ON_FOREARM])
+    status = model._stage(scene, qs)
+    fcl_says = np.array([model.collides_fcl(scene, q) for q in qs])
+    assert not np.any(fcl_says[status == CLEAR]) and np.all(fcl_says[status == CERTAIN])
+    assert np.mean(status != UNKNOWN) > 0.6
+    assert np.mean(status[~fcl_says] == CLEAR) > 0.8
+
+
+def test_compiled_arm_motions_answer_as_fcl_on_every_interpolated_configuration(shelf: EnvironmentSpec) -> None:
+    checker = collision_checker(shelf)
+    robot = checker.robot
+    assert isinstance(robot, SerialArmModel) and checker.compiled_motions
+    rng = np.random.default_rng(8)
+    qs = checker.space.sample(rng, 1200)
+    valid = qs[checker.are_valid(qs)]
+    half = len(valid) // 2
+    a = valid[:half]
+    b = a + (valid[half : 2 * half] - a) * rng.choice([0.05, 0.3, 1.0], size=(half, 1))
+    keep = checker.are_valid(b)  # motions between valid ends, as planners check them
+    a, b = a[keep], b[keep]
+    compiled = checker.motions_are_free(a, b)
+    reference = np.array([
+        not any(robot.collides_fcl(checker.scene, q) for q in checker.space.interpolate(x, y, checker.resolution))
+        for x, y in zip(a, b)
+    ])
+    assert 0.1 < reference.mean() < 0.95
+    np.testing.assert_array_equal(compiled, reference)
+    np.testing.assert_array_equal([checker.motion_is_free(x, y) for x, y in zip(a, b)], reference)

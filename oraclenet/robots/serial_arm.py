@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 from oraclenet.collision.scene import BOX_PAD, Scene
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.geometry.transforms import pose_matrix
+from oraclenet.robots.sphere_stage import CERTAIN, UNKNOWN, motion_stage, sphere_stage
 from oraclenet.robots.spheres import SphereModel
 from oraclenet.spec import SerialArmRobot
 
@@ -105,6 +106,8 @@ class SerialArmModel:
         # Spheres covering each shape's box: with the world boxes, the batched check's numpy stage.
         self.spheres = SphereModel.fit([sh.geometry for sh in self._shapes], self._center[:, :3, 0],
                                        self._half[:, :3, 0], self.self_pairs)
+        # Whether the base body's shapes touch the scene: they do not move, so once a scene decides it.
+        self._static_hit = False
 
     # -- kinematics -----------------------------------------------------------------------------------
 
@@ -184,9 +187,36 @@ class SerialArmModel:
             self._test_a = np.concatenate([grid_s, self._pa])
             self._test_b = np.concatenate([shapes + grid_p, self._pb])
             self._n_scene_tests = shapes * pieces
+            placed = self._placed_one(np.zeros(self.dof))  # any configuration: the base body stays put
+            low, _ = self._boxes(placed)
+            moved = [False] * shapes
+            fixed = np.flatnonzero(self._shape_body == 0).tolist()
+            self._static_hit = not scene.is_empty and any(
+                self._scene_collides(scene, k, placed, low[k], moved) for k in fixed
+            )
         return self._scene_high
 
+    def _stage(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.int8]:
+        """The compiled sphere stage's verdict on every row of `qs` (see `oraclenet.robots.sphere_stage`)."""
+        sp = self.spheres
+        return sphere_stage(
+            qs, self._a, self._b, self._c, self._turns, self.base, self._shape_body, self._shape_pose, sp.shape,
+            sp.local, sp.radius, sp.inner, scene.box_lo, scene.box_hi, scene.solid_box, 2 * BOX_PAD, sp.pair_a,
+            sp.pair_b,
+        )
+
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
+        q = np.asarray(q, dtype=np.float64)
+        self._scene_boxes(scene)
+        if self._static_hit:
+            return True
+        status = self._stage(scene, q.reshape(1, -1))[0]
+        if status != UNKNOWN:
+            return bool(status == CERTAIN)
+        return self.collides_fcl(scene, q)
+
+    def collides_fcl(self, scene: Scene, q: NDArray[np.float64]) -> bool:
+        """`collides` by the world boxes and FCL alone: the reference the sphere stages are tested against."""
         placed = self._placed_one(np.asarray(q, dtype=np.float64))
         low, high = self._boxes(placed)
         boxes = np.concatenate([high, self._scene_boxes(scene)])
@@ -202,12 +232,41 @@ class SerialArmModel:
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
-        return None  # no compiled motion check at the resolution
+        """Every motion's configurations at the resolution through the compiled sphere stage in one
+        call; those it cannot decide, of motions it does not find blocked, then go to the exact stage
+        together."""
+        a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, self.dof)
+        b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, self.dof)
+        self._scene_boxes(scene)
+        if self._static_hit:
+            return np.ones(len(a), dtype=bool)
+        sp = self.spheres
+        verdicts, unknown, owner = motion_stage(
+            a, b, resolution, space.lo, space.hi, space.continuous, self._a, self._b, self._c, self._turns,
+            self.base, self._shape_body, self._shape_pose, sp.shape, sp.local, sp.radius, sp.inner, scene.box_lo,
+            scene.box_hi, scene.solid_box, 2 * BOX_PAD, sp.pair_a, sp.pair_b,
+        )
+        out: NDArray[np.bool_] = verdicts == CERTAIN
+        if len(unknown):
+            out[owner[self._exact_many(scene, unknown)]] = True
+        return out
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
-        """`collides` for every row of `qs`: kinematics, box tests and sphere tests batched, FCL only for
-        the pairs that neither the boxes nor the spheres clear."""
-        qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.dof)
+        """`collides` for every row of `qs`: the compiled sphere stage, then for the configurations it
+        cannot decide kinematics, box tests and sphere tests batched, FCL only for the pairs that
+        neither the boxes nor the spheres clear."""
+        qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, self.dof)
+        self._scene_boxes(scene)
+        if self._static_hit:
+            return np.ones(len(qs), dtype=bool)
+        status = self._stage(scene, qs)
+        out: NDArray[np.bool_] = status == CERTAIN
+        unknown = np.flatnonzero(status == UNKNOWN)
+        if unknown.size:
+            out[unknown] = self._exact_many(scene, qs[unknown])
+        return out
+
+    def _exact_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
         out = np.zeros(len(qs), dtype=bool)
         scene_high = self._scene_boxes(scene)
         box_lo, box_hi = scene.box_lo, scene.box_hi
