@@ -18,6 +18,9 @@ from oraclenet.spec import SerialArmRobot
 __all__ = ["SerialArmModel"]
 
 
+# From how many undecided configurations the batched exact stage beats FCL one at a time (its fixed
+# cost is about a millisecond, one configuration's about 30 µs).
+_EXACT_BATCH_FROM = 32
 # Configurations per chunk in `collides_many`: keeps the (configurations × shapes × pieces) temporaries small.
 _CHUNK = 256
 # Boxes are kept as rows (lo, −hi) and (hi, −lo): then "A meets B" is one comparison, low(A) <= high(B).
@@ -233,8 +236,9 @@ class SerialArmModel:
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
         """Every motion's configurations at the resolution through the compiled sphere stage in one
-        call; those it cannot decide, of motions it does not find blocked, then go to the exact stage
-        together."""
+        call; those it cannot decide, of motions it does not find blocked, then go to the exact stage:
+        a few one at a time, stopping at the first that collides (a blocked motion is usually blocked
+        at its first), many in one batch."""
         a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, self.dof)
         b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, self.dof)
         self._scene_boxes(scene)
@@ -247,8 +251,12 @@ class SerialArmModel:
             scene.box_hi, scene.solid_box, 2 * BOX_PAD, sp.pair_a, sp.pair_b,
         )
         out: NDArray[np.bool_] = verdicts == CERTAIN
-        if len(unknown):
+        if len(unknown) >= _EXACT_BATCH_FROM:
             out[owner[self._exact_many(scene, unknown)]] = True
+        else:
+            for q, m in zip(unknown, owner.tolist()):
+                if not out[m] and self.collides_fcl(scene, q):
+                    out[m] = True
         return out
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
