@@ -162,3 +162,23 @@ def test_compiled_arm_motions_answer_as_their_configurations_checked_one_by_one(
     assert 0.1 < reference.mean() < 0.9
     assert np.array_equal(compiled, reference)
     assert np.array_equal([checker.motion_is_free(x, y) for x, y in zip(a, b)], reference)
+
+
+@pytest.mark.parametrize("name", ["difficult3", "arm4"])
+def test_compiled_validity_checks_bounds_and_collisions_as_fcl(name: str) -> None:
+    # One compiled call decides a whole batch's validity, bounds included: NaN, infinities and
+    # configurations outside the bounds are invalid, the rest are what FCL says.
+    checker = collision_checker(builtin_spec(name))
+    assert checker.compiled_validity
+    robot = checker.robot
+    rng = np.random.default_rng(9)
+    span = checker.space.hi - checker.space.lo
+    qs = rng.uniform(checker.space.lo - 0.1 * span, checker.space.hi + 0.1 * span, size=(2000, checker.space.dof))
+    qs[:20, 0] = np.nan
+    qs[20:40, -1] = np.inf
+    inside = np.all((qs >= checker.space.lo) & (qs <= checker.space.hi), axis=1)
+    expected = inside.copy()
+    expected[inside] = [not robot.collides_fcl(checker.scene, q) for q in qs[inside]]  # type: ignore[attr-defined]
+    assert 0.2 < expected.mean() < 0.9
+    np.testing.assert_array_equal(checker.are_valid(qs), expected)
+    np.testing.assert_array_equal([checker.is_valid(q) for q in qs], expected)

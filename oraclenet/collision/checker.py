@@ -42,6 +42,14 @@ class RobotModel(Protocol):
         """`collides` for every row of `qs` at once, or None where the model has no batched check."""
         ...
 
+    def valid_many(
+        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], qs: NDArray[np.float64]
+    ) -> NDArray[np.bool_] | None:
+        """Whether each row of `qs` lies within [lo, hi] and touches nothing, in one compiled call (the
+        bounds too: for the few configurations of a planner step, numpy's calls cost more than the
+        check); None where the model has none."""
+        ...
+
     def motions_collide(
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
@@ -85,6 +93,8 @@ class CollisionChecker:
         self.repair_batch = REPAIR_BATCH
         # Whether it sweeps a motion exactly (else motions are checked at the resolution).
         self.sweeps = robot.sweep_collides(scene, space.lo.copy(), space.lo.copy()) is not None
+        # Whether it checks configurations, bounds included, in one compiled call.
+        self.compiled_validity = robot.valid_many(scene, space.lo, space.hi, space.lo[None, :].copy()) is not None
         # Whether it checks motions at the resolution in one compiled call (else point by point here).
         self.compiled_motions = not self.sweeps and robot.motions_collide(
             scene, space, resolution, space.lo[None, :].copy(), space.lo[None, :].copy()
@@ -104,6 +114,11 @@ class CollisionChecker:
 
     def are_valid(self, qs: ArrayLike) -> NDArray[np.bool_]:
         qs = np.asarray(qs, dtype=np.float64).reshape(-1, self.space.dof)
+        if self.compiled_validity and not self.nothing_to_hit:
+            valid = self.robot.valid_many(self.scene, self.space.lo, self.space.hi, qs)
+            if valid is not None:
+                self.checks += len(qs)
+                return valid
         ok: NDArray[np.bool_] = np.all(np.isfinite(qs), axis=1) & self.space.contains(qs)
         if self.nothing_to_hit:
             return ok

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from oraclenet.geometry.planar import Footprint
 
-__all__ = ["capsule_hits", "capsule_kernel", "capsules_hit"]
+__all__ = ["capsule_hits", "capsule_kernel", "capsules_hit", "discs_valid"]
 
 Array = NDArray[np.float64]
 
@@ -42,6 +42,16 @@ def capsules_hit(fp: Footprint, a: Array, b: Array, radius: float) -> NDArray[np
     out = np.zeros(len(a), dtype=np.bool_)
     lo, hi = fp.polygon_bounds
     _capsules_hit(fp.vertices, fp.normals, fp.extents, lo, hi, fp.circles, a, b, radius, out)
+    return out
+
+
+def discs_valid(fp: Footprint, qs: Array, lo: Array, hi: Array, radius: float) -> NDArray[np.bool_]:
+    """(n,) whether each disc centre (rows of (x, y)) lies within the bounds [lo, hi] (NaN does not)
+    and its disc touches no obstacle: a point robot's whole validity check, in one compiled loop."""
+    qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, 2)
+    out = np.zeros(len(qs), dtype=np.bool_)
+    box_lo, box_hi = fp.polygon_bounds
+    _discs_valid(fp.vertices, fp.normals, fp.extents, box_lo, box_hi, fp.circles, qs, lo, hi, radius, out)
     return out
 
 
@@ -117,3 +127,14 @@ def _capsules_hit(
     for i in range(a.shape[0]):
         ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
         out[i] = capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, ax, ay, bx, by, r)
+
+
+@njit(cache=True, nogil=True)
+def _discs_valid(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    qs: Array, lo: Array, hi: Array, r: float, out: NDArray[np.bool_],
+) -> None:
+    for i in range(qs.shape[0]):
+        x, y = qs[i, 0], qs[i, 1]
+        if lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1]:
+            out[i] = not capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, x, y, x, y, r)

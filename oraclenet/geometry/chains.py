@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.planar import Footprint
 
-__all__ = ["chain_hits", "chain_motions_hit", "chains_hit"]
+__all__ = ["chain_hits", "chain_motions_hit", "chains_hit", "chains_valid"]
 
 Array = NDArray[np.float64]
 
@@ -50,6 +50,20 @@ def chains_hit(
     lo, hi = fp.polygon_bounds
     _chains_hit(fp.vertices, fp.normals, fp.extents, lo, hi, fp.circles, base[0], base[1], lengths, half_widths,
                 capsule, qs, out)
+    return out
+
+
+def chains_valid(
+    fp: Footprint, base: tuple[float, float], lengths: Array, half_widths: Array, capsule: bool, qs: Array,
+    lo: Array, hi: Array,
+) -> NDArray[np.bool_]:
+    """(n,) whether each row of `qs` lies within the bounds [lo, hi] (NaN does not) and the arm there
+    touches no obstacle: the arm's whole validity check, in one compiled loop."""
+    qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, len(lengths))
+    out = np.zeros(len(qs), dtype=np.bool_)
+    box_lo, box_hi = fp.polygon_bounds
+    _chains_valid(fp.vertices, fp.normals, fp.extents, box_lo, box_hi, fp.circles, base[0], base[1], lengths,
+                  half_widths, capsule, qs, lo, hi, out)
     return out
 
 
@@ -191,3 +205,19 @@ def _chain_motions_hit(
             if hit:
                 break
         out[m] = hit
+
+
+@njit(cache=True, nogil=True)
+def _chains_valid(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, qs: Array, lo: Array,
+    hi: Array, out: NDArray[np.bool_],
+) -> None:
+    for n in range(qs.shape[0]):
+        inside = True
+        for d in range(qs.shape[1]):
+            if not (lo[d] <= qs[n, d] <= hi[d]):
+                inside = False
+        if inside:
+            out[n] = not _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                     half_widths, capsule, qs[n])

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.scene import Scene
-from oraclenet.geometry.chains import chain_hits, chain_motions_hit, chains_hit
+from oraclenet.geometry.chains import chain_hits, chain_motions_hit, chains_hit, chains_valid
 from oraclenet.geometry.planar import Footprint
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PlanarArmRobot
@@ -117,6 +117,14 @@ class PlanarArmModel:
         self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]
     ) -> NDArray[np.bool_] | None:
         return None  # no exact sweep: the checker tests motions at the spec's resolution
+
+    def valid_many(
+        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], qs: NDArray[np.float64]
+    ) -> NDArray[np.bool_] | None:
+        fp = self._footprint(scene)
+        if fp is None:
+            return None
+        return chains_valid(fp, self.base, self.lengths, self._half_widths_array, self.capsule, qs, lo, hi)
 
     def motions_collide(
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from oraclenet.collision.scene import Scene
-from oraclenet.geometry.capsules import capsule_hits, capsules_hit
+from oraclenet.geometry.capsules import capsule_hits, capsules_hit, discs_valid
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PointRobot
 
@@ -75,6 +75,12 @@ class PointRobotModel:
         centre = np.array([(ax + bx) / 2, (ay + by) / 2, 0.0])
         capsule = fcl.CollisionObject(fcl.Capsule(r, length), fcl.Transform(quat, centre))
         return scene.collides(capsule, lo, hi)
+
+    def valid_many(
+        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], qs: NDArray[np.float64]
+    ) -> NDArray[np.bool_] | None:
+        fp = scene.planar_footprint(self.radius, capsules=True)
+        return None if fp is None else discs_valid(fp, qs, lo, hi, self.radius + _PAD)
 
     def motions_collide(
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],

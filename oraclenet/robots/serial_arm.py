@@ -231,6 +231,11 @@ class SerialArmModel:
     ) -> NDArray[np.bool_] | None:
         return None  # no exact sweep: the checker tests motions at the spec's resolution
 
+    def valid_many(
+        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], qs: NDArray[np.float64]
+    ) -> NDArray[np.bool_] | None:
+        return None  # its exact stage is numpy and FCL: the checker batches it only from a few dozen
+
     def motions_collide(
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
