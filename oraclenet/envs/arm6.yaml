@@ -29,5 +29,10 @@ oracle:
   targets_per_source: 200
   shards: 2
   resample_step: 0.15
+  # Paths keep 1.26 rad (two grid cells) from obstacles and joint limits, as arm3's and arm4's keep
+  # theirs (benchmarks/swap_arm3.md, swap_arm4.md).
+  clearance: 1.26
+# Oracle-labelled data aggregation after the first training, as arm3's.
+aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}
 planner:
   max_steps: 200
