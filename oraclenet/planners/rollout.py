@@ -133,10 +133,14 @@ def rollout_many(
     repairs = np.zeros(q, dtype=np.int64)
     active = ~direct
 
+    searching: list[_Rows] = []  # the rows of the branches still searching, while `active` stays as it is
+
     def finish(i: int, path: Array | None, steps: int, timed_out: bool = False) -> None:
         results[i] = Rollout(path, steps, int(proposals[i]), int(repairs[i]), timed_out=timed_out)
         active[i] = False
+        searching.clear()
 
+    flat_heads = heads.reshape(-1, heads.shape[-1])  # a view: row query * branches + branch
     took = 0.0  # the last step's time: a step that would end past the deadline does not start
     for n in range(settings.max_steps):
         if not active.any():
@@ -146,19 +150,22 @@ def rollout_many(
             for i in np.flatnonzero(active):
                 finish(int(i), None, n, timed_out=True)
             break
-        targets = heads[:, ::-1] if branches == 2 else goals[:, None, :]
-        rows = np.argwhere(np.repeat(active[:, None], branches, axis=1))  # (query, branch) in order
-        qi, bi = rows[:, 0], rows[:, 1]
-        from_heads = heads[qi, bi]
-        candidates = wrap(step(from_heads, targets[qi, bi], qi * branches + bi))  # only branches still searching
+        if not searching:
+            searching.append(_Rows(active, branches))
+        rows = searching[0]
+        qi, bi = rows.query, rows.branch
+        from_heads = flat_heads[rows.flat]
+        # each branch aims at the other's head (row ^ 1: the same query's other branch), or the goal
+        aims = flat_heads[rows.flat ^ 1] if branches == 2 else goals[qi]
+        candidates = wrap(step(from_heads, aims, rows.flat))  # only branches still searching
         taken = are_valid(candidates)
         if taken.any():
             taken[taken] = motions_are_free(from_heads[taken], candidates[taken])
-        np.add.at(proposals, qi, 1)
+        proposals += rows.per_query
         if observe is not None:
-            for r in range(len(rows)):
-                observe(int(qi[r]), int(bi[r]), from_heads[r].copy(), targets[qi[r], bi[r]].copy(),
-                        candidates[r].copy(), bool(taken[r]))
+            for r in range(len(qi)):
+                observe(int(qi[r]), int(bi[r]), from_heads[r].copy(), aims[r].copy(), candidates[r].copy(),
+                        bool(taken[r]))
         moved = taken.copy()
         failed = np.flatnonzero(~taken)
         if failed.size and not settings.repair:
@@ -174,20 +181,32 @@ def rollout_many(
             )
             candidates[failed] = repaired
             moved[failed] = found  # a branch with no way out waits a step; the other may still reach it
-        for r in np.flatnonzero(moved).tolist():
-            heads[qi[r], bi[r]] = candidates[r]
-            trees[int(qi[r])][int(bi[r])].append(candidates[r].copy())
+        went = np.flatnonzero(moved)
+        flat_heads[rows.flat[went]] = candidates[went]
+        for r, i, b in zip(went.tolist(), qi[went].tolist(), bi[went].tolist()):
+            trees[i][b].append(candidates[r].copy())
         live = np.flatnonzero(active)
         if not live.size:
             break
         others = heads[live, 1] if branches == 2 else goals[live]
-        for i in live[motions_are_free(heads[live, 0], others)]:
+        for i in live[motions_are_free(heads[live, 0], others)].tolist():
             tail = trees[i][1][::-1] if branches == 2 else [goals[i]]
-            finish(int(i), np.stack(trees[i][0] + tail), n + 1)
+            finish(i, np.stack(trees[i][0] + tail), n + 1)
         took = time.perf_counter() - began
     for i in np.flatnonzero(active):
         finish(int(i), None, settings.max_steps)
     return [r for r in results if r is not None]
+
+
+class _Rows:
+    """The (query, branch) rows of the branches still searching, in order, and what each step needs of them."""
+
+    def __init__(self, active: Mask, branches: int) -> None:
+        rows = np.argwhere(np.repeat(active[:, None], branches, axis=1))
+        self.query: NDArray[np.intp] = rows[:, 0]
+        self.branch: NDArray[np.intp] = rows[:, 1]
+        self.flat: NDArray[np.intp] = self.query * branches + self.branch
+        self.per_query: NDArray[np.int64] = np.bincount(self.query, minlength=len(active)).astype(np.int64)
 
 
 def rollout(
