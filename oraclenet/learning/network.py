@@ -8,6 +8,7 @@ overhead would dominate the plan time.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, Protocol
 
 import numpy as np
@@ -56,18 +57,25 @@ class Normalisation:
         elif len(self.continuous) != len(self.lo):
             raise ValueError(f"continuous needs one flag per axis ({len(self.lo)}), got {len(self.continuous)}")
 
+    @cached_property
+    def _arrays(self) -> tuple[Array, Array, NDArray[np.bool_] | None]:
+        """lo, half the extent, and the continuous axes (None: none), as arrays: a planner asks for
+        features every step, and converting the tuples each time cost more than the arithmetic."""
+        lo, hi = np.asarray(self.lo, dtype=np.float64), np.asarray(self.hi, dtype=np.float64)
+        continuous = np.asarray(self.continuous, dtype=bool)
+        return lo, (hi - lo) / 2, continuous if continuous.any() else None
+
     def difference(self, a: Array, b: Array) -> Array:
         """b − a, the shortest signed angle on continuous axes."""
         d: Array = b - a
-        if any(self.continuous):
-            c = np.asarray(self.continuous)
+        c = self._arrays[2]
+        if c is not None:
             d = np.array(d, dtype=np.float64, copy=True)
             d[..., c] = wrap_angle(d[..., c])
         return d
 
     def features(self, x: Array, goal: Array, goal_offset: bool) -> Array:
-        lo, hi = np.asarray(self.lo), np.asarray(self.hi)
-        half = (hi - lo) / 2
+        lo, half, _ = self._arrays
         xn = (x - lo) / half - 1.0
         gn = (goal - lo) / half - 1.0
         parts = [xn, gn, self.difference(x, goal) / half] if goal_offset else [xn, gn]
