@@ -59,3 +59,27 @@ def repair(
         wrap=checker.space.wrap, epsilon=epsilon, tries=tries, batch=checker.repair_batch,
     )
     return out[0] if found[0] else None
+
+
+def assert_motions_match_fcl(checker: CollisionChecker, seed: int, wrap: bool = False) -> float:
+    """Random motions between valid ends, short and long (with `wrap`, across a continuous joint's seam
+    too), checked by the checker at once and one at a time: each answer must be FCL's on every
+    configuration the c-space interpolates along it. Returns the share of free motions."""
+    collides_fcl = getattr(checker.robot, "collides_fcl")  # noqa: B009 - only some robot models have it
+    rng = np.random.default_rng(seed)
+    valid = checker.space.sample(rng, 1200)
+    valid = valid[checker.are_valid(valid)]
+    half = len(valid) // 2
+    a = valid[:half]
+    step = checker.space.difference(a, valid[half : 2 * half]) if wrap else valid[half : 2 * half] - a
+    b = a + step * rng.choice([0.05, 0.3, 1.0], size=(half, 1))
+    b = checker.space.wrap(b) if wrap else b
+    keep = checker.are_valid(b)  # motions between valid ends, as planners check them
+    a, b = a[keep], b[keep]
+    reference = np.array([
+        not any(collides_fcl(checker.scene, q) for q in checker.space.interpolate(x, y, checker.resolution))
+        for x, y in zip(a, b)
+    ])
+    np.testing.assert_array_equal(checker.motions_are_free(a, b), reference)
+    np.testing.assert_array_equal([checker.motion_is_free(x, y) for x, y in zip(a, b)], reference)
+    return float(reference.mean())

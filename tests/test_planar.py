@@ -9,6 +9,7 @@ from oraclenet.builtins import builtin_spec
 from oraclenet.collision import CollisionChecker
 from oraclenet.robots import PlanarArmModel, PointRobotModel, collision_checker
 from oraclenet.spec import EnvironmentSpec, parse_spec
+from tests.support import assert_motions_match_fcl
 
 
 def _variant(spec: EnvironmentSpec, shape: str) -> EnvironmentSpec:
@@ -142,26 +143,8 @@ def test_compiled_arm_motions_answer_as_their_configurations_checked_one_by_one(
     """A planar arm's motion is checked in one compiled loop; the reference is every configuration the
     c-space interpolates along it at the resolution, checked by FCL."""
     checker = collision_checker(_variant(builtin_spec(name), shape))
-    robot = checker.robot
-    assert isinstance(robot, PlanarArmModel) and checker.compiled_motions
-    rng = np.random.default_rng(6)
-    qs = checker.space.sample(rng, 1200)
-    valid = qs[checker.are_valid(qs)]
-    half = len(valid) // 2
-    a = valid[:half]
-    # short and long motions, across the continuous base joint's seam too
-    b = checker.space.wrap(a + checker.space.difference(a, valid[half : 2 * half]) * rng.choice([0.05, 0.3, 1.0],
-                                                                                              size=(half, 1)))
-    keep = checker.are_valid(b)
-    a, b = a[keep], b[keep]
-    compiled = checker.motions_are_free(a, b)
-    reference = np.array([
-        not any(robot.collides_fcl(checker.scene, q) for q in checker.space.interpolate(x, y, checker.resolution))
-        for x, y in zip(a, b)
-    ])
-    assert 0.1 < reference.mean() < 0.9
-    assert np.array_equal(compiled, reference)
-    assert np.array_equal([checker.motion_is_free(x, y) for x, y in zip(a, b)], reference)
+    assert isinstance(checker.robot, PlanarArmModel) and checker.compiled_motions
+    assert 0.1 < assert_motions_match_fcl(checker, seed=6, wrap=True) < 0.9
 
 
 @pytest.mark.parametrize("name", ["difficult3", "arm4"])

@@ -23,6 +23,7 @@ from oraclenet.render.arm3d import png_serial_arm
 from oraclenet.robots import SerialArmModel, collision_checker
 from oraclenet.robots.sphere_stage import CERTAIN, CLEAR, UNKNOWN
 from oraclenet.spec import EnvironmentSpec, SerialArmRobot, load_spec, parse_spec
+from tests.support import assert_motions_match_fcl
 
 ENVS = Path(__file__).resolve().parents[1] / "oraclenet" / "envs"
 SHELF = ENVS / "panda_shelf.yaml"
@@ -389,21 +390,5 @@ def test_the_compiled_sphere_stage_decides_most_configurations_and_never_wrongly
 
 def test_compiled_arm_motions_answer_as_fcl_on_every_interpolated_configuration(shelf: EnvironmentSpec) -> None:
     checker = collision_checker(shelf)
-    robot = checker.robot
-    assert isinstance(robot, SerialArmModel) and checker.compiled_motions
-    rng = np.random.default_rng(8)
-    qs = checker.space.sample(rng, 1200)
-    valid = qs[checker.are_valid(qs)]
-    half = len(valid) // 2
-    a = valid[:half]
-    b = a + (valid[half : 2 * half] - a) * rng.choice([0.05, 0.3, 1.0], size=(half, 1))
-    keep = checker.are_valid(b)  # motions between valid ends, as planners check them
-    a, b = a[keep], b[keep]
-    compiled = checker.motions_are_free(a, b)
-    reference = np.array([
-        not any(robot.collides_fcl(checker.scene, q) for q in checker.space.interpolate(x, y, checker.resolution))
-        for x, y in zip(a, b)
-    ])
-    assert 0.1 < reference.mean() < 0.95
-    np.testing.assert_array_equal(compiled, reference)
-    np.testing.assert_array_equal([checker.motion_is_free(x, y) for x, y in zip(a, b)], reference)
+    assert isinstance(checker.robot, SerialArmModel) and checker.compiled_motions
+    assert 0.1 < assert_motions_match_fcl(checker, seed=8) < 0.95
