@@ -1,6 +1,8 @@
 """Validity of configurations and straight motions, against one scene, with FCL geometry built once.
 
-The checker takes its robot as a `RobotModel` (`oraclenet.robots` makes one from a spec)."""
+The checker takes its robot as a `RobotModel` (`oraclenet.robots` makes one from a spec) and asks it
+for the fastest check it has: one compiled call for a batch of configurations (`valid_many`) or of
+motions (`motions_collide`, or an exact sweep), else numpy batches, else FCL one at a time."""
 
 from __future__ import annotations
 
@@ -15,7 +17,6 @@ from oraclenet.geometry.space import ConfigurationSpace
 
 __all__ = ["CollisionChecker", "RobotModel"]
 
-BATCH_FROM = 32
 # From how many motions one numpy sweep of all of them beats FCL's one at a time.
 SWEEP_BATCH_FROM = 4
 REPAIR_BATCH = 1
@@ -69,7 +70,7 @@ class CollisionChecker:
     """`is_valid`, `are_valid` and `segment_is_free` for one robot in one scene.
 
     A configuration is valid when it lies within the bounds and the robot touches no obstacle.
-    `checks` counts FCL queries, so planners can report how much checking they did.
+    `checks` counts configurations and motions checked, so planners can report how much checking they did.
     """
 
     def __init__(self, space: ConfigurationSpace, scene: Scene, robot: RobotModel, resolution: float) -> None:
