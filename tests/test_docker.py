@@ -103,3 +103,16 @@ def test_services_share_the_stores_and_wait_for_redis(compose: dict[str, Any], d
 def test_build_context_leaves_out_local_state() -> None:
     ignored = set((ROOT / ".dockerignore").read_text().split())
     assert {".venv", "data", ".git"} <= ignored
+
+
+def test_image_and_setup_compile_the_collision_kernels_where_they_run(dockerfile: str) -> None:
+    # The first check of each robot kind would otherwise wait ~20 s for numba in a fresh container or
+    # checkout; in the image the cache must be a folder the service's user may write to.
+    call = 'python -c "from oraclenet.robots import compile_kernels; compile_kernels()"'
+    assert call in dockerfile
+    cache = re.search(r"NUMBA_CACHE_DIR=(\S+)", dockerfile)
+    assert cache is not None
+    install = dockerfile.index("pip install --no-deps --no-build-isolation .")
+    assert install < dockerfile.index(call) < dockerfile.index(f"chown -R oraclenet:oraclenet /srv {cache.group(1)}")
+    assert dockerfile.index(f"chown -R oraclenet:oraclenet /srv {cache.group(1)}") < dockerfile.index("USER oraclenet")
+    assert call.replace("python", "$(BIN)/python", 1) in (ROOT / "Makefile").read_text()

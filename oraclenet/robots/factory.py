@@ -10,7 +10,11 @@ from oraclenet.robots.point import PointRobotModel
 from oraclenet.robots.serial_arm import SerialArmModel
 from oraclenet.spec import EnvironmentSpec, PlanarArmRobot, PointRobot, SerialArmRobot
 
-__all__ = ["collision_checker", "robot_model"]
+__all__ = ["collision_checker", "compile_kernels", "robot_model"]
+
+# One built-in world of each robot kind: their checkers use every compiled kernel, with the argument
+# types every other world's checker passes them.
+_KERNEL_WORLDS = ("simple1", "arm3", "panda_shelf")
 
 
 def robot_model(spec: EnvironmentSpec) -> RobotModel:
@@ -27,3 +31,24 @@ def collision_checker(spec: EnvironmentSpec) -> CollisionChecker:
     """The checker of `spec`'s world: its c-space, scene, robot and resolution, FCL objects built once."""
     space = ConfigurationSpace(spec.bounds, spec.continuous)
     return CollisionChecker(space, Scene(spec), robot_model(spec), spec.collision.resolution)
+
+
+def compile_kernels() -> float:
+    """Compile every compiled collision kernel, or load it from numba's cache (seconds taken): a
+    fresh install's first check of each robot kind would otherwise wait for it (some 20 s cold, on 2
+    cores, against half a second from the cache). `make setup` runs it, and the API at start."""
+    import time
+
+    import numpy as np
+
+    from oraclenet.builtins import builtin_spec
+
+    began = time.perf_counter()
+    for name in _KERNEL_WORLDS:
+        checker = collision_checker(builtin_spec(name))  # its constructor probes each kernel once
+        q = checker.space.lo[None, :].copy()
+        checker.are_valid(q)
+        checker.motions_are_free(q, q)
+        checker.is_valid(q[0])
+        checker.motion_is_free(q[0], q[0] + np.float64(1e-3))
+    return time.perf_counter() - began
