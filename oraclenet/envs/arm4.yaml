@@ -27,8 +27,10 @@ oracle:
   targets_per_source: 200
   shards: 2
   resample_step: 0.1
-  # Paths keep 0.31 rad (two grid cells) from obstacles and joint limits, as arm3's keep theirs
-  # (benchmarks/swap_arm3.md).
-  clearance: 0.31
+  # Paths keep 0.63 rad (four grid cells) from obstacles and joint limits: two cells (0.31 rad) had
+  # lifted no-repair success from 37% to 53% on 300 queries, four from 53% to 78% (benchmarks/swap_arm4.md).
+  clearance: 0.63
+# Oracle-labelled data aggregation after the first training, as arm3's and arm6's.
+aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}
 planner:
   max_steps: 200
