@@ -169,7 +169,8 @@ class CollisionChecker:
             return not swept
         if self.compiled_motions:
             hits = self.robot.motions_collide(self.scene, self.space, self.resolution, a[None, :], b[None, :])
-            return hits is not None and not hits[0]
+            if hits is not None:
+                return not bool(hits[0])
         inner = self.space.interpolate(a, b, self.resolution)[1:-1]
         if len(inner) <= COARSE_POINTS:
             return bool(np.all(self.are_valid(inner)))

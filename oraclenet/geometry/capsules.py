@@ -31,8 +31,7 @@ Array = NDArray[np.float64]
 
 def capsule_hits(fp: Footprint, ax: float, ay: float, bx: float, by: float, radius: float) -> bool:
     """Whether the disc of `radius` swept from (ax, ay) to (bx, by) touches an obstacle of `fp`."""
-    lo, hi = fp.polygon_bounds
-    return bool(capsule_kernel(fp.vertices, fp.normals, fp.extents, lo, hi, fp.circles, ax, ay, bx, by, radius))
+    return bool(capsule_kernel(*fp.kernel_arrays, ax, ay, bx, by, radius))
 
 
 def capsules_hit(fp: Footprint, a: Array, b: Array, radius: float) -> NDArray[np.bool_]:
@@ -40,8 +39,7 @@ def capsules_hit(fp: Footprint, a: Array, b: Array, radius: float) -> NDArray[np
     a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, 2)
     b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, 2)
     out = np.zeros(len(a), dtype=np.bool_)
-    lo, hi = fp.polygon_bounds
-    _capsules_hit(fp.vertices, fp.normals, fp.extents, lo, hi, fp.circles, a, b, radius, out)
+    _capsules_hit(*fp.kernel_arrays, a, b, radius, out)
     return out
 
 
@@ -50,8 +48,7 @@ def discs_valid(fp: Footprint, qs: Array, lo: Array, hi: Array, radius: float) -
     and its disc touches no obstacle: a point robot's whole validity check, in one compiled loop."""
     qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, 2)
     out = np.zeros(len(qs), dtype=np.bool_)
-    box_lo, box_hi = fp.polygon_bounds
-    _discs_valid(fp.vertices, fp.normals, fp.extents, box_lo, box_hi, fp.circles, qs, lo, hi, radius, out)
+    _discs_valid(*fp.kernel_arrays, qs, lo, hi, radius, out)
     return out
 
 

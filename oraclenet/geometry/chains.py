@@ -36,9 +36,8 @@ def chain_hits(
     fp: Footprint, base: tuple[float, float], lengths: Array, half_widths: Array, capsule: bool, q: Array
 ) -> bool:
     """Whether the arm at joint angles `q` (angles accumulate from the base) touches an obstacle."""
-    lo, hi = fp.polygon_bounds
-    return bool(_chain_hits(fp.vertices, fp.normals, fp.extents, lo, hi, fp.circles, base[0], base[1], lengths,
-                            half_widths, capsule, np.ascontiguousarray(q, dtype=np.float64)))
+    q = np.ascontiguousarray(q, dtype=np.float64)
+    return bool(_chain_hits(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, q))
 
 
 def chains_hit(
@@ -47,9 +46,7 @@ def chains_hit(
     """(n,) `chain_hits` of every row of `qs`, in one compiled loop."""
     qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, len(lengths))
     out = np.zeros(len(qs), dtype=np.bool_)
-    lo, hi = fp.polygon_bounds
-    _chains_hit(fp.vertices, fp.normals, fp.extents, lo, hi, fp.circles, base[0], base[1], lengths, half_widths,
-                capsule, qs, out)
+    _chains_hit(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, qs, out)
     return out
 
 
@@ -61,9 +58,7 @@ def chains_valid(
     touches no obstacle: the arm's whole validity check, in one compiled loop."""
     qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, len(lengths))
     out = np.zeros(len(qs), dtype=np.bool_)
-    box_lo, box_hi = fp.polygon_bounds
-    _chains_valid(fp.vertices, fp.normals, fp.extents, box_lo, box_hi, fp.circles, base[0], base[1], lengths,
-                  half_widths, capsule, qs, lo, hi, out)
+    _chains_valid(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, qs, lo, hi, out)
     return out
 
 
@@ -79,9 +74,8 @@ def chain_motions_hit(
     a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, dof)
     b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, dof)
     out = np.zeros(len(a), dtype=np.bool_)
-    box_lo, box_hi = fp.polygon_bounds
-    _chain_motions_hit(fp.vertices, fp.normals, fp.extents, box_lo, box_hi, fp.circles, base[0], base[1], lengths,
-                       half_widths, capsule, a, b, resolution, lo, hi, continuous, out)
+    _chain_motions_hit(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, a, b, resolution, lo, hi,
+                       continuous, out)
     return out
 
 

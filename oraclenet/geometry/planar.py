@@ -35,14 +35,12 @@ class Footprint:
     extents: Array  # (P, K, 2): min and max of each polygon's projection on each of its normals
     circles: Array  # (C, 3): centre x, y and radius
 
-    @property
-    def is_empty(self) -> bool:
-        return len(self.vertices) == 0 and len(self.circles) == 0
-
     @cached_property
-    def polygon_bounds(self) -> tuple[Array, Array]:
-        """(lo, hi), each (P, 2): every polygon's axis-aligned bounding box."""
-        return self.vertices.min(axis=1), self.vertices.max(axis=1)
+    def kernel_arrays(self) -> tuple[Array, Array, Array, Array, Array, Array]:
+        """What the compiled tests take, in their order: vertices, normals, extents, every polygon's
+        axis-aligned bounding box (lo and hi, each (P, 2)) and circles."""
+        return (self.vertices, self.normals, self.extents, self.vertices.min(axis=1), self.vertices.max(axis=1),
+                self.circles)
 
 
 

@@ -36,7 +36,7 @@ def collision_checker(spec: EnvironmentSpec) -> CollisionChecker:
 def compile_kernels() -> float:
     """Compile every compiled collision kernel, or load it from numba's cache (seconds taken): a
     fresh install's first check of each robot kind would otherwise wait for it (some 20 s cold, on 2
-    cores, against half a second from the cache). `make setup` runs it, and the API at start."""
+    cores, against half a second from the cache). `make setup` and the image build run it."""
     import time
 
     import numpy as np

@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from oraclenet.collision.scene import Scene
 from oraclenet.geometry.capsules import capsule_hits, capsules_hit, discs_valid
+from oraclenet.geometry.planar import Footprint
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PointRobot
 
@@ -40,11 +41,15 @@ class PointRobotModel:
         self.radius = max(robot.radius, _POINT_RADIUS)
         self._disc = fcl.CollisionObject(fcl.Sphere(self.radius), fcl.Transform())
 
+    def _footprint(self, scene: Scene) -> Footprint | None:
+        """The scene's cross-section the disc is checked against, or None where FCL must check it."""
+        return scene.planar_footprint(self.radius, capsules=True)
+
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
-        x, y, r = float(q[0]), float(q[1]), self.radius
-        fp = scene.planar_footprint(r, capsules=True)
+        fp = self._footprint(scene)
         if fp is not None:
-            return capsule_hits(fp, x, y, x, y, r + _PAD)
+            x, y = float(q[0]), float(q[1])
+            return capsule_hits(fp, x, y, x, y, self.radius + _PAD)
         return self.collides_fcl(scene, q)
 
     def collides_fcl(self, scene: Scene, q: NDArray[np.float64]) -> bool:
@@ -54,7 +59,7 @@ class PointRobotModel:
         return scene.collides(self._disc, (x - r, y - r, -r), (x + r, y + r, r))
 
     def sweep_collides(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool | None:
-        fp = scene.planar_footprint(self.radius, capsules=True)
+        fp = self._footprint(scene)
         if fp is not None:
             return capsule_hits(fp, float(a[0]), float(a[1]), float(b[0]), float(b[1]), self.radius + _PAD)
         return self.sweep_collides_fcl(scene, a, b)
@@ -79,7 +84,7 @@ class PointRobotModel:
     def valid_many(
         self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], qs: NDArray[np.float64]
     ) -> NDArray[np.bool_] | None:
-        fp = scene.planar_footprint(self.radius, capsules=True)
+        fp = self._footprint(scene)
         return None if fp is None else discs_valid(fp, qs, lo, hi, self.radius + _PAD)
 
     def motions_collide(
@@ -102,7 +107,7 @@ class PointRobotModel:
         return self._capsules_hit(scene, a, np.asarray(b, dtype=np.float64).reshape(-1, 2))
 
     def _capsules_hit(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.bool_] | None:
-        fp = scene.planar_footprint(self.radius, capsules=True)
+        fp = self._footprint(scene)
         if fp is None:
             return None
         return capsules_hit(fp, a, b, self.radius + _PAD)

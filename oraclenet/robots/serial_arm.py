@@ -3,6 +3,8 @@ and FCL collision with the scene and with itself."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import fcl
 import numpy as np
 import trimesh
@@ -199,19 +201,26 @@ class SerialArmModel:
             )
         return self._scene_high
 
+    def _fixed_part_hits(self, scene: Scene) -> bool:
+        """Whether the base body touches `scene` (then every configuration collides), decided once a scene."""
+        self._scene_boxes(scene)
+        return self._static_hit
+
+    def _stage_arrays(self, scene: Scene) -> tuple[Any, ...]:
+        """What the compiled sphere stages take after their queries, in their order: the joints' motion
+        coefficients, the base, the shapes, their spheres, the scene's boxes and the self pairs."""
+        sp = self.spheres
+        return (self._a, self._b, self._c, self._turns, self.base, self._shape_body, self._shape_pose, sp.shape,
+                sp.local, sp.radius, sp.inner, scene.box_lo, scene.box_hi, scene.solid_box, 2 * BOX_PAD, sp.pair_a,
+                sp.pair_b)
+
     def _stage(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.int8]:
         """The compiled sphere stage's verdict on every row of `qs` (see `oraclenet.robots.sphere_stage`)."""
-        sp = self.spheres
-        return sphere_stage(
-            qs, self._a, self._b, self._c, self._turns, self.base, self._shape_body, self._shape_pose, sp.shape,
-            sp.local, sp.radius, sp.inner, scene.box_lo, scene.box_hi, scene.solid_box, 2 * BOX_PAD, sp.pair_a,
-            sp.pair_b,
-        )
+        return sphere_stage(qs, *self._stage_arrays(scene))
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         q = np.asarray(q, dtype=np.float64)
-        self._scene_boxes(scene)
-        if self._static_hit:
+        if self._fixed_part_hits(scene):
             return True
         status = self._stage(scene, q.reshape(1, -1))[0]
         if status != UNKNOWN:
@@ -246,14 +255,10 @@ class SerialArmModel:
         at its first), many in one batch."""
         a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, self.dof)
         b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, self.dof)
-        self._scene_boxes(scene)
-        if self._static_hit:
+        if self._fixed_part_hits(scene):
             return np.ones(len(a), dtype=bool)
-        sp = self.spheres
         verdicts, unknown, owner = motion_stage(
-            a, b, resolution, space.lo, space.hi, space.continuous, self._a, self._b, self._c, self._turns,
-            self.base, self._shape_body, self._shape_pose, sp.shape, sp.local, sp.radius, sp.inner, scene.box_lo,
-            scene.box_hi, scene.solid_box, 2 * BOX_PAD, sp.pair_a, sp.pair_b,
+            a, b, resolution, space.lo, space.hi, space.continuous, *self._stage_arrays(scene)
         )
         out: NDArray[np.bool_] = verdicts == CERTAIN
         if len(unknown) >= _EXACT_BATCH_FROM:
@@ -269,8 +274,7 @@ class SerialArmModel:
         cannot decide kinematics, box tests and sphere tests batched, FCL only for the pairs that
         neither the boxes nor the spheres clear."""
         qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, self.dof)
-        self._scene_boxes(scene)
-        if self._static_hit:
+        if self._fixed_part_hits(scene):
             return np.ones(len(qs), dtype=bool)
         status = self._stage(scene, qs)
         out: NDArray[np.bool_] = status == CERTAIN
