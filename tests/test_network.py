@@ -10,6 +10,7 @@ import torch
 from numpy.typing import NDArray
 
 from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork, input_size
+from oraclenet.learning.perceptron import FEW_ROWS
 from oraclenet.spec import NetworkSettings
 
 NORM = Normalisation(lo=(0.0, -5.0), hi=(20.0, 15.0), step=1.5)
@@ -110,3 +111,27 @@ def test_a_branch_stepped_alone_continues_its_own_lstm_state() -> None:
     assert np.allclose(last[some], whole[some, 3], atol=1e-5)
     assert np.allclose(last[1], skipped[0, 1], atol=1e-5)
     assert not np.allclose(last[1], whole[1, 3], atol=1e-4)  # its skipped steps would have changed it
+
+
+@pytest.mark.parametrize("goal_offset", [True, False])
+def test_an_mlp_steps_a_row_alike_among_few_rows_and_many(goal_offset: bool) -> None:
+    # A rollout's few rows take the compiled pass and a batch's many take numpy's matrix products: a
+    # query must step the same either way, and as the trained torch network does, the shortest way
+    # round on a continuous (joint angle) axis included.
+    torch.manual_seed(5)
+    norm = Normalisation(lo=(-np.pi, -2.0, 0.0), hi=(np.pi, 2.0, 1.0), step=0.1, continuous=(True, False, False))
+    network = NetworkSettings(kind="mlp", layers=3, units=24, goal_offset=goal_offset)
+    model = StepNetwork(network, 3).eval()
+    policy = NumpyPolicy(network, norm, model.state_dict())
+    rng = np.random.default_rng(5)
+    many = FEW_ROWS + 9
+    xs = rng.uniform(norm.lo, norm.hi, size=(many, 3))
+    goals = rng.uniform(norm.lo, norm.hi, size=(many, 3))
+    xs[0, 0], goals[0, 0] = 3.0, -3.0  # 0.28 rad apart across ±π, not 6 rad the long way
+    batch = policy.stepper(many)(xs, goals)
+    few = np.concatenate([policy.stepper(2)(xs[i : i + 2], goals[i : i + 2]) for i in range(0, many - 1, 2)])
+    assert np.allclose(few, batch[: len(few)], rtol=0, atol=1e-12)
+    with torch.no_grad():
+        pred, _ = model(torch.from_numpy(norm.features(xs, goals, goal_offset)).float()[:, None])
+    assert np.allclose(batch, xs + pred[:, 0].double().numpy() * norm.step, atol=1e-5)
+    assert not np.allclose(few[:2], policy.stepper(2)(xs[:2], goals[:2] + 0.5), atol=1e-3)  # it reads the goal

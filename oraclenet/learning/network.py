@@ -1,8 +1,9 @@
 """The step network: given [x(t), x_goal, x_goal − x(t)], predict the step to x(t+1).
 
-Training uses torch (`StepNetwork`). Planning uses `NumpyPolicy`, the same arithmetic written with
-numpy: one step for two branches is a handful of small matrix products, where torch's per-call
-overhead would dominate the plan time.
+Training uses torch (`StepNetwork`). Planning uses `NumpyPolicy`, the same arithmetic outside torch,
+whose per-call overhead would dominate the plan time: numpy's matrix products for a batch's many
+rows, and for an MLP's few rows (a rollout's two branches) one compiled pass
+(`oraclenet.learning.perceptron`).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from numpy.typing import NDArray
 from torch import nn
 
 from oraclenet.geometry.space import wrap_angle
+from oraclenet.learning.perceptron import FEW_ROWS, PerceptronWeights, perceptron_steps
 from oraclenet.spec import NetworkSettings
 
 Array = NDArray[np.float64]
@@ -141,6 +143,13 @@ class NumpyPolicy:
         else:
             for i in range(network.layers):
                 self.layers.append((w[f"body.{2 * i}.weight"].T.copy(), np.zeros(0), w[f"body.{2 * i}.bias"]))
+        # A rollout's few branches take the compiled pass (`oraclenet.learning.perceptron`); a batch's
+        # many take one matrix product a layer.
+        self._perceptron = (
+            PerceptronWeights([(w_, b) for w_, _, b in self.layers], self.head_w, self.head_b)
+            if network.kind == "mlp" else None
+        )
+        self._no_wrap = np.zeros(len(norm.lo), dtype=bool)
 
     def stepper(self, batch: int) -> PolicyStep:
         """A step function for `batch` branches, with its LSTM state starting at zero and carried from
@@ -161,6 +170,12 @@ class NumpyPolicy:
 
     def _step(self, x: Array, goal: Array, h: list[Array], c: list[Array], rows: Rows | slice) -> Array:
         """The next waypoint for each row of `x` (batch, dof), aiming at the same row of `goal`."""
+        if self._perceptron is not None and len(x) <= FEW_ROWS:
+            lo, half, continuous = self.norm._arrays
+            return perceptron_steps(
+                self._perceptron, x, goal, lo, half, continuous if continuous is not None else self._no_wrap,
+                self.network.goal_offset, self.norm.step,
+            )
         z = self.norm.features(x, goal, self.network.goal_offset)
         if self.network.kind == "lstm":
             units = self.network.units
@@ -173,25 +188,11 @@ class NumpyPolicy:
                 cell = fg * c[i][rows] + ig * gg
                 z = og * np.tanh(cell)
                 c[i][rows], h[i][rows] = cell, z
-        elif len(z) < _GEMM_FROM:
-            # A rollout's two branches: one matrix-vector product a row beats a two-row matrix product
-            # (OpenBLAS takes about twice as long for two rows as for one, in float64 at 256 units).
-            rows_out = []
-            for r in z:
-                for w_, _, b in self.layers:
-                    r = np.maximum(r @ w_ + b, 0.0)
-                rows_out.append(r)
-            z = np.stack(rows_out)
         else:
             for w_, _, b in self.layers:
                 z = np.maximum(z @ w_ + b, 0.0)
         out: Array = z @ self.head_w + self.head_b
         return x + out * self.norm.step
-
-
-# From how many rows one matrix product a layer beats one matrix-vector product a row (measured: equal
-# at 4 rows, the product 3x faster at 64).
-_GEMM_FROM = 4
 
 
 def _sigmoid(x: Array) -> Array:
