@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.geometry.paths import Shortcuts, never, resample, rewire, rewire_many, shortcut
+from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.geometry.paths import Shortcuts, never, resample, rewire, rewire_many, shortcut, shortcut_many
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.oracle.grid import build_grid
 from oraclenet.oracle.search import sample_node_pairs, shortest_paths
@@ -213,3 +214,28 @@ def test_shortcuts_keep_to_their_budget(tiny_checker: CollisionChecker) -> None:
     a = shortcut(path, free, space, budget, np.random.default_rng(4))
     b = shortcut(path, free, space, budget, np.random.default_rng(4))
     assert np.array_equal(a, b)
+
+
+def test_cut_candidates_lie_on_the_path_and_save_what_they_claim_across_a_wrapping_axis() -> None:
+    # An arm's joint wraps at ±π: a segment from 3.0 to -3.0 is 0.28 rad the short way, and a cut's point
+    # inside it must lie on that short arc, within the bounds, or a shortcut would sweep the long way.
+    space = ConfigurationSpace([[-np.pi, np.pi], [0.0, 10.0]], continuous=[True, False])
+    path = np.array([[2.0, 0.0], [3.0, 5.0], [-3.0, 5.0], [-2.0, 9.0], [-2.5, 10.0]])
+    draws = np.random.default_rng(3).random((200, 4))
+    i, j, p, q, saving, froms, tos = cut_candidates(path, draws, space.lo, space.continuous)
+    assert 20 < len(i) <= 200 and np.all(i < j)
+    assert np.all(space.contains(p)) and np.all(space.contains(q))
+    seg = space.distance(path[:-1], path[1:])
+    assert np.allclose(space.distance(path[i], p) + space.distance(p, path[i + 1]), seg[i])  # on the short arc
+    assert np.allclose(space.distance(path[j], q) + space.distance(q, path[j + 1]), seg[j])
+    along = np.concatenate([[0.0], np.cumsum(seg)])
+    replaced = along[j] - along[i + 1] + space.distance(p, path[i + 1]) + space.distance(path[j], q)
+    assert np.allclose(saving, replaced - space.distance(p, q)) and np.all(saving > 0)
+    m = len(i)
+    assert np.array_equal(froms, np.concatenate([p, path[i], q]))
+    assert np.array_equal(tos, np.concatenate([q, p, path[j + 1]]))
+    # In free space, the batched shortcuts take such cuts and end near the straight motion's length.
+    out = shortcut_many([path], lambda a, b: np.ones(len(a), dtype=bool), space, [Shortcuts(attempts=200)],
+                        [np.random.default_rng(0)])[0]
+    assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1]) and m > 0
+    assert space.path_length(out) < 1.02 * float(space.distance(path[0], path[-1]))

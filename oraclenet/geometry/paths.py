@@ -11,6 +11,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from oraclenet.geometry.cuts import cut_candidates
 from oraclenet.geometry.space import ConfigurationSpace
 
 Array = NDArray[np.float64]
@@ -263,7 +264,7 @@ def shortcut_many(
 class _Cutting:
     """One path's state across `_shortcut_rounds`."""
 
-    out: list[Array]
+    path: Array
     budget: Shortcuts
     rng: np.random.Generator
     deadline: float
@@ -274,7 +275,7 @@ class _Cutting:
 
     def going(self) -> bool:
         return (not self.stopped and self.tried < self.budget.attempts and self.misses < self.budget.patience
-                and len(self.out) >= 3)
+                and len(self.path) >= 3)
 
 
 def _shortcut_rounds(
@@ -282,7 +283,7 @@ def _shortcut_rounds(
     rngs: Sequence[np.random.Generator],
 ) -> list[list[Array]]:
     now = time.perf_counter()
-    states = [_Cutting([q for q in p], b, r, now + b.time_s) for p, b, r in zip(paths, budgets, rngs)]
+    states = [_Cutting(np.asarray(p, dtype=np.float64), b, r, now + b.time_s) for p, b, r in zip(paths, budgets, rngs)]
     # The last checked round's time: a round that would end past a path's deadline does not start.
     took = 0.0
     while True:
@@ -296,50 +297,38 @@ def _shortcut_rounds(
                     active.append(st)
         if not active:
             break
-        tries = []  # (state, its cuts this round, their segments i and j, ends p and q, savings, the shorter ones)
-        ends: list[Array] = []
-        starts: list[Array] = []
+        tries = []  # (state, its cuts this round, their segments i and j, ends p and q, savings)
+        froms: list[Array] = []
+        tos: list[Array] = []
         for st in active:
             k = min(st.size, st.budget.attempts - st.tried)
             st.size = min(2 * st.size, _ROUND)
             st.tried += k
-            pts = np.asarray(st.out)
-            # two different segments a cut: drawn for all k at once (a `choice` each cost more than the check)
-            first = st.rng.integers(0, len(st.out) - 1, size=k)
-            other = st.rng.integers(0, len(st.out) - 2, size=k)
-            cuts = np.sort(np.stack([first, other + (other >= first)], axis=1), axis=1)
-            ab = st.rng.random((k, 2))
-            i, j = cuts[:, 0], cuts[:, 1]
-            p = space.wrap(pts[i] + ab[:, :1] * space.difference(pts[i], pts[i + 1]))
-            q = space.wrap(pts[j] + ab[:, 1:] * space.difference(pts[j], pts[j + 1]))
-            along = np.concatenate([[0.0], np.cumsum(space.distance(pts[:-1], pts[1:]))])
-            # what the cut replaces: p -> out[i + 1] ... out[j] -> q, measured along the path
-            before = (along[j] - along[i + 1]) + space.distance(p, pts[i + 1]) + space.distance(pts[j], q)
-            saving = before - space.distance(p, q)
-            s = np.flatnonzero(saving > 1e-9)
-            if not s.size:
+            # the cuts that save length, and their three motions each (p -> q and the pieces at its ends)
+            i, j, p, q, saving, a, b = cut_candidates(st.path, st.rng.random((k, 4)), space.lo, space.continuous)
+            if not len(i):
                 st.misses += k
                 continue
-            tries.append((st, k, i, j, p, q, saving, s))
-            # a cut's three motions: p -> q, and the pieces it leaves at its ends
-            ends += [p[s], pts[i[s]], q[s]]
-            starts += [q[s], p[s], pts[j[s] + 1]]
+            tries.append((st, k, i, j, p, q, saving))
+            froms.append(a)
+            tos.append(b)
         if not tries:
             continue
-        free_all = segments_free(np.concatenate(ends), np.concatenate(starts))
+        free_all = segments_free(np.concatenate(froms), np.concatenate(tos))
         took = time.perf_counter() - began
         offset = 0
-        for st, k, i, j, p, q, saving, s in tries:
-            m = len(s)
+        for st, k, i, j, p, q, saving in tries:
+            m = len(i)
             free = free_all[offset : offset + 3 * m].reshape(3, m).all(axis=0)
             offset += 3 * m
             if not free.any():
                 st.misses += k
                 continue
-            best = s[np.flatnonzero(free)[np.argmax(saving[s][free])]]
-            st.out = [*st.out[: i[best] + 1], p[best], q[best], *st.out[j[best] + 1 :]]
+            best = int(np.flatnonzero(free)[np.argmax(saving[free])])
+            st.path = np.concatenate([st.path[: i[best] + 1], p[best : best + 1], q[best : best + 1],
+                                      st.path[j[best] + 1 :]])
             st.misses = 0
-    return [st.out for st in states]
+    return [list(st.path) for st in states]
 
 
 def _tidy(out: list[Array], space: ConfigurationSpace) -> Array:

@@ -34,16 +34,25 @@ def collision_checker(spec: EnvironmentSpec) -> CollisionChecker:
 
 
 def compile_kernels() -> float:
-    """Compile every compiled collision kernel, or load it from numba's cache (seconds taken): a
-    fresh install's first check of each robot kind would otherwise wait for it (some 20 s cold, on 2
-    cores, against half a second from the cache). `make setup` and the image build run it."""
+    """Compile every compiled kernel, or load it from numba's cache (seconds taken): the collision
+    kernels, the step network's forward pass (`oraclenet.learning.perceptron`) and the shortcuts' cuts
+    (`oraclenet.geometry.cuts`). A fresh install's first check of each robot kind, and its first plan,
+    would otherwise wait for them (some 25 s cold, on 2 cores, against half a second from the cache).
+    `make setup` and the image build run it."""
     import time
 
     import numpy as np
 
     from oraclenet.builtins import builtin_spec
+    from oraclenet.geometry.cuts import cut_candidates
+    from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
 
     began = time.perf_counter()
+    weights = PerceptronWeights([(np.zeros((3, 2)), np.zeros(2)), (np.zeros((2, 2)), np.zeros(2))], np.zeros((2, 1)),
+                                np.zeros(1))
+    one = np.ones((1, 1))
+    perceptron_steps(weights, one, one, one[0], one[0], np.zeros(1, dtype=bool), True, 1.0)
+    cut_candidates(np.eye(3), np.full((1, 4), 0.5), np.zeros(3), np.zeros(3, dtype=bool))
     for name in _KERNEL_WORLDS:
         checker = collision_checker(builtin_spec(name))  # its constructor probes each kernel once
         q = checker.space.lo[None, :].copy()
