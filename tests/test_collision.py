@@ -154,6 +154,24 @@ def test_batched_motions_agree_with_segment_is_free(tiny_checker: CollisionCheck
     assert 0 < batch.sum() < len(a)
 
 
+@pytest.mark.parametrize("radius", [0.0, 0.3])
+def test_a_step_check_is_its_end_s_validity_and_the_motion_there(radius: float) -> None:
+    # A rollout checks its proposals in one compiled call where the robot has one (the point robot's
+    # capsule holds both end discs): it must decide every step as validity then motion would, bounds
+    # and non-finite ends included.
+    checker = collision_checker(parse_spec(tiny_raw(robot={"kind": "point", "radius": radius})))
+    assert checker.compiled_steps
+    rng = np.random.default_rng(7)
+    a = random_free_points(checker, 500, rng)
+    b = a + rng.normal(scale=3.0, size=a.shape)  # some into the wall, some out of the bounds
+    b[:5] = [np.nan, 3.0]
+    got = checker.steps_are_free(a, b)
+    expected = checker.are_valid(b)
+    expected[expected] = [checker.segment_is_free(x, y) for x, y in zip(a[expected], b[expected])]
+    assert np.array_equal(got, expected)
+    assert 0.2 < got.mean() < 0.95 and not got[:5].any()
+
+
 def test_a_disc_robot_collides_before_a_point() -> None:
     box = {"type": "box", "size": [4, 4, 2], "pose": {"xyz": [10, 10, 0]}}  # [8, 12]^2
     point, disc = checker_for(box), checker_for(box, radius=1.0)

@@ -337,3 +337,32 @@ def test_plan_many_shortens_each_path_as_plan_does_alone() -> None:
         bare = planner.plan(s, g, replace(options, seed=i, rewire=False))
         shortened += answer.length < bare.length - 1e-9
     assert shortened >= len(queries) // 2  # rewiring and shortcuts did shorten the batch's paths
+
+
+@pytest.mark.parametrize("name", ["difficult3", "arm4"])
+def test_checking_joins_with_the_steps_changes_no_rollout(name: str) -> None:
+    # Where checks are cheap, a step checks each query's two proposals and their join in one call, and
+    # only re-checks the join where a proposal was repaired: every rollout, repairs and no-repair
+    # failures included, must come out as when the join is checked apart.
+    from oraclenet.cli import load_environment
+    from oraclenet.imitation import nontrivial_queries
+    from oraclenet.planners.rollout import RolloutSettings, rollout_many
+
+    env = load_environment(name, str(Path(__file__).resolve().parents[1] / "models"))
+    planner = env.planner("oraclenet")
+    assert isinstance(planner, OracleNetPlanner) and env.checker.cheap_batches
+    checker, queries = env.checker, nontrivial_queries(env.checker, 40, np.random.default_rng(4))
+    starts, goals = np.stack([s for s, _ in queries]), np.stack([g for _, g in queries])
+    outcomes = []
+    for joins, repairs in ((False, True), (True, True), (False, False), (True, False)):
+        settings = RolloutSettings(max_steps=150, epsilon=planner.epsilon, repair_tries=50, repair=repairs,
+                                   joins_with_steps=joins)
+        rollouts = rollout_many(
+            starts, goals, step=planner.policy.stepper(2 * len(queries)), are_valid=checker.are_valid,
+            motions_are_free=checker.motions_are_free, wrap=checker.space.wrap, settings=settings,
+            rngs=[np.random.default_rng(i) for i in range(len(queries))], steps_free=checker.steps_are_free,
+        )
+        outcomes.append([(r.steps, r.repairs, None if r.path is None else r.path.round(9).tolist()) for r in rollouts])
+    assert outcomes[0] == outcomes[1] and outcomes[2] == outcomes[3]
+    assert sum(r > 0 for _, r, _ in outcomes[0]) >= 3  # repairs were exercised
+    assert any(p is None for _, _, p in outcomes[2]) and any(p is not None for _, _, p in outcomes[2])

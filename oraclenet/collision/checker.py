@@ -65,6 +65,15 @@ class RobotModel(Protocol):
         """Exact checks of the motions a[i] → b[i] at once, or None where the model cannot sweep them."""
         ...
 
+    def steps_collide(
+        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        """Whether each b[i] lies outside [lo, hi] or touches something, or the motion to it from the
+        valid a[i] does, all in one compiled call (a planner's step: its new configuration and the
+        motion there); None where the model has none."""
+        ...
+
 
 class CollisionChecker:
     """`is_valid`, `are_valid` and `segment_is_free` for one robot in one scene.
@@ -99,6 +108,10 @@ class CollisionChecker:
         # Whether it checks motions at the resolution in one compiled call (else point by point here).
         self.compiled_motions = not self.sweeps and robot.motions_collide(
             scene, space, resolution, space.lo[None, :].copy(), space.lo[None, :].copy()
+        ) is not None
+        # Whether a step (its new configuration, bounds included, and the motion there) is one compiled call.
+        self.compiled_steps = robot.steps_collide(
+            scene, space.lo, space.hi, space.lo[None, :].copy(), space.lo[None, :].copy()
         ) is not None
         # Seconds one configuration's check costs, a running average over batches (`motion_cost_s`).
         self.config_cost_s = 0.0
@@ -222,6 +235,23 @@ class CollisionChecker:
                 result: NDArray[np.bool_] = ~blocked
                 return result
         return np.array([self.motion_is_free(x, y) for x, y in zip(a, b)], dtype=bool)
+
+    def steps_are_free(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.bool_]:
+        """Whether each b[i] is valid and the motion to it from a[i] (already known valid) free: a
+        planner's steps, in one compiled call where the robot has one, else `are_valid` of the b[i]
+        and `motions_are_free` of the motions to the valid ones."""
+        a = np.asarray(a, dtype=np.float64).reshape(-1, self.space.dof)
+        b = np.asarray(b, dtype=np.float64).reshape(-1, self.space.dof)
+        if self.compiled_steps and not self.nothing_to_hit:
+            blocked = self.robot.steps_collide(self.scene, self.space.lo, self.space.hi, a, b)
+            if blocked is not None:
+                self.checks += 2 * len(a)
+                free: NDArray[np.bool_] = ~blocked
+                return free
+        ok = self.are_valid(b)
+        if ok.any():
+            ok[ok] = self.motions_are_free(a[ok], b[ok])
+        return ok
 
     def segments_are_free(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.bool_]:
         """`segment_is_free` of every pair of rows a[i] → b[i], ends included, at once."""

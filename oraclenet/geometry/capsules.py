@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from oraclenet.geometry.planar import Footprint
 
-__all__ = ["capsule_hits", "capsule_kernel", "capsules_hit", "discs_valid"]
+__all__ = ["capsule_hits", "capsule_kernel", "capsules_hit", "discs_valid", "steps_blocked"]
 
 Array = NDArray[np.float64]
 
@@ -49,6 +49,17 @@ def discs_valid(fp: Footprint, qs: Array, lo: Array, hi: Array, radius: float) -
     qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, 2)
     out = np.zeros(len(qs), dtype=np.bool_)
     _discs_valid(*fp.kernel_arrays, qs, lo, hi, radius, out)
+    return out
+
+
+def steps_blocked(fp: Footprint, a: Array, b: Array, lo: Array, hi: Array, radius: float) -> NDArray[np.bool_]:
+    """(n,) whether each step a[i] → b[i] from a valid a[i] is blocked: b[i] outside the bounds [lo, hi]
+    (NaN is), or the capsule swept from a[i] to b[i] touching an obstacle. The capsule holds both end
+    discs, so this is `discs_valid` of b and `capsules_hit` of the motion in one compiled loop."""
+    a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, 2)
+    b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, 2)
+    out = np.ones(len(a), dtype=np.bool_)
+    _steps_blocked(*fp.kernel_arrays, a, b, lo, hi, radius, out)
     return out
 
 
@@ -135,3 +146,14 @@ def _discs_valid(
         x, y = qs[i, 0], qs[i, 1]
         if lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1]:
             out[i] = not capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, x, y, x, y, r)
+
+
+@njit(cache=True, nogil=True)
+def _steps_blocked(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    a: Array, b: Array, lo: Array, hi: Array, r: float, out: NDArray[np.bool_],
+) -> None:
+    for i in range(a.shape[0]):
+        x, y = b[i, 0], b[i, 1]
+        if lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1]:
+            out[i] = capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, a[i, 0], a[i, 1], x, y, r)

@@ -142,9 +142,11 @@ class OracleNetPlanner:
                 bidirectional=options.bidirectional,
                 repair=options.repair,
                 repair_batch=checker.repair_batch,
+                joins_with_steps=checker.cheap_batches,
             ),
             rngs=[np.random.default_rng(seed) for seed in seeds],
             out_of_time=clock.past(self._deadline(options)),
+            steps_free=checker.steps_are_free,
         )
         for run in runs:
             run.clock.lap("rollout")

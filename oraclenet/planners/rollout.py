@@ -25,14 +25,15 @@ from oraclenet.geometry.paths import Deadline, never
 from oraclenet.learning.network import PolicyStep
 
 __all__ = [
-    "MotionsCheck", "Observer", "Rollout", "RolloutSettings", "ValidityBatch", "Wrap", "repair_steps", "rollout",
-    "rollout_many",
+    "MotionsCheck", "Observer", "Rollout", "RolloutSettings", "StepsCheck", "ValidityBatch", "Wrap", "repair_steps",
+    "rollout", "rollout_many",
 ]
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
 ValidityBatch = Callable[[Array], Mask]  # (n, dof) -> (n,)
 MotionsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i], ends already known valid
+StepsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i]: b[i] valid and the motion free, a[i] known valid
 Wrap = Callable[[Array], Array]  # onto the c-space's continuous axes
 # Told of every proposal: (query, branch, its head, its target, the proposal, whether it was taken as it was).
 Observer = Callable[[int, int, Array, Array, Array, bool], None]
@@ -48,6 +49,11 @@ class RolloutSettings:
     # Repair candidates drawn and checked together per failed proposal: more than one only pays where
     # a batch check costs about one check (numpy), else the first free candidate ends the search sooner.
     repair_batch: int = 1
+    # Check each query's join of its two proposals (start branch's to goal branch's) in the same call as
+    # the proposals: where both are taken, that is the join check of the new heads, with one call a
+    # step fewer. Only worth it where a check costs little beside a call (compiled checks): where a
+    # proposal fails, its join was checked for nothing.
+    joins_with_steps: bool = False
 
 
 @dataclass(frozen=True)
@@ -114,13 +120,18 @@ def rollout_many(
     rngs: Sequence[np.random.Generator],
     out_of_time: Deadline = never,
     observe: Observer | None = None,
+    steps_free: StepsCheck | None = None,
 ) -> list[Rollout]:
     """Roll `step` out for every query (start i, goal i, both valid) until its branches meet.
 
     `step` must be fresh for this call, with one row per branch: 2 per query (start branch, then goal
     branch), or 1 without `bidirectional`. Query i repairs with `rngs[i]`, so its result does not
     depend on which other queries share its batch. `observe`, if given, sees every proposal (data
-    aggregation collects the learner's mistakes with it)."""
+    aggregation collects the learner's mistakes with it). `steps_free` checks the proposals, where
+    one call does (default: `are_valid`, then `motions_are_free` of the valid ones)."""
+    if steps_free is None:
+        steps_free = _steps_check(are_valid, motions_are_free)
+    pair_joins = settings.joins_with_steps and settings.bidirectional
     q = starts.shape[0]
     results: list[Rollout | None] = [None] * q
     direct = motions_are_free(starts, goals)
@@ -158,9 +169,13 @@ def rollout_many(
         # each branch aims at the other's head (row ^ 1: the same query's other branch), or the goal
         aims = flat_heads[rows.flat ^ 1] if branches == 2 else goals[qi]
         candidates = wrap(step(from_heads, aims, rows.flat))  # only branches still searching
-        taken = are_valid(candidates)
-        if taken.any():
-            taken[taken] = motions_are_free(from_heads[taken], candidates[taken])
+        if pair_joins:  # rows come in pairs, a query's start branch then its goal branch
+            both = steps_free(np.concatenate([from_heads, candidates[0::2]]),
+                              np.concatenate([candidates, candidates[1::2]]))
+            taken, joined = both[: len(candidates)], both[len(candidates) :]
+            joined &= taken[0::2] & taken[1::2]  # a pair's join counts only where both were taken
+        else:
+            taken = steps_free(from_heads, candidates)
         proposals += rows.per_query
         if observe is not None:
             for r in range(len(qi)):
@@ -188,14 +203,34 @@ def rollout_many(
         live = np.flatnonzero(active)
         if not live.size:
             break
-        others = heads[live, 1] if branches == 2 else goals[live]
-        for i in live[motions_are_free(heads[live, 0], others)].tolist():
+        if pair_joins:
+            # the joins already checked (both proposals taken), and the others' checked now
+            meets = np.zeros(len(active), dtype=bool)
+            meets[qi[0::2][joined]] = True
+            ask = live[~meets[live] & ~(taken[0::2] & taken[1::2])[np.searchsorted(qi[0::2], live)]]
+            if ask.size:
+                meets[ask] = motions_are_free(heads[ask, 0], heads[ask, 1])
+            meeting = live[meets[live]]
+        else:
+            others = heads[live, 1] if branches == 2 else goals[live]
+            meeting = live[motions_are_free(heads[live, 0], others)]
+        for i in meeting.tolist():
             tail = trees[i][1][::-1] if branches == 2 else [goals[i]]
             finish(i, np.stack(trees[i][0] + tail), n + 1)
         took = time.perf_counter() - began
     for i in np.flatnonzero(active):
         finish(int(i), None, settings.max_steps)
     return [r for r in results if r is not None]
+
+
+def _steps_check(are_valid: ValidityBatch, motions_are_free: MotionsCheck) -> StepsCheck:
+    def steps_free(a: Array, b: Array) -> Mask:
+        ok = are_valid(b)
+        if ok.any():
+            ok[ok] = motions_are_free(a[ok], b[ok])
+        return ok
+
+    return steps_free
 
 
 class _Rows:

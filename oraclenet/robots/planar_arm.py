@@ -126,6 +126,12 @@ class PlanarArmModel:
             return None
         return chains_valid(fp, self.base, self.lengths, self._half_widths_array, self.capsule, qs, lo, hi)
 
+    def steps_collide(
+        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        return None  # its validity and motion checks are separate calls
+
     def motions_collide(
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],

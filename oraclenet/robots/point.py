@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from oraclenet.collision.scene import Scene
-from oraclenet.geometry.capsules import capsule_hits, capsules_hit, discs_valid
+from oraclenet.geometry.capsules import capsule_hits, capsules_hit, discs_valid, steps_blocked
 from oraclenet.geometry.planar import Footprint
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PointRobot
@@ -92,6 +92,13 @@ class PointRobotModel:
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
         return None  # no compiled motion check at the resolution: its motions are swept exactly
+
+    def steps_collide(
+        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        fp = self._footprint(scene)
+        return None if fp is None else steps_blocked(fp, a, b, lo, hi, self.radius + _PAD)
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
         """Every row of `qs` at once: a disc is a capsule of no length. None where the scene has no
