@@ -145,16 +145,19 @@ def rollout_many(
     active = ~direct
 
     searching: list[_Rows] = []  # the rows of the branches still searching, while `active` stays as it is
+    remaining = int(active.sum())
 
     def finish(i: int, path: Array | None, steps: int, timed_out: bool = False) -> None:
+        nonlocal remaining
         results[i] = Rollout(path, steps, int(proposals[i]), int(repairs[i]), timed_out=timed_out)
         active[i] = False
+        remaining -= 1
         searching.clear()
 
     flat_heads = heads.reshape(-1, heads.shape[-1])  # a view: row query * branches + branch
     took = 0.0  # the last step's time: a step that would end past the deadline does not start
     for n in range(settings.max_steps):
-        if not active.any():
+        if not remaining:
             break
         began = time.perf_counter()
         if out_of_time(took):
@@ -167,13 +170,14 @@ def rollout_many(
         qi, bi = rows.query, rows.branch
         from_heads = flat_heads[rows.flat]
         # each branch aims at the other's head (row ^ 1: the same query's other branch), or the goal
-        aims = flat_heads[rows.flat ^ 1] if branches == 2 else goals[qi]
+        aims = flat_heads[rows.other] if branches == 2 else goals[qi]
         candidates = wrap(step(from_heads, aims, rows.flat))  # only branches still searching
         if pair_joins:  # rows come in pairs, a query's start branch then its goal branch
             both = steps_free(np.concatenate([from_heads, candidates[0::2]]),
                               np.concatenate([candidates, candidates[1::2]]))
             taken, joined = both[: len(candidates)], both[len(candidates) :]
-            joined &= taken[0::2] & taken[1::2]  # a pair's join counts only where both were taken
+            pairs_taken = taken[0::2] & taken[1::2]
+            joined &= pairs_taken  # a pair's join counts only where both proposals were taken
         else:
             taken = steps_free(from_heads, candidates)
         proposals += rows.per_query
@@ -181,37 +185,27 @@ def rollout_many(
             for r in range(len(qi)):
                 observe(int(qi[r]), int(bi[r]), from_heads[r].copy(), aims[r].copy(), candidates[r].copy(),
                         bool(taken[r]))
-        moved = taken.copy()
-        failed = np.flatnonzero(~taken)
-        if failed.size and not settings.repair:
-            for i in np.unique(qi[failed]):
-                finish(int(i), None, n + 1)
-            moved &= active[qi]
-        elif failed.size:
-            np.add.at(repairs, qi[failed], 1)
-            repaired, found = repair_steps(
-                from_heads[failed], [rngs[i] for i in qi[failed]], are_valid=are_valid,
-                motions_are_free=motions_are_free, wrap=wrap, epsilon=settings.epsilon,
-                tries=settings.repair_tries, batch=settings.repair_batch, out_of_time=out_of_time,
-            )
-            candidates[failed] = repaired
-            moved[failed] = found  # a branch with no way out waits a step; the other may still reach it
-        went = np.flatnonzero(moved)
-        flat_heads[rows.flat[went]] = candidates[went]
-        for r, i, b in zip(went.tolist(), qi[went].tolist(), bi[went].tolist()):
-            trees[i][b].append(candidates[r].copy())
-        live = np.flatnonzero(active)
-        if not live.size:
+        every = bool(taken.all())
+        if every:  # the usual step: every branch takes its proposal
+            flat_heads[rows.flat] = candidates
+            for r, (query, branch) in enumerate(rows.pairs):
+                trees[query][branch].append(candidates[r])
+        else:
+            _fail_over(rows, taken, candidates, from_heads, repairs, rngs, settings, are_valid, motions_are_free,
+                       wrap, out_of_time, finish, n, active, flat_heads, trees)
+        if not remaining:
             break
         if pair_joins:
-            # the joins already checked (both proposals taken), and the others' checked now
-            meets = np.zeros(len(active), dtype=bool)
-            meets[qi[0::2][joined]] = True
-            ask = live[~meets[live] & ~(taken[0::2] & taken[1::2])[np.searchsorted(qi[0::2], live)]]
-            if ask.size:
-                meets[ask] = motions_are_free(heads[ask, 0], heads[ask, 1])
-            meeting = live[meets[live]]
+            # the joins already checked (both proposals taken), and those of the other pairs checked now
+            meeting = rows.pair_query[joined]
+            if not every:
+                redo = rows.pair_query[~pairs_taken]
+                redo = redo[active[redo]]
+                if redo.size:
+                    meeting = np.concatenate([meeting, redo[motions_are_free(heads[redo, 0], heads[redo, 1])]])
+                meeting = meeting[active[meeting]]
         else:
+            live = np.flatnonzero(active)
             others = heads[live, 1] if branches == 2 else goals[live]
             meeting = live[motions_are_free(heads[live, 0], others)]
         for i in meeting.tolist():
@@ -221,6 +215,37 @@ def rollout_many(
     for i in np.flatnonzero(active):
         finish(int(i), None, settings.max_steps)
     return [r for r in results if r is not None]
+
+
+def _fail_over(
+    rows: _Rows, taken: Mask, candidates: Array, from_heads: Array, repairs: NDArray[np.int64],
+    rngs: Sequence[np.random.Generator], settings: RolloutSettings, are_valid: ValidityBatch,
+    motions_are_free: MotionsCheck, wrap: Wrap, out_of_time: Deadline, finish: Callable[[int, Array | None, int], None],
+    n: int, active: Mask, flat_heads: Array, trees: list[list[list[Array]]],
+) -> None:
+    """A step where some proposals were not taken: without repair, their queries fail; with it, each is
+    replaced by a repair step (a branch with no way out waits a step, and the other may still reach it).
+    Then every branch that moved takes its new head."""
+    qi, bi = rows.query, rows.branch
+    moved = taken.copy()
+    failed = np.flatnonzero(~taken)
+    if not settings.repair:
+        for i in np.unique(qi[failed]):
+            finish(int(i), None, n + 1)
+        moved &= active[qi]
+    else:
+        np.add.at(repairs, qi[failed], 1)
+        repaired, found = repair_steps(
+            from_heads[failed], [rngs[i] for i in qi[failed]], are_valid=are_valid,
+            motions_are_free=motions_are_free, wrap=wrap, epsilon=settings.epsilon,
+            tries=settings.repair_tries, batch=settings.repair_batch, out_of_time=out_of_time,
+        )
+        candidates[failed] = repaired
+        moved[failed] = found
+    went = np.flatnonzero(moved)
+    flat_heads[rows.flat[went]] = candidates[went]
+    for r, i, b in zip(went.tolist(), qi[went].tolist(), bi[went].tolist()):
+        trees[i][b].append(candidates[r])
 
 
 def _steps_check(are_valid: ValidityBatch, motions_are_free: MotionsCheck) -> StepsCheck:
@@ -241,7 +266,10 @@ class _Rows:
         self.query: NDArray[np.intp] = rows[:, 0]
         self.branch: NDArray[np.intp] = rows[:, 1]
         self.flat: NDArray[np.intp] = self.query * branches + self.branch
+        self.other: NDArray[np.intp] = self.flat ^ 1  # the same query's other branch (with two)
         self.per_query: NDArray[np.int64] = np.bincount(self.query, minlength=len(active)).astype(np.int64)
+        self.pairs: list[tuple[int, int]] = list(zip(self.query.tolist(), self.branch.tolist()))
+        self.pair_query: NDArray[np.intp] = self.query[0::branches]  # each query once, in order
 
 
 def rollout(
