@@ -121,8 +121,8 @@ def _farthest_exhaustive(path: Array, segment_is_free: SegmentCheck, out_of_time
 
 # Candidates a batched rewiring checks at once, from the far end inwards, so that the first batch with a
 # free motion holds the farthest: first the far end alone (what a good path usually reaches), then
-# batches growing to `_CANDIDATES`, the deadline looked at between them (one batch of every later node of
-# a long arm path costs tens of milliseconds).
+# batches growing to `most` (default `_CANDIDATES`), the deadline looked at between them (one batch of
+# every later node of a long arm path costs tens of milliseconds).
 _CANDIDATES = 8
 
 
@@ -154,13 +154,17 @@ class _Hopping:
         return self.path[self.kept if self.done else self.kept + list(range(last + 1, len(self.path)))]
 
 
-def rewire_many(paths: Sequence[Array], motions_free: MotionsCheck, deadlines: Sequence[Deadline]) -> list[Array]:
+def rewire_many(
+    paths: Sequence[Array], motions_free: MotionsCheck, deadlines: Sequence[Deadline], most: int = _CANDIDATES
+) -> list[Array]:
     """`rewire` with a batched check, of many paths at once: from each kept node, jump to the farthest
     node it reaches directly (the exhaustive pass, whose result every kept node's candidates decide).
     Each round checks one batch of candidates of every path's last kept node in one call, so a batch of
     plans pays one check's fixed cost a round, not one per path; each path's result is what it would get
     alone. A path whose deadline would pass within the round (twice the last round's time) stops there,
-    and keeps the rest of its path as it was (still valid)."""
+    and keeps the rest of its path as it was (still valid). `most` caps a path's candidates a round: more
+    where a motion's check costs the same at any length (an exact sweep), so that long blocked stretches
+    take fewer rounds; the result does not depend on it."""
     states = [_Hopping(p, d, done=len(p) <= 2) for p, d in zip(paths, deadlines)]
     took = 0.0
     while True:
@@ -189,7 +193,7 @@ def rewire_many(paths: Sequence[Array], motions_free: MotionsCheck, deadlines: S
                 st.jump(int(st.chunk[np.flatnonzero(free)[0]]))
                 continue
             st.checked += len(st.chunk)
-            st.size = min(2 * st.size, _CANDIDATES)
+            st.size = min(2 * st.size, most)
             if st.checked >= len(st.path) - 2 - st.kept[-1]:  # every candidate blocked: on to the successor
                 st.jump(st.kept[-1] + 1)
     return [st.path.copy() if len(st.path) <= 2 else st.result() for st in states]

@@ -230,7 +230,9 @@ def rewire_paths(checker: CollisionChecker, paths: list[Array], deadlines: list[
     where the checker batches cheaply; bisection then the exhaustive pass, one motion at a time, where
     it does not (FCL: a batch costs what its motions do alone)."""
     if checker.cheap_batches:
-        return rewire_many(paths, checker.motions_are_free, deadlines)
+        # An exact sweep costs the same at any length, so a round may check more candidates (measured on
+        # difficult3: 32 a round took 0.66 of the time 8 took; on the arms, checked at the resolution, 8 is best).
+        return rewire_many(paths, checker.motions_are_free, deadlines, most=32 if checker.sweeps else 8)
     return [rewire(p, checker.motion_is_free, out_of_time=d) for p, d in zip(paths, deadlines)]
 
 
