@@ -170,6 +170,11 @@ def test_a_step_check_is_its_end_s_validity_and_the_motion_there(radius: float) 
     expected[expected] = [checker.segment_is_free(x, y) for x, y in zip(a[expected], b[expected])]
     assert np.array_equal(got, expected)
     assert 0.2 < got.mean() < 0.95 and not got[:5].any()
+    # A segment's check is a step's where its start is valid, and refuses the others (NaN included).
+    a[5:15] = [[np.nan, 3.0]] * 5 + [[-1.0, 3.0]] * 5
+    segments = checker.segments_are_free(a, b)
+    assert segments.tolist() == [checker.segment_is_free(x, y) for x, y in zip(a, b)]
+    assert np.array_equal(segments[15:], got[15:]) and not segments[:15].any()
 
 
 def test_a_disc_robot_collides_before_a_point() -> None:

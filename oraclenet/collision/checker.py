@@ -257,6 +257,14 @@ class CollisionChecker:
         """`segment_is_free` of every pair of rows a[i] → b[i], ends included, at once."""
         a = np.asarray(a, dtype=np.float64).reshape(-1, self.space.dof)
         b = np.asarray(b, dtype=np.float64).reshape(-1, self.space.dof)
+        if self.compiled_steps and self.sweeps and not self.nothing_to_hit:
+            # An exact sweep touches whatever either end touches: a step check decides all but a's
+            # bounds (NaN fails them too).
+            blocked = self.robot.steps_collide(self.scene, self.space.lo, self.space.hi, a, b)
+            if blocked is not None:
+                self.checks += 3 * len(a)
+                swept: NDArray[np.bool_] = self.space.contains(a) & ~blocked
+                return swept
         ok = self.are_valid(np.concatenate([a, b]))
         free = ok[: len(a)] & ok[len(a) :]
         if free.any():
