@@ -25,7 +25,7 @@ COPY workers ./workers
 RUN pip install --no-deps --no-build-isolation . \
     && useradd --create-home --uid 10001 --user-group oraclenet \
     && mkdir -p /srv/models /srv/data \
-    && python -c "from oraclenet.robots import compile_kernels; compile_kernels()" \
+    && python -c "from oraclenet.kernels import compile_kernels; compile_kernels()" \
     && chown -R oraclenet:oraclenet /srv /tmp/numba-cache
 
 # The shipped models of the built-in environments: a new named volume starts as a copy of them.

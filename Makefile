@@ -13,7 +13,7 @@ $(STAMP): requirements.txt requirements-dev.txt pyproject.toml
 	$(BIN)/python -m pip install -q -r requirements-dev.txt
 	$(BIN)/python -m pip install -q --no-deps --no-build-isolation -e .
 	# the compiled collision kernels, into numba's cache (else the first check of each robot kind waits ~20 s)
-	$(BIN)/python -c "from oraclenet.robots import compile_kernels; compile_kernels()"
+	$(BIN)/python -c "from oraclenet.kernels import compile_kernels; compile_kernels()"
 	touch $(STAMP)
 
 setup: $(STAMP)

@@ -108,7 +108,7 @@ def test_build_context_leaves_out_local_state() -> None:
 def test_image_and_setup_compile_the_collision_kernels_where_they_run(dockerfile: str) -> None:
     # The first check of each robot kind would otherwise wait ~20 s for numba in a fresh container or
     # checkout; in the image the cache must be a folder the service's user may write to.
-    call = 'python -c "from oraclenet.robots import compile_kernels; compile_kernels()"'
+    call = 'python -c "from oraclenet.kernels import compile_kernels; compile_kernels()"'
     assert call in dockerfile
     cache = re.search(r"NUMBA_CACHE_DIR=(\S+)", dockerfile)
     assert cache is not None

@@ -1,0 +1,40 @@
+"""Every compiled (numba) kernel of the core, compiled ahead of the first plan."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from oraclenet.builtins import builtin_spec
+from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
+from oraclenet.robots import collision_checker
+
+__all__ = ["compile_kernels"]
+
+# One built-in world of each robot kind: their checkers use every compiled collision kernel, with the
+# argument types every other world's checker passes them.
+_KERNEL_WORLDS = ("simple1", "arm3", "panda_shelf")
+
+
+def compile_kernels() -> float:
+    """Compile every compiled kernel, or load it from numba's cache (seconds taken): the collision
+    kernels, the step network's forward pass (`oraclenet.learning.perceptron`) and the shortcuts' cuts
+    (`oraclenet.geometry.cuts`). A fresh install's first check of each robot kind, and its first plan,
+    would otherwise wait for them (some 25 s cold, on 2 cores, against half a second from the cache).
+    `make setup` and the image build run it."""
+    began = time.perf_counter()
+    weights = PerceptronWeights([(np.zeros((3, 2)), np.zeros(2)), (np.zeros((2, 2)), np.zeros(2))], np.zeros((2, 1)),
+                                np.zeros(1))
+    one = np.ones((1, 1))
+    perceptron_steps(weights, one, one, one[0], one[0], np.zeros(1, dtype=bool), True, 1.0)
+    cut_candidates(np.eye(3), np.full((1, 4), 0.5), np.zeros(3), np.zeros(3, dtype=bool))
+    for name in _KERNEL_WORLDS:
+        checker = collision_checker(builtin_spec(name))  # its constructor probes each kernel once
+        q = checker.space.lo[None, :].copy()
+        checker.are_valid(q)
+        checker.motions_are_free(q, q)
+        checker.is_valid(q[0])
+        checker.motion_is_free(q[0], q[0] + np.float64(1e-3))
+    return time.perf_counter() - began
