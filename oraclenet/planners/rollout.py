@@ -190,9 +190,26 @@ def rollout_many(
             flat_heads[rows.flat] = candidates
             for r, (query, branch) in enumerate(rows.pairs):
                 trees[query][branch].append(candidates[r])
-        else:
-            _fail_over(rows, taken, candidates, from_heads, repairs, rngs, settings, are_valid, motions_are_free,
-                       wrap, out_of_time, finish, n, active, flat_heads, trees)
+        else:  # some were not: without repair their queries fail, with it each is replaced by a repair step
+            moved = taken.copy()
+            failed = np.flatnonzero(~taken)
+            if not settings.repair:
+                for i in np.unique(qi[failed]):
+                    finish(int(i), None, n + 1)
+                moved &= active[qi]
+            else:
+                np.add.at(repairs, qi[failed], 1)
+                repaired, found = repair_steps(
+                    from_heads[failed], [rngs[i] for i in qi[failed]], are_valid=are_valid,
+                    motions_are_free=motions_are_free, wrap=wrap, epsilon=settings.epsilon,
+                    tries=settings.repair_tries, batch=settings.repair_batch, out_of_time=out_of_time,
+                )
+                candidates[failed] = repaired
+                moved[failed] = found  # a branch with no way out waits a step; the other may still reach it
+            went = np.flatnonzero(moved)
+            flat_heads[rows.flat[went]] = candidates[went]
+            for r, i, b in zip(went.tolist(), qi[went].tolist(), bi[went].tolist()):
+                trees[i][b].append(candidates[r])
         if not remaining:
             break
         if pair_joins:
@@ -215,37 +232,6 @@ def rollout_many(
     for i in np.flatnonzero(active):
         finish(int(i), None, settings.max_steps)
     return [r for r in results if r is not None]
-
-
-def _fail_over(
-    rows: _Rows, taken: Mask, candidates: Array, from_heads: Array, repairs: NDArray[np.int64],
-    rngs: Sequence[np.random.Generator], settings: RolloutSettings, are_valid: ValidityBatch,
-    motions_are_free: MotionsCheck, wrap: Wrap, out_of_time: Deadline, finish: Callable[[int, Array | None, int], None],
-    n: int, active: Mask, flat_heads: Array, trees: list[list[list[Array]]],
-) -> None:
-    """A step where some proposals were not taken: without repair, their queries fail; with it, each is
-    replaced by a repair step (a branch with no way out waits a step, and the other may still reach it).
-    Then every branch that moved takes its new head."""
-    qi, bi = rows.query, rows.branch
-    moved = taken.copy()
-    failed = np.flatnonzero(~taken)
-    if not settings.repair:
-        for i in np.unique(qi[failed]):
-            finish(int(i), None, n + 1)
-        moved &= active[qi]
-    else:
-        np.add.at(repairs, qi[failed], 1)
-        repaired, found = repair_steps(
-            from_heads[failed], [rngs[i] for i in qi[failed]], are_valid=are_valid,
-            motions_are_free=motions_are_free, wrap=wrap, epsilon=settings.epsilon,
-            tries=settings.repair_tries, batch=settings.repair_batch, out_of_time=out_of_time,
-        )
-        candidates[failed] = repaired
-        moved[failed] = found
-    went = np.flatnonzero(moved)
-    flat_heads[rows.flat[went]] = candidates[went]
-    for r, i, b in zip(went.tolist(), qi[went].tolist(), bi[went].tolist()):
-        trees[i][b].append(candidates[r])
 
 
 def _steps_check(are_valid: ValidityBatch, motions_are_free: MotionsCheck) -> StepsCheck:
