@@ -213,3 +213,22 @@ def test_scene_meshes_cover_every_obstacle(tiny_checker: CollisionChecker) -> No
     wall = scene.obstacles[0]
     assert np.allclose(wall.mesh.bounds[:, :2], [[9, 0], [11, 14]])
     assert wall.footprint is not None and wall.footprint.area == pytest.approx(28.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("name", ["arm3", "arm6"])
+def test_a_planar_arm_s_step_check_is_its_end_s_validity_and_the_motion_there(name: str) -> None:
+    # The arms' step check is one compiled loop too: the new configuration (bounds and links), then
+    # the motion at the resolution, as the two separate checks decide them.
+    from oraclenet.builtins import builtin_spec
+
+    checker = collision_checker(builtin_spec(name))
+    assert checker.compiled_steps
+    rng = np.random.default_rng(8)
+    a = random_free_points(checker, 300, rng)
+    b = checker.space.wrap(a + rng.normal(scale=0.6, size=a.shape))
+    b[:3, 0] = [np.nan, checker.space.hi[0] + 0.1, checker.space.lo[0] - 0.1]
+    got = checker.steps_are_free(a, b)
+    expected = checker.are_valid(b)
+    expected[expected] = [checker.motion_is_free(x, y) for x, y in zip(a[expected], b[expected])]
+    assert np.array_equal(got, expected)
+    assert 0.1 < got.mean() < 0.95 and not got[:3].any()

@@ -66,12 +66,12 @@ class RobotModel(Protocol):
         ...
 
     def steps_collide(
-        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], a: NDArray[np.float64],
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
-        """Whether each b[i] lies outside [lo, hi] or touches something, or the motion to it from the
-        valid a[i] does, all in one compiled call (a planner's step: its new configuration and the
-        motion there); None where the model has none."""
+        """Whether each b[i] lies outside `space`'s bounds or touches something, or the motion to it
+        from the valid a[i] does (as `motions_collide` decides it), all in one compiled call (a
+        planner's step: its new configuration and the motion there); None where the model has none."""
         ...
 
 
@@ -111,7 +111,7 @@ class CollisionChecker:
         ) is not None
         # Whether a step (its new configuration, bounds included, and the motion there) is one compiled call.
         self.compiled_steps = robot.steps_collide(
-            scene, space.lo, space.hi, space.lo[None, :].copy(), space.lo[None, :].copy()
+            scene, space, resolution, space.lo[None, :].copy(), space.lo[None, :].copy()
         ) is not None
         # Seconds one configuration's check costs, a running average over batches (`motion_cost_s`).
         self.config_cost_s = 0.0
@@ -243,7 +243,7 @@ class CollisionChecker:
         a = np.asarray(a, dtype=np.float64).reshape(-1, self.space.dof)
         b = np.asarray(b, dtype=np.float64).reshape(-1, self.space.dof)
         if self.compiled_steps and not self.nothing_to_hit:
-            blocked = self.robot.steps_collide(self.scene, self.space.lo, self.space.hi, a, b)
+            blocked = self.robot.steps_collide(self.scene, self.space, self.resolution, a, b)
             if blocked is not None:
                 self.checks += 2 * len(a)
                 free: NDArray[np.bool_] = ~blocked
@@ -260,7 +260,7 @@ class CollisionChecker:
         if self.compiled_steps and self.sweeps and not self.nothing_to_hit:
             # An exact sweep touches whatever either end touches: a step check decides all but a's
             # bounds (NaN fails them too).
-            blocked = self.robot.steps_collide(self.scene, self.space.lo, self.space.hi, a, b)
+            blocked = self.robot.steps_collide(self.scene, self.space, self.resolution, a, b)
             if blocked is not None:
                 self.checks += 3 * len(a)
                 swept: NDArray[np.bool_] = self.space.contains(a) & ~blocked

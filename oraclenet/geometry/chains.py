@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.planar import Footprint
 
-__all__ = ["chain_hits", "chain_motions_hit", "chains_hit", "chains_valid"]
+__all__ = ["chain_hits", "chain_motions_hit", "chain_steps_blocked", "chains_hit", "chains_valid"]
 
 Array = NDArray[np.float64]
 
@@ -76,6 +76,22 @@ def chain_motions_hit(
     out = np.zeros(len(a), dtype=np.bool_)
     _chain_motions_hit(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, a, b, resolution, lo, hi,
                        continuous, out)
+    return out
+
+
+def chain_steps_blocked(
+    fp: Footprint, base: tuple[float, float], lengths: Array, half_widths: Array, capsule: bool,
+    a: Array, b: Array, resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_],
+) -> NDArray[np.bool_]:
+    """(n,) whether each step a[i] → b[i] from a valid a[i] is blocked: b[i] outside the bounds (NaN is)
+    or touching an obstacle, else `chain_motions_hit` of the motion; `chains_valid` of b and the motion
+    check in one compiled loop."""
+    dof = len(lengths)
+    a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, dof)
+    b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, dof)
+    out = np.ones(len(a), dtype=np.bool_)
+    _chain_steps_blocked(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, a, b, resolution, lo,
+                         hi, continuous, out)
     return out
 
 
@@ -161,44 +177,70 @@ def _chains_hit(
 
 
 @njit(cache=True, nogil=True)
+def _motion_hits(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
+    resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array,
+) -> bool:
+    """One motion a → b of `_chain_motions_hit` (`delta` and `q`: scratch rows)."""
+    dof = a.shape[0]
+    total = 0.0
+    for d in range(dof):
+        dd = b[d] - a[d]
+        if continuous[d]:
+            dd = dd - _TWO_PI * math.ceil((dd - math.pi) / _TWO_PI)
+        delta[d] = dd
+        total += dd * dd
+    n = max(1, math.ceil(math.sqrt(total) / resolution))
+    stride = max(1, (n - 1) // _SPREAD)
+    for spread in (True, False):
+        for i in range(1, n):
+            if (((i - 1) % stride) == stride // 2) != spread:
+                continue
+            t = i / n
+            for d in range(dof):
+                v = a[d] + t * delta[d]
+                if continuous[d]:
+                    v = lo[d] + (v - lo[d]) % _TWO_PI
+                if not (lo[d] <= v <= hi[d]):
+                    return True
+                q[d] = v
+            if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                           half_widths, capsule, q):
+                return True
+    return False
+
+
+@njit(cache=True, nogil=True)
 def _chain_motions_hit(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
     resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], out: NDArray[np.bool_],
 ) -> None:
-    dof = a.shape[1]
-    delta = np.empty(dof)
-    q = np.empty(dof)
+    delta = np.empty(a.shape[1])
+    q = np.empty(a.shape[1])
     for m in range(a.shape[0]):
-        total = 0.0
-        for d in range(dof):
-            dd = b[m, d] - a[m, d]
-            if continuous[d]:
-                dd = dd - _TWO_PI * math.ceil((dd - math.pi) / _TWO_PI)
-            delta[d] = dd
-            total += dd * dd
-        n = max(1, math.ceil(math.sqrt(total) / resolution))
-        stride = max(1, (n - 1) // _SPREAD)
-        hit = False
-        for spread in (True, False):
-            for i in range(1, n):
-                if (((i - 1) % stride) == stride // 2) != spread:
-                    continue
-                t = i / n
-                for d in range(dof):
-                    v = a[m, d] + t * delta[d]
-                    if continuous[d]:
-                        v = lo[d] + (v - lo[d]) % _TWO_PI
-                    if not (lo[d] <= v <= hi[d]):
-                        hit = True
-                    q[d] = v
-                if hit or _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                      half_widths, capsule, q):
-                    hit = True
-                    break
-            if hit:
-                break
-        out[m] = hit
+        out[m] = _motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                              half_widths, capsule, a[m], b[m], resolution, lo, hi, continuous, delta, q)
+
+
+@njit(cache=True, nogil=True)
+def _chain_steps_blocked(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
+    resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], out: NDArray[np.bool_],
+) -> None:
+    delta = np.empty(a.shape[1])
+    q = np.empty(a.shape[1])
+    for m in range(a.shape[0]):
+        inside = True
+        for d in range(b.shape[1]):
+            if not (lo[d] <= b[m, d] <= hi[d]):
+                inside = False
+        if inside and not _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                      half_widths, capsule, b[m]):
+            out[m] = _motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                  half_widths, capsule, a[m], b[m], resolution, lo, hi, continuous, delta, q)
 
 
 @njit(cache=True, nogil=True)

@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.scene import Scene
-from oraclenet.geometry.chains import chain_hits, chain_motions_hit, chains_hit, chains_valid
+from oraclenet.geometry.chains import chain_hits, chain_motions_hit, chain_steps_blocked, chains_hit, chains_valid
 from oraclenet.geometry.planar import Footprint
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PlanarArmRobot
@@ -127,10 +127,14 @@ class PlanarArmModel:
         return chains_valid(fp, self.base, self.lengths, self._half_widths_array, self.capsule, qs, lo, hi)
 
     def steps_collide(
-        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], a: NDArray[np.float64],
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
-        return None  # its validity and motion checks are separate calls
+        fp = self._footprint(scene)
+        if fp is None:
+            return None
+        return chain_steps_blocked(fp, self.base, self.lengths, self._half_widths_array, self.capsule, a, b,
+                                   resolution, space.lo, space.hi, space.continuous)
 
     def motions_collide(
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],

@@ -94,11 +94,11 @@ class PointRobotModel:
         return None  # no compiled motion check at the resolution: its motions are swept exactly
 
     def steps_collide(
-        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], a: NDArray[np.float64],
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
         fp = self._footprint(scene)
-        return None if fp is None else steps_blocked(fp, a, b, lo, hi, self.radius + _PAD)
+        return None if fp is None else steps_blocked(fp, a, b, space.lo, space.hi, self.radius + _PAD)
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
         """Every row of `qs` at once: a disc is a capsule of no length. None where the scene has no

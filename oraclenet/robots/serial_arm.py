@@ -246,7 +246,7 @@ class SerialArmModel:
         return None  # its exact stage is numpy and FCL: the checker batches it only from a few dozen
 
     def steps_collide(
-        self, scene: Scene, lo: NDArray[np.float64], hi: NDArray[np.float64], a: NDArray[np.float64],
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
         return None  # its validity and motion checks are separate calls
