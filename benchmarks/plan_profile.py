@@ -79,7 +79,10 @@ def profile(env_name: str, queries: int) -> dict[str, Any]:
     prof = Profiler()
     # The instance attributes shadow the bound methods that the planner, rewiring and OMPL look up.
     checks = (("is_valid", "validity"), ("are_valid", "validity"), ("motion_is_free", "motion"),
-              ("motions_are_free", "motion"), ("segment_is_free", "motion"), ("segments_are_free", "motion"))
+              ("motions_are_free", "motion"), ("segment_is_free", "motion"), ("segments_are_free", "motion"),
+              # a rollout step's check: its new configuration and the motion there, one compiled call
+              # where the robot has one, so it counts as motion checking
+              ("steps_are_free", "motion"))
     for name, stage in checks:
         setattr(checker, name, prof.wrap(stage, getattr(checker, name)))
     stepper = planner.policy.stepper
@@ -122,7 +125,8 @@ def markdown(rows: list[dict[str, Any]], command: str) -> str:
         "# Where a plan's time goes",
         "",
         f"`{command}` on {machine()}, one process, one plan at a time, default options.",
-        "Shares of the summed wall time; exclusive (a check inside a repair counts as a check).",
+        "Shares of the summed wall time; exclusive (a check inside a repair counts as a check). A rollout step's "
+        "check (its new configuration and the motion there, one call) counts as motion.",
         "",
         "| env | robot | median / p99 (ms) | network | validity | motion | repair | rewire | fallback | Python "
         "| checks per plan (validity / motion) |",
