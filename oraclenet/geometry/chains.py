@@ -70,13 +70,7 @@ def chain_motions_hit(
     obstacle or leaves the bounds at some configuration of `ConfigurationSpace.interpolate`'s (at most
     `resolution` apart, the shortest way round on `continuous` axes), in one compiled loop that stops
     each motion at its first touch."""
-    dof = len(lengths)
-    a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, dof)
-    b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, dof)
-    out = np.zeros(len(a), dtype=np.bool_)
-    _chain_motions_hit(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, a, b, resolution, lo, hi,
-                       continuous, out)
-    return out
+    return _motions_hit(fp, base, lengths, half_widths, capsule, a, b, resolution, lo, hi, continuous, False)
 
 
 def chain_steps_blocked(
@@ -86,12 +80,19 @@ def chain_steps_blocked(
     """(n,) whether each step a[i] → b[i] from a valid a[i] is blocked: b[i] outside the bounds (NaN is)
     or touching an obstacle, else `chain_motions_hit` of the motion; `chains_valid` of b and the motion
     check in one compiled loop."""
+    return _motions_hit(fp, base, lengths, half_widths, capsule, a, b, resolution, lo, hi, continuous, True)
+
+
+def _motions_hit(
+    fp: Footprint, base: tuple[float, float], lengths: Array, half_widths: Array, capsule: bool,
+    a: Array, b: Array, resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], ends: bool,
+) -> NDArray[np.bool_]:
     dof = len(lengths)
     a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, dof)
     b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, dof)
-    out = np.ones(len(a), dtype=np.bool_)
-    _chain_steps_blocked(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, a, b, resolution, lo,
-                         hi, continuous, out)
+    out = np.zeros(len(a), dtype=np.bool_)
+    _chain_motions_hit(*fp.kernel_arrays, base[0], base[1], lengths, half_widths, capsule, a, b, resolution, lo, hi,
+                       continuous, ends, out)
     return out
 
 
@@ -215,32 +216,23 @@ def _motion_hits(
 def _chain_motions_hit(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
-    resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], out: NDArray[np.bool_],
+    resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], ends: bool, out: NDArray[np.bool_],
 ) -> None:
+    """Each motion a[m] → b[m] (with `ends`, b[m]'s bounds and links first: a step's check)."""
     delta = np.empty(a.shape[1])
     q = np.empty(a.shape[1])
     for m in range(a.shape[0]):
+        if ends:
+            inside = True
+            for d in range(b.shape[1]):
+                if not (lo[d] <= b[m, d] <= hi[d]):
+                    inside = False
+            if not inside or _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
+                                         lengths, half_widths, capsule, b[m]):
+                out[m] = True
+                continue
         out[m] = _motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                               half_widths, capsule, a[m], b[m], resolution, lo, hi, continuous, delta, q)
-
-
-@njit(cache=True, nogil=True)
-def _chain_steps_blocked(
-    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
-    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
-    resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], out: NDArray[np.bool_],
-) -> None:
-    delta = np.empty(a.shape[1])
-    q = np.empty(a.shape[1])
-    for m in range(a.shape[0]):
-        inside = True
-        for d in range(b.shape[1]):
-            if not (lo[d] <= b[m, d] <= hi[d]):
-                inside = False
-        if inside and not _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                      half_widths, capsule, b[m]):
-            out[m] = _motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                  half_widths, capsule, a[m], b[m], resolution, lo, hi, continuous, delta, q)
 
 
 @njit(cache=True, nogil=True)
