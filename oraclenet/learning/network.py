@@ -149,7 +149,8 @@ class NumpyPolicy:
             PerceptronWeights([(w_, b) for w_, _, b in self.layers], self.head_w, self.head_b)
             if network.kind == "mlp" else None
         )
-        self._no_wrap = np.zeros(len(norm.lo), dtype=bool)
+        lo, half, _ = norm._arrays
+        self._perceptron_norm = (lo, half, np.asarray(norm.continuous, dtype=bool))  # the pass's every axis flagged
 
     def stepper(self, batch: int) -> PolicyStep:
         """A step function for `batch` branches, with its LSTM state starting at zero and carried from
@@ -171,10 +172,9 @@ class NumpyPolicy:
     def _step(self, x: Array, goal: Array, h: list[Array], c: list[Array], rows: Rows | slice) -> Array:
         """The next waypoint for each row of `x` (batch, dof), aiming at the same row of `goal`."""
         if self._perceptron is not None and len(x) <= FEW_ROWS:
-            lo, half, continuous = self.norm._arrays
+            lo, half, continuous = self._perceptron_norm
             return perceptron_steps(
-                self._perceptron, x, goal, lo, half, continuous if continuous is not None else self._no_wrap,
-                self.network.goal_offset, self.norm.step,
+                self._perceptron, x, goal, lo, half, continuous, self.network.goal_offset, self.norm.step
             )
         z = self.norm.features(x, goal, self.network.goal_offset)
         if self.network.kind == "lstm":
