@@ -60,6 +60,10 @@ class Settings(BaseSettings):
     plan_batch_window_ms: float = Field(default=2.0, ge=0, le=50)
     plan_batch_max: int = Field(default=64, ge=1, le=1024)
     worker_torch_threads: int = 1
+    # FastAPI's own OpenTelemetry instrumentation. Off unless asked for: on, it looks up the global
+    # OTel providers (environment reads) on every request, about 7% of a `POST /plan`'s CPU on simple1
+    # under load, for traces and metrics that go nowhere until an exporter is configured.
+    telemetry: bool = False
     # `oraclenet up` keeps one warm spare worker (imports done) to replace a worker that dies at once.
     worker_standby: bool = True
 

@@ -67,6 +67,26 @@ def test_health(client: TestClient) -> None:
     assert r.json()["status"] == "ok" and r.json()["uptime_s"] >= 0
 
 
+@pytest.mark.parametrize("telemetry", [False, True])
+def test_telemetry_only_when_asked(make_settings: Any, monkeypatch: pytest.MonkeyPatch, telemetry: bool) -> None:
+    # Off by default because FastAPI's instrumentation looks up the global OTel providers on every
+    # request (a measurable share of a plan request's CPU); with ORACLENET_TELEMETRY it must still work.
+    from opentelemetry import trace
+
+    lookups = []
+    real = trace.get_tracer_provider
+
+    def counted() -> Any:
+        lookups.append(1)
+        return real()
+
+    monkeypatch.setattr(trace, "get_tracer_provider", counted)
+    with TestClient(create_app(make_settings(telemetry=telemetry))) as c:
+        lookups.clear()
+        assert c.get("/health").status_code == 200
+    assert bool(lookups) is telemetry
+
+
 def test_ready_with_redis(make_settings: Any, redis_url: str) -> None:
     with TestClient(create_app(make_settings(redis_url=redis_url))) as c:
         r = c.get("/ready")
