@@ -21,6 +21,7 @@ from oraclenet.planners import (
     OracleNetPlanner,
     PlanOptions,
     PlanResult,
+    validate_queries,
     validate_query,
 )
 from oraclenet.robots import collision_checker
@@ -73,6 +74,27 @@ def test_validate_query_returns_arrays(tiny_checker: CollisionChecker) -> None:
     s, g = validate_query(tiny_checker, [1, 2], (3.5, 4))
     assert s.dtype == np.float64 and np.array_equal(s, [1, 2]) and np.array_equal(g, [3.5, 4])
     validate_query(tiny_checker, [0, 0], [20, 20])  # the bounds' corners are allowed
+
+
+def test_validate_queries_answers_each_as_alone(tiny_checker: CollisionChecker) -> None:
+    # A batch validates its ends in one check: each query must still get the answer it gets alone, a
+    # start's fault before its goal's, and one bad query must not change its neighbours' answers.
+    queries = [
+        (FREE, [17.0, 17.0]), ([1.0, 2.0], (3.5, 4)), (IN_WALL, [1.0, 2.0, 3.0]), (FREE, [21.0, 2.0]),
+        (["a", "b"], IN_WALL), ([float("nan"), 2.0], FREE), (IN_WALL, [17.0, 17.0]), ([0, 0], [20, 20]),
+    ]
+    together = validate_queries(tiny_checker, queries)
+    for (start, goal), answer in zip(queries, together, strict=True):
+        try:
+            alone: Any = validate_query(tiny_checker, start, goal)
+        except QueryError as e:
+            assert isinstance(answer, QueryError) and (answer.code, str(answer)) == (e.code, str(e))
+        else:
+            assert not isinstance(answer, QueryError)
+            assert all(np.array_equal(a, b) for a, b in zip(answer, alone, strict=True))
+    codes = [a.code if isinstance(a, QueryError) else "ok" for a in together]
+    assert codes == ["GOAL_STATE_IN_COLLISION", "ok", "START_STATE_IN_COLLISION", "GOAL_STATE_INVALID",
+                     "START_STATE_INVALID", "START_STATE_INVALID", "START_STATE_IN_COLLISION", "ok"]
 
 
 @pytest.mark.parametrize("planner", ["oraclenet", "astar", "rrtconnect"])

@@ -285,9 +285,9 @@ class _Cutting:
 def _shortcut_rounds(
     paths: Sequence[Array], segments_free: MotionsCheck, space: ConfigurationSpace, budgets: Sequence[Shortcuts],
     rngs: Sequence[np.random.Generator],
-) -> list[list[Array]]:
+) -> list[Array]:
     now = time.perf_counter()
-    states = [_Cutting(np.asarray(p, dtype=np.float64), b, r, now + b.time_s) for p, b, r in zip(paths, budgets, rngs)]
+    states = [_Cutting(np.array(p, dtype=np.float64), b, r, now + b.time_s) for p, b, r in zip(paths, budgets, rngs)]
     # The last checked round's time: a round that would end past a path's deadline does not start.
     took = 0.0
     while True:
@@ -332,18 +332,21 @@ def _shortcut_rounds(
             st.path = np.concatenate([st.path[: i[best] + 1], p[best : best + 1], q[best : best + 1],
                                       st.path[j[best] + 1 :]])
             st.misses = 0
-    return [list(st.path) for st in states]
+    return [st.path for st in states]
 
 
-def _tidy(out: list[Array], space: ConfigurationSpace) -> Array:
+def _tidy(out: list[Array] | Array, space: ConfigurationSpace) -> Array:
     # A cut at a segment's very end leaves a point on top of its neighbour: drop it, keeping both ends.
-    kept = [out[0]]
-    for q in out[1:-1]:
+    path = np.asarray(out, dtype=np.float64)
+    if len(path) >= 2 and bool(np.all(space.distance(path[:-1], path[1:]) > 1e-12)):
+        return path  # the usual case, decided in one call: no point sits on its neighbour
+    kept = [path[0]]
+    for q in path[1:-1]:
         if float(space.distance(kept[-1], q)) > 1e-12:
             kept.append(q)
-    if len(kept) > 1 and float(space.distance(kept[-1], out[-1])) <= 1e-12:
+    if len(kept) > 1 and float(space.distance(kept[-1], path[-1])) <= 1e-12:
         kept.pop()
-    kept.append(out[-1])
+    kept.append(path[-1])
     return np.asarray(kept)
 
 

@@ -3,7 +3,15 @@ paper's bidirectional rollout, `rollout`, with its fallback), A* on the oracle's
 and RRT-Connect. `common` holds what they share: options, the typed result, query validation."""
 
 from oraclenet.planners.astar import AStarPlanner
-from oraclenet.planners.common import PLANNERS, Planner, PlanOptions, PlanResult, PlanStats, validate_query
+from oraclenet.planners.common import (
+    PLANNERS,
+    Planner,
+    PlanOptions,
+    PlanResult,
+    PlanStats,
+    validate_queries,
+    validate_query,
+)
 from oraclenet.planners.neural import OracleNetPlanner
 from oraclenet.planners.rollout import Rollout, RolloutSettings, repair_steps, rollout, rollout_many
 from oraclenet.planners.sampling import OmplPlanner
@@ -22,5 +30,6 @@ __all__ = [
     "rollout",
     "rollout_many",
     "repair_steps",
+    "validate_queries",
     "validate_query",
 ]

@@ -9,7 +9,7 @@ A planner holds a `CollisionChecker`, whose FCL objects are moved for every chec
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Protocol
 
@@ -19,13 +19,14 @@ from numpy.typing import ArrayLike, NDArray
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
 from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many
+from oraclenet.geometry.space import ConfigurationSpace
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
 
 __all__ = [
     "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "rewire_paths",
-    "shortcut_paths", "validate_query",
+    "shortcut_paths", "validate_queries", "validate_query",
 ]
 
 
@@ -85,32 +86,59 @@ class Planner(Protocol):
 
 def validate_query(checker: CollisionChecker, start: ArrayLike, goal: ArrayLike) -> tuple[Array, Array]:
     """Return start and goal as arrays, or raise `QueryError` naming which one is wrong and how."""
-    out = []
-    space = checker.space
-    for which, q in (("start", start), ("goal", goal)):
-        kind = which.upper()
-        try:
-            arr = np.asarray(q, dtype=np.float64)
-        except (TypeError, ValueError) as e:
-            raise QueryError(f"{kind}_STATE_INVALID", f"{which} is not a list of numbers") from e
-        if arr.shape != (space.dof,):
-            raise QueryError(
-                f"{kind}_STATE_INVALID", f"{which} has {arr.size} values; this c-space has {space.dof}"
-            )
-        if not np.all(np.isfinite(arr)):
-            raise QueryError(f"{kind}_STATE_INVALID", f"{which} has a value that is not finite")
-        if not space.contains(arr):
-            axis = int(np.flatnonzero((arr < space.lo) | (arr > space.hi))[0])
-            bounds = [[float(a), float(b)] for a, b in zip(space.lo, space.hi)]
-            raise QueryError(
-                f"{kind}_STATE_INVALID",
-                f"{which} {arr.tolist()} is outside the bounds {bounds}: axis {axis} (a joint, for an arm) is "
-                f"{float(arr[axis])}, beyond its limits [{float(space.lo[axis])}, {float(space.hi[axis])}]",
-            )
-        if not checker.is_valid(arr):
-            raise QueryError(f"{kind}_STATE_IN_COLLISION", f"{which} {arr.tolist()} is in collision")
-        out.append(arr)
-    return out[0], out[1]
+    (checked,) = validate_queries(checker, [(start, goal)])
+    if isinstance(checked, QueryError):
+        raise checked
+    return checked
+
+
+def validate_queries(
+    checker: CollisionChecker, queries: Sequence[tuple[ArrayLike, ArrayLike]]
+) -> list[tuple[Array, Array] | QueryError]:
+    """`validate_query` of every query, each answered with its arrays or its `QueryError` (a start's
+    fault before its goal's, as alone), with one validity check for all their ends (a batch of plans
+    pays the check's fixed cost once, not twice a query)."""
+    ends: list[Array | QueryError] = []
+    for start, goal in queries:
+        ends += [_shaped(checker.space, "start", start), _shaped(checker.space, "goal", goal)]
+    shaped = [(i, e) for i, e in enumerate(ends) if isinstance(e, np.ndarray)]
+    if shaped:
+        valid = checker.are_valid(np.stack([arr for _, arr in shaped]))
+        for (i, arr), ok in zip(shaped, valid.tolist()):
+            if not ok:
+                which = "start" if i % 2 == 0 else "goal"
+                ends[i] = QueryError(f"{which.upper()}_STATE_IN_COLLISION", f"{which} {arr.tolist()} is in collision")
+    out: list[tuple[Array, Array] | QueryError] = []
+    for s, g in zip(ends[0::2], ends[1::2]):
+        if isinstance(s, QueryError):
+            out.append(s)
+        elif isinstance(g, QueryError):
+            out.append(g)
+        else:
+            out.append((s, g))
+    return out
+
+
+def _shaped(space: ConfigurationSpace, which: str, q: ArrayLike) -> Array | QueryError:
+    """`q` as an array of the c-space's size within its bounds, or the `QueryError` saying why not."""
+    kind = which.upper()
+    try:
+        arr = np.asarray(q, dtype=np.float64)
+    except (TypeError, ValueError):
+        return QueryError(f"{kind}_STATE_INVALID", f"{which} is not a list of numbers")
+    if arr.shape != (space.dof,):
+        return QueryError(f"{kind}_STATE_INVALID", f"{which} has {arr.size} values; this c-space has {space.dof}")
+    if not np.all(np.isfinite(arr)):
+        return QueryError(f"{kind}_STATE_INVALID", f"{which} has a value that is not finite")
+    if not space.contains(arr):
+        axis = int(np.flatnonzero((arr < space.lo) | (arr > space.hi))[0])
+        bounds = [[float(a), float(b)] for a, b in zip(space.lo, space.hi)]
+        return QueryError(
+            f"{kind}_STATE_INVALID",
+            f"{which} {arr.tolist()} is outside the bounds {bounds}: axis {axis} (a joint, for an arm) is "
+            f"{float(arr[axis])}, beyond its limits [{float(space.lo[axis])}, {float(space.hi[axis])}]",
+        )
+    return arr
 
 
 class Clock:
@@ -149,13 +177,18 @@ class PlanRun:
     builds the result the same way for every planner."""
 
     def __init__(
-        self, planner: str, checker: CollisionChecker, start: ArrayLike, goal: ArrayLike, timeout_s: float | None = None
+        self, planner: str, checker: CollisionChecker, start: ArrayLike, goal: ArrayLike,
+        timeout_s: float | None = None, checked: bool = False,
     ) -> None:
+        """`checked`: start and goal are `validate_queries`' arrays already (a batch validates at once)."""
         self.clock = Clock()
         self.timeout_s = timeout_s
         self.checker = checker
         self.checks0 = checker.checks
-        self.start, self.goal = validate_query(checker, start, goal)
+        if checked:
+            self.start, self.goal = np.asarray(start, dtype=np.float64), np.asarray(goal, dtype=np.float64)
+        else:
+            self.start, self.goal = validate_query(checker, start, goal)
         self.clock.lap("validate")
         self.planner = planner
         self.stats = PlanStats()

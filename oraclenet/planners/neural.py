@@ -14,7 +14,15 @@ from oraclenet.errors import QueryError
 from oraclenet.geometry.paths import Shortcuts
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.oracle.ompl import ompl_plan
-from oraclenet.planners.common import Clock, PlanOptions, PlanResult, PlanRun, rewire_paths, shortcut_paths
+from oraclenet.planners.common import (
+    Clock,
+    PlanOptions,
+    PlanResult,
+    PlanRun,
+    rewire_paths,
+    shortcut_paths,
+    validate_queries,
+)
 from oraclenet.planners.rollout import Rollout, RolloutSettings, rollout_many
 from oraclenet.spec import PlannerSettings
 
@@ -58,12 +66,11 @@ class OracleNetPlanner:
             # Without a deadline of its own, a batch gets what its queries would have one after another:
             # in lockstep, every query waits for the batch.
             options = replace(options, timeout_s=self.settings.deadline() * len(queries))
-        runs: list[PlanRun | QueryError] = []
-        for start, goal in queries:
-            try:
-                runs.append(PlanRun(self.name, self.checker, start, goal, self._deadline(options)))
-            except QueryError as e:
-                runs.append(e)
+        deadline = self._deadline(options)
+        runs: list[PlanRun | QueryError] = [
+            e if isinstance(e, QueryError) else PlanRun(self.name, self.checker, *e, deadline, checked=True)
+            for e in validate_queries(self.checker, queries)
+        ]
         valid = [r for r in runs if isinstance(r, PlanRun)]
         seeds = list(seeds) if seeds is not None else [options.seed] * len(queries)
         valid_seeds = [seed for seed, r in zip(seeds, runs) if isinstance(r, PlanRun)]
