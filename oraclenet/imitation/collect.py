@@ -79,7 +79,7 @@ def collect_visits(
     out = Collection()
     step = policy.norm.step
     settings = RolloutSettings(planner.max_steps, planner.repair_epsilon or step, planner.repair_tries,
-                               repair_batch=checker.repair_batch)
+                               repair_batch=checker.repair_batch, joins_with_steps=checker.cheap_batches)
 
     def observe(query: int, branch: int, state: Array, target: Array, proposal: Array, taken: bool) -> None:
         moved = float(np.linalg.norm(policy.norm.difference(state, proposal)))
@@ -89,7 +89,7 @@ def collect_visits(
     for s, g in queries:
         result = rollout(
             s, g, step=policy.stepper(2), are_valid=checker.are_valid, motions_are_free=checker.motions_are_free,
-            wrap=checker.space.wrap, settings=settings, rng=rng, observe=observe,
+            wrap=checker.space.wrap, settings=settings, rng=rng, observe=observe, steps_free=checker.steps_are_free,
         )
         out.queries += 1
         out.connected += result.path is not None

@@ -270,9 +270,10 @@ def rollout(
     rng: np.random.Generator,
     out_of_time: Deadline = never,
     observe: Observer | None = None,
+    steps_free: StepsCheck | None = None,
 ) -> Rollout:
     """`rollout_many` of the one query start → goal."""
     return rollout_many(
         start[None, :], goal[None, :], step=step, are_valid=are_valid, motions_are_free=motions_are_free,
-        wrap=wrap, settings=settings, rngs=[rng], out_of_time=out_of_time, observe=observe,
+        wrap=wrap, settings=settings, rngs=[rng], out_of_time=out_of_time, observe=observe, steps_free=steps_free,
     )[0]
