@@ -8,8 +8,11 @@ import numpy as np
 
 from oraclenet.builtins import builtin_spec
 from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork
 from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
+from oraclenet.planners.advance import compiled_advance
 from oraclenet.robots import collision_checker
+from oraclenet.spec import NetworkSettings
 
 __all__ = ["compile_kernels"]
 
@@ -20,10 +23,11 @@ _KERNEL_WORLDS = ("simple1", "arm3", "panda_shelf")
 
 def compile_kernels() -> float:
     """Compile every compiled kernel, or load it from numba's cache (seconds taken): the collision
-    kernels, the step network's forward pass (`oraclenet.learning.perceptron`) and the shortcuts' cuts
-    (`oraclenet.geometry.cuts`). A fresh install's first check of each robot kind, and its first plan,
-    would otherwise wait for them (some 25 s cold, on 2 cores, against half a second from the cache).
-    `make setup` and the image build run it."""
+    kernels, the step network's forward pass (`oraclenet.learning.perceptron`), the shortcuts' cuts
+    (`oraclenet.geometry.cuts`) and the rollout's compiled advance (`oraclenet.planners.advance`). A
+    fresh install's first check of each robot kind, and its first plan, would otherwise wait for them
+    (some 25 s cold, on 2 cores, against half a second from the cache). `make setup` and the image
+    build run it."""
     began = time.perf_counter()
     weights = PerceptronWeights([(np.zeros((3, 2)), np.zeros(2)), (np.zeros((2, 2)), np.zeros(2))], np.zeros((2, 1)),
                                 np.zeros(1))
@@ -37,4 +41,9 @@ def compile_kernels() -> float:
         checker.motions_are_free(q, q)
         checker.is_valid(q[0])
         checker.motion_is_free(q[0], q[0] + np.float64(1e-3))
+        space, network = checker.space, NetworkSettings(kind="mlp", layers=2, units=4)
+        norm = Normalisation(tuple(space.lo.tolist()), tuple(space.hi.tolist()), 1.0, tuple(space.continuous))
+        advance = compiled_advance(NumpyPolicy(network, norm, StepNetwork(network, space.dof).state_dict()), checker)
+        if advance is not None:
+            advance(np.concatenate([q, q]), 1)
     return time.perf_counter() - began

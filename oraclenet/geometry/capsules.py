@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from oraclenet.geometry.planar import Footprint
 
-__all__ = ["capsule_hits", "capsule_kernel", "capsules_hit", "discs_valid", "steps_blocked"]
+__all__ = ["capsule_hits", "capsule_kernel", "capsules_hit", "discs_valid", "steps_blocked", "steps_blocked_kernel"]
 
 Array = NDArray[np.float64]
 
@@ -157,3 +157,7 @@ def _steps_blocked(
         x, y = b[i, 0], b[i, 1]
         if lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1]:
             out[i] = capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, a[i, 0], a[i, 1], x, y, r)
+
+
+# `steps_blocked` on the footprint's arrays (`out` starts all True), for other compiled code.
+steps_blocked_kernel = _steps_blocked

@@ -19,7 +19,9 @@ from numpy.typing import NDArray
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.planar import Footprint
 
-__all__ = ["chain_hits", "chain_motions_hit", "chain_steps_blocked", "chains_hit", "chains_valid"]
+__all__ = [
+    "chain_hits", "chain_motions_hit", "chain_motions_kernel", "chain_steps_blocked", "chains_hit", "chains_valid",
+]
 
 Array = NDArray[np.float64]
 
@@ -249,3 +251,8 @@ def _chains_valid(
         if inside:
             out[n] = not _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                                      half_widths, capsule, qs[n])
+
+
+# `chain_motions_hit` (or with `ends`, `chain_steps_blocked`) on the footprint's arrays (`out` starts all
+# False), for other compiled code.
+chain_motions_kernel = _chain_motions_hit

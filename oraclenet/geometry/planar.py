@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
 
-__all__ = ["Footprint", "assemble_footprint"]
+__all__ = ["Footprint", "StepKernel", "assemble_footprint"]
 
 
 @dataclass(frozen=True)
@@ -42,6 +42,20 @@ class Footprint:
         return (self.vertices, self.normals, self.extents, self.vertices.min(axis=1), self.vertices.max(axis=1),
                 self.circles)
 
+
+
+@dataclass(frozen=True)
+class StepKernel:
+    """What a planar robot's compiled step check takes, for compiled code that checks its own steps (a
+    rollout's, `oraclenet.planners.advance`): a disc of `radius` (padded as its checks pad it), or an
+    arm of `lengths` (then `radius` is unused), against `footprint`."""
+
+    footprint: Footprint
+    radius: float = 0.0
+    base: tuple[float, float] = (0.0, 0.0)
+    lengths: Array | None = None  # an arm's links (None: a disc)
+    half_widths: Array | None = None
+    capsule: bool = False
 
 
 def assemble_footprint(polygons: list[Array], circles: list[tuple[float, float, float]]) -> Footprint:

@@ -152,6 +152,16 @@ class NumpyPolicy:
         lo, half, _ = norm._arrays
         self._perceptron_norm = (lo, half, np.asarray(norm.continuous, dtype=bool))  # the pass's every axis flagged
 
+    def compiled_pass(self) -> tuple[PerceptronWeights, Array, Array, NDArray[np.bool_]] | None:
+        """What `perceptron_steps` takes of this policy (weights, and the features' lo, half-range and
+        continuous axes), for compiled code that steps a few rows itself; None for an LSTM, and for a
+        policy that steps some other way (a subclass's own `stepper`: a test's stand-in network)."""
+        own = type(self).stepper is NumpyPolicy.stepper and type(self)._step is NumpyPolicy._step
+        perceptron = getattr(self, "_perceptron", None)
+        if not own or perceptron is None:
+            return None
+        return (perceptron, *self._perceptron_norm)
+
     def stepper(self, batch: int) -> PolicyStep:
         """A step function for `batch` branches, with its LSTM state starting at zero and carried from
         call to call: row i of its input continues row i of the previous call (or branch `rows[i]`'s

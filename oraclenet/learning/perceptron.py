@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["FEW_ROWS", "PerceptronWeights", "perceptron_steps"]
+__all__ = ["FEW_ROWS", "PerceptronWeights", "perceptron_kernel", "perceptron_steps"]
 
 Array = NDArray[np.float64]
 
@@ -106,3 +106,7 @@ def _steps(
         for k in range(dof):
             out[r, k] = x[r, k] + out[r, k] * step
     return out
+
+
+# `perceptron_steps` on its arrays (in `_steps`' argument order), for other compiled code.
+perceptron_kernel = _steps

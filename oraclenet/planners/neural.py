@@ -14,6 +14,7 @@ from oraclenet.errors import QueryError
 from oraclenet.geometry.paths import Shortcuts
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.oracle.ompl import ompl_plan
+from oraclenet.planners.advance import compiled_advance
 from oraclenet.planners.common import (
     Clock,
     PlanOptions,
@@ -45,6 +46,7 @@ class OracleNetPlanner:
         self.checker = checker
         self.settings = settings = settings or PlannerSettings()
         self.epsilon = settings.repair_epsilon or policy.norm.step
+        self._advance = compiled_advance(policy, checker)  # None: every step in numpy calls
 
     def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
         result = self.plan_many([(start, goal)], options)[0]
@@ -154,6 +156,7 @@ class OracleNetPlanner:
             rngs=[np.random.default_rng(seed) for seed in seeds],
             out_of_time=clock.past(self._deadline(options)),
             steps_free=checker.steps_are_free,
+            advance=self._advance,
         )
         for run in runs:
             run.clock.lap("rollout")

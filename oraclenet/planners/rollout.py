@@ -25,16 +25,23 @@ from oraclenet.geometry.paths import Deadline, never
 from oraclenet.learning.network import PolicyStep
 
 __all__ = [
-    "MotionsCheck", "Observer", "Rollout", "RolloutSettings", "StepsCheck", "ValidityBatch", "Wrap", "repair_steps",
-    "rollout", "rollout_many",
+    "Advance", "MotionsCheck", "Observer", "Rollout", "RolloutSettings", "StepsCheck", "ValidityBatch", "Wrap",
+    "repair_steps", "rollout", "rollout_many",
 ]
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
+# Steps an `advance` call may run: its time (a few dozen µs a step) is what a deadline is checked between.
+ADVANCE_STEPS = 16
 ValidityBatch = Callable[[Array], Mask]  # (n, dof) -> (n,)
 MotionsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i], ends already known valid
 StepsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i]: b[i] valid and the motion free, a[i] known valid
 Wrap = Callable[[Array], Array]  # onto the c-space's continuous axes
+# (heads of the searching branches, a query's start branch then its goal branch; at most this many
+# steps) -> every step's proposals (s, rows, dof) until one refuses a proposal or joins a query's two,
+# and of that last step, which proposals were taken and which queries' two join; None where it does
+# not apply (`oraclenet.planners.advance`).
+Advance = Callable[[Array, int], tuple[Array, Mask, Mask] | None]
 # Told of every proposal: (query, branch, its head, its target, the proposal, whether it was taken as it was).
 Observer = Callable[[int, int, Array, Array, Array, bool], None]
 
@@ -121,6 +128,7 @@ def rollout_many(
     out_of_time: Deadline = never,
     observe: Observer | None = None,
     steps_free: StepsCheck | None = None,
+    advance: Advance | None = None,
 ) -> list[Rollout]:
     """Roll `step` out for every query (start i, goal i, both valid) until its branches meet.
 
@@ -128,7 +136,9 @@ def rollout_many(
     branch), or 1 without `bidirectional`. Query i repairs with `rngs[i]`, so its result does not
     depend on which other queries share its batch. `observe`, if given, sees every proposal (data
     aggregation collects the learner's mistakes with it). `steps_free` checks the proposals, where
-    one call does (default: `are_valid`, then `motions_are_free` of the valid ones)."""
+    one call does (default: `are_valid`, then `motions_are_free` of the valid ones). `advance`, where
+    given, runs the steps that take every proposal and join nothing in one compiled call, deciding them
+    as `step` and `steps_free` would (`oraclenet.planners.advance`; with joins checked in the steps)."""
     if steps_free is None:
         steps_free = _steps_check(are_valid, motions_are_free)
     pair_joins = settings.joins_with_steps and settings.bidirectional
@@ -155,8 +165,11 @@ def rollout_many(
         searching.clear()
 
     flat_heads = heads.reshape(-1, heads.shape[-1])  # a view: row query * branches + branch
+    ahead = advance if pair_joins and observe is None else None  # it checks joins with the steps
     took = 0.0  # the last step's time: a step that would end past the deadline does not start
-    for n in range(settings.max_steps):
+    n = -1
+    while n + 1 < settings.max_steps:
+        n += 1
         if not remaining:
             break
         began = time.perf_counter()
@@ -169,18 +182,34 @@ def rollout_many(
         rows = searching[0]
         qi, bi = rows.query, rows.branch
         from_heads = flat_heads[rows.flat]
-        # each branch aims at the other's head (row ^ 1: the same query's other branch), or the goal
-        aims = flat_heads[rows.other] if branches == 2 else goals[qi]
-        candidates = wrap(step(from_heads, aims, rows.flat))  # only branches still searching
-        if pair_joins:  # rows come in pairs, a query's start branch then its goal branch
-            both = steps_free(np.concatenate([from_heads, candidates[0::2]]),
-                              np.concatenate([candidates, candidates[1::2]]))
-            taken, joined = both[: len(candidates)], both[len(candidates) :]
+        ran = None if ahead is None else ahead(from_heads, min(ADVANCE_STEPS, settings.max_steps - n))
+        if ran is not None:
+            # the steps before the last it ran took every proposal and joined nothing; the last, the
+            # one that stopped it, goes on below as any step does
+            moves, taken, joined = ran
+            for t in range(len(moves) - 1):
+                for r, (query, branch) in enumerate(rows.pairs):
+                    trees[query][branch].append(moves[t, r])
+            proposals += len(moves) * rows.per_query
+            n += len(moves) - 1
+            if len(moves) > 1:
+                from_heads = moves[-2]
+                flat_heads[rows.flat] = from_heads
+            candidates = moves[-1].copy()
             pairs_taken = taken[0::2] & taken[1::2]
-            joined &= pairs_taken  # a pair's join counts only where both proposals were taken
         else:
-            taken = steps_free(from_heads, candidates)
-        proposals += rows.per_query
+            # each branch aims at the other's head (row ^ 1: the same query's other branch), or the goal
+            aims = flat_heads[rows.other] if branches == 2 else goals[qi]
+            candidates = wrap(step(from_heads, aims, rows.flat))  # only branches still searching
+            if pair_joins:  # rows come in pairs, a query's start branch then its goal branch
+                both = steps_free(np.concatenate([from_heads, candidates[0::2]]),
+                                  np.concatenate([candidates, candidates[1::2]]))
+                taken, joined = both[: len(candidates)], both[len(candidates) :]
+                pairs_taken = taken[0::2] & taken[1::2]
+                joined &= pairs_taken  # a pair's join counts only where both proposals were taken
+            else:
+                taken = steps_free(from_heads, candidates)
+            proposals += rows.per_query
         if observe is not None:
             for r in range(len(qi)):
                 observe(int(qi[r]), int(bi[r]), from_heads[r].copy(), aims[r].copy(), candidates[r].copy(),

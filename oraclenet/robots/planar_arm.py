@@ -11,7 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.scene import Scene
 from oraclenet.geometry.chains import chain_hits, chain_motions_hit, chain_steps_blocked, chains_hit, chains_valid
-from oraclenet.geometry.planar import Footprint
+from oraclenet.geometry.planar import Footprint, StepKernel
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PlanarArmRobot
 
@@ -135,6 +135,12 @@ class PlanarArmModel:
             return None
         return chain_steps_blocked(fp, self.base, self.lengths, self._half_widths_array, self.capsule, a, b,
                                    resolution, space.lo, space.hi, space.continuous)
+
+    def step_kernel(self, scene: Scene) -> StepKernel | None:
+        """What `steps_collide`'s compiled loop takes (None where FCL checks): for a compiled rollout."""
+        fp = self._footprint(scene)
+        return None if fp is None else StepKernel(fp, 0.0, self.base, self.lengths, self._half_widths_array,
+                                                  self.capsule)
 
     def motions_collide(
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],

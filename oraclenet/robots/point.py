@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from oraclenet.collision.scene import Scene
 from oraclenet.geometry.capsules import capsule_hits, capsules_hit, discs_valid, steps_blocked
-from oraclenet.geometry.planar import Footprint
+from oraclenet.geometry.planar import Footprint, StepKernel
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.spec import PointRobot
 
@@ -99,6 +99,11 @@ class PointRobotModel:
     ) -> NDArray[np.bool_] | None:
         fp = self._footprint(scene)
         return None if fp is None else steps_blocked(fp, a, b, space.lo, space.hi, self.radius + _PAD)
+
+    def step_kernel(self, scene: Scene) -> StepKernel | None:
+        """What `steps_collide`'s compiled loop takes (None where FCL checks): for a compiled rollout."""
+        fp = self._footprint(scene)
+        return None if fp is None else StepKernel(fp, self.radius + _PAD)
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_] | None:
         """Every row of `qs` at once: a disc is a capsule of no length. None where the scene has no

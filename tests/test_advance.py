@@ -1,0 +1,89 @@
+"""The rollout's compiled advance (`oraclenet.planners.advance`): the steps it runs in one call must be
+the steps the rollout would have run in numpy calls, on the shipped networks and their robots."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from oraclenet.cli import load_environment
+from oraclenet.imitation import nontrivial_queries
+from oraclenet.planners import OracleNetPlanner
+from oraclenet.planners.advance import compiled_advance
+from oraclenet.planners.rollout import Advance, RolloutSettings, rollout_many
+
+MODELS = str(Path(__file__).resolve().parents[1] / "models")
+
+
+def _rollouts(planner: OracleNetPlanner, queries: list[Any], repair: bool, advance: Advance | None) -> list[Any]:
+    checker = planner.checker
+    settings = RolloutSettings(max_steps=150, epsilon=planner.epsilon, repair_tries=50, repair=repair,
+                               joins_with_steps=True)
+    out = []
+    for i, (s, g) in enumerate(queries):  # one query at a time: two rows, as a single plan steps
+        before = checker.checks
+        (r,) = rollout_many(
+            s[None], g[None], step=planner.policy.stepper(2), are_valid=checker.are_valid,
+            motions_are_free=checker.motions_are_free, wrap=checker.space.wrap, settings=settings,
+            rngs=[np.random.default_rng(i)], steps_free=checker.steps_are_free, advance=advance,
+        )
+        path = None if r.path is None else r.path.tobytes()
+        out.append((r.steps, r.proposals, r.repairs, r.timed_out, path, checker.checks - before))
+    return out
+
+
+# difficult3: the point robot; arm4: a planar arm; arm6: one whose base joint wraps around.
+@pytest.mark.parametrize("name", ["difficult3", "arm4", "arm6"])
+def test_the_compiled_advance_changes_no_rollout(name: str) -> None:
+    env = load_environment(name, MODELS)
+    planner = env.planner("oraclenet")
+    assert isinstance(planner, OracleNetPlanner)
+    advance = compiled_advance(planner.policy, env.checker)
+    assert advance is not None
+    runs: list[int] = []
+
+    def counted(heads: Any, most: int) -> Any:
+        ran = advance(heads, most)
+        runs.append(0 if ran is None else len(ran[0]))
+        return ran
+
+    queries = nontrivial_queries(env.checker, 25, np.random.default_rng(11))
+    plain = {repair: _rollouts(planner, queries, repair, None) for repair in (True, False)}
+    for repair in (True, False):
+        # bit for bit: the same proposals, repairs, endings and collision-check counts
+        assert _rollouts(planner, queries, repair, counted) == plain[repair]
+    assert max(runs) > 1 and sum(runs) > 2 * len(runs)  # it did run several steps a call
+    assert any(r > 0 for _, _, r, _, _, _ in plain[True])  # repairs after an advance were exercised
+    assert any(p is None for *_, p, _ in plain[False])  # and no-repair failures
+
+
+def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() -> None:
+    # The 7-DOF arm is checked with spheres and FCL, and more rows than the compiled pass takes go
+    # through numpy's matrix products: neither may take the compiled path.
+    panda = load_environment("panda_shelf", MODELS)
+    assert compiled_advance(panda.planner("oraclenet").policy, panda.checker) is None
+    env = load_environment("difficult3", MODELS)
+    advance = compiled_advance(env.planner("oraclenet").policy, env.checker)
+    assert advance is not None
+    many = np.tile(env.checker.space.lo + 1.0, (14, 1))
+    assert advance(many, 4) is None and advance(many[:4], 4) is not None
+
+
+def test_a_policy_that_steps_its_own_way_is_not_bypassed() -> None:
+    # The advance runs the compiled pass of the policy's weights: a policy whose stepper differs (a
+    # test's stand-in for the network, zeros or noise) must get none, or its stand-in would not plan.
+    from oraclenet.learning import NumpyPolicy, PolicyStep
+
+    env = load_environment("difficult3", MODELS)
+    real = env.planner("oraclenet").policy
+
+    class StandStill(NumpyPolicy):
+        def stepper(self, batch: int) -> PolicyStep:
+            return lambda x, goal, rows=None: x.copy()
+
+    still = StandStill(real.network, real.norm, env.model.weights)
+    assert real.compiled_pass() is not None and still.compiled_pass() is None
+    assert compiled_advance(still, env.checker) is None
