@@ -8,9 +8,10 @@ import numpy as np
 
 from oraclenet.builtins import builtin_spec
 from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.geometry.paths import never
 from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork
 from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
-from oraclenet.planners.advance import compiled_advance
+from oraclenet.planners.compiled import compiled_advance, compiled_rewire
 from oraclenet.robots import collision_checker
 from oraclenet.spec import NetworkSettings
 
@@ -24,7 +25,7 @@ _KERNEL_WORLDS = ("simple1", "arm3", "panda_shelf")
 def compile_kernels() -> float:
     """Compile every compiled kernel, or load it from numba's cache (seconds taken): the collision
     kernels, the step network's forward pass (`oraclenet.learning.perceptron`), the shortcuts' cuts
-    (`oraclenet.geometry.cuts`) and the rollout's compiled advance (`oraclenet.planners.advance`). A
+    (`oraclenet.geometry.cuts`) and the rollout's compiled advance (`oraclenet.planners.compiled`, with its rewiring). A
     fresh install's first check of each robot kind, and its first plan, would otherwise wait for them
     (some 25 s cold, on 2 cores, against half a second from the cache). `make setup` and the image
     build run it."""
@@ -46,4 +47,7 @@ def compile_kernels() -> float:
         advance = compiled_advance(NumpyPolicy(network, norm, StepNetwork(network, space.dof).state_dict()), checker)
         if advance is not None:
             advance(np.concatenate([q, q]), 1)
+        rewire = compiled_rewire(checker)
+        if rewire is not None:
+            rewire(np.concatenate([q, q, q]), never)
     return time.perf_counter() - began

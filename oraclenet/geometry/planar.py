@@ -47,7 +47,7 @@ class Footprint:
 @dataclass(frozen=True)
 class StepKernel:
     """What a planar robot's compiled step check takes, for compiled code that checks its own steps (a
-    rollout's, `oraclenet.planners.advance`): a disc of `radius` (padded as its checks pad it), or an
+    rollout's, `oraclenet.planners.compiled`): a disc of `radius` (padded as its checks pad it), or an
     arm of `lengths` (then `radius` is unused), against `footprint`."""
 
     footprint: Footprint

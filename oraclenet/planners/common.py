@@ -20,6 +20,7 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
 from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many
 from oraclenet.geometry.space import ConfigurationSpace
+from oraclenet.planners.compiled import compiled_rewire
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
@@ -261,7 +262,12 @@ class PlanRun:
 def rewire_paths(checker: CollisionChecker, paths: list[Array], deadlines: list[Deadline]) -> list[Array]:
     """Each path rewired within its deadline: every path's candidates of a round in one batched check
     where the checker batches cheaply; bisection then the exhaustive pass, one motion at a time, where
-    it does not (FCL: a batch costs what its motions do alone)."""
+    it does not (FCL: a batch costs what its motions do alone). Where the robot's motion check is a
+    compiled kernel, each path is rewired in compiled loops instead (`compiled_rewire`, the same paths:
+    on difficult3 a path's rewiring took 0.07 ms against 1.1)."""
+    compiled = compiled_rewire(checker)
+    if compiled is not None:
+        return [compiled(p, d) for p, d in zip(paths, deadlines)]
     if checker.cheap_batches:
         # An exact sweep costs the same at any length, so a round may check more candidates (measured on
         # difficult3: 32 a round took 0.66 of the time 8 took; on the arms, checked at the resolution, 8 is best).

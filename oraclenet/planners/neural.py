@@ -14,7 +14,6 @@ from oraclenet.errors import QueryError
 from oraclenet.geometry.paths import Shortcuts
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.oracle.ompl import ompl_plan
-from oraclenet.planners.advance import compiled_advance
 from oraclenet.planners.common import (
     Clock,
     PlanOptions,
@@ -24,6 +23,7 @@ from oraclenet.planners.common import (
     shortcut_paths,
     validate_queries,
 )
+from oraclenet.planners.compiled import compiled_advance
 from oraclenet.planners.rollout import Rollout, RolloutSettings, rollout_many
 from oraclenet.spec import PlannerSettings
 

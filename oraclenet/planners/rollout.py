@@ -40,7 +40,7 @@ Wrap = Callable[[Array], Array]  # onto the c-space's continuous axes
 # (heads of the searching branches, a query's start branch then its goal branch; at most this many
 # steps) -> every step's proposals (s, rows, dof) until one refuses a proposal or joins a query's two,
 # and of that last step, which proposals were taken and which queries' two join; None where it does
-# not apply (`oraclenet.planners.advance`).
+# not apply (`oraclenet.planners.compiled`).
 Advance = Callable[[Array, int], tuple[Array, Mask, Mask] | None]
 # Told of every proposal: (query, branch, its head, its target, the proposal, whether it was taken as it was).
 Observer = Callable[[int, int, Array, Array, Array, bool], None]
@@ -138,7 +138,7 @@ def rollout_many(
     aggregation collects the learner's mistakes with it). `steps_free` checks the proposals, where
     one call does (default: `are_valid`, then `motions_are_free` of the valid ones). `advance`, where
     given, runs the steps that take every proposal and join nothing in one compiled call, deciding them
-    as `step` and `steps_free` would (`oraclenet.planners.advance`; with joins checked in the steps)."""
+    as `step` and `steps_free` would (`oraclenet.planners.compiled`; with joins checked in the steps)."""
     if steps_free is None:
         steps_free = _steps_check(are_valid, motions_are_free)
     pair_joins = settings.joins_with_steps and settings.bidirectional

@@ -1,5 +1,6 @@
-"""The rollout's compiled advance (`oraclenet.planners.advance`): the steps it runs in one call must be
-the steps the rollout would have run in numpy calls, on the shipped networks and their robots."""
+"""The planner's compiled loops (`oraclenet.planners.compiled`): the steps the advance runs in one call must
+be the steps the rollout would have run in numpy calls, and the compiled rewiring the same rewiring, on the
+shipped networks and their robots."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import pytest
 from oraclenet.cli import load_environment
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.planners import OracleNetPlanner
-from oraclenet.planners.advance import compiled_advance
+from oraclenet.planners.compiled import compiled_advance, compiled_rewire
 from oraclenet.planners.rollout import Advance, RolloutSettings, rollout_many
 
 MODELS = str(Path(__file__).resolve().parents[1] / "models")
@@ -87,3 +88,31 @@ def test_a_policy_that_steps_its_own_way_is_not_bypassed() -> None:
     still = StandStill(real.network, real.norm, env.model.weights)
     assert real.compiled_pass() is not None and still.compiled_pass() is None
     assert compiled_advance(still, env.checker) is None
+
+
+@pytest.mark.parametrize("name", ["difficult3", "arm4", "arm6"])
+def test_the_compiled_rewiring_gives_the_same_paths(name: str) -> None:
+    # Rewiring in compiled loops must keep the very nodes the batched numpy pass keeps (the farthest
+    # each kept node reaches), on the network's unrewired paths; and a deadline already past keeps the
+    # path as it was, as the numpy pass does.
+    from oraclenet.geometry.paths import never, rewire_many
+    from oraclenet.planners import PlanOptions
+
+    env = load_environment(name, MODELS)
+    checker, planner = env.checker, env.planner("oraclenet")
+    rewire = compiled_rewire(checker)
+    assert rewire is not None
+    shortened = 0
+    for i, (s, g) in enumerate(nontrivial_queries(checker, 30, np.random.default_rng(3))):
+        path = planner.plan(s, g, PlanOptions(seed=i, rewire=False)).path
+        (expected,) = rewire_many([path], checker.motions_are_free, [never], most=8)
+        got = rewire(path, never)
+        assert got.shape == expected.shape and np.array_equal(got, expected)
+        assert np.array_equal(rewire(path, lambda margin=0.0: True), path)
+        shortened += len(got) < len(path)
+    assert shortened >= 10
+
+
+def test_no_compiled_rewiring_where_fcl_checks() -> None:
+    panda = load_environment("panda_shelf", MODELS)
+    assert compiled_rewire(panda.checker) is None
