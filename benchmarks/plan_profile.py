@@ -77,6 +77,7 @@ def profile(env_name: str, queries: int) -> dict[str, Any]:
     planner = env.planner("oraclenet")
     assert isinstance(planner, OracleNetPlanner)
     pairs = nontrivial_queries(checker, queries, np.random.default_rng(7))
+    planner.plan(*pairs[0], PlanOptions(seed=0))  # warm-up: a compiled kernel's first call loads it from the cache
     prof = Profiler()
     # The instance attributes shadow the bound methods that the planner, rewiring and OMPL look up.
     checks = (("is_valid", "validity"), ("are_valid", "validity"), ("motion_is_free", "motion"),
