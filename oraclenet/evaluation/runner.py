@@ -72,6 +72,11 @@ def run_benchmark(
     oraclenet, rrtstar = env.planner("oraclenet"), env.planner("rrtstar")
     astar = env.planner("astar") if n_astar else None
     records: dict[str, list[PlanResult | None]] = {"oraclenet": [], "norepair": [], "astar": [], "rrtstar": []}
+    # Untimed warm-up: a compiled kernel's first call in a process loads it from numba's cache (or
+    # compiles it), which is no plan's time. Plans are seeded, so it changes none of the results.
+    for s, g in pairs[:20]:
+        if not oraclenet.plan(s, g, PlanOptions(seed=0)).stats.direct:
+            break
     for i, (s, g) in enumerate(pairs):
         records["oraclenet"].append(oraclenet.plan(s, g, PlanOptions(seed=i)))
         records["norepair"].append(oraclenet.plan(s, g, PlanOptions(seed=i, repair=False, fallback=False)))
