@@ -3,6 +3,7 @@
 # budgets are CPU minutes, so the two streams and other work on the machine do not change them):
 #   bash benchmarks/capacity_runs.sh a & bash benchmarks/capacity_runs.sh b & wait
 #   bash benchmarks/capacity_runs.sh panda
+#   bash benchmarks/capacity_runs.sh panda20k
 #   bash benchmarks/capacity_runs.sh clearance
 #   python benchmarks/capacity.py report
 set -euo pipefail
@@ -31,6 +32,11 @@ case "$1" in
     cap train panda_shelf mlp3x256-4k --kind mlp --layers 3 --units 256 --paths 4000 --minutes 6 &
     cap train panda_shelf lstm3x256-4k --kind lstm --layers 3 --units 256 --paths 4000 --minutes 6 &
     wait
+    ;;
+  panda20k)  # 20,000 OMPL paths (4 shards on the 2 cores), the MLP at the same 6 minutes (an AMD EPYC: the 4k
+    # runs above came from an Intel Xeon)
+    cap data panda_shelf --paths 20000 --shards 4
+    cap train panda_shelf mlp3x256-20k --kind mlp --layers 3 --units 256 --paths 20000 --minutes 6
     ;;
   clearance)  # optimal oracle paths against paths that keep their distance (oracle.clearance), on this
     # machine side by side (the first runs above came from another), then their planned lengths against A*
