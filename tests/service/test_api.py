@@ -21,6 +21,7 @@ from oraclenet.oracle.dataset import dataset_path
 from oraclenet.oracle.grid import cached_grid, grid_path
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec, parse_spec
+from runtime.settings import Settings
 from service.app import create_app
 from tests.service.support import ROOT, error, settings_of
 from tests.support import random_free_points
@@ -165,6 +166,15 @@ def test_spec_over_the_caps(make_settings: Any) -> None:
         r = c.post("/environments", json=small(oracle={"paths": 100}, network={"units": 513}))
         assert r.status_code == 422 and error(r)["code"] == "LIMIT_EXCEEDED" and error(r)["field"] == "network.units"
         assert c.get("/environments/small").status_code == 404
+
+
+@pytest.mark.parametrize("name", builtin_names())
+def test_builtin_specs_are_within_the_default_caps(name: str) -> None:
+    # An operator starts from a shipped spec: submitted as a user environment (under another name), it
+    # must not be refused by the server's own default caps.
+    from service.routes.environments import check_limits
+
+    check_limits(builtin_spec(name), Settings())
 
 
 def test_delete_user_environment_removes_its_folders(client: TestClient) -> None:
