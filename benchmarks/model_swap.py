@@ -1,7 +1,7 @@
 """A built-in environment's active model against the version it replaced, so a retrained model ships
 only on a measured comparison: each model's first training and aggregation rounds from its own record,
 and, on the same non-trivial queries with the fallback off, no-repair success and the planned length
-against A* (rewired and shortcut alike).
+against A* (rewired and shortcut alike; against the straight line where the oracle is not a grid).
 
     python -m benchmarks.model_swap difficult1 --before 20261216T211728-4ca4c1-871b2c6d
 
@@ -61,8 +61,13 @@ def main() -> int:
     environment = load_environment(args.env, "models")
     checker = environment.checker
     pairs = nontrivial_queries(checker, args.queries, np.random.default_rng(11))
-    astar = environment.planner("astar")
-    reference = [astar.plan(s, g, PlanOptions(seed=i)).length for i, (s, g) in enumerate(pairs)]
+    if environment.spec.oracle.kind == "grid":
+        astar = environment.planner("astar")
+        reference = [astar.plan(s, g, PlanOptions(seed=i)).length for i, (s, g) in enumerate(pairs)]
+        against = "A*"
+    else:  # no grid to run A* on (the 7-DOF arm): the straight line, a lower bound, for both models alike
+        reference = [float(checker.space.distance(s, g)) for s, g in pairs]
+        against = "the straight line"
     settings = builtin_spec(args.env).planner
     versions = {"before": args.before, "after": after}
     # Each checkpoint is self-describing: the spec it was trained from and its rounds come with the weights.
@@ -75,6 +80,7 @@ def main() -> int:
             "clearance": (model.spec.get("oracle") or {}).get("clearance"),
             "rounds": list(model.meta.get("aggregation") or []),
             "length_vs_astar": measured[label],
+            "length_against": against,
         }
         for label, model in loaded.items()
     }
@@ -102,7 +108,7 @@ def main() -> int:
         lines += rounds_table(label, m["rounds"])
     lines += ["", f"On the same {len(pairs)} other non-trivial queries, fallback off, the two models taking turns",
               "query by query (one process, one plan at a time):", "",
-              "| model | no-repair success | planned length vs A*, mean | worst | plan median / p99 (ms) |",
+              f"| model | no-repair success | planned length vs {against}, mean | worst | plan median / p99 (ms) |",
               "|---|---|---|---|---|"]
     for label, m in models.items():
         f = m["length_vs_astar"]
