@@ -79,7 +79,7 @@ def test_validate_query_returns_arrays(tiny_checker: CollisionChecker) -> None:
 def test_validate_queries_answers_each_as_alone(tiny_checker: CollisionChecker) -> None:
     # A batch validates its ends in one check: each query must still get the answer it gets alone, a
     # start's fault before its goal's, and one bad query must not change its neighbours' answers.
-    queries = [
+    queries: list[tuple[Any, Any]] = [
         (FREE, [17.0, 17.0]), ([1.0, 2.0], (3.5, 4)), (IN_WALL, [1.0, 2.0, 3.0]), (FREE, [21.0, 2.0]),
         (["a", "b"], IN_WALL), ([float("nan"), 2.0], FREE), (IN_WALL, [17.0, 17.0]), ([0, 0], [20, 20]),
     ]
