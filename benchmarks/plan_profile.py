@@ -6,7 +6,8 @@ rewiring (with shortcuts), the fallback, and the Python around them.
 
 The planner's injected pieces (the policy step, the checker's checks, the repair step, rewiring and
 the fallback) are wrapped in timers that count exclusive time: a motion check inside a repair counts as
-motion checking, and the repair's own share is what it spends outside the checks. "Python" is what is
+motion checking, and the repair's own share is what it spends outside the checks (compiled rewiring and
+shortcuts check inside their loops, so those checks count as rewiring). "Python" is what is
 left of the plan's wall time. Queries are random valid pairs that no straight motion joins, planned one
 at a time in one process with the default options (repair, rewire, fallback). Writes
 benchmarks/plan_profile.{json,md}.
@@ -94,6 +95,8 @@ def profile(env_name: str, queries: int) -> dict[str, Any]:
     patches = [
         (rollout_module, "repair_steps", "repair"), (common, "rewire", "rewire"), (common, "shortcut", "rewire"),
         (common, "shortcut_many", "rewire"), (neural, "ompl_plan", "fallback"),
+        # where rewiring and shortcuts run in compiled loops (their checks with them), these time them
+        (common, "rewire_paths", "rewire"), (common, "shortcut_paths", "rewire"),
     ]
     originals = [(mod, attr, getattr(mod, attr)) for mod, attr, _ in patches]
     for mod, attr, stage in patches:

@@ -8,10 +8,10 @@ import numpy as np
 
 from oraclenet.builtins import builtin_spec
 from oraclenet.geometry.cuts import cut_candidates
-from oraclenet.geometry.paths import never
+from oraclenet.geometry.paths import Shortcuts, never
 from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork
 from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
-from oraclenet.planners.compiled import compiled_advance, compiled_rewire
+from oraclenet.planners.compiled import compiled_advance, compiled_rewire, compiled_shortcut
 from oraclenet.robots import collision_checker
 from oraclenet.spec import NetworkSettings
 
@@ -25,10 +25,10 @@ _KERNEL_WORLDS = ("simple1", "arm3", "panda_shelf")
 def compile_kernels() -> float:
     """Compile every compiled kernel, or load it from numba's cache (seconds taken): the collision
     kernels, the step network's forward pass (`oraclenet.learning.perceptron`), the shortcuts' cuts
-    (`oraclenet.geometry.cuts`) and the rollout's compiled advance (`oraclenet.planners.compiled`, with its rewiring). A
-    fresh install's first check of each robot kind, and its first plan, would otherwise wait for them
-    (some 25 s cold, on 2 cores, against half a second from the cache). `make setup` and the image
-    build run it."""
+    (`oraclenet.geometry.cuts`) and the rollout's compiled advance (`oraclenet.planners.compiled`, with its
+    rewiring and shortcuts). A fresh install's first check of each robot kind, and its first plan, would
+    otherwise wait for them (some 25 s cold, on 2 cores, against half a second from the cache). `make
+    setup` and the image build run it."""
     began = time.perf_counter()
     weights = PerceptronWeights([(np.zeros((3, 2)), np.zeros(2)), (np.zeros((2, 2)), np.zeros(2))], np.zeros((2, 1)),
                                 np.zeros(1))
@@ -50,4 +50,7 @@ def compile_kernels() -> float:
         rewire = compiled_rewire(checker)
         if rewire is not None:
             rewire(np.concatenate([q, q, q]), never)
+        shortcut = compiled_shortcut(checker)
+        if shortcut is not None:
+            shortcut(np.concatenate([q, q, q]), Shortcuts(attempts=1), np.random.default_rng(0))
     return time.perf_counter() - began

@@ -13,7 +13,7 @@ import pytest
 from oraclenet.cli import load_environment
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.planners import OracleNetPlanner
-from oraclenet.planners.compiled import compiled_advance, compiled_rewire
+from oraclenet.planners.compiled import compiled_advance, compiled_rewire, compiled_shortcut
 from oraclenet.planners.rollout import Advance, RolloutSettings, rollout_many
 
 MODELS = str(Path(__file__).resolve().parents[1] / "models")
@@ -113,6 +113,34 @@ def test_the_compiled_rewiring_gives_the_same_paths(name: str) -> None:
     assert shortened >= 10
 
 
+@pytest.mark.parametrize("name", ["simple1", "difficult3", "arm4", "arm6"])
+def test_the_compiled_shortcuts_give_the_same_paths(name: str) -> None:
+    # The compiled rounds must take the very cuts the batched numpy rounds take (the same draws, the free
+    # cut that saves most), on the network's rewired paths, short of the time budget; and a budget
+    # already spent leaves the path as it was.
+    from oraclenet.geometry.paths import Shortcuts, never, shortcut_many, tidy
+    from oraclenet.planners import PlanOptions
+
+    env = load_environment(name, MODELS)
+    checker, planner = env.checker, env.planner("oraclenet")
+    shortcut, rewire = compiled_shortcut(checker), compiled_rewire(checker)
+    assert shortcut is not None and rewire is not None
+    budget = Shortcuts(attempts=40, patience=10, time_s=10.0)
+    cut = 0
+    for i, (s, g) in enumerate(nontrivial_queries(checker, 30, np.random.default_rng(5))):
+        path = rewire(planner.plan(s, g, PlanOptions(seed=i, rewire=False)).path, never)
+        (expected,) = shortcut_many([path], checker.segments_are_free, checker.space, [budget],
+                                    [np.random.default_rng(i)])
+        got = tidy(shortcut(path, budget, np.random.default_rng(i)), checker.space)
+        assert got.shape == expected.shape and np.array_equal(got, expected)
+        assert checker.path_is_free(got)
+        spent = shortcut(path, Shortcuts(time_s=0.0), np.random.default_rng(i))
+        assert np.array_equal(spent, path)
+        cut += checker.space.path_length(got) < checker.space.path_length(path) - 1e-9
+    assert cut >= 10
+
+
 def test_no_compiled_rewiring_where_fcl_checks() -> None:
     panda = load_environment("panda_shelf", MODELS)
     assert compiled_rewire(panda.checker) is None
+    assert compiled_shortcut(panda.checker) is None

@@ -20,7 +20,8 @@ from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.planar import Footprint
 
 __all__ = [
-    "chain_hits", "chain_motions_hit", "chain_motions_kernel", "chain_steps_blocked", "chains_hit", "chains_valid",
+    "chain_hits", "chain_hits_kernel", "chain_motions_hit", "chain_motions_kernel", "chain_steps_blocked", "chains_hit",
+    "chains_valid",
 ]
 
 Array = NDArray[np.float64]
@@ -254,5 +255,6 @@ def _chains_valid(
 
 
 # `chain_motions_hit` (or with `ends`, `chain_steps_blocked`) on the footprint's arrays (`out` starts all
-# False), for other compiled code.
+# False), and `chain_hits` on them, for other compiled code.
 chain_motions_kernel = _chain_motions_hit
+chain_hits_kernel = _chain_hits

@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["cut_candidates"]
+__all__ = ["cut_candidates", "cut_candidates_kernel"]
 
 Array = NDArray[np.float64]
 Index = NDArray[np.int64]
@@ -89,3 +89,7 @@ def _candidates(
         froms[m + t], tos[m + t] = path[ii[t]], ps[t]
         froms[2 * m + t], tos[2 * m + t] = qs[t], path[jj[t] + 1]
     return ii[:m].copy(), jj[:m].copy(), ps[:m].copy(), qs[:m].copy(), saving[:m].copy(), froms, tos
+
+
+# `cut_candidates` on contiguous float arrays, for other compiled code.
+cut_candidates_kernel = _candidates

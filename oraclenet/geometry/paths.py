@@ -19,7 +19,10 @@ SegmentCheck = Callable[[Array, Array], bool]
 # Motions a[i] -> b[i] checked at once (a checker's `motions_are_free`, or `segments_are_free`).
 MotionsCheck = Callable[[Array, Array], NDArray[np.bool_]]
 
-__all__ = ["Deadline", "Shortcuts", "never", "resample", "rewire", "rewire_many", "shortcut", "shortcut_many"]
+__all__ = [
+    "ROUND_CUTS", "Deadline", "Shortcuts", "never", "resample", "rewire", "rewire_many", "shortcut", "shortcut_many",
+    "tidy",
+]
 
 
 class Deadline(Protocol):
@@ -236,10 +239,12 @@ def shortcut(
         else:
             misses += 1
         took = time.perf_counter() - began
-    return _tidy(out, space)
+    return tidy(out, space)
 
 
-_ROUND = 8
+# The most cuts a round of `shortcut_many` tries; a path's first round tries one, and each next round twice
+# as many up to this.
+ROUND_CUTS = 8
 
 
 def shortcut_many(
@@ -250,7 +255,7 @@ def shortcut_many(
     rngs: Sequence[np.random.Generator],
 ) -> list[Array]:
     """`shortcut` of many paths with a batched check (`segments_free`, which checks the ends too): the tries
-    go in rounds of up to `_ROUND` cuts a path, of which the one that saves the most is taken, and each
+    go in rounds of up to `ROUND_CUTS` cuts a path, of which the one that saves the most is taken, and each
     round checks every path's cuts (their three motions each) in one call
     (a batch of plans pays one check's fixed cost a round, not one per path). Each path draws from its
     own generator exactly as it would alone, so short of its time budget (which the rounds' time counts
@@ -260,7 +265,7 @@ def shortcut_many(
     cut = _shortcut_rounds([paths[i] for i in todo], segments_free, space, [budgets[i] for i in todo],
                            [rngs[i] for i in todo])
     for i, kept in zip(todo, cut):
-        out[i] = _tidy(kept, space)
+        out[i] = tidy(kept, space)
     return out
 
 
@@ -274,7 +279,7 @@ class _Cutting:
     deadline: float
     misses: int = 0
     tried: int = 0
-    size: int = 1  # cuts in its next round: from one to `_ROUND`, so the first, of unknown cost, is cheap
+    size: int = 1  # cuts in its next round: from one to `ROUND_CUTS`, so the first, of unknown cost, is cheap
     stopped: bool = False
 
     def going(self) -> bool:
@@ -306,7 +311,7 @@ def _shortcut_rounds(
         tos: list[Array] = []
         for st in active:
             k = min(st.size, st.budget.attempts - st.tried)
-            st.size = min(2 * st.size, _ROUND)
+            st.size = min(2 * st.size, ROUND_CUTS)
             st.tried += k
             # the cuts that save length, and their three motions each (p -> q and the pieces at its ends)
             i, j, p, q, saving, a, b = cut_candidates(st.path, st.rng.random((k, 4)), space.lo, space.continuous)
@@ -335,8 +340,9 @@ def _shortcut_rounds(
     return [st.path for st in states]
 
 
-def _tidy(out: list[Array] | Array, space: ConfigurationSpace) -> Array:
-    # A cut at a segment's very end leaves a point on top of its neighbour: drop it, keeping both ends.
+def tidy(out: list[Array] | Array, space: ConfigurationSpace) -> Array:
+    """The path without points on top of their neighbour (as a cut at a segment's very end leaves), both
+    ends kept."""
     path = np.asarray(out, dtype=np.float64)
     if len(path) >= 2 and bool(np.all(space.distance(path[:-1], path[1:]) > 1e-12)):
         return path  # the usual case, decided in one call: no point sits on its neighbour

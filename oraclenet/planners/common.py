@@ -18,9 +18,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
-from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many
+from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many, tidy
 from oraclenet.geometry.space import ConfigurationSpace
-from oraclenet.planners.compiled import compiled_rewire
+from oraclenet.planners.compiled import compiled_rewire, compiled_shortcut
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
@@ -279,7 +279,12 @@ def shortcut_paths(
     checker: CollisionChecker, paths: list[Array], budgets: list[Shortcuts], rngs: list[np.random.Generator]
 ) -> list[Array]:
     """Each path's partial shortcuts within its budget: every path's cuts of a round in one batched check
-    where the checker batches cheaply; one motion at a time where it does not (FCL: nothing to gain)."""
+    where the checker batches cheaply; one motion at a time where it does not (FCL: nothing to gain).
+    Where the robot's checks are compiled kernels, each path's rounds run in compiled loops instead
+    (`compiled_shortcut`, the same paths short of the time budget)."""
+    compiled = compiled_shortcut(checker)
+    if compiled is not None:
+        return [tidy(compiled(p, b, r), checker.space) for p, b, r in zip(paths, budgets, rngs)]
     if checker.cheap_batches:
         return shortcut_many(paths, checker.segments_are_free, checker.space, budgets, rngs)
     return [shortcut(p, checker.segment_is_free, checker.space, b, r) for p, b, r in zip(paths, budgets, rngs)]

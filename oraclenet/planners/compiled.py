@@ -1,5 +1,5 @@
-"""The planner's two hot loops compiled, where the robot's checks are compiled kernels: a rollout's usual
-steps, and rewiring.
+"""The planner's hot loops compiled, where the robot's checks are compiled kernels: a rollout's usual
+steps, rewiring, and the shortcuts.
 
 **Advance.** Most steps of a rollout on a map the network knows take every proposal, and no branch
 meets the other: each such step is a network pass, one step check and a few lines of bookkeeping, and
@@ -14,6 +14,12 @@ products).
 **Rewire.** `compiled_rewire` is `oraclenet.geometry.paths.rewire_many`'s exhaustive pass on one path
 (from each kept node, the farthest node it reaches directly), each motion checked as it comes, in one
 compiled loop of at most `REWIRE_CHECKS` checks a call, between which the deadline is looked at.
+
+**Shortcuts.** `compiled_shortcut` is `oraclenet.geometry.paths.shortcut_many`'s rounds on one path: the
+same draws of the path's generator (drawn at once: nothing else draws from it), the same cuts
+(`oraclenet.geometry.cuts`), and of each round's free cuts the one that saves the most. It checks a
+round's cuts from the largest saving down and stops at the first free one, which is the cut the
+batched round takes, so the path is the same and most rounds check one cut, not eight.
 
 Both call the very kernels the checker's own calls run: `oraclenet.learning.perceptron`'s pass, the
 c-space's wrap, and the robot's checks (`oraclenet.geometry.capsules` for a disc, `.chains` for an arm),
@@ -32,8 +38,9 @@ from numpy.typing import NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel, steps_blocked_kernel
-from oraclenet.geometry.chains import chain_motions_kernel
-from oraclenet.geometry.paths import Deadline
+from oraclenet.geometry.chains import chain_hits_kernel, chain_motions_kernel
+from oraclenet.geometry.cuts import cut_candidates_kernel
+from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts
 from oraclenet.geometry.space import TWO_PI
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.learning.perceptron import FEW_ROWS, perceptron_kernel
@@ -41,11 +48,12 @@ from oraclenet.planners.rollout import Advance
 from oraclenet.robots.planar_arm import PlanarArmModel
 from oraclenet.robots.point import PointRobotModel
 
-__all__ = ["REWIRE_CHECKS", "compiled_advance", "compiled_rewire"]
+__all__ = ["REWIRE_CHECKS", "compiled_advance", "compiled_rewire", "compiled_shortcut"]
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
 Rewire = Callable[[Array, Deadline], Array]  # (path, out of time?) -> the path rewired
+Shortcut = Callable[[Array, Shortcuts, np.random.Generator], Array]  # (path, budget, its generator) -> shorter
 # Motions a `compiled_rewire` call checks at most before the deadline is looked at again (a few dozen µs).
 REWIRE_CHECKS = 64
 
@@ -109,6 +117,42 @@ def compiled_rewire(checker: CollisionChecker) -> Rewire | None:
                 return path[kept[: state[0]]]
 
     return rewire
+
+
+def compiled_shortcut(checker: CollisionChecker) -> Shortcut | None:
+    """`shortcut_many` of one path over `checker`'s segment check in compiled loops (the same path, short
+    of the time budget), or None where that check is not a compiled kernel (FCL, nothing to hit). The
+    result is not tidied (`oraclenet.geometry.paths.tidy`)."""
+    robot_args = _robot_args(checker)
+    if robot_args is None or not (checker.sweeps or checker.compiled_motions):
+        return None
+    space = checker.space
+    fixed: tuple[Any, ...] = (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), *robot_args)
+
+    def shortcut(path: Array, budget: Shortcuts, rng: np.random.Generator) -> Array:
+        n, dof = path.shape
+        if n < 3 or budget.attempts <= 0:
+            return path.copy()
+        deadline = time.perf_counter() + budget.time_s
+        draws = rng.random((budget.attempts, 4))  # what the rounds would draw, in the order they draw it
+        buffer = np.empty((n + budget.attempts, dof))  # a cut adds a point at most
+        buffer[:n] = path
+        state = np.array([n, 0, 0, 1, 0], dtype=np.int64)  # points, tries, misses, next round's cuts, checks
+        took = 0.0
+        while True:
+            began = time.perf_counter()
+            if began + 2 * took > deadline:  # a call that would end past the budget does not start
+                break
+            before = int(state[4])
+            done = _shortcut(buffer, state, draws, budget.patience, REWIRE_CHECKS, *fixed)
+            checker.checks += int(state[4]) - before
+            took = time.perf_counter() - began
+            if done:
+                break
+        out: Array = buffer[: state[0]].copy()
+        return out
+
+    return shortcut
 
 
 def _robot_args(checker: CollisionChecker) -> tuple[Any, ...] | None:
@@ -225,3 +269,87 @@ def _rewire(
         kept[state[0]] = j if j >= k + 2 else k + 1
         state[0] += 1
         state[1] = n - 1
+
+
+@njit(cache=True, nogil=True)
+def _segment_free(
+    p: Array, q: Array, a: Array, b: Array, hit: Mask, lo: Array, hi: Array, continuous: Mask,
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
+    resolution: float,
+) -> bool:
+    """`CollisionChecker.segment_is_free(p, q)`: both ends within bounds and free, and the motion."""
+    for d in range(len(p)):
+        if not (lo[d] <= p[d] <= hi[d] and lo[d] <= q[d] <= hi[d]):
+            return False
+    if not arm:  # one capsule holds both end discs
+        return not capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, p[0], p[1], q[0], q[1], radius)
+    for end in (p, q):
+        if chain_hits_kernel(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                             half_widths, capsule, end):
+            return False
+    a[0] = p
+    b[0] = q
+    hit[0] = False
+    chain_motions_kernel(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
+                         capsule, a, b, resolution, lo, hi, continuous, False, hit)
+    return not hit[0]
+
+
+@njit(cache=True, nogil=True)
+def _shortcut(
+    path: Array, state: NDArray[np.int64], draws: Array, patience: int, checks: int,
+    lo: Array, hi: Array, continuous: Mask,
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
+    resolution: float,
+) -> bool:
+    """Go on with the rounds from `state` (points of `path` in use, tries, misses in a row, the next
+    round's cuts, segment checks made), until the budget ends (whether it did) or `checks` checks."""
+    dof = path.shape[1]
+    attempts = len(draws)
+    a = np.empty((1, dof))
+    b = np.empty((1, dof))
+    hit = np.empty(1, dtype=np.bool_)
+    used = 0
+    while True:
+        n = state[0]
+        if state[1] >= attempts or state[2] >= patience or n < 3:
+            return True
+        if used >= checks:
+            return False
+        k = min(state[3], attempts - state[1])
+        state[3] = min(2 * state[3], ROUND_CUTS)
+        first = state[1]
+        state[1] += k
+        ii, jj, ps, qs, saving, _, _ = cut_candidates_kernel(path[:n], draws[first : first + k], lo, continuous)
+        m = len(ii)
+        checked = np.zeros(m, dtype=np.bool_)
+        best = -1
+        for _ in range(m):  # the largest saving first (the first of equals): the cut a batched round takes
+            c = -1
+            for t in range(m):
+                if not checked[t] and (c < 0 or saving[t] > saving[c]):
+                    c = t
+            checked[c] = True
+            free = True
+            for p, q in ((ps[c], qs[c]), (path[ii[c]], ps[c]), (qs[c], path[jj[c] + 1])):
+                used += 1
+                state[4] += 1
+                if not _segment_free(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
+                                     circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution):
+                    free = False
+                    break
+            if free:
+                best = c
+                break
+        if best < 0:
+            state[2] += k
+            continue
+        i, j = ii[best], jj[best]
+        tail = path[j + 1 : n].copy()  # path[: i + 1], p, q, path[j + 1 :]
+        path[i + 1] = ps[best]
+        path[i + 2] = qs[best]
+        path[i + 3 : i + 3 + len(tail)] = tail
+        state[0] = i + 3 + len(tail)
+        state[2] = 0
