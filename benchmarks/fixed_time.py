@@ -25,6 +25,7 @@ from oraclenet.cli import load_environment
 from oraclenet.evaluation import machine
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult
+from oraclenet.threads import BLAS_THREADS, limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 # The targets: p99 by robot kind (ms), and the speed ratio of medians against RRT-Connect.
@@ -129,16 +130,21 @@ def main() -> int:
     parser.add_argument("envs", nargs="+")
     parser.add_argument("--queries", type=int, default=100)
     parser.add_argument("--deadline-ms", type=float, default=None, help="default: the p99 target of the robot kind")
+    parser.add_argument("--blas-threads", type=int, default=BLAS_THREADS,
+                        help="numpy's BLAS threads, as the service's processes set them (0: OpenBLAS's default)")
     args = parser.parse_args()
     torch.set_num_threads(1)
+    limit_blas_threads(args.blas_threads)
     command = "python benchmarks/fixed_time.py " + " ".join(sys.argv[1:])
     rows = []
     for name in args.envs:
         rows.append(measure(name, args.queries, args.deadline_ms))
         print(json.dumps(rows[-1]), flush=True)
-    atomic.write_text(OUT / "fixed_time.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
-                                                         indent=2) + "\n")
-    atomic.write_text(OUT / "fixed_time.md", markdown(rows, command))
+    record = {"command": command, "machine": machine(), "blas_threads": args.blas_threads, "rows": rows}
+    atomic.write_text(OUT / "fixed_time.json", json.dumps(record, indent=2) + "\n")
+    threads = args.blas_threads or "OpenBLAS's default (one a core)"
+    blas = f"\nnumpy's BLAS threads a process: {threads} (`oraclenet.threads`).\n"
+    atomic.write_text(OUT / "fixed_time.md", markdown(rows, command) + blas)
     return 0
 
 

@@ -28,6 +28,7 @@ from oraclenet.evaluation import machine
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.learning import ModelStore, checkpoint
 from oraclenet.planners import OracleNetPlanner, PlanOptions
+from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 
@@ -54,6 +55,7 @@ def main() -> int:
     parser.add_argument("--queries", type=int, default=300)
     args = parser.parse_args()
     torch.set_num_threads(1)
+    limit_blas_threads()  # as the service's processes
     store = ModelStore("models")
     after = store.active_version(args.env)
     if after is None or after == args.before:

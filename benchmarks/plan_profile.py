@@ -33,6 +33,7 @@ from oraclenet.cli import load_environment
 from oraclenet.evaluation import machine
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.planners import OracleNetPlanner, PlanOptions
+from oraclenet.threads import BLAS_THREADS, limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 # by name: the package re-exports functions named like some of its modules
@@ -158,16 +159,21 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("envs", nargs="+")
     parser.add_argument("--queries", type=int, default=60)
+    parser.add_argument("--blas-threads", type=int, default=BLAS_THREADS,
+                        help="numpy's BLAS threads, as the service's processes set them (0: OpenBLAS's default)")
     args = parser.parse_args()
     torch.set_num_threads(1)
+    limit_blas_threads(args.blas_threads)
     command = "python benchmarks/plan_profile.py " + " ".join(sys.argv[1:])
     rows = []
     for env in args.envs:
         rows.append(profile(env, args.queries))
         print(json.dumps(rows[-1]), flush=True)
-    atomic.write_text(OUT / "plan_profile.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
-                                                       indent=2) + "\n")
-    atomic.write_text(OUT / "plan_profile.md", markdown(rows, command))
+    record = {"command": command, "machine": machine(), "blas_threads": args.blas_threads, "rows": rows}
+    atomic.write_text(OUT / "plan_profile.json", json.dumps(record, indent=2) + "\n")
+    threads = args.blas_threads or "OpenBLAS's default (one a core)"
+    blas = f"\nnumpy's BLAS threads a process: {threads} (`oraclenet.threads`).\n"
+    atomic.write_text(OUT / "plan_profile.md", markdown(rows, command) + blas)
     return 0
 
 

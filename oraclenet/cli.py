@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from oraclenet.errors import OracleNetError
+from oraclenet.threads import limit_blas_threads
 
 DEFAULT_DATA = os.environ.get("ORACLENET_DATA_DIR", "data")
 DEFAULT_MODELS = os.environ.get("ORACLENET_MODELS_DIR", "models")
@@ -384,6 +385,8 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser().parse_args(argv)
     args.argv = argv  # recorded with what it makes (e.g. the training command in a checkpoint)
+    if args.func not in (cmd_up, cmd_worker):  # those processes set their own, from the runtime's settings
+        limit_blas_threads()  # it plans as the service's processes do (`plan`, `benchmark`, aggregation)
     try:
         return int(args.func(args))
     except OracleNetError as e:

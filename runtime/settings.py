@@ -8,6 +8,8 @@ from pathlib import Path
 from pydantic import AliasChoices, Field, SecretStr
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from oraclenet.threads import BLAS_THREADS
+
 
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="ORACLENET_", env_file=".env", extra="ignore")
@@ -60,6 +62,9 @@ class Settings(BaseSettings):
     plan_batch_window_ms: float = Field(default=2.0, ge=0, le=50)
     plan_batch_max: int = Field(default=64, ge=1, le=1024)
     worker_torch_threads: int = 1
+    # numpy's BLAS threads in the API's and the workers' processes (0: OpenBLAS's default, one a core):
+    # one, as several planning processes share the cores (`oraclenet.threads`).
+    blas_threads: int = Field(default=BLAS_THREADS, ge=0, le=64)
     # FastAPI's own OpenTelemetry instrumentation. Off unless asked for: on, it looks up the global
     # OTel providers (environment reads) on every request, about 7% of a `POST /plan`'s CPU on simple1
     # under load, for traces and metrics that go nowhere until an exporter is configured.

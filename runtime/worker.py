@@ -16,6 +16,7 @@ from rq.job import Job
 from rq.queue import Queue
 from rq.serializers import JSONSerializer
 
+from oraclenet.threads import limit_blas_threads
 from runtime.processes import die_with_parent
 from runtime.queue import FUNCTIONS, connect
 from runtime.settings import get_settings
@@ -76,6 +77,7 @@ def main(argv: list[str] | None = None) -> int:
 
     if settings.worker_torch_threads > 0:
         torch.set_num_threads(settings.worker_torch_threads)
+    limit_blas_threads(settings.blas_threads)  # its benchmark jobs plan
     name = args.name
     if args.standby:  # warm now: wait until the launcher needs a worker
         from runtime.standby import spare_note, wait_for_name

@@ -12,6 +12,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from oraclenet import __version__
+from oraclenet.threads import limit_blas_threads
 from runtime.catalog import Catalog
 from runtime.settings import Settings, get_settings
 from service import errors
@@ -116,6 +117,7 @@ def _connect(settings: Settings) -> Any:
 
 def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
+    limit_blas_threads(settings.blas_threads)
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:

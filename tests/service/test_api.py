@@ -88,6 +88,21 @@ def test_telemetry_only_when_asked(make_settings: Any, monkeypatch: pytest.Monke
     assert bool(lookups) is telemetry
 
 
+def test_the_api_caps_its_blas_pool(make_settings: Any) -> None:
+    # The API's processes plan side by side on the same cores: each keeps numpy's BLAS to what its
+    # settings say (one by default), whatever OpenBLAS would start.
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    def blas() -> set[int]:
+        return {int(p["num_threads"]) for p in threadpool_info() if p["user_api"] == "blas"}
+
+    with threadpool_limits(limits=2, user_api="blas"):
+        create_app(make_settings(blas_threads=1))
+        assert blas() == {1}
+        create_app(make_settings(blas_threads=2))
+        assert blas() == {2}
+
+
 def test_ready_with_redis(make_settings: Any, redis_url: str) -> None:
     with TestClient(create_app(make_settings(redis_url=redis_url))) as c:
         r = c.get("/ready")
