@@ -115,8 +115,9 @@ def test_a_branch_stepped_alone_continues_its_own_lstm_state() -> None:
 
 @pytest.mark.parametrize("goal_offset", [True, False])
 def test_an_mlp_steps_a_row_alike_among_few_rows_and_many(goal_offset: bool) -> None:
-    # A rollout's few rows take the compiled pass and a batch's many take numpy's matrix products: a
-    # query must step the same either way, and as the trained torch network does, the shortest way
+    # A query must step the same, bit for bit, alone (two rows) or among a rollout's few rows (blocks of
+    # four rows and a remainder), since a rollout amplifies last bits; in a batch's many rows (BLAS's
+    # products) the same to float32 rounding; and as the trained torch network does, the shortest way
     # round on a continuous (joint angle) axis included.
     torch.manual_seed(5)
     norm = Normalisation(lo=(-np.pi, -2.0, 0.0), hi=(np.pi, 2.0, 1.0), step=0.1, continuous=(True, False, False))
@@ -130,7 +131,10 @@ def test_an_mlp_steps_a_row_alike_among_few_rows_and_many(goal_offset: bool) -> 
     xs[0, 0], goals[0, 0] = 3.0, -3.0  # 0.28 rad apart across ±π, not 6 rad the long way
     batch = policy.stepper(many)(xs, goals)
     few = np.concatenate([policy.stepper(2)(xs[i : i + 2], goals[i : i + 2]) for i in range(0, many - 1, 2)])
-    assert np.allclose(few, batch[: len(few)], rtol=0, atol=1e-12)
+    assert np.allclose(few, batch[: len(few)], rtol=0, atol=1e-5)
+    among = policy.stepper(FEW_ROWS)(xs[:FEW_ROWS], goals[:FEW_ROWS])
+    for size in (1, 3, 5, 8):
+        assert np.array_equal(policy.stepper(size)(xs[:size], goals[:size]), among[:size])
     with torch.no_grad():
         pred, _ = model(torch.from_numpy(norm.features(xs, goals, goal_offset)).float()[:, None])
     assert np.allclose(batch, xs + pred[:, 0].double().numpy() * norm.step, atol=1e-5)

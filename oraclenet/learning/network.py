@@ -1,9 +1,9 @@
 """The step network: given [x(t), x_goal, x_goal − x(t)], predict the step to x(t+1).
 
 Training uses torch (`StepNetwork`). Planning uses `NumpyPolicy`, the same arithmetic outside torch,
-whose per-call overhead would dominate the plan time: numpy's matrix products for a batch's many
-rows, and for an MLP's few rows (a rollout's two branches) one compiled pass
-(`oraclenet.learning.perceptron`).
+whose per-call overhead would dominate the plan time: for an MLP's few rows (a rollout's branches)
+one compiled float32 pass (`oraclenet.learning.perceptron`), for a batch's many float32 matrix
+products, and for an LSTM numpy's float64 matrix products.
 """
 
 from __future__ import annotations
@@ -143,8 +143,8 @@ class NumpyPolicy:
         else:
             for i in range(network.layers):
                 self.layers.append((w[f"body.{2 * i}.weight"].T.copy(), np.zeros(0), w[f"body.{2 * i}.bias"]))
-        # A rollout's few branches take the compiled pass (`oraclenet.learning.perceptron`); a batch's
-        # many take one matrix product a layer.
+        # An MLP's weights in float32, for the compiled pass (`oraclenet.learning.perceptron`) and a
+        # batch's matrix products alike.
         self._perceptron = (
             PerceptronWeights([(w_, b) for w_, _, b in self.layers], self.head_w, self.head_b)
             if network.kind == "mlp" else None
@@ -167,9 +167,14 @@ class NumpyPolicy:
         call to call: row i of its input continues row i of the previous call (or branch `rows[i]`'s
         state, where the call names its rows; the other branches' state waits).
 
-        The products stay in float64, though training's are float32 and would take half the time: a
-        row's float32 product depends in its last bits on how many rows share the call, and a
-        rollout amplifies those bits, so a query would no longer plan the same alone as in a batch."""
+        An MLP's arithmetic is float32, as training's. Up to `FEW_ROWS` rows (a rollout's branches) take
+        the compiled pass (`oraclenet.learning.perceptron`), whose rows do not depend on each other: a
+        query steps the same, bit for bit, alone or among them. More rows (a batch of queries) take one
+        float32 matrix product a layer, whose sums BLAS orders its own way: a query's step there
+        differs from its step alone in the last float32 bits (a few 1e-6 of a unit), which can, rarely,
+        turn a collision check the other way. It costs half of a float64 product (128 rows of a 3×256
+        network: 0.51 ms against 0.94), and the compiled pass is no match for either at that size
+        (1.17 ms). An LSTM takes numpy's float64 matrix products."""
         units = self.network.units
         h = [np.zeros((batch, units)) for _ in self.layers]
         c = [np.zeros((batch, units)) for _ in self.layers]
@@ -181,26 +186,27 @@ class NumpyPolicy:
 
     def _step(self, x: Array, goal: Array, h: list[Array], c: list[Array], rows: Rows | slice) -> Array:
         """The next waypoint for each row of `x` (batch, dof), aiming at the same row of `goal`."""
-        if self._perceptron is not None and len(x) <= FEW_ROWS:
+        p = self._perceptron
+        if p is not None and len(x) <= FEW_ROWS:
             lo, half, continuous = self._perceptron_norm
-            return perceptron_steps(
-                self._perceptron, x, goal, lo, half, continuous, self.network.goal_offset, self.norm.step
-            )
+            return perceptron_steps(p, x, goal, lo, half, continuous, self.network.goal_offset, self.norm.step)
         z = self.norm.features(x, goal, self.network.goal_offset)
-        if self.network.kind == "lstm":
-            units = self.network.units
-            for i, (w_ih, w_hh, b) in enumerate(self.layers):
-                gates = z @ w_ih + h[i][rows] @ w_hh + b
-                ig = _sigmoid(gates[:, :units])
-                fg = _sigmoid(gates[:, units : 2 * units])
-                gg = np.tanh(gates[:, 2 * units : 3 * units])
-                og = _sigmoid(gates[:, 3 * units :])
-                cell = fg * c[i][rows] + ig * gg
-                z = og * np.tanh(cell)
-                c[i][rows], h[i][rows] = cell, z
-        else:
-            for w_, _, b in self.layers:
-                z = np.maximum(z @ w_ + b, 0.0)
+        if p is not None:  # a batch's many rows, in float32 as the compiled pass
+            y = np.maximum(z.astype(np.float32) @ p.w0 + p.b0, np.float32(0.0))
+            for w_, b_ in zip(p.wh, p.bh):
+                y = np.maximum(y @ w_ + b_, np.float32(0.0))
+            stepped: Array = x + (y @ p.head_w + p.head_b).astype(np.float64) * self.norm.step
+            return stepped
+        units = self.network.units
+        for i, (w_ih, w_hh, b) in enumerate(self.layers):
+            gates = z @ w_ih + h[i][rows] @ w_hh + b
+            ig = _sigmoid(gates[:, :units])
+            fg = _sigmoid(gates[:, units : 2 * units])
+            gg = np.tanh(gates[:, 2 * units : 3 * units])
+            og = _sigmoid(gates[:, 3 * units :])
+            cell = fg * c[i][rows] + ig * gg
+            z = og * np.tanh(cell)
+            c[i][rows], h[i][rows] = cell, z
         out: Array = z @ self.head_w + self.head_b
         return x + out * self.norm.step
 

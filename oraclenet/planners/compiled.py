@@ -8,7 +8,7 @@ in Python the calls between them cost more than the arithmetic. `compiled_advanc
 proposal is refused or a query's heads join (or a most), and hands every step's proposals back. The
 last step it ran, the one that stopped it, is then handled by the rollout as any other: repairs and
 endings stay in Python, each query's random draws with them. It is offered only where its kernels are
-what the rollout would call: an MLP, and at most `FEW_ROWS` branches (more take numpy's matrix
+what the rollout would call: an MLP, and at most `FEW_ROWS` branches (more take float32 matrix
 products).
 
 **Rewire.** `compiled_rewire` is `oraclenet.geometry.paths.rewire_many`'s exhaustive pass on one path
@@ -51,6 +51,7 @@ from oraclenet.robots.point import PointRobotModel
 __all__ = ["REWIRE_CHECKS", "compiled_advance", "compiled_rewire", "compiled_shortcut"]
 
 Array = NDArray[np.float64]
+Array32 = NDArray[np.float32]
 Mask = NDArray[np.bool_]
 Rewire = Callable[[Array, Deadline], Array]  # (path, out of time?) -> the path rewired
 Shortcut = Callable[[Array, Shortcuts, np.random.Generator], Array]  # (path, budget, its generator) -> shorter
@@ -174,7 +175,7 @@ def _robot_args(checker: CollisionChecker) -> tuple[Any, ...] | None:
 @njit(cache=True, nogil=True)
 def _advance(
     heads: Array, most: int, moves: Array, taken: Mask, joined: Mask,
-    w0: Array, b0: Array, wh: Array, bh: Array, head_w: Array, head_b: Array, n_lo: Array, n_half: Array,
+    w0: Array32, b0: Array32, wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, n_lo: Array, n_half: Array,
     n_continuous: Mask, goal_offset: bool, step: float,
     lo: Array, hi: Array, continuous: Mask, wraps: bool,
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
