@@ -311,7 +311,10 @@ def test_plan_many_answers_each_query_as_plan_does_alone() -> None:
         assert isinstance(answer, PlanResult)
         assert (answer.stats.steps, answer.stats.repairs, answer.success) == (
             alone.stats.steps, alone.stats.repairs, alone.success)
-        assert np.allclose(answer.path, alone.path)
+        # The batch's many rows take BLAS's float32 products, alone a query's two rows the compiled pass:
+        # the same steps, to float32 rounding carried along the rollout (measured up to 1.4e-4 of a map
+        # unit on a 100-unit map, with 2 BLAS threads); a different step would be a whole step off.
+        assert np.allclose(answer.path, alone.path, rtol=0, atol=1e-3)
         repaired += answer.stats.repairs > 0
     assert repaired >= 3  # the batch's repairs were exercised
 
