@@ -31,7 +31,7 @@ Array32 = NDArray[np.float32]
 # 151 µs against 115 at 16 rows; at 8 rows 79 µs); also the most branches the planner's compiled
 # advance steps together (`oraclenet.planners.compiled`).
 FEW_ROWS = 12
-# Rows a layer's weights are read for at once.
+# Rows a layer's weights are read for at once (`_layer` is written out for four).
 _BLOCK = 4
 
 
