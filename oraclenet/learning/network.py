@@ -130,7 +130,8 @@ class NumpyPolicy:
         w = {k: v.detach().cpu().double().numpy() for k, v in weights.items()}
         self.head_w = w["head.weight"].T.copy()
         self.head_b = w["head.bias"].copy()
-        self.layers: list[tuple[Array, Array, Array]] = []
+        self.layers: list[tuple[Array, Array, Array]] = []  # an LSTM's, in float64
+        self._perceptron: PerceptronWeights | None = None
         if network.kind == "lstm":
             for i in range(network.layers):
                 self.layers.append(
@@ -141,14 +142,10 @@ class NumpyPolicy:
                     )
                 )
         else:
-            for i in range(network.layers):
-                self.layers.append((w[f"body.{2 * i}.weight"].T.copy(), np.zeros(0), w[f"body.{2 * i}.bias"]))
-        # An MLP's weights in float32, for the compiled pass (`oraclenet.learning.perceptron`) and a
-        # batch's matrix products alike.
-        self._perceptron = (
-            PerceptronWeights([(w_, b) for w_, _, b in self.layers], self.head_w, self.head_b)
-            if network.kind == "mlp" else None
-        )
+            # An MLP's weights in float32 only, for the compiled pass (`oraclenet.learning.perceptron`)
+            # and a batch's matrix products alike.
+            body = [(w[f"body.{2 * i}.weight"].T, w[f"body.{2 * i}.bias"]) for i in range(network.layers)]
+            self._perceptron = PerceptronWeights(body, self.head_w, self.head_b)
         lo, half, _ = norm._arrays
         self._perceptron_norm = (lo, half, np.asarray(norm.continuous, dtype=bool))  # the pass's every axis flagged
 
