@@ -26,7 +26,10 @@ def cut_candidates(
     save length, (i, j, p, q, saving, froms, tos), where froms[t] → tos[t] are their three motions
     each (rows t, m + t, 2m + t of cut t: p → q, path[i] → p, q → path[j + 1]). Differences and wraps
     go the shortest way round on `continuous` axes (spanning 2π from `lo`). `path` has 3 points or more."""
-    return _candidates(np.ascontiguousarray(path, dtype=np.float64), np.ascontiguousarray(draws), lo, continuous)
+    path = np.ascontiguousarray(path, dtype=np.float64)
+    i, j, p, q, saving = _candidates(path, np.ascontiguousarray(draws), lo, continuous)
+    froms, tos = _motions(path, i, j, p, q)
+    return i, j, p, q, saving, froms, tos
 
 
 @njit(cache=True, nogil=True)
@@ -56,7 +59,7 @@ def _inside(a: Array, b: Array, t: float, lo: Array, continuous: NDArray[np.bool
 @njit(cache=True, nogil=True)
 def _candidates(
     path: Array, draws: Array, lo: Array, continuous: NDArray[np.bool_]
-) -> tuple[Index, Index, Array, Array, Array, Array, Array]:
+) -> tuple[Index, Index, Array, Array, Array]:
     n, dof = path.shape
     along = np.zeros(n)
     for t in range(1, n):
@@ -82,14 +85,22 @@ def _candidates(
         if s > 1e-9:
             ii[m], jj[m], ps[m], qs[m], saving[m] = i, j, p, q, s
             m += 1
+    return ii[:m].copy(), jj[:m].copy(), ps[:m].copy(), qs[:m].copy(), saving[:m].copy()
+
+
+@njit(cache=True, nogil=True)
+def _motions(path: Array, ii: Index, jj: Index, ps: Array, qs: Array) -> tuple[Array, Array]:
+    """The three motions of each cut, rows t, m + t, 2m + t: p → q, path[i] → p, q → path[j + 1]."""
+    m, dof = ps.shape
     froms = np.empty((3 * m, dof))
     tos = np.empty((3 * m, dof))
     for t in range(m):
         froms[t], tos[t] = ps[t], qs[t]
         froms[m + t], tos[m + t] = path[ii[t]], ps[t]
         froms[2 * m + t], tos[2 * m + t] = qs[t], path[jj[t] + 1]
-    return ii[:m].copy(), jj[:m].copy(), ps[:m].copy(), qs[:m].copy(), saving[:m].copy(), froms, tos
+    return froms, tos
 
 
-# `cut_candidates` on contiguous float arrays, for other compiled code.
+# `cut_candidates` on contiguous float arrays without the cuts' motions, for compiled code that checks
+# each cut's motions itself: (i, j, p, q, saving).
 cut_candidates_kernel = _candidates

@@ -21,9 +21,10 @@ same draws of the path's generator (drawn at once: nothing else draws from it), 
 round's cuts from the largest saving down and stops at the first free one, which is the cut the
 batched round takes, so the path is the same and most rounds check one cut, not eight.
 
-Both call the very kernels the checker's own calls run: `oraclenet.learning.perceptron`'s pass, the
-c-space's wrap, and the robot's checks (`oraclenet.geometry.capsules` for a disc, `.chains` for an arm),
-so a rollout decides every step exactly as it does without them, and a rewired path is the same path.
+All three call the very kernels the checker's own calls run: `oraclenet.learning.perceptron`'s pass,
+the c-space's wrap, and the robot's checks (`oraclenet.geometry.capsules` for a disc, `.chains` for an
+arm), so a rollout decides every step exactly as it does without them, and a rewired or shortened path
+is the same path.
 """
 
 from __future__ import annotations
@@ -323,7 +324,7 @@ def _shortcut(
         state[3] = min(2 * state[3], ROUND_CUTS)
         first = state[1]
         state[1] += k
-        ii, jj, ps, qs, saving, _, _ = cut_candidates_kernel(path[:n], draws[first : first + k], lo, continuous)
+        ii, jj, ps, qs, saving = cut_candidates_kernel(path[:n], draws[first : first + k], lo, continuous)
         m = len(ii)
         checked = np.zeros(m, dtype=np.bool_)
         best = -1
