@@ -83,3 +83,10 @@ def assert_motions_match_fcl(checker: CollisionChecker, seed: int, wrap: bool = 
     np.testing.assert_array_equal(checker.motions_are_free(a, b), reference)
     np.testing.assert_array_equal([checker.motion_is_free(x, y) for x, y in zip(a, b)], reference)
     return float(reference.mean())
+
+
+def blas_threads() -> set[int]:
+    """The thread counts of the BLAS pools loaded in this process (numpy's OpenBLAS)."""
+    from threadpoolctl import threadpool_info
+
+    return {int(pool["num_threads"]) for pool in threadpool_info() if pool["user_api"] == "blas"}

@@ -6,13 +6,10 @@ from collections.abc import Iterator
 
 import numpy as np
 import pytest
-from threadpoolctl import threadpool_info, threadpool_limits
+from threadpoolctl import threadpool_limits
 
 from oraclenet.threads import BLAS_THREADS, limit_blas_threads
-
-
-def _blas_threads() -> set[int]:
-    return {int(pool["num_threads"]) for pool in threadpool_info() if pool["user_api"] == "blas"}
+from tests.support import blas_threads
 
 
 @pytest.fixture
@@ -24,15 +21,15 @@ def two_threads() -> Iterator[None]:
 
 def test_a_planning_process_gets_one_blas_thread(two_threads: None) -> None:
     # A planning process beside others must not hand each small product to threads waiting for a core.
-    assert _blas_threads() == {2}
+    assert blas_threads() == {2}
     limit_blas_threads()
-    assert BLAS_THREADS == 1 and _blas_threads() == {1}
+    assert BLAS_THREADS == 1 and blas_threads() == {1}
     a = np.random.default_rng(0).normal(size=(64, 256))
     assert np.allclose(a @ np.eye(256), a)  # products still run
 
 
 def test_zero_leaves_the_pool_alone(two_threads: None) -> None:
     limit_blas_threads(0)
-    assert _blas_threads() == {2}
+    assert blas_threads() == {2}
     limit_blas_threads(2)
-    assert _blas_threads() == {2}
+    assert blas_threads() == {2}

@@ -24,7 +24,7 @@ from oraclenet.spec import EnvironmentSpec, parse_spec
 from runtime.settings import Settings
 from service.app import create_app
 from tests.service.support import ROOT, error, settings_of
-from tests.support import random_free_points
+from tests.support import blas_threads, random_free_points
 
 PNG_MAGIC = b"\x89PNG"
 # Small enough to build and plan in milliseconds: a 20 x 20 square with one wall.
@@ -91,16 +91,13 @@ def test_telemetry_only_when_asked(make_settings: Any, monkeypatch: pytest.Monke
 def test_the_api_caps_its_blas_pool(make_settings: Any) -> None:
     # The API's processes plan side by side on the same cores: each keeps numpy's BLAS to what its
     # settings say (one by default), whatever OpenBLAS would start.
-    from threadpoolctl import threadpool_info, threadpool_limits
-
-    def blas() -> set[int]:
-        return {int(p["num_threads"]) for p in threadpool_info() if p["user_api"] == "blas"}
+    from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=2, user_api="blas"):
         create_app(make_settings(blas_threads=1))
-        assert blas() == {1}
+        assert blas_threads() == {1}
         create_app(make_settings(blas_threads=2))
-        assert blas() == {2}
+        assert blas_threads() == {2}
 
 
 def test_ready_with_redis(make_settings: Any, redis_url: str) -> None:
