@@ -111,7 +111,10 @@ def test_concurrent_plans_are_micro_batched_and_answered_as_alone(make_settings:
                                                 "queries": [{"start": body["start"], "goal": body["goal"]}]})
             plan = alone.json()["results"][0]["plan"]
             assert answer.json()["stats"]["repairs"] == plan["stats"]["repairs"]
-            assert np.allclose(answer.json()["path"], plan["path"])
+            # A micro-batch of over 12 branches steps through BLAS's float32 products, the lone query
+            # through the compiled pass: the same steps to float32 rounding carried along the rollout
+            # (up to 1.2e-4 of a unit measured here), not to numpy's default relative tolerance.
+            assert np.allclose(answer.json()["path"], plan["path"], rtol=0, atol=1e-3)
 
 
 def test_requests_queued_behind_a_busy_thread_share_its_next_batch(
