@@ -11,7 +11,9 @@ from oraclenet.geometry.cuts import cut_candidates
 from oraclenet.geometry.paths import Shortcuts, never
 from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork
 from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
-from oraclenet.planners.compiled import compiled_advance, compiled_rewire, compiled_shortcut
+from oraclenet.planners.compiled import compiled_advance
+from oraclenet.planners.rollout import RepairDraws
+from oraclenet.planners.smoothing import compiled_rewire, compiled_shortcut
 from oraclenet.robots import collision_checker
 from oraclenet.spec import NetworkSettings
 
@@ -46,7 +48,8 @@ def compile_kernels() -> float:
         norm = Normalisation(tuple(space.lo.tolist()), tuple(space.hi.tolist()), 1.0, tuple(space.continuous))
         advance = compiled_advance(NumpyPolicy(network, norm, StepNetwork(network, space.dof).state_dict()), checker)
         if advance is not None:
-            advance(np.concatenate([q, q]), 1)
+            draws = RepairDraws([np.random.default_rng(0)], space.dof, 0.1)
+            advance(np.concatenate([q, q]), np.zeros(1, dtype=np.intp), 1, draws, 4)
         rewire = compiled_rewire(checker)
         if rewire is not None:
             rewire(np.concatenate([q, q, q]), never)

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.planners import repair_steps
+from oraclenet.planners import RepairDraws, repair_steps
 
 # A wall x in [9, 11], y in [0, 14] (touching the lower bound, so left and right only meet above it),
 # a disc, and a non-convex L-shaped polygon.
@@ -55,8 +55,8 @@ def repair(
 ) -> np.ndarray | None:
     """`repair_steps` of one configuration over one checker's validity check, motion check and wrap."""
     out, found = repair_steps(
-        last[None, :], [rng], are_valid=checker.are_valid, motions_are_free=checker.motions_are_free,
-        wrap=checker.space.wrap, epsilon=epsilon, tries=tries, batch=checker.repair_batch,
+        last[None, :], RepairDraws([rng], checker.space.dof, epsilon), [0], are_valid=checker.are_valid,
+        motions_are_free=checker.motions_are_free, wrap=checker.space.wrap, tries=tries, batch=checker.repair_batch,
     )
     return out[0] if found[0] else None
 

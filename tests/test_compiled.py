@@ -13,8 +13,9 @@ import pytest
 from oraclenet.cli import load_environment
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.planners import OracleNetPlanner
-from oraclenet.planners.compiled import compiled_advance, compiled_rewire, compiled_shortcut
-from oraclenet.planners.rollout import Advance, RolloutSettings, rollout_many
+from oraclenet.planners.compiled import compiled_advance
+from oraclenet.planners.rollout import Advance, RepairDraws, RolloutSettings, rollout_many
+from oraclenet.planners.smoothing import compiled_rewire, compiled_shortcut
 
 MODELS = str(Path(__file__).resolve().parents[1] / "models")
 
@@ -45,10 +46,12 @@ def test_the_compiled_advance_changes_no_rollout(name: str) -> None:
     advance = compiled_advance(planner.policy, env.checker)
     assert advance is not None
     runs: list[int] = []
+    repaired: list[int] = []
 
-    def counted(heads: Any, most: int) -> Any:
-        ran = advance(heads, most)
-        runs.append(0 if ran is None else len(ran[0]))
+    def counted(heads: Any, queries: Any, most: int, draws: Any, tries: int) -> Any:
+        ran = advance(heads, queries, most, draws, tries)
+        runs.append(0 if ran is None else ran.steps)
+        repaired.append(0 if ran is None else int(ran.repaired.sum()))
         return ran
 
     queries = nontrivial_queries(env.checker, 25, np.random.default_rng(11))
@@ -57,7 +60,8 @@ def test_the_compiled_advance_changes_no_rollout(name: str) -> None:
         # bit for bit: the same proposals, repairs, endings and collision-check counts
         assert _rollouts(planner, queries, repair, counted) == plain[repair]
     assert max(runs) > 1 and sum(runs) > 2 * len(runs)  # it did run several steps a call
-    assert any(r > 0 for _, _, r, _, _, _ in plain[True])  # repairs after an advance were exercised
+    assert sum(repaired) > 0  # and repaired in its own loop
+    assert any(r > 0 for _, _, r, _, _, _ in plain[True])  # repairs were exercised
     assert any(p is None for *_, p, _ in plain[False])  # and no-repair failures
 
 
@@ -70,7 +74,9 @@ def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() ->
     advance = compiled_advance(env.planner("oraclenet").policy, env.checker)
     assert advance is not None
     many = np.tile(env.checker.space.lo + 1.0, (14, 1))
-    assert advance(many, 4) is None and advance(many[:4], 4) is not None
+    draws = RepairDraws([np.random.default_rng(0)] * 7, 2, 0.5)
+    assert advance(many, np.arange(7), 4, draws, 10) is None
+    assert advance(many[:4], np.arange(2), 4, draws, 10) is not None
 
 
 def test_a_policy_that_steps_its_own_way_is_not_bypassed() -> None:

@@ -215,6 +215,26 @@ def test_repair_step_moves_epsilon_by_a_free_motion(tiny_checker: CollisionCheck
             assert tiny_checker.is_valid(q) and tiny_checker.segment_is_free(last, q)
 
 
+def test_repair_draws_are_each_generators_normals_in_order_however_they_are_taken() -> None:
+    # A compiled advance reads a query's repair steps ahead and Python's repairs take them one by one:
+    # both must see the same steps, the normals of the query's own generator, in order, or a plan
+    # would depend on which of them repaired it.
+    from oraclenet.planners.rollout import REPAIR_CHUNK, RepairDraws, seeded_generators
+
+    draws = RepairDraws(seeded_generators([3, 4, 5]), 3, 0.5)
+    taken = []
+    for i in range(3 * REPAIR_CHUNK):
+        taken.append(draws.take(0, 1 + i % 2))
+        if i % 7 == 0:
+            draws.read_ahead(np.array([0, 1]))  # query 1 never drew: no read-ahead for it
+    got = np.concatenate(taken)
+    normals = np.random.default_rng(3).normal(size=(len(got) + REPAIR_CHUNK, 3))[: len(got)]
+    assert np.allclose(got, 0.5 * normals / np.linalg.norm(normals, axis=1, keepdims=True), rtol=0, atol=1e-15)
+    assert draws.drawn.tolist() == [True, False, False]
+    draws.read_ahead(np.array([2]), every=True)
+    assert draws.last[2] - draws.first[2] == REPAIR_CHUNK and draws.drawn[2]
+
+
 def test_repair_step_boxed_in_returns_none() -> None:
     # A closed square cage with walls 0.2 thick around [9.5, 10.5]^2.
     walls = [

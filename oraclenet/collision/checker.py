@@ -7,7 +7,7 @@ motions (`motions_collide`, or an exact sweep), else numpy batches, else FCL one
 from __future__ import annotations
 
 import time
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -115,6 +115,9 @@ class CollisionChecker:
         ) is not None
         # Seconds one configuration's check costs, a running average over batches (`motion_cost_s`).
         self.config_cost_s = 0.0
+        # What other modules build once over this checker, by name (`oraclenet.planners.compiled`'s
+        # loops: building one costs a few µs, a plan on a 2D map some 400).
+        self.memo: dict[str, Any] = {}
 
     def is_valid(self, q: ArrayLike) -> bool:
         q = np.asarray(q, dtype=np.float64)

@@ -43,6 +43,8 @@ class ConfigurationSpace:
         # Every axis wraps (the planar arms): whole arrays, without a mask (a planner calls these
         # tens of thousands of times a second, and the mask's indexing cost more than the arithmetic).
         self._all_wrap = bool(flags.all())
+        self._lo: tuple[float, ...] = tuple(self.lo.tolist())
+        self._hi: tuple[float, ...] = tuple(self.hi.tolist())
 
     def wrap(self, q: ArrayLike) -> Array:
         """`q` with continuous axes mapped back into [lo, hi); other axes as they are."""
@@ -66,6 +68,11 @@ class ConfigurationSpace:
         q = np.asarray(q, dtype=np.float64)
         inside: NDArray[np.bool_] = np.all((q >= self.lo) & (q <= self.hi), axis=-1)
         return inside
+
+    def holds(self, q: Array) -> bool:
+        """`contains` of one configuration (dof,), in plain Python: numpy's three calls cost more than
+        the comparisons of a handful of values. NaN and infinities fail it (the bounds are finite)."""
+        return all(lo <= v <= hi for v, lo, hi in zip(q.tolist(), self._lo, self._hi))
 
     def difference(self, a: ArrayLike, b: ArrayLike) -> Array:
         """The displacement that takes `a` to `b` (the shortest way round on continuous axes)."""

@@ -13,7 +13,7 @@ from oraclenet.planners.common import (
     validate_query,
 )
 from oraclenet.planners.neural import OracleNetPlanner
-from oraclenet.planners.rollout import Rollout, RolloutSettings, repair_steps, rollout, rollout_many
+from oraclenet.planners.rollout import RepairDraws, Rollout, RolloutSettings, repair_steps, rollout, rollout_many
 from oraclenet.planners.sampling import OmplPlanner
 
 __all__ = [
@@ -25,6 +25,7 @@ __all__ = [
     "PlanResult",
     "PlanStats",
     "Planner",
+    "RepairDraws",
     "Rollout",
     "RolloutSettings",
     "rollout",

@@ -20,7 +20,7 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
 from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many, tidy
 from oraclenet.geometry.space import ConfigurationSpace
-from oraclenet.planners.compiled import compiled_rewire, compiled_shortcut
+from oraclenet.planners.smoothing import compiled_rewire, compiled_shortcut
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
@@ -127,6 +127,8 @@ def _shaped(space: ConfigurationSpace, which: str, q: ArrayLike) -> Array | Quer
         arr = np.asarray(q, dtype=np.float64)
     except (TypeError, ValueError):
         return QueryError(f"{kind}_STATE_INVALID", f"{which} is not a list of numbers")
+    if arr.shape == (space.dof,) and space.holds(arr):
+        return arr  # the usual query, decided in a few µs; the checks below say what is wrong
     if arr.shape != (space.dof,):
         return QueryError(f"{kind}_STATE_INVALID", f"{which} has {arr.size} values; this c-space has {space.dof}")
     if not np.all(np.isfinite(arr)):

@@ -24,7 +24,7 @@ from oraclenet.planners.common import (
     validate_queries,
 )
 from oraclenet.planners.compiled import compiled_advance
-from oraclenet.planners.rollout import Rollout, RolloutSettings, rollout_many
+from oraclenet.planners.rollout import Rollout, RolloutSettings, rollout_many, seeded_generators
 from oraclenet.spec import PlannerSettings
 
 __all__ = ["OracleNetPlanner"]
@@ -153,7 +153,7 @@ class OracleNetPlanner:
                 repair_batch=checker.repair_batch,
                 joins_with_steps=checker.cheap_batches,
             ),
-            rngs=[np.random.default_rng(seed) for seed in seeds],
+            rngs=seeded_generators(seeds),
             out_of_time=clock.past(self._deadline(options)),
             steps_free=checker.steps_are_free,
             advance=self._advance,

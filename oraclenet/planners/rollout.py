@@ -23,25 +23,28 @@ from numpy.typing import NDArray
 
 from oraclenet.geometry.paths import Deadline, never
 from oraclenet.learning.network import PolicyStep
+from oraclenet.planners.repair import (
+    REPAIR_CHUNK,
+    MotionsCheck,
+    RepairDraws,
+    ValidityBatch,
+    Wrap,
+    repair_steps,
+    seeded_generators,
+)
 
 __all__ = [
-    "Advance", "MotionsCheck", "Observer", "Rollout", "RolloutSettings", "StepsCheck", "ValidityBatch", "Wrap",
-    "repair_steps", "rollout", "rollout_many",
+    "ADVANCE_STEPS", "REPAIR_CHUNK", "Advance", "AdvanceRun", "MotionsCheck", "Observer", "RepairDraws", "Rollout",
+    "RolloutSettings", "StepsCheck", "ValidityBatch", "Wrap", "repair_steps", "rollout", "rollout_many",
+    "seeded_generators",
 ]
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
+Index = NDArray[np.intp]
 # Steps an `advance` call may run: its time (a few dozen µs a step) is what a deadline is checked between.
 ADVANCE_STEPS = 16
-ValidityBatch = Callable[[Array], Mask]  # (n, dof) -> (n,)
-MotionsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i], ends already known valid
 StepsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i]: b[i] valid and the motion free, a[i] known valid
-Wrap = Callable[[Array], Array]  # onto the c-space's continuous axes
-# (heads of the searching branches, a query's start branch then its goal branch; at most this many
-# steps) -> every step's proposals (s, rows, dof) until one refuses a proposal or joins a query's two,
-# and of that last step, which proposals were taken and which queries' two join; None where it does
-# not apply (`oraclenet.planners.compiled`).
-Advance = Callable[[Array, int], tuple[Array, Mask, Mask] | None]
 # Told of every proposal: (query, branch, its head, its target, the proposal, whether it was taken as it was).
 Observer = Callable[[int, int, Array, Array, Array, bool], None]
 
@@ -76,43 +79,28 @@ class Rollout:
     timed_out: bool = False
 
 
-def repair_steps(
-    lasts: Array,
-    rngs: Sequence[np.random.Generator],
-    *,
-    are_valid: ValidityBatch,
-    motions_are_free: MotionsCheck,
-    wrap: Wrap,
-    epsilon: float,
-    tries: int,
-    batch: int = 1,
-    out_of_time: Callable[[], bool] = lambda: False,
-) -> tuple[Array, Mask]:
-    """For each valid row of `lasts`, a random configuration at distance `epsilon` from it that a free
-    motion reaches, drawn from that row's own generator; (configurations, found) where `found[i]` is
-    False when `tries` candidates all failed, or time ran out (that row of the result is then `lasts[i]`)."""
-    n, dof = lasts.shape
-    out = lasts.copy()
-    found = np.zeros(n, dtype=bool)
-    pending = np.arange(n)
-    tried = 0
-    while pending.size and tried < tries and not (tried and out_of_time()):
-        k = min(max(1, batch), tries - tried)
-        directions = np.stack([rngs[i].normal(size=(k, dof)) for i in pending.tolist()])  # (p, k, dof)
-        steps = epsilon * directions / np.linalg.norm(directions, axis=-1, keepdims=True)
-        candidates = wrap((lasts[pending, None, :] + steps).reshape(-1, dof))
-        ok = are_valid(candidates)
-        if ok.any():
-            sources = np.repeat(lasts[pending], k, axis=0)
-            ok[ok] = motions_are_free(sources[ok], candidates[ok])
-        ok = ok.reshape(-1, k)
-        hit = ok.any(axis=1)
-        first = ok.argmax(axis=1)
-        out[pending[hit]] = candidates.reshape(-1, k, dof)[hit, first[hit]]
-        found[pending[hit]] = True
-        pending = pending[~hit]
-        tried += k
-    return out, found
+@dataclass(frozen=True)
+class AdvanceRun:
+    """What an `Advance` call ran: `steps` whole steps (each the network's proposals, every refused one
+    repaired, and the joins), with the heads after each (`moves`, (steps, rows, dof)), which rows moved
+    at each (`moved`: taken, or repaired) and which were repaired (`repaired`), and which queries' two
+    branches joined at the last (`joined`, (rows // 2,)). It stops at a join, after `most` steps, or
+    before a step it cannot run as the rollout would: a refused proposal with repair off, or with too
+    few repair steps drawn (`short`: which queries need more; then the caller may draw and call again).
+    Its checks are counted on the checker as the rollout's own calls would count them."""
+
+    steps: int
+    moves: Array
+    moved: Mask
+    repaired: Mask
+    joined: Mask
+    short: Mask
+
+
+# (heads of the searching branches, a query's start branch then its goal branch; each pair's query;
+# at most this many steps; the queries' repair draws; repair tries per refused proposal, 0 for no
+# repair) -> what it ran, or None where it does not apply (`oraclenet.planners.compiled`).
+Advance = Callable[[Array, Index, int, RepairDraws, int], AdvanceRun | None]
 
 
 def rollout_many(
@@ -133,29 +121,35 @@ def rollout_many(
     """Roll `step` out for every query (start i, goal i, both valid) until its branches meet.
 
     `step` must be fresh for this call, with one row per branch: 2 per query (start branch, then goal
-    branch), or 1 without `bidirectional`. Query i repairs with `rngs[i]`, so its result does not
-    depend on which other queries share its batch. `observe`, if given, sees every proposal (data
-    aggregation collects the learner's mistakes with it). `steps_free` checks the proposals, where
-    one call does (default: `are_valid`, then `motions_are_free` of the valid ones). `advance`, where
-    given, runs the steps that take every proposal and join nothing in one compiled call, deciding them
-    as `step` and `steps_free` would (`oraclenet.planners.compiled`; with joins checked in the steps)."""
+    branch), or 1 without `bidirectional`. Query i repairs with `rngs[i]` (`RepairDraws`), so its
+    result does not depend on which other queries share its batch. `observe`, if given, sees every
+    proposal (data aggregation collects the learner's mistakes with it). `steps_free` checks the
+    proposals, where one call does (default: `are_valid`, then `motions_are_free` of the valid ones).
+    `advance`, where given, runs whole steps, repairs and joins included, in one compiled call,
+    deciding them as `step`, the checks and `repair_steps` would (`oraclenet.planners.compiled`;
+    with joins checked in the steps)."""
     if steps_free is None:
         steps_free = _steps_check(are_valid, motions_are_free)
     pair_joins = settings.joins_with_steps and settings.bidirectional
-    q = starts.shape[0]
+    q, dof = starts.shape
     results: list[Rollout | None] = [None] * q
     direct = motions_are_free(starts, goals)
-    for i in np.flatnonzero(direct):
+    for i in np.flatnonzero(direct).tolist():
         results[i] = Rollout(np.stack([starts[i], goals[i]]), direct=True)
     branches = 2 if settings.bidirectional else 1
-    heads = np.stack([starts, goals], axis=1)[:, :branches].copy()  # (q, branches, dof)
-    trees: list[list[list[Array]]] = [[[starts[i]], [goals[i]]][:branches] for i in range(q)]
+    heads = np.empty((q, branches, dof))  # (q, branches, dof)
+    heads[:, 0] = starts
+    if branches == 2:
+        heads[:, 1] = goals
+    # each branch's waypoints, in runs of rows ((k, dof) arrays), from its root
+    trees: list[list[list[Array]]] = [[[starts[i : i + 1]], [goals[i : i + 1]]][:branches] for i in range(q)]
     proposals = np.zeros(q, dtype=np.int64)
     repairs = np.zeros(q, dtype=np.int64)
     active = ~direct
+    draws = RepairDraws(rngs, dof, settings.epsilon)
 
     searching: list[_Rows] = []  # the rows of the branches still searching, while `active` stays as it is
-    remaining = int(active.sum())
+    remaining = q - int(np.count_nonzero(direct))
 
     def finish(i: int, path: Array | None, steps: int, timed_out: bool = False) -> None:
         nonlocal remaining
@@ -164,103 +158,122 @@ def rollout_many(
         remaining -= 1
         searching.clear()
 
-    flat_heads = heads.reshape(-1, heads.shape[-1])  # a view: row query * branches + branch
+    flat_heads = heads.reshape(-1, dof)  # a view: row query * branches + branch
     ahead = advance if pair_joins and observe is None else None  # it checks joins with the steps
+    tries = settings.repair_tries if settings.repair else 0
     took = 0.0  # the last step's time: a step that would end past the deadline does not start
-    n = -1
-    while n + 1 < settings.max_steps:
-        n += 1
-        if not remaining:
-            break
+    n = 0  # steps run
+    while n < settings.max_steps and remaining:
         began = time.perf_counter()
         if out_of_time(took):
-            for i in np.flatnonzero(active):
-                finish(int(i), None, n, timed_out=True)
+            for i in np.flatnonzero(active).tolist():
+                finish(i, None, n, timed_out=True)
             break
         if not searching:
             searching.append(_Rows(active, branches))
         rows = searching[0]
-        qi, bi = rows.query, rows.branch
         from_heads = flat_heads[rows.flat]
-        ran = None if ahead is None else ahead(from_heads, min(ADVANCE_STEPS, settings.max_steps - n))
-        if ran is not None:
-            # the steps before the last it ran took every proposal and joined nothing; the last, the
-            # one that stopped it, goes on below as any step does
-            moves, taken, joined = ran
-            for t in range(len(moves) - 1):
-                for r, (query, branch) in enumerate(rows.pairs):
-                    trees[query][branch].append(moves[t, r])
-            proposals += len(moves) * rows.per_query
-            n += len(moves) - 1
-            if len(moves) > 1:
-                from_heads = moves[-2]
-                flat_heads[rows.flat] = from_heads
-            candidates = moves[-1].copy()
-            pairs_taken = taken[0::2] & taken[1::2]
-        else:
-            # each branch aims at the other's head (row ^ 1: the same query's other branch), or the goal
-            aims = flat_heads[rows.other] if branches == 2 else goals[qi]
-            candidates = wrap(step(from_heads, aims, rows.flat))  # only branches still searching
-            if pair_joins:  # rows come in pairs, a query's start branch then its goal branch
-                both = steps_free(np.concatenate([from_heads, candidates[0::2]]),
-                                  np.concatenate([candidates, candidates[1::2]]))
-                taken, joined = both[: len(candidates)], both[len(candidates) :]
-                pairs_taken = taken[0::2] & taken[1::2]
-                joined &= pairs_taken  # a pair's join counts only where both proposals were taken
-            else:
-                taken = steps_free(from_heads, candidates)
-            proposals += rows.per_query
-        if observe is not None:
-            for r in range(len(qi)):
-                observe(int(qi[r]), int(bi[r]), from_heads[r].copy(), aims[r].copy(), candidates[r].copy(),
-                        bool(taken[r]))
-        every = bool(taken.all())
-        if every:  # the usual step: every branch takes its proposal
-            flat_heads[rows.flat] = candidates
+        run = None
+        if ahead is not None:
+            most = min(ADVANCE_STEPS, settings.max_steps - n)
+            draws.read_ahead(rows.pair_query)
+            run = ahead(from_heads, rows.pair_query, most, draws, tries)
+            if run is not None and not run.steps and run.short.any():
+                # a query's first repair: its generator draws now, and the advance runs the step after all
+                draws.read_ahead(rows.pair_query[run.short], every=True)
+                run = ahead(from_heads, rows.pair_query, most, draws, tries)
+        if run is not None and run.steps:
             for r, (query, branch) in enumerate(rows.pairs):
-                trees[query][branch].append(candidates[r])
-        else:  # some were not: without repair their queries fail, with it each is replaced by a repair step
-            moved = taken.copy()
-            failed = np.flatnonzero(~taken)
-            if not settings.repair:
-                for i in np.unique(qi[failed]):
-                    finish(int(i), None, n + 1)
-                moved &= active[qi]
-            else:
-                np.add.at(repairs, qi[failed], 1)
-                repaired, found = repair_steps(
-                    from_heads[failed], [rngs[i] for i in qi[failed]], are_valid=are_valid,
-                    motions_are_free=motions_are_free, wrap=wrap, epsilon=settings.epsilon,
-                    tries=settings.repair_tries, batch=settings.repair_batch, out_of_time=out_of_time,
-                )
-                candidates[failed] = repaired
-                moved[failed] = found  # a branch with no way out waits a step; the other may still reach it
-            went = np.flatnonzero(moved)
-            flat_heads[rows.flat[went]] = candidates[went]
-            for r, i, b in zip(went.tolist(), qi[went].tolist(), bi[went].tolist()):
-                trees[i][b].append(candidates[r])
-        if not remaining:
-            break
-        if pair_joins:
-            # the joins already checked (both proposals taken), and those of the other pairs checked now
-            meeting = rows.pair_query[joined]
-            if not every:
-                redo = rows.pair_query[~pairs_taken]
-                redo = redo[active[redo]]
-                if redo.size:
-                    meeting = np.concatenate([meeting, redo[motions_are_free(heads[redo, 0], heads[redo, 1])]])
-                meeting = meeting[active[meeting]]
+                trees[query][branch].append(run.moves[run.moved[:, r], r])
+            flat_heads[rows.flat] = run.moves[-1]
+            proposals += run.steps * rows.per_query
+            if run.repaired.any():
+                np.add.at(repairs, rows.query, run.repaired.sum(axis=0))
+            n += run.steps
+            meeting = rows.pair_query[run.joined]
         else:
-            live = np.flatnonzero(active)
-            others = heads[live, 1] if branches == 2 else goals[live]
-            meeting = live[motions_are_free(heads[live, 0], others)]
+            meeting = _step(
+                rows, from_heads, flat_heads, heads, goals, trees, proposals, repairs, active, draws, n, finish,
+                step=step, are_valid=are_valid, motions_are_free=motions_are_free, wrap=wrap, settings=settings,
+                out_of_time=out_of_time, observe=observe, steps_free=steps_free, pair_joins=pair_joins,
+            )
+            n += 1
         for i in meeting.tolist():
-            tail = trees[i][1][::-1] if branches == 2 else [goals[i]]
-            finish(i, np.stack(trees[i][0] + tail), n + 1)
+            tail = [run[::-1] for run in trees[i][1][::-1]] if branches == 2 else [goals[i : i + 1]]
+            finish(i, np.concatenate(trees[i][0] + tail), n)
         took = time.perf_counter() - began
-    for i in np.flatnonzero(active):
-        finish(int(i), None, settings.max_steps)
+    for i in np.flatnonzero(active).tolist():
+        finish(i, None, settings.max_steps)
     return [r for r in results if r is not None]
+
+
+def _step(
+    rows: _Rows, from_heads: Array, flat_heads: Array, heads: Array, goals: Array, trees: list[list[list[Array]]],
+    proposals: NDArray[np.int64], repairs: NDArray[np.int64], active: Mask, draws: RepairDraws, n: int,
+    finish: Callable[[int, Array | None, int], None], *, step: PolicyStep, are_valid: ValidityBatch,
+    motions_are_free: MotionsCheck, wrap: Wrap, settings: RolloutSettings, out_of_time: Deadline,
+    observe: Observer | None, steps_free: StepsCheck, pair_joins: bool,
+) -> Index:
+    """Step `n` of `rollout_many` in numpy calls: one network call for the searching branches, their
+    checks, the repairs of the refused (or, without repair, the end of their queries); the queries
+    whose two branches then join."""
+    qi, bi = rows.query, rows.branch
+    branches = heads.shape[1]
+    # each branch aims at the other's head (row ^ 1: the same query's other branch), or the goal
+    aims = flat_heads[rows.other] if branches == 2 else goals[qi]
+    candidates = wrap(step(from_heads, aims, rows.flat))  # only branches still searching
+    if pair_joins:  # rows come in pairs, a query's start branch then its goal branch
+        both = steps_free(np.concatenate([from_heads, candidates[0::2]]),
+                          np.concatenate([candidates, candidates[1::2]]))
+        taken, joined = both[: len(candidates)], both[len(candidates) :]
+        pairs_taken = taken[0::2] & taken[1::2]
+        joined &= pairs_taken  # a pair's join counts only where both proposals were taken
+    else:
+        taken = steps_free(from_heads, candidates)
+    proposals += rows.per_query
+    if observe is not None:
+        for r in range(len(qi)):
+            observe(int(qi[r]), int(bi[r]), from_heads[r].copy(), aims[r].copy(), candidates[r].copy(), bool(taken[r]))
+    every = bool(taken.all())
+    if every:  # the usual step: every branch takes its proposal
+        flat_heads[rows.flat] = candidates
+        for r, (query, branch) in enumerate(rows.pairs):
+            trees[query][branch].append(candidates[r : r + 1])
+    else:  # some were not: without repair their queries fail, with it each is replaced by a repair step
+        moved = taken.copy()
+        failed = np.flatnonzero(~taken)
+        if not settings.repair:
+            for i in np.unique(qi[failed]).tolist():
+                finish(i, None, n + 1)
+            moved &= active[qi]
+        else:
+            np.add.at(repairs, qi[failed], 1)
+            repaired, found = repair_steps(
+                from_heads[failed], draws, qi[failed].tolist(), are_valid=are_valid,
+                motions_are_free=motions_are_free, wrap=wrap, tries=settings.repair_tries,
+                batch=settings.repair_batch, out_of_time=out_of_time,
+            )
+            candidates[failed] = repaired
+            moved[failed] = found  # a branch with no way out waits a step; the other may still reach it
+        went = np.flatnonzero(moved)
+        flat_heads[rows.flat[went]] = candidates[went]
+        for r, i, b in zip(went.tolist(), qi[went].tolist(), bi[went].tolist()):
+            trees[i][b].append(candidates[r : r + 1])
+    if not active.any():
+        return np.zeros(0, dtype=np.intp)
+    if pair_joins:
+        # the joins already checked (both proposals taken), and those of the other pairs checked now
+        meeting: Index = rows.pair_query[joined]
+        if not every:
+            redo = rows.pair_query[~pairs_taken]
+            redo = redo[active[redo]]
+            if redo.size:
+                meeting = np.concatenate([meeting, redo[motions_are_free(heads[redo, 0], heads[redo, 1])]])
+            meeting = meeting[active[meeting]]
+        return meeting
+    live = np.flatnonzero(active)
+    others = heads[live, 1] if branches == 2 else goals[live]
+    return live[motions_are_free(heads[live, 0], others)]
 
 
 def _steps_check(are_valid: ValidityBatch, motions_are_free: MotionsCheck) -> StepsCheck:
@@ -277,14 +290,15 @@ class _Rows:
     """The (query, branch) rows of the branches still searching, in order, and what each step needs of them."""
 
     def __init__(self, active: Mask, branches: int) -> None:
-        rows = np.argwhere(np.repeat(active[:, None], branches, axis=1))
-        self.query: NDArray[np.intp] = rows[:, 0]
-        self.branch: NDArray[np.intp] = rows[:, 1]
+        live = np.flatnonzero(active)
+        self.query: NDArray[np.intp] = np.repeat(live, branches)
+        self.branch: NDArray[np.intp] = np.tile(np.arange(branches), len(live))
         self.flat: NDArray[np.intp] = self.query * branches + self.branch
         self.other: NDArray[np.intp] = self.flat ^ 1  # the same query's other branch (with two)
-        self.per_query: NDArray[np.int64] = np.bincount(self.query, minlength=len(active)).astype(np.int64)
+        self.per_query: NDArray[np.int64] = np.zeros(len(active), dtype=np.int64)
+        self.per_query[live] = branches
         self.pairs: list[tuple[int, int]] = list(zip(self.query.tolist(), self.branch.tolist()))
-        self.pair_query: NDArray[np.intp] = self.query[0::branches]  # each query once, in order
+        self.pair_query: NDArray[np.intp] = live  # each query once, in order
 
 
 def rollout(

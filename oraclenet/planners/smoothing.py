@@ -1,0 +1,248 @@
+"""Rewiring and the shortcuts in compiled loops, where the robot's checks are compiled kernels.
+
+**Rewire.** `compiled_rewire` is `oraclenet.geometry.paths.rewire_many`'s exhaustive pass on one path
+(from each kept node, the farthest node it reaches directly), each motion checked as it comes, in one
+compiled loop of at most `REWIRE_CHECKS` checks a call, between which the deadline is looked at.
+
+**Shortcuts.** `compiled_shortcut` is `oraclenet.geometry.paths.shortcut_many`'s rounds on one path: the
+same draws of the path's generator (drawn at once: nothing else draws from it), the same cuts
+(`oraclenet.geometry.cuts`), and of each round's free cuts the one that saves the most. It checks a
+round's cuts from the largest saving down and stops at the first free one, which is the cut the
+batched round takes, so the path is the same and most rounds check one cut, not eight.
+
+Both call the robot's own check kernels (`oraclenet.planners.compiled.robot_kernel_args`), so a rewired
+or shortened path is the path the checker's calls would give.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from oraclenet.collision.checker import CollisionChecker
+from oraclenet.geometry.capsules import capsule_kernel
+from oraclenet.geometry.chains import chain_motions_kernel
+from oraclenet.geometry.cuts import cut_candidates_kernel
+from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts
+from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
+
+__all__ = ["REWIRE_CHECKS", "compiled_rewire", "compiled_shortcut"]
+
+Array = NDArray[np.float64]
+Mask = NDArray[np.bool_]
+Rewire = Callable[[Array, Deadline], Array]  # (path, out of time?) -> the path rewired
+Shortcut = Callable[[Array, Shortcuts, np.random.Generator], Array]  # (path, budget, its generator) -> shorter
+# Motions a `compiled_rewire` call checks at most before the deadline is looked at again (a few dozen µs).
+REWIRE_CHECKS = 64
+
+
+def compiled_rewire(checker: CollisionChecker) -> Rewire | None:
+    """`rewire_many` of one path over `checker`'s motion check in compiled loops, or None where that
+    check is not a compiled kernel (FCL, nothing to hit). Built once a checker."""
+    if "rewire" not in checker.memo:
+        checker.memo["rewire"] = _compiled_rewire(checker)
+    made: Rewire | None = checker.memo["rewire"]
+    return made
+
+
+def _compiled_rewire(checker: CollisionChecker) -> Rewire | None:
+    robot_args = robot_kernel_args(checker)
+    if robot_args is None or not (checker.sweeps or checker.compiled_motions):
+        return None
+    space = checker.space
+    fixed: tuple[Any, ...] = (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), *robot_args)
+
+    def rewire(path: Array, out_of_time: Deadline) -> Array:
+        n = len(path)
+        if n <= 2:
+            return path.copy()
+        path = np.ascontiguousarray(path, dtype=np.float64)
+        kept = np.zeros(n, dtype=np.int64)
+        state = np.array([1, n - 1, 0], dtype=np.int64)  # kept nodes, next candidate, checks made
+        took = 0.0
+        while True:
+            if out_of_time(2 * took):  # keep the rest of the path as it was (still valid)
+                last = int(kept[state[0] - 1])
+                partly: Array = path[np.concatenate([kept[: state[0]], np.arange(last + 1, n)])]
+                return partly
+            began = time.perf_counter()
+            before = int(state[2])
+            done = _rewire(path, kept, state, REWIRE_CHECKS, *fixed)
+            checker.checks += int(state[2]) - before
+            took = time.perf_counter() - began
+            if done:
+                return path[kept[: state[0]]]
+
+    return rewire
+
+
+def compiled_shortcut(checker: CollisionChecker) -> Shortcut | None:
+    """`shortcut_many` of one path over `checker`'s segment check in compiled loops (the same path, short
+    of the time budget), or None where that check is not a compiled kernel (FCL, nothing to hit). The
+    result is not tidied (`oraclenet.geometry.paths.tidy`). Built once a checker."""
+    if "shortcut" not in checker.memo:
+        checker.memo["shortcut"] = _compiled_shortcut(checker)
+    made: Shortcut | None = checker.memo["shortcut"]
+    return made
+
+
+def _compiled_shortcut(checker: CollisionChecker) -> Shortcut | None:
+    robot_args = robot_kernel_args(checker)
+    if robot_args is None or not (checker.sweeps or checker.compiled_motions):
+        return None
+    space = checker.space
+    fixed: tuple[Any, ...] = (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), *robot_args)
+
+    def shortcut(path: Array, budget: Shortcuts, rng: np.random.Generator) -> Array:
+        n, dof = path.shape
+        if n < 3 or budget.attempts <= 0:
+            return path.copy()
+        deadline = time.perf_counter() + budget.time_s
+        draws = rng.random((budget.attempts, 4))  # what the rounds would draw, in the order they draw it
+        buffer = np.empty((n + budget.attempts, dof))  # a cut adds a point at most
+        buffer[:n] = path
+        state = np.array([n, 0, 0, 1, 0], dtype=np.int64)  # points, tries, misses, next round's cuts, checks
+        took = 0.0
+        while True:
+            began = time.perf_counter()
+            if began + 2 * took > deadline:  # a call that would end past the budget does not start
+                break
+            before = int(state[4])
+            done = _shortcut(buffer, state, draws, budget.patience, REWIRE_CHECKS, *fixed)
+            checker.checks += int(state[4]) - before
+            took = time.perf_counter() - began
+            if done:
+                break
+        out: Array = buffer[: state[0]].copy()
+        return out
+
+    return shortcut
+
+
+@njit(cache=True, nogil=True)
+def _rewire(
+    path: Array, kept: NDArray[np.int64], state: NDArray[np.int64], checks: int,
+    lo: Array, hi: Array, continuous: Mask,
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
+    resolution: float,
+) -> bool:
+    """Go on with the exhaustive pass from `state` (kept nodes so far, the kept node's next candidate,
+    checks made), at most `checks` motion checks; whether the path's end was reached."""
+    n, dof = path.shape
+    a = np.empty((1, dof))
+    b = np.empty((1, dof))
+    hit = np.empty(1, dtype=np.bool_)
+    used = 0
+    while True:
+        k = kept[state[0] - 1]
+        if k == n - 1:
+            return True
+        j = state[1]
+        while j >= k + 2:  # farthest first; the successor is reached anyway
+            if used >= checks:
+                state[1] = j
+                return False
+            used += 1
+            state[2] += 1
+            if arm:
+                a[0] = path[k]
+                b[0] = path[j]
+                hit[0] = False
+                chain_motions_kernel(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                     half_widths, capsule, a, b, resolution, lo, hi, continuous, False, hit)
+                blocked = hit[0]
+            else:
+                blocked = capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, path[k, 0], path[k, 1],
+                                         path[j, 0], path[j, 1], radius)
+            if not blocked:
+                break
+            j -= 1
+        kept[state[0]] = j if j >= k + 2 else k + 1
+        state[0] += 1
+        state[1] = n - 1
+
+
+@njit(cache=True, nogil=True)
+def _segment_free(
+    p: Array, q: Array, a: Array, b: Array, hit: Mask, lo: Array, hi: Array, continuous: Mask,
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
+    resolution: float,
+) -> bool:
+    """`CollisionChecker.segment_is_free(p, q)`: both ends within bounds and free, and the motion."""
+    for d in range(len(p)):
+        if not (lo[d] <= p[d] <= hi[d] and lo[d] <= q[d] <= hi[d]):
+            return False
+    if not arm:  # one capsule holds both end discs
+        return not capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, p[0], p[1], q[0], q[1], radius)
+    for end in (p, q):
+        if not valid_kernel(end, lo, hi, vertices, normals, extents, box_lo, box_hi, circles, radius, base_x, base_y,
+                            lengths, half_widths, capsule, arm):
+            return False
+    return motion_free_kernel(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
+                              circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution)
+
+
+@njit(cache=True, nogil=True)
+def _shortcut(
+    path: Array, state: NDArray[np.int64], draws: Array, patience: int, checks: int,
+    lo: Array, hi: Array, continuous: Mask,
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
+    resolution: float,
+) -> bool:
+    """Go on with the rounds from `state` (points of `path` in use, tries, misses in a row, the next
+    round's cuts, segment checks made), until the budget ends (whether it did) or `checks` checks."""
+    dof = path.shape[1]
+    attempts = len(draws)
+    a = np.empty((1, dof))
+    b = np.empty((1, dof))
+    hit = np.empty(1, dtype=np.bool_)
+    used = 0
+    while True:
+        n = state[0]
+        if state[1] >= attempts or state[2] >= patience or n < 3:
+            return True
+        if used >= checks:
+            return False
+        k = min(state[3], attempts - state[1])
+        state[3] = min(2 * state[3], ROUND_CUTS)
+        first = state[1]
+        state[1] += k
+        ii, jj, ps, qs, saving = cut_candidates_kernel(path[:n], draws[first : first + k], lo, continuous)
+        m = len(ii)
+        checked = np.zeros(m, dtype=np.bool_)
+        best = -1
+        for _ in range(m):  # the largest saving first (the first of equals): the cut a batched round takes
+            c = -1
+            for t in range(m):
+                if not checked[t] and (c < 0 or saving[t] > saving[c]):
+                    c = t
+            checked[c] = True
+            free = True
+            for p, q in ((ps[c], qs[c]), (path[ii[c]], ps[c]), (qs[c], path[jj[c] + 1])):
+                used += 1
+                state[4] += 1
+                if not _segment_free(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
+                                     circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution):
+                    free = False
+                    break
+            if free:
+                best = c
+                break
+        if best < 0:
+            state[2] += k
+            continue
+        i, j = ii[best], jj[best]
+        tail = path[j + 1 : n].copy()  # path[: i + 1], p, q, path[j + 1 :]
+        path[i + 1] = ps[best]
+        path[i + 2] = qs[best]
+        path[i + 3 : i + 3 + len(tail)] = tail
+        state[0] = i + 3 + len(tail)
+        state[2] = 0
