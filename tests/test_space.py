@@ -160,3 +160,14 @@ def test_repair_steps_are_wrapped_into_the_bounds() -> None:
         q = repair(checker, last, 0.5, 10, rng)
         assert q is not None and checker.space.contains(q)
         assert float(checker.space.distance(last, q)) == pytest.approx(0.5)
+
+
+def test_distance_is_numpys_norm_bit_for_bit() -> None:
+    # Path lengths, tidying and the training targets all read distances: a faster formula must not
+    # move a single bit of them, or plans recorded before would no longer replay.
+    rng = np.random.default_rng(5)
+    for space in (ConfigurationSpace([[0, 10], [-3, 3]]),
+                  ConfigurationSpace([[0, TWO_PI], [-math.pi, math.pi], [0, 1]], [True, False, False])):
+        a, b = space.sample(rng, 300), space.sample(rng, 300)
+        assert np.array_equal(space.distance(a, b), np.linalg.norm(space.difference(a, b), axis=-1))
+        assert space.distance(a[0], b[0]) == np.linalg.norm(space.difference(a[0], b[0]), axis=-1)

@@ -84,7 +84,10 @@ class ConfigurationSpace:
         return d
 
     def distance(self, a: ArrayLike, b: ArrayLike) -> NDArray[np.float64]:
-        return np.asarray(np.linalg.norm(self.difference(a, b), axis=-1))
+        d = self.difference(a, b)
+        # np.linalg.norm(d, axis=-1)'s own arithmetic for real arrays, the same bits, without its checks
+        # (which took twice the sum's time on a path of a dozen points)
+        return np.asarray(np.sqrt(np.add.reduce(d * d, axis=-1)))
 
     def interpolate(self, a: ArrayLike, b: ArrayLike, resolution: float) -> Array:
         """Configurations from `a` to `b` inclusive, at most `resolution` apart."""
