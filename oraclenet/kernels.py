@@ -8,6 +8,7 @@ import numpy as np
 
 from oraclenet.builtins import builtin_spec
 from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.geometry.draws import SeededUniforms
 from oraclenet.geometry.paths import Shortcuts, never
 from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork
 from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
@@ -37,6 +38,7 @@ def compile_kernels() -> float:
     one = np.ones((1, 1))
     perceptron_steps(weights, one, one, one[0], one[0], np.zeros(1, dtype=bool), True, 1.0)
     cut_candidates(np.eye(3), np.full((1, 4), 0.5), np.zeros(3), np.zeros(3, dtype=bool))
+    SeededUniforms(0).random((1, 4))
     for name in _KERNEL_WORLDS:
         checker = collision_checker(builtin_spec(name))  # its constructor probes each kernel once
         q = checker.space.lo[None, :].copy()

@@ -239,3 +239,20 @@ def test_cut_candidates_lie_on_the_path_and_save_what_they_claim_across_a_wrappi
                         [np.random.default_rng(0)])[0]
     assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1]) and m > 0
     assert space.path_length(out) < 1.02 * float(space.distance(path[0], path[-1]))
+
+
+def test_seeded_draws_are_the_same_numbers_however_they_are_asked_for() -> None:
+    # The compiled shortcut rounds draw a plan's numbers at once and the batched ones a round at a time:
+    # a seed must give both the same numbers, or the two would cut a path differently; and a plan is
+    # reproducible only if a seed always gives them.
+    from oraclenet.geometry.draws import SeededUniforms
+
+    at_once = SeededUniforms(11).random((40, 4))
+    rounds = SeededUniforms(11)
+    assert np.array_equal(np.concatenate([rounds.random((k, 4)) for k in (1, 2, 4, 8, 8, 8, 9)]), at_once)
+    assert not np.array_equal(SeededUniforms(12).random((40, 4)), at_once)
+    assert not np.array_equal(SeededUniforms(None).random((40, 4)), SeededUniforms(None).random((40, 4)))
+    many = SeededUniforms(3).random((50_000, 4))
+    assert many.min() >= 0.0 and many.max() < 1.0
+    assert abs(many.mean() - 0.5) < 0.005 and abs(many.var() - 1 / 12) < 0.002
+    assert abs(np.corrcoef(many[:-1, 0], many[1:, 0])[0, 1]) < 0.02  # no pattern from one draw to the next

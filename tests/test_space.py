@@ -166,8 +166,8 @@ def test_distance_is_numpys_norm_bit_for_bit() -> None:
     # Path lengths, tidying and the training targets all read distances: a faster formula must not
     # move a single bit of them, or plans recorded before would no longer replay.
     rng = np.random.default_rng(5)
-    for space in (ConfigurationSpace([[0, 10], [-3, 3]]),
-                  ConfigurationSpace([[0, TWO_PI], [-math.pi, math.pi], [0, 1]], [True, False, False])):
+    for space in (ConfigurationSpace([[0.0, 10.0], [-3.0, 3.0]]),
+                  ConfigurationSpace([[0.0, TWO_PI], [-math.pi, math.pi], [0.0, 1.0]], [True, False, False])):
         a, b = space.sample(rng, 300), space.sample(rng, 300)
         assert np.array_equal(space.distance(a, b), np.linalg.norm(space.difference(a, b), axis=-1))
         assert space.distance(a[0], b[0]) == np.linalg.norm(space.difference(a[0], b[0]), axis=-1)

@@ -12,6 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.geometry.draws import Uniforms
 from oraclenet.geometry.space import ConfigurationSpace
 
 Array = NDArray[np.float64]
@@ -252,14 +253,14 @@ def shortcut_many(
     segments_free: MotionsCheck,
     space: ConfigurationSpace,
     budgets: Sequence[Shortcuts],
-    rngs: Sequence[np.random.Generator],
+    rngs: Sequence[Uniforms],
 ) -> list[Array]:
     """`shortcut` of many paths with a batched check (`segments_free`, which checks the ends too): the tries
     go in rounds of up to `ROUND_CUTS` cuts a path, of which the one that saves the most is taken, and each
     round checks every path's cuts (their three motions each) in one call
-    (a batch of plans pays one check's fixed cost a round, not one per path). Each path draws from its
-    own generator exactly as it would alone, so short of its time budget (which the rounds' time counts
-    against), its result does not depend on the batch."""
+    (a batch of plans pays one check's fixed cost a round, not one per path). Each path takes its own
+    draws (`oraclenet.geometry.draws`) exactly as it would alone, so short of its time budget (which the
+    rounds' time counts against), its result does not depend on the batch."""
     out = [p.copy() for p in paths]
     todo = [i for i, (p, b) in enumerate(zip(paths, budgets)) if len(p) >= 3 and b.attempts > 0]
     cut = _shortcut_rounds([paths[i] for i in todo], segments_free, space, [budgets[i] for i in todo],
@@ -275,7 +276,7 @@ class _Cutting:
 
     path: Array
     budget: Shortcuts
-    rng: np.random.Generator
+    rng: Uniforms
     deadline: float
     misses: int = 0
     tried: int = 0
@@ -289,7 +290,7 @@ class _Cutting:
 
 def _shortcut_rounds(
     paths: Sequence[Array], segments_free: MotionsCheck, space: ConfigurationSpace, budgets: Sequence[Shortcuts],
-    rngs: Sequence[np.random.Generator],
+    rngs: Sequence[Uniforms],
 ) -> list[Array]:
     now = time.perf_counter()
     states = [_Cutting(np.array(p, dtype=np.float64), b, r, now + b.time_s) for p, b, r in zip(paths, budgets, rngs)]

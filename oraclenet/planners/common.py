@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
+from oraclenet.geometry.draws import SeededUniforms
 from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many, tidy
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.planners.smoothing import compiled_rewire, compiled_shortcut
@@ -212,7 +213,7 @@ class PlanRun:
             return self.complete(None, message)
         path, budget = self.rewire(path, rewired, shortcuts)
         if budget is not None:
-            (path,) = shortcut_paths(self.checker, [path], [budget], [np.random.default_rng(seed)])
+            (path,) = shortcut_paths(self.checker, [path], [budget], [seed])
             self.clock.lap("rewire")
         return self.complete(path, message, verify)
 
@@ -278,15 +279,18 @@ def rewire_paths(checker: CollisionChecker, paths: list[Array], deadlines: list[
 
 
 def shortcut_paths(
-    checker: CollisionChecker, paths: list[Array], budgets: list[Shortcuts], rngs: list[np.random.Generator]
+    checker: CollisionChecker, paths: list[Array], budgets: list[Shortcuts], seeds: list[int | None]
 ) -> list[Array]:
-    """Each path's partial shortcuts within its budget: every path's cuts of a round in one batched check
-    where the checker batches cheaply; one motion at a time where it does not (FCL: nothing to gain).
-    Where the robot's checks are compiled kernels, each path's rounds run in compiled loops instead
-    (`compiled_shortcut`, the same paths short of the time budget)."""
+    """Each path's partial shortcuts within its budget, drawn from its seed (`seeds[i]`; None: a random
+    one): every path's cuts of a round in one batched check where the checker batches cheaply; one
+    motion at a time where it does not (FCL: nothing to gain). Where the robot's checks are compiled
+    kernels, each path's rounds run in compiled loops instead (`compiled_shortcut`, the same paths short
+    of the time budget). Both draw `SeededUniforms`, so a seed cuts a path the same way in either."""
     compiled = compiled_shortcut(checker)
     if compiled is not None:
-        return [tidy(compiled(p, b, r), checker.space) for p, b, r in zip(paths, budgets, rngs)]
+        return [tidy(compiled(p, b, SeededUniforms(s)), checker.space) for p, b, s in zip(paths, budgets, seeds)]
     if checker.cheap_batches:
-        return shortcut_many(paths, checker.segments_are_free, checker.space, budgets, rngs)
-    return [shortcut(p, checker.segment_is_free, checker.space, b, r) for p, b, r in zip(paths, budgets, rngs)]
+        return shortcut_many(paths, checker.segments_are_free, checker.space, budgets,
+                             [SeededUniforms(s) for s in seeds])
+    return [shortcut(p, checker.segment_is_free, checker.space, b, np.random.default_rng(s))
+            for p, b, s in zip(paths, budgets, seeds)]

@@ -122,8 +122,7 @@ class OracleNetPlanner:
                 cut.append(i)
                 paths.append(path)
                 budgets.append(budget)
-        rngs = [np.random.default_rng(seeds[i]) for i in cut]
-        together = shortcut_paths(checker, paths, budgets, rngs)
+        together = shortcut_paths(checker, paths, budgets, [seeds[i] for i in cut])
         shortened = dict(zip(cut, together))
         cut_share = (checker.checks - before) // max(1, len(cut))
         out = []

@@ -5,7 +5,7 @@
 compiled loop of at most `REWIRE_CHECKS` checks a call, between which the deadline is looked at.
 
 **Shortcuts.** `compiled_shortcut` is `oraclenet.geometry.paths.shortcut_many`'s rounds on one path: the
-same draws of the path's generator (drawn at once: nothing else draws from it), the same cuts
+same draws (`oraclenet.geometry.draws`, drawn at once: nothing else draws from them), the same cuts
 (`oraclenet.geometry.cuts`), and of each round's free cuts the one that saves the most. It checks a
 round's cuts from the largest saving down and stops at the first free one, which is the cut the
 batched round takes, so the path is the same and most rounds check one cut, not eight.
@@ -28,6 +28,7 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.chains import chain_motions_kernel
 from oraclenet.geometry.cuts import cut_candidates_kernel
+from oraclenet.geometry.draws import Uniforms
 from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts
 from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
 
@@ -36,7 +37,7 @@ __all__ = ["REWIRE_CHECKS", "compiled_rewire", "compiled_shortcut"]
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
 Rewire = Callable[[Array, Deadline], Array]  # (path, out of time?) -> the path rewired
-Shortcut = Callable[[Array, Shortcuts, np.random.Generator], Array]  # (path, budget, its generator) -> shorter
+Shortcut = Callable[[Array, Shortcuts, Uniforms], Array]  # (path, budget, its draws) -> shorter
 # Motions a `compiled_rewire` call checks at most before the deadline is looked at again (a few dozen µs).
 REWIRE_CHECKS = 64
 
@@ -98,7 +99,7 @@ def _compiled_shortcut(checker: CollisionChecker) -> Shortcut | None:
     space = checker.space
     fixed: tuple[Any, ...] = (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), *robot_args)
 
-    def shortcut(path: Array, budget: Shortcuts, rng: np.random.Generator) -> Array:
+    def shortcut(path: Array, budget: Shortcuts, rng: Uniforms) -> Array:
         n, dof = path.shape
         if n < 3 or budget.attempts <= 0:
             return path.copy()
