@@ -79,6 +79,41 @@ def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() ->
     assert advance(many[:4], np.arange(2), 4, draws, 10) is not None
 
 
+def _cage(x: float, y: float) -> list[dict[str, Any]]:
+    """Four walls 0.2 thick closing a square of 1.2 around (x, y)."""
+    return [{"type": "box", "size": list(size), "pose": {"xyz": [x + dx, y + dy, 0]}}
+            for size, dx, dy in (((1.4, 0.2, 2), 0, 0.6), ((1.4, 0.2, 2), 0, -0.6), ((0.2, 1.4, 2), 0.6, 0),
+                                 ((0.2, 1.4, 2), -0.6, 0))]
+
+
+def test_an_advance_short_of_repair_steps_runs_nothing_of_that_step() -> None:
+    # Both branches boxed in: every proposal is refused and every repair of 2.0 hits a wall, so a step
+    # needs 2 x 40 repair steps, more than the query holds. The advance must then leave the step to
+    # the rollout untouched, none of its draws used and no check counted, or the rollout's own repairs
+    # would start from other draws than a plan without the advance, and plans would differ.
+    from oraclenet.robots import collision_checker
+    from oraclenet.spec import parse_spec
+    from tests.support import tiny_raw
+
+    policy = load_environment("difficult3", MODELS).planner("oraclenet").policy
+    checker = collision_checker(parse_spec(tiny_raw(obstacles=_cage(5.0, 5.0) + _cage(15.0, 15.0))))
+    advance = compiled_advance(policy, checker)
+    assert advance is not None
+    heads = np.array([[5.0, 5.0], [15.0, 15.0]])
+    draws = RepairDraws([np.random.default_rng(0)], 2, 2.0)
+    draws.read_ahead(np.zeros(1, dtype=np.intp), every=True)
+    held, before = int(draws.last[0] - draws.first[0]), checker.checks
+    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 40)
+    assert run is not None and run.steps == 0 and run.short.tolist() == [True]
+    assert int(draws.last[0] - draws.first[0]) == held and checker.checks == before
+    # With few enough tries to go round, the same boxed-in branches repair in the advance's own loop:
+    # every step refused and repaired, no branch moving, and the draws used up to what it held.
+    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 4)
+    assert run is not None and run.steps >= 1 and run.repaired.all() and not run.moved.any()
+    assert np.array_equal(run.moves[-1], heads) and not run.joined.any()
+    assert draws.first[0] == 8 * run.steps and checker.checks > before
+
+
 def test_a_policy_that_steps_its_own_way_is_not_bypassed() -> None:
     # The advance runs the compiled pass of the policy's weights: a policy whose stepper differs (a
     # test's stand-in for the network, zeros or noise) must get none, or its stand-in would not plan.
