@@ -1,5 +1,5 @@
 """Where a plan's time goes, per robot kind: the network, validity checks, motion checks, the compiled
-advance of a rollout's usual steps (network and checks in one call), repair,
+advance of a rollout's steps (network, checks, repairs and joins in one call), repair,
 rewiring (with shortcuts), the fallback, and the Python around them.
 
     python benchmarks/plan_profile.py simple1 difficult3 arm3 arm4 arm6 panda_shelf --queries 60
@@ -90,7 +90,7 @@ def profile(env_name: str, queries: int) -> dict[str, Any]:
     for name, stage in checks:
         setattr(checker, name, prof.wrap(stage, getattr(checker, name)))
     stepper = planner.policy.stepper
-    if planner._advance is not None:  # the compiled advance: network passes and step checks in one call
+    if planner._advance is not None:  # the compiled advance: network passes, checks and repairs in one call
         planner._advance = prof.wrap("advance", planner._advance)
     planner.policy.stepper = lambda batch: prof.wrap("network", stepper(batch))  # type: ignore[method-assign]
     patches = [
@@ -136,8 +136,8 @@ def markdown(rows: list[dict[str, Any]], command: str) -> str:
         f"`{command}` on {machine()}, one process, one plan at a time, default options.",
         "Shares of the summed wall time; exclusive (a check inside a repair counts as a check). A rollout step's "
         "check (its new configuration and the motion there, one call) counts as motion; `advance` is the compiled "
-        "run of a rollout's usual steps (`oraclenet.planners.compiled`: network passes, step checks and joins in "
-        "one call, point robot and planar arms).",
+        "run of a rollout's steps (`oraclenet.planners.compiled`: network passes, step checks, repairs and joins "
+        "in one call, point robot and planar arms), so their repairs count there, not under repair.",
         "",
         "| env | robot | median / p99 (ms) | network | validity | motion | advance | repair | rewire | fallback "
         "| Python | checks per plan (validity / motion) |",

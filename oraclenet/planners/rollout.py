@@ -6,7 +6,9 @@ valid waypoint. The rollout stops when one free straight motion joins the two he
 
 `rollout_many` rolls out many queries in lockstep: each step is one network call for every branch of
 every query, one validity batch for all their proposals, one batch of motion checks, and one batch of
-repair candidates for all the proposals that failed. `rollout` is the same for one query.
+repair candidates for all the proposals that failed. `rollout` is the same for one query. Where the
+robot's checks are compiled kernels, an `Advance` (`oraclenet.planners.compiled`) runs whole steps of a
+few queries, repairs and joins included, in one call, deciding them as these calls would.
 
 Nothing here knows a network, a robot or a scene: it is handed a policy step, batched validity and
 motion checks and the c-space's wrap, so any thread can run it over its own pieces.
@@ -83,7 +85,7 @@ class Rollout:
 class AdvanceRun:
     """What an `Advance` call ran: `steps` whole steps (each the network's proposals, every refused one
     repaired, and the joins), with the heads after each (`moves`, (steps, rows, dof)), which rows moved
-    at each (`moved`: taken, or repaired) and which were repaired (`repaired`), and which queries' two
+    at each (`moved`: taken, or a repair found) and which were refused (`repaired`), and which queries' two
     branches joined at the last (`joined`, (rows // 2,)). It stops at a join, after `most` steps, or
     before a step it cannot run as the rollout would: a refused proposal with repair off, or with too
     few repair steps drawn (`short`: which queries need more; then the caller may draw and call again).
