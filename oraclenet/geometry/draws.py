@@ -59,8 +59,3 @@ def _uniforms(key: np.uint64, start: np.uint64, out: Array) -> None:
     for i in range(out.shape[0]):
         z = _mix(key + (start + np.uint64(i) + np.uint64(1)) * _GOLDEN)
         out[i] = np.float64(z >> np.uint64(11)) * (1.0 / 9007199254740992.0)
-
-
-# A compiled function's first call in a process loads it from numba's cache (some milliseconds): here,
-# at import, rather than in the first plan whose path has a corner to cut.
-SeededUniforms(0).random((1, 1))

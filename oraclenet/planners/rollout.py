@@ -201,7 +201,7 @@ def rollout_many(
             )
             n += 1
         for i in meeting.tolist():
-            tail = [run[::-1] for run in trees[i][1][::-1]] if branches == 2 else [goals[i : i + 1]]
+            tail = [part[::-1] for part in trees[i][1][::-1]] if branches == 2 else [goals[i : i + 1]]
             finish(i, np.concatenate(trees[i][0] + tail), n)
         took = time.perf_counter() - began
     for i in np.flatnonzero(active).tolist():

@@ -28,7 +28,7 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.chains import chain_motions_kernel
 from oraclenet.geometry.cuts import cut_candidates_kernel
-from oraclenet.geometry.draws import Uniforms
+from oraclenet.geometry.draws import SeededUniforms, Uniforms
 from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts
 from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
 
@@ -45,18 +45,31 @@ REWIRE_CHECKS = 64
 def compiled_rewire(checker: CollisionChecker) -> Rewire | None:
     """`rewire_many` of one path over `checker`'s motion check in compiled loops, or None where that
     check is not a compiled kernel (FCL, nothing to hit). Built once a checker."""
-    if "rewire" not in checker.memo:
-        checker.memo["rewire"] = _compiled_rewire(checker)
-    made: Rewire | None = checker.memo["rewire"]
+    made: Rewire | None = _built(checker, "rewire", _compiled_rewire)
     return made
 
 
-def _compiled_rewire(checker: CollisionChecker) -> Rewire | None:
+def _built(checker: CollisionChecker, name: str, build: Callable[[CollisionChecker], Any]) -> Any:
+    """`build(checker)`, made the first time a checker asks for `name` and kept in its memo."""
+    if name not in checker.memo:
+        checker.memo[name] = build(checker)
+    return checker.memo[name]
+
+
+def _path_args(checker: CollisionChecker) -> tuple[Any, ...] | None:
+    """What the compiled path loops take after their own arguments (the bounds, then the robot's check
+    arguments), or None where the checker's motion check is not a compiled kernel."""
     robot_args = robot_kernel_args(checker)
     if robot_args is None or not (checker.sweeps or checker.compiled_motions):
         return None
     space = checker.space
-    fixed: tuple[Any, ...] = (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), *robot_args)
+    return (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), *robot_args)
+
+
+def _compiled_rewire(checker: CollisionChecker) -> Rewire | None:
+    fixed = _path_args(checker)
+    if fixed is None:
+        return None
 
     def rewire(path: Array, out_of_time: Deadline) -> Array:
         n = len(path)
@@ -86,18 +99,17 @@ def compiled_shortcut(checker: CollisionChecker) -> Shortcut | None:
     """`shortcut_many` of one path over `checker`'s segment check in compiled loops (the same path, short
     of the time budget), or None where that check is not a compiled kernel (FCL, nothing to hit). The
     result is not tidied (`oraclenet.geometry.paths.tidy`). Built once a checker."""
-    if "shortcut" not in checker.memo:
-        checker.memo["shortcut"] = _compiled_shortcut(checker)
-    made: Shortcut | None = checker.memo["shortcut"]
+    made: Shortcut | None = _built(checker, "shortcut", _compiled_shortcut)
     return made
 
 
 def _compiled_shortcut(checker: CollisionChecker) -> Shortcut | None:
-    robot_args = robot_kernel_args(checker)
-    if robot_args is None or not (checker.sweeps or checker.compiled_motions):
+    fixed = _path_args(checker)
+    if fixed is None:
         return None
-    space = checker.space
-    fixed: tuple[Any, ...] = (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), *robot_args)
+    # A compiled function's first call in a process loads it from numba's cache (some milliseconds):
+    # the draws' here, with the loop built, not in the first plan whose path has a corner to cut.
+    SeededUniforms(0).random((1, 1))
 
     def shortcut(path: Array, budget: Shortcuts, rng: Uniforms) -> Array:
         n, dof = path.shape
