@@ -12,6 +12,7 @@ import pytest
 
 from oraclenet.cli import load_environment
 from oraclenet.imitation import nontrivial_queries
+from oraclenet.learning.perceptron import FEW_ROWS
 from oraclenet.planners import OracleNetPlanner
 from oraclenet.planners.compiled import compiled_advance
 from oraclenet.planners.rollout import Advance, RepairDraws, RolloutSettings, rollout_many
@@ -73,9 +74,10 @@ def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() ->
     env = load_environment("difficult3", MODELS)
     advance = compiled_advance(env.planner("oraclenet").policy, env.checker)
     assert advance is not None
-    many = np.tile(env.checker.space.lo + 1.0, (14, 1))
-    draws = RepairDraws([np.random.default_rng(0)] * 7, 2, 0.5)
-    assert advance(many, np.arange(7), 4, draws, 10) is None
+    queries = FEW_ROWS // 2 + 1
+    many = np.tile(env.checker.space.lo + 1.0, (2 * queries, 1))
+    draws = RepairDraws([np.random.default_rng(0)] * queries, 2, 0.5)
+    assert advance(many, np.arange(queries), 4, draws, 10) is None
     assert advance(many[:4], np.arange(2), 4, draws, 10) is not None
 
 

@@ -14,6 +14,11 @@ It calls the very kernels the checker's own calls run: `oraclenet.learning.perce
 c-space's wrap, and the robot's checks (`oraclenet.geometry.capsules` for a disc, `.chains` for an arm),
 so a rollout decides every step exactly as it does without it. `oraclenet.planners.smoothing` compiles
 rewiring and the shortcuts over the same checks (`robot_kernel_args`, `valid_kernel`, `motion_free_kernel`).
+
+numba keys a cached kernel on its own file alone: `_advance` compiles those modules' kernels into
+itself, and its cache does not notice when one of them changes. A change to one of them comes with a
+change to this file (or `find oraclenet -name '*.nb[ci]' -delete`), else a checkout that has the old
+cache runs the old kernel, or fails on its arrays.
 """
 
 from __future__ import annotations
