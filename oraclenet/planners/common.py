@@ -146,8 +146,9 @@ def _shaped(space: ConfigurationSpace, which: str, q: ArrayLike) -> Array | Quer
 
 
 class Clock:
-    def __init__(self) -> None:
-        self.t0 = time.perf_counter()
+    def __init__(self, t0: float | None = None) -> None:
+        """`t0`: when it started (a `time.perf_counter()` reading; default: now)."""
+        self.t0 = time.perf_counter() if t0 is None else t0
         self.last = self.t0
         self.timings: dict[str, float] = {}
 
@@ -182,10 +183,12 @@ class PlanRun:
 
     def __init__(
         self, planner: str, checker: CollisionChecker, start: ArrayLike, goal: ArrayLike,
-        timeout_s: float | None = None, checked: bool = False,
+        timeout_s: float | None = None, checked: bool = False, started: float | None = None,
     ) -> None:
-        """`checked`: start and goal are `validate_queries`' arrays already (a batch validates at once)."""
-        self.clock = Clock()
+        """`checked`: start and goal are `validate_queries`' arrays already (a batch validates at once),
+        which began at `started` (a `time.perf_counter()` reading): the plan's time and its deadline
+        run from then, its validation included, as where the run validates them itself."""
+        self.clock = Clock(started)
         self.timeout_s = timeout_s
         self.checker = checker
         self.checks0 = checker.checks

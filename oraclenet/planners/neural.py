@@ -3,6 +3,7 @@ then the RRT-Connect fallback where the rollout does not connect, then rewiring.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from dataclasses import replace
 
@@ -64,13 +65,15 @@ class OracleNetPlanner:
         their branches, batched checks), then each query takes its own fallback and rewiring. A query
         that cannot be planned for gets its `QueryError` in its place. `seeds[i]` seeds query i
         (default: `options.seed`), so a query's plan does not depend on its batch."""
+        started = time.perf_counter()  # a plan's time includes its validation, as every planner's does
         if options.timeout_s is None and len(queries) > 1:
             # Without a deadline of its own, a batch gets what its queries would have one after another:
             # in lockstep, every query waits for the batch.
             options = replace(options, timeout_s=self.settings.deadline() * len(queries))
         deadline = self._deadline(options)
         runs: list[PlanRun | QueryError] = [
-            e if isinstance(e, QueryError) else PlanRun(self.name, self.checker, *e, deadline, checked=True)
+            e if isinstance(e, QueryError) else PlanRun(self.name, self.checker, *e, deadline, checked=True,
+                                                        started=started)
             for e in validate_queries(self.checker, queries)
         ]
         valid = [r for r in runs if isinstance(r, PlanRun)]
@@ -138,7 +141,7 @@ class OracleNetPlanner:
         checker = self.checker
         clock = runs[0].clock  # the first query's clock starts first: the batch's deadline runs from it
         results = rollout_many(
-            np.stack([r.start for r in runs]), np.stack([r.goal for r in runs]),
+            np.array([r.start for r in runs]), np.array([r.goal for r in runs]),
             step=self.policy.stepper((2 if options.bidirectional else 1) * len(runs)),
             are_valid=checker.are_valid,
             motions_are_free=checker.motions_are_free,

@@ -136,8 +136,11 @@ def rollout_many(
     q, dof = starts.shape
     results: list[Rollout | None] = [None] * q
     direct = motions_are_free(starts, goals)
-    for i in np.flatnonzero(direct).tolist():
-        results[i] = Rollout(np.stack([starts[i], goals[i]]), direct=True)
+    remaining = q
+    if direct.any():
+        for i in np.flatnonzero(direct).tolist():
+            results[i] = Rollout(np.stack([starts[i], goals[i]]), direct=True)
+            remaining -= 1
     branches = 2 if settings.bidirectional else 1
     heads = np.empty((q, branches, dof))  # (q, branches, dof)
     heads[:, 0] = starts
@@ -151,7 +154,6 @@ def rollout_many(
     draws = RepairDraws(rngs, dof, settings.epsilon)
 
     searching: list[_Rows] = []  # the rows of the branches still searching, while `active` stays as it is
-    remaining = q - int(np.count_nonzero(direct))
 
     def finish(i: int, path: Array | None, steps: int, timed_out: bool = False) -> None:
         nonlocal remaining
@@ -185,8 +187,9 @@ def rollout_many(
                 draws.read_ahead(rows.pair_query[run.short], every=True)
                 run = ahead(from_heads, rows.pair_query, most, draws, tries)
         if run is not None and run.steps:
+            every = bool(run.moved.all())  # the usual run: every branch moved at every step
             for r, (query, branch) in enumerate(rows.pairs):
-                trees[query][branch].append(run.moves[run.moved[:, r], r])
+                trees[query][branch].append(run.moves[:, r] if every else run.moves[run.moved[:, r], r])
             flat_heads[rows.flat] = run.moves[-1]
             proposals += run.steps * rows.per_query
             if run.repaired.any():
@@ -204,8 +207,9 @@ def rollout_many(
             tail = [part[::-1] for part in trees[i][1][::-1]] if branches == 2 else [goals[i : i + 1]]
             finish(i, np.concatenate(trees[i][0] + tail), n)
         took = time.perf_counter() - began
-    for i in np.flatnonzero(active).tolist():
-        finish(i, None, settings.max_steps)
+    if remaining:
+        for i in np.flatnonzero(active).tolist():
+            finish(i, None, settings.max_steps)
     return [r for r in results if r is not None]
 
 
@@ -293,9 +297,11 @@ class _Rows:
 
     def __init__(self, active: Mask, branches: int) -> None:
         live = np.flatnonzero(active)
-        self.query: NDArray[np.intp] = np.repeat(live, branches)
-        self.branch: NDArray[np.intp] = np.tile(np.arange(branches), len(live))
-        self.flat: NDArray[np.intp] = self.query * branches + self.branch
+        self.query: NDArray[np.intp] = live.repeat(branches)
+        self.flat: NDArray[np.intp] = self.query * branches
+        if branches == 2:
+            self.flat[1::2] += 1
+        self.branch: NDArray[np.intp] = self.flat - self.query * branches
         self.other: NDArray[np.intp] = self.flat ^ 1  # the same query's other branch (with two)
         self.per_query: NDArray[np.int64] = np.zeros(len(active), dtype=np.int64)
         self.per_query[live] = branches
