@@ -105,7 +105,7 @@ def validate_queries(
         ends += [_shaped(checker.space, "start", start), _shaped(checker.space, "goal", goal)]
     shaped = [(i, e) for i, e in enumerate(ends) if isinstance(e, np.ndarray)]
     if shaped:
-        valid = checker.are_valid(np.stack([arr for _, arr in shaped]))
+        valid = checker.are_valid(np.array([arr for _, arr in shaped]))
         for (i, arr), ok in zip(shaped, valid.tolist()):
             if not ok:
                 which = "start" if i % 2 == 0 else "goal"
