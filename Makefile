@@ -4,6 +4,8 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+KERNELS := $(VENV)/.kernels
+KERNEL_SOURCES := $(shell grep -rl --include='*.py' 'from numba import njit' oraclenet)
 
 .PHONY: run test setup lint typecheck openapi clean
 
@@ -12,16 +14,21 @@ $(STAMP): requirements.txt requirements-dev.txt pyproject.toml
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q -r requirements-dev.txt
 	$(BIN)/python -m pip install -q --no-deps --no-build-isolation -e .
-	# the compiled collision kernels, into numba's cache (else the first check of each robot kind waits ~20 s)
-	$(BIN)/python -c "from oraclenet.kernels import compile_kernels; compile_kernels()"
 	touch $(STAMP)
 
-setup: $(STAMP)
+# The compiled kernels, into numba's cache (else the first check of each robot kind waits ~20 s), made
+# again from scratch whenever a module that compiles kernels changes: numba's cache of a kernel does not
+# notice a change to another module's kernel it compiles in (`oraclenet.kernels.clear_kernel_caches`).
+$(KERNELS): $(STAMP) $(KERNEL_SOURCES)
+	$(BIN)/python -c "from oraclenet.kernels import clear_kernel_caches, compile_kernels; clear_kernel_caches(); compile_kernels()"
+	touch $(KERNELS)
 
-run: $(STAMP)
+setup: $(KERNELS)
+
+run: $(KERNELS)
 	$(BIN)/oraclenet up
 
-test: $(STAMP)
+test: $(KERNELS)
 	$(BIN)/python -m pytest -p no:cacheprovider
 
 lint: $(STAMP)

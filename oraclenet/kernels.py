@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
+from numba.core import config
 
 from oraclenet.builtins import builtin_spec
 from oraclenet.geometry.cuts import cut_candidates
@@ -18,11 +21,39 @@ from oraclenet.planners.smoothing import compiled_rewire, compiled_shortcut
 from oraclenet.robots import collision_checker
 from oraclenet.spec import NetworkSettings
 
-__all__ = ["compile_kernels"]
+__all__ = ["clear_kernel_caches", "compile_kernels", "kernel_modules"]
 
 # One built-in world of each robot kind: their checkers use every compiled collision kernel, with the
 # argument types every other world's checker passes them.
 _KERNEL_WORLDS = ("simple1", "arm3", "panda_shelf")
+
+
+def kernel_modules() -> list[Path]:
+    """The package's modules that compile kernels (those that import numba's `njit`)."""
+    package = Path(__file__).resolve().parent
+    return sorted(p for p in package.rglob("*.py") if "from numba import njit" in p.read_text())
+
+
+def clear_kernel_caches(roots: Sequence[Path] | None = None) -> int:
+    """Delete numba's cached kernels of the package's kernel modules (index and code files) under
+    `roots` (default: the package, where numba caches beside each module, and `NUMBA_CACHE_DIR` if set);
+    how many files went.
+
+    numba keys a kernel's cache on its own source file alone, so a kernel that compiles another
+    module's into itself (the compiled advance, the rewiring, the shortcuts) goes on running the old one
+    after that module changes, or fails on its arrays. `make run` and `make test` clear the caches and
+    compile again whenever a kernel module changes."""
+    if roots is None:
+        elsewhere = getattr(config, "CACHE_DIR", "")  # NUMBA_CACHE_DIR (numba's config has no types)
+        roots = [Path(__file__).resolve().parent] + ([Path(elsewhere)] if elsewhere else [])
+    stems = {p.stem for p in kernel_modules()}
+    gone = 0
+    for root in roots:
+        for cached in [*root.rglob("*.nbi"), *root.rglob("*.nbc")]:
+            if cached.name.split(".")[0] in stems:
+                cached.unlink(missing_ok=True)
+                gone += 1
+    return gone
 
 
 def compile_kernels() -> float:

@@ -16,9 +16,9 @@ so a rollout decides every step exactly as it does without it. `oraclenet.planne
 rewiring and the shortcuts over the same checks (`robot_kernel_args`, `valid_kernel`, `motion_free_kernel`).
 
 numba keys a cached kernel on its own file alone: `_advance` compiles those modules' kernels into
-itself, and its cache does not notice when one of them changes. A change to one of them comes with a
-change to this file (or `find oraclenet -name '*.nb[ci]' -delete`), else a checkout that has the old
-cache runs the old kernel, or fails on its arrays.
+itself, and its cache does not notice when one of them changes. `make run` and `make test` clear the
+package's kernel caches whenever a kernel module changes (`oraclenet.kernels.clear_kernel_caches`);
+elsewhere, clear them after such a change, or a checkout runs the old kernel, or fails on its arrays.
 """
 
 from __future__ import annotations
