@@ -115,10 +115,10 @@ def test_a_branch_stepped_alone_continues_its_own_lstm_state() -> None:
 
 @pytest.mark.parametrize("goal_offset", [True, False])
 def test_an_mlp_steps_a_row_alike_among_few_rows_and_many(goal_offset: bool) -> None:
-    # A query must step the same, bit for bit, alone (two rows) or among a rollout's few rows (pairs of
-    # rows, an odd one beside zeros), whoever its partner, since a rollout amplifies last bits; in a
-    # batch's many rows (BLAS's products) the same to float32 rounding; and as the trained torch network
-    # does, the shortest way round on a continuous (joint angle) axis included.
+    # A query must step the same, bit for bit, alone (two rows) or among a rollout's few rows (blocks of
+    # four rows and a remainder), whoever its neighbours, since a rollout amplifies last bits; in a batch's many rows (BLAS's
+    # products) the same to float32 rounding; and as the trained torch network does, the shortest way
+    # round on a continuous (joint angle) axis included.
     torch.manual_seed(5)
     norm = Normalisation(lo=(-np.pi, -2.0, 0.0), hi=(np.pi, 2.0, 1.0), step=0.1, continuous=(True, False, False))
     network = NetworkSettings(kind="mlp", layers=3, units=24, goal_offset=goal_offset)
@@ -140,5 +140,4 @@ def test_an_mlp_steps_a_row_alike_among_few_rows_and_many(goal_offset: bool) -> 
     with torch.no_grad():
         pred, _ = model(torch.from_numpy(norm.features(xs, goals, goal_offset)).float()[:, None])
     assert np.allclose(batch, xs + pred[:, 0].double().numpy() * norm.step, atol=1e-5)
-    # it reads the goal (an untrained network's step moves a few 1e-4 for this much; rounding, 1e-6)
-    assert not np.allclose(few[:2], policy.stepper(2)(xs[:2], goals[:2] + 1.0), atol=1e-4)
+    assert not np.allclose(few[:2], policy.stepper(2)(xs[:2], goals[:2] + 0.5), atol=1e-3)  # it reads the goal

@@ -171,8 +171,8 @@ class NumpyPolicy:
         differs from its step alone in the last float32 bits (a few 1e-6 of a unit; carried along a
         rollout of a hundred steps, up to 1.4e-4 of a unit on difficult3's 100-unit map), which can,
         rarely, turn a collision check the other way. It costs half of a float64 product (128 rows of a 3×256
-        network: 0.51 ms against 0.94), and the compiled pass is no match for it at that size (0.85 ms
-        against 0.65, measured side by side). An LSTM takes numpy's float64 matrix products."""
+        network: 0.51 ms against 0.94), and the compiled pass is no match for either at that size
+        (1.17 ms). An LSTM takes numpy's float64 matrix products."""
         units = self.network.units
         h = [np.zeros((batch, units)) for _ in self.layers]
         c = [np.zeros((batch, units)) for _ in self.layers]
@@ -190,10 +190,10 @@ class NumpyPolicy:
             return perceptron_steps(p, x, goal, lo, half, continuous, self.network.goal_offset, self.norm.step)
         z = self.norm.features(x, goal, self.network.goal_offset)
         if p is not None:  # a batch's many rows, in float32 as the compiled pass
-            y = np.maximum(z.astype(np.float32) @ p.w0.T + p.b0, np.float32(0.0))
+            y = np.maximum(z.astype(np.float32) @ p.w0 + p.b0, np.float32(0.0))
             for w_, b_ in zip(p.wh, p.bh):
-                y = np.maximum(y @ w_.T + b_, np.float32(0.0))
-            stepped: Array = x + (y @ p.head_w.T + p.head_b).astype(np.float64) * self.norm.step
+                y = np.maximum(y @ w_ + b_, np.float32(0.0))
+            stepped: Array = x + (y @ p.head_w + p.head_b).astype(np.float64) * self.norm.step
             return stepped
         units = self.network.units
         for i, (w_ih, w_hh, b) in enumerate(self.layers):

@@ -2,18 +2,16 @@
 
 A rollout steps two branches at a time. In numpy that is a dozen small calls a step (features, one
 matrix-vector product and one ReLU a layer a row), each paying Python's and numpy's overhead. One
-compiled loop has no call overhead between layers. Each unit's output is a dot product of its weight
-row (weights are kept as torch keeps them, (outputs, inputs)) with the row's inputs, for two rows at
-a time, so that every weight is read once a pair: at 2 rows of a 3×256 network a pass takes some
-14 µs, against 21 for the loop of one row's inputs at a time it replaces and 120 in numpy's float64
-products. Many rows (a batch of queries) take BLAS's matrix products instead (`NumpyPolicy`), which
-are faster there.
+compiled loop has no call overhead between layers, and reads each layer's weights once for every
+four rows: at 2 rows of a 3×256 network it takes 15 µs, against 120 µs in numpy's float64 products.
+Many rows (a batch of queries) take BLAS's matrix products instead (`NumpyPolicy`), which are faster
+there.
 
 The arithmetic is float32, as training's is: a layer's weights are half the bytes, which is what a
-pass at a few rows waits on. A dot product's sum is left to the compiler to reorder (`_SUMS`), which
-lets it sum eight lanes at once; the order it picks is fixed in the compiled code, and a row is summed
-by the same code wherever it lies (rows go in pairs, an odd one beside a row of zeros) and whatever
-its partner, so a query steps the same, bit for bit, alone or among up to `FEW_ROWS` rows.
+pass at a few rows waits on (2 rows: 17 µs against 38 for this loop in float64, measured beside a busy
+core). And a row's arithmetic does not depend on the other rows of the call, nor on how many there
+are: each row is summed in the same order (inputs in order, one product at a time), so a query steps
+the same, bit for bit, alone or among up to `FEW_ROWS` rows.
 """
 
 from __future__ import annotations
@@ -30,30 +28,28 @@ Array = NDArray[np.float64]
 Array32 = NDArray[np.float32]
 
 # Up to how many rows the compiled pass beats one float32 matrix product a layer (measured at 3×256:
-# 89 µs against 148 at 16 rows, 155 against 175 at 24, even at 32); also the most branches the
-# planner's compiled advance steps together (`oraclenet.planners.compiled`).
-FEW_ROWS = 16
-# What the compiler may do to a dot product's sum: reassociate it (sum in vector lanes) and fuse a
-# multiply with its add. Nothing that depends on the values (no-NaN assumptions and the like).
-_SUMS = {"reassoc", "contract"}
+# 151 µs against 115 at 16 rows; at 8 rows 79 µs); also the most branches the planner's compiled
+# advance steps together (`oraclenet.planners.compiled`).
+FEW_ROWS = 12
+# Rows a layer's weights are read for at once (`_layer` is written out for four).
+_BLOCK = 4
 
 
 class PerceptronWeights:
-    """An MLP's weights laid out for `perceptron_steps`, in float32, each layer (outputs, inputs) as torch
-    keeps them: the first layer (units, inputs), the hidden layers stacked (layers − 1, units, units),
-    the head (dof, units), and the biases. Built from (inputs, outputs) matrices, as `x @ w` takes them."""
+    """An MLP's weights laid out for `perceptron_steps`, in float32: the first layer (inputs, units), the
+    hidden layers stacked (layers − 1, units, units), the head (units, dof), and the biases likewise."""
 
     def __init__(self, layers: list[tuple[Array, Array]], head_w: Array, head_b: Array) -> None:
         (w0, b0), rest = layers[0], layers[1:]
         units = w0.shape[1]
         f32 = np.float32
-        self.w0: Array32 = np.ascontiguousarray(w0.T, dtype=f32)
+        self.w0: Array32 = np.ascontiguousarray(w0, dtype=f32)
         self.b0: Array32 = np.ascontiguousarray(b0, dtype=f32)
-        hidden = np.stack([w.T for w, _ in rest]) if rest else np.zeros((0, units, units))
-        self.wh: Array32 = np.ascontiguousarray(hidden, dtype=f32)
+        self.wh: Array32 = np.ascontiguousarray(np.stack([w for w, _ in rest]) if rest else np.zeros((0, units, units)),
+                                                dtype=f32)
         self.bh: Array32 = np.ascontiguousarray(np.stack([b for _, b in rest]) if rest else np.zeros((0, units)),
                                                 dtype=f32)
-        self.head_w: Array32 = np.ascontiguousarray(head_w.T, dtype=f32)
+        self.head_w: Array32 = np.ascontiguousarray(head_w, dtype=f32)
         self.head_b: Array32 = np.ascontiguousarray(head_b, dtype=f32)
 
 
@@ -72,28 +68,44 @@ def perceptron_steps(
     return out
 
 
-@njit(cache=True, nogil=True, fastmath=_SUMS)
+@njit(cache=True, nogil=True)
 def _layer(z: Array32, w: Array32, b: Array32, relu: bool) -> Array32:
-    # Rows in pairs (`z` has an even number), each weight row read once for both; the two sums of a
-    # pair are the same code, so a row's output does not depend on its partner's.
-    n, width, inputs = z.shape[0], w.shape[0], w.shape[1]
+    # Each output row is b + z[r, 0] w[0] + z[r, 1] w[1] + ..., one product at a time in that order, for
+    # every row alike (a zero input adds nothing either way); the innermost loops run over contiguous
+    # outputs with no reduction, so they vectorise without reordering any sum.
+    n, inputs, width = z.shape[0], w.shape[0], w.shape[1]
     out = np.empty((n, width), dtype=np.float32)
-    for r in range(0, n, 2):
-        z0, z1 = z[r], z[r + 1]
-        for j in range(width):
-            wj = w[j]
-            s0 = np.float32(0.0)
-            s1 = np.float32(0.0)
-            for i in range(inputs):
-                s0 += z0[i] * wj[i]
-                s1 += z1[i] * wj[i]
-            s0 += b[j]
-            s1 += b[j]
-            if relu:
-                s0 = max(s0, np.float32(0.0))
-                s1 = max(s1, np.float32(0.0))
-            out[r, j] = s0
-            out[r + 1, j] = s1
+    acc = np.empty((_BLOCK, width), dtype=np.float32)
+    a0, a1, a2, a3 = acc[0], acc[1], acc[2], acc[3]
+    r = 0
+    while r + _BLOCK <= n:  # four rows a read of the weights
+        for k in range(_BLOCK):
+            acc[k, :] = b
+        for i in range(inputs):
+            z0, z1, z2, z3 = z[r, i], z[r + 1, i], z[r + 2, i], z[r + 3, i]
+            for j in range(width):
+                wij = w[i, j]
+                a0[j] += z0 * wij
+                a1[j] += z1 * wij
+                a2[j] += z2 * wij
+                a3[j] += z3 * wij
+        for k in range(_BLOCK):
+            out[r + k, :] = acc[k]
+        r += _BLOCK
+    while r < n:  # the rows left over, one at a time
+        a0[:] = b
+        for i in range(inputs):
+            zi = z[r, i]
+            if zi != 0.0:  # after a ReLU, most inputs are zero
+                for j in range(width):
+                    a0[j] += zi * w[i, j]
+        out[r, :] = a0
+        r += 1
+    if relu:
+        for r in range(n):
+            for j in range(width):
+                if out[r, j] < 0.0:
+                    out[r, j] = 0.0
     return out
 
 
@@ -103,8 +115,7 @@ def _steps(
     w0: Array32, b0: Array32, wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, step: float,
 ) -> Array:
     n, dof = x.shape
-    # computed in float64, then rounded; an odd row count gets a row of zeros to pair with
-    z = np.zeros((n + (n & 1), dof * (3 if goal_offset else 2)), dtype=np.float32)
+    z = np.empty((n, dof * (3 if goal_offset else 2)), dtype=np.float32)  # computed in float64, then rounded
     for r in range(n):
         for k in range(dof):
             z[r, k] = (x[r, k] - lo[k]) / half[k] - 1.0
