@@ -52,8 +52,8 @@ def measure(name: str, turns: int) -> dict[str, Any]:
         def blas(x: np.ndarray = x, goal: np.ndarray = goal) -> Any:
             z = policy.norm.features(x, goal, policy.network.goal_offset).astype(np.float32)
             for w, b in [(weights.w0, weights.b0), *zip(weights.wh, weights.bh)]:
-                z = np.maximum(z @ w.T + b, np.float32(0.0))
-            return x + (z @ weights.head_w.T + weights.head_b).astype(np.float64) * policy.norm.step
+                z = np.maximum(z @ w + b, np.float32(0.0))
+            return x + (z @ weights.head_w + weights.head_b).astype(np.float64) * policy.norm.step
 
         assert np.allclose(ours(), blas(), atol=1e-5) and np.allclose(stepper(x, goal), ours(), atol=1e-5)
         times: dict[str, list[float]] = {"compiled": [], "blas": []}
@@ -76,7 +76,7 @@ def main() -> int:
         "# The step network's pass at a rollout's few rows",
         "",
         f"`{command}` on {machine()}: µs a pass (median of {args.turns} turns, each the best of 3 × 200 calls), "
-        "the compiled pass (two rows a weight read, the sums vectorised) against one float32 BLAS product a "
+        "the compiled pass (each row's nonzero inputs alone) against one float32 BLAS product a "
         f"layer, one BLAS thread. `FEW_ROWS` = {FEW_ROWS}: up to that many rows go through the compiled pass.",
         "",
         "| env | network | " + " | ".join(f"{n} rows" for n in ROWS) + " |",

@@ -115,9 +115,9 @@ def test_a_branch_stepped_alone_continues_its_own_lstm_state() -> None:
 
 @pytest.mark.parametrize("goal_offset", [True, False])
 def test_an_mlp_steps_a_row_alike_among_few_rows_and_many(goal_offset: bool) -> None:
-    # A query must step the same, bit for bit, alone (two rows) or among a rollout's few rows (blocks of
-    # four rows and a remainder), whoever its neighbours, since a rollout amplifies last bits; in a batch's many rows (BLAS's
-    # products) the same to float32 rounding; and as the trained torch network does, the shortest way
+    # A query must step the same, bit for bit, alone (two rows) or among a rollout's few rows, whoever
+    # its neighbours, since a rollout amplifies last bits; in a batch's many rows (BLAS's products) the
+    # same to float32 rounding; and as the trained torch network does, the shortest way
     # round on a continuous (joint angle) axis included.
     torch.manual_seed(5)
     norm = Normalisation(lo=(-np.pi, -2.0, 0.0), hi=(np.pi, 2.0, 1.0), step=0.1, continuous=(True, False, False))

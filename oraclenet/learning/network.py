@@ -171,8 +171,8 @@ class NumpyPolicy:
         differs from its step alone in the last float32 bits (a few 1e-6 of a unit; carried along a
         rollout of a hundred steps, up to 1.4e-4 of a unit on difficult3's 100-unit map), which can,
         rarely, turn a collision check the other way. It costs half of a float64 product (128 rows of a 3×256
-        network: 0.51 ms against 0.94), and the compiled pass is no match for either at that size
-        (1.17 ms). An LSTM takes numpy's float64 matrix products."""
+        network: 0.51 ms against 0.94), and the compiled pass only matches it from about 64 rows
+        (`benchmarks/perceptron_pass.md`). An LSTM takes numpy's float64 matrix products."""
         units = self.network.units
         h = [np.zeros((batch, units)) for _ in self.layers]
         c = [np.zeros((batch, units)) for _ in self.layers]

@@ -2,16 +2,17 @@
 
 A rollout steps two branches at a time. In numpy that is a dozen small calls a step (features, one
 matrix-vector product and one ReLU a layer a row), each paying Python's and numpy's overhead. One
-compiled loop has no call overhead between layers, and reads each layer's weights once for every
-four rows: at 2 rows of a 3×256 network it takes 15 µs, against 120 µs in numpy's float64 products.
-Many rows (a batch of queries) take BLAS's matrix products instead (`NumpyPolicy`), which are faster
-there.
+compiled loop has no call overhead between layers. A trained network leaves most hidden units at zero
+(the shipped models: 7-37% of a layer's units on, over random states), so each row's layer gathers
+its nonzero inputs and adds their weight rows alone: 2 rows of simple1's 3×256 network take some 7 µs
+inside compiled code, against 11 for the loop that read every input's weight row for four rows at
+once, and 120 µs in numpy's float64 products. Many rows (a batch of queries) take BLAS's matrix
+products instead (`NumpyPolicy`), which are faster there.
 
-The arithmetic is float32, as training's is: a layer's weights are half the bytes, which is what a
-pass at a few rows waits on (2 rows: 17 µs against 38 for this loop in float64, measured beside a busy
-core). And a row's arithmetic does not depend on the other rows of the call, nor on how many there
-are: each row is summed in the same order (inputs in order, one product at a time), so a query steps
-the same, bit for bit, alone or among up to `FEW_ROWS` rows.
+The arithmetic is float32, as training's is. A row's arithmetic does not depend on the other rows of
+the call, nor on how many there are: each output is summed in the same order (its row's nonzero
+inputs in order, one product at a time), so a query steps the same, bit for bit, alone or among up to
+`FEW_ROWS` rows.
 """
 
 from __future__ import annotations
@@ -27,12 +28,11 @@ __all__ = ["FEW_ROWS", "PerceptronWeights", "perceptron_kernel", "perceptron_ste
 Array = NDArray[np.float64]
 Array32 = NDArray[np.float32]
 
-# Up to how many rows the compiled pass beats one float32 matrix product a layer (measured at 3×256:
-# 151 µs against 115 at 16 rows; at 8 rows 79 µs); also the most branches the planner's compiled
-# advance steps together (`oraclenet.planners.compiled`).
-FEW_ROWS = 12
-# Rows a layer's weights are read for at once (`_layer` is written out for four).
-_BLOCK = 4
+# Up to how many rows the compiled pass beats one float32 matrix product a layer (`benchmarks/
+# perceptron_pass.md`, the shipped 3×256 networks: 124 µs against 178 at 32 rows on simple1, 180
+# against 217 on arm6; even at 64); also the most branches the planner's compiled advance steps
+# together (`oraclenet.planners.compiled`).
+FEW_ROWS = 32
 
 
 class PerceptronWeights:
@@ -70,42 +70,30 @@ def perceptron_steps(
 
 @njit(cache=True, nogil=True)
 def _layer(z: Array32, w: Array32, b: Array32, relu: bool) -> Array32:
-    # Each output row is b + z[r, 0] w[0] + z[r, 1] w[1] + ..., one product at a time in that order, for
-    # every row alike (a zero input adds nothing either way); the innermost loops run over contiguous
-    # outputs with no reduction, so they vectorise without reordering any sum.
+    # Each output row is b + z[r, i0] w[i0] + z[r, i1] w[i1] + ... over the row's nonzero inputs, in order,
+    # one product at a time: the innermost loop runs over contiguous outputs with no reduction, so it
+    # vectorises without reordering any sum. The nonzero inputs are gathered first without a branch
+    # (a zero input adds nothing; a branch on each would be mispredicted at these sparsities).
     n, inputs, width = z.shape[0], w.shape[0], w.shape[1]
     out = np.empty((n, width), dtype=np.float32)
-    acc = np.empty((_BLOCK, width), dtype=np.float32)
-    a0, a1, a2, a3 = acc[0], acc[1], acc[2], acc[3]
-    r = 0
-    while r + _BLOCK <= n:  # four rows a read of the weights
-        for k in range(_BLOCK):
-            acc[k, :] = b
+    nonzero = np.empty(inputs, dtype=np.int64)
+    acc = np.empty(width, dtype=np.float32)
+    for r in range(n):
+        k = 0
         for i in range(inputs):
-            z0, z1, z2, z3 = z[r, i], z[r + 1, i], z[r + 2, i], z[r + 3, i]
-            for j in range(width):
-                wij = w[i, j]
-                a0[j] += z0 * wij
-                a1[j] += z1 * wij
-                a2[j] += z2 * wij
-                a3[j] += z3 * wij
-        for k in range(_BLOCK):
-            out[r + k, :] = acc[k]
-        r += _BLOCK
-    while r < n:  # the rows left over, one at a time
-        a0[:] = b
-        for i in range(inputs):
+            nonzero[k] = i
+            k += z[r, i] != 0.0
+        acc[:] = b
+        for t in range(k):
+            i = nonzero[t]
             zi = z[r, i]
-            if zi != 0.0:  # after a ReLU, most inputs are zero
-                for j in range(width):
-                    a0[j] += zi * w[i, j]
-        out[r, :] = a0
-        r += 1
-    if relu:
-        for r in range(n):
             for j in range(width):
-                if out[r, j] < 0.0:
-                    out[r, j] = 0.0
+                acc[j] += zi * w[i, j]
+        if relu:
+            for j in range(width):
+                out[r, j] = np.float32(0.0) if acc[j] < 0.0 else acc[j]
+        else:
+            out[r, :] = acc
     return out
 
 
