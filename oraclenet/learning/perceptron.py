@@ -29,8 +29,8 @@ Array = NDArray[np.float64]
 Array32 = NDArray[np.float32]
 
 # Up to how many rows the compiled pass beats one float32 matrix product a layer (`benchmarks/
-# perceptron_pass.md`, the shipped 3×256 networks: 124 µs against 178 at 32 rows on simple1, 180
-# against 217 on arm6; even at 64); also the most branches the planner's compiled advance steps
+# perceptron_pass.md`, the shipped 3×256 networks, from Python: 135 µs against 230 at 32 rows on simple1, 171
+# against 220 on arm6; even at 64); also the most branches the planner's compiled advance steps
 # together (`oraclenet.planners.compiled`).
 FEW_ROWS = 32
 
