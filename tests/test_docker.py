@@ -115,4 +115,11 @@ def test_image_and_setup_compile_the_collision_kernels_where_they_run(dockerfile
     install = dockerfile.index("pip install --no-deps --no-build-isolation .")
     assert install < dockerfile.index(call) < dockerfile.index(f"chown -R oraclenet:oraclenet /srv {cache.group(1)}")
     assert dockerfile.index(f"chown -R oraclenet:oraclenet /srv {cache.group(1)}") < dockerfile.index("USER oraclenet")
-    assert call.replace("python", "$(BIN)/python", 1) in (ROOT / "Makefile").read_text()
+    # make setup / run / test: from a clean cache, again whenever a kernel module changes (numba's cache
+    # of a kernel does not notice a change to another module's kernel it compiles in)
+    makefile = (ROOT / "Makefile").read_text()
+    again = '$(BIN)/python -c "from oraclenet.kernels import clear_kernel_caches, compile_kernels; ' \
+            'clear_kernel_caches(); compile_kernels()"'
+    assert again in makefile
+    assert "$(KERNELS): $(STAMP) $(KERNEL_SOURCES)" in makefile
+    assert all(f"{target}: $(KERNELS)" in makefile for target in ("setup", "run", "test"))
