@@ -5,6 +5,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 KERNELS := $(VENV)/.kernels
+# the modules that compile kernels, found as `oraclenet.kernels.kernel_modules` finds them
 KERNEL_SOURCES := $(shell grep -rl --include='*.py' 'from numba import njit' oraclenet)
 
 .PHONY: run test setup lint typecheck openapi clean

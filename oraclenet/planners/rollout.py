@@ -298,10 +298,10 @@ class _Rows:
     def __init__(self, active: Mask, branches: int) -> None:
         live = np.flatnonzero(active)
         self.query: NDArray[np.intp] = live.repeat(branches)
-        self.flat: NDArray[np.intp] = self.query * branches
+        self.branch: NDArray[np.intp] = np.zeros(len(self.query), dtype=np.intp)
         if branches == 2:
-            self.flat[1::2] += 1
-        self.branch: NDArray[np.intp] = self.flat - self.query * branches
+            self.branch[1::2] = 1  # a query's start branch, then its goal branch
+        self.flat: NDArray[np.intp] = self.query * branches + self.branch
         self.other: NDArray[np.intp] = self.flat ^ 1  # the same query's other branch (with two)
         self.per_query: NDArray[np.int64] = np.zeros(len(active), dtype=np.int64)
         self.per_query[live] = branches
