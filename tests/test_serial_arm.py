@@ -352,6 +352,55 @@ def test_the_spheres_cover_every_collision_shape(model: SerialArmModel) -> None:
         assert gaps.min(axis=1).max() <= 1e-9, f"shape {s} of {shape.link} sticks out of its spheres"
 
 
+def test_the_inner_balls_lie_inside_their_shapes_by_the_margin(model: SerialArmModel) -> None:
+    # A contact the inner balls find must be one FCL finds: every ball, grown by the margin, lies
+    # within its solid primitive (checked on points of the grown ball's surface, by the primitive's own
+    # geometry); and the link primitives of the shipped arm all have some.
+    import fcl
+
+    from oraclenet.robots.spheres import INNER_MARGIN
+
+    spheres = model.spheres
+    directions = np.random.default_rng(1).normal(size=(500, 3))
+    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    for s, shape in enumerate(model._shapes):
+        begin, end = spheres.ball_start[s], spheres.ball_start[s + 1]
+        assert end > begin, f"shape {s} of {shape.link} has no inner ball"
+        g = shape.geometry
+        for centre, radius in zip(spheres.ball_local[begin:end, :3], spheres.ball_radius[begin:end]):
+            points = centre + (radius + INNER_MARGIN) * directions
+            if isinstance(g, fcl.Sphere):
+                inside = np.linalg.norm(points, axis=1) <= g.radius + 1e-12
+            elif isinstance(g, fcl.Cylinder):
+                inside = (np.hypot(points[:, 0], points[:, 1]) <= g.radius + 1e-12) & (
+                    np.abs(points[:, 2]) <= g.lz / 2 + 1e-12)
+            else:
+                assert isinstance(g, fcl.Box)
+                inside = np.all(np.abs(points - shape.center) <= np.array(g.side) / 2 + 1e-12, axis=1)
+            assert inside.all(), f"an inner ball of shape {s} ({shape.link}) leaves it"
+
+
+def test_the_inner_balls_settle_most_contacts_without_fcl_and_only_real_ones(
+    shelf: EnvironmentSpec, model: SerialArmModel, scene: Scene
+) -> None:
+    # With the shelf and with no obstacle at all (contacts of the arm with itself), the compiled stage
+    # calls most colliding configurations certain, and every certain one is FCL's collision; near-contact
+    # configurations (tiny moves of colliding ones) included.
+    raw = shelf.model_dump(mode="json")
+    raw["obstacles"] = []
+    empty = Scene(parse_spec(raw))
+    for where in (scene, empty):
+        qs = random_configurations(1500, seed=9)
+        fcl_says = np.array([model.collides_fcl(where, q) for q in qs])
+        near = qs[fcl_says] + np.random.default_rng(2).normal(0.0, 0.01, size=(int(fcl_says.sum()), 7))
+        near = np.clip(near, *np.array(LIMITS).T)
+        near_says = np.array([model.collides_fcl(where, q) for q in near])
+        for batch, says in ((qs, fcl_says), (near, near_says)):
+            status = model._stage(where, batch)
+            assert np.all(says[status == CERTAIN]) and not np.any(says[status == CLEAR])
+        assert np.mean(model._stage(where, qs[fcl_says]) == CERTAIN) > 0.5
+
+
 def test_the_spheres_clear_most_free_configurations_and_never_a_colliding_one(
     model: SerialArmModel, scene: Scene
 ) -> None:

@@ -13,18 +13,16 @@ from numpy.typing import ArrayLike, NDArray
 from oraclenet.collision.scene import BOX_PAD, Scene
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.geometry.transforms import pose_matrix
-from oraclenet.robots.sphere_stage import CERTAIN, UNKNOWN, motion_stage, sphere_stage
+from oraclenet.robots.sphere_stage import CERTAIN, UNKNOWN, exact_tests, motion_stage, sphere_stage
 from oraclenet.robots.spheres import SphereModel
 from oraclenet.spec import SerialArmRobot
 
 __all__ = ["SerialArmModel"]
 
 
-# From how many undecided configurations the batched exact stage beats FCL one at a time (its fixed
-# cost is about a millisecond, one configuration's about 30 µs).
-_EXACT_BATCH_FROM = 32
-# Configurations per chunk in `collides_many`: keeps the (configurations × shapes × pieces) temporaries small.
-_CHUNK = 256
+# Configurations per call of the compiled exact stage: its test lists grow with configurations x shapes
+# x scene pieces.
+_CHUNK = 512
 # Boxes are kept as rows (lo, −hi) and (hi, −lo): then "A meets B" is one comparison, low(A) <= high(B).
 # They act on homogeneous rows (x, y, z, 1) or (hx, hy, hz, 0).
 _PLUS_MINUS = np.vstack([np.hstack([np.eye(3), -np.eye(3)]), np.zeros(6)])
@@ -113,6 +111,8 @@ class SerialArmModel:
                                        self._half[:, :3, 0], self.self_pairs)
         # Whether the base body's shapes touch the scene: they do not move, so once a scene decides it.
         self._static_hit = False
+        self._arrays_scene: Scene | None = None
+        self._arrays: tuple[Any, ...] = ()
 
     # -- kinematics -----------------------------------------------------------------------------------
 
@@ -207,25 +207,27 @@ class SerialArmModel:
         return self._static_hit
 
     def _stage_arrays(self, scene: Scene) -> tuple[Any, ...]:
-        """What the compiled sphere stages take after their queries, in their order: the joints' motion
-        coefficients, the base, the shapes, their spheres, the scene's boxes and the self pairs."""
-        sp = self.spheres
-        return (self._a, self._b, self._c, self._turns, self.base, self._shape_body, self._shape_pose, sp.shape,
+        """The arm and `scene` as the compiled stages take them (`oraclenet.robots.sphere_stage`)."""
+        if scene is not self._arrays_scene:
+            sp = self.spheres
+            self._arrays_scene = scene
+            self._arrays = (
+                self._a, self._b, self._c, self._turns, self.base, self._shape_body, self._shape_pose,
+                np.ascontiguousarray(self._center[:, :3, 0]), np.ascontiguousarray(self._half[:, :3, 0]), sp.shape,
                 sp.local, sp.radius, sp.inner, scene.box_lo, scene.box_hi, scene.solid_box, 2 * BOX_PAD, sp.pair_a,
-                sp.pair_b)
+                sp.pair_b, sp.pair_start, self._pa, self._pb, sp.ball_local, sp.ball_radius, sp.ball_start,
+            )
+        return self._arrays
 
     def _stage(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.int8]:
         """The compiled sphere stage's verdict on every row of `qs` (see `oraclenet.robots.sphere_stage`)."""
-        return sphere_stage(qs, *self._stage_arrays(scene))
+        return sphere_stage(qs, self._stage_arrays(scene))
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         q = np.asarray(q, dtype=np.float64)
         if self._fixed_part_hits(scene):
             return True
-        status = self._stage(scene, q.reshape(1, -1))[0]
-        if status != UNKNOWN:
-            return bool(status == CERTAIN)
-        return self.collides_fcl(scene, q)
+        return bool(self._exact_stage(scene, q.reshape(1, -1))[0])
 
     def collides_fcl(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         """`collides` by the world boxes and FCL alone: the reference the sphere stages are tested against."""
@@ -233,7 +235,10 @@ class SerialArmModel:
         low, high = self._boxes(placed)
         boxes = np.concatenate([high, self._scene_boxes(scene)])
         hits = np.flatnonzero((low.take(self._test_a, axis=0) <= boxes.take(self._test_b, axis=0)).all(axis=1))
-        return self._exact(scene, placed, low, hits.tolist())
+        shapes, n_scene = len(self._shapes), self._n_scene_tests
+        one = self._test_a[hits].tolist()
+        other = [int(b) if k >= n_scene else shapes - 1 - int(b) for k, b in zip(hits.tolist(), self._test_b[hits])]
+        return self._exact(scene, placed, one, other)
 
     def sweeps_collide_many(
         self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]
@@ -264,21 +269,16 @@ class SerialArmModel:
         if self._fixed_part_hits(scene):
             return np.ones(len(a), dtype=bool)
         verdicts, unknown, owner = motion_stage(
-            a, b, resolution, space.lo, space.hi, space.continuous, *self._stage_arrays(scene)
+            a, b, resolution, space.lo, space.hi, space.continuous, self._stage_arrays(scene)
         )
         out: NDArray[np.bool_] = verdicts == CERTAIN
-        if len(unknown) >= _EXACT_BATCH_FROM:
-            out[owner[self._exact_many(scene, unknown)]] = True
-        else:
-            for q, m in zip(unknown, owner.tolist()):
-                if not out[m] and self.collides_fcl(scene, q):
-                    out[m] = True
+        if len(unknown):
+            self._exact_stage(scene, unknown, owner, out)
         return out
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
         """`collides` for every row of `qs`: the compiled sphere stage, then for the configurations it
-        cannot decide kinematics, box tests and sphere tests batched, FCL only for the pairs that
-        neither the boxes nor the spheres clear."""
+        cannot decide, FCL on just the shape pairs whose world boxes meet and whose spheres touch."""
         qs = np.ascontiguousarray(qs, dtype=np.float64).reshape(-1, self.dof)
         if self._fixed_part_hits(scene):
             return np.ones(len(qs), dtype=bool)
@@ -286,74 +286,40 @@ class SerialArmModel:
         out: NDArray[np.bool_] = status == CERTAIN
         unknown = np.flatnonzero(status == UNKNOWN)
         if unknown.size:
-            out[unknown] = self._exact_many(scene, qs[unknown])
+            out[unknown] = self._exact_stage(scene, qs[unknown])
         return out
 
-    def _exact_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
-        out = np.zeros(len(qs), dtype=bool)
-        scene_high = self._scene_boxes(scene)
-        box_lo, box_hi = scene.box_lo, scene.box_hi
-        for start in range(0, len(qs), _CHUNK):
-            placed = self.shape_transforms(qs[start : start + _CHUNK])
-            low, high = self._boxes(placed)
-            # A pair needs FCL only where both cheap tests meet: the world boxes, and the spheres. The
-            # same tests, in the same order, as `collides` makes; broadcasting beats `take` at this size.
-            near = _all_le(low[:, :, None], scene_high).reshape(len(low), -1)[:, : self._n_scene_tests]
-            pairs = _all_le(low[:, self._pa], high[:, self._pb])
-            certain = self._refine(placed, near, pairs, box_lo, box_hi, scene.solid_box)
-            out[start : start + len(certain)] = certain
-            meet = np.concatenate([near, pairs], axis=1)
-            for i in np.flatnonzero(meet.any(axis=1) & ~certain).tolist():
-                out[start + i] = self._exact(scene, placed[i], low[i], np.flatnonzero(meet[i]).tolist())
-        return out
-
-    def _refine(
-        self, placed: NDArray[np.float64], near: NDArray[np.bool_], pairs: NDArray[np.bool_],
-        box_lo: NDArray[np.float64], box_hi: NDArray[np.float64], solid: NDArray[np.bool_],
+    def _exact_stage(
+        self, scene: Scene, qs: NDArray[np.float64], owner: NDArray[np.intp] | None = None,
+        blocked: NDArray[np.bool_] | None = None,
     ) -> NDArray[np.bool_]:
-        """Clear, in place, the pairs whose world boxes meet but whose spheres do not touch; return the
-        configurations certainly in collision: a sphere centre inside a shape and inside a scene piece
-        that is exactly its box (`Scene.solid_box`) is a point of both, and needs no FCL."""
-        shapes = len(self._shapes)
-        certain = np.zeros(len(placed), dtype=bool)
-        if not (near.any() or pairs.any()):
-            return certain
-        world = self.spheres.world(placed)
-        if near.shape[1]:
-            config, flat = np.nonzero(near)
-            shape, piece = np.divmod(flat, near.shape[1] // shapes)
-            touch = self.spheres.shapes_touch_boxes(world, config, shape, box_lo[piece], box_hi[piece])
-            near[config[~touch], flat[~touch]] = False
-            ask = np.flatnonzero(touch & solid[piece])
-            if ask.size:
-                # The boxes are padded: inside the padded box by more than the padding is inside the piece.
-                margin = 2 * BOX_PAD
-                inside = self.spheres.centres_inside_boxes(
-                    world, config[ask], shape[ask], box_lo[piece[ask]] + margin, box_hi[piece[ask]] - margin
-                )
-                certain[config[ask[inside]]] = True
-        if pairs.shape[1]:
-            config, pair = np.nonzero(pairs)
-            touch = self.spheres.pairs_touch(world, config, pair)
-            pairs[config[~touch], pair[~touch]] = False
-        return certain
-
-    def _exact(self, scene: Scene, placed: NDArray[np.float64], low: NDArray[np.float64], hits: list[int]) -> bool:
-        """FCL on the box tests that met (indices into the tests of `_scene_boxes`)."""
-        moved = [False] * len(self._objects)
-        tested = -1
-        n_scene = self._n_scene_tests
-        # Scene tests come first (usually the cheapest way out), shape by shape; then the self pairs.
-        for k in hits:
-            if k < n_scene:
-                s = int(self._test_a[k])
-                if s != tested:
-                    tested = s
-                    if self._scene_collides(scene, s, placed, low[s], moved):
-                        return True
-            elif self._pair_collides(self._test_a[k], self._test_b[k], placed, moved):
-                return True
-        return False
+        """Whether each row of `qs` collides: the compiled stage lists the pair tests only FCL can
+        decide (`exact_tests`), and FCL makes them, stopping at a configuration's first contact. With
+        `owner` (each row's motion), a motion is marked in `blocked` at its first colliding row, and the
+        rows of a blocked motion are not tested."""
+        if len(qs) > _CHUNK:  # the tests' arrays grow with (configurations x shapes x pieces)
+            parts = [slice(i, i + _CHUNK) for i in range(0, len(qs), _CHUNK)]
+            return np.concatenate([
+                self._exact_stage(scene, qs[part], None if owner is None else owner[part], blocked) for part in parts
+            ])
+        certain, placed, config, one, other = exact_tests(qs, self._stage_arrays(scene))
+        out: NDArray[np.bool_] = certain
+        bounds = np.searchsorted(config, np.arange(len(qs) + 1)).tolist()
+        motions = owner.tolist() if owner is not None and blocked is not None else None
+        first, second = one.tolist(), other.tolist()
+        for k in range(len(qs)):
+            if motions is not None and blocked is not None:
+                if blocked[motions[k]]:
+                    continue
+                if certain[k]:
+                    blocked[motions[k]] = True
+                    continue
+            begin, end = bounds[k], bounds[k + 1]
+            if begin < end and self._exact(scene, placed[k], first[begin:end], second[begin:end]):
+                out[k] = True
+                if motions is not None and blocked is not None:
+                    blocked[motions[k]] = True
+        return out
 
     def self_collides(self, q: ArrayLike) -> list[tuple[str, str]]:
         """The URDF link pairs that touch each other at `q` (for choosing a spec's allowed_contacts)."""
@@ -370,6 +336,22 @@ class SerialArmModel:
 
     def sweep_collides(self, scene: Scene, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool | None:
         return None
+
+    def _exact(self, scene: Scene, placed: NDArray[np.float64], one: list[int], other: list[int]) -> bool:
+        """FCL on one configuration's tests: shape one[i] against shape other[i], or against scene piece
+        −1 − other[i] where that is negative; the first contact ends it."""
+        moved = [False] * len(self._objects)
+        request = self._request
+        for s, t in zip(one, other):
+            self._move(s, placed, moved)
+            if t < 0:
+                obstacle = scene.pieces[-1 - t]
+            else:
+                self._move(t, placed, moved)
+                obstacle = self._objects[t]
+            if fcl.collide(self._objects[s], obstacle, request, fcl.CollisionResult()):
+                return True
+        return False
 
     def _move(self, s: int, placed: NDArray[np.float64], moved: list[bool]) -> None:
         # Setting an FCL transform costs about as much as a collision query: only for shapes tested.
@@ -388,12 +370,3 @@ class SerialArmModel:
         self._move(a, placed, moved)
         self._move(b, placed, moved)
         return bool(fcl.collide(self._objects[a], self._objects[b], self._request, fcl.CollisionResult()))
-
-
-def _all_le(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """`(a <= b).all(axis=-1)` for the 6 box columns, one column at a time: numpy reduces a short last
-    axis slowly, and this is the batched check's largest array."""
-    out: NDArray[np.bool_] = a[..., 0] <= b[..., 0]
-    for k in range(1, a.shape[-1]):
-        out &= a[..., k] <= b[..., k]
-    return out

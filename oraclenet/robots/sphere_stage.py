@@ -5,22 +5,33 @@ Spheres that touch nothing clear the configuration, with no FCL call: on the bui
 ten of the configurations a plan checks, once the base body's fixed contacts are set aside (they do
 not depend on the configuration, so the arm decides them once a scene). A sphere centre strictly
 inside a box that is exactly its obstacle, of a shape whose centres lie inside it, is a point of both:
-a certain collision. Everything else is left to the exact stage (boxes, spheres and FCL in numpy).
+a certain collision; so is an inner ball (`SphereModel.ball_local`) reaching into such a box or into
+another shape's inner ball. Everything else is left to FCL, and `exact_tests` says which shape pairs
+it must test: those whose world boxes meet and whose spheres touch.
+
+Every kernel takes the arm as one tuple, `SerialArmModel._stage_arrays`: the joints' motion
+coefficients (a, b, c), which joints turn, the base, each shape's body, pose, centre and half-extents,
+the spheres (shape, local centre, radius, whether centres lie inside their shape), the scene's boxes
+and which are solid, the margin inside a solid box, the self pairs' sphere pairs and where each shape
+pair's begin, the self pairs as shapes, and the inner balls (local centres, radii, where each shape's
+begin).
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["CERTAIN", "CLEAR", "UNKNOWN", "motion_stage", "sphere_stage"]
+__all__ = ["CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "motion_stage", "sphere_stage"]
 
 Array = NDArray[np.float64]
 Flags = NDArray[np.bool_]
 Index = NDArray[np.intp]
+Arm = tuple[Any, ...]  # `SerialArmModel._stage_arrays`
 
 CLEAR, CERTAIN, UNKNOWN = 0, 1, 2
 # The spheres are grown by this much, so that rounding never clears a touch the exact test would find.
@@ -38,16 +49,12 @@ def _matmul4(a: Array, b: Array, out: Array) -> None:
 
 
 @njit(cache=True, nogil=True)
-def _verdict(
-    q: Array, a: Array, b: Array, c: Array, turns: Flags, base: Array, shape_body: Index, shape_pose: Array,
-    sphere_shape: Index, sphere_local: Array, sphere_radius: Array, inner: Flags, box_lo: Array, box_hi: Array,
-    solid: Flags, margin: float, pair_a: Index, pair_b: Index, frames: Array, motion: Array, placed: Array,
-    centres: Array,
-) -> int:
-    """One configuration's verdict, with work buffers the caller allocates once."""
-    dof = q.shape[0]
+def _place(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array) -> None:
+    """Every shape's world frame at `q` into `placed`, every sphere's world centre into `centres`."""
+    a, b, c, turns, base, shape_body, shape_pose = arm[0], arm[1], arm[2], arm[3], arm[4], arm[5], arm[6]
+    sphere_shape, sphere_local = arm[9], arm[10]
     frames[0] = base
-    for i in range(dof):
+    for i in range(q.shape[0]):
         f, g = (math.sin(q[i]), math.cos(q[i])) if turns[i] else (q[i], 0.0)
         for r in range(4):
             for col in range(4):
@@ -60,6 +67,61 @@ def _verdict(
         for d in range(3):
             centres[m, d] = (p[d, 0] * sphere_local[m, 0] + p[d, 1] * sphere_local[m, 1]
                              + p[d, 2] * sphere_local[m, 2] + p[d, 3] * sphere_local[m, 3])
+
+
+@njit(cache=True, nogil=True)
+def _box_gap(points: Array, m: int, lo: Array, hi: Array, j: int) -> float:
+    """The squared distance from point `points[m]` to the box [lo[j], hi[j]] (0 inside). Rows are
+    passed by index: a slice in a loop this hot costs more than the arithmetic."""
+    gap = 0.0
+    for d in range(3):
+        below, above = lo[j, d] - points[m, d], points[m, d] - hi[j, d]
+        if below > 0.0:
+            gap += below * below
+        elif above > 0.0:
+            gap += above * above
+    return gap
+
+
+@njit(cache=True, nogil=True)
+def _inner_certain(arm: Arm, placed: Array, balls: Array) -> bool:
+    """Whether an inner ball of a moving shape reaches into a solid box, or into an inner ball of a
+    shape it may collide with: a contact of both solids, deeper than FCL's tolerances."""
+    shape_body, box_lo, box_hi, solid = arm[5], arm[13], arm[14], arm[15]
+    pair_sa, pair_sb, ball_local, ball_radius, ball_start = arm[20], arm[21], arm[22], arm[23], arm[24]
+    for s in range(shape_body.shape[0]):
+        p = placed[s]
+        for m in range(ball_start[s], ball_start[s + 1]):
+            for d in range(3):
+                balls[m, d] = (p[d, 0] * ball_local[m, 0] + p[d, 1] * ball_local[m, 1]
+                               + p[d, 2] * ball_local[m, 2] + p[d, 3])
+    for s in range(shape_body.shape[0]):
+        if shape_body[s] == 0:
+            continue
+        for m in range(ball_start[s], ball_start[s + 1]):
+            r2 = ball_radius[m] * ball_radius[m]
+            for j in range(box_lo.shape[0]):
+                if solid[j] and _box_gap(balls, m, box_lo, box_hi, j) < r2:
+                    return True
+    for t in range(pair_sa.shape[0]):
+        sa, sb = pair_sa[t], pair_sb[t]
+        for i in range(ball_start[sa], ball_start[sa + 1]):
+            for j in range(ball_start[sb], ball_start[sb + 1]):
+                gap = 0.0
+                for d in range(3):
+                    x = balls[i, d] - balls[j, d]
+                    gap += x * x
+                if gap < (ball_radius[i] + ball_radius[j]) ** 2:
+                    return True
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _verdict(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array, balls: Array) -> int:
+    """One configuration's verdict, with work buffers the caller allocates once."""
+    _place(q, arm, frames, motion, placed, centres)
+    shape_body, sphere_shape, sphere_radius, inner = arm[5], arm[9], arm[11], arm[12]
+    box_lo, box_hi, solid, margin, pair_a, pair_b = arm[13], arm[14], arm[15], arm[16], arm[17], arm[18]
     status = CLEAR
     for m in range(sphere_shape.shape[0]):
         s = sphere_shape[m]
@@ -67,15 +129,7 @@ def _verdict(
             continue
         r2 = (sphere_radius[m] + _PAD) ** 2
         for j in range(box_lo.shape[0]):
-            gap = 0.0
-            for d in range(3):
-                x = centres[m, d]
-                below, above = box_lo[j, d] - x, x - box_hi[j, d]
-                if below > 0.0:
-                    gap += below * below
-                elif above > 0.0:
-                    gap += above * above
-            if gap > r2:
+            if _box_gap(centres, m, box_lo, box_hi, j) > r2:
                 continue
             status = UNKNOWN
             if solid[j] and inner[s]:
@@ -93,45 +147,117 @@ def _verdict(
                 x = centres[i, d] - centres[j, d]
                 gap += x * x
             if gap <= (sphere_radius[i] + sphere_radius[j] + 2 * _PAD) ** 2:
-                return UNKNOWN
+                status = UNKNOWN
+                break
+    if status == UNKNOWN and _inner_certain(arm, placed, balls):
+        return CERTAIN
     return status
 
 
 @njit(cache=True, nogil=True)
-def sphere_stage(
-    qs: Array, a: Array, b: Array, c: Array, turns: Flags, base: Array, shape_body: Index, shape_pose: Array,
-    sphere_shape: Index, sphere_local: Array, sphere_radius: Array, inner: Flags, box_lo: Array, box_hi: Array,
-    solid: Flags, margin: float, pair_a: Index, pair_b: Index,
-) -> NDArray[np.int8]:
+def _buffers(arm: Arm, dof: int) -> tuple[Array, Array, Array, Array, Array]:
+    """Work buffers of `_verdict`: frames, one joint's motion, placed shapes, sphere and ball centres."""
+    return (np.empty((dof + 1, 4, 4)), np.empty((4, 4)), np.empty((arm[5].shape[0], 4, 4)),
+            np.empty((arm[9].shape[0], 3)), np.empty((max(1, arm[23].shape[0]), 3)))
+
+
+@njit(cache=True, nogil=True)
+def sphere_stage(qs: Array, arm: Arm) -> NDArray[np.int8]:
     """(n,) `CLEAR`, `CERTAIN` or `UNKNOWN` for every configuration of `qs`. Each joint's motion is
     a[i] + f b[i] + g c[i] (f, g = sin, cos of a turn; q, 0 of a slide); body 0 is the base and its
-    shapes are not tested against the scene here. `pair_a`, `pair_b`: the sphere pairs of the shape
-    pairs that may touch."""
-    n, dof = qs.shape
-    frames, motion = np.empty((dof + 1, 4, 4)), np.empty((4, 4))
-    placed, centres = np.empty((shape_body.shape[0], 4, 4)), np.empty((sphere_shape.shape[0], 3))
-    out = np.zeros(n, dtype=np.int8)
-    for k in range(n):
-        out[k] = _verdict(qs[k], a, b, c, turns, base, shape_body, shape_pose, sphere_shape, sphere_local,
-                          sphere_radius, inner, box_lo, box_hi, solid, margin, pair_a, pair_b, frames, motion, placed,
-                          centres)
+    shapes are not tested against the scene here."""
+    frames, motion, placed, centres, balls = _buffers(arm, qs.shape[1])
+    out = np.zeros(qs.shape[0], dtype=np.int8)
+    for k in range(qs.shape[0]):
+        out[k] = _verdict(qs[k], arm, frames, motion, placed, centres, balls)
     return out
 
 
 @njit(cache=True, nogil=True)
+def _world_box(p: Array, centre: Array, half: Array, lo: Array, hi: Array) -> None:
+    """The world box of a box `centre ± half` in the frame `p`: |R| half about its placed centre."""
+    for d in range(3):
+        x = p[d, 0] * centre[0] + p[d, 1] * centre[1] + p[d, 2] * centre[2] + p[d, 3]
+        h = abs(p[d, 0]) * half[0] + abs(p[d, 1]) * half[1] + abs(p[d, 2]) * half[2]
+        lo[d], hi[d] = x - h - _PAD, x + h + _PAD
+
+
+@njit(cache=True, nogil=True)
+def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, Index, Index]:
+    """What FCL must decide for every configuration of `qs`: (whether it certainly collides, its
+    shapes' world frames (n, shapes, 4, 4), and the tests, grouped by configuration in order: rows
+    (configuration, shape, other) where other ≥ 0 is another shape and other < 0 is scene piece
+    −1 − other). A test is made where the two world boxes meet and some of their spheres touch; scene
+    pieces first, shape by shape, then the self pairs. A configuration the spheres clear has none."""
+    shape_body, shape_center, shape_half, sphere_radius = arm[5], arm[7], arm[8], arm[11]
+    box_lo, box_hi, pair_a, pair_b, pair_start, pair_sa, pair_sb = arm[13], arm[14], arm[17], arm[18], arm[19], \
+        arm[20], arm[21]
+    n, shapes, pieces, pairs = qs.shape[0], shape_body.shape[0], box_lo.shape[0], pair_sa.shape[0]
+    frames, motion, _, centres, balls = _buffers(arm, qs.shape[1])
+    sphere_start = np.zeros(shapes + 1, dtype=np.intp)
+    for m in range(arm[9].shape[0]):
+        sphere_start[arm[9][m] + 1] += 1
+    sphere_start = np.cumsum(sphere_start)
+    certain = np.zeros(n, dtype=np.bool_)
+    placed = np.empty((n, shapes, 4, 4))
+    cap = n * (shapes * pieces + pairs)
+    cfg, one, other = np.empty(cap, dtype=np.intp), np.empty(cap, dtype=np.intp), np.empty(cap, dtype=np.intp)
+    wlo, whi = np.empty((shapes, 3)), np.empty((shapes, 3))
+    found = 0
+    for k in range(n):
+        status = _verdict(qs[k], arm, frames, motion, placed[k], centres, balls)
+        if status != UNKNOWN:
+            certain[k] = status == CERTAIN
+            continue
+        for s in range(shapes):
+            _world_box(placed[k, s], shape_center[s], shape_half[s], wlo[s], whi[s])
+        for s in range(shapes):
+            if shape_body[s] == 0:
+                continue
+            for j in range(pieces):
+                meets = True
+                for d in range(3):
+                    if wlo[s, d] > box_hi[j, d] or whi[s, d] < box_lo[j, d]:
+                        meets = False
+                if not meets:
+                    continue
+                for m in range(sphere_start[s], sphere_start[s + 1]):
+                    if _box_gap(centres, m, box_lo, box_hi, j) <= (sphere_radius[m] + _PAD) ** 2:
+                        cfg[found], one[found], other[found] = k, s, -1 - j
+                        found += 1
+                        break
+        for t in range(pairs):
+            sa, sb = pair_sa[t], pair_sb[t]
+            meets = True
+            for d in range(3):
+                if wlo[sa, d] > whi[sb, d] or whi[sa, d] < wlo[sb, d]:
+                    meets = False
+            if not meets:
+                continue
+            end = pair_start[t + 1] if t + 1 < pairs else pair_a.shape[0]
+            for u in range(pair_start[t], end):
+                i, j = pair_a[u], pair_b[u]
+                gap = 0.0
+                for d in range(3):
+                    x = centres[i, d] - centres[j, d]
+                    gap += x * x
+                if gap <= (sphere_radius[i] + sphere_radius[j] + 2 * _PAD) ** 2:
+                    cfg[found], one[found], other[found] = k, sa, sb
+                    found += 1
+                    break
+    return certain, placed, cfg[:found].copy(), one[:found].copy(), other[:found].copy()
+
+
+@njit(cache=True, nogil=True)
 def motion_stage(
-    starts: Array, ends: Array, resolution: float, lo: Array, hi: Array, continuous: Flags,
-    a: Array, b: Array, c: Array, turns: Flags, base: Array, shape_body: Index, shape_pose: Array,
-    sphere_shape: Index, sphere_local: Array, sphere_radius: Array, inner: Flags, box_lo: Array, box_hi: Array,
-    solid: Flags, margin: float, pair_a: Index, pair_b: Index,
+    starts: Array, ends: Array, resolution: float, lo: Array, hi: Array, continuous: Flags, arm: Arm,
 ) -> tuple[NDArray[np.int8], Array, Index]:
     """The verdicts of the straight motions starts[i] → ends[i] (ends valid) over the configurations
     `ConfigurationSpace.interpolate` puts along them at `resolution`: `CERTAIN` at the first that
     leaves the bounds or certainly collides (points spread along the motion first), else `UNKNOWN`
     where some configuration is, else `CLEAR`. Also those configurations (k, dof) and their motion."""
     n, dof = starts.shape
-    frames, motion = np.empty((dof + 1, 4, 4)), np.empty((4, 4))
-    placed, centres = np.empty((shape_body.shape[0], 4, 4)), np.empty((sphere_shape.shape[0], 3))
+    frames, motion, placed, centres, balls = _buffers(arm, dof)
     delta = np.empty((n, dof))
     steps = np.empty(n, dtype=np.int64)
     for m in range(n):
@@ -164,9 +290,7 @@ def motion_stage(
                         v = lo[d] + (v - lo[d]) % _TWO_PI
                     inside = inside and lo[d] <= v <= hi[d]
                     q[d] = v
-                status = CERTAIN if not inside else _verdict(
-                    q, a, b, c, turns, base, shape_body, shape_pose, sphere_shape, sphere_local, sphere_radius, inner,
-                    box_lo, box_hi, solid, margin, pair_a, pair_b, frames, motion, placed, centres)
+                status = CERTAIN if not inside else _verdict(q, arm, frames, motion, placed, centres, balls)
                 if status == CERTAIN:
                     verdict = CERTAIN
                     break

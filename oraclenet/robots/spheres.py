@@ -8,6 +8,11 @@ through its corners, so the spheres cover the box and the geometry inside it. A 
 box is clear of it, and two shapes whose spheres do not touch are clear of each other: the exact test
 is needed only for the pairs the spheres cannot clear (and the caller's other cheap test, the shapes'
 world boxes, clears some of those too).
+
+Solid primitives (spheres, cylinders, boxes) also get inner balls: balls inside the shape, along its
+axis, shrunk by `INNER_MARGIN`. An inner ball that reaches into a solid obstacle box, or into another
+shape's inner ball, by more than that margin is a contact FCL must find too: a certain collision,
+with no FCL call.
 """
 
 from __future__ import annotations
@@ -18,10 +23,13 @@ import fcl
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["SphereModel", "cover_box", "cover_shape"]
+__all__ = ["INNER_MARGIN", "SphereModel", "cover_box", "cover_shape", "inscribe_shape"]
 
 Array = NDArray[np.float64]
 MAX_SPHERES = 8  # per shape: beyond that, the exact test is cheaper than more spheres
+# Inner balls are this much smaller than the largest ball that fits: an overlap they find is deeper than
+# FCL's tolerances and the scene boxes' padding (`BOX_PAD`), so FCL finds it too.
+INNER_MARGIN = 1e-4
 
 
 def cover_box(center: Array, half: Array, max_spheres: int = MAX_SPHERES) -> tuple[Array, Array]:
@@ -52,6 +60,32 @@ def cover_shape(geometry: fcl.CollisionGeometry, center: Array, half: Array) -> 
     return cover_box(center, half)
 
 
+def _along(half_length: float, radius: float, axis: int) -> tuple[Array, Array]:
+    """Balls of `radius` centred on an axis, from end to end of a core of `half_length`, at most a
+    radius apart (so together they fill the core's middle, not only its ends)."""
+    reach = max(half_length - radius, 0.0)
+    k = 1 + int(np.ceil(2 * reach / max(radius, 1e-9))) if reach > 0 else 1
+    centres = np.zeros((k, 3))
+    centres[:, axis] = np.linspace(-reach, reach, k) if k > 1 else 0.0
+    return centres, np.full(k, radius - INNER_MARGIN)
+
+
+def inscribe_shape(geometry: fcl.CollisionGeometry, center: Array, half: Array) -> tuple[Array, Array]:
+    """(centres (k, 3), radii (k,)) of balls inside a solid primitive (in its frame), each shrunk by
+    `INNER_MARGIN`; none for a mesh or a convex piece, whose inside is not known here."""
+    if isinstance(geometry, fcl.Sphere):
+        return np.zeros((1, 3)), np.array([float(geometry.radius) - INNER_MARGIN])
+    if isinstance(geometry, fcl.Cylinder):
+        radius, length = float(geometry.radius), float(geometry.lz) / 2
+        return _along(length, min(radius, length), 2)
+    if isinstance(geometry, fcl.Box):
+        half = np.asarray(half, dtype=np.float64)
+        axis = int(np.argmax(half))
+        centres, radii = _along(float(half[axis]), float(np.min(half)), axis)
+        return centres + np.asarray(center, dtype=np.float64), radii
+    return np.zeros((0, 3)), np.zeros(0)
+
+
 @dataclass(frozen=True)
 class SphereModel:
     """Spheres of every shape, in the shapes' frames (grouped by shape, in shape order), and the sphere
@@ -67,19 +101,28 @@ class SphereModel:
     # Per shape: whether its spheres' centres lie inside it (a sphere, a cylinder, a box: their slices'
     # centres are on the axis or inside the box). A mesh's bounding box slices may centre outside it.
     inner: NDArray[np.bool_]
+    # Inner balls (`inscribe_shape`), grouped by shape: where each shape's begin (and end, last entry).
+    ball_local: Array  # (b, 4): homogeneous centres in their shape's frame
+    ball_radius: Array  # (b,)
+    ball_start: NDArray[np.intp]  # (shapes + 1,)
 
     @classmethod
     def fit(
         cls, geometries: list[fcl.CollisionGeometry], centers: Array, halves: Array,
         self_pairs: tuple[tuple[int, int], ...],
     ) -> SphereModel:
-        shape, local, radius = [], [], []
+        shape, local, radius, ball_local, ball_radius, ball_count = [], [], [], [], [], []
         inner = np.array([isinstance(g, fcl.Sphere | fcl.Cylinder | fcl.Box) for g in geometries], dtype=bool)
         for s, (g, c, h) in enumerate(zip(geometries, centers, halves)):
             cs, rs = cover_shape(g, c, h)
             shape += [s] * len(rs)
             local += [[*p, 1.0] for p in cs]
             radius += rs.tolist()
+            bc, br = inscribe_shape(g, c, h)
+            keep = br > 0
+            ball_local += [[*p, 1.0] for p in bc[keep]]
+            ball_radius += br[keep].tolist()
+            ball_count.append(int(keep.sum()))
         shapes = np.array(shape, dtype=np.intp)
         of = [np.flatnonzero(shapes == s) for s in range(len(geometries))]
         pa = [i for a, b in self_pairs for i in of[a] for _ in of[b]]
@@ -89,68 +132,6 @@ class SphereModel:
             shapes, np.array(local).reshape(-1, 4), np.array(radius), np.array(pa, dtype=np.intp),
             np.array(pb, dtype=np.intp), np.array([o[0] for o in of], dtype=np.intp),
             np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp) if counts else np.zeros(0, np.intp),
-            inner,
+            inner, np.array(ball_local, dtype=np.float64).reshape(-1, 4), np.array(ball_radius, dtype=np.float64),
+            np.concatenate([[0], np.cumsum(ball_count)]).astype(np.intp),
         )
-
-    def world(self, placed: Array) -> Array:
-        """(n, m, 3): every sphere's centre for shapes placed at `placed` (n, shapes, 4, 4)."""
-        centres: Array = np.einsum("nmij,mj->nmi", placed[:, self.shape, :3, :], self.local)
-        return centres
-
-    def shapes_touch_boxes(
-        self, world: Array, config: NDArray[np.intp], shape: NDArray[np.intp], lo: Array, hi: Array
-    ) -> NDArray[np.bool_]:
-        """(k,) whether the spheres of shape[i] in configuration config[i] touch the box [lo[i], hi[i]];
-        False is certain: that shape clears that box. Only the k pairs asked about are computed."""
-        spheres, owner, starts = self._spheres_of(shape)
-        c = world[config[owner], spheres]
-        gap = c - np.clip(c, lo[owner], hi[owner])
-        hit = np.einsum("kd,kd->k", gap, gap) <= self.radius[spheres] ** 2
-        return _any_per_group(hit, starts, len(shape))
-
-    def centres_inside_boxes(
-        self, world: Array, config: NDArray[np.intp], shape: NDArray[np.intp], lo: Array, hi: Array
-    ) -> NDArray[np.bool_]:
-        """(k,) whether a sphere centre of shape[i] in configuration config[i] lies strictly inside the box
-        (lo[i], hi[i]), for shapes whose centres are inside them (`inner`; False for the others): True is
-        certain, that shape meets whatever solid fills that box."""
-        out = np.zeros(len(shape), dtype=bool)
-        keep = np.flatnonzero(self.inner[shape])
-        if not keep.size:
-            return out
-        config, shape, lo, hi = config[keep], shape[keep], lo[keep], hi[keep]
-        spheres, owner, starts = self._spheres_of(shape)
-        c = world[config[owner], spheres]
-        inside = np.all((c > lo[owner]) & (c < hi[owner]), axis=1)
-        out[keep] = _any_per_group(inside, starts, len(shape))
-        return out
-
-    def _spheres_of(self, shape: NDArray[np.intp]) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
-        """The spheres of every shape[i], flat: (sphere rows, their i, where each i's rows start)."""
-        counts = np.diff(np.append(self.shape_start, len(self.shape)))[shape]
-        return _expand(self.shape_start[shape], counts)
-
-    def pairs_touch(self, world: Array, config: NDArray[np.intp], pair: NDArray[np.intp]) -> NDArray[np.bool_]:
-        """(k,) whether the spheres of self pair[i] touch each other in configuration config[i]."""
-        counts = np.diff(np.append(self.pair_start, len(self.pair_a)))[pair]
-        rows, owner, starts = _expand(self.pair_start[pair], counts)
-        a, b = self.pair_a[rows], self.pair_b[rows]
-        d = world[config[owner], a] - world[config[owner], b]
-        hit = np.einsum("kd,kd->k", d, d) <= (self.radius[a] + self.radius[b]) ** 2
-        return _any_per_group(hit, starts, len(pair))
-
-
-def _expand(first: NDArray[np.intp], counts: NDArray[np.intp]) -> tuple[NDArray[np.intp], NDArray[np.intp],
-                                                                          NDArray[np.intp]]:
-    """Rows first[i] .. first[i] + counts[i] − 1 of every group i, flat: (rows, their group, group starts)."""
-    owner = np.repeat(np.arange(len(first)), counts)
-    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp) if len(counts) else np.zeros(0, np.intp)
-    rows = first[owner] + (np.arange(len(owner)) - starts[owner])
-    return rows, owner, starts
-
-
-def _any_per_group(hit: NDArray[np.bool_], starts: NDArray[np.intp], groups: int) -> NDArray[np.bool_]:
-    if groups == 0:
-        return np.zeros(0, dtype=bool)
-    out: NDArray[np.bool_] = np.logical_or.reduceat(hit, starts)
-    return out
