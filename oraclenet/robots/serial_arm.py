@@ -35,8 +35,10 @@ class SerialArmModel:
     motions are not swept exactly (`sweep_collides` is None): the checker tests them at the spec's
     resolution."""
 
-    numpy_batches = False  # batched kinematics and box tests, but FCL wherever boxes meet
-    batch_from = 32  # numpy's fixed cost pays from a few dozen configurations
+    # Batches are compiled, but FCL answers for what the spheres leave: planners do better one motion at
+    # a time (rewiring a long path in batches checked 4-6x the motions, 150-250 ms against 25-40).
+    numpy_batches = False
+    batch_from = 2  # one compiled call checks one configuration or many
 
     def __init__(self, robot: SerialArmRobot) -> None:
         self.chain = chain = robot.chain()

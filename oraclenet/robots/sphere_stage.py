@@ -42,31 +42,34 @@ _SPREAD = 8
 
 
 @njit(cache=True, nogil=True)
-def _matmul4(a: Array, b: Array, out: Array) -> None:
-    for i in range(4):
-        for j in range(4):
-            out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j] + a[i, 3] * b[3, j]
-
-
-@njit(cache=True, nogil=True)
 def _place(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array) -> None:
-    """Every shape's world frame at `q` into `placed`, every sphere's world centre into `centres`."""
-    a, b, c, turns, base, shape_body, shape_pose = arm[0], arm[1], arm[2], arm[3], arm[4], arm[5], arm[6]
+    """Every shape's world frame at `q` into `placed`, every sphere's world centre into `centres`.
+    Rows are indexed in place, never sliced (a view in a loop this hot costs more than its
+    arithmetic), and a frame's last row, always (0, 0, 0, 1), is left as the caller set it."""
+    a, b, c, turns, shape_body, shape_pose = arm[0], arm[1], arm[2], arm[3], arm[5], arm[6]
     sphere_shape, sphere_local = arm[9], arm[10]
-    frames[0] = base
     for i in range(q.shape[0]):
         f, g = (math.sin(q[i]), math.cos(q[i])) if turns[i] else (q[i], 0.0)
         for r in range(4):
             for col in range(4):
                 motion[r, col] = a[i, r, col] + f * b[i, r, col] + g * c[i, r, col]
-        _matmul4(frames[i], motion, frames[i + 1])
+        for r in range(3):
+            for col in range(4):
+                frames[i + 1, r, col] = (frames[i, r, 0] * motion[0, col] + frames[i, r, 1] * motion[1, col]
+                                         + frames[i, r, 2] * motion[2, col] + frames[i, r, 3] * motion[3, col])
     for s in range(shape_body.shape[0]):
-        _matmul4(frames[shape_body[s]], shape_pose[s], placed[s])
+        k = shape_body[s]
+        for r in range(3):
+            for col in range(4):
+                placed[s, r, col] = (
+                    frames[k, r, 0] * shape_pose[s, 0, col] + frames[k, r, 1] * shape_pose[s, 1, col]
+                    + frames[k, r, 2] * shape_pose[s, 2, col] + frames[k, r, 3] * shape_pose[s, 3, col]
+                )
     for m in range(sphere_shape.shape[0]):
-        p = placed[sphere_shape[m]]
+        s = sphere_shape[m]
         for d in range(3):
-            centres[m, d] = (p[d, 0] * sphere_local[m, 0] + p[d, 1] * sphere_local[m, 1]
-                             + p[d, 2] * sphere_local[m, 2] + p[d, 3] * sphere_local[m, 3])
+            centres[m, d] = (placed[s, d, 0] * sphere_local[m, 0] + placed[s, d, 1] * sphere_local[m, 1]
+                             + placed[s, d, 2] * sphere_local[m, 2] + placed[s, d, 3] * sphere_local[m, 3])
 
 
 @njit(cache=True, nogil=True)
@@ -90,11 +93,10 @@ def _inner_certain(arm: Arm, placed: Array, balls: Array) -> bool:
     shape_body, box_lo, box_hi, solid = arm[5], arm[13], arm[14], arm[15]
     pair_sa, pair_sb, ball_local, ball_radius, ball_start = arm[20], arm[21], arm[22], arm[23], arm[24]
     for s in range(shape_body.shape[0]):
-        p = placed[s]
         for m in range(ball_start[s], ball_start[s + 1]):
             for d in range(3):
-                balls[m, d] = (p[d, 0] * ball_local[m, 0] + p[d, 1] * ball_local[m, 1]
-                               + p[d, 2] * ball_local[m, 2] + p[d, 3])
+                balls[m, d] = (placed[s, d, 0] * ball_local[m, 0] + placed[s, d, 1] * ball_local[m, 1]
+                               + placed[s, d, 2] * ball_local[m, 2] + placed[s, d, 3])
     for s in range(shape_body.shape[0]):
         if shape_body[s] == 0:
             continue
@@ -157,8 +159,11 @@ def _verdict(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, ce
 @njit(cache=True, nogil=True)
 def _buffers(arm: Arm, dof: int) -> tuple[Array, Array, Array, Array, Array]:
     """Work buffers of `_verdict`: frames, one joint's motion, placed shapes, sphere and ball centres."""
-    return (np.empty((dof + 1, 4, 4)), np.empty((4, 4)), np.empty((arm[5].shape[0], 4, 4)),
-            np.empty((arm[9].shape[0], 3)), np.empty((max(1, arm[23].shape[0]), 3)))
+    frames, placed = np.zeros((dof + 1, 4, 4)), np.zeros((arm[5].shape[0], 4, 4))
+    frames[0] = arm[4]
+    frames[:, 3, 3] = 1.0  # `_place` leaves the last rows as they are
+    placed[:, 3, 3] = 1.0
+    return frames, np.empty((4, 4)), placed, np.empty((arm[9].shape[0], 3)), np.empty((max(1, arm[23].shape[0]), 3))
 
 
 @njit(cache=True, nogil=True)
@@ -174,12 +179,14 @@ def sphere_stage(qs: Array, arm: Arm) -> NDArray[np.int8]:
 
 
 @njit(cache=True, nogil=True)
-def _world_box(p: Array, centre: Array, half: Array, lo: Array, hi: Array) -> None:
-    """The world box of a box `centre ± half` in the frame `p`: |R| half about its placed centre."""
+def _world_box(placed: Array, s: int, centre: Array, half: Array, lo: Array, hi: Array) -> None:
+    """The world box of shape s's box `centre ± half` placed at placed[s]: |R| half about its placed
+    centre (into lo[s], hi[s])."""
     for d in range(3):
-        x = p[d, 0] * centre[0] + p[d, 1] * centre[1] + p[d, 2] * centre[2] + p[d, 3]
-        h = abs(p[d, 0]) * half[0] + abs(p[d, 1]) * half[1] + abs(p[d, 2]) * half[2]
-        lo[d], hi[d] = x - h - _PAD, x + h + _PAD
+        x = placed[s, d, 0] * centre[s, 0] + placed[s, d, 1] * centre[s, 1] + placed[s, d, 2] * centre[s, 2] \
+            + placed[s, d, 3]
+        h = abs(placed[s, d, 0]) * half[s, 0] + abs(placed[s, d, 1]) * half[s, 1] + abs(placed[s, d, 2]) * half[s, 2]
+        lo[s, d], hi[s, d] = x - h - _PAD, x + h + _PAD
 
 
 @njit(cache=True, nogil=True)
@@ -199,7 +206,8 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
         sphere_start[arm[9][m] + 1] += 1
     sphere_start = np.cumsum(sphere_start)
     certain = np.zeros(n, dtype=np.bool_)
-    placed = np.empty((n, shapes, 4, 4))
+    placed = np.zeros((n, shapes, 4, 4))
+    placed[:, :, 3, 3] = 1.0  # `_place` fills the other rows
     cap = n * (shapes * pieces + pairs)
     cfg, one, other = np.empty(cap, dtype=np.intp), np.empty(cap, dtype=np.intp), np.empty(cap, dtype=np.intp)
     wlo, whi = np.empty((shapes, 3)), np.empty((shapes, 3))
@@ -209,8 +217,9 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
         if status != UNKNOWN:
             certain[k] = status == CERTAIN
             continue
+        here = placed[k]
         for s in range(shapes):
-            _world_box(placed[k, s], shape_center[s], shape_half[s], wlo[s], whi[s])
+            _world_box(here, s, shape_center, shape_half, wlo, whi)
         for s in range(shapes):
             if shape_body[s] == 0:
                 continue
