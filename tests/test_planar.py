@@ -147,6 +147,32 @@ def test_compiled_arm_motions_answer_as_their_configurations_checked_one_by_one(
     assert 0.1 < assert_motions_match_fcl(checker, seed=6, wrap=True) < 0.9
 
 
+@pytest.mark.parametrize("name", ["arm3", "arm6"])
+@pytest.mark.parametrize("shape", ["box", "capsule"])
+def test_an_arm_motion_is_blocked_from_the_first_stretch_that_reaches_an_obstacle(name: str, shape: str) -> None:
+    # A free configuration's clearance lets the motion check pass over the configurations after it:
+    # motions cut ever longer towards an obstacle must turn blocked exactly where one of their
+    # configurations first touches it, as FCL finds it checking each of them.
+    checker = collision_checker(_variant(builtin_spec(name), shape))
+    collides_fcl = checker.robot.collides_fcl  # type: ignore[attr-defined]
+    rng = np.random.default_rng(12)
+    valid = checker.space.sample(rng, 400)
+    valid = valid[checker.are_valid(valid)]
+    turned = 0
+    for a, b in zip(valid[:20], valid[20:40]):
+        step = checker.space.difference(a, b)
+        ends = np.array([checker.space.wrap(a + s * step) for s in np.linspace(0.05, 1.0, 40)])
+        ends_ok = checker.are_valid(ends)
+        starts = np.repeat(a[None], int(ends_ok.sum()), axis=0)
+        reference = np.array([
+            not any(collides_fcl(checker.scene, q) for q in checker.space.interpolate(a, e, checker.resolution))
+            for e in ends[ends_ok]
+        ])
+        np.testing.assert_array_equal(checker.motions_are_free(starts, ends[ends_ok]), reference)
+        turned += int(reference.any() and not reference.all())
+    assert turned >= 5  # many of these motions run free, then reach an obstacle
+
+
 @pytest.mark.parametrize("name", ["difficult3", "arm4"])
 def test_compiled_validity_checks_bounds_and_collisions_as_fcl(name: str) -> None:
     # One compiled call decides a whole batch's validity, bounds included: NaN, infinities and

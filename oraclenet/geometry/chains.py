@@ -33,6 +33,9 @@ _TWO_PI = 2.0 * math.pi
 # A blocked motion is usually blocked along a stretch: this many points spread along it are checked
 # first, so most blocked motions stop within the first few checks.
 _SPREAD = 8
+# A free configuration's clearance certifies the next ones along a motion only this far inside it: far
+# beyond the tests' padding and the rounding of interpolated angles.
+_CLEARANCE_MARGIN = 1e-7
 
 
 def chain_hits(
@@ -181,12 +184,51 @@ def _chains_hit(
 
 
 @njit(cache=True, nogil=True)
+def _steps_certified(
+    box_lo: Array, box_hi: Array, circles: Array, base_x: float, base_y: float, lengths: Array, half_widths: Array,
+    q: Array, speed: Array, most: int,
+) -> int:
+    """How many of the next configurations along a motion are certainly free, given that the arm at `q`
+    is: each link's clearance (a lower bound: the distance from its box, grown by its half width, to
+    each obstacle's box) over the most any point of it moves in one step (`speed`), at most `most`."""
+    x, y, theta = base_x, base_y, 0.0
+    steps = most
+    for i in range(lengths.shape[0]):
+        theta += q[i]
+        x2, y2 = x + lengths[i] * math.cos(theta), y + lengths[i] * math.sin(theta)
+        r = half_widths[i] + _CLEARANCE_MARGIN
+        x0, x1, y0, y1 = min(x, x2) - r, max(x, x2) + r, min(y, y2) - r, max(y, y2) + r
+        gap2 = math.inf
+        for p in range(box_lo.shape[0]):
+            dx = max(0.0, box_lo[p, 0] - x1, x0 - box_hi[p, 0])
+            dy = max(0.0, box_lo[p, 1] - y1, y0 - box_hi[p, 1])
+            gap2 = min(gap2, dx * dx + dy * dy)
+        for c in range(circles.shape[0]):
+            dx = max(0.0, circles[c, 0] - circles[c, 2] - x1, x0 - circles[c, 0] - circles[c, 2])
+            dy = max(0.0, circles[c, 1] - circles[c, 2] - y1, y0 - circles[c, 1] - circles[c, 2])
+            gap2 = min(gap2, dx * dx + dy * dy)
+        clear = math.sqrt(gap2) - _CLEARANCE_MARGIN
+        if clear <= 0.0:
+            return 0
+        if speed[i] > 0.0 and clear < steps * speed[i]:
+            steps = int(clear / speed[i])
+            if steps == 0:
+                return 0
+        x, y = x2, y2
+    return steps
+
+
+@njit(cache=True, nogil=True)
 def _motion_hits(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
     resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array,
 ) -> bool:
-    """One motion a → b of `_chain_motions_hit` (`delta` and `q`: scratch rows)."""
+    """One motion a → b of `_chain_motions_hit` (`delta` and `q`: scratch rows). After the spread
+    points, a free configuration's clearance certifies the configurations that follow within it, and
+    those are not tested (`_steps_certified`): no point of link i moves more than the sum over joints
+    j <= i of |delta_j| times its farthest reach from joint j, so the answer is the one testing each
+    of them would give."""
     dof = a.shape[0]
     total = 0.0
     for d in range(dof):
@@ -197,6 +239,14 @@ def _motion_hits(
         total += dd * dd
     n = max(1, math.ceil(math.sqrt(total) / resolution))
     stride = max(1, (n - 1) // _SPREAD)
+    speed = np.empty(lengths.shape[0])  # the most any point of link i moves in one step of the motion
+    for i in range(lengths.shape[0]):
+        reach, moved = half_widths[i], 0.0
+        for j in range(i, -1, -1):
+            reach += lengths[j]
+            moved += abs(delta[j]) * reach
+        speed[i] = moved / n
+    certified = 0  # configurations up to this one are certainly free
     for spread in (True, False):
         for i in range(1, n):
             if (((i - 1) % stride) == stride // 2) != spread:
@@ -209,9 +259,14 @@ def _motion_hits(
                 if not (lo[d] <= v <= hi[d]):
                     return True
                 q[d] = v
+            if not spread and i <= certified:
+                continue
             if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                            half_widths, capsule, q):
                 return True
+            if not spread and i + 1 < n:
+                certified = i + _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q,
+                                                 speed, n - 1 - i)
     return False
 
 
