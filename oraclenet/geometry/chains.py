@@ -246,7 +246,10 @@ def _motion_hits(
             reach += lengths[j]
             moved += abs(delta[j]) * reach
         speed[i] = moved / n
-    certified = 0  # configurations up to this one are certainly free
+    # How far each spread point's clearance reaches either way (spread point m is configuration
+    # 1 + stride // 2 + m * stride), then the configurations up to `certified` are certainly free.
+    reach = np.zeros(n // stride + 2, dtype=np.int64)
+    certified = 0
     for spread in (True, False):
         for i in range(1, n):
             if (((i - 1) % stride) == stride // 2) != spread:
@@ -259,14 +262,23 @@ def _motion_hits(
                 if not (lo[d] <= v <= hi[d]):
                     return True
                 q[d] = v
-            if not spread and i <= certified:
-                continue
+            if not spread:
+                if i <= certified:
+                    continue
+                m = (i - 1 - stride // 2) // stride  # the spread points either side
+                if m >= 0 and i - (1 + stride // 2 + m * stride) <= reach[m]:
+                    continue
+                if m + 1 < reach.shape[0] and (1 + stride // 2 + (m + 1) * stride) - i <= reach[m + 1]:
+                    continue
             if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                            half_widths, capsule, q):
                 return True
-            if not spread and i + 1 < n:
-                certified = i + _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q,
-                                                 speed, n - 1 - i)
+            if n > 2:
+                steps = _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
+                if spread:
+                    reach[(i - 1 - stride // 2) // stride] = steps
+                else:
+                    certified = i + steps
     return False
 
 
