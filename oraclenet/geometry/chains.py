@@ -219,16 +219,26 @@ def _steps_certified(
 
 
 @njit(cache=True, nogil=True)
+def _at(a: Array, delta: Array, t: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], q: Array) -> bool:
+    """The configuration a + t delta into `q` (wrapped on continuous axes); whether it is in the bounds."""
+    for d in range(a.shape[0]):
+        v = a[d] + t * delta[d]
+        if continuous[d]:
+            v = lo[d] + (v - lo[d]) % _TWO_PI
+        if not (lo[d] <= v <= hi[d]):
+            return False
+        q[d] = v
+    return True
+
+
+@njit(cache=True, nogil=True)
 def _motion_hits(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
     resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array,
 ) -> bool:
-    """One motion a → b of `_chain_motions_hit` (`delta` and `q`: scratch rows). After the spread
-    points, a free configuration's clearance certifies the configurations that follow within it, and
-    those are not tested (`_steps_certified`): no point of link i moves more than the sum over joints
-    j <= i of |delta_j| times its farthest reach from joint j, so the answer is the one testing each
-    of them would give."""
+    """One motion a → b of `_chain_motions_hit` (`delta` and `q`: scratch rows): the points spread
+    along it first, then the rest in order (`_certified_rest`, where there is a rest)."""
     dof = a.shape[0]
     total = 0.0
     for d in range(dof):
@@ -239,6 +249,28 @@ def _motion_hits(
         total += dd * dd
     n = max(1, math.ceil(math.sqrt(total) / resolution))
     stride = max(1, (n - 1) // _SPREAD)
+    if stride > 1:
+        return _certified_motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                      half_widths, capsule, a, resolution, lo, hi, continuous, delta, q, n, stride)
+    for i in range(1, n):  # a short motion: every configuration is a spread point
+        if not _at(a, delta, i / n, lo, hi, continuous, q):
+            return True
+        if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
+                       capsule, q):
+            return True
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _certified_motion_hits(
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, resolution: float,
+    lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array, n: int, stride: int,
+) -> bool:
+    """A long motion's `_motion_hits`: a free configuration's clearance certifies the configurations
+    within it either way, and those are not tested (`_steps_certified`; bounds still are): no point of
+    link i moves more in a step than the sum over joints j <= i of |delta_j| / n times its farthest
+    reach from joint j, so the answer is the one testing each of them would give."""
     speed = np.empty(lengths.shape[0])  # the most any point of link i moves in one step of the motion
     for i in range(lengths.shape[0]):
         reach, moved = half_widths[i], 0.0
@@ -247,21 +279,15 @@ def _motion_hits(
             moved += abs(delta[j]) * reach
         speed[i] = moved / n
     # How far each spread point's clearance reaches either way (spread point m is configuration
-    # 1 + stride // 2 + m * stride), then the configurations up to `certified` are certainly free.
+    # 1 + stride // 2 + m * stride); the configurations up to `certified` are certainly free.
     reach = np.zeros(n // stride + 2, dtype=np.int64)
     certified = 0
     for spread in (True, False):
         for i in range(1, n):
             if (((i - 1) % stride) == stride // 2) != spread:
                 continue
-            t = i / n
-            for d in range(dof):
-                v = a[d] + t * delta[d]
-                if continuous[d]:
-                    v = lo[d] + (v - lo[d]) % _TWO_PI
-                if not (lo[d] <= v <= hi[d]):
-                    return True
-                q[d] = v
+            if not _at(a, delta, i / n, lo, hi, continuous, q):
+                return True
             if not spread:
                 if i <= certified:
                     continue
@@ -273,12 +299,11 @@ def _motion_hits(
             if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                            half_widths, capsule, q):
                 return True
-            if n > 2:
-                steps = _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
-                if spread:
-                    reach[(i - 1 - stride // 2) // stride] = steps
-                else:
-                    certified = i + steps
+            steps = _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
+            if spread:
+                reach[(i - 1 - stride // 2) // stride] = steps
+            else:
+                certified = i + steps
     return False
 
 
