@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 from oraclenet.collision.scene import BOX_PAD, Scene
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.geometry.transforms import pose_matrix
-from oraclenet.robots.sphere_stage import CERTAIN, UNKNOWN, exact_tests, motion_stage, sphere_stage
+from oraclenet.robots.sphere_stage import ARM_FIELDS, CERTAIN, UNKNOWN, exact_tests, motion_stage, sphere_stage
 from oraclenet.robots.spheres import SphereModel
 from oraclenet.spec import SerialArmRobot
 
@@ -213,12 +213,17 @@ class SerialArmModel:
         if scene is not self._arrays_scene:
             sp = self.spheres
             self._arrays_scene = scene
-            self._arrays = (
-                self._a, self._b, self._c, self._turns, self.base, self._shape_body, self._shape_pose,
-                np.ascontiguousarray(self._center[:, :3, 0]), np.ascontiguousarray(self._half[:, :3, 0]), sp.shape,
-                sp.local, sp.radius, sp.inner, scene.box_lo, scene.box_hi, scene.solid_box, 2 * BOX_PAD, sp.pair_a,
-                sp.pair_b, sp.pair_start, self._pa, self._pb, sp.ball_local, sp.ball_radius, sp.ball_start,
-            )
+            fields = {
+                "a": self._a, "b": self._b, "c": self._c, "turns": self._turns, "base": self.base,
+                "shape_body": self._shape_body, "shape_pose": self._shape_pose,
+                "shape_center": np.ascontiguousarray(self._center[:, :3, 0]),
+                "shape_half": np.ascontiguousarray(self._half[:, :3, 0]), "sphere_shape": sp.shape,
+                "sphere_local": sp.local, "sphere_radius": sp.radius, "inner": sp.inner, "box_lo": scene.box_lo,
+                "box_hi": scene.box_hi, "solid": scene.solid_box, "margin": 2 * BOX_PAD, "pair_a": sp.pair_a,
+                "pair_b": sp.pair_b, "pair_start": sp.pair_start, "pair_sa": self._pa, "pair_sb": self._pb,
+                "ball_local": sp.ball_local, "ball_radius": sp.ball_radius, "ball_start": sp.ball_start,
+            }
+            self._arrays = tuple(fields[name] for name in ARM_FIELDS)
         return self._arrays
 
     def _stage(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.int8]:

@@ -9,12 +9,8 @@ a certain collision; so is an inner ball (`SphereModel.ball_local`) reaching int
 another shape's inner ball. Everything else is left to FCL, and `exact_tests` says which shape pairs
 it must test: those whose world boxes meet and whose spheres touch.
 
-Every kernel takes the arm as one tuple, `SerialArmModel._stage_arrays`: the joints' motion
-coefficients (a, b, c), which joints turn, the base, each shape's body, pose, centre and half-extents,
-the spheres (shape, local centre, radius, whether centres lie inside their shape), the scene's boxes
-and which are solid, the margin inside a solid box, the self pairs' sphere pairs and where each shape
-pair's begin, the self pairs as shapes, and the inner balls (local centres, radii, where each shape's
-begin).
+Every kernel takes the arm and its scene as one tuple (`SerialArmModel._stage_arrays`), its fields in
+the order of `ARM_FIELDS` and read by the index constants below.
 """
 
 from __future__ import annotations
@@ -26,7 +22,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "motion_stage", "sphere_stage"]
+__all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "motion_stage", "sphere_stage"]
 
 Array = NDArray[np.float64]
 Flags = NDArray[np.bool_]
@@ -40,14 +36,30 @@ _TWO_PI = 2.0 * math.pi
 # As `oraclenet.geometry.chains`: points spread along a motion are checked first.
 _SPREAD = 8
 
+# The arm tuple's fields, in order: each joint's motion a + f b + g c (f, g = sin, cos of a turn; q, 0 of
+# a slide) and which joints turn; the base; each shape's body, pose in it, and box (centre, half-extents);
+# each sphere's shape, homogeneous centre in it and radius, and per shape whether its spheres' centres
+# lie inside it; the scene's boxes (padded), which are exactly their piece, and the margin inside them;
+# the self pairs' sphere pairs, where each shape pair's begin, and the self pairs as shapes; the inner
+# balls' homogeneous centres in their shape and radii, and where each shape's begin.
+ARM_FIELDS = (
+    "a", "b", "c", "turns", "base", "shape_body", "shape_pose", "shape_center", "shape_half", "sphere_shape",
+    "sphere_local", "sphere_radius", "inner", "box_lo", "box_hi", "solid", "margin", "pair_a", "pair_b",
+    "pair_start", "pair_sa", "pair_sb", "ball_local", "ball_radius", "ball_start",
+)
+(_A, _B, _C, _TURNS, _BASE, _SHAPE_BODY, _SHAPE_POSE, _SHAPE_CENTER, _SHAPE_HALF, _SPHERE_SHAPE, _SPHERE_LOCAL,
+ _SPHERE_RADIUS, _INNER, _BOX_LO, _BOX_HI, _SOLID, _MARGIN, _PAIR_A, _PAIR_B, _PAIR_START, _PAIR_SA, _PAIR_SB,
+ _BALL_LOCAL, _BALL_RADIUS, _BALL_START) = range(len(ARM_FIELDS))
+
 
 @njit(cache=True, nogil=True)
 def _place(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array) -> None:
     """Every shape's world frame at `q` into `placed`, every sphere's world centre into `centres`.
     Rows are indexed in place, never sliced (a view in a loop this hot costs more than its
     arithmetic), and a frame's last row, always (0, 0, 0, 1), is left as the caller set it."""
-    a, b, c, turns, shape_body, shape_pose = arm[0], arm[1], arm[2], arm[3], arm[5], arm[6]
-    sphere_shape, sphere_local = arm[9], arm[10]
+    a, b, c, turns = arm[_A], arm[_B], arm[_C], arm[_TURNS]
+    shape_body, shape_pose = arm[_SHAPE_BODY], arm[_SHAPE_POSE]
+    sphere_shape, sphere_local = arm[_SPHERE_SHAPE], arm[_SPHERE_LOCAL]
     for i in range(q.shape[0]):
         f, g = (math.sin(q[i]), math.cos(q[i])) if turns[i] else (q[i], 0.0)
         for r in range(4):
@@ -90,8 +102,9 @@ def _box_gap(points: Array, m: int, lo: Array, hi: Array, j: int) -> float:
 def _inner_certain(arm: Arm, placed: Array, balls: Array) -> bool:
     """Whether an inner ball of a moving shape reaches into a solid box, or into an inner ball of a
     shape it may collide with: a contact of both solids, deeper than FCL's tolerances."""
-    shape_body, box_lo, box_hi, solid = arm[5], arm[13], arm[14], arm[15]
-    pair_sa, pair_sb, ball_local, ball_radius, ball_start = arm[20], arm[21], arm[22], arm[23], arm[24]
+    shape_body, box_lo, box_hi, solid = arm[_SHAPE_BODY], arm[_BOX_LO], arm[_BOX_HI], arm[_SOLID]
+    pair_sa, pair_sb = arm[_PAIR_SA], arm[_PAIR_SB]
+    ball_local, ball_radius, ball_start = arm[_BALL_LOCAL], arm[_BALL_RADIUS], arm[_BALL_START]
     for s in range(shape_body.shape[0]):
         for m in range(ball_start[s], ball_start[s + 1]):
             for d in range(3):
@@ -122,8 +135,10 @@ def _inner_certain(arm: Arm, placed: Array, balls: Array) -> bool:
 def _verdict(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array, balls: Array) -> int:
     """One configuration's verdict, with work buffers the caller allocates once."""
     _place(q, arm, frames, motion, placed, centres)
-    shape_body, sphere_shape, sphere_radius, inner = arm[5], arm[9], arm[11], arm[12]
-    box_lo, box_hi, solid, margin, pair_a, pair_b = arm[13], arm[14], arm[15], arm[16], arm[17], arm[18]
+    shape_body, sphere_shape, sphere_radius, inner = arm[_SHAPE_BODY], arm[_SPHERE_SHAPE], arm[_SPHERE_RADIUS], \
+        arm[_INNER]
+    box_lo, box_hi, solid, margin = arm[_BOX_LO], arm[_BOX_HI], arm[_SOLID], arm[_MARGIN]
+    pair_a, pair_b = arm[_PAIR_A], arm[_PAIR_B]
     status = CLEAR
     for m in range(sphere_shape.shape[0]):
         s = sphere_shape[m]
@@ -159,11 +174,12 @@ def _verdict(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, ce
 @njit(cache=True, nogil=True)
 def _buffers(arm: Arm, dof: int) -> tuple[Array, Array, Array, Array, Array]:
     """Work buffers of `_verdict`: frames, one joint's motion, placed shapes, sphere and ball centres."""
-    frames, placed = np.zeros((dof + 1, 4, 4)), np.zeros((arm[5].shape[0], 4, 4))
-    frames[0] = arm[4]
+    frames, placed = np.zeros((dof + 1, 4, 4)), np.zeros((arm[_SHAPE_BODY].shape[0], 4, 4))
+    frames[0] = arm[_BASE]
     frames[:, 3, 3] = 1.0  # `_place` leaves the last rows as they are
     placed[:, 3, 3] = 1.0
-    return frames, np.empty((4, 4)), placed, np.empty((arm[9].shape[0], 3)), np.empty((max(1, arm[23].shape[0]), 3))
+    centres, balls = np.empty((arm[_SPHERE_SHAPE].shape[0], 3)), np.empty((max(1, arm[_BALL_RADIUS].shape[0]), 3))
+    return frames, np.empty((4, 4)), placed, centres, balls
 
 
 @njit(cache=True, nogil=True)
@@ -196,14 +212,15 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
     (configuration, shape, other) where other ≥ 0 is another shape and other < 0 is scene piece
     −1 − other). A test is made where the two world boxes meet and some of their spheres touch; scene
     pieces first, shape by shape, then the self pairs. A configuration the spheres clear has none."""
-    shape_body, shape_center, shape_half, sphere_radius = arm[5], arm[7], arm[8], arm[11]
-    box_lo, box_hi, pair_a, pair_b, pair_start, pair_sa, pair_sb = arm[13], arm[14], arm[17], arm[18], arm[19], \
-        arm[20], arm[21]
+    shape_body, shape_center, shape_half = arm[_SHAPE_BODY], arm[_SHAPE_CENTER], arm[_SHAPE_HALF]
+    sphere_radius, box_lo, box_hi = arm[_SPHERE_RADIUS], arm[_BOX_LO], arm[_BOX_HI]
+    pair_a, pair_b, pair_start, pair_sa, pair_sb = arm[_PAIR_A], arm[_PAIR_B], arm[_PAIR_START], arm[_PAIR_SA], \
+        arm[_PAIR_SB]
     n, shapes, pieces, pairs = qs.shape[0], shape_body.shape[0], box_lo.shape[0], pair_sa.shape[0]
     frames, motion, _, centres, balls = _buffers(arm, qs.shape[1])
     sphere_start = np.zeros(shapes + 1, dtype=np.intp)
-    for m in range(arm[9].shape[0]):
-        sphere_start[arm[9][m] + 1] += 1
+    for m in range(arm[_SPHERE_SHAPE].shape[0]):
+        sphere_start[arm[_SPHERE_SHAPE][m] + 1] += 1
     sphere_start = np.cumsum(sphere_start)
     certain = np.zeros(n, dtype=np.bool_)
     placed = np.zeros((n, shapes, 4, 4))
