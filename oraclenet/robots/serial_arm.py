@@ -231,10 +231,10 @@ class SerialArmModel:
         return sphere_stage(qs, self._stage_arrays(scene))
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
-        q = np.asarray(q, dtype=np.float64)
         if self._fixed_part_hits(scene):
             return True
-        return bool(self._exact_stage(scene, q.reshape(1, -1))[0])
+        # contiguous: a strided row would make numba compile the stage again for its layout
+        return bool(self._exact_stage(scene, np.ascontiguousarray(q, dtype=np.float64).reshape(1, -1))[0])
 
     def collides_fcl(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         """`collides` by the world boxes and FCL alone: the reference the sphere stages are tested against."""
