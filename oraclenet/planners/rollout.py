@@ -19,6 +19,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -174,7 +175,7 @@ def rollout_many(
                 finish(i, None, n, timed_out=True)
             break
         if not searching:
-            searching.append(_Rows(active, branches))
+            searching.append(_Rows.of(active, branches))
         rows = searching[0]
         from_heads = flat_heads[rows.flat]
         run = None
@@ -307,6 +308,22 @@ class _Rows:
         self.per_query[live] = branches
         self.pairs: list[tuple[int, int]] = list(zip(self.query.tolist(), self.branch.tolist()))
         self.pair_query: NDArray[np.intp] = live  # each query once, in order
+
+    @staticmethod
+    def of(active: Mask, branches: int) -> _Rows:
+        """`_Rows(active, branches)`; while every query still searches (a plan's first step, and most
+        of a single query's), the same read-only rows each time: building them is a dozen numpy calls."""
+        if active.all():
+            return _all_rows(len(active), branches)
+        return _Rows(active, branches)
+
+
+@lru_cache(maxsize=64)
+def _all_rows(queries: int, branches: int) -> _Rows:
+    rows = _Rows(np.ones(queries, dtype=bool), branches)
+    for array in (rows.query, rows.branch, rows.flat, rows.other, rows.per_query, rows.pair_query):
+        array.flags.writeable = False  # shared by every rollout of this size
+    return rows
 
 
 def rollout(
