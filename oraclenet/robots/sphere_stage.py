@@ -99,6 +99,17 @@ def _box_gap(points: Array, m: int, lo: Array, hi: Array, j: int) -> float:
 
 
 @njit(cache=True, nogil=True)
+def _spheres_touch(centres: Array, radius: Array, i: int, j: int) -> bool:
+    """Whether spheres i and j touch (grown by the padding)."""
+    gap = 0.0
+    for d in range(3):
+        x = centres[i, d] - centres[j, d]
+        gap += x * x
+    touch: bool = gap <= (radius[i] + radius[j] + 2 * _PAD) ** 2
+    return touch
+
+
+@njit(cache=True, nogil=True)
 def _inner_certain(arm: Arm, placed: Array, balls: Array) -> bool:
     """Whether an inner ball of a moving shape reaches into a solid box, or into an inner ball of a
     shape it may collide with: a contact of both solids, deeper than FCL's tolerances."""
@@ -158,12 +169,7 @@ def _verdict(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, ce
                     return CERTAIN
     if status == CLEAR:
         for t in range(pair_a.shape[0]):
-            i, j = pair_a[t], pair_b[t]
-            gap = 0.0
-            for d in range(3):
-                x = centres[i, d] - centres[j, d]
-                gap += x * x
-            if gap <= (sphere_radius[i] + sphere_radius[j] + 2 * _PAD) ** 2:
+            if _spheres_touch(centres, sphere_radius, pair_a[t], pair_b[t]):
                 status = UNKNOWN
                 break
     if status == UNKNOWN and _inner_certain(arm, placed, balls):
@@ -206,6 +212,15 @@ def _world_box(placed: Array, s: int, centre: Array, half: Array, lo: Array, hi:
 
 
 @njit(cache=True, nogil=True)
+def _boxes_meet(a_lo: Array, a_hi: Array, i: int, b_lo: Array, b_hi: Array, j: int) -> bool:
+    """Whether box i of (a_lo, a_hi) and box j of (b_lo, b_hi) overlap (touching counts)."""
+    for d in range(3):  # noqa: SIM110 - numba compiles this loop; `all` over a generator it does not
+        if a_lo[i, d] > b_hi[j, d] or a_hi[i, d] < b_lo[j, d]:
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True)
 def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, Index, Index]:
     """What FCL must decide for every configuration of `qs`: (whether it certainly collides, its
     shapes' world frames (n, shapes, 4, 4), and the tests, grouped by configuration in order: rows
@@ -241,11 +256,7 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
             if shape_body[s] == 0:
                 continue
             for j in range(pieces):
-                meets = True
-                for d in range(3):
-                    if wlo[s, d] > box_hi[j, d] or whi[s, d] < box_lo[j, d]:
-                        meets = False
-                if not meets:
+                if not _boxes_meet(wlo, whi, s, box_lo, box_hi, j):
                     continue
                 for m in range(sphere_start[s], sphere_start[s + 1]):
                     if _box_gap(centres, m, box_lo, box_hi, j) <= (sphere_radius[m] + _PAD) ** 2:
@@ -254,20 +265,11 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
                         break
         for t in range(pairs):
             sa, sb = pair_sa[t], pair_sb[t]
-            meets = True
-            for d in range(3):
-                if wlo[sa, d] > whi[sb, d] or whi[sa, d] < wlo[sb, d]:
-                    meets = False
-            if not meets:
+            if not _boxes_meet(wlo, whi, sa, wlo, whi, sb):
                 continue
             end = pair_start[t + 1] if t + 1 < pairs else pair_a.shape[0]
             for u in range(pair_start[t], end):
-                i, j = pair_a[u], pair_b[u]
-                gap = 0.0
-                for d in range(3):
-                    x = centres[i, d] - centres[j, d]
-                    gap += x * x
-                if gap <= (sphere_radius[i] + sphere_radius[j] + 2 * _PAD) ** 2:
+                if _spheres_touch(centres, sphere_radius, pair_a[u], pair_b[u]):
                     cfg[found], one[found], other[found] = k, sa, sb
                     found += 1
                     break
