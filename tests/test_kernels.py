@@ -29,3 +29,45 @@ def test_clearing_removes_every_cached_kernel_of_the_package_and_nothing_else(tm
     assert clear_kernel_caches([tmp_path / "planners", tmp_path / "cache"]) == len(stale)
     assert not any(p.exists() for p in stale)
     assert all(p.exists() for p in kept)
+
+
+def _signatures() -> dict[str, int]:
+    """How many compiled signatures each of the package's kernels holds, by module and name."""
+    import importlib
+
+    from numba.core.registry import CPUDispatcher
+
+    package = Path(__file__).resolve().parents[1]
+    counts: dict[str, int] = {}
+    for path in kernel_modules():
+        module = importlib.import_module(".".join(path.relative_to(package).with_suffix("").parts))
+        for name, value in vars(module).items():
+            if isinstance(value, CPUDispatcher):
+                counts[f"{module.__name__}.{name}"] = len(value.signatures)
+    return counts
+
+
+def test_plans_after_compile_kernels_compile_nothing_more() -> None:
+    # A kernel handed an array of another type (read-only, strided, another dtype) than `compile_kernels`
+    # compiled it for is compiled again inside the plan, for seconds: the first plan of a fresh service
+    # then times out. So a plan, a batch and the other planners must find every signature they need.
+    import numpy as np
+
+    from oraclenet.cli import load_environment
+    from oraclenet.imitation import nontrivial_queries
+    from oraclenet.kernels import compile_kernels
+    from oraclenet.planners import PlanOptions
+
+    models = str(Path(__file__).resolve().parents[1] / "models")
+    compile_kernels()
+    environments = [load_environment(name, models) for name in ("simple1", "arm3", "panda_shelf")]
+    before = _signatures()
+    for env in environments:
+        queries = nontrivial_queries(env.checker, 3, np.random.default_rng(1))
+        planner = env.planner("oraclenet")
+        for i, (start, goal) in enumerate(queries):
+            planner.plan(start, goal, PlanOptions(seed=i))
+            env.planner("rrtconnect").plan(start, goal, PlanOptions(seed=i))
+        planner.plan_many(queries, PlanOptions(), seeds=[0, 1, 2])
+    after = _signatures()
+    assert {k: v for k, v in after.items() if v != before.get(k)} == {}

@@ -312,7 +312,8 @@ class _Rows:
     @staticmethod
     def of(active: Mask, branches: int) -> _Rows:
         """`_Rows(active, branches)`; while every query still searches (a plan's first step, and most
-        of a single query's), the same read-only rows each time: building them is a dozen numpy calls."""
+        of a single query's), the same rows each time, which nothing writes: building them is a dozen
+        numpy calls."""
         if active.all():
             return _all_rows(len(active), branches)
         return _Rows(active, branches)
@@ -320,10 +321,9 @@ class _Rows:
 
 @lru_cache(maxsize=64)
 def _all_rows(queries: int, branches: int) -> _Rows:
-    rows = _Rows(np.ones(queries, dtype=bool), branches)
-    for array in (rows.query, rows.branch, rows.flat, rows.other, rows.per_query, rows.pair_query):
-        array.flags.writeable = False  # shared by every rollout of this size
-    return rows
+    # Not marked read-only, though shared: numba types a read-only array apart, so the compiled advance
+    # would compile again, inside the first plan, for the rows it is handed.
+    return _Rows(np.ones(queries, dtype=bool), branches)
 
 
 def rollout(
