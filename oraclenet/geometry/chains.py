@@ -184,6 +184,14 @@ def _chains_hit(
 
 
 @njit(cache=True, nogil=True)
+def _box_gap2(ax0: float, ay0: float, ax1: float, ay1: float, bx0: float, by0: float, bx1: float, by1: float) -> float:
+    """The squared distance between the boxes [ax0, ax1] x [ay0, ay1] and [bx0, bx1] x [by0, by1]."""
+    dx = max(0.0, bx0 - ax1, ax0 - bx1)
+    dy = max(0.0, by0 - ay1, ay0 - by1)
+    return dx * dx + dy * dy
+
+
+@njit(cache=True, nogil=True)
 def _steps_certified(
     box_lo: Array, box_hi: Array, circles: Array, base_x: float, base_y: float, lengths: Array, half_widths: Array,
     q: Array, speed: Array, most: int,
@@ -200,13 +208,10 @@ def _steps_certified(
         x0, x1, y0, y1 = min(x, x2) - r, max(x, x2) + r, min(y, y2) - r, max(y, y2) + r
         gap2 = math.inf
         for p in range(box_lo.shape[0]):
-            dx = max(0.0, box_lo[p, 0] - x1, x0 - box_hi[p, 0])
-            dy = max(0.0, box_lo[p, 1] - y1, y0 - box_hi[p, 1])
-            gap2 = min(gap2, dx * dx + dy * dy)
+            gap2 = min(gap2, _box_gap2(x0, y0, x1, y1, box_lo[p, 0], box_lo[p, 1], box_hi[p, 0], box_hi[p, 1]))
         for c in range(circles.shape[0]):
-            dx = max(0.0, circles[c, 0] - circles[c, 2] - x1, x0 - circles[c, 0] - circles[c, 2])
-            dy = max(0.0, circles[c, 1] - circles[c, 2] - y1, y0 - circles[c, 1] - circles[c, 2])
-            gap2 = min(gap2, dx * dx + dy * dy)
+            cx, cy, cr = circles[c, 0], circles[c, 1], circles[c, 2]
+            gap2 = min(gap2, _box_gap2(x0, y0, x1, y1, cx - cr, cy - cr, cx + cr, cy + cr))
         clear = math.sqrt(gap2) - _CLEARANCE_MARGIN
         if clear <= 0.0:
             return 0
@@ -238,7 +243,7 @@ def _motion_hits(
     resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array,
 ) -> bool:
     """One motion a → b of `_chain_motions_hit` (`delta` and `q`: scratch rows): the points spread
-    along it first, then the rest in order (`_certified_rest`, where there is a rest)."""
+    along it first, then the rest in order (`_certified_motion_hits`, where there is a rest)."""
     dof = a.shape[0]
     total = 0.0
     for d in range(dof):

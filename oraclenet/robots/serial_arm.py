@@ -348,15 +348,13 @@ class SerialArmModel:
         """FCL on one configuration's tests: shape one[i] against shape other[i], or against scene piece
         −1 − other[i] where that is negative; the first contact ends it."""
         moved = [False] * len(self._objects)
-        request = self._request
         for s, t in zip(one, other):
+            if t >= 0:
+                if self._pair_collides(s, t, placed, moved):
+                    return True
+                continue
             self._move(s, placed, moved)
-            if t < 0:
-                obstacle = scene.pieces[-1 - t]
-            else:
-                self._move(t, placed, moved)
-                obstacle = self._objects[t]
-            if fcl.collide(self._objects[s], obstacle, request, fcl.CollisionResult()):
+            if fcl.collide(self._objects[s], scene.pieces[-1 - t], self._request, fcl.CollisionResult()):
                 return True
         return False
 

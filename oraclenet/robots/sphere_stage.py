@@ -99,13 +99,19 @@ def _box_gap(points: Array, m: int, lo: Array, hi: Array, j: int) -> float:
 
 
 @njit(cache=True, nogil=True)
-def _spheres_touch(centres: Array, radius: Array, i: int, j: int) -> bool:
-    """Whether spheres i and j touch (grown by the padding)."""
+def _gap2(points: Array, i: int, j: int) -> float:
+    """The squared distance between points[i] and points[j]."""
     gap = 0.0
     for d in range(3):
-        x = centres[i, d] - centres[j, d]
+        x = points[i, d] - points[j, d]
         gap += x * x
-    touch: bool = gap <= (radius[i] + radius[j] + 2 * _PAD) ** 2
+    return gap
+
+
+@njit(cache=True, nogil=True)
+def _spheres_touch(centres: Array, radius: Array, i: int, j: int) -> bool:
+    """Whether spheres i and j touch (grown by the padding)."""
+    touch: bool = _gap2(centres, i, j) <= (radius[i] + radius[j] + 2 * _PAD) ** 2
     return touch
 
 
@@ -133,11 +139,7 @@ def _inner_certain(arm: Arm, placed: Array, balls: Array) -> bool:
         sa, sb = pair_sa[t], pair_sb[t]
         for i in range(ball_start[sa], ball_start[sa + 1]):
             for j in range(ball_start[sb], ball_start[sb + 1]):
-                gap = 0.0
-                for d in range(3):
-                    x = balls[i, d] - balls[j, d]
-                    gap += x * x
-                if gap < (ball_radius[i] + ball_radius[j]) ** 2:
+                if _gap2(balls, i, j) < (ball_radius[i] + ball_radius[j]) ** 2:
                     return True
     return False
 
