@@ -17,7 +17,7 @@ from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork
 from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
 from oraclenet.planners.compiled import compiled_advance
 from oraclenet.planners.rollout import RepairDraws
-from oraclenet.planners.smoothing import compiled_rewire, compiled_shortcut
+from oraclenet.planners.smoothing import compiled_polish, compiled_rewire, compiled_shortcut
 from oraclenet.robots import collision_checker
 from oraclenet.spec import NetworkSettings
 
@@ -60,9 +60,9 @@ def compile_kernels() -> float:
     """Compile every compiled kernel, or load it from numba's cache (seconds taken): the collision
     kernels, the step network's forward pass (`oraclenet.learning.perceptron`), the shortcuts' cuts
     (`oraclenet.geometry.cuts`) and the rollout's compiled advance (`oraclenet.planners.compiled`, with its
-    rewiring and shortcuts). A fresh install's first check of each robot kind, and its first plan, would
-    otherwise wait for them (some 25 s cold, on 2 cores, against half a second from the cache). `make
-    setup` and the image build run it."""
+    rewiring and shortcuts, apart and in one call). A fresh install's first check of each robot kind,
+    and its first plan, would otherwise wait for them (some 25 s cold, on 2 cores, against half a second
+    from the cache). `make setup` and the image build run it."""
     began = time.perf_counter()
     weights = PerceptronWeights([(np.zeros((3, 2)), np.zeros(2)), (np.zeros((2, 2)), np.zeros(2))], np.zeros((2, 1)),
                                 np.zeros(1))
@@ -89,4 +89,7 @@ def compile_kernels() -> float:
         shortcut = compiled_shortcut(checker)
         if shortcut is not None:
             shortcut(np.concatenate([q, q, q]), Shortcuts(attempts=1), np.random.default_rng(0))
+        polish = compiled_polish(checker)
+        if polish is not None:
+            polish(np.concatenate([q, q, q]), never, Shortcuts(attempts=1), SeededUniforms(0))
     return time.perf_counter() - began

@@ -11,12 +11,13 @@ import numpy as np
 import pytest
 
 from oraclenet.cli import load_environment
+from oraclenet.geometry.paths import Deadline
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.learning.perceptron import FEW_ROWS
 from oraclenet.planners import OracleNetPlanner
 from oraclenet.planners.compiled import compiled_advance
 from oraclenet.planners.rollout import Advance, RepairDraws, RolloutSettings, rollout_many
-from oraclenet.planners.smoothing import compiled_rewire, compiled_shortcut
+from oraclenet.planners.smoothing import compiled_polish, compiled_rewire, compiled_shortcut
 
 MODELS = str(Path(__file__).resolve().parents[1] / "models")
 
@@ -183,7 +184,50 @@ def test_the_compiled_shortcuts_give_the_same_paths(name: str) -> None:
     assert cut >= 10
 
 
+def _out_of_time_at(look: int) -> Deadline:
+    """A deadline that has passed from its `look`-th look on."""
+    looks = iter(range(1, 1_000_000))
+
+    def past(margin_s: float = 0.0) -> bool:
+        return next(looks) >= look
+
+    return past
+
+
+@pytest.mark.parametrize("name", ["simple1", "arm3", "arm6"])
+def test_the_polish_is_the_rewiring_then_the_shortcuts_then_tidy(name: str) -> None:
+    # A plan's path is rewired, cut and tidied in one compiled call: it must give the path (and count
+    # the checks) the three steps give one after the other, with or without shortcuts; a deadline past
+    # before it starts leaves the path as it was, and one that ends it midway leaves a free path.
+    from oraclenet.geometry.draws import SeededUniforms
+    from oraclenet.geometry.paths import Shortcuts, never, tidy
+    from oraclenet.planners import PlanOptions
+
+    env = load_environment(name, MODELS)
+    checker, planner = env.checker, env.planner("oraclenet")
+    polish, shortcut, rewire = compiled_polish(checker), compiled_shortcut(checker), compiled_rewire(checker)
+    assert polish is not None and shortcut is not None and rewire is not None
+    shortened = 0
+    for i, (s, g) in enumerate(nontrivial_queries(checker, 30, np.random.default_rng(5))):
+        path = planner.plan(s, g, PlanOptions(seed=i, rewire=False)).path
+        for budget in (Shortcuts(), Shortcuts(attempts=3, patience=1), Shortcuts(time_s=0.0), None):
+            before = checker.checks
+            expected = rewire(path, never)
+            if budget is not None:
+                expected = tidy(shortcut(expected, budget, SeededUniforms(i)), checker.space)
+            middle = checker.checks
+            got = polish(path, never, budget, None if budget is None else SeededUniforms(i))
+            assert got.shape == expected.shape and np.array_equal(got, expected)
+            assert checker.checks - middle == middle - before
+        assert np.array_equal(polish(path, _out_of_time_at(1), Shortcuts(), SeededUniforms(i)), path)
+        cut_short = polish(path, _out_of_time_at(2), Shortcuts(), SeededUniforms(i))  # after one call's checks
+        assert checker.path_is_free(cut_short) and np.array_equal(cut_short[[0, -1]], path[[0, -1]])
+        shortened += checker.space.path_length(got) < checker.space.path_length(path) - 1e-9
+    assert shortened >= 10
+
+
 def test_no_compiled_rewiring_where_fcl_checks() -> None:
     panda = load_environment("panda_shelf", MODELS)
     assert compiled_rewire(panda.checker) is None
     assert compiled_shortcut(panda.checker) is None
+    assert compiled_polish(panda.checker) is None

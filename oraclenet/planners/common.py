@@ -21,14 +21,14 @@ from oraclenet.errors import QueryError
 from oraclenet.geometry.draws import SeededUniforms
 from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many, tidy
 from oraclenet.geometry.space import ConfigurationSpace
-from oraclenet.planners.smoothing import compiled_rewire, compiled_shortcut
+from oraclenet.planners.smoothing import compiled_polish, compiled_rewire, compiled_shortcut
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
 
 __all__ = [
-    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "rewire_paths",
-    "shortcut_paths", "validate_queries", "validate_query",
+    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "polish_paths",
+    "rewire_paths", "shortcut_paths", "validate_queries", "validate_query",
 ]
 
 
@@ -214,21 +214,9 @@ class PlanRun:
         (its time counts in the plan's). `rewire`, `shortcut` and `complete`, one after the other."""
         if path is None:
             return self.complete(None, message)
-        path, budget = self.rewire(path, rewired, shortcuts)
-        if budget is not None:
-            (path,) = shortcut_paths(self.checker, [path], [budget], [seed])
-            self.clock.lap("rewire")
+        if self.rewires(path, rewired):
+            ((path, _),) = polish_paths(self.checker, [self], [path], shortcuts, [seed])
         return self.complete(path, message, verify)
-
-    def rewire(self, path: Array, rewired: bool, shortcuts: Shortcuts | None) -> tuple[Array, Shortcuts | None]:
-        """`path` rewired if asked, and the budget its shortcuts get within what is left of the deadline
-        (None: none). Shortcuts are left to the caller, so that a batch of plans can check theirs at once
-        (`oraclenet.geometry.paths.shortcut_many`); `rewires`, `rewire_paths` and `rewired` are the same
-        steps for a batch of plans, whose rewiring is checked at once too."""
-        if not self.rewires(path, rewired):
-            return path, None
-        (path,) = rewire_paths(self.checker, [path], [self.clock.past(self.timeout_s)])
-        return path, self.rewired(shortcuts)
 
     def rewires(self, path: Array, rewired: bool) -> bool:
         """Whether `path` is to be rewired: if asked, and where a deadline leaves time for it."""
@@ -242,6 +230,10 @@ class PlanRun:
     def rewired(self, shortcuts: Shortcuts | None) -> Shortcuts | None:
         """The rewiring's time noted; the budget of the shortcuts after it, within what is left."""
         self.clock.lap("rewire")
+        return self.shortcut_budget(shortcuts)
+
+    def shortcut_budget(self, shortcuts: Shortcuts | None) -> Shortcuts | None:
+        """`shortcuts` within what is left of the deadline (None: none, or no time left)."""
         if shortcuts is not None and self.timeout_s is not None:
             # within what is left of the deadline (shortcuts only polish a path already found)
             left = self.timeout_s - self.clock.elapsed()
@@ -279,6 +271,42 @@ def rewire_paths(checker: CollisionChecker, paths: list[Array], deadlines: list[
         # difficult3: 32 a round took 0.66 of the time 8 took; on the arms, checked at the resolution, 8 is best).
         return rewire_many(paths, checker.motions_are_free, deadlines, most=32 if checker.sweeps else 8)
     return [rewire(p, checker.motion_is_free, out_of_time=d) for p, d in zip(paths, deadlines)]
+
+
+def polish_paths(
+    checker: CollisionChecker, runs: list[PlanRun], paths: list[Array], shortcuts: Shortcuts | None,
+    seeds: list[int | None],
+) -> list[tuple[Array, int]]:
+    """Each run's path rewired within its deadline, then shortened inside its segments by `shortcuts`
+    within what is left of it (`PlanRun.shortcut_budget`; None: no shortcuts), drawn from its seed;
+    with the collision checks each path took (a batch's shared out evenly). Where the robot's checks
+    are compiled kernels, a path's three steps run in one compiled call (`compiled_polish`, the same
+    paths); elsewhere `rewire_paths`, then `shortcut_paths` of those with time left, each path of a
+    round in one batched check where the checker batches cheaply."""
+    polish = compiled_polish(checker)
+    if polish is not None:
+        out: list[tuple[Array, int]] = []
+        for run, path, seed in zip(runs, paths, seeds):
+            before = checker.checks
+            budget = run.shortcut_budget(shortcuts)
+            path = polish(path, run.clock.past(run.timeout_s), budget, None if budget is None else SeededUniforms(seed))
+            run.clock.lap("rewire")
+            out.append((path, checker.checks - before))
+        return out
+    before = checker.checks
+    rewired = rewire_paths(checker, paths, [run.clock.past(run.timeout_s) for run in runs])
+    share = (checker.checks - before) // max(1, len(paths))
+    budgets = [run.rewired(shortcuts) for run in runs]
+    cut = [i for i, budget in enumerate(budgets) if budget is not None]
+    before = checker.checks
+    shortened = shortcut_paths(checker, [rewired[i] for i in cut], [b for b in budgets if b is not None],
+                               [seeds[i] for i in cut])
+    cut_share = (checker.checks - before) // max(1, len(cut))
+    out = [(path, share) for path in rewired]
+    for i, path in zip(cut, shortened):
+        out[i] = (path, share + cut_share)
+        runs[i].clock.lap("rewire")
+    return out
 
 
 def shortcut_paths(

@@ -12,7 +12,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
-from oraclenet.geometry.paths import Shortcuts
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.oracle.ompl import ompl_plan
 from oraclenet.planners.common import (
@@ -20,8 +19,7 @@ from oraclenet.planners.common import (
     PlanOptions,
     PlanResult,
     PlanRun,
-    rewire_paths,
-    shortcut_paths,
+    polish_paths,
     validate_queries,
 )
 from oraclenet.planners.compiled import compiled_advance
@@ -89,8 +87,8 @@ class OracleNetPlanner:
     def _finish_many(
         self, runs: list[PlanRun], rollouts: list[Rollout], options: PlanOptions, seeds: list[int | None], share: int
     ) -> list[PlanResult]:
-        """Each query's fallback, then every query's rewiring and then its shortcuts at once (one batched
-        check a round for all, where the checker batches cheaply), then each result. `share`: each
+        """Each query's fallback, then every query's rewiring and shortcuts (`polish_paths`: where the
+        checker batches cheaply, one batched check a round for all), then each result. `share`: each
         query's part of the rollout's checks."""
         checker = self.checker
         own: list[int] = []
@@ -99,41 +97,21 @@ class OracleNetPlanner:
             before = checker.checks
             found.append(self._fallback(run, result, options, seed))
             own.append(checker.checks - before)
+        paths = [path for path, _ in found]
         todo: list[int] = []
-        found_paths: list[Array] = []
-        for i, (path, _) in enumerate(found):
+        rewiring: list[Array] = []
+        for i, path in enumerate(paths):
             if path is not None and runs[i].rewires(path, options.rewire):
                 todo.append(i)
-                found_paths.append(path)
-        before = checker.checks
-        deadlines = [runs[i].clock.past(runs[i].timeout_s) for i in todo]
-        rewired = dict(zip(todo, rewire_paths(checker, found_paths, deadlines)))
-        rewire_share = (checker.checks - before) // max(1, len(todo))
-        prepared: list[tuple[Array | None, str, Shortcuts | None]] = []
-        for i, (run, (path, message)) in enumerate(zip(runs, found)):
-            budget = None
-            if i in rewired:
-                path, budget = rewired[i], run.rewired(self.settings.shortcuts())
-                own[i] += rewire_share
-            prepared.append((path, message, budget))
-        before = checker.checks
-        cut: list[int] = []
-        paths: list[Array] = []
-        budgets: list[Shortcuts] = []
-        for i, (path, _, budget) in enumerate(prepared):
-            if path is not None and budget is not None:
-                cut.append(i)
-                paths.append(path)
-                budgets.append(budget)
-        together = shortcut_paths(checker, paths, budgets, [seeds[i] for i in cut])
-        shortened = dict(zip(cut, together))
-        cut_share = (checker.checks - before) // max(1, len(cut))
+                rewiring.append(path)
+        polished = polish_paths(checker, [runs[i] for i in todo], rewiring, self.settings.shortcuts(),
+                                [seeds[i] for i in todo])
+        for i, (path, checks) in zip(todo, polished):
+            paths[i] = path
+            own[i] += checks
         out = []
-        for i, (run, (path, message, _)) in enumerate(zip(runs, prepared)):
-            if i in shortened:
-                path = shortened[i]
-                run.clock.lap("rewire")
-            run.checks0 = checker.checks - share - own[i] - (cut_share if i in shortened else 0)
+        for run, path, (_, message), checks in zip(runs, paths, found, own):
+            run.checks0 = checker.checks - share - checks
             out.append(run.complete(path, message))
         return out
 

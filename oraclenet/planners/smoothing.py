@@ -10,12 +10,17 @@ same draws (`oraclenet.geometry.draws`, drawn at once: nothing else draws from t
 round's cuts from the largest saving down and stops at the first free one, which is the cut the
 batched round takes, so the path is the same and most rounds check one cut, not eight.
 
-Both call the robot's own check kernels (`oraclenet.planners.compiled.robot_kernel_args`), so a rewired
+**Polish.** `compiled_polish` is the two and `tidy` of one path, one after the other in one compiled
+loop (the same path, the same checks): what a plan's path gets, in one call where the three steps
+made a dozen small ones.
+
+All call the robot's own check kernels (`oraclenet.planners.compiled.robot_kernel_args`), so a rewired
 or shortened path is the path the checker's calls would give.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from typing import Any
@@ -29,15 +34,18 @@ from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.chains import chain_motions_kernel
 from oraclenet.geometry.cuts import cut_candidates_kernel
 from oraclenet.geometry.draws import SeededUniforms, Uniforms
-from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts
+from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts, tidy
+from oraclenet.geometry.space import TWO_PI
 from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
 
-__all__ = ["REWIRE_CHECKS", "compiled_rewire", "compiled_shortcut"]
+__all__ = ["REWIRE_CHECKS", "Polish", "compiled_polish", "compiled_rewire", "compiled_shortcut"]
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
 Rewire = Callable[[Array, Deadline], Array]  # (path, out of time?) -> the path rewired
 Shortcut = Callable[[Array, Shortcuts, Uniforms], Array]  # (path, budget, its draws) -> shorter
+# (path, out of time?, the shortcuts' budget and draws, None for none) -> rewired, shortened and tidied
+Polish = Callable[[Array, Deadline, Shortcuts | None, Uniforms | None], Array]
 # Motions a `compiled_rewire` call checks at most before the deadline is looked at again (a few dozen µs).
 REWIRE_CHECKS = 64
 
@@ -259,3 +267,121 @@ def _shortcut(
         path[i + 3 : i + 3 + len(tail)] = tail
         state[0] = i + 3 + len(tail)
         state[2] = 0
+
+
+def compiled_polish(checker: CollisionChecker) -> Polish | None:
+    """`compiled_rewire`, then `compiled_shortcut` and `tidy`, of one path in one compiled loop (the same
+    path: the same kept nodes, the same cuts), or None where the checker's motion check is not a
+    compiled kernel. A plan's path costs one compiled call, not the dozen small calls the three steps
+    make one by one (some 0.1 ms of a 2D plan of 0.4). Built once a checker."""
+    made: Polish | None = _built(checker, "polish", _compiled_polish)
+    return made
+
+
+def _compiled_polish(checker: CollisionChecker) -> Polish | None:
+    fixed = _path_args(checker)
+    if fixed is None:
+        return None
+    no_draws = np.zeros((0, 4))
+
+    def polish(path: Array, out_of_time: Deadline, budget: Shortcuts | None, rng: Uniforms | None) -> Array:
+        n, dof = path.shape
+        cut = budget is not None and rng is not None  # None: rewiring alone, as where no time is left
+        attempts = budget.attempts if budget is not None and budget.time_s > 0 and budget.attempts > 0 else 0
+        draws = rng.random((attempts, 4)) if attempts and rng is not None else no_draws
+        patience = budget.patience if budget is not None else 0
+        path = np.ascontiguousarray(path, dtype=np.float64)
+        kept = np.zeros(max(n, 1), dtype=np.int64)
+        buffer = np.empty((n + attempts, dof))  # the rewired path, then each cut adds a point at most
+        # phase (0 rewiring, 1 shortcuts, 2 done), kept nodes, next candidate, checks made; then the
+        # shortcuts' state (`_shortcut`): points, tries, misses in a row, next round's cuts, checks made
+        state = np.array([0, 1, n - 1, 0, 0, 0, 0, 1, 0], dtype=np.int64)
+        took, cut_until = 0.0, math.inf
+        while True:
+            began = time.perf_counter()
+            if out_of_time(2 * took) or (state[0] == 1 and began + 2 * took > cut_until):
+                break
+            before = int(state[3] + state[8])
+            _polish(path, kept, buffer, state, draws, patience, cut, REWIRE_CHECKS, *fixed)
+            checker.checks += int(state[3] + state[8]) - before
+            took = time.perf_counter() - began
+            if state[0] == 2:
+                break
+            if state[0] == 1 and cut_until == math.inf and budget is not None:
+                cut_until = began + budget.time_s  # the shortcuts' own budget, from about when they began
+        if state[0] == 0:  # out of time while rewiring: the rest of the path as it was (still valid)
+            last = int(kept[state[1] - 1])
+            partly: Array = path[np.concatenate([kept[: state[1]], np.arange(last + 1, n)])]
+            return partly
+        out: Array = buffer[: state[4]].copy()
+        return out if state[0] == 2 else tidy(out, checker.space)  # shortcuts cut short: tidied still
+
+    return polish
+
+
+@njit(cache=True, nogil=True)
+def _polish(
+    path: Array, kept: NDArray[np.int64], buffer: Array, state: NDArray[np.int64], draws: Array, patience: int,
+    cut: bool, checks: int, lo: Array, hi: Array, continuous: Mask,
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
+    resolution: float,
+) -> None:
+    """Go on with `compiled_polish` from `state`, at most `checks` motion checks this call."""
+    n, dof = path.shape
+    rewiring, cutting = state[1:4], state[4:9]  # `_rewire`'s and `_shortcut`'s own states
+    if state[0] == 0:
+        if n > 2:
+            before = rewiring[2]
+            if not _rewire(path, kept, rewiring, checks, lo, hi, continuous, vertices, normals, extents, box_lo,
+                           box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution):
+                return
+            checks -= rewiring[2] - before
+            for i in range(rewiring[0]):
+                buffer[i] = path[kept[i]]
+            cutting[0] = rewiring[0]
+        else:
+            buffer[:n] = path
+            cutting[0] = n
+        if not cut:
+            state[0] = 2
+            return
+        state[0] = 1
+        if checks <= 0:
+            return
+    if state[0] == 1:
+        if cutting[0] >= 3 and draws.shape[0] > 0 and not _shortcut(
+            buffer, cutting, draws, patience, checks, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
+            circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution,
+        ):
+            return
+        cutting[0] = _tidied(buffer, cutting[0], continuous)
+        state[0] = 2
+
+
+@njit(cache=True, nogil=True)
+def _tidied(path: Array, n: int, continuous: Mask) -> int:
+    """`oraclenet.geometry.paths.tidy` of `path[:n]` in place: its new length."""
+    if n < 2:
+        return n
+    m = 1  # points kept, path[0] first
+    for i in range(1, n - 1):
+        if _distance(path[m - 1], path[i], continuous) > 1e-12:
+            path[m] = path[i]
+            m += 1
+    if m > 1 and _distance(path[m - 1], path[n - 1], continuous) <= 1e-12:
+        m -= 1
+    path[m] = path[n - 1]
+    return m + 1
+
+
+@njit(cache=True, nogil=True)
+def _distance(a: Array, b: Array, continuous: Mask) -> float:
+    """`ConfigurationSpace.distance(a, b)`."""
+    total = 0.0
+    for d in range(a.shape[0]):
+        v = b[d] - a[d]
+        if continuous[d]:
+            v = v - TWO_PI * math.ceil((v - math.pi) / TWO_PI)
+        total += v * v
+    return math.sqrt(total)
