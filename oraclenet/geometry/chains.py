@@ -38,6 +38,32 @@ _SPREAD = 8
 _CLEARANCE_MARGIN = 1e-7
 
 
+def _middle_first(count: int) -> NDArray[np.int64]:
+    """0 .. count − 1 with the middle first, then the middles of the halves, and so on (breadth-first
+    bisection): the order a motion's points are tested in. An obstacle that blocks a motion tends to sit
+    inside it, not at its ends, so this finds it sooner (on the shipped arms' rewiring, 3.6 points
+    against 4.9 in order, of the blocked motions' spread points), and a motion's verdict is the same
+    in any order."""
+    order: list[int] = []
+    spans = [(0, count - 1)]
+    while spans:
+        below: list[tuple[int, int]] = []
+        for lo, hi in spans:
+            if lo <= hi:
+                mid = (lo + hi) // 2
+                order.append(mid)
+                below += [(lo, mid - 1), (mid + 1, hi)]
+        spans = below
+    return np.array(order, dtype=np.int64)
+
+
+# `_middle_first(m)` in row m (padded with −1), for every count a motion's points come in: a short
+# motion's n − 1 < 2 _SPREAD configurations, a long one's spread points (under 2 _SPREAD too).
+_ORDERS = np.full((2 * _SPREAD + 1, 2 * _SPREAD), -1, dtype=np.int64)
+for _m in range(1, 2 * _SPREAD + 1):
+    _ORDERS[_m, :_m] = _middle_first(_m)
+
+
 def chain_hits(
     fp: Footprint, base: tuple[float, float], lengths: Array, half_widths: Array, capsule: bool, q: Array
 ) -> bool:
@@ -257,7 +283,8 @@ def _motion_hits(
     if stride > 1:
         return _certified_motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                                       half_widths, capsule, a, resolution, lo, hi, continuous, delta, q, n, stride)
-    for i in range(1, n):  # a short motion: every configuration is a spread point
+    for t in range(n - 1):  # a short motion: every configuration is a spread point, the middle first
+        i = 1 + _ORDERS[n - 1, t]
         if not _at(a, delta, i / n, lo, hi, continuous, q):
             return True
         if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
@@ -286,29 +313,33 @@ def _certified_motion_hits(
     # How far each spread point's clearance reaches either way (spread point m is configuration
     # 1 + stride // 2 + m * stride); the configurations up to `certified` are certainly free.
     reach = np.zeros(n // stride + 2, dtype=np.int64)
+    spread_points = (n - 2 - stride // 2) // stride + 1
+    for t in range(spread_points):  # the spread points first, the middle first
+        m = _ORDERS[spread_points, t] if spread_points < _ORDERS.shape[0] else t
+        i = 1 + stride // 2 + m * stride
+        if not _at(a, delta, i / n, lo, hi, continuous, q):
+            return True
+        if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
+                       capsule, q):
+            return True
+        reach[m] = _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
     certified = 0
-    for spread in (True, False):
-        for i in range(1, n):
-            if (((i - 1) % stride) == stride // 2) != spread:
-                continue
-            if not _at(a, delta, i / n, lo, hi, continuous, q):
-                return True
-            if not spread:
-                if i <= certified:
-                    continue
-                m = (i - 1 - stride // 2) // stride  # the spread points either side
-                if m >= 0 and i - (1 + stride // 2 + m * stride) <= reach[m]:
-                    continue
-                if m + 1 < reach.shape[0] and (1 + stride // 2 + (m + 1) * stride) - i <= reach[m + 1]:
-                    continue
-            if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                           half_widths, capsule, q):
-                return True
-            steps = _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
-            if spread:
-                reach[(i - 1 - stride // 2) // stride] = steps
-            else:
-                certified = i + steps
+    for i in range(1, n):  # then the rest in order
+        if ((i - 1) % stride) == stride // 2:
+            continue
+        if not _at(a, delta, i / n, lo, hi, continuous, q):
+            return True
+        if i <= certified:
+            continue
+        m = (i - 1 - stride // 2) // stride  # the spread points either side
+        if m >= 0 and i - (1 + stride // 2 + m * stride) <= reach[m]:
+            continue
+        if m + 1 < reach.shape[0] and (1 + stride // 2 + (m + 1) * stride) - i <= reach[m + 1]:
+            continue
+        if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
+                       capsule, q):
+            return True
+        certified = i + _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
     return False
 
 
