@@ -196,9 +196,9 @@ def test_compiled_validity_checks_bounds_and_collisions_as_fcl(name: str) -> Non
 def test_a_motion_tests_each_of_its_points_once_the_middle_first() -> None:
     # The order a motion's points are tested in decides only how soon a blocked one is found: every
     # point must come exactly once (or a collision there would go unseen), the middle first.
-    from oraclenet.geometry.chains import _ORDERS
+    from oraclenet.geometry.chains import MIDDLE_FIRST
 
-    for count in range(1, _ORDERS.shape[0]):
-        order = _ORDERS[count, :count]
-        assert sorted(order.tolist()) == list(range(count)) and (_ORDERS[count, count:] == -1).all()
+    for count in range(1, MIDDLE_FIRST.shape[0]):
+        order = MIDDLE_FIRST[count, :count]
+        assert sorted(order.tolist()) == list(range(count)) and (MIDDLE_FIRST[count, count:] == -1).all()
         assert order[0] == (count - 1) // 2

@@ -20,8 +20,8 @@ from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.planar import Footprint
 
 __all__ = [
-    "chain_hits", "chain_hits_kernel", "chain_motions_hit", "chain_motions_kernel", "chain_steps_blocked", "chains_hit",
-    "chains_valid",
+    "MIDDLE_FIRST", "chain_hits", "chain_hits_kernel", "chain_motions_hit", "chain_motions_kernel",
+    "chain_steps_blocked", "chains_hit", "chains_valid",
 ]
 
 Array = NDArray[np.float64]
@@ -58,10 +58,11 @@ def _middle_first(count: int) -> NDArray[np.int64]:
 
 
 # `_middle_first(m)` in row m (padded with −1), for every count a motion's points come in: a short
-# motion's n − 1 < 2 _SPREAD configurations, a long one's spread points (under 2 _SPREAD too).
-_ORDERS = np.full((2 * _SPREAD + 1, 2 * _SPREAD), -1, dtype=np.int64)
+# motion's n − 1 < 2 _SPREAD configurations, a long one's spread points (under 2 _SPREAD too). The
+# 7-DOF arm's motions take the same order (`oraclenet.robots.sphere_stage`).
+MIDDLE_FIRST = np.full((2 * _SPREAD + 1, 2 * _SPREAD), -1, dtype=np.int64)
 for _m in range(1, 2 * _SPREAD + 1):
-    _ORDERS[_m, :_m] = _middle_first(_m)
+    MIDDLE_FIRST[_m, :_m] = _middle_first(_m)
 
 
 def chain_hits(
@@ -284,7 +285,7 @@ def _motion_hits(
         return _certified_motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                                       half_widths, capsule, a, resolution, lo, hi, continuous, delta, q, n, stride)
     for t in range(n - 1):  # a short motion: every configuration is a spread point, the middle first
-        i = 1 + _ORDERS[n - 1, t]
+        i = 1 + MIDDLE_FIRST[n - 1, t]
         if not _at(a, delta, i / n, lo, hi, continuous, q):
             return True
         if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
@@ -315,7 +316,7 @@ def _certified_motion_hits(
     reach = np.zeros(n // stride + 2, dtype=np.int64)
     spread_points = (n - 2 - stride // 2) // stride + 1
     for t in range(spread_points):  # the spread points first, the middle first
-        m = _ORDERS[spread_points, t] if spread_points < _ORDERS.shape[0] else t
+        m = MIDDLE_FIRST[spread_points, t] if spread_points < MIDDLE_FIRST.shape[0] else t
         i = 1 + stride // 2 + m * stride
         if not _at(a, delta, i / n, lo, hi, continuous, q):
             return True

@@ -22,6 +22,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from oraclenet.geometry.chains import MIDDLE_FIRST
+
 __all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "motion_stage", "sphere_stage"]
 
 Array = NDArray[np.float64]
@@ -307,11 +309,17 @@ def motion_stage(
     for m in range(n):
         first = found
         stride = max(1, (steps[m] - 1) // _SPREAD)
+        spread_points = (steps[m] - 2 - stride // 2) // stride + 1
         verdict = CLEAR
         for spread in (True, False):
-            for i in range(1, steps[m]):
-                if (((i - 1) % stride) == stride // 2) != spread:
-                    continue
+            for k in range(spread_points if spread else steps[m] - 1):
+                if spread:  # the spread points, the middle first (`oraclenet.geometry.chains.MIDDLE_FIRST`)
+                    i = 1 + stride // 2 + stride * (MIDDLE_FIRST[spread_points, k]
+                                                    if spread_points < MIDDLE_FIRST.shape[0] else k)
+                else:  # then the rest, in order
+                    i = 1 + k
+                    if (k % stride) == stride // 2:
+                        continue
                 t = i / steps[m]
                 inside = True
                 for d in range(dof):
