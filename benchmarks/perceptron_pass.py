@@ -26,7 +26,7 @@ from oraclenet.planners import OracleNetPlanner
 from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
-ROWS = (2, 4, 8, 12, 16, 24, 32, 64)
+ROWS = (2, 4, 8, 12, 16, 24, 32, 64, 96, 128)
 
 
 def measure(name: str, turns: int) -> dict[str, Any]:

@@ -16,6 +16,7 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.environment import Environment
 from oraclenet.errors import ModelNotTrained, QueryError
 from oraclenet.learning.checkpoint import Checkpoint
+from oraclenet.learning.perceptron import FEW_ROWS
 from oraclenet.planners import (
     OmplPlanner,
     OracleNetPlanner,
@@ -321,6 +322,7 @@ def test_plan_many_answers_each_query_as_plan_does_alone() -> None:
     repairing = list(itertools.islice(repairs, 8))
     queries: list[tuple[Any, Any]] = [q for pair in zip(repairing, drawn[:16:2]) for q in pair] + drawn[1:16:2]
     queries.insert(5, (np.array([1.0]), queries[0][1]))
+    assert 2 * len(queries) <= FEW_ROWS
     answers = planner.plan_many(queries, options, seeds=list(range(len(queries))))
     assert isinstance(answers[5], QueryError) and answers[5].code == "START_STATE_INVALID"
     repaired = 0
@@ -331,10 +333,9 @@ def test_plan_many_answers_each_query_as_plan_does_alone() -> None:
         assert isinstance(answer, PlanResult)
         assert (answer.stats.steps, answer.stats.repairs, answer.success) == (
             alone.stats.steps, alone.stats.repairs, alone.success)
-        # The batch's many rows take BLAS's float32 products, alone a query's two rows the compiled pass:
-        # the same steps, to float32 rounding carried along the rollout (measured up to 1.4e-4 of a map
-        # unit on a 100-unit map, with 2 BLAS threads); a different step would be a whole step off.
-        assert np.allclose(answer.path, alone.path, rtol=0, atol=1e-3)
+        # The batch's rows (up to FEW_ROWS) take the compiled pass, as a query's two rows do alone, and
+        # its rows do not depend on each other: the very same steps, to the bit.
+        assert np.array_equal(answer.path, alone.path)
         repaired += answer.stats.repairs > 0
     assert repaired >= 3  # the batch's repairs were exercised
 

@@ -164,15 +164,16 @@ class NumpyPolicy:
         call to call: row i of its input continues row i of the previous call (or branch `rows[i]`'s
         state, where the call names its rows; the other branches' state waits).
 
-        An MLP's arithmetic is float32, as training's. Up to `FEW_ROWS` rows (a rollout's branches) take
-        the compiled pass (`oraclenet.learning.perceptron`), whose rows do not depend on each other: a
-        query steps the same, bit for bit, alone or among them. More rows (a batch of queries) take one
-        float32 matrix product a layer, whose sums BLAS orders its own way: a query's step there
-        differs from its step alone in the last float32 bits (a few 1e-6 of a unit; carried along a
-        rollout of a hundred steps, up to 1.4e-4 of a unit on difficult3's 100-unit map), which can,
-        rarely, turn a collision check the other way. It costs half of a float64 product (128 rows of a 3×256
-        network: 0.51 ms against 0.94), and the compiled pass only matches it from about 64 rows
-        (`benchmarks/perceptron_pass.md`). An LSTM takes numpy's float64 matrix products."""
+        An MLP's arithmetic is float32, as training's. Up to `FEW_ROWS` rows (a rollout's branches, or
+        a batch of up to 64 queries) take the compiled pass (`oraclenet.learning.perceptron`), whose
+        rows do not depend on each other: a query steps the same, bit for bit, alone or among them.
+        More rows take one float32 matrix product a layer, whose sums BLAS orders its own way: a
+        query's step there differs from its step alone in the last float32 bits (a few 1e-6 of a unit;
+        carried along a rollout of a hundred steps, up to 1.4e-4 of a unit on difficult3's 100-unit
+        map), which can, rarely, turn a collision check the other way. It costs half of a float64
+        product (128 rows of a 3×256 network: 0.51 ms against 0.94), and about what the compiled pass
+        does from 96 rows on (`benchmarks/perceptron_pass.md`). An LSTM takes numpy's float64 matrix
+        products."""
         units = self.network.units
         h = [np.zeros((batch, units)) for _ in self.layers]
         c = [np.zeros((batch, units)) for _ in self.layers]

@@ -6,8 +6,8 @@ compiled loop has no call overhead between layers. A trained network leaves most
 (the shipped models: 7-37% of a layer's units on, over random states), so each row's layer gathers
 its nonzero inputs and adds their weight rows alone: 2 rows of simple1's 3×256 network take some 7 µs
 inside compiled code, against 11 for the loop that read every input's weight row for four rows at
-once, and 120 µs in numpy's float64 products. Many rows (a batch of queries) take BLAS's matrix
-products instead (`NumpyPolicy`), which are faster there.
+once, and 120 µs in numpy's float64 products. It is as fast as BLAS's float32 matrix products to
+about a hundred rows; more rows take those instead (`NumpyPolicy`).
 
 The arithmetic is float32, as training's is. A row's arithmetic does not depend on the other rows of
 the call, nor on how many there are: each output is summed in the same order (its row's nonzero
@@ -28,11 +28,14 @@ __all__ = ["FEW_ROWS", "PerceptronWeights", "perceptron_kernel", "perceptron_ste
 Array = NDArray[np.float64]
 Array32 = NDArray[np.float32]
 
-# Up to how many rows the compiled pass beats one float32 matrix product a layer (`benchmarks/
-# perceptron_pass.md`, the shipped 3×256 networks, from Python: 135 µs against 230 at 32 rows on simple1, 171
-# against 220 on arm6; even at 64); also the most branches the planner's compiled advance steps
-# together (`oraclenet.planners.compiled`).
-FEW_ROWS = 32
+# Up to how many rows the compiled pass takes the place of one float32 matrix product a layer; also
+# the most branches the planner's compiled advance steps together (`oraclenet.planners.compiled`), so
+# that a batch of up to 64 queries runs compiled, each query stepping as it would alone. The pass
+# alone (`benchmarks/perceptron_pass.md`, the shipped 3×256 networks, from Python) wins to 64 rows
+# (259 µs against 326 on simple1, 422 against 547 on arm6) and is about even by 128 (526 against 615,
+# 632 against 648); whole batches of 64 queries, compiled against matrix products, gave 3,639
+# against 3,211 plans/s on simple1, 1,235 against 1,025 on difficult3 (medians of 5, taking turns).
+FEW_ROWS = 128
 
 
 class PerceptronWeights:
