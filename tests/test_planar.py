@@ -202,3 +202,36 @@ def test_a_motion_tests_each_of_its_points_once_the_middle_first() -> None:
         order = MIDDLE_FIRST[count, :count]
         assert sorted(order.tolist()) == list(range(count)) and (MIDDLE_FIRST[count, count:] == -1).all()
         assert order[0] == (count - 1) // 2
+
+
+@pytest.mark.parametrize("name", ["arm4", "arm6"])
+def test_a_hint_changes_which_point_blocks_a_motion_first_never_whether_it_is_blocked(name: str) -> None:
+    # Rewiring and the rollout's joins test a motion first where the last one was blocked: whatever the
+    # hint, the motion must be blocked exactly when the checker says so, at a point that really is in
+    # collision (or out of bounds).
+    from oraclenet.geometry.chains import chain_motion_hit_at
+    from oraclenet.planners.compiled import robot_kernel_args
+
+    checker = collision_checker(builtin_spec(name))
+    args = robot_kernel_args(checker)
+    assert args is not None
+    vertices, normals, extents, box_lo, box_hi, circles, _, base_x, base_y, lengths, half_widths, capsule = args[:12]
+    space = checker.space
+    rng = np.random.default_rng(4)
+    valid = space.sample(rng, 600)
+    valid = valid[checker.are_valid(valid)]
+    a, b = valid[:150], valid[150:300]
+    free = checker.motions_are_free(a, b)
+    delta, q = np.empty(space.dof), np.empty(space.dof)
+    continuous = np.asarray(space.continuous)
+    hinted = 0
+    for x, y, expected in zip(a, b, free):
+        for hint in (-1.0, 0.05, 0.5, 0.93, float(rng.uniform())):
+            at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                     half_widths, capsule, x, y, checker.resolution, space.lo, space.hi, continuous,
+                                     delta, q, hint)
+            assert (at < 0.0) == expected
+            if at >= 0.0:
+                assert not checker.is_valid(space.wrap(x + at * space.difference(x, y)))
+                hinted += hint > 0
+    assert hinted > 100 and 0.2 < free.mean() < 0.9

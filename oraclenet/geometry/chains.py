@@ -20,8 +20,8 @@ from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.planar import Footprint
 
 __all__ = [
-    "MIDDLE_FIRST", "chain_hits", "chain_hits_kernel", "chain_motions_hit", "chain_motions_kernel",
-    "chain_steps_blocked", "chains_hit", "chains_valid",
+    "MIDDLE_FIRST", "chain_hits", "chain_hits_kernel", "chain_motion_hit_at", "chain_motions_hit",
+    "chain_motions_kernel", "chain_steps_blocked", "chains_hit", "chains_valid",
 ]
 
 Array = NDArray[np.float64]
@@ -264,13 +264,17 @@ def _at(a: Array, delta: Array, t: float, lo: Array, hi: Array, continuous: NDAr
 
 
 @njit(cache=True, nogil=True)
-def _motion_hits(
+def _motion_hit_at(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
-    resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array,
-) -> bool:
-    """One motion a → b of `_chain_motions_hit` (`delta` and `q`: scratch rows): the points spread
-    along it first, then the rest in order (`_certified_motion_hits`, where there is a rest)."""
+    resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array, hint: float,
+) -> float:
+    """Where along the motion a → b (b known valid) a configuration leaves the bounds or touches, as the
+    fraction i / n of the one found, or −1.0 where none does. The configuration nearest `hint` (a
+    fraction; −1.0 for none) is tested first: where a caller checks motions that fan out from one
+    point (rewiring's candidates from a kept node), the last one's hit usually blocks the next too.
+    Then the points spread along it, the middle first, then the rest in order
+    (`_certified_motion_hit_at`, where there is a rest). The verdict does not depend on the order."""
     dof = a.shape[0]
     total = 0.0
     for d in range(dof):
@@ -280,27 +284,33 @@ def _motion_hits(
         delta[d] = dd
         total += dd * dd
     n = max(1, math.ceil(math.sqrt(total) / resolution))
+    if hint > 0.0 and n > 1:
+        i = min(n - 1, max(1, int(hint * n + 0.5)))
+        if not _at(a, delta, i / n, lo, hi, continuous, q) or _chain_hits(
+            vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, capsule, q
+        ):
+            return i / n
     stride = max(1, (n - 1) // _SPREAD)
     if stride > 1:
-        return _certified_motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                      half_widths, capsule, a, resolution, lo, hi, continuous, delta, q, n, stride)
+        return _certified_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                        half_widths, capsule, a, resolution, lo, hi, continuous, delta, q, n, stride)
     for t in range(n - 1):  # a short motion: every configuration is a spread point, the middle first
-        i = 1 + MIDDLE_FIRST[n - 1, t]
+        i = 1 + int(MIDDLE_FIRST[n - 1, t])
         if not _at(a, delta, i / n, lo, hi, continuous, q):
-            return True
+            return i / n
         if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
                        capsule, q):
-            return True
-    return False
+            return i / n
+    return -1.0
 
 
 @njit(cache=True, nogil=True)
-def _certified_motion_hits(
+def _certified_motion_hit_at(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, resolution: float,
     lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array, n: int, stride: int,
-) -> bool:
-    """A long motion's `_motion_hits`: a free configuration's clearance certifies the configurations
+) -> float:
+    """A long motion's `_motion_hit_at`: a free configuration's clearance certifies the configurations
     within it either way, and those are not tested (`_steps_certified`; bounds still are): no point of
     link i moves more in a step than the sum over joints j <= i of |delta_j| / n times its farthest
     reach from joint j, so the answer is the one testing each of them would give."""
@@ -316,20 +326,20 @@ def _certified_motion_hits(
     reach = np.zeros(n // stride + 2, dtype=np.int64)
     spread_points = (n - 2 - stride // 2) // stride + 1
     for t in range(spread_points):  # the spread points first, the middle first
-        m = MIDDLE_FIRST[spread_points, t] if spread_points < MIDDLE_FIRST.shape[0] else t
+        m = int(MIDDLE_FIRST[spread_points, t]) if spread_points < MIDDLE_FIRST.shape[0] else t
         i = 1 + stride // 2 + m * stride
         if not _at(a, delta, i / n, lo, hi, continuous, q):
-            return True
+            return i / n
         if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
                        capsule, q):
-            return True
+            return i / n
         reach[m] = _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
     certified = 0
     for i in range(1, n):  # then the rest in order
         if ((i - 1) % stride) == stride // 2:
             continue
         if not _at(a, delta, i / n, lo, hi, continuous, q):
-            return True
+            return i / n
         if i <= certified:
             continue
         m = (i - 1 - stride // 2) // stride  # the spread points either side
@@ -339,9 +349,9 @@ def _certified_motion_hits(
             continue
         if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
                        capsule, q):
-            return True
+            return i / n
         certified = i + _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
-    return False
+    return -1.0
 
 
 @njit(cache=True, nogil=True)
@@ -363,8 +373,8 @@ def _chain_motions_hit(
                                          lengths, half_widths, capsule, b[m]):
                 out[m] = True
                 continue
-        out[m] = _motion_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                              half_widths, capsule, a[m], b[m], resolution, lo, hi, continuous, delta, q)
+        out[m] = _motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                half_widths, capsule, a[m], b[m], resolution, lo, hi, continuous, delta, q, -1.0) >= 0.0
 
 
 @njit(cache=True, nogil=True)
@@ -384,6 +394,7 @@ def _chains_valid(
 
 
 # `chain_motions_hit` (or with `ends`, `chain_steps_blocked`) on the footprint's arrays (`out` starts all
-# False), and `chain_hits` on them, for other compiled code.
+# False), and `chain_hits` on them, for other compiled code; and one motion's `_motion_hit_at`.
 chain_motions_kernel = _chain_motions_hit
+chain_motion_hit_at = _motion_hit_at
 chain_hits_kernel = _chain_hits

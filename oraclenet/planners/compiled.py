@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel, steps_blocked_kernel
-from oraclenet.geometry.chains import chain_hits_kernel, chain_motions_kernel
+from oraclenet.geometry.chains import chain_hits_kernel, chain_motion_hit_at, chain_motions_kernel
 from oraclenet.geometry.space import TWO_PI
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.learning.perceptron import FEW_ROWS, perceptron_kernel
@@ -166,6 +166,9 @@ def _advance(
     a1 = np.empty((1, dof))
     b1 = np.empty((1, dof))
     hit = np.empty(1, dtype=np.bool_)
+    hints = np.full(pairs, -1.0)  # where each pair's join was last blocked, as a fraction of it
+    delta = np.empty(dof)
+    q = np.empty(dof)
     repair_made = 0
     for s in range(most):
         for i in range(rows):
@@ -185,9 +188,22 @@ def _advance(
             a[rows + k] = proposals[2 * k]
             b[rows + k] = proposals[2 * k + 1]
         if arm:
+            # An arm's joins apart, only where both proposals were taken (so both ends are valid), each
+            # tested first where the pair's last join was blocked (`chain_motion_hit_at`): the heads
+            # move a step at a time, and so, mostly, does what lies between them.
             blocked[:] = False
             chain_motions_kernel(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                 half_widths, capsule, a, b, resolution, lo, hi, continuous, True, blocked)
+                                 half_widths, capsule, a[:rows], b[:rows], resolution, lo, hi, continuous, True,
+                                 blocked[:rows])
+            for k in range(pairs):
+                blocked[rows + k] = True  # a repaired pair's join is checked below, from its new heads
+                if not (blocked[2 * k] or blocked[2 * k + 1]):
+                    at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
+                                             lengths, half_widths, capsule, a[rows + k], b[rows + k], resolution,
+                                             lo, hi, continuous, delta, q, hints[k])
+                    blocked[rows + k] = at >= 0.0
+                    if at >= 0.0:
+                        hints[k] = at
         else:
             blocked[:] = True
             steps_blocked_kernel(vertices, normals, extents, box_lo, box_hi, circles, a, b, lo, hi, radius, blocked)
@@ -240,7 +256,15 @@ def _advance(
         for k in range(pairs):
             if taken[2 * k] and taken[2 * k + 1]:
                 joined[k] = not blocked[rows + k]
-            else:  # a repaired pair's join is checked from its new heads
+            elif arm:  # a repaired pair's join is checked from its new heads
+                made += 1
+                at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
+                                         lengths, half_widths, capsule, x[2 * k], x[2 * k + 1], resolution, lo, hi,
+                                         continuous, delta, q, hints[k])
+                joined[k] = at < 0.0
+                if at >= 0.0:
+                    hints[k] = at
+            else:
                 made += 1
                 joined[k] = motion_free_kernel(x[2 * k], x[2 * k + 1], a1, b1, hit, lo, hi, continuous, vertices,
                                                normals, extents, box_lo, box_hi, circles, radius, base_x, base_y,

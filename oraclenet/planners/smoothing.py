@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel
-from oraclenet.geometry.chains import chain_motions_kernel
+from oraclenet.geometry.chains import chain_motion_hit_at
 from oraclenet.geometry.cuts import cut_candidates_kernel
 from oraclenet.geometry.draws import SeededUniforms, Uniforms
 from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts, tidy
@@ -156,15 +156,15 @@ def _rewire(
     """Go on with the exhaustive pass from `state` (kept nodes so far, the kept node's next candidate,
     checks made), at most `checks` motion checks; whether the path's end was reached."""
     n, dof = path.shape
-    a = np.empty((1, dof))
-    b = np.empty((1, dof))
-    hit = np.empty(1, dtype=np.bool_)
+    delta = np.empty(dof)
+    q = np.empty(dof)
     used = 0
     while True:
         k = kept[state[0] - 1]
         if k == n - 1:
             return True
         j = state[1]
+        hint = -1.0  # where the last candidate from k was blocked: the next one usually is there too
         while j >= k + 2:  # farthest first; the successor is reached anyway
             if used >= checks:
                 state[1] = j
@@ -172,12 +172,12 @@ def _rewire(
             used += 1
             state[2] += 1
             if arm:
-                a[0] = path[k]
-                b[0] = path[j]
-                hit[0] = False
-                chain_motions_kernel(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                     half_widths, capsule, a, b, resolution, lo, hi, continuous, False, hit)
-                blocked = hit[0]
+                at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
+                                         lengths, half_widths, capsule, path[k], path[j], resolution, lo, hi,
+                                         continuous, delta, q, hint)
+                blocked = at >= 0.0
+                if blocked:
+                    hint = at
             else:
                 blocked = capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, path[k, 0], path[k, 1],
                                          path[j, 0], path[j, 1], radius)
