@@ -17,6 +17,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from oraclenet.geometry.capsules import capsule_kernel
+from oraclenet.geometry.certificates import link_speeds, steps_certified
 from oraclenet.geometry.planar import Footprint
 
 __all__ = [
@@ -33,9 +34,6 @@ _TWO_PI = 2.0 * math.pi
 # A blocked motion is usually blocked along a stretch: this many points spread along it are checked
 # first, so most blocked motions stop within the first few checks.
 _SPREAD = 8
-# A free configuration's clearance certifies the next ones along a motion only this far inside it: far
-# beyond the tests' padding and the rounding of interpolated angles.
-_CLEARANCE_MARGIN = 1e-7
 
 
 def _middle_first(count: int) -> NDArray[np.int64]:
@@ -211,46 +209,6 @@ def _chains_hit(
 
 
 @njit(cache=True, nogil=True)
-def _box_gap2(ax0: float, ay0: float, ax1: float, ay1: float, bx0: float, by0: float, bx1: float, by1: float) -> float:
-    """The squared distance between the boxes [ax0, ax1] x [ay0, ay1] and [bx0, bx1] x [by0, by1]."""
-    dx = max(0.0, bx0 - ax1, ax0 - bx1)
-    dy = max(0.0, by0 - ay1, ay0 - by1)
-    return dx * dx + dy * dy
-
-
-@njit(cache=True, nogil=True)
-def _steps_certified(
-    box_lo: Array, box_hi: Array, circles: Array, base_x: float, base_y: float, lengths: Array, half_widths: Array,
-    q: Array, speed: Array, most: int,
-) -> int:
-    """How many of the next configurations along a motion are certainly free, given that the arm at `q`
-    is: each link's clearance (a lower bound: the distance from its box, grown by its half width, to
-    each obstacle's box) over the most any point of it moves in one step (`speed`), at most `most`."""
-    x, y, theta = base_x, base_y, 0.0
-    steps = most
-    for i in range(lengths.shape[0]):
-        theta += q[i]
-        x2, y2 = x + lengths[i] * math.cos(theta), y + lengths[i] * math.sin(theta)
-        r = half_widths[i] + _CLEARANCE_MARGIN
-        x0, x1, y0, y1 = min(x, x2) - r, max(x, x2) + r, min(y, y2) - r, max(y, y2) + r
-        gap2 = math.inf
-        for p in range(box_lo.shape[0]):
-            gap2 = min(gap2, _box_gap2(x0, y0, x1, y1, box_lo[p, 0], box_lo[p, 1], box_hi[p, 0], box_hi[p, 1]))
-        for c in range(circles.shape[0]):
-            cx, cy, cr = circles[c, 0], circles[c, 1], circles[c, 2]
-            gap2 = min(gap2, _box_gap2(x0, y0, x1, y1, cx - cr, cy - cr, cx + cr, cy + cr))
-        clear = math.sqrt(gap2) - _CLEARANCE_MARGIN
-        if clear <= 0.0:
-            return 0
-        if speed[i] > 0.0 and clear < steps * speed[i]:
-            steps = int(clear / speed[i])
-            if steps == 0:
-                return 0
-        x, y = x2, y2
-    return steps
-
-
-@njit(cache=True, nogil=True)
 def _at(a: Array, delta: Array, t: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], q: Array) -> bool:
     """The configuration a + t delta into `q` (wrapped on continuous axes); whether it is in the bounds."""
     for d in range(a.shape[0]):
@@ -268,9 +226,11 @@ def _motion_hit_at(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
     resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array, hint: float,
+    end: bool = False,
 ) -> float:
-    """Where along the motion a → b (b known valid) a configuration leaves the bounds or touches, as the
-    fraction i / n of the one found, or −1.0 where none does. The configuration nearest `hint` (a
+    """Where along the motion a → b (a valid; b too, or with `end` within the bounds, and tested here)
+    a configuration leaves the bounds or touches, as the fraction i / n of the one found (1.0: b), or
+    −1.0 where none does. The configuration nearest `hint` (a
     fraction; −1.0 for none) is tested first: where a caller checks motions that fan out from one
     point (rewiring's candidates from a kept node), the last one's hit usually blocks the next too.
     Then the points spread along it, the middle first, then the rest in order
@@ -292,14 +252,25 @@ def _motion_hit_at(
             return i / n
     stride = max(1, (n - 1) // _SPREAD)
     if stride > 1:
+        if end and _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                               half_widths, capsule, b):
+            return 1.0
         return _certified_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                                         half_widths, capsule, a, resolution, lo, hi, continuous, delta, q, n, stride)
-    for t in range(n - 1):  # a short motion: every configuration is a spread point, the middle first
-        i = 1 + int(MIDDLE_FIRST[n - 1, t])
-        if not _at(a, delta, i / n, lo, hi, continuous, q):
+    # A short motion: every configuration is a spread point, the middle first (and b, with `end`). The
+    # start is free (every caller knows it): its clearance certifies those near it, often all of a
+    # rollout's step (55% of arm6's, 71% of arm4's), which then costs one clearance, not n checks.
+    certified = steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, a,
+                                link_speeds(lengths, half_widths, delta, n), n)
+    points = n if end else n - 1
+    for t in range(points):
+        i = 1 + int(MIDDLE_FIRST[points, t])
+        if i == n:
+            q[:] = b  # the end as it is given, not as interpolated
+        elif not _at(a, delta, i / n, lo, hi, continuous, q):
             return i / n
-        if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
-                       capsule, q):
+        if i > certified and _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
+                                         lengths, half_widths, capsule, q):
             return i / n
     return -1.0
 
@@ -314,13 +285,7 @@ def _certified_motion_hit_at(
     within it either way, and those are not tested (`_steps_certified`; bounds still are): no point of
     link i moves more in a step than the sum over joints j <= i of |delta_j| / n times its farthest
     reach from joint j, so the answer is the one testing each of them would give."""
-    speed = np.empty(lengths.shape[0])  # the most any point of link i moves in one step of the motion
-    for i in range(lengths.shape[0]):
-        reach, moved = half_widths[i], 0.0
-        for j in range(i, -1, -1):
-            reach += lengths[j]
-            moved += abs(delta[j]) * reach
-        speed[i] = moved / n
+    speed = link_speeds(lengths, half_widths, delta, n)
     # How far each spread point's clearance reaches either way (spread point m is configuration
     # 1 + stride // 2 + m * stride); the configurations up to `certified` are certainly free.
     reach = np.zeros(n // stride + 2, dtype=np.int64)
@@ -333,7 +298,7 @@ def _certified_motion_hit_at(
         if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
                        capsule, q):
             return i / n
-        reach[m] = _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
+        reach[m] = steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
     certified = 0
     for i in range(1, n):  # then the rest in order
         if ((i - 1) % stride) == stride // 2:
@@ -350,7 +315,7 @@ def _certified_motion_hit_at(
         if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
                        capsule, q):
             return i / n
-        certified = i + _steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
+        certified = i + steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
     return -1.0
 
 
@@ -360,21 +325,17 @@ def _chain_motions_hit(
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, b: Array,
     resolution: float, lo: Array, hi: Array, continuous: NDArray[np.bool_], ends: bool, out: NDArray[np.bool_],
 ) -> None:
-    """Each motion a[m] → b[m] (with `ends`, b[m]'s bounds and links first: a step's check)."""
+    """Each motion a[m] → b[m] (with `ends`, b[m]'s bounds and links too: a step's check)."""
     delta = np.empty(a.shape[1])
     q = np.empty(a.shape[1])
     for m in range(a.shape[0]):
-        if ends:
-            inside = True
-            for d in range(b.shape[1]):
-                if not (lo[d] <= b[m, d] <= hi[d]):
-                    inside = False
-            if not inside or _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
-                                         lengths, half_widths, capsule, b[m]):
-                out[m] = True
-                continue
-        out[m] = _motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                half_widths, capsule, a[m], b[m], resolution, lo, hi, continuous, delta, q, -1.0) >= 0.0
+        inside = True
+        for d in range(b.shape[1]):
+            if ends and not (lo[d] <= b[m, d] <= hi[d]):
+                inside = False
+        out[m] = not inside or _motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
+                                              lengths, half_widths, capsule, a[m], b[m], resolution, lo, hi,
+                                              continuous, delta, q, -1.0, ends) >= 0.0
 
 
 @njit(cache=True, nogil=True)
