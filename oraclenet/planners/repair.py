@@ -60,9 +60,10 @@ class RepairDraws:
         row = self.steps[query]
         row[:held] = row[self.first[query] : self.last[query]]
         directions = self.rngs[query].normal(size=(REPAIR_CHUNK, self.dof))
-        row[held : held + REPAIR_CHUNK] = (
-            self.epsilon * directions / np.linalg.norm(directions, axis=-1, keepdims=True)
-        )
+        # np.linalg.norm(directions, axis=-1, keepdims=True)'s own arithmetic, the same bits, without its
+        # checks (which took 10 of a draw's 25 µs)
+        norms = np.sqrt(np.add.reduce(directions * directions, axis=-1))[:, None]
+        row[held : held + REPAIR_CHUNK] = self.epsilon * directions / norms
         self.first[query], self.last[query] = 0, held + REPAIR_CHUNK
         self.drawn[query] = True
 
@@ -89,8 +90,8 @@ class _Seeded(Sequence[np.random.Generator]):
     def __getitem__(self, i: int | slice) -> np.random.Generator | Sequence[np.random.Generator]:
         if isinstance(i, slice):
             return [self[j] for j in range(len(self))[i]]
-        if i not in self.made:
-            self.made[i] = np.random.default_rng(self.seeds[i])
+        if i not in self.made:  # np.random.default_rng's very generator, without its checks (31 µs -> 22)
+            self.made[i] = np.random.Generator(np.random.PCG64(self.seeds[i]))
         return self.made[i]
 
 
