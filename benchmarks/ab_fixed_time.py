@@ -21,8 +21,9 @@ from oraclenet import atomic
 from oraclenet.evaluation import machine
 
 OUT = Path(__file__).resolve().parent
-_ONE = ("import json, sys; import benchmarks.fixed_time as f; "
-        "print(json.dumps(f.measure(sys.argv[1], int(sys.argv[2]), None)))")
+# Each checkout's kernels loaded first, as `fixed_time`'s main does (a first use's load is not a plan's time).
+_ONE = ("import json, sys; import benchmarks.fixed_time as f; from oraclenet.kernels import compile_kernels; "
+        "compile_kernels(); print(json.dumps(f.measure(sys.argv[1], int(sys.argv[2]), None)))")
 
 
 def _run(tree: Path, env: str, queries: int) -> dict[str, Any]:

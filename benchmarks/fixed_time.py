@@ -24,6 +24,7 @@ from oraclenet import atomic
 from oraclenet.cli import load_environment
 from oraclenet.evaluation import machine
 from oraclenet.imitation import nontrivial_queries
+from oraclenet.kernels import compile_kernels
 from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult
 from oraclenet.threads import BLAS_THREADS, limit_blas_threads
 
@@ -167,6 +168,9 @@ def main() -> int:
     args = parser.parse_args()
     torch.set_num_threads(1)
     limit_blas_threads(args.blas_threads)
+    # Every kernel loaded (from numba's cache), as in a process that has planned before: loading one
+    # the first time a batch needs it (some 20 ms) is not a plan's time.
+    compile_kernels()
     command = "python benchmarks/fixed_time.py " + " ".join(sys.argv[1:])
     rows = []
     for name in args.envs:

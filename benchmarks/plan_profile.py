@@ -98,7 +98,7 @@ def profile(env_name: str, queries: int) -> dict[str, Any]:
         (common, "shortcut_many", "rewire"), (neural, "ompl_plan", "fallback"),
         # where rewiring and shortcuts run in compiled loops (their checks with them), these time them
         (common, "rewire_paths", "rewire"), (common, "shortcut_paths", "rewire"),
-        (neural, "rewire_paths", "rewire"), (neural, "shortcut_paths", "rewire"),
+        (common, "polish_paths", "rewire"), (neural, "polish_paths", "rewire"),
     ]
     originals = [(mod, attr, getattr(mod, attr)) for mod, attr, _ in patches]
     for mod, attr, stage in patches:
