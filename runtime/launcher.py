@@ -182,6 +182,9 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
     # outright leaves its children running.
     previous = signal.signal(signal.SIGTERM, _raise_interrupt)
     previous_hup = signal.signal(signal.SIGHUP, _raise_interrupt)
+    # Ctrl-C too, explicitly: a process started in the background of a script (`oraclenet up &`) has
+    # SIGINT ignored from its shell, and Python then leaves it ignored.
+    previous_int = signal.signal(signal.SIGINT, _raise_interrupt)
     env = dict(os.environ)  # the children's environment (they read it through their own Settings)
     # The children import the same service and workers packages as this process, wherever it was started.
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PROJECT_ROOT), env.get("PYTHONPATH")]))
@@ -295,7 +298,7 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
         log.info("stopping")
     finally:
         # A second Ctrl-C must not cut the shutdown short: it would orphan the workers.
-        previous_int = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGTERM, signal.SIG_IGN)
         signal.signal(signal.SIGHUP, signal.SIG_IGN)
         stop_api(next((c.process for c in children if c.name == "the API"), None))

@@ -57,9 +57,14 @@ def _gone(p: psutil.Process) -> bool:
 
 @pytest.mark.skipif(not (ROOT / "service" / "app.py").exists(), reason="service/app.py is not written yet")
 # Ctrl-C, and a closed terminal (SIGHUP), stop everything: only a launcher killed outright leaves its
-# children running, for the next one to adopt.
-@pytest.mark.parametrize(("api_processes", "stop"), [(1, signal.SIGINT), (2, signal.SIGINT), (1, signal.SIGHUP)])
-def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path, api_processes: int, stop: int) -> None:
+# children running, for the next one to adopt. Ctrl-C does so too where the launcher was started with
+# SIGINT ignored, as a shell's background job (`oraclenet up &` in a script) is.
+@pytest.mark.parametrize(("api_processes", "stop", "sigint_ignored"),
+                         [(1, signal.SIGINT, False), (2, signal.SIGINT, False), (1, signal.SIGHUP, False),
+                          (1, signal.SIGINT, True)])
+def test_up_serves_the_api_and_stops_everything_on_ctrl_c(
+    tmp_path: Path, api_processes: int, stop: int, sigint_ignored: bool
+) -> None:
     port = _free_port()
     env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
     env.update(
@@ -73,7 +78,8 @@ def test_up_serves_the_api_and_stops_everything_on_ctrl_c(tmp_path: Path, api_pr
     )
     exe = shutil.which("oraclenet", path=os.path.dirname(sys.executable)) or "oraclenet"
     launcher = subprocess.Popen(
-        [exe, "up", "--port", str(port), "--workers", "1"], cwd=tmp_path, env=env, start_new_session=True
+        [exe, "up", "--port", str(port), "--workers", "1"], cwd=tmp_path, env=env, start_new_session=True,
+        preexec_fn=(lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if sigint_ignored else None,
     )
     procs: list[psutil.Process] = []
     try:
