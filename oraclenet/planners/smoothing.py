@@ -247,11 +247,17 @@ def _shortcut(
                     c = t
             checked[c] = True
             free = True
-            for p, q in ((ps[c], qs[c]), (path[ii[c]], ps[c]), (qs[c], path[jj[c] + 1])):
+            for segment, (p, q) in enumerate(((ps[c], qs[c]), (path[ii[c]], ps[c]), (qs[c], path[jj[c] + 1]))):
                 used += 1
                 state[4] += 1
-                if not _segment_free(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
-                                     circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution):
+                # After the cut itself, every end is known valid (a path's nodes are, and the cut's two
+                # were just checked): the other two segments are their motions alone.
+                if not (_segment_free(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
+                                      circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution)
+                        if segment == 0 else
+                        motion_free_kernel(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo,
+                                           box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule, arm,
+                                           resolution)):
                     free = False
                     break
             if free:
