@@ -260,9 +260,11 @@ def _motion_hit_at(
     # A short motion: every configuration is a spread point, the middle first (and b, with `end`). The
     # start is free (every caller knows it): its clearance certifies those near it, often all of a
     # rollout's step (55% of arm6's, 71% of arm4's), which then costs one clearance, not n checks.
+    points = n if end else n - 1
+    if points == 0:  # shorter than the resolution: nothing between its ends to test
+        return -1.0
     certified = steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, a,
                                 link_speeds(lengths, half_widths, delta, n), n)
-    points = n if end else n - 1
     for t in range(points):
         i = 1 + int(MIDDLE_FIRST[points, t])
         if i == n:
@@ -330,9 +332,10 @@ def _chain_motions_hit(
     q = np.empty(a.shape[1])
     for m in range(a.shape[0]):
         inside = True
-        for d in range(b.shape[1]):
-            if ends and not (lo[d] <= b[m, d] <= hi[d]):
-                inside = False
+        if ends:
+            for d in range(b.shape[1]):
+                if not (lo[d] <= b[m, d] <= hi[d]):
+                    inside = False
         out[m] = not inside or _motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
                                               lengths, half_widths, capsule, a[m], b[m], resolution, lo, hi,
                                               continuous, delta, q, -1.0, ends) >= 0.0

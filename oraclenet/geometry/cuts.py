@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["cut_candidates", "cut_candidates_kernel"]
+__all__ = ["cut_candidates", "cut_candidates_kernel", "distance_kernel"]
 
 Array = NDArray[np.float64]
 Index = NDArray[np.int64]
@@ -43,8 +43,15 @@ def _difference(a: Array, b: Array, continuous: NDArray[np.bool_]) -> Array:
 
 @njit(cache=True, nogil=True)
 def _distance(a: Array, b: Array, continuous: NDArray[np.bool_]) -> float:
-    d = _difference(a, b, continuous)
-    return float(np.sqrt(np.sum(d * d)))
+    """`ConfigurationSpace.distance(a, b)`, the same bits as `_difference`'s, summed in order, without
+    an array a call."""
+    total = 0.0
+    for k in range(len(a)):
+        d = b[k] - a[k]
+        if continuous[k]:
+            d = d - 2.0 * np.pi * np.ceil((d - np.pi) / (2.0 * np.pi))
+        total += d * d
+    return float(np.sqrt(total))
 
 
 @njit(cache=True, nogil=True)
@@ -104,3 +111,5 @@ def _motions(path: Array, ii: Index, jj: Index, ps: Array, qs: Array) -> tuple[A
 # `cut_candidates` on contiguous float arrays without the cuts' motions, for compiled code that checks
 # each cut's motions itself: (i, j, p, q, saving).
 cut_candidates_kernel = _candidates
+# `ConfigurationSpace.distance` of two configurations, for other compiled code.
+distance_kernel = _distance

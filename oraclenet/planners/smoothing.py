@@ -32,10 +32,9 @@ from numpy.typing import NDArray
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.chains import chain_motion_hit_at
-from oraclenet.geometry.cuts import cut_candidates_kernel
+from oraclenet.geometry.cuts import cut_candidates_kernel, distance_kernel
 from oraclenet.geometry.draws import SeededUniforms, Uniforms
 from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts, tidy
-from oraclenet.geometry.space import TWO_PI
 from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
 
 __all__ = ["REWIRE_CHECKS", "Polish", "compiled_polish", "compiled_rewire", "compiled_shortcut"]
@@ -372,22 +371,10 @@ def _tidied(path: Array, n: int, continuous: Mask) -> int:
         return n
     m = 1  # points kept, path[0] first
     for i in range(1, n - 1):
-        if _distance(path[m - 1], path[i], continuous) > 1e-12:
+        if distance_kernel(path[m - 1], path[i], continuous) > 1e-12:
             path[m] = path[i]
             m += 1
-    if m > 1 and _distance(path[m - 1], path[n - 1], continuous) <= 1e-12:
+    if m > 1 and distance_kernel(path[m - 1], path[n - 1], continuous) <= 1e-12:
         m -= 1
     path[m] = path[n - 1]
     return m + 1
-
-
-@njit(cache=True, nogil=True)
-def _distance(a: Array, b: Array, continuous: Mask) -> float:
-    """`ConfigurationSpace.distance(a, b)`."""
-    total = 0.0
-    for d in range(a.shape[0]):
-        v = b[d] - a[d]
-        if continuous[d]:
-            v = v - TWO_PI * math.ceil((v - math.pi) / TWO_PI)
-        total += v * v
-    return math.sqrt(total)
