@@ -174,7 +174,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     base = resolve_spec(args.env)
     raw = base.model_dump(mode="json")
     given = {"rounds": args.rounds, "finetune_minutes": args.minutes, "queries": args.queries,
-             "max_states": args.max_states}
+             "max_states": args.max_states, "learning_rate": args.learning_rate, "eval_queries": args.eval_queries}
     raw["aggregation"].update({k: v for k, v in given.items() if v is not None})
     spec = parse_spec(raw)
     if args.threads:
@@ -334,6 +334,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--minutes", type=float, help="fine-tuning minutes per round")
     p.add_argument("--queries", type=int, help="fresh queries per round")
     p.add_argument("--max-states", type=int, help="states labelled per round, at most")
+    p.add_argument("--learning-rate", type=float, help="the fine-tuning's learning rate")
+    p.add_argument("--eval-queries", type=int, help="held-apart queries that decide whether a round is kept")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     p.set_defaults(func=cmd_aggregate)
 

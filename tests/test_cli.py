@@ -201,7 +201,11 @@ def test_aggregate_records_each_models_own_lineage_and_numbers_rounds_after_it(
     store = ModelStore(tmp_path / "models")
     (active,) = [info for info in store.versions("clitiny") if info["active"]]
     assert [(r["round"], r["kept"]) for r in active["aggregation"]] == [(2, True)]
-    rc, out, err = run(*dirs, "aggregate", trained["spec"], "--rounds", "1", *small)
+    # the held-apart queries that decide a round, and the fine-tuning's rate, are the operator's to set
+    rc, out, err = run(*dirs, "aggregate", trained["spec"], "--rounds", "1", *small, "--eval-queries", "12",
+                       "--learning-rate", "3e-4")
     assert rc == 0 and "round 3:" in out, err
     (active,) = [info for info in store.versions("clitiny") if info["active"]]
     assert [r["round"] for r in active["aggregation"]] == [2, 3]
+    assert active["aggregation"][-1]["after"]["queries"] == 12 != active["aggregation"][0]["after"]["queries"]
+    assert active["aggregation"][-1]["finetune"]["learning_rate"] == 3e-4

@@ -187,7 +187,8 @@ def finetune(
         "labelled_paths_total": len(extra),
         "base_paths": len(base.paths),
         "collection": [m["collection"] | {"deviated": m["deviated"], "timings": m["timings"]} for m in this_round],
-        "finetune": {k: v for k, v in outcome.metrics.items() if k != "history"},
+        "finetune": {k: v for k, v in outcome.metrics.items() if k != "history"}
+        | {"learning_rate": settings.learning_rate, "budget_minutes": settings.finetune_minutes},
         "before": before,
         "after": after,
         "kept": kept,
