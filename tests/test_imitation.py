@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import torch
 from numpy.typing import NDArray
 
+import oraclenet.imitation.rounds as rounds
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.imitation import aggregate, collect_shard, collect_visits, finetune, improves, nontrivial_queries
 from oraclenet.learning import Checkpoint, NumpyPolicy, PolicyStep
@@ -127,9 +129,17 @@ def test_a_shard_is_labelled_paths_and_the_same_every_time(tiny_model: Checkpoin
         collect_shard(spec, tiny_model, 1, 1, checker=checker, graph=graph)
 
 
+def _judged(monkeypatch: pytest.MonkeyPatch, keys: list[tuple[float, float]]) -> None:
+    """`select` answers `keys[k]` to its k-th call (the model as it came, then each epoch; the last key
+    for any later epoch), so a test knows which epoch plans best."""
+    calls = iter(range(10**6))
+    monkeypatch.setattr(rounds, "select", lambda *_: keys[min(next(calls), len(keys) - 1)])
+
+
 def test_a_round_fine_tunes_from_the_models_weights_and_records_its_figures(
-    tiny_model: Checkpoint, tiny_dataset: Dataset
+    tiny_model: Checkpoint, tiny_dataset: Dataset, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    _judged(monkeypatch, [(0.5, 0.0), (1.0, 0.0)])  # every epoch plans better than the model as it came
     spec = _aggregating()
     checker = collision_checker(spec)
     shard = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=make_grid(spec, checker))
@@ -162,6 +172,35 @@ def test_rounds_on_a_model_that_had_rounds_go_on_after_them_on_new_queries(
     first, third = (collect_shard(spec, tiny_model, n, 0, checker=checker, graph=graph) for n in (1, 3))
     assert not (len(first.paths) == len(third.paths) and all(np.array_equal(p, q) for p, q in zip(first.paths,
                                                                                                 third.paths)))
+
+
+def test_a_fine_tune_returns_the_epoch_that_plans_best_not_the_lowest_loss(
+    tiny_model: Checkpoint, tiny_dataset: Dataset, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # The next waypoint's loss can fall while the rollouts get worse: the round returns the epoch whose
+    # plans on held-apart queries were best.
+    spec = _aggregating(finetune_minutes=0.2)
+    checker = collision_checker(spec)
+    shard = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=make_grid(spec, checker))
+    _judged(monkeypatch, [(1.0, -0.5), (1.0, -0.1), (1.0, -0.3)])
+    outcome, record = finetune(spec, tiny_model, tiny_dataset, [shard], 1, checker=checker)
+    tuned = record["finetune"]
+    assert outcome.metrics["epochs_run"] >= 2 and tuned["chosen_epoch"] == 1
+    assert [e["repaired_step_share"] for e in tuned["epochs"][:3]] == [0.5, 0.1, 0.3]
+    assert any(not torch.equal(outcome.weights[k], tiny_model.weights[k]) for k in tiny_model.weights)
+
+
+def test_a_fine_tune_whose_every_epoch_plans_worse_gives_the_model_back(
+    tiny_model: Checkpoint, tiny_dataset: Dataset, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    spec = _aggregating()
+    checker = collision_checker(spec)
+    shard = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=make_grid(spec, checker))
+    _judged(monkeypatch, [(1.0, -0.01), (1.0, -0.2)])
+    outcome, record = finetune(spec, tiny_model, tiny_dataset, [shard], 1, checker=checker)
+    assert record["finetune"]["chosen_epoch"] == 0 and not record["kept"]
+    assert record["after"] == record["before"]
+    assert all(torch.equal(outcome.weights[k], tiny_model.weights[k]) for k in tiny_model.weights)
 
 
 def test_a_round_that_does_worse_is_not_kept() -> None:

@@ -7,6 +7,12 @@
    from its own weights; the round's figures (before and after, on held-apart queries that need the
    network) go with the new model.
 
+Within a round, the fine-tune's epochs are told apart by how they plan, not by their validation loss:
+after each epoch the weights plan a second set of held-apart queries (`select`), and the round returns
+the epoch that planned best there, or the weights it started from where none did better. On arm6 and
+panda_shelf a fine-tune lowered the validation loss (0.0430 -> 0.0418) while the repaired share of its
+plans rose (10.5% -> 15.4%): the loss of the next waypoint is not the rollout's.
+
 A round's model replaces the one it came from only where it does no worse on those queries (`improves`):
 as in DAgger itself, which returns the best of its policies on validation, not the last. A round that
 made the model worse is stored with its figures, but the model it came from stays active.
@@ -16,9 +22,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterator, Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
+import torch
 from numpy.typing import NDArray
 
 from oraclenet.collision.checker import CollisionChecker
@@ -35,11 +43,13 @@ from oraclenet.progress import Progress, ProgressFn, ignore
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
 
-__all__ = ["aggregate", "collect_shard", "evaluate", "finetune", "improves"]
+__all__ = ["aggregate", "collect_shard", "evaluate", "finetune", "improves", "select"]
 
 Array = NDArray[np.float64]
-# The held-apart evaluation queries of every round come from this stream (collection uses others).
+# The held-apart evaluation queries of every round come from this stream, the queries that pick a
+# fine-tune's epoch from the next (collection uses others): a round is judged on queries it was not chosen on.
 _EVAL_STREAM = 1_000_003
+_SELECT_STREAM = 1_000_033
 
 
 def collect_shard(
@@ -134,6 +144,19 @@ def evaluate(policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSp
     return nontrivial(ours, bare)
 
 
+def select(policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSpec) -> tuple[float, float]:
+    """How well `policy` plans `spec.aggregation.eval_queries` held-apart queries that need the network
+    (not `evaluate`'s), fallback off, as a key to maximise: neural success first, then fewer repairs
+    (`improves`'s order)."""
+    queries = nontrivial_queries(checker, spec.aggregation.eval_queries, np.random.default_rng(_SELECT_STREAM))
+    planner = OracleNetPlanner(policy, checker, spec.planner)
+    plans = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(queries)]
+    figures = nontrivial(plans, plans)
+    if not figures["queries"]:
+        return (1.0, 0.0)
+    return (float(figures["neural_success_rate"]), -float(figures["repaired_step_share"]))
+
+
 def improves(before: dict[str, Any], after: dict[str, Any]) -> tuple[bool, str]:
     """Whether a round's figures (`evaluate`'s, on the same held-apart queries) keep its model: neural
     success no lower and the repaired share of branch steps no higher. The reason, in words, either way."""
@@ -174,13 +197,21 @@ def finetune(
         meta=base.meta,
     )
     before = before or evaluate(model.policy(), checker, spec)
+    # epoch 0 is the model as it came: a fine-tune whose every epoch plans worse returns it unchanged
+    tried = [(0, select(model.policy(), checker, spec), model.weights)]
+
+    def try_epoch(_train_s: float, epoch: int, weights: dict[str, torch.Tensor]) -> None:
+        tried.append((epoch, select(NumpyPolicy(model.network, model.norm, weights), checker, spec), weights))
+
     outcome = train(
         spec, data, progress, start_from=(model.weights, model.norm), max_minutes=settings.finetune_minutes,
-        learning_rate=settings.learning_rate,
+        learning_rate=settings.learning_rate, snapshot=try_epoch, snapshot_weights="last",
     )
-    after = evaluate(NumpyPolicy(outcome.network, outcome.norm, outcome.weights), checker, spec)
+    chosen, _, weights = max(tried, key=lambda t: (t[1], -t[0]))  # the best; of equals, the earliest
+    outcome = replace(outcome, weights=weights)
+    after = before if chosen == 0 else evaluate(NumpyPolicy(outcome.network, outcome.norm, weights), checker, spec)
     this_round = [d.meta for d in labelled if d.meta.get("round") == round_]
-    kept, why = improves(before, after)
+    kept, why = improves(before, after) if chosen else (False, "no epoch planned better than the model it began from")
     record = {
         "round": round_,
         "labelled_paths_this_round": sum(int(m["paths"]) for m in this_round),
@@ -188,7 +219,9 @@ def finetune(
         "base_paths": len(base.paths),
         "collection": [m["collection"] | {"deviated": m["deviated"], "timings": m["timings"]} for m in this_round],
         "finetune": {k: v for k, v in outcome.metrics.items() if k != "history"}
-        | {"learning_rate": settings.learning_rate, "budget_minutes": settings.finetune_minutes},
+        | {"learning_rate": settings.learning_rate, "budget_minutes": settings.finetune_minutes,
+           "chosen_epoch": chosen,
+           "epochs": [{"epoch": e, "neural_success_rate": k[0], "repaired_step_share": -k[1]} for e, k, _ in tried]},
         "before": before,
         "after": after,
         "kept": kept,

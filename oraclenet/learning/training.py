@@ -10,7 +10,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import torch
@@ -89,13 +89,15 @@ def train(
     max_minutes: float | None = None,
     learning_rate: float | None = None,
     snapshot: Callable[[float, int, dict[str, torch.Tensor]], None] | None = None,
+    snapshot_weights: Literal["best", "last"] = "best",
     clock: Callable[[], float] = time.perf_counter,
 ) -> TrainingOutcome:
     """Train `spec`'s network on `dataset`, or fine-tune one: `start_from` gives its weights and the
     normalisation they were trained with (kept, so its inputs mean what they meant). `max_minutes` and
-    `learning_rate` override the spec's training settings. `snapshot(train_s, epoch, best_weights)` is
-    called after every epoch with what training would return if it stopped there (for learning curves);
-    its own time is not counted as training time. `clock` measures the budget: wall time, or e.g.
+    `learning_rate` override the spec's training settings. `snapshot(train_s, epoch, weights)` is
+    called after every epoch with what training would return if it stopped there (for learning curves),
+    or with `snapshot_weights="last"` the epoch's own weights (to judge each epoch by other means than
+    the validation loss); its own time is not counted as training time. `clock` measures the budget: wall time, or e.g.
     `time.process_time` for CPU time, which other processes on a shared machine do not eat into."""
     settings = spec.training
     budget_minutes = settings.max_minutes if max_minutes is None else max_minutes
@@ -161,7 +163,7 @@ def train(
         elapsed = clock() - started - hook_s
         if snapshot is not None:
             t0 = clock()
-            snapshot(elapsed, epoch, copy.deepcopy(best_state))
+            snapshot(elapsed, epoch, copy.deepcopy(best_state if snapshot_weights == "best" else model.state_dict()))
             hook_s += clock() - t0
         done = min(1.0, max(epoch / settings.epochs, elapsed / budget_s))
         eta = elapsed / done * (1 - done)
