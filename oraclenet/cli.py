@@ -168,7 +168,8 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     from oraclenet.builtins import resolve_spec
     from oraclenet.imitation import aggregate
     from oraclenet.learning import ModelStore, checkpoint
-    from oraclenet.oracle import cached_grid, grid_path, load_dataset
+    from oraclenet.oracle import Dataset, cached_grid, grid_path, load_dataset
+    from oraclenet.oracle.dataset import aggregation_path, save_dataset
     from oraclenet.spec import parse_spec
 
     base = resolve_spec(args.env)
@@ -189,7 +190,23 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
     version = store.active_version(spec.name)
     first = max((int(r["round"]) for r in lineage), default=0) + 1
-    for outcome, record in aggregate(spec, model, dataset, graph=graph, first_round=first, progress=ProgressBar()):
+    shards = spec.aggregation.shards
+    # DAgger aggregates every round's labels: those an earlier run kept in this data folder, then this run's
+    earlier = [
+        load_dataset(path, spec)
+        for k in range(1, first)
+        for path in [aggregation_path(args.data_dir, spec.name, k, i, shards) for i in range(shards)]
+        if path.exists()
+    ]
+
+    def keep(part: Dataset) -> None:
+        save_dataset(part, aggregation_path(args.data_dir, spec.name, int(part.meta["round"]), int(part.meta["shard"]),
+                                            shards))
+
+    if earlier:
+        print(f"{spec.name}: aggregating {sum(len(d.paths) for d in earlier)} labelled paths of earlier rounds")
+    for outcome, record in aggregate(spec, model, dataset, graph=graph, first_round=first, earlier=earlier,
+                                     collected=keep, progress=ProgressBar()):
         history = [*lineage, {**record, "from_version": version}]
         info = {"command": command, "code": _code_version(), "dataset": dataset.meta, "aggregation": history}
         made = store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info, activate=record["kept"])

@@ -207,5 +207,10 @@ def test_aggregate_records_each_models_own_lineage_and_numbers_rounds_after_it(
     assert rc == 0 and "round 3:" in out, err
     (active,) = [info for info in store.versions("clitiny") if info["active"]]
     assert [r["round"] for r in active["aggregation"]] == [2, 3]
+    # DAgger aggregates every round's labels: the first run's two rounds, kept in the data folder, with the third's
+    made = {int(info["aggregation"][-1]["round"]): info["aggregation"][-1] for info in store.versions("clitiny")
+            if info.get("aggregation")}
+    assert "labelled paths of earlier rounds" in out
+    assert made[3]["labelled_paths_total"] == sum(made[k]["labelled_paths_this_round"] for k in (1, 2, 3))
     assert active["aggregation"][-1]["after"]["queries"] == 12 != active["aggregation"][0]["after"]["queries"]
     assert active["aggregation"][-1]["finetune"]["learning_rate"] == 3e-4

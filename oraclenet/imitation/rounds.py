@@ -21,7 +21,7 @@ made the model worse is stored with its figures, but the model it came from stay
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -237,20 +237,26 @@ def aggregate(
     *,
     graph: GridGraph | None = None,
     first_round: int = 1,
+    earlier: Sequence[Dataset] = (),
+    collected: Callable[[Dataset], None] | None = None,
     progress: ProgressFn = ignore,
 ) -> Iterator[tuple[TrainingOutcome, dict[str, Any]]]:
     """Every round of `spec.aggregation` in this process, one after the other (the CLI's way; the queue
     runs each round's shards as separate jobs). Yields each round's weights and record as it ends; the
     next round starts from the last model kept. Rounds are numbered from `first_round`: a model that
-    already went through rounds goes on after them, on queries of its own (a round's number seeds them)."""
+    already went through rounds goes on after them, on queries of its own (a round's number seeds them).
+    `earlier`: the labelled paths of rounds before (aggregated with this run's, as DAgger aggregates
+    every round's); `collected` is handed each shard as it is labelled (to keep it for the next run)."""
     checker = collision_checker(spec)
-    labelled: list[Dataset] = []
+    labelled: list[Dataset] = list(earlier)
     current = model
     before: dict[str, Any] | None = None
     for round_ in range(first_round, first_round + spec.aggregation.rounds):
         for shard in range(spec.aggregation.shards):
             part = collect_shard(spec, current, round_, shard, checker=checker, graph=graph, progress=progress)
             labelled.append(part)
+            if collected is not None:
+                collected(part)
         outcome, record = finetune(
             spec, current, base, labelled, round_, checker=checker, progress=progress, before=before
         )
