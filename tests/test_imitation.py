@@ -139,7 +139,7 @@ def _judged(monkeypatch: pytest.MonkeyPatch, keys: list[tuple[float, float]]) ->
 def test_a_round_fine_tunes_from_the_models_weights_and_records_its_figures(
     tiny_model: Checkpoint, tiny_dataset: Dataset, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    _judged(monkeypatch, [(0.5, 0.0), (1.0, 0.0)])  # every epoch plans better than the model as it came
+    _judged(monkeypatch, [(1.0, 0.5), (1.0, 0.0)])  # every epoch plans better than the model as it came
     spec = _aggregating()
     checker = collision_checker(spec)
     shard = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=make_grid(spec, checker))
@@ -182,11 +182,12 @@ def test_a_fine_tune_returns_the_epoch_that_plans_best_not_the_lowest_loss(
     spec = _aggregating(finetune_minutes=0.2)
     checker = collision_checker(spec)
     shard = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=make_grid(spec, checker))
-    _judged(monkeypatch, [(1.0, -0.5), (1.0, -0.1), (1.0, -0.3)])
+    # epoch 2 repairs least, but solves fewer queries than the model did: epoch 1 is the round's
+    _judged(monkeypatch, [(0.9, 0.5), (0.9, 0.1), (0.8, 0.05), (1.0, 0.3)])
     outcome, record = finetune(spec, tiny_model, tiny_dataset, [shard], 1, checker=checker)
     tuned = record["finetune"]
-    assert outcome.metrics["epochs_run"] >= 2 and tuned["chosen_epoch"] == 1
-    assert [e["repaired_step_share"] for e in tuned["epochs"][:3]] == [0.5, 0.1, 0.3]
+    assert outcome.metrics["epochs_run"] >= 3 and tuned["chosen_epoch"] == 1
+    assert [e["repaired_step_share"] for e in tuned["epochs"][:4]] == [0.5, 0.1, 0.05, 0.3]
     assert any(not torch.equal(outcome.weights[k], tiny_model.weights[k]) for k in tiny_model.weights)
 
 
@@ -196,7 +197,7 @@ def test_a_fine_tune_whose_every_epoch_plans_worse_gives_the_model_back(
     spec = _aggregating()
     checker = collision_checker(spec)
     shard = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=make_grid(spec, checker))
-    _judged(monkeypatch, [(1.0, -0.01), (1.0, -0.2)])
+    _judged(monkeypatch, [(0.9, 0.01), (1.0, 0.2), (0.8, 0.0)])
     outcome, record = finetune(spec, tiny_model, tiny_dataset, [shard], 1, checker=checker)
     assert record["finetune"]["chosen_epoch"] == 0 and not record["kept"]
     assert record["after"] == record["before"]

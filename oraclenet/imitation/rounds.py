@@ -145,16 +145,23 @@ def evaluate(policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSp
 
 
 def select(policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSpec) -> tuple[float, float]:
-    """How well `policy` plans `spec.aggregation.eval_queries` held-apart queries that need the network
-    (not `evaluate`'s), fallback off, as a key to maximise: neural success first, then fewer repairs
-    (`improves`'s order)."""
+    """How `policy` plans `spec.aggregation.eval_queries` held-apart queries that need the network (not
+    `evaluate`'s), fallback off: its neural success and its repaired share of branch steps."""
     queries = nontrivial_queries(checker, spec.aggregation.eval_queries, np.random.default_rng(_SELECT_STREAM))
     planner = OracleNetPlanner(policy, checker, spec.planner)
     plans = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(queries)]
     figures = nontrivial(plans, plans)
     if not figures["queries"]:
         return (1.0, 0.0)
-    return (float(figures["neural_success_rate"]), -float(figures["repaired_step_share"]))
+    return (float(figures["neural_success_rate"]), float(figures["repaired_step_share"]))
+
+
+def _best_epoch(tried: Sequence[tuple[int, tuple[float, float]]]) -> int:
+    """Of the epochs that succeed as often as the model they began from (`tried[0]`), the one that repairs
+    least, the earliest of equals: `improves`'s test, so that a single query more or less solved, of a
+    hundred, does not outweigh a repaired share."""
+    floor = tried[0][1][0]
+    return min((repaired, epoch) for epoch, (ok, repaired) in tried if ok >= floor)[1]
 
 
 def improves(before: dict[str, Any], after: dict[str, Any]) -> tuple[bool, str]:
@@ -207,7 +214,8 @@ def finetune(
         spec, data, progress, start_from=(model.weights, model.norm), max_minutes=settings.finetune_minutes,
         learning_rate=settings.learning_rate, snapshot=try_epoch, snapshot_weights="last",
     )
-    chosen, _, weights = max(tried, key=lambda t: (t[1], -t[0]))  # the best; of equals, the earliest
+    chosen = _best_epoch([(epoch, figures) for epoch, figures, _ in tried])
+    weights = tried[chosen][2]
     outcome = replace(outcome, weights=weights)
     after = before if chosen == 0 else evaluate(NumpyPolicy(outcome.network, outcome.norm, weights), checker, spec)
     this_round = [d.meta for d in labelled if d.meta.get("round") == round_]
@@ -221,7 +229,7 @@ def finetune(
         "finetune": {k: v for k, v in outcome.metrics.items() if k != "history"}
         | {"learning_rate": settings.learning_rate, "budget_minutes": settings.finetune_minutes,
            "chosen_epoch": chosen,
-           "epochs": [{"epoch": e, "neural_success_rate": k[0], "repaired_step_share": -k[1]} for e, k, _ in tried]},
+           "epochs": [{"epoch": e, "neural_success_rate": k[0], "repaired_step_share": k[1]} for e, k, _ in tried]},
         "before": before,
         "after": after,
         "kept": kept,
