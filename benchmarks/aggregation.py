@@ -9,6 +9,7 @@ straight motion solves (fallback off):
     python benchmarks/aggregation.py difficult1 dagger --rounds 3 --minutes 5 --queries 1500 --max-states 6000
     python benchmarks/aggregation.py difficult1 control --rounds 3 --minutes 5
     python benchmarks/aggregation.py --report          # benchmarks/aggregation.md from every run's JSON
+    python benchmarks/aggregation.py --rounds-of benchmarks/aggregation/2026-12-21   # its README's table
 
 Each run writes `benchmarks/aggregation/<env>-<variant>.json` and its final checkpoint beside it. The
 dataset must exist (`oraclenet dataset ENV`); the grid is read from, or saved to, the data folder.
@@ -150,6 +151,34 @@ def shipped_report(models_dir: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def rounds_table(folder: Path) -> str:
+    """One row per model record (`<version>.json`, as the model store writes them) in `folder`: the
+    round that made it, how it was fine-tuned, and its figures before and after."""
+    lines = [
+        "| environment | version | round | labelled paths (round / aggregated) | learning rate | epoch chosen "
+        "| held-apart queries | no-repair success | repaired share | neural success | made active |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for path in sorted(folder.glob("*.json")):
+        record = json.loads(path.read_text())
+        r = record["aggregation"][-1]
+        b, a, tuned = r["before"], r["after"], r["finetune"]
+        chosen = tuned.get("chosen_epoch")
+        cells = [
+            record["dataset"]["environment"], record["version"], r["round"],
+            f"{r['labelled_paths_this_round']} / {r['labelled_paths_total']}",
+            f"{tuned.get('learning_rate', 1e-3):g}",
+            "lowest validation loss" if chosen is None else f"{chosen} of {len(tuned['epochs']) - 1}",
+            b["queries"],
+            f"{b['no_repair_success_rate']:.1%} → {a['no_repair_success_rate']:.1%}",
+            f"{b['repaired_step_share']:.1%} → {a['repaired_step_share']:.1%}",
+            f"{b['neural_success_rate']:.1%} → {a['neural_success_rate']:.1%}",
+            "yes" if r["kept"] else "no",
+        ]
+        lines.append("| " + " | ".join(str(c) for c in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("env", nargs="?")
@@ -163,7 +192,11 @@ def main() -> int:
     parser.add_argument("--data-dir", default="data")
     parser.add_argument("--report", action="store_true")
     parser.add_argument("--shipped", action="store_true", help="the rounds in the shipped models' records")
+    parser.add_argument("--rounds-of", type=Path, help="print the table of the model records in this folder")
     args = parser.parse_args()
+    if args.rounds_of:
+        print(rounds_table(args.rounds_of), end="")
+        return 0
     if args.shipped:
         atomic.write_text(OUT.parent / "aggregation_shipped.md", shipped_report(args.models_dir))
         return 0
