@@ -54,3 +54,7 @@ planner:
   # The shelf's narrow compartments: RRT-Connect, when it has to take over, sometimes needs more than
   # the default 1 s (with 1 s, 2 of 1,000 benchmark queries went unsolved).
   fallback_time_s: 5.0
+# Oracle-labelled data aggregation after the first training, as the shipped model went through it; each
+# round fine-tunes on every round's labels at 2e-4 (the training's is 3e-3): a round on its own labels
+# alone, or at 1e-3 from a trained model, made it worse (benchmarks/aggregation/2026-12-21/README.md).
+aggregation: {rounds: 4, queries: 800, max_states: 2000, finetune_minutes: 5, learning_rate: 2.0e-4}
