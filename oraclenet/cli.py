@@ -61,12 +61,6 @@ def _point(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of numbers") from e
 
 
-def _dataset_path(data_dir: str, env: str) -> Path:
-    from oraclenet.oracle.dataset import dataset_path
-
-    return dataset_path(data_dir, env)
-
-
 def cmd_envs(args: argparse.Namespace) -> int:
     from oraclenet.builtins import builtin_names, builtin_spec
     from oraclenet.learning.store import ModelStore
@@ -81,7 +75,7 @@ def cmd_envs(args: argparse.Namespace) -> int:
 
 def cmd_dataset(args: argparse.Namespace) -> int:
     from oraclenet.builtins import resolve_spec
-    from oraclenet.oracle.dataset import generate_dataset, save_dataset
+    from oraclenet.oracle.dataset import dataset_path, generate_dataset, save_dataset
     from oraclenet.oracle.grid import cached_grid, grid_path
 
     spec = resolve_spec(args.env)
@@ -93,7 +87,7 @@ def cmd_dataset(args: argparse.Namespace) -> int:
         grid_s = time.perf_counter() - t0
     dataset = generate_dataset(spec, progress=bar, paths=args.paths, graph=graph)
     dataset.meta["timings"] = {"grid_s": grid_s, **dataset.meta["timings"]}
-    path = _dataset_path(args.data_dir, spec.name)
+    path = dataset_path(args.data_dir, spec.name)
     save_dataset(dataset, path)
     t = dataset.meta["timings"]
     print(
@@ -137,12 +131,12 @@ def cmd_train(args: argparse.Namespace) -> int:
     from oraclenet.learning import checkpoint
     from oraclenet.learning.store import ModelStore
     from oraclenet.learning.training import train
-    from oraclenet.oracle.dataset import generate_dataset, load_dataset, save_dataset
+    from oraclenet.oracle.dataset import dataset_path, generate_dataset, load_dataset, save_dataset
 
     spec = _with_overrides(resolve_spec(args.env), args)
     if args.threads:
         torch.set_num_threads(args.threads)
-    path = _dataset_path(args.data_dir, spec.name)
+    path = dataset_path(args.data_dir, spec.name)
     if path.exists():
         dataset = load_dataset(path, spec)
     else:
@@ -168,8 +162,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     from oraclenet.builtins import resolve_spec
     from oraclenet.imitation import aggregate
     from oraclenet.learning import ModelStore, checkpoint
-    from oraclenet.oracle import Dataset, cached_grid, grid_path, load_dataset
-    from oraclenet.oracle.dataset import aggregation_path, save_dataset
+    from oraclenet.oracle import cached_grid, dataset_path, grid_path, keep_labels, load_dataset, stored_labels
     from oraclenet.spec import parse_spec
 
     base = resolve_spec(args.env)
@@ -182,7 +175,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
         torch.set_num_threads(args.threads)
     store = ModelStore(args.models_dir)
     model = checkpoint.load(store.active_path(spec.name), base)
-    dataset = load_dataset(_dataset_path(args.data_dir, spec.name), spec)
+    dataset = load_dataset(dataset_path(args.data_dir, spec.name), spec)
     graph = cached_grid(spec, grid_path(args.data_dir, spec.name)) if spec.oracle.kind == "grid" else None
     # Each model's record holds the rounds of its own lineage, as the pipeline's fine-tune jobs write it:
     # a round that was not kept is in its own model's record, not in those made after it.
@@ -190,23 +183,11 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
     version = store.active_version(spec.name)
     first = max((int(r["round"]) for r in lineage), default=0) + 1
-    shards = spec.aggregation.shards
-    # DAgger aggregates every round's labels: those an earlier run kept in this data folder, then this run's
-    earlier = [
-        load_dataset(path, spec)
-        for k in range(1, first)
-        for path in [aggregation_path(args.data_dir, spec.name, k, i, shards) for i in range(shards)]
-        if path.exists()
-    ]
-
-    def keep(part: Dataset) -> None:
-        save_dataset(part, aggregation_path(args.data_dir, spec.name, int(part.meta["round"]), int(part.meta["shard"]),
-                                            shards))
-
+    earlier = stored_labels(args.data_dir, spec, range(1, first))  # DAgger aggregates every round's labels
     if earlier:
         print(f"{spec.name}: aggregating {sum(len(d.paths) for d in earlier)} labelled paths of earlier rounds")
     for outcome, record in aggregate(spec, model, dataset, graph=graph, first_round=first, earlier=earlier,
-                                     collected=keep, progress=ProgressBar()):
+                                     collected=lambda part: keep_labels(args.data_dir, part), progress=ProgressBar()):
         history = [*lineage, {**record, "from_version": version}]
         info = {"command": command, "code": _code_version(), "dataset": dataset.meta, "aggregation": history}
         made = store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info, activate=record["kept"])

@@ -8,12 +8,14 @@ from oraclenet.oracle.dataset import (
     dataset_path,
     generate_dataset,
     generate_shard,
+    keep_labels,
     load_dataset,
     merge_shards,
     run_folder,
     save_dataset,
     shard_path,
     shard_sizes,
+    stored_labels,
 )
 from oraclenet.oracle.grid import (
     GridGraph,
@@ -41,6 +43,7 @@ __all__ = [
     "generate_shard",
     "grid_key",
     "grid_path",
+    "keep_labels",
     "load_dataset",
     "load_grid",
     "make_grid",
@@ -53,5 +56,6 @@ __all__ = [
     "run_folder",
     "shard_path",
     "shard_sizes",
+    "stored_labels",
     "shortest_paths",
 ]

@@ -379,3 +379,18 @@ def load_dataset(path: str | Path, spec: EnvironmentSpec | None = None) -> Datas
     if spec is not None and meta.get("dataset_hash") != spec.dataset_hash():
         raise ArtifactError(f"dataset {path} was made for another version of {spec.name!r}; regenerate it")
     return dataset
+
+
+def stored_labels(data_dir: str | Path, spec: EnvironmentSpec, rounds: range) -> list[Dataset]:
+    """The labelled paths of aggregation rounds `rounds` of `spec` in the data folder (its shared folder,
+    where `oraclenet aggregate` keeps them: `keep_labels`), of those it holds."""
+    shards = spec.aggregation.shards
+    found = [aggregation_path(data_dir, spec.name, k, i, shards) for k in rounds for i in range(shards)]
+    return [load_dataset(path, spec) for path in found if path.exists()]
+
+
+def keep_labels(data_dir: str | Path, part: Dataset) -> None:
+    """Keep one aggregation shard's labelled paths where `stored_labels` finds them."""
+    m = part.meta
+    save_dataset(part, aggregation_path(data_dir, str(m["environment"]), int(m["round"]), int(m["shard"]),
+                                        int(m["shards"])))
