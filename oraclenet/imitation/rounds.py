@@ -134,26 +134,34 @@ def _sample(visits: list[Visit], n: int, rng: np.random.Generator) -> list[Visit
 def evaluate(policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSpec) -> dict[str, Any]:
     """The policy on `spec.aggregation.eval_queries` held-apart queries that need the network, fallback
     off: success with and without repair, the repaired share of branch steps, plan times."""
-    queries = nontrivial_queries(checker, spec.aggregation.eval_queries, np.random.default_rng(_EVAL_STREAM))
-    planner = OracleNetPlanner(policy, checker, spec.planner)
-    ours: list[PlanResult | None] = []
-    bare: list[PlanResult | None] = []
-    for i, (s, g) in enumerate(queries):
-        ours.append(planner.plan(s, g, PlanOptions(seed=i, fallback=False)))
-        bare.append(planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=False)))
-    return nontrivial(ours, bare)
+    queries = _held_apart(checker, spec, _EVAL_STREAM)
+    return nontrivial(_plans(policy, checker, spec, queries), _plans(policy, checker, spec, queries, repair=False))
 
 
-def select(policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSpec) -> tuple[float, float]:
-    """How `policy` plans `spec.aggregation.eval_queries` held-apart queries that need the network (not
-    `evaluate`'s), fallback off: its neural success and its repaired share of branch steps."""
-    queries = nontrivial_queries(checker, spec.aggregation.eval_queries, np.random.default_rng(_SELECT_STREAM))
-    planner = OracleNetPlanner(policy, checker, spec.planner)
-    plans = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(queries)]
+def select(
+    policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSpec, queries: Sequence[tuple[Array, Array]]
+) -> tuple[float, float]:
+    """How `policy` plans `queries` (`_held_apart`'s, not `evaluate`'s), fallback off: its neural success
+    and its repaired share of branch steps."""
+    plans = _plans(policy, checker, spec, queries)
     figures = nontrivial(plans, plans)
     if not figures["queries"]:
         return (1.0, 0.0)
     return (float(figures["neural_success_rate"]), float(figures["repaired_step_share"]))
+
+
+def _held_apart(checker: CollisionChecker, spec: EnvironmentSpec, stream: int) -> list[tuple[Array, Array]]:
+    """`spec.aggregation.eval_queries` queries that need the network, the same every time from `stream`."""
+    return nontrivial_queries(checker, spec.aggregation.eval_queries, np.random.default_rng(stream))
+
+
+def _plans(
+    policy: NumpyPolicy, checker: CollisionChecker, spec: EnvironmentSpec, queries: Sequence[tuple[Array, Array]],
+    repair: bool = True,
+) -> list[PlanResult | None]:
+    """`policy`'s plan of each query, fallback off, query i seeded with i."""
+    planner = OracleNetPlanner(policy, checker, spec.planner)
+    return [planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=repair)) for i, (s, g) in enumerate(queries)]
 
 
 def _best_epoch(tried: Sequence[tuple[int, tuple[float, float]]]) -> int:
@@ -205,17 +213,19 @@ def finetune(
     )
     before = before or evaluate(model.policy(), checker, spec)
     # epoch 0 is the model as it came: a fine-tune whose every epoch plans worse returns it unchanged
-    tried = [(0, select(model.policy(), checker, spec), model.weights)]
+    judged_on = _held_apart(checker, spec, _SELECT_STREAM)
+    tried = [(0, select(model.policy(), checker, spec, judged_on), model.weights)]
 
     def try_epoch(_train_s: float, epoch: int, weights: dict[str, torch.Tensor]) -> None:
-        tried.append((epoch, select(NumpyPolicy(model.network, model.norm, weights), checker, spec), weights))
+        policy = NumpyPolicy(model.network, model.norm, weights)
+        tried.append((epoch, select(policy, checker, spec, judged_on), weights))
 
     outcome = train(
         spec, data, progress, start_from=(model.weights, model.norm), max_minutes=settings.finetune_minutes,
         learning_rate=settings.learning_rate, snapshot=try_epoch, snapshot_weights="last",
     )
     chosen = _best_epoch([(epoch, figures) for epoch, figures, _ in tried])
-    weights = tried[chosen][2]
+    weights = tried[chosen][2]  # tried[k] is epoch k's
     outcome = replace(outcome, weights=weights)
     after = before if chosen == 0 else evaluate(NumpyPolicy(outcome.network, outcome.norm, weights), checker, spec)
     this_round = [d.meta for d in labelled if d.meta.get("round") == round_]
