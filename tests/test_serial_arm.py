@@ -352,6 +352,18 @@ def test_the_spheres_cover_every_collision_shape(model: SerialArmModel) -> None:
         assert gaps.min(axis=1).max() <= 1e-9, f"shape {s} of {shape.link} sticks out of its spheres"
 
 
+def test_each_shapes_bounding_sphere_holds_all_its_spheres(model: SerialArmModel) -> None:
+    # The sphere stage skips a shape's spheres wherever its bounding sphere touches nothing: a sphere
+    # poking out of it could then touch a box or a link unseen, and a colliding arm would pass as clear.
+    spheres = model.spheres
+    for s in range(len(model._shapes)):
+        mine = spheres.shape == s
+        reach = np.linalg.norm(spheres.local[mine, :3] - spheres.bound_center[s], axis=1) + spheres.radius[mine]
+        assert reach.max() < spheres.bound_radius[s], f"shape {s}: a sphere reaches past its bounding sphere"
+        # and it is tight: not so large that it clears nothing
+        assert spheres.bound_radius[s] <= reach.max() * (1 + 1e-6) + 1e-6
+
+
 def test_the_inner_balls_lie_inside_their_shapes_by_the_margin(model: SerialArmModel) -> None:
     # A contact the inner balls find must be one FCL finds: every ball, grown by the margin, lies
     # within its solid primitive (checked on points of the grown ball's surface, by the primitive's own

@@ -218,13 +218,22 @@ class SerialArmModel:
                 "shape_body": self._shape_body, "shape_pose": self._shape_pose,
                 "shape_center": np.ascontiguousarray(self._center[:, :3, 0]),
                 "shape_half": np.ascontiguousarray(self._half[:, :3, 0]), "sphere_shape": sp.shape,
-                "sphere_local": sp.local, "sphere_radius": sp.radius, "inner": sp.inner, "box_lo": scene.box_lo,
-                "box_hi": scene.box_hi, "solid": scene.solid_box, "margin": 2 * BOX_PAD, "pair_a": sp.pair_a,
-                "pair_b": sp.pair_b, "pair_start": sp.pair_start, "pair_sa": self._pa, "pair_sb": self._pb,
-                "ball_local": sp.ball_local, "ball_radius": sp.ball_radius, "ball_start": sp.ball_start,
+                # the stages place spheres straight from the body frames: their centres in their bodies
+                "sphere_local": self._in_bodies(sp.local, sp.shape), "sphere_radius": sp.radius, "inner": sp.inner,
+                "box_lo": scene.box_lo, "box_hi": scene.box_hi, "solid": scene.solid_box, "margin": 2 * BOX_PAD,
+                "pair_a": sp.pair_a, "pair_b": sp.pair_b, "pair_start": sp.pair_start, "pair_sa": self._pa,
+                "pair_sb": self._pb, "ball_local": sp.ball_local, "ball_radius": sp.ball_radius,
+                "ball_start": sp.ball_start, "sphere_start": np.append(sp.shape_start, len(sp.shape)).astype(np.intp),
+                "bound_local": self._in_bodies(np.hstack([sp.bound_center, np.ones((len(sp.bound_center), 1))]),
+                                               np.arange(len(self._shapes))),
+                "bound_radius": sp.bound_radius,
             }
             self._arrays = tuple(fields[name] for name in ARM_FIELDS)
         return self._arrays
+
+    def _in_bodies(self, local: NDArray[np.float64], shape: NDArray[np.intp]) -> NDArray[np.float64]:
+        """Homogeneous points (k, 4) in shapes `shape` (k,), in those shapes' bodies' frames."""
+        return np.ascontiguousarray(np.einsum("kij,kj->ki", self._shape_pose[shape], local))
 
     def _stage(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.int8]:
         """The compiled sphere stage's verdict on every row of `qs` (see `oraclenet.robots.sphere_stage`)."""

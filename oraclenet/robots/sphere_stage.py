@@ -40,28 +40,34 @@ _SPREAD = 8
 
 # The arm tuple's fields, in order: each joint's motion a + f b + g c (f, g = sin, cos of a turn; q, 0 of
 # a slide) and which joints turn; the base; each shape's body, pose in it, and box (centre, half-extents);
-# each sphere's shape, homogeneous centre in it and radius, and per shape whether its spheres' centres
+# each sphere's shape, homogeneous centre in its shape's *body* (the shape's pose folded in, so a check
+# places spheres straight from the joint frames) and radius, and per shape whether its spheres' centres
 # lie inside it; the scene's boxes (padded), which are exactly their piece, and the margin inside them;
 # the self pairs' sphere pairs, where each shape pair's begin, and the self pairs as shapes; the inner
-# balls' homogeneous centres in their shape and radii, and where each shape's begin.
+# balls' homogeneous centres in their shape and radii, and where each shape's begin; where each shape's
+# spheres begin; and each shape's bounding sphere (homogeneous centre in its body, radius), which holds
+# all its spheres: where it touches no box, or no other shape's, none of its spheres does, so most
+# configurations are cleared shape by shape, not sphere by sphere.
 ARM_FIELDS = (
     "a", "b", "c", "turns", "base", "shape_body", "shape_pose", "shape_center", "shape_half", "sphere_shape",
     "sphere_local", "sphere_radius", "inner", "box_lo", "box_hi", "solid", "margin", "pair_a", "pair_b",
-    "pair_start", "pair_sa", "pair_sb", "ball_local", "ball_radius", "ball_start",
+    "pair_start", "pair_sa", "pair_sb", "ball_local", "ball_radius", "ball_start", "sphere_start", "bound_local",
+    "bound_radius",
 )
 (_A, _B, _C, _TURNS, _BASE, _SHAPE_BODY, _SHAPE_POSE, _SHAPE_CENTER, _SHAPE_HALF, _SPHERE_SHAPE, _SPHERE_LOCAL,
  _SPHERE_RADIUS, _INNER, _BOX_LO, _BOX_HI, _SOLID, _MARGIN, _PAIR_A, _PAIR_B, _PAIR_START, _PAIR_SA, _PAIR_SB,
- _BALL_LOCAL, _BALL_RADIUS, _BALL_START) = range(len(ARM_FIELDS))
+ _BALL_LOCAL, _BALL_RADIUS, _BALL_START, _SPHERE_START, _BOUND_LOCAL, _BOUND_RADIUS) = range(len(ARM_FIELDS))
 
 
 @njit(cache=True, nogil=True)
-def _place(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array) -> None:
-    """Every shape's world frame at `q` into `placed`, every sphere's world centre into `centres`.
-    Rows are indexed in place, never sliced (a view in a loop this hot costs more than its
-    arithmetic), and a frame's last row, always (0, 0, 0, 1), is left as the caller set it."""
+def _place(q: Array, arm: Arm, frames: Array, motion: Array, centres: Array, bounds: Array) -> None:
+    """Every body's world frame at `q` into `frames`, every sphere's world centre into `centres` and
+    every shape's bounding centre into `bounds`. Rows are indexed in place, never sliced (a view in a
+    loop this hot costs more than its arithmetic), and a frame's last row, always (0, 0, 0, 1), is
+    left as the caller set it."""
     a, b, c, turns = arm[_A], arm[_B], arm[_C], arm[_TURNS]
-    shape_body, shape_pose = arm[_SHAPE_BODY], arm[_SHAPE_POSE]
-    sphere_shape, sphere_local = arm[_SPHERE_SHAPE], arm[_SPHERE_LOCAL]
+    shape_body, sphere_shape, sphere_local, bound_local = arm[_SHAPE_BODY], arm[_SPHERE_SHAPE], \
+        arm[_SPHERE_LOCAL], arm[_BOUND_LOCAL]
     for i in range(q.shape[0]):
         f, g = (math.sin(q[i]), math.cos(q[i])) if turns[i] else (q[i], 0.0)
         for r in range(4):
@@ -71,6 +77,23 @@ def _place(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, cent
             for col in range(4):
                 frames[i + 1, r, col] = (frames[i, r, 0] * motion[0, col] + frames[i, r, 1] * motion[1, col]
                                          + frames[i, r, 2] * motion[2, col] + frames[i, r, 3] * motion[3, col])
+    for m in range(sphere_shape.shape[0]):
+        k = shape_body[sphere_shape[m]]
+        for d in range(3):
+            centres[m, d] = (frames[k, d, 0] * sphere_local[m, 0] + frames[k, d, 1] * sphere_local[m, 1]
+                             + frames[k, d, 2] * sphere_local[m, 2] + frames[k, d, 3])
+    for s in range(shape_body.shape[0]):
+        k = shape_body[s]
+        for d in range(3):
+            bounds[s, d] = (frames[k, d, 0] * bound_local[s, 0] + frames[k, d, 1] * bound_local[s, 1]
+                            + frames[k, d, 2] * bound_local[s, 2] + frames[k, d, 3])
+
+
+@njit(cache=True, nogil=True)
+def _place_shapes(arm: Arm, frames: Array, placed: Array) -> None:
+    """Every shape's world frame into `placed`, from the body frames `_place` made (its last rows as the
+    caller set them): only a configuration the spheres cannot decide needs them."""
+    shape_body, shape_pose = arm[_SHAPE_BODY], arm[_SHAPE_POSE]
     for s in range(shape_body.shape[0]):
         k = shape_body[s]
         for r in range(3):
@@ -79,11 +102,6 @@ def _place(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, cent
                     frames[k, r, 0] * shape_pose[s, 0, col] + frames[k, r, 1] * shape_pose[s, 1, col]
                     + frames[k, r, 2] * shape_pose[s, 2, col] + frames[k, r, 3] * shape_pose[s, 3, col]
                 )
-    for m in range(sphere_shape.shape[0]):
-        s = sphere_shape[m]
-        for d in range(3):
-            centres[m, d] = (placed[s, d, 0] * sphere_local[m, 0] + placed[s, d, 1] * sphere_local[m, 1]
-                             + placed[s, d, 2] * sphere_local[m, 2] + placed[s, d, 3] * sphere_local[m, 3])
 
 
 @njit(cache=True, nogil=True)
@@ -147,49 +165,66 @@ def _inner_certain(arm: Arm, placed: Array, balls: Array) -> bool:
 
 
 @njit(cache=True, nogil=True)
-def _verdict(q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array, balls: Array) -> int:
-    """One configuration's verdict, with work buffers the caller allocates once."""
-    _place(q, arm, frames, motion, placed, centres)
-    shape_body, sphere_shape, sphere_radius, inner = arm[_SHAPE_BODY], arm[_SPHERE_SHAPE], arm[_SPHERE_RADIUS], \
-        arm[_INNER]
+def _verdict(
+    q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array, balls: Array, bounds: Array,
+) -> int:
+    """One configuration's verdict, with work buffers the caller allocates once. `placed` is filled
+    only where the verdict is `UNKNOWN` (what the exact stage needs)."""
+    _place(q, arm, frames, motion, centres, bounds)
+    shape_body, sphere_radius, inner = arm[_SHAPE_BODY], arm[_SPHERE_RADIUS], arm[_INNER]
     box_lo, box_hi, solid, margin = arm[_BOX_LO], arm[_BOX_HI], arm[_SOLID], arm[_MARGIN]
-    pair_a, pair_b = arm[_PAIR_A], arm[_PAIR_B]
+    pair_a, pair_b, pair_start, pair_sa, pair_sb = arm[_PAIR_A], arm[_PAIR_B], arm[_PAIR_START], arm[_PAIR_SA], \
+        arm[_PAIR_SB]
+    sphere_start, bound_radius = arm[_SPHERE_START], arm[_BOUND_RADIUS]
     status = CLEAR
-    for m in range(sphere_shape.shape[0]):
-        s = sphere_shape[m]
+    for s in range(shape_body.shape[0]):
         if shape_body[s] == 0:
             continue
-        r2 = (sphere_radius[m] + _PAD) ** 2
+        reach2 = (bound_radius[s] + _PAD) ** 2
         for j in range(box_lo.shape[0]):
-            if _box_gap(centres, m, box_lo, box_hi, j) > r2:
-                continue
-            status = UNKNOWN
-            if solid[j] and inner[s]:
-                inside = True
-                for d in range(3):
-                    if not (box_lo[j, d] + margin < centres[m, d] < box_hi[j, d] - margin):
-                        inside = False
-                if inside:
-                    return CERTAIN
-    if status == CLEAR:
-        for t in range(pair_a.shape[0]):
-            if _spheres_touch(centres, sphere_radius, pair_a[t], pair_b[t]):
+            if _box_gap(bounds, s, box_lo, box_hi, j) > reach2:
+                continue  # the bounding sphere clears the box: so does every sphere inside it
+            for m in range(sphere_start[s], sphere_start[s + 1]):
+                if _box_gap(centres, m, box_lo, box_hi, j) > (sphere_radius[m] + _PAD) ** 2:
+                    continue
                 status = UNKNOWN
+                if solid[j] and inner[s]:
+                    inside = True
+                    for d in range(3):
+                        if not (box_lo[j, d] + margin < centres[m, d] < box_hi[j, d] - margin):
+                            inside = False
+                    if inside:
+                        return CERTAIN
+    if status == CLEAR:
+        for t in range(pair_sa.shape[0]):
+            sa, sb = pair_sa[t], pair_sb[t]
+            if _gap2(bounds, sa, sb) > (bound_radius[sa] + bound_radius[sb] + 2 * _PAD) ** 2:
+                continue  # the bounding spheres are apart: so is every pair of spheres inside them
+            end = pair_start[t + 1] if t + 1 < pair_sa.shape[0] else pair_a.shape[0]
+            for u in range(pair_start[t], end):
+                if _spheres_touch(centres, sphere_radius, pair_a[u], pair_b[u]):
+                    status = UNKNOWN
+                    break
+            if status == UNKNOWN:
                 break
-    if status == UNKNOWN and _inner_certain(arm, placed, balls):
-        return CERTAIN
+    if status == UNKNOWN:
+        _place_shapes(arm, frames, placed)
+        if _inner_certain(arm, placed, balls):
+            return CERTAIN
     return status
 
 
 @njit(cache=True, nogil=True)
-def _buffers(arm: Arm, dof: int) -> tuple[Array, Array, Array, Array, Array]:
-    """Work buffers of `_verdict`: frames, one joint's motion, placed shapes, sphere and ball centres."""
-    frames, placed = np.zeros((dof + 1, 4, 4)), np.zeros((arm[_SHAPE_BODY].shape[0], 4, 4))
+def _buffers(arm: Arm, dof: int) -> tuple[Array, Array, Array, Array, Array, Array]:
+    """Work buffers of `_verdict`: frames, one joint's motion, placed shapes, sphere and ball centres,
+    and the shapes' bounding centres."""
+    shapes = arm[_SHAPE_BODY].shape[0]
+    frames, placed = np.zeros((dof + 1, 4, 4)), np.zeros((shapes, 4, 4))
     frames[0] = arm[_BASE]
     frames[:, 3, 3] = 1.0  # `_place` leaves the last rows as they are
     placed[:, 3, 3] = 1.0
     centres, balls = np.empty((arm[_SPHERE_SHAPE].shape[0], 3)), np.empty((max(1, arm[_BALL_RADIUS].shape[0]), 3))
-    return frames, np.empty((4, 4)), placed, centres, balls
+    return frames, np.empty((4, 4)), placed, centres, balls, np.empty((shapes, 3))
 
 
 @njit(cache=True, nogil=True)
@@ -197,10 +232,10 @@ def sphere_stage(qs: Array, arm: Arm) -> NDArray[np.int8]:
     """(n,) `CLEAR`, `CERTAIN` or `UNKNOWN` for every configuration of `qs`. Each joint's motion is
     a[i] + f b[i] + g c[i] (f, g = sin, cos of a turn; q, 0 of a slide); body 0 is the base and its
     shapes are not tested against the scene here."""
-    frames, motion, placed, centres, balls = _buffers(arm, qs.shape[1])
+    frames, motion, placed, centres, balls, bounds = _buffers(arm, qs.shape[1])
     out = np.zeros(qs.shape[0], dtype=np.int8)
     for k in range(qs.shape[0]):
-        out[k] = _verdict(qs[k], arm, frames, motion, placed, centres, balls)
+        out[k] = _verdict(qs[k], arm, frames, motion, placed, centres, balls, bounds)
     return out
 
 
@@ -236,11 +271,8 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
     pair_a, pair_b, pair_start, pair_sa, pair_sb = arm[_PAIR_A], arm[_PAIR_B], arm[_PAIR_START], arm[_PAIR_SA], \
         arm[_PAIR_SB]
     n, shapes, pieces, pairs = qs.shape[0], shape_body.shape[0], box_lo.shape[0], pair_sa.shape[0]
-    frames, motion, _, centres, balls = _buffers(arm, qs.shape[1])
-    sphere_start = np.zeros(shapes + 1, dtype=np.intp)
-    for m in range(arm[_SPHERE_SHAPE].shape[0]):
-        sphere_start[arm[_SPHERE_SHAPE][m] + 1] += 1
-    sphere_start = np.cumsum(sphere_start)
+    frames, motion, _, centres, balls, bounds = _buffers(arm, qs.shape[1])
+    sphere_start = arm[_SPHERE_START]
     certain = np.zeros(n, dtype=np.bool_)
     placed = np.zeros((n, shapes, 4, 4))
     placed[:, :, 3, 3] = 1.0  # `_place` fills the other rows
@@ -249,7 +281,7 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
     wlo, whi = np.empty((shapes, 3)), np.empty((shapes, 3))
     found = 0
     for k in range(n):
-        status = _verdict(qs[k], arm, frames, motion, placed[k], centres, balls)
+        status = _verdict(qs[k], arm, frames, motion, placed[k], centres, balls, bounds)
         if status != UNKNOWN:
             certain[k] = status == CERTAIN
             continue
@@ -289,7 +321,7 @@ def motion_stage(
     leaves the bounds or certainly collides (points spread along the motion first), else `UNKNOWN`
     where some configuration is, else `CLEAR`. Also those configurations (k, dof) and their motion."""
     n, dof = starts.shape
-    frames, motion, placed, centres, balls = _buffers(arm, dof)
+    frames, motion, placed, centres, balls, bounds = _buffers(arm, dof)
     delta = np.empty((n, dof))
     steps = np.empty(n, dtype=np.int64)
     for m in range(n):
@@ -328,7 +360,7 @@ def motion_stage(
                         v = lo[d] + (v - lo[d]) % _TWO_PI
                     inside = inside and lo[d] <= v <= hi[d]
                     q[d] = v
-                status = CERTAIN if not inside else _verdict(q, arm, frames, motion, placed, centres, balls)
+                status = CERTAIN if not inside else _verdict(q, arm, frames, motion, placed, centres, balls, bounds)
                 if status == CERTAIN:
                     verdict = CERTAIN
                     break

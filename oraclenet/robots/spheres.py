@@ -105,6 +105,11 @@ class SphereModel:
     ball_local: Array  # (b, 4): homogeneous centres in their shape's frame
     ball_radius: Array  # (b,)
     ball_start: NDArray[np.intp]  # (shapes + 1,)
+    # Per shape, a sphere holding all its spheres (in its frame): where that one touches nothing, none
+    # of them does, so a check clears a shape at once. Grown a hair past the farthest sphere's rim, so
+    # that rounding in placing it never clears what a sphere inside it touches.
+    bound_center: Array  # (shapes, 3)
+    bound_radius: Array  # (shapes,)
 
     @classmethod
     def fit(
@@ -128,10 +133,15 @@ class SphereModel:
         pa = [i for a, b in self_pairs for i in of[a] for _ in of[b]]
         pb = [j for a, b in self_pairs for _ in of[a] for j in of[b]]
         counts = [len(of[a]) * len(of[b]) for a, b in self_pairs]
+        xyz, radii = np.array(local).reshape(-1, 4)[:, :3], np.array(radius)
+        bound_center = np.array([(xyz[o].min(axis=0) + xyz[o].max(axis=0)) / 2 for o in of]).reshape(-1, 3)
+        bound_radius = np.array([np.max(np.linalg.norm(xyz[o] - c, axis=1) + radii[o])
+                                 for o, c in zip(of, bound_center)])
         return cls(
             shapes, np.array(local).reshape(-1, 4), np.array(radius), np.array(pa, dtype=np.intp),
             np.array(pb, dtype=np.intp), np.array([o[0] for o in of], dtype=np.intp),
             np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp) if counts else np.zeros(0, np.intp),
             inner, np.array(ball_local, dtype=np.float64).reshape(-1, 4), np.array(ball_radius, dtype=np.float64),
-            np.concatenate([[0], np.cumsum(ball_count)]).astype(np.intp),
+            np.concatenate([[0], np.cumsum(ball_count)]).astype(np.intp), bound_center,
+            bound_radius * (1 + 1e-9) + 1e-9,
         )
