@@ -453,3 +453,32 @@ def test_compiled_arm_motions_answer_as_fcl_on_every_interpolated_configuration(
     checker = collision_checker(shelf)
     assert isinstance(checker.robot, SerialArmModel) and checker.compiled_motions
     assert 0.1 < assert_motions_match_fcl(checker, seed=8) < 0.95
+
+
+def test_compiled_arm_steps_and_segments_check_their_ends_as_fcl_does(shelf: EnvironmentSpec) -> None:
+    # A step's new configuration and a shortcut's new points are checked in the same compiled call as
+    # their motion: an end in collision, out of bounds or NaN must block it, as separate calls would.
+    checker = collision_checker(shelf)
+    assert checker.compiled_steps and checker.compiled_segments
+    space, scene, robot = checker.space, checker.scene, checker.robot
+    assert isinstance(robot, SerialArmModel)
+    rng = np.random.default_rng(11)
+    a = space.sample(rng, 300)
+    b = a + (space.sample(rng, 300) - a) * rng.choice([0.05, 0.3], size=(300, 1))
+    b[:10] = space.hi + 0.1  # out of bounds
+    a[10:15] = np.nan
+
+    def free(q: np.ndarray) -> bool:
+        return bool(np.all(q >= space.lo) and np.all(q <= space.hi)) and not robot.collides_fcl(scene, q)
+
+    def motion_free(x: np.ndarray, y: np.ndarray) -> bool:
+        return all(free(q) for q in space.interpolate(x, y, checker.resolution)[1:-1])
+
+    segments = np.array([free(x) and free(y) and motion_free(x, y) for x, y in zip(a, b)])
+    np.testing.assert_array_equal(checker.segments_are_free(a, b), segments)
+    np.testing.assert_array_equal([checker.segment_is_free(x, y) for x, y in zip(a, b)], segments)
+    starts = np.array([free(x) for x in a])  # a step begins where the last one ended: a valid head
+    steps = np.array([free(y) and motion_free(x, y) for x, y in zip(a[starts], b[starts])])
+    np.testing.assert_array_equal(checker.steps_are_free(a[starts], b[starts]), steps)
+    # the draw holds every kind: free segments, blocked ones, and ends that block them
+    assert 0.05 < segments.mean() < 0.9 and not segments[:15].any() and 0.05 < steps.mean() < 0.95

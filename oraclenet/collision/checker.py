@@ -74,6 +74,15 @@ class RobotModel(Protocol):
         planner's step: its new configuration and the motion there); None where the model has none."""
         ...
 
+    def segments_collide(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        """Whether a[i] or b[i] lies outside `space`'s bounds or touches something, or the motion between
+        does (as `motions_collide` decides it), all in one compiled call (a segment neither of whose
+        ends is known valid: a shortcut's cut); None where the model has none."""
+        ...
+
 
 class CollisionChecker:
     """`is_valid`, `are_valid` and `segment_is_free` for one robot in one scene.
@@ -111,6 +120,10 @@ class CollisionChecker:
         ) is not None
         # Whether a step (its new configuration, bounds included, and the motion there) is one compiled call.
         self.compiled_steps = robot.steps_collide(
+            scene, space, resolution, space.lo[None, :].copy(), space.lo[None, :].copy()
+        ) is not None
+        # Whether a segment (both ends, bounds included, and the motion between) is one compiled call.
+        self.compiled_segments = robot.segments_collide(
             scene, space, resolution, space.lo[None, :].copy(), space.lo[None, :].copy()
         ) is not None
         # Seconds one configuration's check costs, a running average over batches (`motion_cost_s`).
@@ -169,6 +182,8 @@ class CollisionChecker:
         else at every `resolution` step, both ends included)."""
         a = np.asarray(a, dtype=np.float64)
         b = np.asarray(b, dtype=np.float64)
+        if self.compiled_segments and a.shape == b.shape == (self.space.dof,) and not self.nothing_to_hit:
+            return bool(self.segments_are_free(a, b)[0])
         if not (self.is_valid(a) and self.is_valid(b)):
             return False
         return self.motion_is_free(a, b)
@@ -268,6 +283,12 @@ class CollisionChecker:
                 self.checks += 3 * len(a)
                 swept: NDArray[np.bool_] = self.space.contains(a) & ~blocked
                 return swept
+        if self.compiled_segments and not self.nothing_to_hit:
+            blocked = self.robot.segments_collide(self.scene, self.space, self.resolution, a, b)
+            if blocked is not None:
+                self.checks += 3 * len(a)
+                segments: NDArray[np.bool_] = ~blocked
+                return segments
         ok = self.are_valid(np.concatenate([a, b]))
         free = ok[: len(a)] & ok[len(a) :]
         if free.any():

@@ -136,6 +136,12 @@ class PlanarArmModel:
         return chain_steps_blocked(fp, self.base, self.lengths, self._half_widths_array, self.capsule, a, b,
                                    resolution, space.lo, space.hi, space.continuous)
 
+    def segments_collide(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        return None  # a segment is its ends' validity and a step (`CollisionChecker.segments_are_free`)
+
     def step_kernel(self, scene: Scene) -> StepKernel | None:
         """What `steps_collide`'s compiled loop takes (None where FCL checks): for a compiled rollout."""
         fp = self._footprint(scene)

@@ -100,6 +100,12 @@ class PointRobotModel:
         fp = self._footprint(scene)
         return None if fp is None else steps_blocked(fp, a, b, space.lo, space.hi, self.radius + _PAD)
 
+    def segments_collide(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        return None  # a segment is its ends' validity and a step (`CollisionChecker.segments_are_free`)
+
     def step_kernel(self, scene: Scene) -> StepKernel | None:
         """What `steps_collide`'s compiled loop takes (None where FCL checks): for a compiled rollout."""
         fp = self._footprint(scene)

@@ -270,22 +270,36 @@ class SerialArmModel:
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
-        return None  # its validity and motion checks are separate calls
+        """A planner's steps a[i] → b[i]: b[i] first, then the motion there, in one compiled call."""
+        return self._motions(scene, space, resolution, a, b, 1)
+
+    def segments_collide(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64],
+    ) -> NDArray[np.bool_] | None:
+        """Segments a[i] → b[i], ends included (checked first), in one compiled call."""
+        return self._motions(scene, space, resolution, a, b, 2)
 
     def motions_collide(
         self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
         b: NDArray[np.float64],
     ) -> NDArray[np.bool_] | None:
-        """Every motion's configurations at the resolution through the compiled sphere stage in one
-        call; those it cannot decide, of motions it does not find blocked, then go to the exact stage:
-        a few one at a time, stopping at the first that collides (a blocked motion is usually blocked
-        at its first), many in one batch."""
+        return self._motions(scene, space, resolution, a, b, 0)
+
+    def _motions(
+        self, scene: Scene, space: ConfigurationSpace, resolution: float, a: NDArray[np.float64],
+        b: NDArray[np.float64], ends: int,
+    ) -> NDArray[np.bool_]:
+        """Every motion's configurations at the resolution (and `ends` of its ends: `motion_stage`)
+        through the compiled sphere stage in one call; those it cannot decide, of motions it does not
+        find blocked, then go to the exact stage: a few one at a time, stopping at the first that
+        collides (a blocked motion is usually blocked at its first), many in one batch."""
         a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, self.dof)
         b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, self.dof)
         if self._fixed_part_hits(scene):
             return np.ones(len(a), dtype=bool)
         verdicts, unknown, owner = motion_stage(
-            a, b, resolution, space.lo, space.hi, space.continuous, self._stage_arrays(scene)
+            a, b, resolution, space.lo, space.hi, space.continuous, self._stage_arrays(scene), ends
         )
         out: NDArray[np.bool_] = verdicts == CERTAIN
         if len(unknown):

@@ -314,17 +314,28 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
 
 @njit(cache=True, nogil=True)
 def motion_stage(
-    starts: Array, ends: Array, resolution: float, lo: Array, hi: Array, continuous: Flags, arm: Arm,
+    starts: Array, ends: Array, resolution: float, lo: Array, hi: Array, continuous: Flags, arm: Arm, check: int,
 ) -> tuple[NDArray[np.int8], Array, Index]:
-    """The verdicts of the straight motions starts[i] → ends[i] (ends valid) over the configurations
+    """The verdicts of the straight motions starts[i] → ends[i] over the configurations
     `ConfigurationSpace.interpolate` puts along them at `resolution`: `CERTAIN` at the first that
-    leaves the bounds or certainly collides (points spread along the motion first), else `UNKNOWN`
-    where some configuration is, else `CLEAR`. Also those configurations (k, dof) and their motion."""
+    leaves the bounds or certainly collides, else `UNKNOWN` where some configuration is, else `CLEAR`.
+    Also those configurations (k, dof) and their motion. `check` says which ends are checked too, and
+    first (each as it is, not wrapped, as `CollisionChecker.is_valid` takes it): none (0: both known
+    valid), the end (1: a planner's step), or the end and the start (2: a segment); then the points
+    spread along the motion, then the rest."""
     n, dof = starts.shape
     frames, motion, placed, centres, balls, bounds = _buffers(arm, dof)
     delta = np.empty((n, dof))
-    steps = np.empty(n, dtype=np.int64)
+    steps = np.ones(n, dtype=np.int64)
+    out = np.zeros(n, dtype=np.int8)
     for m in range(n):
+        for e in range(check):  # an end out of bounds (or NaN) blocks its motion before any arithmetic
+            for d in range(dof):
+                v = ends[m, d] if e == 0 else starts[m, d]
+                if not (lo[d] <= v <= hi[d]):
+                    out[m] = CERTAIN
+        if out[m] == CERTAIN:
+            continue
         total = 0.0
         for d in range(dof):
             dd = ends[m, d] - starts[m, d]
@@ -333,34 +344,41 @@ def motion_stage(
             delta[m, d] = dd
             total += dd * dd
         steps[m] = max(1, math.ceil(math.sqrt(total) / resolution))
-    unknown = np.empty((max(1, int(np.sum(steps - 1))), dof))
+    unknown = np.empty((max(1, int(np.sum(steps - 1)) + check * n), dof))
     owner = np.empty(unknown.shape[0], dtype=np.intp)
     found = 0
-    out = np.zeros(n, dtype=np.int8)
     q = np.empty(dof)
     for m in range(n):
+        if out[m] == CERTAIN:
+            continue
         first = found
         stride = max(1, (steps[m] - 1) // _SPREAD)
         spread_points = (steps[m] - 2 - stride // 2) // stride + 1
         verdict = CLEAR
-        for spread in (True, False):
-            for k in range(spread_points if spread else steps[m] - 1):
-                if spread:  # the spread points, the middle first (`oraclenet.geometry.chains.MIDDLE_FIRST`)
-                    i = 1 + stride // 2 + stride * (MIDDLE_FIRST[spread_points, k]
-                                                    if spread_points < MIDDLE_FIRST.shape[0] else k)
-                else:  # then the rest, in order
-                    i = 1 + k
-                    if (k % stride) == stride // 2:
-                        continue
-                t = i / steps[m]
-                inside = True
-                for d in range(dof):
-                    v = starts[m, d] + t * delta[m, d]
-                    if continuous[d]:
-                        v = lo[d] + (v - lo[d]) % _TWO_PI
-                    inside = inside and lo[d] <= v <= hi[d]
-                    q[d] = v
-                status = CERTAIN if not inside else _verdict(q, arm, frames, motion, placed, centres, balls, bounds)
+        for phase in range(3):  # the ends asked for, the spread points, the rest
+            for k in range(check if phase == 0 else spread_points if phase == 1 else steps[m] - 1):
+                if phase == 0:
+                    for d in range(dof):
+                        q[d] = ends[m, d] if k == 0 else starts[m, d]
+                    status = _verdict(q, arm, frames, motion, placed, centres, balls, bounds)
+                else:
+                    if phase == 1:  # the middle first (`oraclenet.geometry.chains.MIDDLE_FIRST`)
+                        i = 1 + stride // 2 + stride * (MIDDLE_FIRST[spread_points, k]
+                                                        if spread_points < MIDDLE_FIRST.shape[0] else k)
+                    else:  # in order
+                        i = 1 + k
+                        if (k % stride) == stride // 2:
+                            continue
+                    t = i / steps[m]
+                    inside = True
+                    for d in range(dof):
+                        v = starts[m, d] + t * delta[m, d]
+                        if continuous[d]:
+                            v = lo[d] + (v - lo[d]) % _TWO_PI
+                        inside = inside and lo[d] <= v <= hi[d]
+                        q[d] = v
+                    status = CERTAIN if not inside else _verdict(q, arm, frames, motion, placed, centres, balls,
+                                                                 bounds)
                 if status == CERTAIN:
                     verdict = CERTAIN
                     break
