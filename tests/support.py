@@ -53,10 +53,10 @@ def random_free_points(checker: CollisionChecker, n: int, rng: np.random.Generat
 def repair(
     checker: CollisionChecker, last: np.ndarray, epsilon: float, tries: int, rng: np.random.Generator
 ) -> np.ndarray | None:
-    """`repair_steps` of one configuration over one checker's validity check, motion check and wrap."""
+    """`repair_steps` of one configuration over one checker's step check and wrap."""
     out, found = repair_steps(
-        last[None, :], RepairDraws([rng], checker.space.dof, epsilon), [0], are_valid=checker.are_valid,
-        motions_are_free=checker.motions_are_free, wrap=checker.space.wrap, tries=tries, batch=checker.repair_batch,
+        last[None, :], RepairDraws([rng], checker.space.dof, epsilon), [0],
+        steps_free=checker.steps_are_free, wrap=checker.space.wrap, tries=tries, batch=checker.repair_batch,
     )
     return out[0] if found[0] else None
 

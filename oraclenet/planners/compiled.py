@@ -44,7 +44,7 @@ __all__ = ["REPAIR_CHECKS", "compiled_advance", "motion_free_kernel", "robot_ker
 Array = NDArray[np.float64]
 Array32 = NDArray[np.float32]
 Mask = NDArray[np.bool_]
-# Repair candidates an advance call checks at most (it ends with the step it reaches this in), so that
+# Repair checks an advance call makes at most (two a candidate; it ends with the step it reaches this in), so that
 # the deadline is looked at within a few hundred µs on a map whose proposals keep being refused.
 REPAIR_CHECKS = 64
 
@@ -77,8 +77,8 @@ def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker) -> Advance 
         ran = _advance(np.ascontiguousarray(heads, dtype=np.float64), np.asarray(queries, dtype=np.int64), most,
                        tries, REPAIR_CHECKS, moves, moved, repaired, joined, short, checks, draws.steps, draws.first,
                        draws.last, *fixed)
-        # the step checks count as the checker's would (`steps_are_free`: two a step), the repairs' and
-        # the re-checked joins one a check
+        # the step checks count as the checker's would (`steps_are_free`: two a step, and two a repair
+        # candidate), the re-checked joins one a check
         checker.checks += ran * 2 * (rows + rows // 2) + int(checks[0])
         return AdvanceRun(ran, moves[:ran], moved[:ran], repaired[:ran], joined, short)
 
@@ -234,15 +234,14 @@ def _advance(
                         candidate[d] = x[i, d] + draws[queries[k], at, d]
                         if wraps and continuous[d]:
                             candidate[d] = lo[d] + (candidate[d] - lo[d]) % TWO_PI
-                    made += 1
+                    made += 2  # a repair candidate is a step: `repair_steps` checks it with `steps_are_free`
                     if valid_kernel(candidate, lo, hi, vertices, normals, extents, box_lo, box_hi, circles, radius,
-                                    base_x, base_y, lengths, half_widths, capsule, arm):
-                        made += 1
-                        if motion_free_kernel(x[i], candidate, a1, b1, hit, lo, hi, continuous, vertices, normals,
-                                              extents, box_lo, box_hi, circles, radius, base_x, base_y, lengths,
-                                              half_widths, capsule, arm, resolution):
-                            found[i] = True
-                            proposals[i] = candidate
+                                    base_x, base_y, lengths, half_widths, capsule, arm) and motion_free_kernel(
+                                        x[i], candidate, a1, b1, hit, lo, hi, continuous, vertices, normals, extents,
+                                        box_lo, box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule,
+                                        arm, resolution):
+                        found[i] = True
+                        proposals[i] = candidate
                 if not looking:
                     break
             for k in range(pairs):

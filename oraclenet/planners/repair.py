@@ -12,7 +12,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
-    "REPAIR_CHUNK", "MotionsCheck", "RepairDraws", "ValidityBatch", "Wrap", "repair_steps", "seeded_generators",
+    "REPAIR_CHUNK", "MotionsCheck", "RepairDraws", "StepsCheck", "ValidityBatch", "Wrap", "repair_steps",
+    "seeded_generators",
 ]
 
 Array = NDArray[np.float64]
@@ -23,6 +24,7 @@ Index = NDArray[np.intp]
 REPAIR_CHUNK = 32
 ValidityBatch = Callable[[Array], Mask]  # (n, dof) -> (n,)
 MotionsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i], ends already known valid
+StepsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i]: b[i] valid and the motion free, a[i] known valid
 Wrap = Callable[[Array], Array]  # onto the c-space's continuous axes
 
 
@@ -107,15 +109,15 @@ def repair_steps(
     draws: RepairDraws,
     owners: Sequence[int],
     *,
-    are_valid: ValidityBatch,
-    motions_are_free: MotionsCheck,
+    steps_free: StepsCheck,
     wrap: Wrap,
     tries: int,
     batch: int = 1,
     out_of_time: Callable[[], bool] = lambda: False,
 ) -> tuple[Array, Mask]:
     """For each valid row of `lasts`, a random configuration at distance `draws.epsilon` from it that a
-    free motion reaches, drawn from its query's steps (`owners[i]`); (configurations, found) where
+    free motion reaches (`steps_free`: the candidate valid and the motion to it free, one call where
+    the checker has one), drawn from its query's steps (`owners[i]`); (configurations, found) where
     `found[i]` is False when `tries` candidates all failed, or time ran out (that row of the result is
     then `lasts[i]`)."""
     n, dof = lasts.shape
@@ -127,11 +129,7 @@ def repair_steps(
         k = min(max(1, batch), tries - tried, REPAIR_CHUNK)
         steps = np.stack([draws.take(owners[i], k) for i in pending.tolist()])  # (p, k, dof)
         candidates = wrap((lasts[pending, None, :] + steps).reshape(-1, dof))
-        ok = are_valid(candidates)
-        if ok.any():
-            sources = np.repeat(lasts[pending], k, axis=0)
-            ok[ok] = motions_are_free(sources[ok], candidates[ok])
-        ok = ok.reshape(-1, k)
+        ok = steps_free(np.repeat(lasts[pending], k, axis=0), candidates).reshape(-1, k)
         hit = ok.any(axis=1)
         first = ok.argmax(axis=1)
         out[pending[hit]] = candidates.reshape(-1, k, dof)[hit, first[hit]]

@@ -30,6 +30,7 @@ from oraclenet.planners.repair import (
     REPAIR_CHUNK,
     MotionsCheck,
     RepairDraws,
+    StepsCheck,
     ValidityBatch,
     Wrap,
     repair_steps,
@@ -47,7 +48,6 @@ Mask = NDArray[np.bool_]
 Index = NDArray[np.intp]
 # Steps an `advance` call may run: its time (a few dozen µs a step) is what a deadline is checked between.
 ADVANCE_STEPS = 16
-StepsCheck = Callable[[Array, Array], Mask]  # rows a[i] -> b[i]: b[i] valid and the motion free, a[i] known valid
 # Told of every proposal: (query, branch, its head, its target, the proposal, whether it was taken as it was).
 Observer = Callable[[int, int, Array, Array, Array, bool], None]
 
@@ -256,8 +256,8 @@ def _step(
         else:
             np.add.at(repairs, qi[failed], 1)
             repaired, found = repair_steps(
-                from_heads[failed], draws, qi[failed].tolist(), are_valid=are_valid,
-                motions_are_free=motions_are_free, wrap=wrap, tries=settings.repair_tries,
+                from_heads[failed], draws, qi[failed].tolist(), steps_free=steps_free, wrap=wrap,
+                tries=settings.repair_tries,
                 batch=settings.repair_batch, out_of_time=out_of_time,
             )
             candidates[failed] = repaired
