@@ -32,7 +32,9 @@ oracle:
   # Paths keep 1.26 rad (two grid cells) from obstacles and joint limits, as arm3's and arm4's keep
   # theirs (benchmarks/swap_arm3.md, swap_arm4.md).
   clearance: 1.26
-# Oracle-labelled data aggregation after the first training, as arm3's.
+# Oracle-labelled data aggregation after the first training, as arm3's. The shipped model went on
+# through more rounds from the command line, on 3,000 labelled states a round, fine-tuned at 5e-4 on
+# every round's labels (benchmarks/aggregation/2026-12-21-b/README.md).
 aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}
 planner:
   max_steps: 200

@@ -57,4 +57,6 @@ planner:
 # Oracle-labelled data aggregation after the first training, as the shipped model went through it; each
 # round fine-tunes on every round's labels at 2e-4 (the training's is 3e-3): a round on its own labels
 # alone, or at 1e-3 from a trained model, made it worse (benchmarks/aggregation/2026-12-21/README.md).
+# The shipped model went on through rounds 6 to 10 from the command line, on 3,000 labelled states a
+# round (benchmarks/aggregation/2026-12-21-b/README.md).
 aggregation: {rounds: 4, queries: 800, max_states: 2000, finetune_minutes: 5, learning_rate: 2.0e-4}
