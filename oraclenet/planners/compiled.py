@@ -44,9 +44,10 @@ __all__ = ["REPAIR_CHECKS", "compiled_advance", "motion_free_kernel", "robot_ker
 Array = NDArray[np.float64]
 Array32 = NDArray[np.float32]
 Mask = NDArray[np.bool_]
-# Repair checks an advance call makes at most (two a candidate; it ends with the step it reaches this in), so that
-# the deadline is looked at within a few hundred µs on a map whose proposals keep being refused.
-REPAIR_CHECKS = 64
+# Repair checks an advance call makes at most (two a candidate: 64 candidates; it ends with the step it
+# reaches this in), so that the deadline is looked at within a few hundred µs on a map whose proposals
+# keep being refused.
+REPAIR_CHECKS = 128
 
 
 def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker) -> Advance | None:
