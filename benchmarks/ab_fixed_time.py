@@ -4,7 +4,8 @@ checkout's run in its own process, the two taking turns, so that a busy or slow 
     git worktree add /tmp/before c4ada2b
     python benchmarks/ab_fixed_time.py /tmp/before . simple1 arm4 --queries 60 --turns 2
 
-Writes benchmarks/ab_fixed_time.{json,md}.
+Writes benchmarks/ab_fixed_time.{json,md}, or benchmarks/NAME.{json,md} with `--name NAME` (one file
+pair per change measured).
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ def main() -> int:
     parser.add_argument("envs", nargs="+")
     parser.add_argument("--queries", type=int, default=60)
     parser.add_argument("--turns", type=int, default=2)
+    parser.add_argument("--name", default="ab_fixed_time", help="the output files' stem, in benchmarks/")
     args = parser.parse_args()
     rows = []
     for turn in range(args.turns):
@@ -63,9 +65,9 @@ def main() -> int:
         lines.append(f"| {r['turn']} | {r['tree']} | {r['environment']} | {r['oraclenet_median_ms']:.2f} / "
                      f"{r['oraclenet_p99_ms']:.1f} | {r['rrtconnect_median_ms']:.1f} | {r['speed_ratio']:.2f}× | "
                      f"{r['batch_plans_per_s']:.0f} |")
-    atomic.write_text(OUT / "ab_fixed_time.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
-                                                            indent=2) + "\n")
-    atomic.write_text(OUT / "ab_fixed_time.md", "\n".join(lines) + "\n")
+    atomic.write_text(OUT / f"{args.name}.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
+                                                           indent=2) + "\n")
+    atomic.write_text(OUT / f"{args.name}.md", "\n".join(lines) + "\n")
     return 0
 
 
