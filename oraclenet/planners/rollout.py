@@ -200,7 +200,7 @@ def rollout_many(
         else:
             meeting = _step(
                 rows, from_heads, flat_heads, heads, goals, trees, proposals, repairs, active, draws, n, finish,
-                step=step, are_valid=are_valid, motions_are_free=motions_are_free, wrap=wrap, settings=settings,
+                step=step, motions_are_free=motions_are_free, wrap=wrap, settings=settings,
                 out_of_time=out_of_time, observe=observe, steps_free=steps_free, pair_joins=pair_joins,
             )
             n += 1
@@ -217,8 +217,8 @@ def rollout_many(
 def _step(
     rows: _Rows, from_heads: Array, flat_heads: Array, heads: Array, goals: Array, trees: list[list[list[Array]]],
     proposals: NDArray[np.int64], repairs: NDArray[np.int64], active: Mask, draws: RepairDraws, n: int,
-    finish: Callable[[int, Array | None, int], None], *, step: PolicyStep, are_valid: ValidityBatch,
-    motions_are_free: MotionsCheck, wrap: Wrap, settings: RolloutSettings, out_of_time: Deadline,
+    finish: Callable[[int, Array | None, int], None], *, step: PolicyStep, motions_are_free: MotionsCheck,
+    wrap: Wrap, settings: RolloutSettings, out_of_time: Deadline,
     observe: Observer | None, steps_free: StepsCheck, pair_joins: bool,
 ) -> Index:
     """Step `n` of `rollout_many` in numpy calls: one network call for the searching branches, their

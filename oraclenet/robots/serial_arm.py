@@ -223,7 +223,7 @@ class SerialArmModel:
                 "box_lo": scene.box_lo, "box_hi": scene.box_hi, "solid": scene.solid_box, "margin": 2 * BOX_PAD,
                 "pair_a": sp.pair_a, "pair_b": sp.pair_b, "pair_start": sp.pair_start, "pair_sa": self._pa,
                 "pair_sb": self._pb, "ball_local": sp.ball_local, "ball_radius": sp.ball_radius,
-                "ball_start": sp.ball_start, "sphere_start": np.append(sp.shape_start, len(sp.shape)).astype(np.intp),
+                "ball_start": sp.ball_start, "sphere_start": sp.shape_start,
                 "bound_local": self._in_bodies(np.hstack([sp.bound_center, np.ones((len(sp.bound_center), 1))]),
                                                np.arange(len(self._shapes))),
                 "bound_radius": sp.bound_radius,

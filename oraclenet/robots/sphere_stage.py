@@ -43,11 +43,12 @@ _SPREAD = 8
 # each sphere's shape, homogeneous centre in its shape's *body* (the shape's pose folded in, so a check
 # places spheres straight from the joint frames) and radius, and per shape whether its spheres' centres
 # lie inside it; the scene's boxes (padded), which are exactly their piece, and the margin inside them;
-# the self pairs' sphere pairs, where each shape pair's begin, and the self pairs as shapes; the inner
-# balls' homogeneous centres in their shape and radii, and where each shape's begin; where each shape's
-# spheres begin; and each shape's bounding sphere (homogeneous centre in its body, radius), which holds
-# all its spheres: where it touches no box, or no other shape's, none of its spheres does, so most
-# configurations are cleared shape by shape, not sphere by sphere.
+# the self pairs' sphere pairs, where each shape pair's begin (and, last, where they end), and the self
+# pairs as shapes; the inner balls' homogeneous centres in their shape and radii, and where each shape's
+# begin; where each shape's spheres begin (and end); and each shape's bounding sphere (homogeneous
+# centre in its body, radius), which holds all its spheres: where it touches no box, or no other
+# shape's, none of its spheres does, so most configurations are cleared shape by shape, not sphere by
+# sphere.
 ARM_FIELDS = (
     "a", "b", "c", "turns", "base", "shape_body", "shape_pose", "shape_center", "shape_half", "sphere_shape",
     "sphere_local", "sphere_radius", "inner", "box_lo", "box_hi", "solid", "margin", "pair_a", "pair_b",
@@ -200,8 +201,7 @@ def _verdict(
             sa, sb = pair_sa[t], pair_sb[t]
             if _gap2(bounds, sa, sb) > (bound_radius[sa] + bound_radius[sb] + 2 * _PAD) ** 2:
                 continue  # the bounding spheres are apart: so is every pair of spheres inside them
-            end = pair_start[t + 1] if t + 1 < pair_sa.shape[0] else pair_a.shape[0]
-            for u in range(pair_start[t], end):
+            for u in range(pair_start[t], pair_start[t + 1]):
                 if _spheres_touch(centres, sphere_radius, pair_a[u], pair_b[u]):
                     status = UNKNOWN
                     break
@@ -303,8 +303,7 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
             sa, sb = pair_sa[t], pair_sb[t]
             if not _boxes_meet(wlo, whi, sa, wlo, whi, sb):
                 continue
-            end = pair_start[t + 1] if t + 1 < pairs else pair_a.shape[0]
-            for u in range(pair_start[t], end):
+            for u in range(pair_start[t], pair_start[t + 1]):
                 if _spheres_touch(centres, sphere_radius, pair_a[u], pair_b[u]):
                     cfg[found], one[found], other[found] = k, sa, sb
                     found += 1

@@ -96,8 +96,8 @@ class SphereModel:
     radius: Array  # (m,)
     pair_a: NDArray[np.intp]  # sphere pairs to test for self-collision
     pair_b: NDArray[np.intp]
-    shape_start: NDArray[np.intp]  # where each shape's spheres begin
-    pair_start: NDArray[np.intp]  # where each shape pair's sphere pairs begin
+    shape_start: NDArray[np.intp]  # (shapes + 1,): where each shape's spheres begin (and end, last entry)
+    pair_start: NDArray[np.intp]  # (self pairs + 1,): where each shape pair's sphere pairs begin (and end)
     # Per shape: whether its spheres' centres lie inside it (a sphere, a cylinder, a box: their slices'
     # centres are on the axis or inside the box). A mesh's bounding box slices may centre outside it.
     inner: NDArray[np.bool_]
@@ -139,8 +139,8 @@ class SphereModel:
                                  for o, c in zip(of, bound_center)])
         return cls(
             shapes, np.array(local).reshape(-1, 4), np.array(radius), np.array(pa, dtype=np.intp),
-            np.array(pb, dtype=np.intp), np.array([o[0] for o in of], dtype=np.intp),
-            np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.intp) if counts else np.zeros(0, np.intp),
+            np.array(pb, dtype=np.intp), np.concatenate([[0], np.cumsum([len(o) for o in of])]).astype(np.intp),
+            np.concatenate([[0], np.cumsum(counts)]).astype(np.intp),
             inner, np.array(ball_local, dtype=np.float64).reshape(-1, 4), np.array(ball_radius, dtype=np.float64),
             np.concatenate([[0], np.cumsum(ball_count)]).astype(np.intp), bound_center,
             bound_radius * (1 + 1e-9) + 1e-9,
