@@ -7,6 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+import scipy.sparse as sp
 from numba.core import config
 
 from oraclenet.builtins import builtin_spec
@@ -15,6 +16,8 @@ from oraclenet.geometry.draws import SeededUniforms
 from oraclenet.geometry.paths import Shortcuts, never
 from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork
 from oraclenet.learning.perceptron import PerceptronWeights, perceptron_steps
+from oraclenet.oracle.grid import GridGraph
+from oraclenet.oracle.search import astar_many
 from oraclenet.planners.compiled import compiled_advance
 from oraclenet.planners.rollout import RepairDraws
 from oraclenet.planners.smoothing import compiled_polish, compiled_rewire, compiled_shortcut
@@ -59,8 +62,9 @@ def clear_kernel_caches(roots: Sequence[Path] | None = None) -> int:
 def compile_kernels() -> float:
     """Compile every compiled kernel, or load it from numba's cache (seconds taken): the collision
     kernels, the step network's forward pass (`oraclenet.learning.perceptron`), the shortcuts' cuts
-    (`oraclenet.geometry.cuts`) and the rollout's compiled advance (`oraclenet.planners.compiled`, with its
-    rewiring and shortcuts, apart and in one call). A fresh install's first check of each robot kind,
+    (`oraclenet.geometry.cuts`), the grid oracle's A* (`oraclenet.oracle.search`) and the rollout's
+    compiled advance (`oraclenet.planners.compiled`, with its rewiring and shortcuts, apart and in one
+    call). A fresh install's first check of each robot kind,
     and its first plan, would otherwise wait for them (some 25 s cold, on 2 cores, against half a second
     from the cache). `make setup` and the image build run it."""
     began = time.perf_counter()
@@ -70,6 +74,8 @@ def compile_kernels() -> float:
     perceptron_steps(weights, one, one, one[0], one[0], np.zeros(1, dtype=bool), True, 1.0)
     cut_candidates(np.eye(3), np.full((1, 4), 0.5), np.zeros(3), np.zeros(3, dtype=bool))
     SeededUniforms(0).random((1, 4))
+    edge = sp.csr_matrix(np.array([[0.0, 1.0], [1.0, 0.0]]))
+    astar_many(GridGraph(np.zeros(1), np.ones(1), (2,), np.ones(2, dtype=bool), edge), [(0, 1)])
     for name in _KERNEL_WORLDS:
         checker = collision_checker(builtin_spec(name))  # its constructor probes each kernel once
         q = checker.space.lo[None, :].copy()

@@ -69,17 +69,17 @@ def test_grid_labels_are_the_oracles_paths_from_the_state(
     assert np.linalg.norm(np.diff(first, axis=0), axis=1).max() <= step + 1e-9
 
 
-def test_the_same_labels_by_dijkstra_and_by_astar(
-    tiny_spec: EnvironmentSpec, tiny_checker: CollisionChecker, monkeypatch: pytest.MonkeyPatch
+def test_labelling_many_states_at_once_labels_each_as_alone(
+    tiny_spec: EnvironmentSpec, tiny_checker: CollisionChecker
 ) -> None:
+    # One compiled call runs every state's search, reusing the arrays the searches before it touched.
     graph = make_grid(tiny_spec, tiny_checker)
-    pairs = [(HARD_START, HARD_GOAL), (np.array([2.0, 18.0]), np.array([18.0, 2.0]))]
-    by_tree = label_paths(tiny_spec, tiny_checker, pairs, graph=graph)
-    monkeypatch.setattr("oraclenet.oracle.labelling.DIJKSTRA_MAX_NODES", 0)  # as on an arm's grid
-    by_astar = label_paths(tiny_spec, tiny_checker, pairs, graph=graph)
-    for a, b in zip(by_tree, by_astar):
-        assert a is not None and b is not None
-        assert tiny_checker.space.path_length(a) == pytest.approx(tiny_checker.space.path_length(b), rel=1e-6)
+    pairs = [(HARD_START, HARD_GOAL), (np.array([2.0, 18.0]), np.array([18.0, 2.0])), (HARD_GOAL, HARD_START)]
+    together = label_paths(tiny_spec, tiny_checker, pairs, graph=graph)
+    for pair, label in zip(pairs, together):
+        (alone,) = label_paths(tiny_spec, tiny_checker, [pair], graph=graph)
+        assert label is not None and alone is not None
+        assert np.array_equal(label, alone)
 
 
 def test_ompl_labels_join_state_and_target() -> None:

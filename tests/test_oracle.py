@@ -7,10 +7,13 @@ import math
 
 import numpy as np
 import pytest
+from scipy.sparse.csgraph import dijkstra
 
+from oraclenet.builtins import builtin_spec
 from oraclenet.collision.checker import CollisionChecker
+from oraclenet.oracle.clearance import with_clearance
 from oraclenet.oracle.grid import GridGraph, build_grid
-from oraclenet.oracle.search import astar, node_path_length, sample_node_pairs, shortest_paths
+from oraclenet.oracle.search import astar, astar_many, node_path_length, sample_node_pairs, shortest_paths
 from oraclenet.robots import collision_checker
 from oraclenet.spec import parse_spec
 from tests.support import tiny_raw
@@ -145,6 +148,40 @@ def test_sample_node_pairs_never_joins_separate_components() -> None:
     with pytest.raises(ValueError, match="1560"):
         sample_node_pairs(graph, 1561, np.random.default_rng(0))
     assert len(sample_node_pairs(graph, 1560, np.random.default_rng(0))) == 1560
+
+
+@pytest.mark.parametrize("connectivity", ["orthogonal", "full"])
+def test_astar_many_is_optimal_on_a_wrapping_grid_weighted_by_clearance(connectivity: str) -> None:
+    # The aggregation labels an arm's states this way: its grid wraps on the base joint, its L1 or
+    # straight-line heuristic must stay admissible under the clearance weights, and each search reuses
+    # the arrays the searches before it touched.
+    spec = builtin_spec("arm3")
+    graph = build_grid(collision_checker(spec), 10, connectivity)
+    weighted, _ = with_clearance(graph, 0.6)
+    pairs = sample_node_pairs(weighted, 40, np.random.default_rng(5))
+    found = astar_many(weighted, [(int(u), int(v)) for u, v in pairs])
+    optimum = dijkstra(weighted.adjacency, directed=True, indices=pairs[:, 0])
+    for k, ((u, v), path) in enumerate(zip(pairs.tolist(), found)):
+        assert path is not None
+        _assert_contiguous(weighted, path, u, v)
+        cost = sum(weighted.adjacency[a, b] for a, b in zip(path[:-1], path[1:]))
+        assert cost == pytest.approx(optimum[k, v], rel=1e-12)
+    assert found[0] is not None and astar(weighted, *pairs[0].tolist()) is not None
+
+
+def test_astar_many_answers_none_only_for_the_unconnected_pair() -> None:
+    wall = {"type": "box", "size": [2, 30, 2], "pose": {"xyz": [10, 10, 0]}}
+    graph = build_grid(collision_checker(parse_spec(tiny_raw(obstacles=[wall]))), 10, "full")
+    same_side = sample_node_pairs(graph, 2, np.random.default_rng(1)).tolist()
+    across = (0, graph.size - 1)
+    found = astar_many(graph, [tuple(same_side[0]), across, tuple(same_side[1])])
+    assert found[1] is None
+    for (u, v), path in zip(same_side, (found[0], found[2])):
+        assert path is not None
+        _assert_contiguous(graph, path, u, v)
+        expected = node_path_length(graph, shortest_paths(graph, np.array([[u, v]]))[0])
+        assert node_path_length(graph, path) == pytest.approx(expected, rel=1e-12)
+    assert astar_many(graph, []) == []
 
 
 def test_sample_node_pairs_needs_two_free_nodes() -> None:

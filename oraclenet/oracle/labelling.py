@@ -2,9 +2,10 @@
 shortened and resampled exactly as the dataset's paths are, so a state the learner reached and got wrong
 becomes one more training path (data aggregation, `oraclenet.imitation`).
 
-Grid oracle: each target's Dijkstra tree gives the optimal continuation from every free node, so one search
-labels every state aimed at that target; on grids too large for one search per target (an arm's millions
-of nodes) each pair gets an A* search instead. A state enters the grid at its nearest node a free motion
+Grid oracle: each state gets its own A* search to its own target (a branch's target is the other
+branch's head, so states rarely share one), all of them in one compiled call (`astar_many`), which
+costs what the searches expand rather than a Dijkstra tree over the whole grid per target (a second or
+so on an arm's millions of nodes). A state enters the grid at its nearest node a free motion
 reaches, and the path leaves it the same way to the target.
 """
 
@@ -14,23 +15,20 @@ from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse.csgraph import dijkstra
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.oracle.clearance import oracle_graph
 from oraclenet.oracle.dataset import postprocess_paths
 from oraclenet.oracle.grid import GridGraph, entry_node
 from oraclenet.oracle.ompl import ompl_plan
-from oraclenet.oracle.search import astar
+from oraclenet.oracle.search import astar_many
 from oraclenet.progress import ProgressFn, ignore
 from oraclenet.spec import EnvironmentSpec
 
-__all__ = ["DIJKSTRA_MAX_NODES", "label_paths"]
+__all__ = ["label_paths"]
 
 Array = NDArray[np.float64]
 Pairs = Sequence[tuple[Array, Array]]  # (state, target)
-# Up to this many grid nodes, one Dijkstra search per distinct target (about 1 ms on 10⁴ nodes); beyond, A*.
-DIJKSTRA_MAX_NODES = 250_000
 
 
 def label_paths(
@@ -73,38 +71,11 @@ def _grid_labels(graph: GridGraph, checker: CollisionChecker, pairs: Pairs) -> l
         if a is not None and b is not None:
             todo.append((i, a, b))
 
-    def found(i: int, nodes: NDArray[np.int64] | None) -> None:
+    for (i, _, _), nodes in zip(todo, astar_many(graph, [(a, b) for _, a, b in todo])):
         if nodes is not None:
             s, t = pairs[i]
             out[i] = np.vstack([s, graph.coordinates(nodes), t])
-
-    if graph.size > DIJKSTRA_MAX_NODES:
-        for i, a, b in todo:
-            found(i, astar(graph, a, b))
-        return out
-    by_target: dict[int, list[tuple[int, int]]] = {}
-    for i, a, b in todo:
-        by_target.setdefault(b, []).append((i, a))
-    targets = sorted(by_target)
-    chunk = max(1, (64 << 20) // (8 * graph.size))  # predecessor rows kept to about 64 MB
-    for first in range(0, len(targets), chunk):
-        block = targets[first : first + chunk]
-        _, predecessors = dijkstra(graph.adjacency, directed=True, indices=block, return_predecessors=True)
-        for row, target in enumerate(block):
-            for i, a in by_target[target]:
-                found(i, _walk(predecessors[row], a, target))
     return out
-
-
-def _walk(predecessors: NDArray[np.int32], node: int, target: int) -> NDArray[np.int64] | None:
-    """The node path from `node` to the root `target` of a Dijkstra tree, or None if not connected."""
-    walk = [node]
-    while node != target:
-        node = int(predecessors[node])
-        if node < 0:
-            return None
-        walk.append(node)
-    return np.asarray(walk, dtype=np.int64)
 
 
 def _ompl_labels(

@@ -1,17 +1,20 @@
 """The oracle: optimal paths on the c-space grid.
 
-`astar` answers one query, as the paper's oracle does. `shortest_paths` answers many at once with
-Dijkstra from every distinct source (scipy.sparse.csgraph, in C): on the same graph with the same
-edge weights it returns paths exactly as short, far faster.
+`astar` answers one query, as the paper's oracle does, and `astar_many` many queries of distinct
+targets (the aggregation's labels), in one compiled loop that reuses its arrays from one search to the
+next. `shortest_paths` answers many pairs that share sources with Dijkstra from every distinct source
+(scipy.sparse.csgraph, in C): one tree then answers all of a source's pairs. On the same graph with the
+same edge weights all of them return paths exactly as short.
 """
 
 from __future__ import annotations
 
-import heapq
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 from scipy.sparse.csgraph import connected_components, dijkstra
 
@@ -110,38 +113,159 @@ def shortest_paths(
 
 
 def astar(graph: GridGraph, source: int, target: int) -> IntArray | None:
-    """A* with the straight-line heuristic (admissible and consistent: edges weigh their length), or on
-    an orthogonal grid the L1 distance (as admissible there, since every edge moves along one axis, and
-    far tighter in many dimensions).
+    """The optimal node path from `source` to `target` (None where none joins them): `astar_many` for one."""
+    return astar_many(graph, [(source, target)])[0]
 
-    The heuristic of every node is computed at once in numpy (tens of ms on a million nodes), so the
-    search loop is plain Python over lists: a few µs an expansion."""
-    indptr, indices, weights = graph.adjacency.indptr, graph.adjacency.indices, graph.adjacency.data
-    offsets = graph.difference(graph.node_coordinates, graph.node_coordinates[target])
-    h = np.abs(offsets).sum(axis=1) if graph.connectivity == "orthogonal" else np.linalg.norm(offsets, axis=1)
-    g = {source: 0.0}
-    parent = {source: source}
-    heap = [(float(h[source]), 0.0, source)]
-    closed: set[int] = set()
-    while heap:
-        _, cost, node = heapq.heappop(heap)
-        if node == target:
-            walk = [node]
+
+def astar_many(graph: GridGraph, pairs: Sequence[tuple[int, int]]) -> list[IntArray | None]:
+    """A* for every (source, target) pair, in order: each the optimal node path, or None where the two
+    are not connected.
+
+    The heuristic is the straight-line distance (admissible and consistent: edges weigh at least their
+    length, as on a grid with clearance), or on an orthogonal grid the L1 distance (as admissible there,
+    since every edge moves along one axis, and far tighter in many dimensions), the short way round on
+    axes that wrap. Of nodes of equal estimate, the deeper is expanded first: on a grid, ties are many."""
+    if not len(pairs):
+        return []
+    adjacency = graph.adjacency
+    wraps = graph.continuous if graph.continuous is not None else np.zeros(len(graph.shape), dtype=bool)
+    ends = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    # The CSR arrays as they are (scipy's int32 indices): a copy of an arm grid's would cost more than
+    # its searches.
+    nodes, starts = _astar_search(
+        adjacency.indptr, adjacency.indices, np.asarray(adjacency.data, dtype=np.float64),
+        np.asarray(graph.shape, dtype=np.int64), np.asarray(graph.spacing, dtype=np.float64),
+        np.asarray(wraps, dtype=np.bool_), graph.connectivity == "orthogonal", ends,
+    )
+    return [nodes[a:b].copy() if b > a else None for a, b in zip(starts[:-1].tolist(), starts[1:].tolist())]
+
+
+@njit(cache=True, nogil=True)
+def _estimate(node: int, target: NDArray[np.int64], shape: NDArray[np.int64], spacing: NDArray[np.float64],
+              wraps: NDArray[np.bool_], orthogonal: bool) -> float:
+    """The heuristic from `node` to the target's grid index `target` (row-major, as `np.unravel_index`)."""
+    total = 0.0
+    rest = node
+    for d in range(shape.shape[0] - 1, -1, -1):
+        steps = abs(rest % shape[d] - target[d])
+        rest //= shape[d]
+        if wraps[d]:
+            steps = min(steps, shape[d] - steps)
+        gap = steps * spacing[d]
+        total += gap if orthogonal else gap * gap
+    return total if orthogonal else math.sqrt(total)
+
+
+@njit(cache=True, nogil=True)
+def _before(f: NDArray[np.float64], g: NDArray[np.float64], i: int, j: int) -> bool:
+    """Whether heap entry i comes out before j: the lower estimate, then the deeper."""
+    return bool(f[i] < f[j] or (f[i] == f[j] and g[i] > g[j]))
+
+
+@njit(cache=True, nogil=True)
+def _astar_search(
+    indptr: NDArray[np.integer[Any]], indices: NDArray[np.integer[Any]], weights: NDArray[np.float64],
+    shape: NDArray[np.int64], spacing: NDArray[np.float64], wraps: NDArray[np.bool_], orthogonal: bool,
+    pairs: NDArray[np.int64],
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """`astar_many`'s searches: every pair's node path, concatenated (source first), and where each
+    begins (an empty one: not connected). The cost and parent arrays are reset only where a search
+    touched them, so a search costs what it expands, not the grid's size."""
+    n = indptr.shape[0] - 1
+    cost = np.full(n, np.inf)
+    parent = np.full(n, -1, dtype=np.int64)
+    closed = np.zeros(n, dtype=np.bool_)
+    touched = np.empty(1024, dtype=np.int64)
+    heap_f, heap_g = np.empty(1024), np.empty(1024)
+    heap_node = np.empty(1024, dtype=np.int64)
+    out = np.empty(1024, dtype=np.int64)
+    starts = np.zeros(pairs.shape[0] + 1, dtype=np.int64)
+    target_index = np.empty(shape.shape[0], dtype=np.int64)
+    used = 0
+    for p in range(pairs.shape[0]):
+        source, target = pairs[p, 0], pairs[p, 1]
+        rest = target
+        for d in range(shape.shape[0] - 1, -1, -1):
+            target_index[d] = rest % shape[d]
+            rest //= shape[d]
+        cost[source] = 0.0
+        parent[source] = source
+        touched[0] = source
+        n_touched = 1
+        heap_f[0] = _estimate(source, target_index, shape, spacing, wraps, orthogonal)
+        heap_g[0], heap_node[0] = 0.0, source
+        size = 1
+        reached = False
+        while size > 0:
+            node, g_node = heap_node[0], heap_g[0]
+            size -= 1  # pop: the last entry sifts down from the root
+            if size > 0:
+                heap_f[0], heap_g[0], heap_node[0] = heap_f[size], heap_g[size], heap_node[size]
+                i = 0
+                while True:
+                    left, best = 2 * i + 1, i
+                    if left < size and _before(heap_f, heap_g, left, best):
+                        best = left
+                    if left + 1 < size and _before(heap_f, heap_g, left + 1, best):
+                        best = left + 1
+                    if best == i:
+                        break
+                    heap_f[i], heap_f[best] = heap_f[best], heap_f[i]
+                    heap_g[i], heap_g[best] = heap_g[best], heap_g[i]
+                    heap_node[i], heap_node[best] = heap_node[best], heap_node[i]
+                    i = best
+            if closed[node] or g_node > cost[node]:
+                continue
+            if node == target:
+                reached = True
+                break
+            closed[node] = True
+            for e in range(indptr[node], indptr[node + 1]):
+                nxt = indices[e]
+                new = g_node + weights[e]
+                if closed[nxt] or new >= cost[nxt]:
+                    continue
+                if cost[nxt] == np.inf:
+                    if n_touched == touched.shape[0]:
+                        touched = np.concatenate((touched, np.empty_like(touched)))
+                    touched[n_touched] = nxt
+                    n_touched += 1
+                cost[nxt] = new
+                parent[nxt] = node
+                if size == heap_f.shape[0]:
+                    heap_f = np.concatenate((heap_f, np.empty_like(heap_f)))
+                    heap_g = np.concatenate((heap_g, np.empty_like(heap_g)))
+                    heap_node = np.concatenate((heap_node, np.empty_like(heap_node)))
+                i = size  # push: sift up from the end
+                heap_f[i] = new + _estimate(nxt, target_index, shape, spacing, wraps, orthogonal)
+                heap_g[i], heap_node[i] = new, nxt
+                size += 1
+                while i > 0:
+                    up = (i - 1) // 2
+                    if not _before(heap_f, heap_g, i, up):
+                        break
+                    heap_f[i], heap_f[up] = heap_f[up], heap_f[i]
+                    heap_g[i], heap_g[up] = heap_g[up], heap_g[i]
+                    heap_node[i], heap_node[up] = heap_node[up], heap_node[i]
+                    i = up
+        if reached:
+            length = 1
+            node = target
             while node != source:
                 node = parent[node]
-                walk.append(node)
-            return np.asarray(walk[::-1], dtype=np.int64)
-        if node in closed:
-            continue
-        closed.add(node)
-        lo, hi = int(indptr[node]), int(indptr[node + 1])
-        for nxt, w, hn in zip(indices[lo:hi].tolist(), weights[lo:hi].tolist(), h[indices[lo:hi]].tolist()):
-            new = cost + w
-            if new < g.get(nxt, math.inf):
-                g[nxt] = new
-                parent[nxt] = node
-                heapq.heappush(heap, (new + hn, new, nxt))
-    return None
+                length += 1
+            while used + length > out.shape[0]:
+                out = np.concatenate((out, np.empty_like(out)))
+            node = target
+            for k in range(length - 1, -1, -1):
+                out[used + k] = node
+                node = parent[node]
+            used += length
+        starts[p + 1] = used
+        for k in range(n_touched):
+            node = touched[k]
+            cost[node], parent[node], closed[node] = np.inf, -1, False
+    return out[:used], starts
 
 
 def node_path_length(graph: GridGraph, path: IntArray) -> float:
