@@ -30,7 +30,9 @@ oracle:
   # Paths keep 0.63 rad (four grid cells) from obstacles and joint limits: two cells (0.31 rad) had
   # lifted no-repair success from 37% to 53% on 300 queries, four from 53% to 78% (benchmarks/swap_arm4.md).
   clearance: 0.63
-# Oracle-labelled data aggregation after the first training, as arm3's and arm6's.
+# Oracle-labelled data aggregation after the first training, as arm3's and arm6's. The shipped model went
+# on through rounds 2 to 12 from the command line, on 2,000 labelled states a round, fine-tuned at 5e-4 on
+# every round's labels (benchmarks/aggregation/2026-12-22/README.md).
 aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}
 planner:
   max_steps: 200
