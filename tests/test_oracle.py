@@ -150,6 +150,32 @@ def test_sample_node_pairs_never_joins_separate_components() -> None:
     assert len(sample_node_pairs(graph, 1560, np.random.default_rng(0))) == 1560
 
 
+def reference_astar(graph: GridGraph, source: int, target: int) -> list[int] | None:
+    """A* as the oracle first ran it, in plain Python over heapq: entries (estimate, cost, node), so
+    ties go to the lower cost, then the lower node; the heuristic from numpy over every node."""
+    offsets = graph.difference(graph.node_coordinates, graph.node_coordinates[target])
+    h = np.abs(offsets).sum(axis=1) if graph.connectivity == "orthogonal" else np.linalg.norm(offsets, axis=1)
+    adj, cost, parent, closed = graph.adjacency, {source: 0.0}, {source: source}, set()
+    heap = [(float(h[source]), 0.0, source)]
+    while heap:
+        _, g, node = heapq.heappop(heap)
+        if node == target:
+            walk = [node]
+            while node != source:
+                node = parent[node]
+                walk.append(node)
+            return walk[::-1]
+        if node in closed:
+            continue
+        closed.add(node)
+        for e in range(adj.indptr[node], adj.indptr[node + 1]):
+            nxt, new = int(adj.indices[e]), g + float(adj.data[e])
+            if new < cost.get(nxt, math.inf):
+                cost[nxt], parent[nxt] = new, node
+                heapq.heappush(heap, (new + float(h[nxt]), new, nxt))
+    return None
+
+
 @pytest.mark.parametrize("connectivity", ["orthogonal", "full"])
 def test_astar_many_is_optimal_on_a_wrapping_grid_weighted_by_clearance(connectivity: str) -> None:
     # The aggregation labels an arm's states this way: its grid wraps on the base joint, its L1 or
@@ -166,6 +192,9 @@ def test_astar_many_is_optimal_on_a_wrapping_grid_weighted_by_clearance(connecti
         _assert_contiguous(weighted, path, u, v)
         cost = sum(weighted.adjacency[a, b] for a, b in zip(path[:-1], path[1:]))
         assert cost == pytest.approx(optimum[k, v], rel=1e-12)
+        # Of the many equally short grid paths, the very one the first A* chose: where a grid's edges were
+        # checked coarser than the checker, another may clip an obstacle that one did not.
+        assert path.tolist() == reference_astar(weighted, u, v)
     assert found[0] is not None and astar(weighted, *pairs[0].tolist()) is not None
 
 

@@ -124,7 +124,10 @@ def astar_many(graph: GridGraph, pairs: Sequence[tuple[int, int]]) -> list[IntAr
     The heuristic is the straight-line distance (admissible and consistent: edges weigh at least their
     length, as on a grid with clearance), or on an orthogonal grid the L1 distance (as admissible there,
     since every edge moves along one axis, and far tighter in many dimensions), the short way round on
-    axes that wrap. Of nodes of equal estimate, the deeper is expanded first: on a grid, ties are many."""
+    axes that wrap. Ties are broken as the pure-Python A* it replaced broke them (by cost, then node),
+with estimates computed in the same arithmetic, so it returns that A*'s very paths: on a grid ties are
+many, and on a grid whose edges were checked coarser than the checker (`edge_resolution`), another of
+the equally short paths may clip an obstacle the first did not."""
     if not len(pairs):
         return []
     adjacency = graph.adjacency
@@ -134,39 +137,44 @@ def astar_many(graph: GridGraph, pairs: Sequence[tuple[int, int]]) -> list[IntAr
     # its searches.
     nodes, starts = _astar_search(
         adjacency.indptr, adjacency.indices, np.asarray(adjacency.data, dtype=np.float64),
-        np.asarray(graph.shape, dtype=np.int64), np.asarray(graph.spacing, dtype=np.float64),
-        np.asarray(wraps, dtype=np.bool_), graph.connectivity == "orthogonal", ends,
+        np.asarray(graph.lo, dtype=np.float64), np.asarray(graph.shape, dtype=np.int64),
+        np.asarray(graph.spacing, dtype=np.float64), np.asarray(wraps, dtype=np.bool_),
+        graph.connectivity == "orthogonal", ends,
     )
     return [nodes[a:b].copy() if b > a else None for a, b in zip(starts[:-1].tolist(), starts[1:].tolist())]
 
 
 @njit(cache=True, nogil=True)
-def _estimate(node: int, target: NDArray[np.int64], shape: NDArray[np.int64], spacing: NDArray[np.float64],
-              wraps: NDArray[np.bool_], orthogonal: bool) -> float:
-    """The heuristic from `node` to the target's grid index `target` (row-major, as `np.unravel_index`)."""
-    total = 0.0
+def _estimate(node: int, goal: NDArray[np.float64], lo: NDArray[np.float64], shape: NDArray[np.int64],
+              spacing: NDArray[np.float64], wraps: NDArray[np.bool_], orthogonal: bool,
+              offset: NDArray[np.float64]) -> float:
+    """The heuristic from `node` (row-major, as `np.unravel_index`) to the configuration `goal`, in the
+    arithmetic of `GridGraph.coordinates` and `GridGraph.difference`, summed axis by axis in order (as
+    numpy sums a row), so that ties between equal estimates fall as they would in numpy."""
     rest = node
     for d in range(shape.shape[0] - 1, -1, -1):
-        steps = abs(rest % shape[d] - target[d])
+        offset[d] = goal[d] - (lo[d] + (rest % shape[d] + 0.5) * spacing[d])
         rest //= shape[d]
         if wraps[d]:
-            steps = min(steps, shape[d] - steps)
-        gap = steps * spacing[d]
-        total += gap if orthogonal else gap * gap
+            period = spacing[d] * shape[d]
+            offset[d] = offset[d] - period * math.ceil(offset[d] / period - 0.5)
+    total = 0.0
+    for d in range(shape.shape[0]):
+        total += abs(offset[d]) if orthogonal else offset[d] * offset[d]
     return total if orthogonal else math.sqrt(total)
 
 
 @njit(cache=True, nogil=True)
-def _before(f: NDArray[np.float64], g: NDArray[np.float64], i: int, j: int) -> bool:
-    """Whether heap entry i comes out before j: the lower estimate, then the deeper."""
-    return bool(f[i] < f[j] or (f[i] == f[j] and g[i] > g[j]))
+def _before(f: NDArray[np.float64], g: NDArray[np.float64], node: NDArray[np.int64], i: int, j: int) -> bool:
+    """Whether heap entry i comes out before j: the lower estimate, then the lower cost, then the lower node."""
+    return bool(f[i] < f[j] or (f[i] == f[j] and (g[i] < g[j] or (g[i] == g[j] and node[i] < node[j]))))
 
 
 @njit(cache=True, nogil=True)
 def _astar_search(
     indptr: NDArray[np.integer[Any]], indices: NDArray[np.integer[Any]], weights: NDArray[np.float64],
-    shape: NDArray[np.int64], spacing: NDArray[np.float64], wraps: NDArray[np.bool_], orthogonal: bool,
-    pairs: NDArray[np.int64],
+    lo: NDArray[np.float64], shape: NDArray[np.int64], spacing: NDArray[np.float64], wraps: NDArray[np.bool_],
+    orthogonal: bool, pairs: NDArray[np.int64],
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """`astar_many`'s searches: every pair's node path, concatenated (source first), and where each
     begins (an empty one: not connected). The cost and parent arrays are reset only where a search
@@ -180,19 +188,19 @@ def _astar_search(
     heap_node = np.empty(1024, dtype=np.int64)
     out = np.empty(1024, dtype=np.int64)
     starts = np.zeros(pairs.shape[0] + 1, dtype=np.int64)
-    target_index = np.empty(shape.shape[0], dtype=np.int64)
+    goal, offset = np.empty(shape.shape[0]), np.empty(shape.shape[0])
     used = 0
     for p in range(pairs.shape[0]):
         source, target = pairs[p, 0], pairs[p, 1]
         rest = target
         for d in range(shape.shape[0] - 1, -1, -1):
-            target_index[d] = rest % shape[d]
+            goal[d] = lo[d] + (rest % shape[d] + 0.5) * spacing[d]
             rest //= shape[d]
         cost[source] = 0.0
         parent[source] = source
         touched[0] = source
         n_touched = 1
-        heap_f[0] = _estimate(source, target_index, shape, spacing, wraps, orthogonal)
+        heap_f[0] = _estimate(source, goal, lo, shape, spacing, wraps, orthogonal, offset)
         heap_g[0], heap_node[0] = 0.0, source
         size = 1
         reached = False
@@ -204,9 +212,9 @@ def _astar_search(
                 i = 0
                 while True:
                     left, best = 2 * i + 1, i
-                    if left < size and _before(heap_f, heap_g, left, best):
+                    if left < size and _before(heap_f, heap_g, heap_node, left, best):
                         best = left
-                    if left + 1 < size and _before(heap_f, heap_g, left + 1, best):
+                    if left + 1 < size and _before(heap_f, heap_g, heap_node, left + 1, best):
                         best = left + 1
                     if best == i:
                         break
@@ -237,12 +245,12 @@ def _astar_search(
                     heap_g = np.concatenate((heap_g, np.empty_like(heap_g)))
                     heap_node = np.concatenate((heap_node, np.empty_like(heap_node)))
                 i = size  # push: sift up from the end
-                heap_f[i] = new + _estimate(nxt, target_index, shape, spacing, wraps, orthogonal)
+                heap_f[i] = new + _estimate(nxt, goal, lo, shape, spacing, wraps, orthogonal, offset)
                 heap_g[i], heap_node[i] = new, nxt
                 size += 1
                 while i > 0:
                     up = (i - 1) // 2
-                    if not _before(heap_f, heap_g, i, up):
+                    if not _before(heap_f, heap_g, heap_node, i, up):
                         break
                     heap_f[i], heap_f[up] = heap_f[up], heap_f[i]
                     heap_g[i], heap_g[up] = heap_g[up], heap_g[i]
