@@ -25,7 +25,7 @@ from typing import Any
 OUT = Path(__file__).resolve().parent
 
 
-def measure(env: str, states: int, data_dir: str, seed: int) -> dict[str, Any]:
+def measure(env: str, states: int, data_dir: str, models_dir: str, seed: int) -> dict[str, Any]:
     """The seconds `label_paths` takes on `states` of the shipped model's mistakes, and what it labelled."""
     import numpy as np
 
@@ -38,7 +38,7 @@ def measure(env: str, states: int, data_dir: str, seed: int) -> dict[str, Any]:
 
     spec = builtin_spec(env)
     checker = collision_checker(spec)
-    model = checkpoint.load(ModelStore("models").active_path(env), spec)
+    model = checkpoint.load(ModelStore(models_dir).active_path(env), spec)
     graph = cached_grid(spec, grid_path(data_dir, env), checker)
     rng = np.random.default_rng(seed)
     queries = nontrivial_queries(checker, 60, rng)
@@ -55,11 +55,11 @@ def measure(env: str, states: int, data_dir: str, seed: int) -> dict[str, Any]:
             "mean_label_length": float(np.mean(lengths)) if lengths else None}
 
 
-def _run(tree: Path, env: str, states: int, data_dir: str, seed: int) -> dict[str, Any]:
+def _run(tree: Path, env: str, states: int, data_dir: str, models_dir: str, seed: int) -> dict[str, Any]:
     environ = {**os.environ, "PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1"}
     out = subprocess.run(
         [sys.executable, __file__, "--measure", env, "--states", str(states), "--data-dir", data_dir,
-         "--seed", str(seed)],
+         "--models-dir", models_dir, "--seed", str(seed)],
         cwd=tree, env=environ, check=True, capture_output=True, text=True,
     ).stdout
     row: dict[str, Any] = json.loads(out.strip().splitlines()[-1])
@@ -74,20 +74,23 @@ def main() -> int:
     parser.add_argument("--data-dir", default="data")
     parser.add_argument("--turns", type=int, default=2)
     parser.add_argument("--seed", type=int, default=11)
+    parser.add_argument("--models-dir", help="whose models make the mistakes both label (default: the first checkout's)"
+                        )
     parser.add_argument("--measure", help=argparse.SUPPRESS)  # one checkout's run, in its own process
     args = parser.parse_args()
     if args.measure:
-        print(json.dumps(measure(args.measure, args.states, args.data_dir, args.seed)))
+        print(json.dumps(measure(args.measure, args.states, args.data_dir, args.models_dir, args.seed)))
         return 0
     from oraclenet import atomic
     from oraclenet.evaluation import machine
 
     before, after = args.trees
+    models = str(Path(args.models_dir or before / "models").resolve())  # the same model's mistakes for both
     rows = []
     for turn in range(args.turns):
         for label, tree in (("before", before), ("after", after)):
             for env in args.envs:
-                r = _run(tree.resolve(), env, args.states, str(Path(args.data_dir).resolve()), args.seed)
+                r = _run(tree.resolve(), env, args.states, str(Path(args.data_dir).resolve()), models, args.seed)
                 rows.append({"turn": turn, "tree": label, "environment": env, **r})
                 print(json.dumps(rows[-1]), flush=True)
     command = "python benchmarks/ab_labels.py " + " ".join(sys.argv[1:])
@@ -101,8 +104,9 @@ def markdown(record: dict[str, Any]) -> str:
     rows = record["rows"]
     lines = [
         "# Aggregation labels on an arm's grid, two checkouts side by side", "",
-        f"`{record['command']}` on {record['machine']}: each checkout labels the same states (the shipped "
-        "model's mistakes on the same 60 queries) with `label_paths`, in its own process, the two taking turns. "
+        f"`{record['command']}` on {record['machine']}: each checkout labels the same states (the mistakes "
+        "of the first checkout's shipped model on the same 60 queries) with `label_paths`, in its own process, "
+        "the two taking turns. "
         "A call's fixed cost (the grid's clearance weights, a few seconds on an arm's grid) is in its time: "
         "a round labels its states in one call.", "",
         "| env | turn | checkout | states | labelled | ms a state | mean label length |",
