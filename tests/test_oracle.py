@@ -153,7 +153,8 @@ def test_sample_node_pairs_never_joins_separate_components() -> None:
 def reference_astar(graph: GridGraph, source: int, target: int) -> list[int] | None:
     """A* as the oracle first ran it, in plain Python over heapq: entries (estimate, cost, node), so
     ties go to the lower cost, then the lower node; the heuristic from numpy over every node."""
-    offsets = graph.difference(graph.node_coordinates, graph.node_coordinates[target])
+    every = graph.coordinates(np.arange(graph.size))
+    offsets = graph.difference(every, every[target])
     h = np.abs(offsets).sum(axis=1) if graph.connectivity == "orthogonal" else np.linalg.norm(offsets, axis=1)
     adj, cost, parent, closed = graph.adjacency, {source: 0.0}, {source: source}, set()
     heap = [(float(h[source]), 0.0, source)]

@@ -85,7 +85,7 @@ def with_clearance(graph: GridGraph, clearance: float) -> tuple[GridGraph, Clear
     near = np.minimum(cmap.distance[coo.row], cmap.distance[coo.col])
     factor = 1.0 + PENALTY * np.clip(1.0 - near / clearance, 0.0, 1.0)
     weighted = sp.coo_matrix((coo.data * factor, (coo.row, coo.col)), shape=coo.shape).tocsr()
-    return replace(graph, adjacency=weighted, _node_coordinates=graph._node_coordinates), cmap
+    return replace(graph, adjacency=weighted), cmap
 
 
 def oracle_graph(

@@ -79,15 +79,6 @@ class GridGraph:
     def size(self) -> int:
         return int(np.prod(self.shape))
 
-    _node_coordinates: NDArray[np.float64] | None = None
-
-    @property
-    def node_coordinates(self) -> NDArray[np.float64]:
-        """(size, dof): every node's configuration, computed once (A* reads it for its heuristic)."""
-        if self._node_coordinates is None:
-            self._node_coordinates = self.coordinates(np.arange(self.size))
-        return self._node_coordinates
-
     def coordinates(self, nodes: ArrayLike) -> NDArray[np.float64]:
         idx = np.stack(np.unravel_index(np.asarray(nodes), self.shape), axis=-1)
         return self.lo + (idx + 0.5) * self.spacing
@@ -135,7 +126,7 @@ def build_grid(
         edge_resolution,
     )
     size = graph.size
-    free = checker.are_valid(graph.node_coordinates)  # kept on the graph: A* reads it too
+    free = checker.are_valid(graph.coordinates(np.arange(size)))
     graph.free = free
     free_grid = free.reshape(shape)
     rows, cols, weights = [], [], []
