@@ -64,9 +64,9 @@ def compile_kernels() -> float:
     kernels, the step network's forward pass (`oraclenet.learning.perceptron`), the shortcuts' cuts
     (`oraclenet.geometry.cuts`), the grid oracle's A* (`oraclenet.oracle.search`) and the rollout's
     compiled advance (`oraclenet.planners.compiled`, with its rewiring and shortcuts, apart and in one
-    call). A fresh install's first check of each robot kind,
-    and its first plan, would otherwise wait for them (some 25 s cold, on 2 cores, against half a second
-    from the cache). `make setup` and the image build run it."""
+    call). A fresh install's first check of each robot kind, and its first plan, would otherwise wait
+    for them (some 25 s cold, on 2 cores, against half a second from the cache). `make setup` and the
+    image build run it."""
     began = time.perf_counter()
     weights = PerceptronWeights([(np.zeros((3, 2)), np.zeros(2)), (np.zeros((2, 2)), np.zeros(2))], np.zeros((2, 1)),
                                 np.zeros(1))

@@ -171,6 +171,13 @@ def _before(f: NDArray[np.float64], g: NDArray[np.float64], node: NDArray[np.int
 
 
 @njit(cache=True, nogil=True)
+def _swap(f: NDArray[np.float64], g: NDArray[np.float64], node: NDArray[np.int64], i: int, j: int) -> None:
+    f[i], f[j] = f[j], f[i]
+    g[i], g[j] = g[j], g[i]
+    node[i], node[j] = node[j], node[i]
+
+
+@njit(cache=True, nogil=True)
 def _astar_search(
     indptr: NDArray[np.integer[Any]], indices: NDArray[np.integer[Any]], weights: NDArray[np.float64],
     lo: NDArray[np.float64], shape: NDArray[np.int64], spacing: NDArray[np.float64], wraps: NDArray[np.bool_],
@@ -218,9 +225,7 @@ def _astar_search(
                         best = left + 1
                     if best == i:
                         break
-                    heap_f[i], heap_f[best] = heap_f[best], heap_f[i]
-                    heap_g[i], heap_g[best] = heap_g[best], heap_g[i]
-                    heap_node[i], heap_node[best] = heap_node[best], heap_node[i]
+                    _swap(heap_f, heap_g, heap_node, i, best)
                     i = best
             if closed[node] or g_node > cost[node]:
                 continue
@@ -252,9 +257,7 @@ def _astar_search(
                     up = (i - 1) // 2
                     if not _before(heap_f, heap_g, heap_node, i, up):
                         break
-                    heap_f[i], heap_f[up] = heap_f[up], heap_f[i]
-                    heap_g[i], heap_g[up] = heap_g[up], heap_g[i]
-                    heap_node[i], heap_node[up] = heap_node[up], heap_node[i]
+                    _swap(heap_f, heap_g, heap_node, i, up)
                     i = up
         if reached:
             length = 1
