@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import heapq
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -212,6 +213,32 @@ def test_astar_many_answers_none_only_for_the_unconnected_pair() -> None:
         expected = node_path_length(graph, shortest_paths(graph, np.array([[u, v]]))[0])
         assert node_path_length(graph, path) == pytest.approx(expected, rel=1e-12)
     assert astar_many(graph, []) == []
+
+
+def test_searches_one_after_another_and_side_by_side_leave_the_grid_as_they_found_it() -> None:
+    # A search borrows the grid's cost, parent and closed arrays and hands them back (the A* planner's
+    # threads share a grid): a search that touched a whole component and found no way across, or one
+    # running beside it, must leave the next one nothing of its own.
+    wall = {"type": "box", "size": [2, 30, 2], "pose": {"xyz": [10, 10, 0]}}
+    graph = build_grid(collision_checker(parse_spec(tiny_raw(obstacles=[wall]))), 12, "full")
+    pairs = [tuple(p) for p in sample_node_pairs(graph, 24, np.random.default_rng(3)).tolist()]
+    expected = [reference_astar(graph, u, v) for u, v in pairs]
+    for (u, v), path in zip(pairs, expected):
+        assert astar(graph, 0, graph.size - 1) is None  # across the wall: every node on one side visited
+        found = astar(graph, u, v)
+        assert found is not None and found.tolist() == path
+
+    def search(k: int) -> list[list[int] | None]:
+        out = []
+        for u, v in pairs[k::4]:
+            found = astar(graph, u, v)
+            out.append(None if found is None else found.tolist())
+        return out
+
+    with ThreadPoolExecutor(4) as pool:
+        answers = list(pool.map(search, range(4)))
+    for k in range(4):
+        assert answers[k] == expected[k::4]
 
 
 def test_sample_node_pairs_needs_two_free_nodes() -> None:

@@ -5,10 +5,11 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import queue
 import zipfile
 import zlib
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -60,6 +61,12 @@ class GridGraph:
     continuous: NDArray[np.bool_] | None = None  # axes that wrap around (None: none do)
     connectivity: str = "full"  # "orthogonal": edges along one axis only
     edge_resolution: float | None = None  # the step its edges were checked at (None: the checker's)
+    # Arrays the size of the grid that searches on it borrow and hand back as they found them
+    # (`oraclenet.oracle.search`): filling them costs more than a short search on an arm's grid. A
+    # queue, as planning threads share a grid; a copy of the grid (`dataclasses.replace`) starts empty.
+    scratch: queue.SimpleQueue[tuple[NDArray[np.float64], NDArray[np.int64], NDArray[np.bool_]]] = field(
+        default_factory=queue.SimpleQueue, init=False, repr=False, compare=False
+    )
 
     @property
     def wraps(self) -> bool:

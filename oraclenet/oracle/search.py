@@ -2,14 +2,16 @@
 
 `astar` answers one query, as the paper's oracle does, and `astar_many` many queries of distinct
 targets (the aggregation's labels), in one compiled loop that reuses its arrays from one search to the
-next. `shortest_paths` answers many pairs that share sources with Dijkstra from every distinct source
-(scipy.sparse.csgraph, in C): one tree then answers all of a source's pairs. On the same graph with the
-same edge weights all of them return paths exactly as short.
+next, and from one call to the next (the grid keeps them: `GridGraph.scratch`). `shortest_paths`
+answers many pairs that share sources with Dijkstra from every distinct source (scipy.sparse.csgraph,
+in C): one tree then answers all of a source's pairs. On the same graph with the same edge weights all
+of them return paths exactly as short.
 """
 
 from __future__ import annotations
 
 import math
+import queue
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -135,12 +137,14 @@ the equally short paths may clip an obstacle the first did not."""
     ends = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
     # The CSR arrays as they are (scipy's int32 indices): a copy of an arm grid's would cost more than
     # its searches.
+    arrays = _borrow(graph)
     nodes, starts = _astar_search(
         adjacency.indptr, adjacency.indices, np.asarray(adjacency.data, dtype=np.float64),
         np.asarray(graph.lo, dtype=np.float64), np.asarray(graph.shape, dtype=np.int64),
         np.asarray(graph.spacing, dtype=np.float64), np.asarray(wraps, dtype=np.bool_),
-        graph.connectivity == "orthogonal", ends,
+        graph.connectivity == "orthogonal", ends, *arrays,
     )
+    graph.scratch.put(arrays)  # as they came: each search resets what it touched (not after an error)
     return [nodes[a:b].copy() if b > a else None for a, b in zip(starts[:-1].tolist(), starts[1:].tolist())]
 
 
@@ -177,19 +181,27 @@ def _swap(f: NDArray[np.float64], g: NDArray[np.float64], node: NDArray[np.int64
     node[i], node[j] = node[j], node[i]
 
 
+def _borrow(graph: GridGraph) -> tuple[NDArray[np.float64], IntArray, NDArray[np.bool_]]:
+    """A search's cost, parent and closed arrays for `graph`, unvisited: one a previous search handed
+    back, else new. A single A* plan on arm4's 2.5 M nodes spent some 15 ms filling new ones."""
+    try:
+        return graph.scratch.get_nowait()
+    except queue.Empty:
+        n = graph.adjacency.shape[0]
+        return np.full(n, np.inf), np.full(n, -1, dtype=np.int64), np.zeros(n, dtype=np.bool_)
+
+
 @njit(cache=True, nogil=True)
 def _astar_search(
     indptr: NDArray[np.integer[Any]], indices: NDArray[np.integer[Any]], weights: NDArray[np.float64],
     lo: NDArray[np.float64], shape: NDArray[np.int64], spacing: NDArray[np.float64], wraps: NDArray[np.bool_],
-    orthogonal: bool, pairs: NDArray[np.int64],
+    orthogonal: bool, pairs: NDArray[np.int64], cost: NDArray[np.float64], parent: NDArray[np.int64],
+    closed: NDArray[np.bool_],
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """`astar_many`'s searches: every pair's node path, concatenated (source first), and where each
-    begins (an empty one: not connected). The cost and parent arrays are reset only where a search
-    touched them, so a search costs what it expands, not the grid's size."""
-    n = indptr.shape[0] - 1
-    cost = np.full(n, np.inf)
-    parent = np.full(n, -1, dtype=np.int64)
-    closed = np.zeros(n, dtype=np.bool_)
+    begins (an empty one: not connected). `cost`, `parent` and `closed` come unvisited (inf, -1, False)
+    and are left so: a search resets only the entries it touched, so it costs what it expands, not the
+    grid's size."""
     touched = np.empty(1024, dtype=np.int64)
     heap_f, heap_g = np.empty(1024), np.empty(1024)
     heap_node = np.empty(1024, dtype=np.int64)
