@@ -43,7 +43,7 @@ from oraclenet.progress import Progress, ProgressFn, ignore
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
 
-__all__ = ["aggregate", "collect_shard", "evaluate", "finetune", "improves", "select"]
+__all__ = ["aggregate", "collect_shard", "evaluate", "finetune", "improves", "select", "selection_queries"]
 
 Array = NDArray[np.float64]
 # The held-apart evaluation queries of every round come from this stream, the queries that pick a
@@ -150,6 +150,11 @@ def select(
     return (float(figures["neural_success_rate"]), float(figures["repaired_step_share"]))
 
 
+def selection_queries(checker: CollisionChecker, spec: EnvironmentSpec) -> list[tuple[Array, Array]]:
+    """The queries on which a round's fine-tune picks its epoch (`select`), apart from `evaluate`'s."""
+    return _held_apart(checker, spec, _SELECT_STREAM)
+
+
 def _held_apart(checker: CollisionChecker, spec: EnvironmentSpec, stream: int) -> list[tuple[Array, Array]]:
     """`spec.aggregation.eval_queries` queries that need the network, the same every time from `stream`."""
     return nontrivial_queries(checker, spec.aggregation.eval_queries, np.random.default_rng(stream))
@@ -213,7 +218,7 @@ def finetune(
     )
     before = before or evaluate(model.policy(), checker, spec)
     # epoch 0 is the model as it came: a fine-tune whose every epoch plans worse returns it unchanged
-    judged_on = _held_apart(checker, spec, _SELECT_STREAM)
+    judged_on = selection_queries(checker, spec)
     tried = [(0, select(model.policy(), checker, spec, judged_on), model.weights)]
 
     def try_epoch(_train_s: float, epoch: int, weights: dict[str, torch.Tensor]) -> None:
