@@ -16,7 +16,7 @@ from oraclenet.threads import limit_blas_threads
 from runtime.catalog import Catalog
 from runtime.settings import Settings, get_settings
 from service import errors
-from service.registry import PlannerRegistry
+from service.registry import PlannerRegistry, settle
 from service.routes import environments, health, jobs, plan, viewer
 
 
@@ -121,6 +121,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        settle()  # what importing and assembling the app made lives as long as the process
         yield
         if app.state.redis is not None:
             app.state.redis.close()

@@ -33,6 +33,7 @@ def run_plan(
     if untrained:
         raise _untrained(spec)
     result = env.planner(planner).plan(start, goal, _core_options(options))
+    registry.planned(env, planner)
     _refuse_failure(result, spec, options)
     return result
 
@@ -86,6 +87,7 @@ def run_plan_many(
                 answers.append(chosen.plan(s, g, replace(core, seed=seed)))
             except QueryError as e:
                 answers.append(e)
+    registry.planned(env, planner)
     out: list[PlanResult | OracleNetError] = []
     for answer in answers:
         try:

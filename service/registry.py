@@ -4,8 +4,10 @@ not thread-safe), all sharing the read-only model weights and A* grid."""
 
 from __future__ import annotations
 
+import gc
 import logging
 import threading
+import weakref
 from dataclasses import dataclass
 
 from oraclenet.environment import Environment
@@ -34,6 +36,7 @@ class PlannerRegistry:
         self._grids: dict[str, GridGraph] = {}
         self._local = threading.local()
         self._keys: dict[int, tuple[EnvironmentSpec, str, str]] = {}
+        self._planned: weakref.WeakKeyDictionary[Environment, set[str]] = weakref.WeakKeyDictionary()
 
     def keys(self, spec: EnvironmentSpec) -> tuple[str, str]:
         """(model key, environment key) of a spec, hashed once per spec object (the catalog hands out
@@ -104,6 +107,16 @@ class PlannerRegistry:
             env.use_grid(self.grid(spec))
         return env
 
+    def planned(self, env: Environment, planner: str) -> None:
+        """After a plan. A planner's first plan in an environment loads what the next plans reuse (its
+        checker's geometry, compiled kernels, OMPL's spaces): tens of thousands of objects, which every
+        full collection of the garbage collector would otherwise walk again, while the event loop waits
+        (150 ms and more with the libraries' own objects, `settle`). Moved out of its reach once."""
+        done = self._planned.setdefault(env, set())
+        if planner not in done:
+            done.add(planner)
+            settle()
+
     def forget(self, name: str) -> None:
         """Drop what is cached for a deleted environment (other threads drop theirs on next use, as
         their model no longer matches)."""
@@ -120,3 +133,12 @@ def grid_bytes(graph: GridGraph) -> int:
     """What a grid holds in memory: its free mask and its adjacency's arrays."""
     a = graph.adjacency
     return int(graph.free.nbytes + a.data.nbytes + a.indices.nbytes + a.indptr.nbytes)
+
+
+def settle() -> None:
+    """Move every object alive now out of the garbage collector's reach (`gc.freeze`), as a long-lived
+    server's startup and its first plans leave them: imports, app, models, planners. A full collection
+    then walks only what requests made since. Measured under 32 clients on simple1: collections of the
+    oldest generation took up to 179 ms each, and after a freeze about 1 ms. No collection first, which
+    would stall every request for as long: what little garbage is frozen with the rest is kept, once."""
+    gc.freeze()

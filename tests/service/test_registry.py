@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import gc
 import threading
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -18,6 +20,8 @@ from service.planning import run_plan
 from service.registry import PlannerRegistry
 from service.schemas import PlanOptionsIn
 from tests.service.support import build_grids
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_concurrent_plans_are_all_valid_and_use_one_checker_per_thread(make_settings: Any) -> None:
@@ -63,3 +67,21 @@ def test_grids_are_read_never_built_and_the_cache_keeps_within_its_bytes(make_se
     registry.grid(simple2)
     assert [key.split(":")[0] for key in registry._grids] == ["simple2"]  # the least recently used went
     assert registry.grid(simple1) is not one  # read again: it had been let go
+
+
+def test_what_a_planners_first_plan_loads_is_kept_from_the_garbage_collector(make_settings: Any) -> None:
+    # Full collections walking a server's long-lived objects stalled every request for up to 179 ms
+    # under load; a planner's first plan in an environment loads what its next plans reuse, and that is
+    # frozen (`gc.freeze`) once, not on every plan.
+    spec = builtin_spec("simple1")
+    registry = PlannerRegistry(Catalog(make_settings(models_dir=ROOT / "models")))  # the shipped models, read only
+    env = Environment(spec)
+    start, goal = (q.tolist() for q in random_queries(env, 1, np.random.default_rng(2))[0])
+    frozen = gc.get_freeze_count()
+    run_plan(registry, spec, start, goal, "oraclenet", PlanOptionsIn())
+    after_first = gc.get_freeze_count()
+    run_plan(registry, spec, goal, start, "oraclenet", PlanOptionsIn())
+    assert after_first > frozen
+    assert gc.get_freeze_count() == after_first
+    run_plan(registry, spec, start, goal, "rrtconnect", PlanOptionsIn())  # another planner: its own first plan
+    assert gc.get_freeze_count() > after_first
