@@ -2016,6 +2016,10 @@ components:
           type: integer
           title: Seed
           default: 1
+        distil_base:
+          type: boolean
+          title: Distil Base
+          default: false
       additionalProperties: false
       type: object
       title: AggregationSettings
@@ -2414,6 +2418,7 @@ components:
             stall_fraction: 0.1
             deviation_steps: 1.0
             seed: 1
+            distil_base: false
       additionalProperties: false
       type: object
       required:

@@ -169,6 +169,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     raw = base.model_dump(mode="json")
     given = {"rounds": args.rounds, "finetune_minutes": args.minutes, "queries": args.queries,
              "max_states": args.max_states, "learning_rate": args.learning_rate, "eval_queries": args.eval_queries}
+    given["distil_base"] = args.distil_base or None  # a flag: unset leaves the spec's
     raw["aggregation"].update({k: v for k, v in given.items() if v is not None})
     spec = parse_spec(raw)
     if args.threads:
@@ -180,8 +181,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     # Each model's record holds the rounds of its own lineage, as the pipeline's fine-tune jobs write it:
     # a round that was not kept is in its own model's record, not in those made after it.
     lineage = list(model.meta.get("aggregation") or [])
-    command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
-    version = store.active_version(spec.name)
+    command, version = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv), store.active_version(spec.name)
     first = max((int(r["round"]) for r in lineage), default=0) + 1
     earlier = stored_labels(args.data_dir, spec, range(1, first))  # DAgger aggregates every round's labels
     if earlier:
@@ -334,6 +334,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-states", type=int, help="states labelled per round, at most")
     p.add_argument("--learning-rate", type=float, help="the fine-tuning's learning rate")
     p.add_argument("--eval-queries", type=int, help="held-apart queries that decide whether a round is kept")
+    p.add_argument("--distil-base", action="store_true", help="teach the base paths as the model steps along them")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     p.set_defaults(func=cmd_aggregate)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +14,7 @@ import yaml
 
 from oraclenet.builtins import ENV_DIR, builtin_names, builtin_spec, resolve_spec
 from oraclenet.errors import SpecError
+from oraclenet.learning import ModelStore
 from oraclenet.robots import collision_checker
 from oraclenet.spec import MeshObstacle, load_spec, parse_spec
 from tests.support import TINY_RAW, tiny_raw
@@ -41,6 +43,22 @@ def test_builtins_all_load_with_distinct_stable_hashes() -> None:
         hashes[name] = spec.spec_hash()
     assert len(set(hashes.values())) == len(hashes)
     assert all(len(h) == 16 and int(h, 16) >= 0 for h in hashes.values())
+
+
+def test_distilling_the_base_paths_is_part_of_a_spec_only_when_asked_for() -> None:
+    # The setting came after models were shipped: at its default a spec hashes as it did before it,
+    # so their records still name the spec they were trained from.
+    raw = tiny_raw(aggregation={"rounds": 2})
+    asked = copy.deepcopy(raw)
+    asked["aggregation"]["distil_base"] = True
+    default = copy.deepcopy(raw)
+    default["aggregation"]["distil_base"] = False
+    assert parse_spec(default).spec_hash() == parse_spec(raw).spec_hash() != parse_spec(asked).spec_hash()
+    assert parse_spec(asked).aggregation.distil_base and not parse_spec(raw).aggregation.distil_base
+    for name in ("simple1", "difficult1", "arm3"):  # shipped models trained from the built-in spec as it is
+        store = ModelStore(Path(__file__).resolve().parent.parent / "models")
+        record = json.loads((store.root / name / f"{store.active_version(name)}.json").read_text())
+        assert record["spec_hash"] == builtin_spec(name).spec_hash(), name
 
 
 def test_builtin_obstacles_leave_free_space() -> None:

@@ -105,3 +105,24 @@ def test_step_scale_without_resampling_is_the_median_step() -> None:
     paths = [np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]]), np.array([[0.0, 0.0], [0.0, 1.0]]), np.zeros((1, 2))]
     assert step_scale(spec, paths) == 1.0
     assert step_scale(parse_spec(tiny_raw(oracle={"resample_step": 2.5})), paths) == 2.5  # the spec's step
+
+
+def test_a_fine_tune_keeps_the_steps_of_the_paths_it_distils(small_dataset: Dataset) -> None:
+    # Aggregation rounds fine-tune a model picked for how it plans; `distil` teaches the flagged paths
+    # as that model already steps along them, so that only the others (the new labels) move it.
+    spec = small_spec(epochs=2)
+    start = train(spec, small_dataset)
+    ours = NumpyPolicy(start.network, start.norm, start.weights)
+    states = np.concatenate(small_dataset.paths[:10])
+    goals = np.repeat(small_dataset.paths[0][-1:], len(states), axis=0)
+
+    def moved(weights: dict[str, torch.Tensor]) -> float:
+        after = NumpyPolicy(start.network, start.norm, weights)
+        n = len(states)
+        return float(np.abs(after.stepper(n)(states, goals) - ours.stepper(n)(states, goals)).max())
+
+    begin = (start.weights, start.norm)
+    every = np.ones(len(small_dataset.paths), dtype=bool)
+    taught = train(spec, small_dataset, start_from=begin, learning_rate=1e-2)
+    kept = train(spec, small_dataset, start_from=begin, learning_rate=1e-2, distil=every)
+    assert moved(taught.weights) > 10 * moved(kept.weights)

@@ -228,6 +228,7 @@ def finetune(
     outcome = train(
         spec, data, progress, start_from=(model.weights, model.norm), max_minutes=settings.finetune_minutes,
         learning_rate=settings.learning_rate, snapshot=try_epoch, snapshot_weights="last",
+        distil=np.arange(len(data.paths)) < len(base.paths) if settings.distil_base else None,
     )
     chosen = _best_epoch([(epoch, figures) for epoch, figures, _ in tried])
     weights = tried[chosen][2]  # tried[k] is epoch k's
@@ -243,6 +244,7 @@ def finetune(
         "collection": [m["collection"] | {"deviated": m["deviated"], "timings": m["timings"]} for m in this_round],
         "finetune": {k: v for k, v in outcome.metrics.items() if k != "history"}
         | {"learning_rate": settings.learning_rate, "budget_minutes": settings.finetune_minutes,
+           "distil_base": settings.distil_base,
            "chosen_epoch": chosen,
            "epochs": [{"epoch": e, "neural_success_rate": k[0], "repaired_step_share": k[1]} for e, k, _ in tried]},
         "before": before,

@@ -46,6 +46,17 @@ def _sequences(paths: list[Array], norm: Normalisation, goal_offset: bool) -> li
     return out
 
 
+def _own_steps(model: StepNetwork, seqs: list[tuple[Array, Array]]) -> list[tuple[Array, Array]]:
+    """`seqs` with their targets replaced by `model`'s own steps along the same inputs."""
+    out = []
+    model.eval()
+    with torch.no_grad():
+        for x, _ in seqs:
+            pred, _ = model(torch.from_numpy(np.asarray(x, dtype=np.float32))[None])
+            out.append((x, pred[0].numpy().astype(np.float64)))
+    return out
+
+
 def _batches(
     seqs: list[tuple[Array, Array]], batch_size: int, rng: np.random.Generator
 ) -> list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]]:
@@ -91,6 +102,7 @@ def train(
     snapshot: Callable[[float, int, dict[str, torch.Tensor]], None] | None = None,
     snapshot_weights: Literal["best", "last"] = "best",
     clock: Callable[[], float] = time.perf_counter,
+    distil: NDArray[np.bool_] | None = None,
 ) -> TrainingOutcome:
     """Train `spec`'s network on `dataset`, or fine-tune one: `start_from` gives its weights and the
     normalisation they were trained with (kept, so its inputs mean what they meant). `max_minutes` and
@@ -98,7 +110,10 @@ def train(
     called after every epoch with what training would return if it stopped there (for learning curves),
     or with `snapshot_weights="last"` the epoch's own weights (to judge each epoch by other means than
     the validation loss); its own time is not counted as training time. `clock` measures the budget: wall time, or e.g.
-    `time.process_time` for CPU time, which other processes on a shared machine do not eat into."""
+    `time.process_time` for CPU time, which other processes on a shared machine do not eat into.
+    `distil` (a fine-tune's, one flag per dataset path): the flagged training paths are learned as the
+    network it starts from steps along them, not as the oracle did (learning without forgetting, Li and
+    Hoiem 2016), so that it keeps what it did there while it learns the other paths."""
     settings = spec.training
     budget_minutes = settings.max_minutes if max_minutes is None else max_minutes
     lr0 = settings.learning_rate if learning_rate is None else learning_rate
@@ -111,15 +126,21 @@ def train(
     hi = tuple(float(b[1]) for b in spec.bounds)
     continuous = tuple(spec.continuous) if spec.continuous is not None else ()
     norm = Normalisation(lo, hi, step_scale(spec, dataset.paths), continuous) if start_from is None else start_from[1]
-    train_seqs = _sequences(dataset.train_paths, norm, network.goal_offset)
+    model = StepNetwork(network, spec.dof)
+    if start_from is not None:
+        model.load_state_dict(start_from[0])
+    if distil is not None and start_from is not None:
+        flagged = distil[~dataset.validation]
+        learned = [p for p, f in zip(dataset.train_paths, flagged) if not f]
+        kept = [p for p, f in zip(dataset.train_paths, flagged) if f]
+        train_seqs = _sequences(learned, norm, network.goal_offset) + _own_steps(
+            model, _sequences(kept, norm, network.goal_offset))
+    else:
+        train_seqs = _sequences(dataset.train_paths, norm, network.goal_offset)
     val_seqs = _sequences(dataset.validation_paths, norm, network.goal_offset)
     if not train_seqs or not val_seqs:
         raise ValueError("the dataset needs at least one training and one validation path")
     val_batches = _batches(val_seqs, 256, np.random.default_rng(0))
-
-    model = StepNetwork(network, spec.dof)
-    if start_from is not None:
-        model.load_state_dict(start_from[0])
     optimiser = torch.optim.Adam(model.parameters(), lr=lr0)
     best_val, best_state, best_epoch, stale = math.inf, copy.deepcopy(model.state_dict()), 0, 0
     history: list[dict[str, float]] = []

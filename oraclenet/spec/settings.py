@@ -79,6 +79,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
         "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None,
     },
     "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None},
+    "aggregation": {"distil_base": False},
 }
 
 
@@ -148,6 +149,11 @@ class AggregationSettings(Strict):
     stall_fraction: float = Field(default=0.1, gt=0, lt=1)
     deviation_steps: float = Field(default=1.0, gt=0, le=100)
     seed: int = 1
+    # The base dataset's paths taught as the model being fine-tuned already steps along them, and only
+    # the labelled ones as the oracle (`oraclenet.learning.training.train`'s `distil`): a model picked
+    # for its rollouts over many rounds planned worse after one epoch pulled toward the oracle's
+    # waypoints on the base paths, at every learning rate tried (benchmarks/finetune_drift.md).
+    distil_base: bool = False
 
     @model_validator(mode="after")
     def _every_shard_has_queries(self) -> AggregationSettings:
