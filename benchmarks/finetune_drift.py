@@ -35,10 +35,11 @@ from oraclenet.robots import collision_checker
 from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
+ORACLE = "the oracle's"
 
 
 def measure(env: str, data_dir: str, rounds: list[int], learning_rate: float, minutes: float,
-            eval_queries: int) -> dict[str, Any]:
+            eval_queries: int, distil: bool = False) -> dict[str, Any]:
     spec = builtin_spec(env)
     spec = spec.model_copy(update={"aggregation": spec.aggregation.model_copy(update={"eval_queries": eval_queries})})
     checker = collision_checker(spec)
@@ -57,10 +58,13 @@ def measure(env: str, data_dir: str, rounds: list[int], learning_rate: float, mi
         epochs.append({"epoch": epoch, "train_s": train_s, "neural_success_rate": ok, "repaired_step_share": repaired})
         print(json.dumps({"learning_rate": learning_rate, **epochs[-1]}), flush=True)
 
+    # --distil: the base paths taught as the shipped model steps along them, the labels as the oracle
+    flags = np.arange(len(data.paths)) < len(base.paths) if distil else None
     outcome = train(spec, data, start_from=(model.weights, model.norm), max_minutes=minutes,
-                    learning_rate=learning_rate, snapshot=judged, snapshot_weights="last")
+                    learning_rate=learning_rate, snapshot=judged, snapshot_weights="last", distil=flags)
     history = outcome.metrics["history"]
     return {"environment": env, "model": ModelStore("models").active_version(env), "learning_rate": learning_rate,
+            "base_targets": "the shipped model's own steps" if distil else ORACLE,
             "base_paths": len(base.paths), "labelled_paths": len(data.paths) - len(base.paths),
             "selection_queries": len(queries), "epochs": epochs,
             "val_loss": [h["val_loss"] for h in history]}
@@ -74,27 +78,30 @@ def main() -> int:
     parser.add_argument("--learning-rates", type=float, nargs="+", default=[2e-5, 1e-4])
     parser.add_argument("--minutes", type=float, default=2.0)
     parser.add_argument("--eval-queries", type=int, default=300)
+    parser.add_argument("--distil", action="store_true",
+                        help="also each learning rate with the base paths taught as the shipped model steps")
     args = parser.parse_args()
     limit_blas_threads()
     torch.set_num_threads(1)
-    rows = [measure(args.env, args.data_dir, args.rounds, lr, args.minutes, args.eval_queries)
-            for lr in args.learning_rates]
+    rows = [measure(args.env, args.data_dir, args.rounds, lr, args.minutes, args.eval_queries, distil)
+            for lr in args.learning_rates for distil in ([False, True] if args.distil else [False])]
     command = (f"python -m benchmarks.finetune_drift {args.env} --data-dir DATA --rounds "
                + " ".join(map(str, args.rounds)) + " --learning-rates " + " ".join(map(str, args.learning_rates))
-               + f" --minutes {args.minutes} --eval-queries {args.eval_queries}")
+               + f" --minutes {args.minutes} --eval-queries {args.eval_queries}" + (" --distil" if args.distil else ""))
     lines = [
         "# A fine-tune's epochs from a shipped model, by how they plan", "",
         f"`{command}` on {machine()}. Each row fine-tunes the active model (as an aggregation round does: "
         "base dataset plus the stored rounds' labelled paths, from its own weights) and plans the round's "
         "selection queries after every epoch, fallback off; epoch 0 is the shipped model. Cells: repaired "
         "share of branch steps, then neural success.", "",
-        "| env | learning rate | base + labelled paths | " + " | ".join(
+        "| env | learning rate | base paths' targets | base + labelled paths | " + " | ".join(
             f"epoch {k}" for k in range(max(len(r["epochs"]) for r in rows))) + " |",
-        "|---|---|---|" + "---|" * max(len(r["epochs"]) for r in rows),
+        "|---|---|---|---|" + "---|" * max(len(r["epochs"]) for r in rows),
     ]
     for r in rows:
         cells = [f"{e['repaired_step_share']:.1%}, {e['neural_success_rate']:.1%}" for e in r["epochs"]]
-        lines.append(f"| {r['environment']} | {r['learning_rate']:g} | {r['base_paths']} + {r['labelled_paths']} | "
+        lines.append(f"| {r['environment']} | {r['learning_rate']:g} | {r.get('base_targets', ORACLE)} "
+                     f"| {r['base_paths']} + {r['labelled_paths']} | "
                      + " | ".join(cells) + " |")
     atomic.write_text(OUT / "finetune_drift.md", "\n".join(lines) + "\n")
     atomic.write_text(OUT / "finetune_drift.json", json.dumps({"command": command, "machine": machine(),
