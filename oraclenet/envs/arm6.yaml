@@ -34,7 +34,10 @@ oracle:
   clearance: 1.26
 # Oracle-labelled data aggregation after the first training, as arm3's. The shipped model went on
 # through more rounds from the command line, on 3,000 labelled states a round, fine-tuned at 5e-4 on
-# every round's labels (benchmarks/aggregation/2026-12-21-b/README.md).
-aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}
+# every round's labels (benchmarks/aggregation/2026-12-21-b/README.md); then, once no round taught by
+# the oracle on the base paths was kept any more, through rounds that teach them as the model already
+# steps (distil_base: benchmarks/finetune_drift.md), on 8,000 states a round at 1e-4
+# (benchmarks/aggregation/2026-12-23/README.md).
+aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4, distil_base: true}
 planner:
   max_steps: 200
