@@ -26,11 +26,11 @@ import torch
 from oraclenet import atomic
 from oraclenet.builtins import builtin_spec
 from oraclenet.evaluation import machine
-from oraclenet.imitation.rounds import select, selection_queries
+from oraclenet.imitation.rounds import aggregated, select, selection_queries
 from oraclenet.learning import ModelStore, checkpoint
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.learning.training import train
-from oraclenet.oracle.dataset import Dataset, load_dataset, stored_labels
+from oraclenet.oracle.dataset import load_dataset, stored_labels
 from oraclenet.robots import collision_checker
 from oraclenet.threads import limit_blas_threads
 
@@ -46,9 +46,7 @@ def measure(env: str, data_dir: str, rounds: list[int], learning_rate: float, mi
     model = checkpoint.load(ModelStore("models").active_path(env), spec)
     base = load_dataset(Path(data_dir) / "datasets" / env / "dataset.npz", spec)
     labelled = stored_labels(data_dir, spec, range(min(rounds), max(rounds) + 1))
-    data = Dataset(paths=base.paths + [p for d in labelled for p in d.paths],
-                   raw_paths=base.raw_paths + [p for d in labelled for p in d.raw_paths],
-                   validation=np.concatenate([base.validation, *[d.validation for d in labelled]]), meta=base.meta)
+    data = aggregated(base, labelled)
     queries = selection_queries(checker, spec)
     ok, repaired = select(model.policy(), checker, spec, queries)
     epochs = [{"epoch": 0, "train_s": 0.0, "neural_success_rate": ok, "repaired_step_share": repaired}]

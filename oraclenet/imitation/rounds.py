@@ -43,7 +43,9 @@ from oraclenet.progress import Progress, ProgressFn, ignore
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
 
-__all__ = ["aggregate", "collect_shard", "evaluate", "finetune", "improves", "select", "selection_queries"]
+__all__ = [
+    "aggregate", "aggregated", "collect_shard", "evaluate", "finetune", "improves", "select", "selection_queries",
+]
 
 Array = NDArray[np.float64]
 # The held-apart evaluation queries of every round come from this stream, the queries that pick a
@@ -169,6 +171,17 @@ def _plans(
     return [planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=repair)) for i, (s, g) in enumerate(queries)]
 
 
+def aggregated(base: Dataset, labelled: Sequence[Dataset]) -> Dataset:
+    """`base`'s paths, then every round's labelled ones: what a round fine-tunes on (the base paths
+    first, as `distil_base` flags them)."""
+    return Dataset(
+        paths=base.paths + [p for d in labelled for p in d.paths],
+        raw_paths=base.raw_paths + [p for d in labelled for p in d.raw_paths],
+        validation=np.concatenate([base.validation, *[d.validation for d in labelled]]),
+        meta=base.meta,
+    )
+
+
 def _best_epoch(tried: Sequence[tuple[int, tuple[float, float]]]) -> int:
     """Of the epochs that succeed as often as the model they began from (`tried[0]`), the one that repairs
     least, the earliest of equals: `improves`'s test, so that a single query more or less solved, of a
@@ -209,13 +222,7 @@ def finetune(
     else they are measured."""
     checker = checker or collision_checker(spec)
     settings = spec.aggregation
-    extra = [p for d in labelled for p in d.paths]
-    data = Dataset(
-        paths=base.paths + extra,
-        raw_paths=base.raw_paths + [p for d in labelled for p in d.raw_paths],
-        validation=np.concatenate([base.validation, *[d.validation for d in labelled]]),
-        meta=base.meta,
-    )
+    data = aggregated(base, labelled)
     before = before or evaluate(model.policy(), checker, spec)
     # epoch 0 is the model as it came: a fine-tune whose every epoch plans worse returns it unchanged
     judged_on = selection_queries(checker, spec)
@@ -239,7 +246,7 @@ def finetune(
     record = {
         "round": round_,
         "labelled_paths_this_round": sum(int(m["paths"]) for m in this_round),
-        "labelled_paths_total": len(extra),
+        "labelled_paths_total": len(data.paths) - len(base.paths),
         "base_paths": len(base.paths),
         "collection": [m["collection"] | {"deviated": m["deviated"], "timings": m["timings"]} for m in this_round],
         "finetune": {k: v for k, v in outcome.metrics.items() if k != "history"}
