@@ -2020,6 +2020,13 @@ components:
           type: boolean
           title: Distil Base
           default: false
+        neural_success_floor:
+          anyOf:
+          - type: number
+            maximum: 1.0
+            minimum: 0.0
+          - type: 'null'
+          title: Neural Success Floor
       additionalProperties: false
       type: object
       title: AggregationSettings

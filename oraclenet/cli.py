@@ -22,8 +22,7 @@ class ProgressBar:
     """One self-rewriting line on stderr: bar, percentage, epoch, loss, ETA."""
 
     def __init__(self, stream: Any = sys.stderr, width: int = 28) -> None:
-        self.stream = stream
-        self.width = width
+        self.stream, self.width = stream, width
         self.tty = hasattr(stream, "isatty") and stream.isatty()
         self._last = 0.0
 
@@ -168,8 +167,8 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     base = resolve_spec(args.env)
     raw = base.model_dump(mode="json")
     given = {"rounds": args.rounds, "finetune_minutes": args.minutes, "queries": args.queries,
-             "max_states": args.max_states, "learning_rate": args.learning_rate, "eval_queries": args.eval_queries}
-    given["distil_base"] = args.distil_base or None  # a flag: unset leaves the spec's
+             "max_states": args.max_states, "learning_rate": args.learning_rate, "eval_queries": args.eval_queries,
+             "neural_success_floor": args.neural_success_floor, "distil_base": args.distil_base or None}  # a flag
     raw["aggregation"].update({k: v for k, v in given.items() if v is not None})
     spec = parse_spec(raw)
     if args.threads:
@@ -335,6 +334,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--learning-rate", type=float, help="the fine-tuning's learning rate")
     p.add_argument("--eval-queries", type=int, help="held-apart queries that decide whether a round is kept")
     p.add_argument("--distil-base", action="store_true", help="teach the base paths as the model steps along them")
+    p.add_argument("--neural-success-floor", type=float, help="keep a round that repairs less down to this success")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     p.set_defaults(func=cmd_aggregate)
 

@@ -193,7 +193,7 @@ def test_aggregate_records_each_models_own_lineage_and_numbers_rounds_after_it(
         shutil.copytree(root / folder, tmp_path / folder)
     dirs = ["--data-dir", str(tmp_path / "data"), "--models-dir", str(tmp_path / "models")]
     verdicts = iter([(False, "forced: not kept"), (True, "forced: kept"), (True, "forced: kept")])
-    monkeypatch.setattr(rounds, "improves", lambda before, after: next(verdicts))
+    monkeypatch.setattr(rounds, "improves", lambda before, after, floor: next(verdicts))
     small = ["--minutes", "0.02", "--queries", "10", "--max-states", "20"]
     rc, out, err = run(*dirs, "aggregate", trained["spec"], "--rounds", "2", *small)
     assert rc == 0, err

@@ -191,6 +191,20 @@ def test_a_fine_tune_returns_the_epoch_that_plans_best_not_the_lowest_loss(
     assert any(not torch.equal(outcome.weights[k], tiny_model.weights[k]) for k in tiny_model.weights)
 
 
+def test_a_success_floor_lets_an_epoch_that_repairs_less_solve_a_little_less(
+    tiny_model: Checkpoint, tiny_dataset: Dataset, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # With aggregation.neural_success_floor, the epoch picked may solve fewer held-apart queries than
+    # the model did, down to the floor: epoch 2 repairs less than epoch 1 and stays above 0.85; epoch 3
+    # repairs least but falls below it.
+    spec = _aggregating(finetune_minutes=0.2, neural_success_floor=0.85)
+    checker = collision_checker(spec)
+    shard = collect_shard(spec, tiny_model, 1, 0, checker=checker, graph=make_grid(spec, checker))
+    _judged(monkeypatch, [(0.9, 0.5), (0.9, 0.1), (0.86, 0.05), (0.8, 0.01)])
+    _, record = finetune(spec, tiny_model, tiny_dataset, [shard], 1, checker=checker)
+    assert record["finetune"]["epochs_run"] >= 3 and record["finetune"]["chosen_epoch"] == 2
+
+
 def test_a_fine_tune_whose_every_epoch_plans_worse_gives_the_model_back(
     tiny_model: Checkpoint, tiny_dataset: Dataset, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -214,3 +228,19 @@ def test_a_round_that_does_worse_is_not_kept() -> None:
     assert not kept and "repaired share 15.6% -> 19.3%" in why
     kept, why = improves(before, {"neural_success_rate": 0.97, "repaired_step_share": 0.10})
     assert not kept and "neural success 99.0% -> 97.0%" in why
+
+
+def test_a_success_floor_keeps_a_round_that_repairs_less_and_solves_one_query_less() -> None:
+    # arm6's round 14 (benchmarks/aggregation/2026-12-23): repaired share 4.2% -> 3.7%, and one of 300
+    # held-apart queries no longer connected without the fallback. The issue's target is 99.5%.
+    before = {"neural_success_rate": 1.0, "repaired_step_share": 0.042}
+    round_14 = {"neural_success_rate": 299 / 300, "repaired_step_share": 0.037}
+    assert not improves(before, round_14)[0]
+    assert improves(before, round_14, 0.995)[0]
+    kept, why = improves(before, {"neural_success_rate": 0.99, "repaired_step_share": 0.03}, 0.995)
+    assert not kept and "neural success 100.0% -> 99.0% (floor 99.5%)" in why
+    # the floor trades success for repairs only: a round that repairs more is not kept for it
+    assert not improves(before, {"neural_success_rate": 1.0, "repaired_step_share": 0.05}, 0.995)[0]
+    # and a model already below the floor must not lose more
+    below = {"neural_success_rate": 0.99, "repaired_step_share": 0.042}
+    assert not improves(below, {"neural_success_rate": 0.985, "repaired_step_share": 0.01}, 0.995)[0]

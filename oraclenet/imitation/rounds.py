@@ -182,22 +182,31 @@ def aggregated(base: Dataset, labelled: Sequence[Dataset]) -> Dataset:
     )
 
 
-def _best_epoch(tried: Sequence[tuple[int, tuple[float, float]]]) -> int:
-    """Of the epochs that succeed as often as the model they began from (`tried[0]`), the one that repairs
-    least, the earliest of equals: `improves`'s test, so that a single query more or less solved, of a
-    hundred, does not outweigh a repaired share."""
-    floor = tried[0][1][0]
-    return min((repaired, epoch) for epoch, (ok, repaired) in tried if ok >= floor)[1]
+def _best_epoch(tried: Sequence[tuple[int, tuple[float, float]]], floor: float | None = None) -> int:
+    """Of the epochs that succeed as often as the model they began from (`tried[0]`), or as `floor`
+    allows (`_success_floor`), the one that repairs least, the earliest of equals: `improves`'s test, so
+    that a single query more or less solved, of a hundred, does not outweigh a repaired share."""
+    least = _success_floor(tried[0][1][0], floor)
+    return min((repaired, epoch) for epoch, (ok, repaired) in tried if ok >= least)[1]
 
 
-def improves(before: dict[str, Any], after: dict[str, Any]) -> tuple[bool, str]:
+def _success_floor(before: float, floor: float | None) -> float:
+    """The neural success a round's model must keep: its predecessor's, or where the spec sets
+    `aggregation.neural_success_floor`, down to that floor but not below it (nor below a predecessor
+    already under it)."""
+    return before if floor is None else min(before, floor)
+
+
+def improves(before: dict[str, Any], after: dict[str, Any], floor: float | None = None) -> tuple[bool, str]:
     """Whether a round's figures (`evaluate`'s, on the same held-apart queries) keep its model: neural
-    success no lower and the repaired share of branch steps no higher. The reason, in words, either way."""
+    success no lower (or no lower than `floor` allows: `_success_floor`) and the repaired share of branch
+    steps no higher. The reason, in words, either way."""
     b_ok, a_ok = float(before["neural_success_rate"]), float(after["neural_success_rate"])
     b_rep, a_rep = float(before["repaired_step_share"]), float(after["repaired_step_share"])
+    least = _success_floor(b_ok, floor)
     worse = []
-    if a_ok < b_ok:
-        worse.append(f"neural success {b_ok:.1%} -> {a_ok:.1%}")
+    if a_ok < least:
+        worse.append(f"neural success {b_ok:.1%} -> {a_ok:.1%}" + (f" (floor {least:.1%})" if least < b_ok else ""))
     if a_rep > b_rep:
         worse.append(f"repaired share {b_rep:.1%} -> {a_rep:.1%}")
     if worse:
@@ -237,12 +246,13 @@ def finetune(
         learning_rate=settings.learning_rate, snapshot=try_epoch, snapshot_weights="last",
         distil=np.arange(len(data.paths)) < len(base.paths) if settings.distil_base else None,
     )
-    chosen = _best_epoch([(epoch, figures) for epoch, figures, _ in tried])
+    chosen = _best_epoch([(epoch, figures) for epoch, figures, _ in tried], settings.neural_success_floor)
     weights = tried[chosen][2]  # tried[k] is epoch k's
     outcome = replace(outcome, weights=weights)
     after = before if chosen == 0 else evaluate(NumpyPolicy(outcome.network, outcome.norm, weights), checker, spec)
     this_round = [d.meta for d in labelled if d.meta.get("round") == round_]
-    kept, why = improves(before, after) if chosen else (False, "no epoch planned better than the model it began from")
+    kept, why = (improves(before, after, settings.neural_success_floor) if chosen
+                 else (False, "no epoch planned better than the model it began from"))
     record = {
         "round": round_,
         "labelled_paths_this_round": sum(int(m["paths"]) for m in this_round),

@@ -79,7 +79,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
         "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None,
     },
     "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None},
-    "aggregation": {"distil_base": False},
+    "aggregation": {"distil_base": False, "neural_success_floor": None},
 }
 
 
@@ -154,6 +154,10 @@ class AggregationSettings(Strict):
     # for its rollouts over many rounds planned worse after one epoch pulled toward the oracle's
     # waypoints on the base paths, at every learning rate tried (benchmarks/finetune_drift.md).
     distil_base: bool = False
+    # A round is kept only where its model succeeds (fallback off) as often as the one it came from. With
+    # a floor, it may succeed less, down to the floor, where it repairs no more: on arm6, a round that cut
+    # the repaired share from 4.2% to 3.7% was lost to one query of 300 (benchmarks/aggregation/2026-12-23).
+    neural_success_floor: float | None = Field(default=None, ge=0, le=1)
 
     @model_validator(mode="after")
     def _every_shard_has_queries(self) -> AggregationSettings:
