@@ -37,7 +37,8 @@ oracle:
 # every round's labels (benchmarks/aggregation/2026-12-21-b/README.md); then, once no round taught by
 # the oracle on the base paths was kept any more, through rounds that teach them as the model already
 # steps (distil_base: benchmarks/finetune_drift.md), on 8,000 states a round at 1e-4
-# (benchmarks/aggregation/2026-12-23/README.md).
-aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4, distil_base: true}
+# (benchmarks/aggregation/2026-12-23/README.md), then 12,000 a round at 1e-4 and 3e-4, where a round may
+# lose held-apart queries down to 99.5% if it repairs less (benchmarks/aggregation/2026-12-23-b/README.md).
+aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4, distil_base: true, neural_success_floor: 0.995}
 planner:
   max_steps: 200
