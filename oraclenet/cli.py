@@ -168,7 +168,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     raw = base.model_dump(mode="json")
     given = {"rounds": args.rounds, "finetune_minutes": args.minutes, "queries": args.queries,
              "max_states": args.max_states, "learning_rate": args.learning_rate, "eval_queries": args.eval_queries,
-             "neural_success_floor": args.neural_success_floor, "distil_base": args.distil_base or None}  # a flag
+             "neural_success_floor": args.neural_success_floor, "distil_base": args.distil_base}
     raw["aggregation"].update({k: v for k, v in given.items() if v is not None})
     spec = parse_spec(raw)
     if args.threads:
@@ -333,7 +333,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-states", type=int, help="states labelled per round, at most")
     p.add_argument("--learning-rate", type=float, help="the fine-tuning's learning rate")
     p.add_argument("--eval-queries", type=int, help="held-apart queries that decide whether a round is kept")
-    p.add_argument("--distil-base", action="store_true", help="teach the base paths as the model steps along them")
+    p.add_argument("--distil-base", action="store_true", default=None, help="teach the base paths as the model steps")
     p.add_argument("--neural-success-floor", type=float, help="keep a round that repairs less down to this success")
     p.add_argument("--threads", type=int, default=0, help="torch threads (0: torch's default)")
     p.set_defaults(func=cmd_aggregate)
