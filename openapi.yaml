@@ -1530,6 +1530,8 @@ paths:
                       fallback: false
                       timed_out: false
                       direct: false
+                      rollouts: 1
+                      route: bidirectional
                     timings:
                       validate_s: 0.0003
                       rollout_s: 0.1908
@@ -1573,6 +1575,8 @@ paths:
                       fallback: false
                       timed_out: false
                       direct: false
+                      rollouts: 1
+                      route: bidirectional
                     timings:
                       validate_s: 0.0139
                       rollout_s: 0.1466
@@ -1606,6 +1610,8 @@ paths:
                       fallback: false
                       timed_out: false
                       direct: false
+                      rollouts: 1
+                      route: bidirectional
                     timings:
                       validate_s: 0.0004
                       rollout_s: 0.0522
@@ -1819,6 +1825,8 @@ paths:
                           fallback: false
                           timed_out: false
                           direct: false
+                          rollouts: 1
+                          route: bidirectional
                         timings:
                           validate_s: 0.0003
                           rollout_s: 0.281
@@ -1866,6 +1874,8 @@ paths:
                           fallback: false
                           timed_out: false
                           direct: false
+                          rollouts: 1
+                          route: bidirectional
                         timings:
                           validate_s: 0.0001
                           rollout_s: 0.2808
@@ -2412,6 +2422,7 @@ components:
             rrtstar_time_s: 1.0
             shortcut_attempts: 40
             shortcut_time_s: 0.02
+            other_routes_above: 1.1
         aggregation:
           $ref: '#/components/schemas/AggregationSettings'
           default:
@@ -3084,6 +3095,7 @@ components:
             repair: true
             rewire: true
             fallback: true
+            other_routes: false
       additionalProperties: false
       type: object
       required:
@@ -3129,6 +3141,11 @@ components:
             minimum: 1.0
           - type: 'null'
           title: Timeout Ms
+        other_routes:
+          type: boolean
+          title: Other Routes
+          description: 'OracleNet: where the path is long for its ends, also roll the network out one way from start and from goal, and return the shortest path: shorter paths, at more time'
+          default: false
       additionalProperties: false
       type: object
       title: PlanOptionsIn
@@ -3205,6 +3222,7 @@ components:
             repair: true
             rewire: true
             fallback: true
+            other_routes: false
       additionalProperties: false
       type: object
       required:
@@ -3247,6 +3265,20 @@ components:
           type: boolean
           title: Direct
           description: one free straight motion joined start and goal; the network never stepped
+        rollouts:
+          type: integer
+          title: Rollouts
+          description: 'the network''s rollouts this plan ran: 1, or 3 where it also tried the one-way routes (options.other_routes); steps, proposals and repairs add up all of theirs'
+        route:
+          anyOf:
+          - type: string
+            enum:
+            - bidirectional
+            - from_start
+            - from_goal
+          - type: 'null'
+          title: Route
+          description: 'which rollout''s path the plan returns: both ways, or one way from start or from goal; null: none of the network''s'
       additionalProperties: false
       type: object
       required:
@@ -3259,6 +3291,8 @@ components:
       - fallback
       - timed_out
       - direct
+      - rollouts
+      - route
       title: PlanStatsOut
     PlanarArmRobot:
       properties:
@@ -3379,6 +3413,11 @@ components:
             exclusiveMinimum: 0.0
           - type: 'null'
           title: Deadline S
+        other_routes_above:
+          type: number
+          minimum: 1.0
+          title: Other Routes Above
+          default: 1.1
       additionalProperties: false
       type: object
       title: PlannerSettings

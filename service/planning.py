@@ -48,7 +48,7 @@ def _core_options(options: PlanOptionsIn) -> PlanOptions:
     return PlanOptions(
         bidirectional=options.bidirectional, repair=options.repair, rewire=options.rewire,
         fallback=options.fallback, max_steps=options.max_steps, seed=options.seed,
-        timeout_s=None if options.timeout_ms is None else options.timeout_ms / 1000,
+        timeout_s=None if options.timeout_ms is None else options.timeout_ms / 1000, other_routes=options.other_routes,
     )
 
 

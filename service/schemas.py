@@ -218,6 +218,9 @@ class PlanOptionsIn(BaseModel):
     max_steps: int | None = Field(default=None, ge=1, le=10_000)
     seed: int | None = Field(default=None, ge=0, le=2**32 - 1)
     timeout_ms: int | None = Field(default=None, ge=1, le=60_000)
+    other_routes: bool = Field(default=False, description=(
+        "OracleNet: where the path is long for its ends, also roll the network out one way from start and "
+        "from goal, and return the shortest path: shorter paths, at more time"))
 
 
 class PlanRequest(BaseModel):
@@ -239,6 +242,11 @@ class PlanStatsOut(_Out):
     fallback: bool = Field(description="the path came from the fallback planner (RRT-Connect)")
     timed_out: bool
     direct: bool = Field(description="one free straight motion joined start and goal; the network never stepped")
+    rollouts: int = Field(description="the network's rollouts this plan ran: 1, or 3 where it also tried the one-way "
+                          "routes (options.other_routes); steps, proposals and repairs add up all of theirs")
+    route: Literal["bidirectional", "from_start", "from_goal"] | None = Field(
+        description="which rollout's path the plan returns: both ways, or one way from start or from goal; "
+        "null: none of the network's")
 
 
 class PlanOut(_Out):

@@ -22,15 +22,16 @@ from oraclenet.planners.smoothing import compiled_polish, compiled_rewire, compi
 MODELS = str(Path(__file__).resolve().parents[1] / "models")
 
 
-def _rollouts(planner: OracleNetPlanner, queries: list[Any], repair: bool, advance: Advance | None) -> list[Any]:
+def _rollouts(planner: OracleNetPlanner, queries: list[Any], repair: bool, advance: Advance | None,
+              bidirectional: bool = True) -> list[Any]:
     checker = planner.checker
     settings = RolloutSettings(max_steps=150, epsilon=planner.epsilon, repair_tries=50, repair=repair,
-                               joins_with_steps=True)
+                               joins_with_steps=True, bidirectional=bidirectional)
     out = []
-    for i, (s, g) in enumerate(queries):  # one query at a time: two rows, as a single plan steps
+    for i, (s, g) in enumerate(queries):  # one query at a time: two rows (or one, one way), as a single plan steps
         before = checker.checks
         (r,) = rollout_many(
-            s[None], g[None], step=planner.policy.stepper(2), are_valid=checker.are_valid,
+            s[None], g[None], step=planner.policy.stepper(2 if bidirectional else 1), are_valid=checker.are_valid,
             motions_are_free=checker.motions_are_free, wrap=checker.space.wrap, settings=settings,
             rngs=[np.random.default_rng(i)], steps_free=checker.steps_are_free, advance=advance,
         )
@@ -50,21 +51,25 @@ def test_the_compiled_advance_changes_no_rollout(name: str) -> None:
     runs: list[int] = []
     repaired: list[int] = []
 
-    def counted(heads: Any, queries: Any, most: int, draws: Any, tries: int) -> Any:
-        ran = advance(heads, queries, most, draws, tries)
+    def counted(heads: Any, queries: Any, most: int, draws: Any, tries: int, one_way: bool) -> Any:
+        ran = advance(heads, queries, most, draws, tries, one_way)
         runs.append(0 if ran is None else ran.steps)
         repaired.append(0 if ran is None else int(ran.repaired.sum()))
         return ran
 
     queries = nontrivial_queries(env.checker, 25, np.random.default_rng(11))
-    plain = {repair: _rollouts(planner, queries, repair, None) for repair in (True, False)}
-    for repair in (True, False):
-        # bit for bit: the same proposals, repairs, endings and collision-check counts
-        assert _rollouts(planner, queries, repair, counted) == plain[repair]
-    assert max(runs) > 1 and sum(runs) > 2 * len(runs)  # it did run several steps a call
-    assert sum(repaired) > 0  # and repaired in its own loop
-    assert any(r > 0 for _, _, r, _, _, _ in plain[True])  # repairs were exercised
-    assert any(p is None for *_, p, _ in plain[False])  # and no-repair failures
+    # Both ways, and one way (the planner's other routes: `PlannerSettings.other_routes_above`)
+    for bidirectional in (True, False):
+        runs.clear()
+        repaired.clear()
+        plain = {repair: _rollouts(planner, queries, repair, None, bidirectional) for repair in (True, False)}
+        for repair in (True, False):
+            # bit for bit: the same proposals, repairs, endings and collision-check counts
+            assert _rollouts(planner, queries, repair, counted, bidirectional) == plain[repair]
+        assert max(runs) > 1 and sum(runs) > 2 * len(runs)  # it did run several steps a call
+        assert sum(repaired) > 0  # and repaired in its own loop
+        assert any(r > 0 for _, _, r, _, _, _ in plain[True])  # repairs were exercised
+        assert any(p is None for *_, p, _ in plain[False])  # and no-repair failures
 
 
 def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() -> None:
@@ -78,8 +83,8 @@ def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() ->
     queries = FEW_ROWS // 2 + 1
     many = np.tile(env.checker.space.lo + 1.0, (2 * queries, 1))
     draws = RepairDraws([np.random.default_rng(0)] * queries, 2, 0.5)
-    assert advance(many, np.arange(queries), 4, draws, 10) is None
-    assert advance(many[:4], np.arange(2), 4, draws, 10) is not None
+    assert advance(many, np.arange(queries), 4, draws, 10, False) is None
+    assert advance(many[:4], np.arange(2), 4, draws, 10, False) is not None
 
 
 def _cage(x: float, y: float) -> list[dict[str, Any]]:
@@ -106,12 +111,12 @@ def test_an_advance_short_of_repair_steps_runs_nothing_of_that_step() -> None:
     draws = RepairDraws([np.random.default_rng(0)], 2, 2.0)
     draws.read_ahead(np.zeros(1, dtype=np.intp), every=True)
     held, before = int(draws.last[0] - draws.first[0]), checker.checks
-    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 40)
+    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 40, False)
     assert run is not None and run.steps == 0 and run.short.tolist() == [True]
     assert int(draws.last[0] - draws.first[0]) == held and checker.checks == before
     # With few enough tries to go round, the same boxed-in branches repair in the advance's own loop:
     # every step refused and repaired, no branch moving, and the draws used up to what it held.
-    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 4)
+    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 4, False)
     assert run is not None and run.steps >= 1 and run.repaired.all() and not run.moved.any()
     assert np.array_equal(run.moves[-1], heads) and not run.joined.any()
     assert draws.first[0] == 8 * run.steps and checker.checks > before

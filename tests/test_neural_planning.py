@@ -77,3 +77,32 @@ def test_a_policy_of_zeros_or_noise_does_not(simple1: Environment, fake: Callabl
     assert simple1.model is not None
     queries = nontrivial_queries(simple1.checker, 40, np.random.default_rng(5))
     assert not _network_plans(_success_rates(simple1, fake(simple1.model.policy()), queries))
+
+
+def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() -> None:
+    # arm3's base joint wraps: two branches meeting halfway now and then swing round the long way.
+    # Asked for other routes, a plan whose path is long for its ends also rolls out one way from each
+    # end and keeps the shortest; one whose path is not long is planned exactly as without them.
+    spec = builtin_spec("arm3")
+    env = Environment(spec, checkpoint.load(ModelStore(MODELS).active_path("arm3"), spec))
+    planner = env.planner("oraclenet")
+    assert isinstance(planner, OracleNetPlanner)
+    space, above = env.checker.space, spec.planner.other_routes_above
+    queries = nontrivial_queries(env.checker, 40, np.random.default_rng(5))
+    shortened = 0
+    for i, (s, g) in enumerate(queries):
+        alone = planner.plan(s, g, PlanOptions(seed=i))
+        routes = planner.plan(s, g, PlanOptions(seed=i, other_routes=True))
+        assert alone.stats.rollouts == 1 and alone.stats.route == "bidirectional"
+        assert routes.success and env.checker.path_is_free(routes.path)
+        assert np.allclose(routes.path[0], s) and np.allclose(routes.path[-1], g)
+        long = alone.length > above * space.distance(s, g)
+        assert routes.stats.rollouts == (3 if long else 1)
+        assert routes.length <= alone.length
+        if not long:
+            assert np.array_equal(routes.path, alone.path)
+        if routes.stats.route != "bidirectional":
+            assert long and routes.length < alone.length
+            assert routes.stats.proposals > alone.stats.proposals  # their steps count in the plan's
+            shortened += 1
+    assert shortened >= 3

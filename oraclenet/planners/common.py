@@ -41,6 +41,9 @@ class PlanOptions:
     max_steps: int | None = None  # None: the environment's setting
     seed: int | None = None
     timeout_s: float | None = None  # the plan's deadline, fallback and rewiring included
+    # Where the path is long for its ends, also roll the network out one way from each end, and return
+    # the shortest (OracleNet: `PlannerSettings.other_routes_above`): shorter paths, at more time.
+    other_routes: bool = False
 
 
 @dataclass
@@ -56,6 +59,11 @@ class PlanStats:
     # One free straight motion joined start and goal: the network never stepped. Counted apart from
     # what the network did in every benchmark.
     direct: bool = False
+    # The network's rollouts this plan ran: 1, or 3 where it also tried the one-way routes
+    # (`PlanOptions.other_routes`; the steps, proposals and repairs above add up all of theirs), and
+    # which one's path it returns: "bidirectional", or one way "from_start" or "from_goal" (None: none).
+    rollouts: int = 0
+    route: str | None = None
 
 
 @dataclass

@@ -64,8 +64,8 @@ def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker) -> Advance 
     bounds = (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), bool(space.wraps))
     fixed: tuple[Any, ...] = (*net, *bounds, *robot_args)  # `_advance`'s arguments after the step's own
 
-    def advance(heads: Array, queries: NDArray[np.intp], most: int, draws: RepairDraws, tries: int
-                ) -> AdvanceRun | None:
+    def advance(heads: Array, queries: NDArray[np.intp], most: int, draws: RepairDraws, tries: int,
+                one_way: bool = False) -> AdvanceRun | None:
         rows, dof = heads.shape
         if rows > FEW_ROWS or rows % 2 or most < 1:
             return None
@@ -76,11 +76,13 @@ def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker) -> Advance 
         short = np.zeros(rows // 2, dtype=np.bool_)
         checks = np.zeros(1, dtype=np.int64)
         ran = _advance(np.ascontiguousarray(heads, dtype=np.float64), np.asarray(queries, dtype=np.int64), most,
-                       tries, REPAIR_CHECKS, moves, moved, repaired, joined, short, checks, draws.steps, draws.first,
-                       draws.last, *fixed)
-        # the step checks count as the checker's would (`steps_are_free`: two a step, and two a repair
-        # candidate), the re-checked joins one a check
-        checker.checks += ran * 2 * (rows + rows // 2) + int(checks[0])
+                       tries, REPAIR_CHECKS, one_way, moves, moved, repaired, joined, short, checks, draws.steps,
+                       draws.first, draws.last, *fixed)
+        # the step checks count as the checker's would (`steps_are_free`: two a step, the joins checked
+        # with them, and a repair candidate), the re-checked joins one a check; one way, only the
+        # searching branch steps, and its join to the goal is a motion check after the step (one)
+        pairs = rows // 2
+        checker.checks += ran * (2 * pairs + pairs if one_way else 2 * (rows + pairs)) + int(checks[0])
         return AdvanceRun(ran, moves[:ran], moved[:ran], repaired[:ran], joined, short)
 
     return advance
@@ -137,8 +139,52 @@ def motion_free_kernel(
 
 
 @njit(cache=True, nogil=True)
+def _one_way_checks(
+    x: Array, proposals: Array, a: Array, b: Array, blocked: Mask, hints: Array, delta: Array, q: Array,
+    lo: Array, hi: Array, continuous: Mask,
+    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
+    radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
+    resolution: float,
+) -> None:
+    """`_advance`'s checks of a one-way step into `blocked` (rows, then joins), as its two-way checks
+    decide them, of the searching rows alone: each pair's first row's step (`a`, `b` hold every row's),
+    and its join to the goal (the second row, which stays, and is not blocked)."""
+    rows = len(x)
+    pairs = rows // 2
+    moving_a = np.empty((pairs, a.shape[1]))
+    moving_b = np.empty((pairs, a.shape[1]))
+    for k in range(pairs):
+        moving_a[k] = a[2 * k]
+        moving_b[k] = b[2 * k]
+        blocked[2 * k + 1] = False
+    if arm:
+        stepped = np.zeros(pairs, dtype=np.bool_)
+        chain_motions_kernel(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                             half_widths, capsule, moving_a, moving_b, resolution, lo, hi, continuous, True, stepped)
+        for k in range(pairs):
+            blocked[2 * k] = stepped[k]
+            blocked[rows + k] = True  # a repaired branch's join is checked after, from its new head
+            if not stepped[k]:
+                at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
+                                         lengths, half_widths, capsule, a[rows + k], b[rows + k], resolution, lo, hi,
+                                         continuous, delta, q, hints[k])
+                blocked[rows + k] = at >= 0.0
+                if at >= 0.0:
+                    hints[k] = at
+        return
+    both_a = np.concatenate((moving_a, a[rows:]))
+    both_b = np.concatenate((moving_b, b[rows:]))
+    hit = np.ones(2 * pairs, dtype=np.bool_)
+    steps_blocked_kernel(vertices, normals, extents, box_lo, box_hi, circles, both_a, both_b, lo, hi, radius, hit)
+    for k in range(pairs):
+        blocked[2 * k] = hit[k]
+        blocked[rows + k] = hit[pairs + k]
+
+
+@njit(cache=True, nogil=True)
 def _advance(
-    heads: Array, queries: NDArray[np.int64], most: int, tries: int, repair_checks: int, moves: Array, moved: Mask,
+    heads: Array, queries: NDArray[np.int64], most: int, tries: int, repair_checks: int, one_way: bool,
+    moves: Array, moved: Mask,
     repaired: Mask, joined: Mask, short: Mask, checks: NDArray[np.int64],
     draws: Array, first: NDArray[np.int64], last: NDArray[np.int64],
     w0: Array32, b0: Array32, wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, n_lo: Array, n_half: Array,
@@ -152,7 +198,9 @@ def _advance(
     it ran. A refused proposal is repaired as `repair_steps` does (rounds over the refused rows in
     order, each round one candidate a row, from its query's `draws[first:last]`), `tries` candidates
     at most (0: no repair, and the step is not run). A step that would need more draws than a query
-    holds is not run either (`short`). `checks[0]` counts the repairs' checks and the joins re-checked."""
+    holds is not run either (`short`). `checks[0]` counts the repairs' checks and the joins re-checked.
+    `one_way`: each pair's second row is its query's goal, which stays where it is; the first aims at it
+    (the one-way rollout, `RolloutSettings.bidirectional` off)."""
     rows, dof = heads.shape
     pairs = rows // 2
     x = heads.copy()
@@ -171,11 +219,25 @@ def _advance(
     delta = np.empty(dof)
     q = np.empty(dof)
     repair_made = 0
+    # one way, the searching rows apart: the goals take no network pass and no check (they stay)
+    ahead = np.empty((pairs, dof))
+    goal = np.empty((pairs, dof))
+    proposals = np.empty((rows, dof))
     for s in range(most):
-        for i in range(rows):
-            aims[i] = x[i ^ 1]  # each branch aims at the other's head
-        proposals = perceptron_kernel(x, aims, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh, head_w,
-                                      head_b, step)
+        if one_way:
+            for k in range(pairs):
+                ahead[k] = x[2 * k]
+                goal[k] = x[2 * k + 1]
+            stepped = perceptron_kernel(ahead, goal, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh,
+                                        head_w, head_b, step)
+            for k in range(pairs):
+                proposals[2 * k] = stepped[k]
+                proposals[2 * k + 1] = goal[k]
+        else:
+            for i in range(rows):
+                aims[i] = x[i ^ 1]  # each branch aims at the other's head
+            proposals = perceptron_kernel(x, aims, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh, head_w,
+                                          head_b, step)
         if wraps:  # ConfigurationSpace.wrap
             for i in range(rows):
                 for d in range(dof):
@@ -188,7 +250,11 @@ def _advance(
         for k in range(pairs):
             a[rows + k] = proposals[2 * k]
             b[rows + k] = proposals[2 * k + 1]
-        if arm:
+        if one_way:
+            _one_way_checks(x, proposals, a, b, blocked, hints, delta, q, lo, hi, continuous, vertices, normals,
+                            extents, box_lo, box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule,
+                            arm, resolution)
+        elif arm:
             # An arm's joins apart, only where both proposals were taken (so both ends are valid), each
             # tested first where the pair's last join was blocked (`chain_motion_hit_at`): the heads
             # move a step at a time, and so, mostly, does what lies between them.
@@ -256,8 +322,11 @@ def _advance(
         for k in range(pairs):
             if taken[2 * k] and taken[2 * k + 1]:
                 joined[k] = not blocked[rows + k]
-            elif arm:  # a repaired pair's join is checked from its new heads
+                met = met or joined[k]
+                continue
+            if not one_way:  # one way, a query's join is one check a step however its step went
                 made += 1
+            if arm:  # a repaired pair's join is checked from its new heads
                 at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
                                          lengths, half_widths, capsule, x[2 * k], x[2 * k + 1], resolution, lo, hi,
                                          continuous, delta, q, hints[k])
@@ -265,7 +334,6 @@ def _advance(
                 if at >= 0.0:
                     hints[k] = at
             else:
-                made += 1
                 joined[k] = motion_free_kernel(x[2 * k], x[2 * k + 1], a1, b1, hit, lo, hi, continuous, vertices,
                                                normals, extents, box_lo, box_hi, circles, radius, base_x, base_y,
                                                lengths, half_widths, capsule, arm, resolution)

@@ -33,6 +33,8 @@ Array = NDArray[np.float64]
 # What setting up an OMPL RRT-Connect costs before it searches: with less time than this left, the
 # fallback would only overrun the deadline.
 FALLBACK_MIN_S = 0.02
+# The steps a one-way route may take beyond twice the bidirectional rollout's (`_other_routes`).
+ROUTE_STEPS_OVER = 10
 
 
 class OracleNetPlanner:
@@ -109,6 +111,8 @@ class OracleNetPlanner:
         for i, (path, checks) in zip(todo, polished):
             paths[i] = path
             own[i] += checks
+        if options.other_routes and options.rewire and options.bidirectional:
+            self._other_routes(self.settings.other_routes_above, runs, paths, own, options, seeds)
         out = []
         for run, path, (_, message), checks in zip(runs, paths, found, own):
             run.checks0 = checker.checks - share - checks
@@ -116,11 +120,23 @@ class OracleNetPlanner:
         return out
 
     def _rollouts(self, runs: list[PlanRun], seeds: list[int | None], options: PlanOptions) -> list[Rollout]:
+        results = self._roll(np.array([r.start for r in runs]), np.array([r.goal for r in runs]), seeds, options,
+                             options.bidirectional, runs[0].clock)
+        for run, result in zip(runs, results):
+            run.clock.lap("rollout")
+            run.stats.rollouts = 0 if result.direct else 1
+            if result.path is not None and not result.direct:
+                run.stats.route = "bidirectional" if options.bidirectional else "from_start"
+        return results
+
+    def _roll(self, starts: Array, goals: Array, seeds: list[int | None], options: PlanOptions, bidirectional: bool,
+              clock: Clock) -> list[Rollout]:
+        """`rollout_many` of these queries over this planner's pieces, within the deadline of `clock` (the
+        first query's: it starts first, and the batch's deadline runs from it)."""
         checker = self.checker
-        clock = runs[0].clock  # the first query's clock starts first: the batch's deadline runs from it
-        results = rollout_many(
-            np.array([r.start for r in runs]), np.array([r.goal for r in runs]),
-            step=self.policy.stepper((2 if options.bidirectional else 1) * len(runs)),
+        return rollout_many(
+            starts, goals,
+            step=self.policy.stepper((2 if bidirectional else 1) * len(starts)),
             are_valid=checker.are_valid,
             motions_are_free=checker.motions_are_free,
             wrap=checker.space.wrap,
@@ -128,7 +144,7 @@ class OracleNetPlanner:
                 max_steps=options.max_steps or self.settings.max_steps,
                 epsilon=self.epsilon,
                 repair_tries=self.settings.repair_tries,
-                bidirectional=options.bidirectional,
+                bidirectional=bidirectional,
                 repair=options.repair,
                 repair_batch=checker.repair_batch,
                 joins_with_steps=checker.cheap_batches,
@@ -138,9 +154,49 @@ class OracleNetPlanner:
             steps_free=checker.steps_are_free,
             advance=self._advance,
         )
-        for run in runs:
-            run.clock.lap("rollout")
-        return results
+
+    def _other_routes(
+        self, above: float, runs: list[PlanRun], paths: list[Array | None], own: list[int], options: PlanOptions,
+        seeds: list[int | None],
+    ) -> None:
+        """Where a rolled-out path, polished, is over `above` times the straight distance
+        (`other_routes_above`), the network's one-way rollouts from start and from goal (one batch, each
+        query's seed), polished alike; each such query keeps the shortest of its paths (in `paths`, its
+        checks in `own`). They repair as the first did, with no fallback, and their steps, proposals and
+        repairs add to the plan's."""
+        space, checker = self.checker.space, self.checker
+        todo = [i for i, (run, path) in enumerate(zip(runs, paths))
+                if path is not None and run.stats.route is not None and not run.clock.past(run.timeout_s)()
+                and space.path_length(path) > above * space.distance(run.start, run.goal)]
+        if not todo:
+            return
+        before = checker.checks
+        starts = np.array([q for i in todo for q in (runs[i].start, runs[i].goal)])
+        # One way, a branch goes the whole way alone: twice the steps the two took, and a few more.
+        most = min(options.max_steps or self.settings.max_steps,
+                   max(ROUTE_STEPS_OVER + 2 * runs[i].stats.steps for i in todo))
+        rolled = self._roll(starts, starts.reshape(len(todo), 2, -1)[:, ::-1].reshape(starts.shape),
+                            [seeds[i] for i in todo for _ in range(2)], replace(options, max_steps=most),
+                            False, runs[todo[0]].clock)
+        share = (checker.checks - before) // len(todo)
+        found: list[tuple[int, str, Array]] = []
+        for k, i in enumerate(todo):
+            stats = runs[i].stats
+            runs[i].clock.lap("routes")
+            own[i] += share
+            for route, result in zip(("from_start", "from_goal"), rolled[2 * k : 2 * k + 2]):
+                stats.rollouts += 1
+                stats.steps, stats.proposals, stats.repairs = (
+                    stats.steps + result.steps, stats.proposals + result.proposals, stats.repairs + result.repairs)
+                if result.path is not None:
+                    found.append((i, route, result.path if route == "from_start" else result.path[::-1].copy()))
+        polished = polish_paths(checker, [runs[i] for i, _, _ in found], [p for _, _, p in found],
+                                self.settings.shortcuts(), [seeds[i] for i, _, _ in found])
+        for (i, route, _), (path, checks) in zip(found, polished):
+            own[i] += checks
+            best = paths[i]
+            if best is not None and space.path_length(path) < space.path_length(best):
+                paths[i], runs[i].stats.route = path, route
 
     def _fallback(
         self, run: PlanRun, result: Rollout, options: PlanOptions, seed: int | None

@@ -62,10 +62,10 @@ class RolloutSettings:
     # Repair candidates drawn and checked together per failed proposal: more than one only pays where
     # a batch check costs about one check (numpy), else the first free candidate ends the search sooner.
     repair_batch: int = 1
-    # Check each query's join of its two proposals (start branch's to goal branch's) in the same call as
-    # the proposals: where both are taken, that is the join check of the new heads, with one call a
-    # step fewer. Only worth it where a check costs little beside a call (compiled checks): where a
-    # proposal fails, its join was checked for nothing.
+    # Check each query's join of its two proposals (start branch's to goal branch's; one way, of its
+    # proposal to its goal) in the same call as the proposals: where both are taken, that is the join
+    # check of the new heads, with one call a step fewer. Only worth it where a check costs little
+    # beside a call (compiled checks): where a proposal fails, its join was checked for nothing.
     joins_with_steps: bool = False
 
 
@@ -99,11 +99,17 @@ class AdvanceRun:
     joined: Mask
     short: Mask
 
+    def searching(self) -> AdvanceRun:
+        """A one-way call's run with only its searching rows (each pair's first: the second is its goal)."""
+        return AdvanceRun(self.steps, self.moves[:, 0::2], self.moved[:, 0::2], self.repaired[:, 0::2], self.joined,
+                          self.short)
+
 
 # (heads of the searching branches, a query's start branch then its goal branch; each pair's query;
 # at most this many steps; the queries' repair draws; repair tries per refused proposal, 0 for no
-# repair) -> what it ran, or None where it does not apply (`oraclenet.planners.compiled`).
-Advance = Callable[[Array, Index, int, RepairDraws, int], AdvanceRun | None]
+# repair; one way: each pair's second row is its query's goal, which stays) -> what it ran, or None
+# where it does not apply (`oraclenet.planners.compiled`).
+Advance = Callable[[Array, Index, int, RepairDraws, int, bool], AdvanceRun | None]
 
 
 def rollout_many(
@@ -164,7 +170,9 @@ def rollout_many(
         searching.clear()
 
     flat_heads = heads.reshape(-1, dof)  # a view: row query * branches + branch
-    ahead = advance if pair_joins and observe is None else None  # it checks joins with the steps
+    # it checks joins with the steps; one way, it is handed each branch's goal beside it
+    ahead = advance if settings.joins_with_steps and observe is None else None
+    one_way = branches == 1
     tries = settings.repair_tries if settings.repair else 0
     took = 0.0  # the last step's time: a step that would end past the deadline does not start
     n = 0  # steps run
@@ -181,12 +189,18 @@ def rollout_many(
         run = None
         if ahead is not None:
             most = min(ADVANCE_STEPS, settings.max_steps - n)
+            paired = from_heads
+            if one_way:
+                paired = np.empty((2 * len(from_heads), dof))
+                paired[0::2], paired[1::2] = from_heads, goals[rows.query]
             draws.read_ahead(rows.pair_query)
-            run = ahead(from_heads, rows.pair_query, most, draws, tries)
+            run = ahead(paired, rows.pair_query, most, draws, tries, one_way)
             if run is not None and not run.steps and run.short.any():
                 # a query's first repair: its generator draws now, and the advance runs the step after all
                 draws.read_ahead(rows.pair_query[run.short], every=True)
-                run = ahead(from_heads, rows.pair_query, most, draws, tries)
+                run = ahead(paired, rows.pair_query, most, draws, tries, one_way)
+            if run is not None and one_way:
+                run = run.searching()
         if run is not None and run.steps:
             every = bool(run.moved.all())  # the usual run: every branch moved at every step
             for r, (query, branch) in enumerate(rows.pairs):

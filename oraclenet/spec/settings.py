@@ -78,7 +78,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
         "edge_resolution": None, "targets_per_source": None, "shards": 1,
         "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None,
     },
-    "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None},
+    "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None, "other_routes_above": 1.1},
     "aggregation": {"distil_base": False, "neural_success_floor": None},
 }
 
@@ -119,6 +119,11 @@ class PlannerSettings(Strict):
     # A plan's deadline when the request names none (its `timeout_ms`); None: the fallback's budget plus
     # one second (`deadline`).
     deadline_s: float | None = Field(default=None, gt=0, le=60)
+    # A plan asked for other routes (`PlanOptions.other_routes`) whose polished path is more than this
+    # many times the straight distance from start to goal also rolls the network out one way from each
+    # end (no fallback), polishes those paths alike, and keeps the shortest: two branches that meet
+    # halfway now and then go round an obstacle on its long side (benchmarks/routes.md).
+    other_routes_above: float = Field(default=1.1, ge=1)
 
     def deadline(self) -> float:
         """The default deadline of a plan in this environment, fallback included (seconds)."""

@@ -108,3 +108,28 @@ def test_an_operator_submits_a_urdf_arm_inline(make_settings: Any) -> None:
         assert r.status_code == 422 and "no_such_link" in _error(r)["message"]
         r = c.post("/environments", json={**raw, "name": "file-arm", "robot": {"kind": "urdf", "file": "/etc/passwd"}})
         assert r.status_code == 422 and "file" in _error(r)["message"]  # nothing is read from disk
+
+
+def test_a_client_may_ask_for_other_routes(client: TestClient) -> None:
+    # A query whose bidirectional path swings the long way round: asked for other routes, the plan
+    # comes back shorter, from a one-way rollout, and says so; unasked, it is the bidirectional one.
+    from oraclenet.cli import load_environment
+    from oraclenet.planners import PlanOptions
+
+    env = load_environment("arm3", str(ROOT / "models"))
+    rng = np.random.default_rng(2)
+    for seed in range(200):
+        start, goal = random_free_points(env.checker, 2, rng)
+        if env.checker.segment_is_free(start, goal):
+            continue
+        core = env.planner("oraclenet").plan(start, goal, PlanOptions(seed=seed, other_routes=True))
+        if core.stats.route in ("from_start", "from_goal"):
+            break
+    else:
+        pytest.fail("no arm3 query of 200 took another route")
+    body = {"environment": "arm3", "start": start.tolist(), "goal": goal.tolist()}
+    plain = client.post("/plan", json={**body, "options": {"seed": seed}}).json()
+    other = client.post("/plan", json={**body, "options": {"seed": seed, "other_routes": True}}).json()
+    assert (plain["stats"]["rollouts"], plain["stats"]["route"]) == (1, "bidirectional")
+    assert (other["stats"]["rollouts"], other["stats"]["route"]) == (3, core.stats.route)
+    assert other["length"] == pytest.approx(core.length) and other["length"] < plain["length"]
