@@ -43,7 +43,7 @@ paths:
                   value:
                     status: ok
                     version: 0.1.0
-                    uptime_s: 0.1549
+                    uptime_s: 0.0627
   /ready:
     get:
       tags:
@@ -68,7 +68,7 @@ paths:
                       detail: PING answered
                     model_store:
                       ok: true
-                      detail: 2 environment folder(s)
+                      detail: 3 environment folder(s)
         '503':
           description: 'not ready: the body says which check failed'
           content:
@@ -85,7 +85,7 @@ paths:
                       detail: Redis does not answer (ConnectionError)
                     model_store:
                       ok: true
-                      detail: 2 environment folder(s)
+                      detail: 3 environment folder(s)
   /environments:
     get:
       tags:
@@ -113,14 +113,14 @@ paths:
                       robot: planar_arm
                       dof: 4
                       trained: true
-                      active_version: 20261216T073413-01214c-47976a2b
+                      active_version: 20261222T011322-6e7a42-4bb60c74
                     - name: difficult3
                       builtin: true
                       description: 'Difficult 3: four walls with narrow gaps (6 units) at alternating ends: a switchback maze.'
                       robot: point
                       dof: 2
                       trained: true
-                      active_version: 20261216T012338-3382f9-cef6b44e
+                      active_version: 20261217T022839-a42d53-898e685d
                     - name: corridor
                       builtin: false
                       description: ''
@@ -264,6 +264,7 @@ paths:
                         rrtstar_time_s: 1.0
                         shortcut_attempts: 40
                         shortcut_time_s: 0.02
+                        other_routes_above: 1.1
                       aggregation:
                         rounds: 0
                         queries: 1000
@@ -275,6 +276,7 @@ paths:
                         stall_fraction: 0.1
                         deviation_steps: 1.0
                         seed: 1
+                        distil_base: false
                     models: []
           links:
             getEnvironment:
@@ -406,7 +408,7 @@ paths:
                     name: arm4
                     builtin: true
                     trained: true
-                    spec_hash: 70b8565f2d71d53a
+                    spec_hash: 6a32d4b7ae521638
                     world_hash: fca05d1a3098b220
                     spec:
                       name: arm4
@@ -523,6 +525,7 @@ paths:
                         shorten: true
                         resample_step: 0.1
                         seed: 0
+                        clearance: 0.63
                       network:
                         kind: mlp
                         layers: 3
@@ -544,17 +547,19 @@ paths:
                         rrtstar_time_s: 1.0
                         shortcut_attempts: 40
                         shortcut_time_s: 0.02
+                        other_routes_above: 1.1
                       aggregation:
-                        rounds: 0
-                        queries: 1000
-                        max_states: 4000
+                        rounds: 2
+                        queries: 600
+                        max_states: 1500
                         shards: 1
-                        finetune_minutes: 5.0
+                        finetune_minutes: 4.0
                         learning_rate: 0.001
                         eval_queries: 100
                         stall_fraction: 0.1
                         deviation_steps: 1.0
                         seed: 1
+                        distil_base: false
                     models:
                     - version: 20261212T230554-84e726-70b8565f
                       active: false
@@ -578,12 +583,47 @@ paths:
                       epochs_run: 11
                       command: oraclenet aggregate arm4 --rounds 2 --minutes 4 --queries 600 --max-states 1500 --threads 1
                     - version: 20261216T073413-01214c-47976a2b
-                      active: true
+                      active: false
                       spec_hash: 47976a2b1437bbfe
                       best_val_loss: 0.0275
                       train_time_s: 243.4028
                       epochs_run: 8
                       command: oraclenet aggregate arm4 --rounds 2 --minutes 4 --queries 600 --max-states 1500 --threads 1
+                    - version: 20261216T174955-fd931b-348e92b5
+                      active: false
+                      spec_hash: 348e92b5769a6022
+                      best_val_loss: 0.0274
+                      train_time_s: 346.256
+                      epochs_run: 6
+                      command: oraclenet aggregate arm4 --rounds 2 --minutes 6 --queries 800 --max-states 2500 --threads 1
+                    - version: 20261216T180559-786561-348e92b5
+                      active: false
+                      spec_hash: 348e92b5769a6022
+                      best_val_loss: 0.0299
+                      train_time_s: 309.0123
+                      epochs_run: 5
+                      command: oraclenet aggregate arm4 --rounds 2 --minutes 6 --queries 800 --max-states 2500 --threads 1
+                    - version: 20261217T033601-4df608-d8bbdbc7
+                      active: false
+                      spec_hash: d8bbdbc7b49d6032
+                      best_val_loss: 0.0445
+                      train_time_s: 345.5925
+                      epochs_run: 8
+                      command: oraclenet aggregate arm4 --rounds 2 --minutes 6 --queries 800 --max-states 2500 --threads 1
+                    - version: 20261217T053954-cf3c23-6a32d4b7
+                      active: false
+                      spec_hash: 6a32d4b7ae521638
+                      best_val_loss: 0.051
+                      train_time_s: 226.344
+                      epochs_run: 7
+                      command: oraclenet aggregate arm4 --threads 1
+                    - version: 20261222T011322-6e7a42-4bb60c74
+                      active: true
+                      spec_hash: 4bb60c7413c966b2
+                      best_val_loss: 0.0553
+                      train_time_s: 301.7095
+                      epochs_run: 6
+                      command: oraclenet --data-dir /tmp/t4/data --models-dir /tmp/t4/models aggregate arm4 --rounds 4 --minutes 5 --queries 800 --max-states 2000 --learning-rate 5e-4 --eval-queries 300 --threads 1
         '404':
           description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:
@@ -873,24 +913,24 @@ paths:
                 job_deferred:
                   summary: 'a pipeline''s answer: its last job, waiting for those it depends on'
                   value:
-                    id: 1d63b064-0cac-43dd-b2b4-3607ae398851
+                    id: eea08236-817e-4723-9f5b-a79f60a4f14a
                     kind: train
                     env: corridor
                     status: deferred
                     stage: queued
                     progress: 0.0
                     depends_on:
-                    - d3fe8b29-bdfa-4a6d-908c-91fdbf8fb18a
+                    - 14ec72b0-ac91-4e4b-8268-08833c55aacd
                 job_queued:
                   summary: 'queued: the pipeline''s first job'
                   value:
-                    id: d04ce4d1-1641-4def-81a4-b257034c9472
+                    id: 39531575-7ab7-4233-a246-6ed2959a9761
                     kind: dataset_shard
                     env: corridor
                     status: queued
                     stage: queued
                     progress: 0.0
-                    enqueued_at: '2026-12-16T10:14:55.168411+00:00'
+                    enqueued_at: '2026-12-23T20:09:59.798141+00:00'
                     depends_on: []
           links:
             getJob:
@@ -1042,28 +1082,28 @@ paths:
                   summary: the newest two jobs
                   value:
                     jobs:
-                    - id: 643721ee-e235-448e-a9f4-57b64007b141
+                    - id: eea59b7f-cf9a-494c-b83e-70885b15aa0e
                       kind: benchmark
                       env: corridor
                       status: failed
                       stage: starting
                       progress: 0.0
                       message: benchmark of corridor
-                      error: 'oraclenet.errors.ArtifactError: the active model 20261216T101557-9da58c-88427548 of ''corridor'' is missing'
-                      enqueued_at: '2026-12-16T10:15:57.926628+00:00'
-                      started_at: '2026-12-16T10:15:57.980244+00:00'
-                      ended_at: '2026-12-16T10:15:58.115361+00:00'
+                      error: 'oraclenet.errors.ArtifactError: the active model 20261223T201027-dd7409-88427548 of ''corridor'' is missing'
+                      enqueued_at: '2026-12-23T20:10:27.419215+00:00'
+                      started_at: '2026-12-23T20:10:27.446563+00:00'
+                      ended_at: '2026-12-23T20:10:27.473901+00:00'
                       depends_on: []
-                    - id: 53172b4d-c16a-4bc6-ad09-4de338a44dbd
+                    - id: f9ef216d-462c-486c-99a1-ba341e2a7b7c
                       kind: benchmark
                       env: corridor
                       status: canceled
                       stage: queued
                       progress: 0.0
                       error: canceled before it ran
-                      enqueued_at: '2026-12-16T10:15:57.824196+00:00'
+                      enqueued_at: '2026-12-23T20:10:27.370450+00:00'
                       depends_on: []
-                    next_before: 1797416157.8281
+                    next_before: 1798056627.3715
         '422':
           description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
@@ -1120,48 +1160,48 @@ paths:
                 job_queued:
                   summary: 'queued: the pipeline''s first job'
                   value:
-                    id: d04ce4d1-1641-4def-81a4-b257034c9472
+                    id: 39531575-7ab7-4233-a246-6ed2959a9761
                     kind: dataset_shard
                     env: corridor
                     status: queued
                     stage: queued
                     progress: 0.0
-                    enqueued_at: '2026-12-16T10:14:55.168411+00:00'
+                    enqueued_at: '2026-12-23T20:09:59.798141+00:00'
                     depends_on: []
                 job_deferred:
                   summary: 'a pipeline''s answer: its last job, waiting for those it depends on'
                   value:
-                    id: 1d63b064-0cac-43dd-b2b4-3607ae398851
+                    id: eea08236-817e-4723-9f5b-a79f60a4f14a
                     kind: train
                     env: corridor
                     status: deferred
                     stage: queued
                     progress: 0.0
                     depends_on:
-                    - d3fe8b29-bdfa-4a6d-908c-91fdbf8fb18a
+                    - 14ec72b0-ac91-4e4b-8268-08833c55aacd
                 job_started:
                   summary: 'training: stage, epoch, loss and ETA'
                   value:
-                    id: 1d63b064-0cac-43dd-b2b4-3607ae398851
+                    id: eea08236-817e-4723-9f5b-a79f60a4f14a
                     kind: train
                     env: corridor
                     status: started
                     stage: train
                     progress: 0.5
-                    loss: 0.0204
+                    loss: 0.0203
                     val_loss: 0.0185
                     epoch: 30
                     epochs: 60
-                    eta_s: 24.3544
+                    eta_s: 10.5536
                     message: epoch 30
-                    enqueued_at: '2026-12-16T10:14:57.260339+00:00'
-                    started_at: '2026-12-16T10:14:57.276180+00:00'
+                    enqueued_at: '2026-12-23T20:10:00.290372+00:00'
+                    started_at: '2026-12-23T20:10:00.301118+00:00'
                     depends_on:
-                    - d3fe8b29-bdfa-4a6d-908c-91fdbf8fb18a
+                    - 14ec72b0-ac91-4e4b-8268-08833c55aacd
                 job_finished:
                   summary: finished, with its result
                   value:
-                    id: 1d63b064-0cac-43dd-b2b4-3607ae398851
+                    id: eea08236-817e-4723-9f5b-a79f60a4f14a
                     kind: train
                     env: corridor
                     status: finished
@@ -1172,54 +1212,54 @@ paths:
                     epoch: 60
                     epochs: 60
                     eta_s: 0.0
-                    message: model 20261216T101557-9da58c-88427548
+                    message: model 20261223T201027-dd7409-88427548
                     result:
                       environment: corridor
-                      version: 20261216T101557-9da58c-88427548
+                      version: 20261223T201027-dd7409-88427548
                       best_val_loss: 0.013
                       metrics:
                         best_val_loss: 0.013
                         best_epoch: 60
                         epochs_run: 60
                         stopped: epochs
-                        train_time_s: 50.8675
+                        train_time_s: 23.5438
                         train_sequences: 480
                         val_sequences: 120
                         parameters: 133890
                         threads: 1
                       dataset_generated: false
-                      elapsed_s: 59.9513
-                    enqueued_at: '2026-12-16T10:14:57.260339+00:00'
-                    started_at: '2026-12-16T10:14:57.280070+00:00'
-                    ended_at: '2026-12-16T10:15:57.236923+00:00'
+                      elapsed_s: 26.8964
+                    enqueued_at: '2026-12-23T20:10:00.290372+00:00'
+                    started_at: '2026-12-23T20:10:00.301708+00:00'
+                    ended_at: '2026-12-23T20:10:27.199641+00:00'
                     depends_on:
-                    - d3fe8b29-bdfa-4a6d-908c-91fdbf8fb18a
+                    - 14ec72b0-ac91-4e4b-8268-08833c55aacd
                 job_failed:
                   summary: failed, with its cause
                   value:
-                    id: 643721ee-e235-448e-a9f4-57b64007b141
+                    id: eea59b7f-cf9a-494c-b83e-70885b15aa0e
                     kind: benchmark
                     env: corridor
                     status: failed
                     stage: starting
                     progress: 0.0
                     message: benchmark of corridor
-                    error: 'oraclenet.errors.ArtifactError: the active model 20261216T101557-9da58c-88427548 of ''corridor'' is missing'
-                    enqueued_at: '2026-12-16T10:15:57.926628+00:00'
-                    started_at: '2026-12-16T10:15:57.980244+00:00'
-                    ended_at: '2026-12-16T10:15:58.115361+00:00'
+                    error: 'oraclenet.errors.ArtifactError: the active model 20261223T201027-dd7409-88427548 of ''corridor'' is missing'
+                    enqueued_at: '2026-12-23T20:10:27.419215+00:00'
+                    started_at: '2026-12-23T20:10:27.446563+00:00'
+                    ended_at: '2026-12-23T20:10:27.473901+00:00'
                     depends_on: []
                 job_canceled:
                   summary: canceled before it ran
                   value:
-                    id: 53172b4d-c16a-4bc6-ad09-4de338a44dbd
+                    id: f9ef216d-462c-486c-99a1-ba341e2a7b7c
                     kind: benchmark
                     env: corridor
                     status: canceled
                     stage: queued
                     progress: 0.0
                     error: canceled before it ran
-                    enqueued_at: '2026-12-16T10:15:57.824196+00:00'
+                    enqueued_at: '2026-12-23T20:10:27.370450+00:00'
                     depends_on: []
         '404':
           description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
@@ -1344,14 +1384,14 @@ paths:
                 job_canceled:
                   summary: canceled before it ran
                   value:
-                    id: 53172b4d-c16a-4bc6-ad09-4de338a44dbd
+                    id: f9ef216d-462c-486c-99a1-ba341e2a7b7c
                     kind: benchmark
                     env: corridor
                     status: canceled
                     stage: queued
                     progress: 0.0
                     error: canceled before it ran
-                    enqueued_at: '2026-12-16T10:15:57.824196+00:00'
+                    enqueued_at: '2026-12-23T20:10:27.370450+00:00'
                     depends_on: []
         '404':
           description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
@@ -1463,6 +1503,20 @@ paths:
                   - -0.6
                   - 0.8
                   - -0.3
+              plan_routes_request:
+                summary: the planar 3-link arm, asked for other routes
+                value:
+                  environment: arm3
+                  start:
+                  - 0.3
+                  - 1.2
+                  - -0.4
+                  goal:
+                  - 3.5
+                  - -0.6
+                  - 0.8
+                  options:
+                    other_routes: true
               plan_user_request:
                 summary: on a user environment, once its pipeline has trained it
                 value:
@@ -1487,45 +1541,39 @@ paths:
                     path:
                     - - 5.0
                       - 5.0
-                    - - 94.5259
-                      - 17.7067
-                    - - 94.513
-                      - 21.289
-                    - - 93.8954
-                      - 22.3218
-                    - - 80.3942
-                      - 29.3671
-                    - - 69.2523
-                      - 34.9602
-                    - - 5.296
-                      - 38.0255
-                    - - 5.4119
-                      - 41.6224
-                    - - 22.1232
-                      - 52.6743
-                    - - 24.9495
-                      - 53.9081
-                    - - 40.9792
-                      - 54.8198
-                    - - 94.3309
-                      - 57.4043
-                    - - 94.3757
-                      - 62.4841
-                    - - 5.5312
-                      - 77.4626
-                    - - 5.4942
-                      - 82.5082
+                    - - 95.5539
+                      - 17.5875
+                    - - 94.2084
+                      - 23.5483
+                    - - 68.3474
+                      - 35.8082
+                    - - 4.949
+                      - 37.0675
+                    - - 4.4281
+                      - 41.7978
+                    - - 66.7005
+                      - 51.7475
+                    - - 93.979
+                      - 57.5392
+                    - - 95.4865
+                      - 59.1111
+                    - - 94.5929
+                      - 63.2851
+                    - - 4.4825
+                      - 77.3151
+                    - - 5.5265
+                      - 83.2372
                     - - 95.0
                       - 95.0
                     success: true
-                    length: 473.7194
+                    length: 479.1731
                     planner: oraclenet
                     stats:
-                      steps: 112
-                      proposals: 224
+                      steps: 103
+                      proposals: 206
                       repairs: 0
-                      collision_checks: 2198
-                      waypoints_before_rewire: 226
+                      collision_checks: 1716
+                      waypoints_before_rewire: 208
                       neural_success: true
                       fallback: false
                       timed_out: false
@@ -1533,10 +1581,10 @@ paths:
                       rollouts: 1
                       route: bidirectional
                     timings:
-                      validate_s: 0.0003
-                      rollout_s: 0.1908
-                      rewire_s: 0.1908
-                      total_s: 0.382
+                      validate_s: 0.0002
+                      rollout_s: 0.1169
+                      rewire_s: 0.1157
+                      total_s: 0.233
                     message: ''
                 plan_arm_response:
                   summary: its plan
@@ -1546,31 +1594,43 @@ paths:
                       - 1.2
                       - -0.4
                       - 0.2
-                    - - 1.0503
-                      - 1.1322
-                      - 1.2102
-                      - 0.2011
-                    - - 1.0913
-                      - 1.1303
-                      - 1.2057
-                      - 0.1987
-                    - - 2.075
-                      - 1.0588
-                      - 1.0961
-                      - 0.1335
+                    - - 0.2899
+                      - 1.2896
+                      - 0.2978
+                      - 0.202
+                    - - 0.3039
+                      - 1.2872
+                      - 0.3228
+                      - 0.2002
+                    - - 0.7796
+                      - 1.1932
+                      - 1.0753
+                      - 0.1391
+                    - - 1.8917
+                      - 0.835
+                      - 1.7072
+                      - -0.0049
+                    - - 2.2332
+                      - 0.7138
+                      - 1.8096
+                      - -0.0492
+                    - - 3.4772
+                      - -0.5654
+                      - 0.8762
+                      - -0.2917
                     - - 3.5
                       - -0.6
                       - 0.8
                       - -0.3
                     success: true
-                    length: 5.0625
+                    length: 5.4604
                     planner: oraclenet
                     stats:
-                      steps: 28
-                      proposals: 56
-                      repairs: 2
-                      collision_checks: 3382
-                      waypoints_before_rewire: 58
+                      steps: 29
+                      proposals: 58
+                      repairs: 0
+                      collision_checks: 287
+                      waypoints_before_rewire: 60
                       neural_success: true
                       fallback: false
                       timed_out: false
@@ -1578,10 +1638,60 @@ paths:
                       rollouts: 1
                       route: bidirectional
                     timings:
-                      validate_s: 0.0139
-                      rollout_s: 0.1466
-                      rewire_s: 0.1744
-                      total_s: 0.335
+                      validate_s: 0.0002
+                      rollout_s: 0.0025
+                      rewire_s: 0.0012
+                      total_s: 0.0041
+                    message: ''
+                plan_routes_response:
+                  summary: 'its plan, from the one-way rollout from the goal: shorter'
+                  value:
+                    path:
+                    - - 0.3
+                      - 1.2
+                      - -0.4
+                    - - 1.2697
+                      - 1.8441
+                      - 0.529
+                    - - 1.7972
+                      - 1.6445
+                      - 0.6523
+                    - - 2.0426
+                      - 1.5395
+                      - 0.7011
+                    - - 2.0554
+                      - 1.5319
+                      - 0.7023
+                    - - 2.1365
+                      - 1.4354
+                      - 0.7083
+                    - - 2.9479
+                      - 0.3422
+                      - 0.7655
+                    - - 3.5
+                      - -0.6
+                      - 0.8
+                    success: true
+                    length: 4.9344
+                    planner: oraclenet
+                    stats:
+                      steps: 84
+                      proposals: 105
+                      repairs: 0
+                      collision_checks: 551
+                      waypoints_before_rewire: 44
+                      neural_success: true
+                      fallback: false
+                      timed_out: false
+                      direct: false
+                      rollouts: 3
+                      route: from_goal
+                    timings:
+                      validate_s: 0.0004
+                      rollout_s: 0.0019
+                      rewire_s: 0.0026
+                      routes_s: 0.0033
+                      total_s: 0.0087
                     message: ''
                 plan_user_response:
                   summary: its plan
@@ -1589,22 +1699,24 @@ paths:
                     path:
                     - - 5.0
                       - 35.0
-                    - - 30.0803
-                      - 22.0906
-                    - - 30.173
-                      - 17.2428
-                    - - 9.6367
-                      - 7.1925
+                    - - 30.0816
+                      - 22.0748
+                    - - 30.1489
+                      - 17.7919
+                    - - 29.4731
+                      - 17.4239
+                    - - 5.0225
+                      - 5.0106
                     - - 5.0
                       - 5.0
                     success: true
-                    length: 61.049
+                    length: 60.7151
                     planner: oraclenet
                     stats:
                       steps: 18
                       proposals: 36
                       repairs: 3
-                      collision_checks: 199
+                      collision_checks: 204
                       waypoints_before_rewire: 38
                       neural_success: true
                       fallback: false
@@ -1613,10 +1725,10 @@ paths:
                       rollouts: 1
                       route: bidirectional
                     timings:
-                      validate_s: 0.0004
-                      rollout_s: 0.0522
-                      rewire_s: 0.019
-                      total_s: 0.0716
+                      validate_s: 0.0002
+                      rollout_s: 0.0027
+                      rewire_s: 0.0004
+                      total_s: 0.0034
                     message: ''
             image/png: {}
         '404':
@@ -1782,45 +1894,43 @@ paths:
                         path:
                         - - 5.0
                           - 5.0
-                        - - 94.5259
-                          - 17.7067
-                        - - 94.513
-                          - 21.289
-                        - - 93.6663
-                          - 22.7048
-                        - - 69.2523
-                          - 34.9602
-                        - - 5.296
-                          - 38.0255
-                        - - 5.4119
-                          - 41.6224
-                        - - 22.1232
-                          - 52.6743
-                        - - 25.2978
-                          - 54.0602
-                        - - 94.3309
-                          - 57.4043
-                        - - 94.3757
-                          - 62.4841
-                        - - 5.5312
-                          - 77.4626
-                        - - 5.495
-                          - 82.4044
-                        - - 5.5827
-                          - 82.5116
-                        - - 89.5888
-                          - 94.2448
+                        - - 95.5539
+                          - 17.5875
+                        - - 94.5036
+                          - 22.2404
+                        - - 83.0139
+                          - 28.8552
+                        - - 68.3474
+                          - 35.8082
+                        - - 4.949
+                          - 37.0675
+                        - - 4.4281
+                          - 41.7978
+                        - - 92.3558
+                          - 55.8466
+                        - - 95.4865
+                          - 59.1111
+                        - - 94.5929
+                          - 63.2851
+                        - - 4.4825
+                          - 77.3151
+                        - - 5.3125
+                          - 82.0232
+                        - - 5.8573
+                          - 82.5587
+                        - - 74.6181
+                          - 92.3205
                         - - 95.0
                           - 95.0
                         success: true
-                        length: 473.758
+                        length: 478.4361
                         planner: oraclenet
                         stats:
-                          steps: 112
-                          proposals: 224
+                          steps: 103
+                          proposals: 206
                           repairs: 0
-                          collision_checks: 2328
-                          waypoints_before_rewire: 226
+                          collision_checks: 1660
+                          waypoints_before_rewire: 208
                           neural_success: true
                           fallback: false
                           timed_out: false
@@ -1829,9 +1939,9 @@ paths:
                           route: bidirectional
                         timings:
                           validate_s: 0.0003
-                          rollout_s: 0.281
-                          rewire_s: 0.1968
-                          total_s: 0.4782
+                          rollout_s: 0.0103
+                          rewire_s: 0.0012
+                          total_s: 0.0125
                         message: ''
                       status: 200
                     - ok: true
@@ -1839,37 +1949,35 @@ paths:
                         path:
                         - - 5.0
                           - 95.0
-                        - - 5.5203
-                          - 78.4438
-                        - - 6.4507
-                          - 77.4737
-                        - - 94.6492
-                          - 62.011
-                        - - 94.5373
-                          - 58.5278
-                        - - 93.6525
-                          - 57.2605
-                        - - 29.1668
-                          - 45.588
-                        - - 5.5516
-                          - 42.1799
-                        - - 5.753
-                          - 37.2227
-                        - - 72.9344
-                          - 24.383
-                        - - 94.5036
-                          - 21.9864
+                        - - 5.9135
+                          - 76.3438
+                        - - 95.418
+                          - 62.2107
+                        - - 93.7166
+                          - 56.3194
+                        - - 64.6117
+                          - 48.5271
+                        - - 27.3931
+                          - 44.8518
+                        - - 4.6342
+                          - 42.0444
+                        - - 5.7328
+                          - 36.6545
+                        - - 77.232
+                          - 34.0273
+                        - - 95.6108
+                          - 22.388
                         - - 95.0
                           - 5.0
                         success: true
-                        length: 313.9305
+                        length: 322.0865
                         planner: oraclenet
                         stats:
-                          steps: 77
-                          proposals: 154
-                          repairs: 3
-                          collision_checks: 1355
-                          waypoints_before_rewire: 156
+                          steps: 78
+                          proposals: 156
+                          repairs: 0
+                          collision_checks: 1146
+                          waypoints_before_rewire: 158
                           neural_success: true
                           fallback: false
                           timed_out: false
@@ -1877,14 +1985,14 @@ paths:
                           rollouts: 1
                           route: bidirectional
                         timings:
-                          validate_s: 0.0001
-                          rollout_s: 0.2808
-                          rewire_s: 0.2912
-                          total_s: 0.5722
+                          validate_s: 0.0003
+                          rollout_s: 0.0103
+                          rewire_s: 0.0017
+                          total_s: 0.0126
                         message: ''
                       status: 200
                     succeeded: 2
-                    time_s: 0.7047
+                    time_s: 0.0771
         '404':
           description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:

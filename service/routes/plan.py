@@ -30,7 +30,7 @@ def _wants_png(accept: str | None) -> bool:
     responses={
         200: {
             "content": {
-                **json_content("plan_2d_response", "plan_arm_response", "plan_user_response"),
+                **json_content("plan_2d_response", "plan_arm_response", "plan_routes_response", "plan_user_response"),
                 PNG: {},
             },
             "description": "the plan as JSON, or drawn as PNG with `Accept: image/png`",
@@ -46,7 +46,9 @@ def _wants_png(accept: str | None) -> bool:
 async def plan(
     request: Request,
     body: Annotated[
-        PlanRequest, Body(openapi_examples=examples("plan_2d_request", "plan_arm_request", "plan_user_request"))
+        PlanRequest,
+        Body(openapi_examples=examples("plan_2d_request", "plan_arm_request", "plan_routes_request",
+                                       "plan_user_request")),
     ],
     catalog: CatalogDep,
     registry: RegistryDep,
