@@ -139,6 +139,28 @@ def motion_free_kernel(
 
 
 @njit(cache=True, nogil=True)
+def _one_way_proposals(
+    x: Array, n_lo: Array, n_half: Array, n_continuous: Mask, goal_offset: bool, w0: Array32, b0: Array32,
+    wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, step: float,
+) -> Array:
+    """`_advance`'s proposals of a one-way step: each pair's first row's network step toward its goal
+    (the second row, which stays: it takes no pass)."""
+    pairs, dof = len(x) // 2, x.shape[1]
+    ahead = np.empty((pairs, dof))
+    goal = np.empty((pairs, dof))
+    for k in range(pairs):
+        ahead[k] = x[2 * k]
+        goal[k] = x[2 * k + 1]
+    stepped = perceptron_kernel(ahead, goal, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh, head_w, head_b,
+                                step)
+    proposals = np.empty_like(x)
+    for k in range(pairs):
+        proposals[2 * k] = stepped[k]
+        proposals[2 * k + 1] = goal[k]
+    return proposals
+
+
+@njit(cache=True, nogil=True)
 def _one_way_checks(
     x: Array, proposals: Array, a: Array, b: Array, blocked: Mask, hints: Array, delta: Array, q: Array,
     lo: Array, hi: Array, continuous: Mask,
@@ -219,20 +241,10 @@ def _advance(
     delta = np.empty(dof)
     q = np.empty(dof)
     repair_made = 0
-    # one way, the searching rows apart: the goals take no network pass and no check (they stay)
-    ahead = np.empty((pairs, dof))
-    goal = np.empty((pairs, dof))
-    proposals = np.empty((rows, dof))
     for s in range(most):
         if one_way:
-            for k in range(pairs):
-                ahead[k] = x[2 * k]
-                goal[k] = x[2 * k + 1]
-            stepped = perceptron_kernel(ahead, goal, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh,
-                                        head_w, head_b, step)
-            for k in range(pairs):
-                proposals[2 * k] = stepped[k]
-                proposals[2 * k + 1] = goal[k]
+            proposals = _one_way_proposals(x, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh, head_w,
+                                           head_b, step)
         else:
             for i in range(rows):
                 aims[i] = x[i ^ 1]  # each branch aims at the other's head
