@@ -90,8 +90,8 @@ class OracleNetPlanner:
         self, runs: list[PlanRun], rollouts: list[Rollout], options: PlanOptions, seeds: list[int | None], share: int
     ) -> list[PlanResult]:
         """Each query's fallback, then every query's rewiring and shortcuts (`polish_paths`: where the
-        checker batches cheaply, one batched check a round for all), then each result. `share`: each
-        query's part of the rollout's checks."""
+        checker batches cheaply, one batched check a round for all), then, asked for, its other routes
+        (`_other_routes`), then each result. `share`: each query's part of the rollout's checks."""
         checker = self.checker
         own: list[int] = []
         found: list[tuple[Array | None, str]] = []
