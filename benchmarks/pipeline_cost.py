@@ -37,7 +37,7 @@ def _seconds(a: str | None, b: str | None) -> float | None:
     return (datetime.fromisoformat(b) - datetime.fromisoformat(a)).total_seconds()
 
 
-def measure(name: str, port: int, poll_s: float = 5.0) -> dict[str, Any]:
+def measure(name: str, port: int, info: str, poll_s: float = 5.0) -> dict[str, Any]:
     """Run `name`'s pipeline through a fresh `oraclenet up`; the wall time to ACTIVE and each job's."""
     work = Path(tempfile.mkdtemp(prefix="oraclenet-cost-"))
     models = work / "models"
@@ -79,7 +79,7 @@ def measure(name: str, port: int, poll_s: float = 5.0) -> dict[str, Any]:
     first = min((j["enqueued_at"] for j in jobs if j.get("enqueued_at")), default=None)
     target = TARGET_MIN.get(robot, 90.0)
     return {
-        "environment": name, "robot": robot, "wall_min": wall_s / 60, "target_min": target,
+        "environment": name, "robot": robot, "machine": info, "wall_min": wall_s / 60, "target_min": target,
         "within_target": bool(active and view["status"] == "finished" and wall_s / 60 <= target),
         "status": view["status"], "active": active, "jobs": len(jobs),
         "job_minutes_by_kind": {k: v / 60 for k, v in stages.items()},
@@ -89,24 +89,26 @@ def measure(name: str, port: int, poll_s: float = 5.0) -> dict[str, Any]:
     }
 
 
-def markdown(rows: dict[str, dict[str, Any]], info: str) -> str:
+def markdown(rows: dict[str, dict[str, Any]]) -> str:
+    machines = sorted({r["machine"] for r in rows.values()})
     lines = [
         "# Offline cost: pipeline submitted to ACTIVE model",
         "",
-        f"`python -m benchmarks.pipeline_cost ENV...` on {info}: `oraclenet up --workers 2` (embedded Redis, an",
+        f"`python -m benchmarks.pipeline_cost ENV...` on {' / '.join(machines)} (each row's machine below): "
+        "`oraclenet up --workers 2` (embedded Redis, an",
         "empty models folder), one built-in environment's `pipeline` job (its spec as shipped: dataset shards",
         "and merge, the first training, then its aggregation rounds), nothing else queued. Job minutes are each",
         "kind's summed run time (shards run side by side, so they add up to more than their wall time).",
         "Targets: ≤ 30 min for a 2D map, ≤ 90 min for an arm.",
         "",
-        "| env | robot | submit → ACTIVE (min) | target (min) | jobs | job minutes by kind |",
-        "|---|---|---|---|---|---|",
+        "| env | robot | submit → ACTIVE (min) | target (min) | jobs | job minutes by kind | machine |",
+        "|---|---|---|---|---|---|---|",
     ]
     for name, r in rows.items():
         wall = f"{r['wall_min']:.1f}" if r["within_target"] else f"**{r['wall_min']:.1f}** (missed)"
         kinds = ", ".join(f"{k} {v:.1f}" for k, v in r["job_minutes_by_kind"].items())
         jobs = f"{r['jobs']} ({r['status']})"
-        lines.append(f"| {name} | {r['robot']} | {wall} | {r['target_min']:g} | {jobs} | {kinds} |")
+        lines.append(f"| {name} | {r['robot']} | {wall} | {r['target_min']:g} | {jobs} | {kinds} | {r['machine']} |")
     return "\n".join(lines) + "\n"
 
 
@@ -116,12 +118,15 @@ def main() -> int:
     parser.add_argument("--port", type=int, default=8765)
     args = parser.parse_args()
     path = OUT / "pipeline_cost.json"
-    rows: dict[str, dict[str, Any]] = json.loads(path.read_text())["rows"] if path.exists() else {}
-    info = machine()
+    kept = json.loads(path.read_text()) if path.exists() else {"rows": {}}
+    rows: dict[str, dict[str, Any]] = kept["rows"]
+    for row in rows.values():  # rows from before each row named its machine: the file's
+        row.setdefault("machine", str(kept.get("machine", "")))
+    info = str(machine())
     for name in args.envs:
-        rows[name] = measure(name, args.port)
-        atomic.write_text(path, json.dumps({"machine": info, "rows": rows}, indent=2) + "\n")
-        atomic.write_text(OUT / "pipeline_cost.md", markdown(rows, str(info)))
+        rows[name] = measure(name, args.port, info)
+        atomic.write_text(path, json.dumps({"rows": rows}, indent=2) + "\n")
+        atomic.write_text(OUT / "pipeline_cost.md", markdown(rows))
         print(json.dumps(rows[name], indent=2), flush=True)
     return 0 if all(r["within_target"] for r in rows.values()) else 1
 
