@@ -46,8 +46,11 @@ __all__ = [
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
 Index = NDArray[np.intp]
-# Steps an `advance` call may run: its time (a few dozen µs a step) is what a deadline is checked between.
-ADVANCE_STEPS = 16
+# Steps an `advance` call may run: its time (10-40 µs a step, about 2 ms at most on the planar arms) is
+# what a deadline is checked between. Each call costs some 50 µs of Python around it, so fewer, longer
+# calls plan faster, the same plans (`benchmarks/advance_steps.md`: 64 against 16, difficult3's median
+# plan 9-15% down, simple1's and arm4's 2-7%, arm6's 1-5%; batches as they were).
+ADVANCE_STEPS = 64
 # Told of every proposal: (query, branch, its head, its target, the proposal, whether it was taken as it was).
 Observer = Callable[[int, int, Array, Array, Array, bool], None]
 
