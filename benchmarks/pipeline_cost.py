@@ -37,7 +37,7 @@ def _seconds(a: str | None, b: str | None) -> float | None:
     return (datetime.fromisoformat(b) - datetime.fromisoformat(a)).total_seconds()
 
 
-def measure(name: str, port: int, info: str, poll_s: float = 5.0) -> dict[str, Any]:
+def measure(name: str, port: int, poll_s: float = 5.0) -> dict[str, Any]:
     """Run `name`'s pipeline through a fresh `oraclenet up`; the wall time to ACTIVE and each job's."""
     work = Path(tempfile.mkdtemp(prefix="oraclenet-cost-"))
     models = work / "models"
@@ -79,7 +79,7 @@ def measure(name: str, port: int, info: str, poll_s: float = 5.0) -> dict[str, A
     first = min((j["enqueued_at"] for j in jobs if j.get("enqueued_at")), default=None)
     target = TARGET_MIN.get(robot, 90.0)
     return {
-        "environment": name, "robot": robot, "machine": info, "wall_min": wall_s / 60, "target_min": target,
+        "environment": name, "robot": robot, "machine": machine(), "wall_min": wall_s / 60, "target_min": target,
         "within_target": bool(active and view["status"] == "finished" and wall_s / 60 <= target),
         "status": view["status"], "active": active, "jobs": len(jobs),
         "job_minutes_by_kind": {k: v / 60 for k, v in stages.items()},
@@ -118,13 +118,9 @@ def main() -> int:
     parser.add_argument("--port", type=int, default=8765)
     args = parser.parse_args()
     path = OUT / "pipeline_cost.json"
-    kept = json.loads(path.read_text()) if path.exists() else {"rows": {}}
-    rows: dict[str, dict[str, Any]] = kept["rows"]
-    for row in rows.values():  # rows from before each row named its machine: the file's
-        row.setdefault("machine", str(kept.get("machine", "")))
-    info = str(machine())
+    rows: dict[str, dict[str, Any]] = json.loads(path.read_text())["rows"] if path.exists() else {}
     for name in args.envs:
-        rows[name] = measure(name, args.port, info)
+        rows[name] = measure(name, args.port)
         atomic.write_text(path, json.dumps({"rows": rows}, indent=2) + "\n")
         atomic.write_text(OUT / "pipeline_cost.md", markdown(rows))
         print(json.dumps(rows[name], indent=2), flush=True)
