@@ -2499,6 +2499,7 @@ components:
             shards: 1
             ompl_planner: rrtconnect
             ompl_time_s: 1.0
+            ompl_tries: 1
             validation_fraction: 0.2
             shorten: true
             resample_step: 2.0
@@ -3091,6 +3092,12 @@ components:
           exclusiveMinimum: 0.0
           title: Ompl Time S
           default: 1.0
+        ompl_tries:
+          type: integer
+          maximum: 64.0
+          minimum: 1.0
+          title: Ompl Tries
+          default: 1
         validation_fraction:
           type: number
           exclusiveMaximum: 0.9
@@ -3136,7 +3143,9 @@ components:
 
         `ompl`: for c-spaces too large for a grid, `ompl_planner` between random valid configurations,
 
-        simplified (shortcut) within `ompl_time_s` per path.
+        simplified (shortcut) within `ompl_time_s` per path; the shortest of `ompl_tries` independent runs
+
+        (one run''s paths of a query differ in length from run to run: benchmarks/oracle_consistency.md).
 
 
         `edge_resolution` trades the grid''s build time for how finely its edges are checked.

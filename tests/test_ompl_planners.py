@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from numpy.typing import NDArray
 
-from oraclenet.oracle.ompl import Algorithm, OmplResult, ompl_plan
+from oraclenet.oracle.ompl import Algorithm, OmplResult, best_ompl_plan, ompl_plan
 
 LO = np.zeros(2)
 HI = np.full(2, 100.0)
@@ -91,6 +91,25 @@ def test_simplify_shortens_rrtconnect_path_and_keeps_it_free() -> None:
     _assert_valid_path(simp, START, GOAL)
     assert simp.cost <= raw.cost + 1e-9
     assert simp.time_s <= 1.0 + 0.1
+
+
+def test_the_oracle_keeps_the_shortest_of_its_tries_and_one_try_is_one_run() -> None:
+    # `oracle.ompl_tries`: RRT-Connect's simplified paths of one query differ from run to run (round the
+    # wall's top, grazing it or not); the shortest of several is what a dataset path becomes. One try
+    # must be the very run a single call makes (the same seed drawn), so datasets at the default stay
+    # as they were.
+    options: dict[str, Any] = {"is_valid": is_valid, "segment_is_free": segment_is_free, "algorithm": "rrtconnect",
+                               "time_s": 0.2, "simplify": True}
+    single = [ompl_plan(LO, HI, START, GOAL, seed=int(np.random.default_rng(k).integers(1, 2**31)), **options)
+              for k in range(6)]
+    one = best_ompl_plan(1, np.random.default_rng(3), LO, HI, START, GOAL, **options)
+    assert one.path is not None and single[3].path is not None and np.array_equal(one.path, single[3].path)
+    best = best_ompl_plan(6, np.random.default_rng(7), LO, HI, START, GOAL, **options)
+    again = np.random.default_rng(7)  # the seeds the six tries drew, in order
+    runs = [ompl_plan(LO, HI, START, GOAL, seed=int(again.integers(1, 2**31)), **options) for _ in range(6)]
+    _assert_valid_path(best, START, GOAL)
+    assert best.cost == pytest.approx(min(r.cost for r in runs if r.exact))
+    assert len({round(r.cost, 6) for r in runs}) > 1  # the runs do differ: there is something to pick
 
 
 def test_range_limits_edge_length() -> None:

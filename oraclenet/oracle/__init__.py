@@ -27,7 +27,7 @@ from oraclenet.oracle.grid import (
     make_grid,
     save_grid,
 )
-from oraclenet.oracle.ompl import OmplResult, ompl_plan
+from oraclenet.oracle.ompl import OmplResult, best_ompl_plan, ompl_plan
 from oraclenet.oracle.search import astar, sample_node_pairs, sample_source_targets, shortest_paths
 
 __all__ = [
@@ -48,6 +48,7 @@ __all__ = [
     "load_grid",
     "make_grid",
     "merge_shards",
+    "best_ompl_plan",
     "ompl_plan",
     "sample_node_pairs",
     "sample_source_targets",

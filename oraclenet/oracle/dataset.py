@@ -195,7 +195,7 @@ def _grid_paths(
 def _ompl_paths(
     spec: EnvironmentSpec, checker: CollisionChecker, n: int, rng: np.random.Generator, progress: ProgressFn
 ) -> list[Array]:
-    from oraclenet.oracle.ompl import ompl_plan
+    from oraclenet.oracle.ompl import best_ompl_plan
 
     settings = spec.oracle
     space = checker.space
@@ -207,10 +207,10 @@ def _ompl_paths(
         if attempts > 20 * n + 100:
             raise ValueError(f"the OMPL oracle solved only {len(out)} of {attempts} random queries")
         start, goal = _valid_configuration(checker, rng), _valid_configuration(checker, rng)
-        result = ompl_plan(
-            space.lo, space.hi, start, goal,
+        result = best_ompl_plan(
+            settings.ompl_tries, rng, space.lo, space.hi, start, goal,
             is_valid=checker.is_valid, segment_is_free=checker.segment_is_free, algorithm=settings.ompl_planner,
-            time_s=settings.ompl_time_s, seed=int(rng.integers(1, 2**31)), simplify=True, continuous=space.continuous,
+            time_s=settings.ompl_time_s, simplify=True, continuous=space.continuous,
         )
         if result.path is None:
             continue  # an unsolved query is drawn again: the dataset holds solved ones only

@@ -20,7 +20,7 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.oracle.clearance import oracle_graph
 from oraclenet.oracle.dataset import postprocess_paths
 from oraclenet.oracle.grid import GridGraph, entry_node
-from oraclenet.oracle.ompl import ompl_plan
+from oraclenet.oracle.ompl import best_ompl_plan
 from oraclenet.oracle.search import astar_many
 from oraclenet.progress import ProgressFn, ignore
 from oraclenet.spec import EnvironmentSpec
@@ -84,10 +84,10 @@ def _ompl_labels(
     space, settings = checker.space, spec.oracle
     out: list[Array | None] = []
     for s, t in pairs:
-        result = ompl_plan(
-            space.lo, space.hi, s, t,
+        result = best_ompl_plan(
+            settings.ompl_tries, rng, space.lo, space.hi, s, t,
             is_valid=checker.is_valid, segment_is_free=checker.segment_is_free, algorithm=settings.ompl_planner,
-            time_s=settings.ompl_time_s, seed=int(rng.integers(1, 2**31)), simplify=True, continuous=space.continuous,
+            time_s=settings.ompl_time_s, simplify=True, continuous=space.continuous,
         )
         out.append(result.path if result.exact else None)
     return out

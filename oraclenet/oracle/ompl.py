@@ -267,3 +267,24 @@ def ompl_plan(
             cost=states.cspace.path_length(path) if path is not None else math.inf,
             status=str(status.asString()),
         )
+
+
+def best_ompl_plan(
+    tries: int, rng: np.random.Generator, lo: NDArray[np.float64], hi: NDArray[np.float64],
+    start: NDArray[np.float64], goal: NDArray[np.float64], **options: Any,
+) -> OmplResult:
+    """The shortest exact solution of `tries` independent `ompl_plan` runs from `start` to `goal`, each
+    seeded from `rng` (one draw a run, as a single run draws it), else the last run's result.
+
+    An oracle's simplified RRT-Connect paths of one query differ from run to run: on the built-in
+    shelf, six runs' lengths spread by 32% (longest over shortest, the median query; over 10% on 83% of
+    queries). The shortest of 8 runs is 12% shorter on average than one run, and two such picks are 3%
+    apart on the median query, against 8% for two single runs (`benchmarks/oracle_consistency.md`)."""
+    best: OmplResult | None = None
+    last: OmplResult | None = None
+    for _ in range(max(1, tries)):
+        last = ompl_plan(lo, hi, start, goal, seed=int(rng.integers(1, 2**31)), **options)
+        if last.exact and (best is None or last.cost < best.cost):
+            best = last
+    assert last is not None
+    return best if best is not None else last

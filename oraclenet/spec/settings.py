@@ -34,7 +34,8 @@ class OracleSettings(Strict):
     that factor with the paths still optimal. None: every pair drawn independently.
 
     `ompl`: for c-spaces too large for a grid, `ompl_planner` between random valid configurations,
-    simplified (shortcut) within `ompl_time_s` per path.
+    simplified (shortcut) within `ompl_time_s` per path; the shortest of `ompl_tries` independent runs
+    (one run's paths of a query differ in length from run to run: benchmarks/oracle_consistency.md).
 
     `edge_resolution` trades the grid's build time for how finely its edges are checked.
 
@@ -57,6 +58,7 @@ class OracleSettings(Strict):
     shards: int = Field(default=1, ge=1, le=64)
     ompl_planner: Literal["rrtconnect", "rrtstar"] = "rrtconnect"
     ompl_time_s: float = Field(default=1.0, gt=0, le=60)
+    ompl_tries: int = Field(default=1, ge=1, le=64)
     validation_fraction: float = Field(default=0.2, gt=0, lt=0.9)
     shorten: bool = True
     resample_step: float | None = Field(default=2.0, gt=0)
@@ -76,7 +78,7 @@ class OracleSettings(Strict):
 HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     "oracle": {
         "edge_resolution": None, "targets_per_source": None, "shards": 1,
-        "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None,
+        "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None, "ompl_tries": 1,
     },
     "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None, "other_routes_above": 1.1},
     "aggregation": {"distil_base": False, "neural_success_floor": None},
