@@ -3126,6 +3126,13 @@ components:
             exclusiveMinimum: 0.0
           - type: 'null'
           title: Clearance
+        sphere_clearance:
+          anyOf:
+          - type: number
+            maximum: 1.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Sphere Clearance
       additionalProperties: false
       type: object
       title: OracleSettings
@@ -3160,7 +3167,11 @@ components:
 
         instead of grazing them; the network then lands fewer steps inside obstacles, and its paths are a
 
-        little longer (benchmarks/capacity.md measures both). None: optimal paths.'
+        little longer (benchmarks/capacity.md measures both). None: optimal paths. `sphere_clearance` (OMPL
+
+        oracle, URDF arm): the same in metres, between the arm''s covering spheres and the scene
+
+        (`oraclenet.oracle.sphere_clearance`).'
     PlanBatchOut:
       properties:
         results:

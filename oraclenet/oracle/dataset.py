@@ -86,6 +86,10 @@ def generate_shard(
     clear = None
     if graph is not None:  # with a clearance, a copy: the cached grid keeps true lengths
         graph, clear = oracle_graph(graph, settings.clearance)
+    elif settings.sphere_clearance is not None:
+        from oraclenet.oracle.sphere_clearance import SphereClearance  # OMPL's import, only where it plans
+
+        clear = SphereClearance(checker, settings.sphere_clearance).shortcut_keeps
     # A grid whose edges were checked more coarsely than the collision resolution may hold paths that
     # clip an obstacle between its checks: once shortened, those are checked again at the resolution,
     # dropped, and drawn anew.
@@ -195,10 +199,9 @@ def _grid_paths(
 def _ompl_paths(
     spec: EnvironmentSpec, checker: CollisionChecker, n: int, rng: np.random.Generator, progress: ProgressFn
 ) -> list[Array]:
-    from oraclenet.oracle.ompl import best_ompl_plan
+    from oraclenet.oracle.sphere_clearance import oracle_path, sphere_clearance
 
-    settings = spec.oracle
-    space = checker.space
+    keep = sphere_clearance(checker, spec.oracle.sphere_clearance)
     out: list[Array] = []
     attempts = 0
     started = time.perf_counter()
@@ -207,11 +210,7 @@ def _ompl_paths(
         if attempts > 20 * n + 100:
             raise ValueError(f"the OMPL oracle solved only {len(out)} of {attempts} random queries")
         start, goal = _valid_configuration(checker, rng), _valid_configuration(checker, rng)
-        result = best_ompl_plan(
-            settings.ompl_tries, rng, space.lo, space.hi, start, goal,
-            is_valid=checker.is_valid, segment_is_free=checker.segment_is_free, algorithm=settings.ompl_planner,
-            time_s=settings.ompl_time_s, simplify=True, continuous=space.continuous,
-        )
+        result = oracle_path(spec, checker, keep, rng, start, goal)
         if result.path is None:
             continue  # an unsolved query is drawn again: the dataset holds solved ones only
         out.append(result.path)

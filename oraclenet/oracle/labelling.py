@@ -20,8 +20,8 @@ from oraclenet.collision.checker import CollisionChecker
 from oraclenet.oracle.clearance import oracle_graph
 from oraclenet.oracle.dataset import postprocess_paths
 from oraclenet.oracle.grid import GridGraph, entry_node
-from oraclenet.oracle.ompl import best_ompl_plan
 from oraclenet.oracle.search import astar_many
+from oraclenet.oracle.sphere_clearance import SphereClearance, oracle_path, sphere_clearance
 from oraclenet.progress import ProgressFn, ignore
 from oraclenet.spec import EnvironmentSpec
 
@@ -51,7 +51,9 @@ def label_paths(
         graph, clear = oracle_graph(graph, spec.oracle.clearance)  # as the dataset's paths, so the labels
         raw = _grid_labels(graph, checker, pairs)
     else:
-        raw = _ompl_labels(spec, checker, pairs, rng or np.random.default_rng(0))
+        keep = sphere_clearance(checker, spec.oracle.sphere_clearance)  # as the dataset's paths, too
+        clear = keep.shortcut_keeps if keep is not None else None
+        raw = _ompl_labels(spec, checker, pairs, keep, rng or np.random.default_rng(0))
     edges = spec.oracle.edge_resolution
     coarse = spec.oracle.kind == "grid" and edges is not None and edges > checker.resolution
     found = [(i, p) for i, p in enumerate(raw) if p is not None]
@@ -79,15 +81,11 @@ def _grid_labels(graph: GridGraph, checker: CollisionChecker, pairs: Pairs) -> l
 
 
 def _ompl_labels(
-    spec: EnvironmentSpec, checker: CollisionChecker, pairs: Pairs, rng: np.random.Generator
+    spec: EnvironmentSpec, checker: CollisionChecker, pairs: Pairs, keep: SphereClearance | None,
+    rng: np.random.Generator,
 ) -> list[Array | None]:
-    space, settings = checker.space, spec.oracle
     out: list[Array | None] = []
     for s, t in pairs:
-        result = best_ompl_plan(
-            settings.ompl_tries, rng, space.lo, space.hi, s, t,
-            is_valid=checker.is_valid, segment_is_free=checker.segment_is_free, algorithm=settings.ompl_planner,
-            time_s=settings.ompl_time_s, simplify=True, continuous=space.continuous,
-        )
+        result = oracle_path(spec, checker, keep, rng, s, t)
         out.append(result.path if result.exact else None)
     return out

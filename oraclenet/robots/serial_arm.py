@@ -208,7 +208,7 @@ class SerialArmModel:
         self._scene_boxes(scene)
         return self._static_hit
 
-    def _stage_arrays(self, scene: Scene) -> tuple[Any, ...]:
+    def stage_arrays(self, scene: Scene) -> tuple[Any, ...]:
         """The arm and `scene` as the compiled stages take them (`oraclenet.robots.sphere_stage`)."""
         if scene is not self._arrays_scene:
             sp = self.spheres
@@ -237,7 +237,7 @@ class SerialArmModel:
 
     def _stage(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.int8]:
         """The compiled sphere stage's verdict on every row of `qs` (see `oraclenet.robots.sphere_stage`)."""
-        return sphere_stage(qs, self._stage_arrays(scene))
+        return sphere_stage(qs, self.stage_arrays(scene))
 
     def collides(self, scene: Scene, q: NDArray[np.float64]) -> bool:
         if self._fixed_part_hits(scene):
@@ -299,7 +299,7 @@ class SerialArmModel:
         if self._fixed_part_hits(scene):
             return np.ones(len(a), dtype=bool)
         verdicts, unknown, owner = motion_stage(
-            a, b, resolution, space.lo, space.hi, space.continuous, self._stage_arrays(scene), ends
+            a, b, resolution, space.lo, space.hi, space.continuous, self.stage_arrays(scene), ends
         )
         out: NDArray[np.bool_] = verdicts == CERTAIN
         if len(unknown):
@@ -332,7 +332,7 @@ class SerialArmModel:
             return np.concatenate([
                 self._exact_stage(scene, qs[part], None if owner is None else owner[part], blocked) for part in parts
             ])
-        certain, placed, config, one, other = exact_tests(qs, self._stage_arrays(scene))
+        certain, placed, config, one, other = exact_tests(qs, self.stage_arrays(scene))
         out: NDArray[np.bool_] = certain
         bounds = np.searchsorted(config, np.arange(len(qs) + 1)).tolist()
         motions = owner.tolist() if owner is not None and blocked is not None else None

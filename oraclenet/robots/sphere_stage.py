@@ -9,7 +9,7 @@ a certain collision; so is an inner ball (`SphereModel.ball_local`) reaching int
 another shape's inner ball. Everything else is left to FCL, and `exact_tests` says which shape pairs
 it must test: those whose world boxes meet and whose spheres touch.
 
-Every kernel takes the arm and its scene as one tuple (`SerialArmModel._stage_arrays`), its fields in
+Every kernel takes the arm and its scene as one tuple (`SerialArmModel.stage_arrays`), its fields in
 the order of `ARM_FIELDS` and read by the index constants below.
 """
 
@@ -29,7 +29,7 @@ __all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "motion_s
 Array = NDArray[np.float64]
 Flags = NDArray[np.bool_]
 Index = NDArray[np.intp]
-Arm = tuple[Any, ...]  # `SerialArmModel._stage_arrays`
+Arm = tuple[Any, ...]  # `SerialArmModel.stage_arrays`
 
 CLEAR, CERTAIN, UNKNOWN = 0, 1, 2
 # The spheres are grown by this much, so that rounding never clears a touch the exact test would find.

@@ -67,6 +67,8 @@ class EnvironmentSpec(Strict):
                 f"a planar arm with {self.robot.dof} links has a {self.robot.dof}-D c-space: "
                 f"bounds has {len(self.bounds)} axes"
             )
+        if self.oracle.sphere_clearance is not None and not isinstance(self.robot, SerialArmRobot):
+            raise ValueError("oracle.sphere_clearance needs a URDF arm (robot.kind: urdf)")
         if isinstance(self.robot, SerialArmRobot):
             try:
                 chain = self.robot.chain()

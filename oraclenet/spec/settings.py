@@ -44,7 +44,9 @@ class OracleSettings(Strict):
 
     `clearance` (grid oracle): paths that keep that c-space distance from obstacles where there is room,
     instead of grazing them; the network then lands fewer steps inside obstacles, and its paths are a
-    little longer (benchmarks/capacity.md measures both). None: optimal paths.
+    little longer (benchmarks/capacity.md measures both). None: optimal paths. `sphere_clearance` (OMPL
+    oracle, URDF arm): the same in metres, between the arm's covering spheres and the scene
+    (`oraclenet.oracle.sphere_clearance`).
     """
 
     kind: Literal["grid", "ompl"] = "grid"
@@ -64,6 +66,7 @@ class OracleSettings(Strict):
     resample_step: float | None = Field(default=2.0, gt=0)
     seed: int = 0
     clearance: float | None = Field(default=None, gt=0, le=1e6)
+    sphere_clearance: float | None = Field(default=None, gt=0, le=1.0)
 
     @model_validator(mode="after")
     def _every_shard_has_paths(self) -> OracleSettings:
@@ -71,6 +74,8 @@ class OracleSettings(Strict):
             raise ValueError(f"shards ({self.shards}) cannot exceed paths ({self.paths}): a shard would be empty")
         if self.clearance is not None and self.kind != "grid":
             raise ValueError("clearance needs the grid oracle (kind: grid)")
+        if self.sphere_clearance is not None and self.kind != "ompl":
+            raise ValueError("sphere_clearance needs the OMPL oracle (kind: ompl)")
         return self
 
 
@@ -79,6 +84,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     "oracle": {
         "edge_resolution": None, "targets_per_source": None, "shards": 1,
         "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None, "ompl_tries": 1,
+        "sphere_clearance": None,
     },
     "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None, "other_routes_above": 1.1},
     "aggregation": {"distil_base": False, "neural_success_floor": None},
