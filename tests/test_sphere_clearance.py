@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from oraclenet.builtins import builtin_spec
+from oraclenet.collision import CollisionChecker
 from oraclenet.oracle.sphere_clearance import SphereClearance, oracle_path
 from oraclenet.robots import SerialArmModel, collision_checker
 from oraclenet.spec import parse_spec
@@ -28,22 +29,25 @@ def _shelf_distance(robot: SerialArmModel, pieces: list[fcl.CollisionObject], q:
     return float(nearest)
 
 
+Shelf = tuple[CollisionChecker, SphereClearance]
+
+
 @pytest.fixture(scope="module")
-def shelf() -> tuple[object, SphereClearance]:
+def shelf() -> Shelf:
     checker = collision_checker(builtin_spec("panda_shelf"))
     return checker, SphereClearance(checker, DISTANCE)
 
 
-def test_a_clear_configuration_keeps_the_distance_from_the_shelf_by_fcl(shelf: tuple[object, SphereClearance]) -> None:
+def test_a_clear_configuration_keeps_the_distance_from_the_shelf_by_fcl(shelf: Shelf) -> None:
     checker, keep = shelf
-    robot = checker.robot  # type: ignore[attr-defined]
+    robot = checker.robot
     assert isinstance(robot, SerialArmModel)
     # the table the arm stands on is not held off (its first link is always within a few cm of it)
-    table = int(np.argmin(checker.scene.box_hi[:, 2]))  # type: ignore[attr-defined]
-    shelf_pieces = [p for j, p in enumerate(checker.scene.pieces) if j != table]  # type: ignore[attr-defined]
+    table = int(np.argmin(checker.scene.box_hi[:, 2]))
+    shelf_pieces = [p for j, p in enumerate(checker.scene.pieces) if j != table]
     rng = np.random.default_rng(4)
-    qs = checker.space.sample(rng, 400)  # type: ignore[attr-defined]
-    valid = qs[checker.are_valid(qs)]  # type: ignore[attr-defined]
+    qs = checker.space.sample(rng, 400)
+    valid = qs[checker.are_valid(qs)]
     clear = [q for q in valid if keep.clear(q)]
     near = [q for q in valid if not keep.clear(q)]
     assert len(clear) > 50 and len(near) > 5  # the check does refuse valid configurations near the shelf
@@ -52,18 +56,18 @@ def test_a_clear_configuration_keeps_the_distance_from_the_shelf_by_fcl(shelf: t
     assert min(_shelf_distance(robot, shelf_pieces, q) for q in near) < DISTANCE
 
 
-def test_the_oracle_keeps_its_distance_where_both_ends_allow(shelf: tuple[object, SphereClearance]) -> None:
+def test_the_oracle_keeps_its_distance_where_both_ends_allow(shelf: Shelf) -> None:
     checker, keep = shelf
     spec = builtin_spec("panda_shelf")
     rng = np.random.default_rng(8)
     kept = plain = 0
     for _ in range(12):
-        qs = checker.space.sample(rng, 200)  # type: ignore[attr-defined]
+        qs = checker.space.sample(rng, 200)
         start, goal = [q for q in qs if keep.valid(q)][:2]
-        clear_path = oracle_path(spec, checker, keep, np.random.default_rng(1), start, goal).path  # type: ignore[arg-type]
-        grazing = oracle_path(spec, checker, None, np.random.default_rng(1), start, goal).path  # type: ignore[arg-type]
+        clear_path = oracle_path(spec, checker, keep, np.random.default_rng(1), start, goal).path
+        grazing = oracle_path(spec, checker, None, np.random.default_rng(1), start, goal).path
         assert clear_path is not None and grazing is not None
-        assert checker.path_is_free(clear_path)  # type: ignore[attr-defined]
+        assert checker.path_is_free(clear_path)
         kept += all(keep.motion_is_clear(a, b) for a, b in zip(clear_path[:-1], clear_path[1:]))
         plain += all(keep.motion_is_clear(a, b) for a, b in zip(grazing[:-1], grazing[1:]))
     assert kept == 12 and plain < 12

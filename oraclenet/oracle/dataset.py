@@ -10,7 +10,7 @@ import zlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,6 +25,9 @@ from oraclenet.oracle.search import sample_node_pairs, sample_source_targets, sh
 from oraclenet.progress import Progress, ProgressFn, ignore
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
+
+if TYPE_CHECKING:  # its module imports OMPL, which only an OMPL oracle needs
+    from oraclenet.oracle.sphere_clearance import SphereClearance
 
 Array = NDArray[np.float64]
 FORMAT = "oraclenet-dataset/1"
@@ -84,12 +87,14 @@ def generate_shard(
         graph = make_grid(spec, checker, progress)
         timings["grid_s"] = time.perf_counter() - t0
     clear = None
+    keep: SphereClearance | None = None
     if graph is not None:  # with a clearance, a copy: the cached grid keeps true lengths
         graph, clear = oracle_graph(graph, settings.clearance)
     elif settings.sphere_clearance is not None:
         from oraclenet.oracle.sphere_clearance import SphereClearance  # OMPL's import, only where it plans
 
-        clear = SphereClearance(checker, settings.sphere_clearance).shortcut_keeps
+        keep = SphereClearance(checker, settings.sphere_clearance)
+        clear = keep.shortcut_keeps
     # A grid whose edges were checked more coarsely than the collision resolution may hold paths that
     # clip an obstacle between its checks: once shortened, those are checked again at the resolution,
     # dropped, and drawn anew.
@@ -105,7 +110,7 @@ def generate_shard(
         if graph is not None:
             batch = _grid_paths(graph, need, settings.targets_per_source, rng, progress)
         else:
-            batch = _ompl_paths(spec, checker, need, rng, progress)
+            batch = _ompl_paths(spec, checker, keep, need, rng, progress)
         timings["oracle_s"] += time.perf_counter() - t0
         t0 = time.perf_counter()
         done = postprocess_paths(spec, checker, batch, progress, checker.path_is_free if coarse else None, clear)
@@ -197,11 +202,11 @@ def _grid_paths(
 
 
 def _ompl_paths(
-    spec: EnvironmentSpec, checker: CollisionChecker, n: int, rng: np.random.Generator, progress: ProgressFn
+    spec: EnvironmentSpec, checker: CollisionChecker, keep: SphereClearance | None, n: int,
+    rng: np.random.Generator, progress: ProgressFn,
 ) -> list[Array]:
-    from oraclenet.oracle.sphere_clearance import oracle_path, sphere_clearance
+    from oraclenet.oracle.sphere_clearance import oracle_path
 
-    keep = sphere_clearance(checker, spec.oracle.sphere_clearance)
     out: list[Array] = []
     attempts = 0
     started = time.perf_counter()
