@@ -179,7 +179,7 @@ def test_the_compiled_shortcuts_give_the_same_paths(name: str) -> None:
     for i, (s, g) in enumerate(nontrivial_queries(checker, 30, np.random.default_rng(5))):
         path = rewire(planner.plan(s, g, PlanOptions(seed=i, rewire=False)).path, never)
         (expected,) = shortcut_many([path], checker.segments_are_free, checker.space, [budget],
-                                    [np.random.default_rng(i)])
+                                    [np.random.default_rng(i)], checker.motion_grid)
         got = tidy(shortcut(path, budget, np.random.default_rng(i)), checker.space)
         assert got.shape == expected.shape and np.array_equal(got, expected)
         assert checker.path_is_free(got)
@@ -187,6 +187,37 @@ def test_the_compiled_shortcuts_give_the_same_paths(name: str) -> None:
         assert np.array_equal(spent, path)
         cut += checker.space.path_length(got) < checker.space.path_length(path) - 1e-9
     assert cut >= 10
+
+
+@pytest.mark.parametrize("name", ["arm4", "panda_shelf"])
+def test_shortcuts_at_the_checks_steps_keep_paths_valid_and_check_less(name: str) -> None:
+    # Snapped to the motion check's steps, a cut's pieces go unchecked (`oraclenet.geometry.cuts`): every
+    # rewired path (as a plan's) must still pass the checker segment by segment, and be about as short,
+    # for fewer checks.
+    from oraclenet.geometry.paths import Shortcuts, rewire, shortcut
+    from oraclenet.planners import PlanOptions
+
+    env = load_environment(name, MODELS)
+    checker, planner = env.checker, env.planner("oraclenet")
+    budget = Shortcuts(attempts=40, patience=10, time_s=10.0)
+    checks = {None: 0, checker.motion_grid: 0}
+    lengths: dict[float | None, list[float]] = {None: [], checker.motion_grid: []}
+    for i, (s, g) in enumerate(nontrivial_queries(checker, 12, np.random.default_rng(5))):
+        path = rewire(planner.plan(s, g, PlanOptions(seed=i, rewire=False)).path, checker.motion_is_free)
+        for grid in checks:
+            calls = []
+
+            def counted(a: np.ndarray, b: np.ndarray) -> bool:
+                calls.append(1)
+                return checker.segment_is_free(a, b)
+
+            out = shortcut(path, counted, checker.space, budget, np.random.default_rng(i), grid)
+            assert checker.path_is_free(out)
+            checks[grid] += len(calls)
+            lengths[grid].append(checker.space.path_length(out))
+    assert checker.motion_grid == checker.resolution
+    assert checks[checker.motion_grid] < 0.9 * checks[None]
+    assert np.mean(lengths[checker.motion_grid]) < 1.02 * np.mean(lengths[None])
 
 
 def _out_of_time_at(look: int) -> Deadline:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.geometry.cuts import cut_candidates, piece_checked
 from oraclenet.geometry.paths import Shortcuts, never, resample, rewire, rewire_many, shortcut, shortcut_many
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.oracle.grid import build_grid
@@ -222,7 +222,7 @@ def test_cut_candidates_lie_on_the_path_and_save_what_they_claim_across_a_wrappi
     space = ConfigurationSpace([[-np.pi, np.pi], [0.0, 10.0]], continuous=[True, False])
     path = np.array([[2.0, 0.0], [3.0, 5.0], [-3.0, 5.0], [-2.0, 9.0], [-2.5, 10.0]])
     draws = np.random.default_rng(3).random((200, 4))
-    i, j, p, q, saving, froms, tos = cut_candidates(path, draws, space.lo, space.continuous)
+    i, j, p, q, saving, froms, tos, steps = cut_candidates(path, draws, space.lo, space.continuous)
     assert 20 < len(i) <= 200 and np.all(i < j)
     assert np.all(space.contains(p)) and np.all(space.contains(q))
     seg = space.distance(path[:-1], path[1:])
@@ -239,6 +239,35 @@ def test_cut_candidates_lie_on_the_path_and_save_what_they_claim_across_a_wrappi
                         [np.random.default_rng(0)])[0]
     assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1]) and m > 0
     assert space.path_length(out) < 1.02 * float(space.distance(path[0], path[-1]))
+
+
+def test_snapped_cuts_leave_pieces_checked_at_their_segments_own_steps() -> None:
+    # A cut's pieces go unchecked where the motion check sees nothing in them it has not seen already:
+    # every configuration the check takes along a piece must be one it took along the whole segment
+    # (to within rounding), on a wrapping axis too, or a shortcut could keep an unchecked motion.
+    space = ConfigurationSpace([[-np.pi, np.pi], [0.0, 10.0], [-1.0, 1.0]], continuous=[True, False, False])
+    rng = np.random.default_rng(8)
+    path = np.column_stack([rng.uniform(-np.pi, np.pi, 12), rng.uniform(0, 10, 12), rng.uniform(-1, 1, 12)])
+    path[3, 0], path[4, 0] = 3.0, -3.0  # across the wrap
+    for grid in (0.05, 0.3, 1.0):
+        i, j, p, q, saving, froms, tos, steps = cut_candidates(path, rng.random((300, 4)), space.lo,
+                                                               space.continuous, grid)
+        m = len(i)
+        assert m > 50
+        for t in range(m):
+            for (a, b), (x, y), n in (((path[i[t]], path[i[t] + 1]), (path[i[t]], p[t]), steps[t]),
+                                      ((path[j[t]], path[j[t] + 1]), (q[t], path[j[t] + 1]), steps[m + t])):
+                whole, piece = space.interpolate(a, b, grid), space.interpolate(x, y, grid)
+                assert piece_checked(x, y, n, grid, space.continuous)
+                if n:
+                    assert len(piece) == n + 1
+                gaps = space.distance(piece[:, None, :], whole[None, :, :]).min(axis=1)
+                assert gaps.max() < 1e-9
+    # Not snapped, a piece is known free only where the check is an exact sweep.
+    i, j, p, q, saving, froms, tos, steps = cut_candidates(path, rng.random((50, 4)), space.lo, space.continuous)
+    assert np.all(steps == -1)
+    assert piece_checked(path[0], p[0], -1, 0.0, space.continuous)
+    assert not piece_checked(path[0], p[0], -1, 0.05, space.continuous)
 
 
 def test_seeded_draws_are_the_same_numbers_however_they_are_asked_for() -> None:

@@ -112,6 +112,9 @@ class CollisionChecker:
         self.repair_batch = REPAIR_BATCH
         # Whether it sweeps a motion exactly (else motions are checked at the resolution).
         self.sweeps = robot.sweep_collides(scene, space.lo.copy(), space.lo.copy()) is not None
+        # Where a motion's check looks, for a shortcut's pieces (`oraclenet.geometry.cuts`): 0.0 for an
+        # exact sweep, else the resolution (a motion of length L at ceil(L / resolution) even steps).
+        self.motion_grid = 0.0 if self.sweeps else resolution
         # Whether it checks configurations, bounds included, in one compiled call.
         self.compiled_validity = robot.valid_many(scene, space.lo, space.hi, space.lo[None, :].copy()) is not None
         # Whether it checks motions at the resolution in one compiled call (else point by point here).

@@ -11,7 +11,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.geometry.cuts import cut_candidates, cut_point, piece_checked, piece_free
 from oraclenet.geometry.draws import Uniforms
 from oraclenet.geometry.space import ConfigurationSpace
 
@@ -209,14 +209,18 @@ def shortcut(
     space: ConfigurationSpace,
     budget: Shortcuts,
     rng: np.random.Generator,
+    grid: float | None = None,
 ) -> Array:
     """Partial shortcuts (as OMPL's simplifier and Geraerts & Overmars): join two random points inside two
     different segments of the path by a straight motion wherever it is free and shorter, replacing what
     lay between. `rewire` only joins waypoints; this also cuts the corners a waypoint sits on.
     `segment_is_free` must check both ends too: a point inside a segment checked at a resolution was
     never checked itself, nor were the pieces the cut leaves at its ends, so all three new motions are
-    checked, and a valid path stays valid. It only gets shorter, within `budget`, so a plan's time stays
-    bounded too. One motion is checked at a time; `shortcut_many` checks each round's cuts at once."""
+    checked, and a valid path stays valid. Given `grid`, where `segment_is_free` checks motions (the
+    checker's `motion_grid`), the points snap to its steps and the pieces are known free without a
+    check (`oraclenet.geometry.cuts`), for a path whose every segment passes it. It only gets shorter,
+    within `budget`, so a plan's time stays bounded too. One motion is checked at a time;
+    `shortcut_many` checks each round's cuts at once."""
     if len(path) < 3 or budget.attempts <= 0:
         return path.copy()
     out = [q for q in path]
@@ -229,12 +233,18 @@ def shortcut(
             break
         i, j = sorted(rng.choice(len(out) - 1, size=2, replace=False).tolist())
         a, b = rng.random(2)
-        p = space.wrap(out[i] + a * space.difference(out[i], out[i + 1]))
-        q = space.wrap(out[j] + b * space.difference(out[j], out[j + 1]))
+        if grid is None:
+            p = space.wrap(out[i] + a * space.difference(out[i], out[i + 1]))
+            q = space.wrap(out[j] + b * space.difference(out[j], out[j + 1]))
+            first = last = -1
+        else:
+            p, first, _ = cut_point(out[i], out[i + 1], a, grid, space.lo, space.continuous)
+            q, _, last = cut_point(out[j], out[j + 1], b, grid, space.lo, space.continuous)
         section = [p, *out[i + 1 : j + 1], q]
         before = float(np.sum(space.distance(np.asarray(section[:-1]), np.asarray(section[1:]))))
         shorter = float(space.distance(p, q)) < before - 1e-9
-        if shorter and segment_is_free(p, q) and segment_is_free(out[i], p) and segment_is_free(q, out[j + 1]):
+        if shorter and segment_is_free(p, q) and piece_free(segment_is_free, out[i], p, first, grid, space.continuous) \
+                and piece_free(segment_is_free, q, out[j + 1], last, grid, space.continuous):
             out = [*out[: i + 1], p, q, *out[j + 1 :]]
             misses = 0
         else:
@@ -254,17 +264,19 @@ def shortcut_many(
     space: ConfigurationSpace,
     budgets: Sequence[Shortcuts],
     rngs: Sequence[Uniforms],
+    grid: float | None = None,
 ) -> list[Array]:
     """`shortcut` of many paths with a batched check (`segments_free`, which checks the ends too): the tries
     go in rounds of up to `ROUND_CUTS` cuts a path, of which the one that saves the most is taken, and each
-    round checks every path's cuts (their three motions each) in one call
+    round checks every path's cuts (their three motions each, or with `grid` as in `shortcut`, the cut
+    and the pieces not known free) in one call
     (a batch of plans pays one check's fixed cost a round, not one per path). Each path takes its own
     draws (`oraclenet.geometry.draws`) exactly as it would alone, so short of its time budget (which the
     rounds' time counts against), its result does not depend on the batch."""
     out = [p.copy() for p in paths]
     todo = [i for i, (p, b) in enumerate(zip(paths, budgets)) if len(p) >= 3 and b.attempts > 0]
     cut = _shortcut_rounds([paths[i] for i in todo], segments_free, space, [budgets[i] for i in todo],
-                           [rngs[i] for i in todo])
+                           [rngs[i] for i in todo], grid)
     for i, kept in zip(todo, cut):
         out[i] = tidy(kept, space)
     return out
@@ -290,7 +302,7 @@ class _Cutting:
 
 def _shortcut_rounds(
     paths: Sequence[Array], segments_free: MotionsCheck, space: ConfigurationSpace, budgets: Sequence[Shortcuts],
-    rngs: Sequence[Uniforms],
+    rngs: Sequence[Uniforms], grid: float | None,
 ) -> list[Array]:
     now = time.perf_counter()
     states = [_Cutting(np.array(p, dtype=np.float64), b, r, now + b.time_s) for p, b, r in zip(paths, budgets, rngs)]
@@ -315,22 +327,30 @@ def _shortcut_rounds(
             st.size = min(2 * st.size, ROUND_CUTS)
             st.tried += k
             # the cuts that save length, and their three motions each (p -> q and the pieces at its ends)
-            i, j, p, q, saving, a, b = cut_candidates(st.path, st.rng.random((k, 4)), space.lo, space.continuous)
+            i, j, p, q, saving, a, b, steps = cut_candidates(st.path, st.rng.random((k, 4)), space.lo,
+                                                             space.continuous, grid or 0.0)
             if not len(i):
                 st.misses += k
                 continue
-            tries.append((st, k, i, j, p, q, saving))
-            froms.append(a)
-            tos.append(b)
+            # the cuts themselves, and the pieces not known free
+            check = np.ones(3 * len(i), dtype=bool)
+            if grid is not None:
+                check[len(i) :] = [not piece_checked(x, y, n, grid, space.continuous)
+                                   for x, y, n in zip(a[len(i) :], b[len(i) :], steps)]
+            tries.append((st, k, i, j, p, q, saving, check))
+            froms.append(a[check])
+            tos.append(b[check])
         if not tries:
             continue
         free_all = segments_free(np.concatenate(froms), np.concatenate(tos))
         took = time.perf_counter() - began
         offset = 0
-        for st, k, i, j, p, q, saving in tries:
+        for st, k, i, j, p, q, saving, check in tries:
             m = len(i)
-            free = free_all[offset : offset + 3 * m].reshape(3, m).all(axis=0)
-            offset += 3 * m
+            motions = np.ones(3 * m, dtype=bool)
+            motions[check] = free_all[offset : offset + int(check.sum())]
+            free = motions.reshape(3, m).all(axis=0)
+            offset += int(check.sum())
             if not free.any():
                 st.misses += k
                 continue

@@ -330,6 +330,6 @@ def shortcut_paths(
         return [tidy(compiled(p, b, SeededUniforms(s)), checker.space) for p, b, s in zip(paths, budgets, seeds)]
     if checker.cheap_batches:
         return shortcut_many(paths, checker.segments_are_free, checker.space, budgets,
-                             [SeededUniforms(s) for s in seeds])
-    return [shortcut(p, checker.segment_is_free, checker.space, b, np.random.default_rng(s))
+                             [SeededUniforms(s) for s in seeds], checker.motion_grid)
+    return [shortcut(p, checker.segment_is_free, checker.space, b, np.random.default_rng(s), checker.motion_grid)
             for p, b, s in zip(paths, budgets, seeds)]

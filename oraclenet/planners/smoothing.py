@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.chains import chain_motion_hit_at
-from oraclenet.geometry.cuts import cut_candidates_kernel, distance_kernel
+from oraclenet.geometry.cuts import cut_candidates_kernel, distance_kernel, piece_checked
 from oraclenet.geometry.draws import SeededUniforms, Uniforms
 from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts, tidy
 from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
@@ -221,6 +221,7 @@ def _shortcut(
     round's cuts, segment checks made), until the budget ends (whether it did) or `checks` checks."""
     dof = path.shape[1]
     attempts = len(draws)
+    grid = resolution if arm else 0.0  # the planar arms check motions at the resolution; the point sweeps
     a = np.empty((1, dof))
     b = np.empty((1, dof))
     hit = np.empty(1, dtype=np.bool_)
@@ -235,7 +236,7 @@ def _shortcut(
         state[3] = min(2 * state[3], ROUND_CUTS)
         first = state[1]
         state[1] += k
-        ii, jj, ps, qs, saving = cut_candidates_kernel(path[:n], draws[first : first + k], lo, continuous)
+        ii, jj, ps, qs, saving, steps = cut_candidates_kernel(path[:n], draws[first : first + k], lo, continuous, grid)
         m = len(ii)
         checked = np.zeros(m, dtype=np.bool_)
         best = -1
@@ -247,13 +248,16 @@ def _shortcut(
             checked[c] = True
             free = True
             for segment, (p, q) in enumerate(((ps[c], qs[c]), (path[ii[c]], ps[c]), (qs[c], path[jj[c] + 1]))):
+                if segment > 0 and piece_checked(p, q, steps[(segment - 1) * m + c], grid, continuous):
+                    continue  # a piece of a checked motion, at its own steps (`oraclenet.geometry.cuts`)
                 used += 1
                 state[4] += 1
                 # After the cut itself, every end is known valid (a path's nodes are, and the cut's two
-                # were just checked): the other two segments are their motions alone.
+                # were just checked): the other two segments are their motions alone. Snapped to its
+                # segments' checked steps (`grid`), the cut's own ends are known valid too.
                 if not (_segment_free(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
                                       circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution)
-                        if segment == 0 else
+                        if segment == 0 and grid <= 0.0 else
                         motion_free_kernel(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo,
                                            box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule, arm,
                                            resolution)):
