@@ -41,10 +41,6 @@ oracle:
   # 7 joints: a grid of useful resolution is out of reach, so RRT-Connect (as the paper's Baxter task),
   # simplified within its budget, then shortened and resampled like the grid paths.
   kind: ompl
-  # The oracle's paths keep the arm's covering spheres 8 cm clear of the shelf wherever both ends of a
-  # query allow: paths that graze the boards taught a network whose steps land in them (from scratch,
-  # 15% of held-apart queries planned without a repair against 32% at 8 cm; benchmarks/aggregation/2026-12-24).
-  sphere_clearance: 0.08
   ompl_planner: rrtconnect
   ompl_time_s: 1.0
   paths: 4000
@@ -58,10 +54,9 @@ planner:
   # The shelf's narrow compartments: RRT-Connect, when it has to take over, sometimes needs more than
   # the default 1 s (with 1 s, 2 of 1,000 benchmark queries went unsolved).
   fallback_time_s: 5.0
-# Oracle-labelled data aggregation after the first training; each round fine-tunes on every round's
-# labels at 2e-4 (the training's is 3e-3): a round on its own labels alone, or at 1e-3 from a freshly
-# trained model, made it worse (benchmarks/aggregation/2026-12-21/README.md). The shipped model, trained
-# on this spec's clearance paths, went through rounds 1 to 3 so, on 3,000 labelled states a round, then
-# on from the command line at 5e-4, where 2e-4 had stalled: rounds 5 and 8 of 4 to 9 were kept
-# (benchmarks/aggregation/2026-12-24-b/README.md).
+# Oracle-labelled data aggregation after the first training, as the shipped model went through it; each
+# round fine-tunes on every round's labels at 2e-4 (the training's is 3e-3): a round on its own labels
+# alone, or at 1e-3 from a trained model, made it worse (benchmarks/aggregation/2026-12-21/README.md).
+# The shipped model went on through rounds 6 to 10 from the command line, on 3,000 labelled states a
+# round (benchmarks/aggregation/2026-12-21-b/README.md).
 aggregation: {rounds: 4, queries: 800, max_states: 2000, finetune_minutes: 5, learning_rate: 2.0e-4}

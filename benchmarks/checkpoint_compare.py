@@ -1,0 +1,93 @@
+"""Two checkpoints of one built-in environment side by side, before one replaces the other: on the same
+fresh non-trivial query sets, fallback off, each query planned by both in turn (one process, one plan at
+a time), with and without repair. Several sets, because a few hundred queries of a hard environment
+disagree with each other by more than two models do.
+
+    python benchmarks/checkpoint_compare.py panda_shelf models/panda_shelf/A.pt CANDIDATE.pt \\
+        --sets 21:100 777:600 4242:600 9001:2000 --name panda_candidate
+
+Writes benchmarks/NAME.{json,md}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from oraclenet import atomic
+from oraclenet.builtins import builtin_spec
+from oraclenet.evaluation import machine
+from oraclenet.evaluation.metrics import nontrivial
+from oraclenet.imitation import nontrivial_queries
+from oraclenet.kernels import compile_kernels
+from oraclenet.learning import checkpoint
+from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult
+from oraclenet.robots import collision_checker
+from oraclenet.threads import limit_blas_threads
+
+OUT = Path(__file__).resolve().parent
+
+
+def compare(env: str, paths: dict[str, Path], sets: list[tuple[int, int]]) -> list[dict[str, Any]]:
+    """Each (seed, count) set's figures for each labelled checkpoint."""
+    spec = builtin_spec(env)
+    checker = collision_checker(spec)
+    planners = {label: OracleNetPlanner(checkpoint.load(p, spec).policy(), checker, spec.planner)
+                for label, p in paths.items()}
+    rows = []
+    for seed, count in sets:
+        queries = nontrivial_queries(checker, count, np.random.default_rng(seed))
+        plans: dict[str, dict[bool, list[PlanResult]]] = {label: {True: [], False: []} for label in planners}
+        for i, (s, g) in enumerate(queries):  # taking turns: a busy spell hits both
+            for label, planner in planners.items():
+                for repair in (True, False):
+                    plans[label][repair].append(planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=repair)))
+        for label in planners:
+            figures = nontrivial(plans[label][True], plans[label][False])
+            t_ms = np.array([p.timings["total_s"] * 1e3 for p in plans[label][True]])
+            rows.append({"seed": seed, "queries": len(queries), "model": label, **figures,
+                         "time_ms": {"median": float(np.median(t_ms)), "p99": float(np.percentile(t_ms, 99)),
+                                     "max": float(t_ms.max())}})
+    return rows
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("env")
+    parser.add_argument("before", type=Path, help="the checkpoint in use")
+    parser.add_argument("after", type=Path, help="the candidate")
+    parser.add_argument("--sets", nargs="+", default=["21:100", "777:600"], help="SEED:QUERIES of each query set")
+    parser.add_argument("--name", required=True, help="the output files' stem, in benchmarks/")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    limit_blas_threads()  # as the service's processes
+    compile_kernels()
+    sets = [(int(a), int(b)) for a, b in (s.split(":") for s in args.sets)]
+    rows = compare(args.env, {"before": args.before, "after": args.after}, sets)
+    command = "python benchmarks/checkpoint_compare.py " + " ".join(sys.argv[1:])
+    result = {"environment": args.env, "before": str(args.before), "after": str(args.after), "machine": machine(),
+              "command": command, "rows": rows}
+    atomic.write_text(OUT / f"{args.name}.json", json.dumps(result, indent=2) + "\n")
+    lines = [f"# {args.env}: two checkpoints side by side", "",
+             f"`{command}` on {result['machine']}: fallback off, each query planned by both in turn.", "",
+             f"- before: `{args.before}`", f"- after: `{args.after}`", "",
+             "| query set (seed) | non-trivial queries | model | no-repair success | repaired share | neural success "
+             "| median / p99 / max (ms) |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        t = r["time_ms"]
+        lines.append(f"| {r['seed']} | {r['queries']} | {r['model']} | {r['no_repair_success_rate']:.1%} | "
+                     f"{r['repaired_step_share']:.2%} | {r['neural_success_rate']:.1%} | "
+                     f"{t['median']:.1f} / {t['p99']:.1f} / {t['max']:.1f} |")
+    atomic.write_text(OUT / f"{args.name}.md", "\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
