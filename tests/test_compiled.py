@@ -205,15 +205,10 @@ def test_shortcuts_at_the_checks_steps_keep_paths_valid_and_check_less(name: str
     for i, (s, g) in enumerate(nontrivial_queries(checker, 12, np.random.default_rng(5))):
         path = rewire(planner.plan(s, g, PlanOptions(seed=i, rewire=False)).path, checker.motion_is_free)
         for grid in checks:
-            calls = []
-
-            def counted(a: np.ndarray, b: np.ndarray) -> bool:
-                calls.append(1)
-                return checker.segment_is_free(a, b)
-
-            out = shortcut(path, counted, checker.space, budget, np.random.default_rng(i), grid)
+            before = checker.checks  # as a plan's stats count them
+            out = shortcut(path, checker.segment_is_free, checker.space, budget, np.random.default_rng(i), grid)
+            checks[grid] += checker.checks - before
             assert checker.path_is_free(out)
-            checks[grid] += len(calls)
             lengths[grid].append(checker.space.path_length(out))
     assert checker.motion_grid == checker.resolution
     assert checks[checker.motion_grid] < 0.9 * checks[None]
