@@ -106,9 +106,7 @@ def _code_version() -> str:
                                text=True, timeout=5)
     except (OSError, subprocess.TimeoutExpired):
         return "unknown"
-    if head.returncode != 0:
-        return "unknown"
-    return head.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+    return "unknown" if head.returncode != 0 else head.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
 
 
 def _with_overrides(spec: Any, args: argparse.Namespace) -> Any:
@@ -142,9 +140,10 @@ def cmd_train(args: argparse.Namespace) -> int:
         print(f"no dataset at {path}: generating it first", file=sys.stderr)
         dataset = generate_dataset(spec, progress=ProgressBar())
         save_dataset(dataset, path)
+    # the code as it starts: a long run's checkout may move on before it ends
+    command, code = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv), _code_version()
     outcome = train(spec, dataset, progress=ProgressBar())
-    command = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv)
-    info = {"command": command, "code": _code_version(), "dataset": dataset.meta}
+    info = {"command": command, "code": code, "dataset": dataset.meta}
     data = checkpoint.to_dict(spec, outcome, info)
     version = ModelStore(args.models_dir).save(spec.name, data, info)
     m = outcome.metrics
@@ -181,6 +180,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     # a round that was not kept is in its own model's record, not in those made after it.
     lineage = list(model.meta.get("aggregation") or [])
     command, version = "oraclenet " + " ".join(shlex.quote(a) for a in args.argv), store.active_version(spec.name)
+    code = _code_version()  # as the rounds start, as `train`'s
     first = max((int(r["round"]) for r in lineage), default=0) + 1
     earlier = stored_labels(args.data_dir, spec, range(1, first))  # DAgger aggregates every round's labels
     if earlier:
@@ -188,7 +188,7 @@ def cmd_aggregate(args: argparse.Namespace) -> int:
     for outcome, record in aggregate(spec, model, dataset, graph=graph, first_round=first, earlier=earlier,
                                      collected=lambda part: keep_labels(args.data_dir, part), progress=ProgressBar()):
         history = [*lineage, {**record, "from_version": version}]
-        info = {"command": command, "code": _code_version(), "dataset": dataset.meta, "aggregation": history}
+        info = {"command": command, "code": code, "dataset": dataset.meta, "aggregation": history}
         made = store.save(spec.name, checkpoint.to_dict(spec, outcome, info), info, activate=record["kept"])
         b, a = record["before"], record["after"]
         print(

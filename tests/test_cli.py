@@ -74,6 +74,32 @@ def test_train_records_the_command_it_was_given(trained: dict[str, str]) -> None
     assert trained["spec"] in info["command"]
 
 
+def test_train_records_the_code_it_started_from(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # A model's record names the code that trained it: a long run whose checkout moved on while it
+    # trained must still name the commit it started from.
+    import oraclenet.cli
+    import oraclenet.learning.training
+
+    checkout = ["started"]
+    train = oraclenet.learning.training.train
+
+    def moving_on(*args: Any, **kwargs: Any) -> Any:
+        outcome = train(*args, **kwargs)
+        checkout[0] = "moved on"
+        return outcome
+
+    monkeypatch.setattr(oraclenet.cli, "_code_version", lambda: checkout[0])
+    monkeypatch.setattr(oraclenet.learning.training, "train", moving_on)
+    spec_path = tmp_path / "clitiny.yaml"
+    spec_path.write_text(yaml.safe_dump(CLI_RAW))
+    rc, _, err = run("--data-dir", str(tmp_path / "data"), "--models-dir", str(tmp_path / "models"), "train",
+                     str(spec_path))
+    assert rc == 0, err
+    assert checkout == ["moved on"]
+    [info] = ModelStore(tmp_path / "models").versions("clitiny")
+    assert info["code"] == "started"
+
+
 def test_plan_json_prints_one_object(trained: dict[str, str]) -> None:
     rc, out, _ = run(
         *_dirs(trained), "plan", trained["spec"], "--start", "8,2", "--goal", "12,2", "--json", "--seed", "1"
