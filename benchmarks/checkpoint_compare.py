@@ -34,8 +34,29 @@ from oraclenet.threads import limit_blas_threads
 OUT = Path(__file__).resolve().parent
 
 
+def subsets(plans: dict[str, list[PlanResult]], sizes: tuple[int, ...], draws: int = 4000) -> dict[str, Any]:
+    """How far a smaller query set's repaired share strays: of `draws` sets of each size drawn from these
+    plans (with replacement, a bootstrap), each model's standard deviation (points) and how often
+    "after" repairs less than "before"."""
+    counts = {label: np.array([(p.stats.repairs, p.stats.proposals) for p in ps], dtype=float)
+              for label, ps in plans.items()}
+    rng = np.random.default_rng(0)
+    out = {}
+    for size in sizes:
+        shares: dict[str, list[float]] = {label: [] for label in counts}
+        for _ in range(draws):
+            pick = rng.integers(0, len(plans["before"]), size)
+            for label, c in counts.items():
+                shares[label].append(c[pick, 0].sum() / max(c[pick, 1].sum(), 1.0))
+        after_less = np.mean(np.array(shares["after"]) < np.array(shares["before"]))
+        out[str(size)] = {"sd_points": {k: float(np.std(v) * 100) for k, v in shares.items()},
+                          "after_repairs_less": float(after_less)}
+    return out
+
+
 def compare(env: str, paths: dict[str, Path], sets: list[tuple[int, int]]) -> list[dict[str, Any]]:
-    """Each (seed, count) set's figures for each labelled checkpoint."""
+    """Each (seed, count) set's figures for each labelled checkpoint; the last set's also how sets of
+    200, 488 (Table II's non-trivial share of 1,000) and 1,000 of its queries would stray (`subsets`)."""
     spec = builtin_spec(env)
     checker = collision_checker(spec)
     planners = {label: OracleNetPlanner(checkpoint.load(p, spec).policy(), checker, spec.planner)
@@ -54,6 +75,7 @@ def compare(env: str, paths: dict[str, Path], sets: list[tuple[int, int]]) -> li
             rows.append({"seed": seed, "queries": len(queries), "model": label, **figures,
                          "time_ms": {"median": float(np.median(t_ms)), "p99": float(np.percentile(t_ms, 99)),
                                      "max": float(t_ms.max())}})
+    rows[-1]["subsets"] = subsets({label: plans[label][True] for label in planners}, (200, 488, 1000))
     return rows
 
 
@@ -84,6 +106,12 @@ def main() -> int:
         lines.append(f"| {r['seed']} | {r['queries']} | {r['model']} | {r['no_repair_success_rate']:.1%} | "
                      f"{r['repaired_step_share']:.2%} | {r['neural_success_rate']:.1%} | "
                      f"{t['median']:.1f} / {t['p99']:.1f} / {t['max']:.1f} |")
+    lines += ["", f"Sets of fewer of the last set's {rows[-1]['queries']} queries (a bootstrap of 4,000 draws a size):",
+              "", "| queries | repaired share's standard deviation, before / after (points) "
+              "| sets where after repairs less |", "|---|---|---|"]
+    for size, f in rows[-1]["subsets"].items():
+        lines.append(f"| {size} | {f['sd_points']['before']:.2f} / {f['sd_points']['after']:.2f} | "
+                     f"{f['after_repairs_less']:.1%} |")
     atomic.write_text(OUT / f"{args.name}.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
