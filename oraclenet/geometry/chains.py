@@ -31,8 +31,9 @@ Array = NDArray[np.float64]
 # calls touching; a capsule link's radius too, where FCL rounds the other way at a touch.
 _BOX_PAD = 1e-9
 _TWO_PI = 2.0 * math.pi
-# A blocked motion is usually blocked along a stretch: this many points spread along it are checked
-# first, so most blocked motions stop within the first few checks.
+# A motion of under twice this many configurations between its ends is short: tested in
+# `MIDDLE_FIRST` order, only its start's clearance certifying (a rollout's step, mostly); a longer one
+# in bisection order, every tested configuration's clearance certifying (`_certified_motion_hit_at`).
 _SPREAD = 8
 
 
@@ -233,8 +234,8 @@ def _motion_hit_at(
     −1.0 where none does. The configuration nearest `hint` (a
     fraction; −1.0 for none) is tested first: where a caller checks motions that fan out from one
     point (rewiring's candidates from a kept node), the last one's hit usually blocks the next too.
-    Then the points spread along it, the middle first, then the rest in order
-    (`_certified_motion_hit_at`, where there is a rest). The verdict does not depend on the order."""
+    Then the rest, the middle first, in breadth-first bisection order (a long motion,
+    `_certified_motion_hit_at`; a short one, `MIDDLE_FIRST`). The verdict does not depend on the order."""
     dof = a.shape[0]
     total = 0.0
     for d in range(dof):
@@ -250,13 +251,12 @@ def _motion_hit_at(
             vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, capsule, q
         ):
             return i / n
-    stride = max(1, (n - 1) // _SPREAD)
-    if stride > 1:
+    if n - 1 >= 2 * _SPREAD:  # a long motion
         if end and _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
                                half_widths, capsule, b):
             return 1.0
         return _certified_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                        half_widths, capsule, a, resolution, lo, hi, continuous, delta, q, n, stride)
+                                        half_widths, capsule, a, lo, hi, continuous, delta, q, n)
     # A short motion: every configuration is a spread point, the middle first (and b, with `end`). The
     # start is free (every caller knows it): its clearance certifies those near it, often all of a
     # rollout's step (55% of arm6's, 71% of arm4's), which then costs one clearance, not n checks.
@@ -280,44 +280,42 @@ def _motion_hit_at(
 @njit(cache=True, nogil=True)
 def _certified_motion_hit_at(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
-    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, resolution: float,
-    lo: Array, hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array, n: int, stride: int,
+    base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, lo: Array,
+    hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array, n: int,
 ) -> float:
-    """A long motion's `_motion_hit_at`: a free configuration's clearance certifies the configurations
-    within it either way, and those are not tested (`_steps_certified`; bounds still are): no point of
-    link i moves more in a step than the sum over joints j <= i of |delta_j| / n times its farthest
-    reach from joint j, so the answer is the one testing each of them would give."""
+    """A long motion's `_motion_hit_at` (n steps of `delta` from a): its configurations 1 .. n − 1 in
+    breadth-first bisection order (the middle, then the middles of the halves, and so on), each free
+    one's clearance certifying those within it either way, which are not tested (`steps_certified`;
+    their bounds still are): no point of link i moves more in a step than the sum over joints j <= i
+    of |delta_j| / n times its farthest reach from joint j, so the answer is the one testing each of
+    them would give. An obstacle that a blocked motion only grazes, a few configurations wide, is
+    found within about n / width tests, where eight points spread along it, then a scan in order,
+    often took half the motion (13–18% of the shipped arms' blocked shortcuts); a free motion's
+    clearances certify either way, not only forward."""
     speed = link_speeds(lengths, half_widths, delta, n)
-    # How far each spread point's clearance reaches either way (spread point m is configuration
-    # 1 + stride // 2 + m * stride); the configurations up to `certified` are certainly free.
-    reach = np.zeros(n // stride + 2, dtype=np.int64)
-    spread_points = (n - 2 - stride // 2) // stride + 1
-    for t in range(spread_points):  # the spread points first, the middle first
-        m = int(MIDDLE_FIRST[spread_points, t]) if spread_points < MIDDLE_FIRST.shape[0] else t
-        i = 1 + stride // 2 + m * stride
+    done = np.zeros(n + 1, dtype=np.bool_)  # tested, or certified free by a tested one's clearance
+    top = 1
+    while 2 * top < n:
+        top *= 2
+    gap = top
+    while gap >= 1:
+        i = gap
+        while i < n:
+            if not done[i] and ((i // gap) % 2 == 1 or gap == top):
+                if not _at(a, delta, i / n, lo, hi, continuous, q):
+                    return i / n
+                if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                               half_widths, capsule, q):
+                    return i / n
+                reach = steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
+                for j in range(max(1, i - reach), min(n - 1, i + reach) + 1):
+                    done[j] = True
+                done[i] = True
+            i += gap
+        gap //= 2
+    for i in range(1, n):  # the bounds of every configuration a clearance passed over
         if not _at(a, delta, i / n, lo, hi, continuous, q):
             return i / n
-        if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
-                       capsule, q):
-            return i / n
-        reach[m] = steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
-    certified = 0
-    for i in range(1, n):  # then the rest in order
-        if ((i - 1) % stride) == stride // 2:
-            continue
-        if not _at(a, delta, i / n, lo, hi, continuous, q):
-            return i / n
-        if i <= certified:
-            continue
-        m = (i - 1 - stride // 2) // stride  # the spread points either side
-        if m >= 0 and i - (1 + stride // 2 + m * stride) <= reach[m]:
-            continue
-        if m + 1 < reach.shape[0] and (1 + stride // 2 + (m + 1) * stride) - i <= reach[m + 1]:
-            continue
-        if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths,
-                       capsule, q):
-            return i / n
-        certified = i + steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
     return -1.0
 
 
