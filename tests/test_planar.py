@@ -235,3 +235,37 @@ def test_a_hint_changes_which_point_blocks_a_motion_first_never_whether_it_is_bl
                 assert not checker.is_valid(space.wrap(x + at * space.difference(x, y)))
                 hinted += hint > 0
     assert hinted > 100 and 0.2 < free.mean() < 0.9
+
+
+@pytest.mark.parametrize("name", ["arm4", "arm6"])
+@pytest.mark.parametrize("shape", ["box", "capsule"])
+def test_a_free_arms_clearance_certifies_only_free_configurations(name: str, shape: str) -> None:
+    # A long motion's check passes over the configurations a free one's clearance certifies, either
+    # way along the motion: every one of them must be free, and the test that bounds the clearance
+    # must call touching exactly what the arm's own check does.
+    from oraclenet.geometry.certificates import chain_clearance, link_speeds
+    from oraclenet.planners.compiled import robot_kernel_args
+
+    checker = collision_checker(_variant(builtin_spec(name), shape))
+    args = robot_kernel_args(checker)
+    assert args is not None
+    vertices, normals, extents, box_lo, box_hi, circles, _, base_x, base_y, lengths, half_widths, capsule = args[:12]
+    space = checker.space
+    rng = np.random.default_rng(8)
+    qs = space.sample(rng, 1500)
+    valid = checker.are_valid(qs)
+    assert 0.5 < valid.mean() < 0.99
+    certified = []
+    for q, ok in zip(qs, valid):
+        delta = rng.normal(size=space.dof)
+        delta *= rng.uniform(0.3, 3.0) / np.linalg.norm(delta)
+        n = int(np.ceil(np.linalg.norm(delta) / checker.resolution))
+        steps = chain_clearance(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                half_widths, capsule, q, link_speeds(lengths, half_widths, delta, n), n)
+        assert (steps >= 0) == ok
+        if steps > 0:
+            near = space.wrap(q + np.arange(-steps, steps + 1)[:, None] * delta / n)
+            inside = space.contains(near)
+            assert checker.are_valid(near[inside]).all()
+            certified.append(steps)
+    assert np.mean(certified) > 2  # the bound is not vacuous: most free configurations certify a stretch

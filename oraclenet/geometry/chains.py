@@ -17,7 +17,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from oraclenet.geometry.capsules import capsule_kernel
-from oraclenet.geometry.certificates import link_speeds, steps_certified
+from oraclenet.geometry.certificates import BOX_PAD, chain_clearance, link_speeds, rectangle_gap
 from oraclenet.geometry.planar import Footprint
 
 __all__ = [
@@ -27,9 +27,6 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-# Bounding boxes are padded by this much so that rounding never calls apart a pair the exact test
-# calls touching; a capsule link's radius too, where FCL rounds the other way at a touch.
-_BOX_PAD = 1e-9
 _TWO_PI = 2.0 * math.pi
 # A motion of under twice this many configurations between its ends is short: tested in
 # `MIDDLE_FIRST` order, only its start's clearance certifying (a rollout's step, mostly); a longer one
@@ -129,53 +126,6 @@ def _motions_hit(
 
 
 @njit(cache=True, nogil=True)
-def _rectangle_hits(
-    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
-    cx: float, cy: float, cos: float, sin: float, a: float, b: float,
-) -> bool:
-    """A rectangle (centre, direction, half length `a` and half width `b`) against the footprint:
-    the separating-axis test of the rectangle's two axes and every polygon edge normal, then the
-    nearest point of the rectangle to each circle."""
-    ex = a * abs(cos) + b * abs(sin) + _BOX_PAD
-    ey = a * abs(sin) + b * abs(cos) + _BOX_PAD
-    k_max = vertices.shape[1]
-    for p in range(vertices.shape[0]):
-        if cx - ex > box_hi[p, 0] or cx + ex < box_lo[p, 0] or cy - ey > box_hi[p, 1] or cy + ey < box_lo[p, 1]:
-            continue
-        cu, cv = cx * cos + cy * sin, cy * cos - cx * sin
-        u_lo, u_hi, v_lo, v_hi = math.inf, -math.inf, math.inf, -math.inf
-        for k in range(k_max):
-            x, y = vertices[p, k, 0], vertices[p, k, 1]
-            u, v = x * cos + y * sin, y * cos - x * sin
-            u_lo, u_hi, v_lo, v_hi = min(u_lo, u), max(u_hi, u), min(v_lo, v), max(v_hi, v)
-        if u_hi < cu - a or u_lo > cu + a or v_hi < cv - b or v_lo > cv + b:
-            continue
-        separated = False
-        for k in range(k_max):
-            nx, ny = normals[p, k, 0], normals[p, k, 1]
-            if nx == 0.0 and ny == 0.0:
-                continue
-            centre = nx * cx + ny * cy
-            reach = a * abs(nx * cos + ny * sin) + b * abs(ny * cos - nx * sin)
-            if centre + reach < extents[p, k, 0] or centre - reach > extents[p, k, 1]:
-                separated = True
-                break
-        if not separated:
-            return True
-    for c in range(circles.shape[0]):
-        x, y, r = circles[c, 0], circles[c, 1], circles[c, 2]
-        if cx - ex > x + r or cx + ex < x - r or cy - ey > y + r or cy + ey < y - r:
-            continue
-        dx, dy = x - cx, y - cy
-        du, dv = dx * cos + dy * sin, dy * cos - dx * sin
-        ru = du - min(max(du, -a), a)
-        rv = dv - min(max(dv, -b), b)
-        if ru * ru + rv * rv <= r * r:
-            return True
-    return False
-
-
-@njit(cache=True, nogil=True)
 def _chain_hits(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, q: Array,
@@ -188,10 +138,10 @@ def _chain_hits(
         cx, cy = x + hx, y + hy
         if capsule:
             hit = capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, x, y, cx + hx, cy + hy,
-                                half_widths[i] + _BOX_PAD)
+                                half_widths[i] + BOX_PAD)
         else:
-            hit = _rectangle_hits(vertices, normals, extents, box_lo, box_hi, circles, cx, cy, c, s,
-                                  lengths[i] / 2, half_widths[i])
+            hit = rectangle_gap(vertices, normals, extents, box_lo, box_hi, circles, cx, cy, c, s, lengths[i] / 2,
+                                half_widths[i], False) < 0.0
         if hit:
             return True
         x, y = cx + hx, cy + hy
@@ -263,8 +213,8 @@ def _motion_hit_at(
     points = n if end else n - 1
     if points == 0:  # shorter than the resolution: nothing between its ends to test
         return -1.0
-    certified = steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, a,
-                                link_speeds(lengths, half_widths, delta, n), n)
+    certified = max(0, chain_clearance(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                       half_widths, capsule, a, link_speeds(lengths, half_widths, delta, n), n))
     for t in range(points):
         i = 1 + int(MIDDLE_FIRST[points, t])
         if i == n:
@@ -285,7 +235,7 @@ def _certified_motion_hit_at(
 ) -> float:
     """A long motion's `_motion_hit_at` (n steps of `delta` from a): its configurations 1 .. n − 1 in
     breadth-first bisection order (the middle, then the middles of the halves, and so on), each free
-    one's clearance certifying those within it either way, which are not tested (`steps_certified`;
+    one's clearance certifying those within it either way, which are not tested (`chain_clearance`;
     their bounds still are): no point of link i moves more in a step than the sum over joints j <= i
     of |delta_j| / n times its farthest reach from joint j, so the answer is the one testing each of
     them would give. An obstacle that a blocked motion only grazes, a few configurations wide, is
@@ -304,10 +254,10 @@ def _certified_motion_hit_at(
             if not done[i] and ((i // gap) % 2 == 1 or gap == top):
                 if not _at(a, delta, i / n, lo, hi, continuous, q):
                     return i / n
-                if _chain_hits(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                               half_widths, capsule, q):
+                reach = chain_clearance(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                        half_widths, capsule, q, speed, n)
+                if reach < 0:
                     return i / n
-                reach = steps_certified(box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, q, speed, n)
                 for j in range(max(1, i - reach), min(n - 1, i + reach) + 1):
                     done[j] = True
                 done[i] = True
