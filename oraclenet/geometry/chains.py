@@ -209,12 +209,13 @@ def _motion_hit_at(
                                         half_widths, capsule, a, lo, hi, continuous, delta, q, n)
     # A short motion: every configuration is a spread point, the middle first (and b, with `end`). The
     # start is free (every caller knows it): its clearance certifies those near it, often all of a
-    # rollout's step (55% of arm6's, 71% of arm4's), which then costs one clearance, not n checks.
+    # rollout's step (55% of arm6's, 71% of arm4's with the boxes of the links' segments, a looser
+    # bound than this), which then costs one clearance, not n checks.
     points = n if end else n - 1
     if points == 0:  # shorter than the resolution: nothing between its ends to test
         return -1.0
     certified = max(0, chain_clearance(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                       half_widths, capsule, a, link_speeds(lengths, half_widths, delta, n), n))
+                                       half_widths, capsule, a, link_speeds(lengths, half_widths, delta, n), n, True))
     for t in range(points):
         i = 1 + int(MIDDLE_FIRST[points, t])
         if i == n:
