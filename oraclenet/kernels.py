@@ -62,11 +62,11 @@ def clear_kernel_caches(roots: Sequence[Path] | None = None) -> int:
 def compile_kernels() -> float:
     """Compile every compiled kernel, or load it from numba's cache (seconds taken): the collision
     kernels, the step network's forward pass (`oraclenet.learning.perceptron`), the shortcuts' cuts
-    (`oraclenet.geometry.cuts`), the grid oracle's A* (`oraclenet.oracle.search`) and the rollout's
-    compiled advance (`oraclenet.planners.compiled`, with its rewiring and shortcuts, apart and in one
-    call). A fresh install's first check of each robot kind, and its first plan, would otherwise wait
-    for them (some 25 s cold, on 2 cores, against half a second from the cache). `make setup` and the
-    image build run it."""
+    (`oraclenet.geometry.cuts`), a path's length (`oraclenet.geometry.space`), the grid oracle's A*
+    (`oraclenet.oracle.search`) and the rollout's compiled advance (`oraclenet.planners.compiled`, with
+    its rewiring and shortcuts, apart and in one call). A fresh install's first check of each robot
+    kind, and its first plan, would otherwise wait for them (some 25 s cold, on 2 cores, against half a
+    second from the cache). `make setup` and the image build run it."""
     began = time.perf_counter()
     weights = PerceptronWeights([(np.zeros((3, 2)), np.zeros(2)), (np.zeros((2, 2)), np.zeros(2))], np.zeros((2, 1)),
                                 np.zeros(1))
@@ -83,6 +83,7 @@ def compile_kernels() -> float:
         checker.motions_are_free(q, q)
         checker.is_valid(q[0])
         checker.motion_is_free(q[0], q[0] + np.float64(1e-3))
+        checker.space.path_length(np.concatenate([q, q]))
         space, network = checker.space, NetworkSettings(kind="mlp", layers=2, units=4)
         norm = Normalisation(tuple(space.lo.tolist()), tuple(space.hi.tolist()), 1.0, tuple(space.continuous))
         advance = compiled_advance(NumpyPolicy(network, norm, StepNetwork(network, space.dof).state_dict()), checker)

@@ -175,7 +175,7 @@ class CollisionChecker:
         """About what checking the free motion a → b costs, from the running cost of a configuration
         (0 until a batch has been timed, and for robots that sweep exactly): what a deadline needs to
         know before it starts a long check it cannot interrupt."""
-        if self.sweeps or self.nothing_to_hit:
+        if self.sweeps or self.nothing_to_hit or not self.config_cost_s:
             return 0.0
         steps = float(np.linalg.norm(self.space.difference(np.asarray(a, dtype=np.float64), b))) / self.resolution
         return steps * self.config_cost_s

@@ -10,6 +10,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 Array = NDArray[np.float64]
@@ -102,11 +103,31 @@ class ConfigurationSpace:
         return out
 
     def path_length(self, path: ArrayLike) -> float:
-        p = np.asarray(path, dtype=np.float64)
+        """The sum of `distance` over the path's segments, in one compiled loop (a plan's result asks for
+        it once; in numpy calls it cost some 7 µs of a 4-link arm's plan of 0.5 ms)."""
+        p = np.ascontiguousarray(path, dtype=np.float64)
         if len(p) < 2:
             return 0.0
-        return float(np.sum(self.distance(p[:-1], p[1:])))
+        if p.ndim != 2 or p.shape[1] != self.dof:
+            raise ValueError(f"a path is (points, {self.dof}), got {p.shape}")
+        return float(_path_length(p, self.continuous))
 
     def sample(self, rng: np.random.Generator, n: int | None = None) -> Array:
         size = (self.dof,) if n is None else (n, self.dof)
         return rng.uniform(self.lo, self.hi, size=size)
+
+
+@njit(cache=True, nogil=True)
+def _path_length(path: Array, continuous: NDArray[np.bool_]) -> float:
+    """`ConfigurationSpace.path_length`: each segment's `distance` with its arithmetic (the difference
+    wrapped on continuous axes, the root of the squares summed in order), summed in order."""
+    total = 0.0
+    for t in range(1, path.shape[0]):
+        s = 0.0
+        for k in range(path.shape[1]):
+            d = path[t, k] - path[t - 1, k]
+            if continuous[k]:
+                d = d - TWO_PI * np.ceil((d - np.pi) / TWO_PI)
+            s += d * d
+        total += np.sqrt(s)
+    return total
