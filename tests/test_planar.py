@@ -269,3 +269,17 @@ def test_a_free_arms_clearance_certifies_only_free_configurations(name: str, sha
             assert checker.are_valid(near[inside]).all()
             certified.append(steps)
     assert np.mean(certified) > 2  # the bound is not vacuous: most free configurations certify a stretch
+
+
+def test_a_long_motion_tests_each_of_its_configurations_once_the_middle_first() -> None:
+    # Long motions (a planar arm's, the 7-DOF arm's) are tested in bisection order: every configuration
+    # between the ends exactly once (or a collision there would go unseen), the middle first, then the
+    # middles of the halves.
+    from oraclenet.geometry.chains import bisection_order
+
+    for n in (2, 3, 17, 20, 64, 101, 1000):
+        order = bisection_order(n).tolist()
+        assert sorted(order) == list(range(1, n))
+        if n >= 17:
+            assert abs(order[0] - n / 2) <= 0.5
+            assert sorted(order[1:3]) == [round(n / 4), round(3 * n / 4)]

@@ -21,8 +21,8 @@ from oraclenet.geometry.certificates import BOX_PAD, chain_clearance, link_speed
 from oraclenet.geometry.planar import Footprint
 
 __all__ = [
-    "MIDDLE_FIRST", "chain_hits", "chain_hits_kernel", "chain_motion_hit_at", "chain_motions_hit",
-    "chain_motions_kernel", "chain_steps_blocked", "chains_hit", "chains_valid",
+    "MIDDLE_FIRST", "bisection_order", "chain_hits", "chain_hits_kernel", "chain_motion_hit_at",
+    "chain_motions_hit", "chain_motions_kernel", "chain_steps_blocked", "chains_hit", "chains_valid",
 ]
 
 Array = NDArray[np.float64]
@@ -54,8 +54,8 @@ def _middle_first(count: int) -> NDArray[np.int64]:
 
 
 # `_middle_first(m)` in row m (padded with −1), for every count a motion's points come in: a short
-# motion's n − 1 < 2 _SPREAD configurations, a long one's spread points (under 2 _SPREAD too). The
-# 7-DOF arm's motions take the same order (`oraclenet.robots.sphere_stage`).
+# motion's n − 1 < 2 _SPREAD configurations (a long one's take `bisection_order`, as the 7-DOF arm's
+# motions do, `oraclenet.robots.sphere_stage`).
 MIDDLE_FIRST = np.full((2 * _SPREAD + 1, 2 * _SPREAD), -1, dtype=np.int64)
 for _m in range(1, 2 * _SPREAD + 1):
     MIDDLE_FIRST[_m, :_m] = _middle_first(_m)
@@ -229,13 +229,40 @@ def _motion_hit_at(
 
 
 @njit(cache=True, nogil=True)
+def _bisection_step(odd: int, level: int, n: int) -> int:
+    """The step of a motion of n nearest the fraction odd / level of it (level a power of two)."""
+    return (2 * odd * n + level) // (2 * level)
+
+
+@njit(cache=True, nogil=True)
+def bisection_order(n: int) -> NDArray[np.int64]:
+    """The configurations 1 .. n − 1 inside a motion of n steps in breadth-first bisection order: the
+    middle, then the middles of the halves, and so on (at level L, the steps nearest the fractions
+    j / 2^L of the motion, j odd, each step once; by 2^L ≥ 2n they are under half a step apart, so
+    every step has come). The order long motions are tested in: an obstacle a blocked motion
+    crosses for w of its configurations is met within about n / w tests."""
+    order = np.empty(max(0, n - 1), dtype=np.int64)
+    seen = np.zeros(n + 1, dtype=np.bool_)
+    k, level = 0, 2
+    while k < n - 1 and level < 4 * n:
+        for odd in range(1, level, 2):
+            i = _bisection_step(odd, level, n)
+            if 1 <= i < n and not seen[i]:
+                seen[i] = True
+                order[k] = i
+                k += 1
+        level *= 2
+    return order
+
+
+@njit(cache=True, nogil=True)
 def _certified_motion_hit_at(
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, a: Array, lo: Array,
     hi: Array, continuous: NDArray[np.bool_], delta: Array, q: Array, n: int,
 ) -> float:
     """A long motion's `_motion_hit_at` (n steps of `delta` from a): its configurations 1 .. n − 1 in
-    breadth-first bisection order (the middle, then the middles of the halves, and so on), each free
+    `bisection_order`'s order (the middle, then the middles of the halves, and so on), each free
     one's clearance certifying those within it either way, which are not tested (`chain_clearance`;
     their bounds still are): no point of link i moves more in a step than the sum over joints j <= i
     of |delta_j| / n times its farthest reach from joint j, so the answer is the one testing each of
@@ -245,27 +272,25 @@ def _certified_motion_hit_at(
     clearances certify either way, not only forward."""
     speed = link_speeds(lengths, half_widths, delta, n)
     done = np.zeros(n + 1, dtype=np.bool_)  # tested, or certified free by a tested one's clearance
-    top = 1
-    while 2 * top < n:
-        top *= 2
-    gap = top
-    while gap >= 1:
-        i = gap
-        while i < n:
-            if not done[i] and ((i // gap) % 2 == 1 or gap == top):
-                if not _at(a, delta, i / n, lo, hi, continuous, q):
-                    return i / n
-                reach = chain_clearance(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
-                                        half_widths, capsule, q, speed, n)
-                if reach < 0:
-                    return i / n
-                for j in range(max(1, i - reach), min(n - 1, i + reach) + 1):
-                    done[j] = True
-                done[i] = True
-            i += gap
-        gap //= 2
-    for i in range(1, n):  # the bounds of every configuration a clearance passed over
-        if not _at(a, delta, i / n, lo, hi, continuous, q):
+    level = 2
+    while level < 4 * n:
+        for odd in range(1, level, 2):
+            i = _bisection_step(odd, level, n)
+            if i < 1 or i >= n or done[i]:
+                continue
+            if not _at(a, delta, i / n, lo, hi, continuous, q):
+                return i / n
+            reach = chain_clearance(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                    half_widths, capsule, q, speed, n)
+            if reach < 0:
+                return i / n
+            for j in range(max(1, i - reach), min(n - 1, i + reach) + 1):
+                done[j] = True
+        level *= 2
+    for i in range(1, n):  # the bounds of every configuration a clearance passed over (none is untested)
+        if not _at(a, delta, i / n, lo, hi, continuous, q) or not done[i] and _chain_hits(
+            vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, capsule, q
+        ):
             return i / n
     return -1.0
 

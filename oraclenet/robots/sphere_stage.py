@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from oraclenet.geometry.chains import MIDDLE_FIRST
+from oraclenet.geometry.chains import bisection_order
 
 __all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "motion_stage", "sphere_stage"]
 
@@ -35,8 +35,6 @@ CLEAR, CERTAIN, UNKNOWN = 0, 1, 2
 # The spheres are grown by this much, so that rounding never clears a touch the exact test would find.
 _PAD = 1e-9
 _TWO_PI = 2.0 * math.pi
-# As `oraclenet.geometry.chains`: points spread along a motion are checked first.
-_SPREAD = 8
 
 # The arm tuple's fields, in order: each joint's motion a + f b + g c (f, g = sin, cos of a turn; q, 0 of
 # a slide) and which joints turn; the base; each shape's body, pose in it, and box (centre, half-extents);
@@ -320,8 +318,8 @@ def motion_stage(
     leaves the bounds or certainly collides, else `UNKNOWN` where some configuration is, else `CLEAR`.
     Also those configurations (k, dof) and their motion. `check` says which ends are checked too, and
     first (each as it is, not wrapped, as `CollisionChecker.is_valid` takes it): none (0: both known
-    valid), the end (1: a planner's step), or the end and the start (2: a segment); then the points
-    spread along the motion, then the rest."""
+    valid), the end (1: a planner's step), or the end and the start (2: a segment); then the rest in
+    breadth-first bisection order (`oraclenet.geometry.chains.bisection_order`)."""
     n, dof = starts.shape
     frames, motion, placed, centres, balls, bounds = _buffers(arm, dof)
     delta = np.empty((n, dof))
@@ -351,23 +349,16 @@ def motion_stage(
         if out[m] == CERTAIN:
             continue
         first = found
-        stride = max(1, (steps[m] - 1) // _SPREAD)
-        spread_points = (steps[m] - 2 - stride // 2) // stride + 1
+        order = bisection_order(steps[m])
         verdict = CLEAR
-        for phase in range(3):  # the ends asked for, the spread points, the rest
-            for k in range(check if phase == 0 else spread_points if phase == 1 else steps[m] - 1):
+        for phase in range(2):  # the ends asked for, then the rest, the middle first
+            for k in range(check if phase == 0 else len(order)):
                 if phase == 0:
                     for d in range(dof):
                         q[d] = ends[m, d] if k == 0 else starts[m, d]
                     status = _verdict(q, arm, frames, motion, placed, centres, balls, bounds)
                 else:
-                    if phase == 1:  # the middle first (`oraclenet.geometry.chains.MIDDLE_FIRST`)
-                        i = 1 + stride // 2 + stride * (MIDDLE_FIRST[spread_points, k]
-                                                        if spread_points < MIDDLE_FIRST.shape[0] else k)
-                    else:  # in order
-                        i = 1 + k
-                        if (k % stride) == stride // 2:
-                            continue
+                    i = order[k]
                     t = i / steps[m]
                     inside = True
                     for d in range(dof):
