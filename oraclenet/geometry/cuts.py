@@ -46,18 +46,9 @@ def cut_candidates(
 
 
 @njit(cache=True, nogil=True)
-def _difference(a: Array, b: Array, continuous: NDArray[np.bool_]) -> Array:
-    d = b - a
-    for k in range(len(d)):
-        if continuous[k]:
-            d[k] = d[k] - 2.0 * np.pi * np.ceil((d[k] - np.pi) / (2.0 * np.pi))
-    return d
-
-
-@njit(cache=True, nogil=True)
 def _distance(a: Array, b: Array, continuous: NDArray[np.bool_]) -> float:
-    """`ConfigurationSpace.distance(a, b)`, the same bits as `_difference`'s, summed in order, without
-    an array a call."""
+    """`ConfigurationSpace.distance(a, b)`: the same bits as its difference's (wrapped on continuous
+    axes), summed in order, without an array a call."""
     total = 0.0
     for k in range(len(a)):
         d = b[k] - a[k]
@@ -68,12 +59,17 @@ def _distance(a: Array, b: Array, continuous: NDArray[np.bool_]) -> float:
 
 
 @njit(cache=True, nogil=True)
-def _inside(a: Array, b: Array, t: float, lo: Array, continuous: NDArray[np.bool_]) -> Array:
-    out = a + t * _difference(a, b, continuous)
-    for k in range(len(out)):
+def _inside(a: Array, b: Array, t: float, lo: Array, continuous: NDArray[np.bool_], out: Array) -> None:
+    """The point of a → b at fraction t (wrapped on continuous axes) into `out`: element by element,
+    the arithmetic of `a + t * ConfigurationSpace.difference(a, b)` then the wrap, without an array a call."""
+    for k in range(len(a)):
+        d = b[k] - a[k]
         if continuous[k]:
-            out[k] = lo[k] + (out[k] - lo[k]) % (2.0 * np.pi)
-    return out
+            d = d - 2.0 * np.pi * np.ceil((d - np.pi) / (2.0 * np.pi))
+        v = a[k] + t * d
+        if continuous[k]:
+            v = lo[k] + (v - lo[k]) % (2.0 * np.pi)
+        out[k] = v
 
 
 @njit(cache=True, nogil=True)
@@ -82,22 +78,35 @@ def _steps(a: Array, b: Array, grid: float, continuous: NDArray[np.bool_]) -> in
     return max(1, math.ceil(_distance(a, b, continuous) / grid))
 
 
-@njit(cache=True, nogil=True)
 def cut_point(
     a: Array, b: Array, u: float, grid: float, lo: Array, continuous: NDArray[np.bool_]
 ) -> tuple[Array, int, int]:
     """The point of a → b at fraction `u`, or with `grid`, at its checked step m of n nearest below
     u (n + 1) (either end included, as given); and the steps before and after it, m and n − m (−1, −1
     without `grid`)."""
+    out = np.empty(len(a))
+    m, rest = _cut_point(a, b, u, grid, lo, continuous, out)
+    return out, m, rest
+
+
+@njit(cache=True, nogil=True)
+def _cut_point(
+    a: Array, b: Array, u: float, grid: float, lo: Array, continuous: NDArray[np.bool_], out: Array
+) -> tuple[int, int]:
+    """`cut_point` into `out`: the steps before and after it."""
     if grid <= 0.0:
-        return _inside(a, b, u, lo, continuous), -1, -1
+        _inside(a, b, u, lo, continuous, out)
+        return -1, -1
     n = _steps(a, b, grid, continuous)
     m = min(n, int(u * (n + 1)))
     if m == 0:
-        return a.copy(), 0, n
+        out[:] = a
+        return 0, n
     if m == n:
-        return b.copy(), n, 0
-    return _inside(a, b, m / n, lo, continuous), m, n - m
+        out[:] = b
+        return n, 0
+    _inside(a, b, m / n, lo, continuous, out)
+    return m, n - m
 
 
 @njit(cache=True, nogil=True)
@@ -143,17 +152,18 @@ def _candidates(
         if other >= first:
             other += 1
         i, j = min(first, other), max(first, other)
-        p, first_steps, _ = cut_point(path[i], path[i + 1], draws[c, 2], grid, lo, continuous)
-        q, _, last_steps = cut_point(path[j], path[j + 1], draws[c, 3], grid, lo, continuous)
+        p, q = ps[m], qs[m]  # written in place: a cut that saves nothing is written over by the next
+        first_steps, _ = _cut_point(path[i], path[i + 1], draws[c, 2], grid, lo, continuous, p)
+        _, last_steps = _cut_point(path[j], path[j + 1], draws[c, 3], grid, lo, continuous, q)
         # what the cut replaces: p -> path[i + 1] ... path[j] -> q, measured along the path
         before = (along[j] - along[i + 1]) + _distance(p, path[i + 1], continuous) + _distance(path[j], q, continuous)
         s = before - _distance(p, q, continuous)
         if s > 1e-9:
-            ii[m], jj[m], ps[m], qs[m], saving[m] = i, j, p, q, s
+            ii[m], jj[m], saving[m] = i, j, s
             steps[m], steps[k + m] = first_steps, last_steps
             m += 1
     pieces = np.concatenate((steps[:m], steps[k : k + m]))
-    return ii[:m].copy(), jj[:m].copy(), ps[:m].copy(), qs[:m].copy(), saving[:m].copy(), pieces
+    return ii[:m], jj[:m], ps[:m], qs[:m], saving[:m], pieces
 
 
 @njit(cache=True, nogil=True)
