@@ -5,7 +5,7 @@ that a busy or slow spell of this shared machine hits both.
     git worktree add /tmp/before c4ada2b
     python benchmarks/ab_service_load.py /tmp/before . --envs simple1 --clients 32 --turns 2
 
-Writes benchmarks/ab_service_load.{json,md}.
+Writes benchmarks/ab_service_load.{json,md}, or benchmarks/NAME.{json,md} with `--name NAME`.
 """
 
 from __future__ import annotations
@@ -43,6 +43,7 @@ def main() -> int:
     parser.add_argument("--api-processes", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--seconds", type=float, default=6.0)
     parser.add_argument("--turns", type=int, default=2)
+    parser.add_argument("--name", default="ab_service_load", help="the output files' stem, in benchmarks/")
     args = parser.parse_args()
     settings = {"envs": args.envs, "clients": args.clients, "seconds": args.seconds, "processes": args.api_processes}
     rows = []
@@ -61,9 +62,9 @@ def main() -> int:
         errors = sum(r["errors"].values())
         lines.append(f"| {r['turn']} | {r['tree']} | {r['environment']} | {r['mode']} | {r['api_processes']} "
                      f"| {r['clients']} | {r['plans_per_s']:.0f} | {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | {errors} |")
-    atomic.write_text(OUT / "ab_service_load.json",
+    atomic.write_text(OUT / f"{args.name}.json",
                       json.dumps({"command": command, "machine": machine(), "rows": rows}, indent=2) + "\n")
-    atomic.write_text(OUT / "ab_service_load.md", "\n".join(lines) + "\n")
+    atomic.write_text(OUT / f"{args.name}.md", "\n".join(lines) + "\n")
     return 0
 
 
