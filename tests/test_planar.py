@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 
@@ -23,6 +25,16 @@ def _variant(spec: EnvironmentSpec, shape: str) -> EnvironmentSpec:
     if shape == "capsule":
         raw["obstacles"].append({"type": "sphere", "radius": 0.2, "pose": {"xyz": [1.0, -1.0, 0.0]}})
     return parse_spec(raw)
+
+
+def _arm_args(checker: CollisionChecker) -> tuple[Any, ...]:
+    """A planar arm's compiled-check arguments, as its kernels take them: the footprint's arrays, the
+    base, the links and their shape."""
+    from oraclenet.planners.compiled import robot_kernel_args
+
+    args = robot_kernel_args(checker)
+    assert args is not None
+    return (*args[:6], *args[7:12])
 
 
 @pytest.mark.parametrize("name", ["arm3", "arm4", "arm6"])
@@ -210,12 +222,10 @@ def test_a_hint_changes_which_point_blocks_a_motion_first_never_whether_it_is_bl
     # hint, the motion must be blocked exactly when the checker says so, at a point that really is in
     # collision (or out of bounds).
     from oraclenet.geometry.chains import chain_motion_hit_at
-    from oraclenet.planners.compiled import robot_kernel_args
 
     checker = collision_checker(builtin_spec(name))
-    args = robot_kernel_args(checker)
-    assert args is not None
-    vertices, normals, extents, box_lo, box_hi, circles, _, base_x, base_y, lengths, half_widths, capsule = args[:12]
+    arm = _arm_args(checker)
+    vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, capsule = arm
     space = checker.space
     rng = np.random.default_rng(4)
     valid = space.sample(rng, 600)
@@ -244,12 +254,10 @@ def test_a_free_arms_clearance_certifies_only_free_configurations(name: str, sha
     # way along the motion: every one of them must be free, and the test that bounds the clearance
     # must call touching exactly what the arm's own check does.
     from oraclenet.geometry.certificates import chain_clearance, link_speeds
-    from oraclenet.planners.compiled import robot_kernel_args
 
     checker = collision_checker(_variant(builtin_spec(name), shape))
-    args = robot_kernel_args(checker)
-    assert args is not None
-    vertices, normals, extents, box_lo, box_hi, circles, _, base_x, base_y, lengths, half_widths, capsule = args[:12]
+    arm = _arm_args(checker)
+    vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths, half_widths, capsule = arm
     space = checker.space
     rng = np.random.default_rng(8)
     qs = space.sample(rng, 1500)
