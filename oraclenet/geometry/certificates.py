@@ -4,8 +4,8 @@ for the configurations near it along a motion.
 A motion is checked at its resolution, configuration by configuration. Where a configuration is free,
 the test that found it so also bounds each link's clearance from below, at next to no cost
 (`chain_clearance`): for a box link, the gap its separating axis or bounding box left to each
-polygon, and its exact distance to each circle; for a capsule link, the gap between bounding boxes
-less its radius, and its exact distance to each circle. No point of link i moves more in one step of
+polygon, and its exact distance to each circle; for a capsule link, the gap between its bounding box
+and each polygon's, and its exact distance to each circle. No point of link i moves more in one step of
 the motion than the sum over joints j <= i of |delta_j| / n times its farthest reach from joint j
 (`link_speeds`), so the configurations within that clearance either way are free too, and need no
 test. The motion checks of `oraclenet.geometry.chains` use it; the answer is the one testing each
