@@ -233,13 +233,8 @@ def shortcut(
             break
         i, j = sorted(rng.choice(len(out) - 1, size=2, replace=False).tolist())
         a, b = rng.random(2)
-        if grid is None:
-            p = space.wrap(out[i] + a * space.difference(out[i], out[i + 1]))
-            q = space.wrap(out[j] + b * space.difference(out[j], out[j + 1]))
-            first = last = -1
-        else:
-            p, first, _ = cut_point(out[i], out[i + 1], a, grid, space.lo, space.continuous)
-            q, _, last = cut_point(out[j], out[j + 1], b, grid, space.lo, space.continuous)
+        p, first, _ = cut_point(out[i], out[i + 1], a, grid or 0.0, space.lo, space.continuous)
+        q, _, last = cut_point(out[j], out[j + 1], b, grid or 0.0, space.lo, space.continuous)
         section = [p, *out[i + 1 : j + 1], q]
         before = float(np.sum(space.distance(np.asarray(section[:-1]), np.asarray(section[1:]))))
         shorter = float(space.distance(p, q)) < before - 1e-9
@@ -347,10 +342,11 @@ def _shortcut_rounds(
         offset = 0
         for st, k, i, j, p, q, saving, check in tries:
             m = len(i)
+            checked = int(check.sum())
             motions = np.ones(3 * m, dtype=bool)
-            motions[check] = free_all[offset : offset + int(check.sum())]
+            motions[check] = free_all[offset : offset + checked]
             free = motions.reshape(3, m).all(axis=0)
-            offset += int(check.sum())
+            offset += checked
             if not free.any():
                 st.misses += k
                 continue
