@@ -76,27 +76,49 @@ def _layer(z: Array32, w: Array32, b: Array32, relu: bool) -> Array32:
     # Each output row is b + z[r, i0] w[i0] + z[r, i1] w[i1] + ... over the row's nonzero inputs, in order,
     # one product at a time: the innermost loop runs over contiguous outputs with no reduction, so it
     # vectorises without reordering any sum. The nonzero inputs are gathered first without a branch
-    # (a zero input adds nothing; a branch on each would be mispredicted at these sparsities).
+    # (a zero input adds nothing; a branch on each would be mispredicted at these sparsities). Eight
+    # inputs go through each output at once, in their order: the output is loaded and stored once for
+    # eight products rather than once for each, the same sums bit for bit (no fused multiply-add:
+    # each product is rounded, then added, as one at a time).
     n, inputs, width = z.shape[0], w.shape[0], w.shape[1]
     out = np.empty((n, width), dtype=np.float32)
     nonzero = np.empty(inputs, dtype=np.int64)
-    acc = np.empty(width, dtype=np.float32)
     for r in range(n):
         k = 0
         for i in range(inputs):
             nonzero[k] = i
             k += z[r, i] != 0.0
-        acc[:] = b
-        for t in range(k):
-            i = nonzero[t]
+        acc = out[r]  # the row's sums in place; element loops, not slice assignments (`acc[:] = b`), which
+        # numba runs through its generic broadcasting code: 0.2 µs each, two fifths of a 2-row pass
+        for j in range(width):
+            acc[j] = b[j]
+        t = 0
+        while t + 8 <= k:
+            i0, i1, i2, i3 = nonzero[t], nonzero[t + 1], nonzero[t + 2], nonzero[t + 3]
+            i4, i5, i6, i7 = nonzero[t + 4], nonzero[t + 5], nonzero[t + 6], nonzero[t + 7]
+            z0, z1, z2, z3 = z[r, i0], z[r, i1], z[r, i2], z[r, i3]
+            z4, z5, z6, z7 = z[r, i4], z[r, i5], z[r, i6], z[r, i7]
+            for j in range(width):
+                v = acc[j]
+                v += z0 * w[i0, j]
+                v += z1 * w[i1, j]
+                v += z2 * w[i2, j]
+                v += z3 * w[i3, j]
+                v += z4 * w[i4, j]
+                v += z5 * w[i5, j]
+                v += z6 * w[i6, j]
+                v += z7 * w[i7, j]
+                acc[j] = v
+            t += 8
+        for rest in range(t, k):
+            i = nonzero[rest]
             zi = z[r, i]
             for j in range(width):
                 acc[j] += zi * w[i, j]
         if relu:
             for j in range(width):
-                out[r, j] = np.float32(0.0) if acc[j] < 0.0 else acc[j]
-        else:
-            out[r, :] = acc
+                if acc[j] < 0.0:
+                    acc[j] = np.float32(0.0)
     return out
 
 
