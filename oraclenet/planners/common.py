@@ -108,6 +108,9 @@ def validate_queries(
     """`validate_query` of every query, each answered with its arrays or its `QueryError` (a start's
     fault before its goal's, as alone), with one validity check for all their ends (a batch of plans
     pays the check's fixed cost once, not twice a query)."""
+    fast = _well_formed(checker, queries)
+    if fast is not None:
+        return fast
     ends: list[Array | QueryError] = []
     for start, goal in queries:
         ends += [_shaped(checker.space, "start", start), _shaped(checker.space, "goal", goal)]
@@ -127,6 +130,23 @@ def validate_queries(
         else:
             out.append((s, g))
     return out
+
+
+def _well_formed(
+    checker: CollisionChecker, queries: Sequence[tuple[ArrayLike, ArrayLike]]
+) -> list[tuple[Array, Array] | QueryError] | None:
+    """The queries' arrays where every end has the c-space's size and is valid (within bounds, finite and
+    free: `are_valid` decides all three), from one conversion an end and one validity batch; None where
+    any is not, for `validate_queries` to say which and why. The usual query costs a few µs, not the
+    dozen of asking each end's faults in turn (a hundredth of a planar arm's plan)."""
+    shape = (checker.space.dof,)
+    try:
+        ends = [np.asarray(q, dtype=np.float64) for start, goal in queries for q in (start, goal)]
+    except (TypeError, ValueError):
+        return None
+    if not ends or any(e.shape != shape for e in ends) or not checker.are_valid(np.array(ends)).all():
+        return None
+    return list(zip(ends[0::2], ends[1::2]))
 
 
 def _shaped(space: ConfigurationSpace, which: str, q: ArrayLike) -> Array | QueryError:
@@ -245,7 +265,8 @@ class PlanRun:
         if shortcuts is not None and self.timeout_s is not None:
             # within what is left of the deadline (shortcuts only polish a path already found)
             left = self.timeout_s - self.clock.elapsed()
-            shortcuts = replace(shortcuts, time_s=min(shortcuts.time_s, left)) if left > 0 else None
+            if left < shortcuts.time_s:  # a dataclass's `replace` costs some 4 µs: only where it changes
+                shortcuts = replace(shortcuts, time_s=left) if left > 0 else None
         return shortcuts
 
     def complete(

@@ -37,7 +37,7 @@ from oraclenet.geometry.draws import SeededUniforms, Uniforms
 from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts, tidy
 from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
 
-__all__ = ["REWIRE_CHECKS", "Polish", "compiled_polish", "compiled_rewire", "compiled_shortcut"]
+__all__ = ["POLISH_CHECKS", "REWIRE_CHECKS", "Polish", "compiled_polish", "compiled_rewire", "compiled_shortcut"]
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
@@ -47,6 +47,10 @@ Shortcut = Callable[[Array, Shortcuts, Uniforms], Array]  # (path, budget, its d
 Polish = Callable[[Array, Deadline, Shortcuts | None, Uniforms | None], Array]
 # Motions a `compiled_rewire` call checks at most before the deadline is looked at again (a few dozen µs).
 REWIRE_CHECKS = 64
+# A `compiled_polish` call's: rewiring and the shortcuts together take some 40-80 checks of a planar
+# arm's path (arm6: 38 and 23), so at 64 two plans in five made a second call for the last few, its
+# dispatch and Python (some 8 µs) for nothing. At 128 a call still ends within about a millisecond.
+POLISH_CHECKS = 128
 
 
 def compiled_rewire(checker: CollisionChecker) -> Rewire | None:
@@ -311,7 +315,7 @@ def _compiled_polish(checker: CollisionChecker) -> Polish | None:
             if out_of_time(2 * took) or (state[0] == 1 and began + 2 * took > cut_until):
                 break
             before = int(state[3] + state[8])
-            _polish(path, kept, buffer, state, draws, patience, cut, REWIRE_CHECKS, *fixed)
+            _polish(path, kept, buffer, state, draws, patience, cut, POLISH_CHECKS, *fixed)
             checker.checks += int(state[3] + state[8]) - before
             took = time.perf_counter() - began
             if state[0] == 2:
