@@ -4,10 +4,11 @@ A rollout steps two branches at a time. In numpy that is a dozen small calls a s
 matrix-vector product and one ReLU a layer a row), each paying Python's and numpy's overhead. One
 compiled loop has no call overhead between layers. A trained network leaves most hidden units at zero
 (the shipped models: 7-37% of a layer's units on, over random states), so each row's layer gathers
-its nonzero inputs and adds their weight rows alone: 2 rows of simple1's 3×256 network take some 7 µs
-inside compiled code, against 11 for the loop that read every input's weight row for four rows at
-once, and 120 µs in numpy's float64 products. It is as fast as BLAS's float32 matrix products to
-about a hundred rows; more rows take those instead (`NumpyPolicy`).
+its nonzero inputs and adds their weight rows alone: 2 rows of arm6's 3×256 network take some 3 µs
+inside compiled code (7 before its layers' sums were written as element loops, 11 for a loop that
+read every input's weight row), and 120 µs in numpy's float64 products. From Python it is faster
+than BLAS's float32 matrix products at every row count to `FEW_ROWS`; more rows take those instead
+(`NumpyPolicy`).
 
 The arithmetic is float32, as training's is. A row's arithmetic does not depend on the other rows of
 the call, nor on how many there are: each output is summed in the same order (its row's nonzero
@@ -31,10 +32,11 @@ Array32 = NDArray[np.float32]
 # Up to how many rows the compiled pass takes the place of one float32 matrix product a layer; also
 # the most branches the planner's compiled advance steps together (`oraclenet.planners.compiled`), so
 # that a batch of up to 64 queries runs compiled, each query stepping as it would alone. The pass
-# alone (`benchmarks/perceptron_pass.md`, the shipped 3×256 networks, from Python) wins to 64 rows
-# (259 µs against 326 on simple1, 422 against 547 on arm6) and is about even by 128 (526 against 615,
-# 632 against 648); whole batches of 64 queries, compiled against matrix products, gave 3,639
-# against 3,211 plans/s on simple1, 1,235 against 1,025 on difficult3 (medians of 5, taking turns).
+# alone (`benchmarks/perceptron_pass.md`, the shipped 3×256 networks, from Python) wins at every row
+# count to 128: 69 µs against 186 at 64 rows on simple1, 147 against 341 at 128; on arm6, 97 against
+# 193 and 197 against 363. (Before the layers' element loops it was about even by 128; whole batches
+# of 64 queries, compiled against matrix products, gave 3,639 against 3,211 plans/s on simple1, 1,235
+# against 1,025 on difficult3.) Past 128 it is not measured.
 FEW_ROWS = 128
 
 
