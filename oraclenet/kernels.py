@@ -89,7 +89,7 @@ def compile_kernels() -> float:
         advance = compiled_advance(NumpyPolicy(network, norm, StepNetwork(network, space.dof).state_dict()), checker)
         if advance is not None:
             draws = RepairDraws([np.random.default_rng(0)], space.dof, 0.1)
-            advance(np.concatenate([q, q]), np.zeros(1, dtype=np.intp), 1, draws, 4, False)
+            advance(np.concatenate([q, q]), np.zeros(1, dtype=np.intp), 1, draws, 4, False, False)
         rewire = compiled_rewire(checker)
         if rewire is not None:
             rewire(np.concatenate([q, q, q]), never)

@@ -36,8 +36,19 @@ def _rollouts(planner: OracleNetPlanner, queries: list[Any], repair: bool, advan
             rngs=[np.random.default_rng(i)], steps_free=checker.steps_are_free, advance=advance,
         )
         path = None if r.path is None else r.path.tobytes()
-        out.append((r.steps, r.proposals, r.repairs, r.timed_out, path, checker.checks - before))
+        out.append((r.steps, r.proposals, r.repairs, r.timed_out, r.direct, path, checker.checks - before))
     return out
+
+
+def _direct_queries(checker: Any, count: int, rng: np.random.Generator) -> list[Any]:
+    """Random valid pairs that one free straight motion joins (the rollout's direct answers)."""
+    found: list[Any] = []
+    while len(found) < count:
+        s = rng.uniform(checker.space.lo, checker.space.hi)
+        g = checker.space.wrap(s + rng.normal(size=s.shape) * 0.1)
+        if checker.is_valid(s) and checker.is_valid(g) and checker.motion_is_free(s, g):
+            found.append((s, g))
+    return found
 
 
 # difficult3: the point robot; arm4: a planar arm; arm6: one whose base joint wraps around.
@@ -51,13 +62,15 @@ def test_the_compiled_advance_changes_no_rollout(name: str) -> None:
     runs: list[int] = []
     repaired: list[int] = []
 
-    def counted(heads: Any, queries: Any, most: int, draws: Any, tries: int, one_way: bool) -> Any:
-        ran = advance(heads, queries, most, draws, tries, one_way)
+    def counted(heads: Any, queries: Any, most: int, draws: Any, tries: int, one_way: bool, join_first: bool) -> Any:
+        ran = advance(heads, queries, most, draws, tries, one_way, join_first)
         runs.append(0 if ran is None else ran.steps)
         repaired.append(0 if ran is None else int(ran.repaired.sum()))
         return ran
 
-    queries = nontrivial_queries(env.checker, 25, np.random.default_rng(11))
+    # and a few that one straight motion joins, which the advance's first call finds (`join_first`)
+    queries = nontrivial_queries(env.checker, 25, np.random.default_rng(11)) + _direct_queries(
+        env.checker, 3, np.random.default_rng(12))
     # Both ways, and one way (the planner's other routes: `PlannerSettings.other_routes_above`)
     for bidirectional in (True, False):
         runs.clear()
@@ -68,8 +81,9 @@ def test_the_compiled_advance_changes_no_rollout(name: str) -> None:
             assert _rollouts(planner, queries, repair, counted, bidirectional) == plain[repair]
         assert max(runs) > 1 and sum(runs) > 2 * len(runs)  # it did run several steps a call
         assert sum(repaired) > 0  # and repaired in its own loop
-        assert any(r > 0 for _, _, r, _, _, _ in plain[True])  # repairs were exercised
+        assert any(r > 0 for _, _, r, *_ in plain[True])  # repairs were exercised
         assert any(p is None for *_, p, _ in plain[False])  # and no-repair failures
+        assert [d for *_, d, _, _ in plain[True]] == [False] * 25 + [True] * 3  # and direct answers
 
 
 def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() -> None:
@@ -83,8 +97,8 @@ def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() ->
     queries = FEW_ROWS // 2 + 1
     many = np.tile(env.checker.space.lo + 1.0, (2 * queries, 1))
     draws = RepairDraws([np.random.default_rng(0)] * queries, 2, 0.5)
-    assert advance(many, np.arange(queries), 4, draws, 10, False) is None
-    assert advance(many[:4], np.arange(2), 4, draws, 10, False) is not None
+    assert advance(many, np.arange(queries), 4, draws, 10, False, False) is None
+    assert advance(many[:4], np.arange(2), 4, draws, 10, False, False) is not None
 
 
 def _cage(x: float, y: float) -> list[dict[str, Any]]:
@@ -111,12 +125,12 @@ def test_an_advance_short_of_repair_steps_runs_nothing_of_that_step() -> None:
     draws = RepairDraws([np.random.default_rng(0)], 2, 2.0)
     draws.read_ahead(np.zeros(1, dtype=np.intp), every=True)
     held, before = int(draws.last[0] - draws.first[0]), checker.checks
-    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 40, False)
+    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 40, False, False)
     assert run is not None and run.steps == 0 and run.short.tolist() == [True]
     assert int(draws.last[0] - draws.first[0]) == held and checker.checks == before
     # With few enough tries to go round, the same boxed-in branches repair in the advance's own loop:
     # every step refused and repaired, no branch moving, and the draws used up to what it held.
-    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 4, False)
+    run = advance(heads, np.zeros(1, dtype=np.intp), 8, draws, 4, False, False)
     assert run is not None and run.steps >= 1 and run.repaired.all() and not run.moved.any()
     assert np.array_equal(run.moves[-1], heads) and not run.joined.any()
     assert draws.first[0] == 8 * run.steps and checker.checks > before

@@ -137,8 +137,9 @@ def _well_formed(
 ) -> list[tuple[Array, Array] | QueryError] | None:
     """The queries' arrays where every end has the c-space's size and is valid (within bounds, finite and
     free: `are_valid` decides all three), from one conversion an end and one validity batch; None where
-    any is not, for `validate_queries` to say which and why. The usual query costs a few µs, not the
-    dozen of asking each end's faults in turn (a hundredth of a planar arm's plan)."""
+    any is not, for `validate_queries` to say which and why. It spares the usual query the Python of
+    asking each end's faults in turn: a planar arm's validation took 8 µs, against 10 (most of it is
+    the validity check itself)."""
     shape = (checker.space.dof,)
     try:
         ends = [np.asarray(q, dtype=np.float64) for start, goal in queries for q in (start, goal)]

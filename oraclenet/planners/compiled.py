@@ -65,7 +65,7 @@ def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker) -> Advance 
     fixed: tuple[Any, ...] = (*net, *bounds, *robot_args)  # `_advance`'s arguments after the step's own
 
     def advance(heads: Array, queries: NDArray[np.intp], most: int, draws: RepairDraws, tries: int,
-                one_way: bool = False) -> AdvanceRun | None:
+                one_way: bool = False, join_first: bool = False) -> AdvanceRun | None:
         rows, dof = heads.shape
         if rows > FEW_ROWS or rows % 2 or most < 1:
             return None
@@ -76,7 +76,8 @@ def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker) -> Advance 
         short = np.zeros(rows // 2, dtype=np.bool_)
         checks = np.zeros(1, dtype=np.int64)
         ran = _advance(np.ascontiguousarray(heads, dtype=np.float64), np.asarray(queries, dtype=np.int64), most,
-                       tries, REPAIR_CHECKS, one_way, moves, moved, repaired, joined, short, checks, draws.steps,
+                       tries, REPAIR_CHECKS, one_way, join_first, moves, moved, repaired, joined, short, checks,
+                       draws.steps,
                        draws.first, draws.last, *fixed)
         # the step checks count as the checker's would (`steps_are_free`: two a step, the joins checked
         # with them, and a repair candidate), the re-checked joins one a check; one way, only the
@@ -206,7 +207,7 @@ def _one_way_checks(
 @njit(cache=True, nogil=True)
 def _advance(
     heads: Array, queries: NDArray[np.int64], most: int, tries: int, repair_checks: int, one_way: bool,
-    moves: Array, moved: Mask,
+    join_first: bool, moves: Array, moved: Mask,
     repaired: Mask, joined: Mask, short: Mask, checks: NDArray[np.int64],
     draws: Array, first: NDArray[np.int64], last: NDArray[np.int64],
     w0: Array32, b0: Array32, wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, n_lo: Array, n_half: Array,
@@ -222,7 +223,9 @@ def _advance(
     at most (0: no repair, and the step is not run). A step that would need more draws than a query
     holds is not run either (`short`). `checks[0]` counts the repairs' checks and the joins re-checked.
     `one_way`: each pair's second row is its query's goal, which stays where it is; the first aims at it
-    (the one-way rollout, `RolloutSettings.bidirectional` off)."""
+    (the one-way rollout, `RolloutSettings.bidirectional` off). `join_first`: each pair's rows are
+    first checked for a join (a rollout's direct motion, start to goal); where one joins, no step runs
+    (0), and `joined` says which (counted in `checks[0]`, a check a pair)."""
     rows, dof = heads.shape
     pairs = rows // 2
     x = heads.copy()
@@ -241,6 +244,24 @@ def _advance(
     delta = np.empty(dof)
     q = np.empty(dof)
     repair_made = 0
+    if join_first:
+        met = False
+        for k in range(pairs):
+            if arm:
+                at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
+                                         lengths, half_widths, capsule, x[2 * k], x[2 * k + 1], resolution, lo, hi,
+                                         continuous, delta, q, -1.0)
+                joined[k] = at < 0.0
+                if at >= 0.0:
+                    hints[k] = at
+            else:
+                joined[k] = motion_free_kernel(x[2 * k], x[2 * k + 1], a1, b1, hit, lo, hi, continuous, vertices,
+                                               normals, extents, box_lo, box_hi, circles, radius, base_x, base_y,
+                                               lengths, half_widths, capsule, arm, resolution)
+            met = met or joined[k]
+        checks[0] += pairs
+        if met:
+            return 0
     for s in range(most):
         if one_way:
             proposals = _one_way_proposals(x, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh, head_w,

@@ -110,9 +110,10 @@ class AdvanceRun:
 
 # (heads of the searching branches, a query's start branch then its goal branch; each pair's query;
 # at most this many steps; the queries' repair draws; repair tries per refused proposal, 0 for no
-# repair; one way: each pair's second row is its query's goal, which stays) -> what it ran, or None
-# where it does not apply (`oraclenet.planners.compiled`).
-Advance = Callable[[Array, Index, int, RepairDraws, int, bool], AdvanceRun | None]
+# repair; one way: each pair's second row is its query's goal, which stays; join first: each pair's
+# join checked before any step, and where one joins, no step run) -> what it ran, or None where it
+# does not apply (`oraclenet.planners.compiled`).
+Advance = Callable[[Array, Index, int, RepairDraws, int, bool, bool], AdvanceRun | None]
 
 
 def rollout_many(
@@ -145,12 +146,16 @@ def rollout_many(
     pair_joins = settings.joins_with_steps and settings.bidirectional
     q, dof = starts.shape
     results: list[Rollout | None] = [None] * q
-    direct = motions_are_free(starts, goals)
+    # it checks joins with the steps; one way, it is handed each branch's goal beside it
+    ahead = advance if settings.joins_with_steps and observe is None else None
+    # The direct motions (start to goal) are checked first; by the advance's first call where there is
+    # one (`join_first`), which saves a plan a call through the checker's Python (some 8 µs on arm6).
+    unchecked = ahead is not None
+    direct = np.zeros(q, dtype=bool) if unchecked else motions_are_free(starts, goals)
     remaining = q
-    if direct.any():
-        for i in np.flatnonzero(direct).tolist():
-            results[i] = Rollout(np.stack([starts[i], goals[i]]), direct=True)
-            remaining -= 1
+    for i in np.flatnonzero(direct).tolist():
+        results[i] = Rollout(np.stack([starts[i], goals[i]]), direct=True)
+        remaining -= 1
     branches = 2 if settings.bidirectional else 1
     heads = np.empty((q, branches, dof))  # (q, branches, dof)
     heads[:, 0] = starts
@@ -172,9 +177,15 @@ def rollout_many(
         remaining -= 1
         searching.clear()
 
+    def joined_directly(queries: Index) -> None:
+        nonlocal remaining
+        for i in queries.tolist():
+            results[i] = Rollout(np.stack([starts[i], goals[i]]), direct=True)
+            active[i] = False
+            remaining -= 1
+        searching.clear()
+
     flat_heads = heads.reshape(-1, dof)  # a view: row query * branches + branch
-    # it checks joins with the steps; one way, it is handed each branch's goal beside it
-    ahead = advance if settings.joins_with_steps and observe is None else None
     one_way = branches == 1
     tries = settings.repair_tries if settings.repair else 0
     took = 0.0  # the last step's time: a step that would end past the deadline does not start
@@ -197,11 +208,21 @@ def rollout_many(
                 paired = np.empty((2 * len(from_heads), dof))
                 paired[0::2], paired[1::2] = from_heads, goals[rows.query]
             draws.read_ahead(rows.pair_query)
-            run = ahead(paired, rows.pair_query, most, draws, tries, one_way)
-            if run is not None and not run.steps and run.short.any():
-                # a query's first repair: its generator draws now, and the advance runs the step after all
+            run = ahead(paired, rows.pair_query, most, draws, tries, one_way, unchecked)
+            if unchecked:
+                unchecked = False
+                if run is None:  # the advance does not take these rows: the direct motions apart
+                    joined_directly(rows.pair_query[motions_are_free(starts[rows.pair_query], goals[rows.pair_query])])
+                    continue
+                if not run.steps and run.joined.any():
+                    joined_directly(rows.pair_query[run.joined])
+                    continue
+            if run is not None and run.short.any():
+                # a query's first repair: its generator draws now, and the advance runs the step after
+                # all, now if it ran none, else on the next call (which would otherwise stop short again)
                 draws.read_ahead(rows.pair_query[run.short], every=True)
-                run = ahead(paired, rows.pair_query, most, draws, tries, one_way)
+                if not run.steps:
+                    run = ahead(paired, rows.pair_query, most, draws, tries, one_way, False)
             if run is not None and one_way:
                 run = run.searching()
         if run is not None and run.steps:
