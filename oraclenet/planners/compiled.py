@@ -205,6 +205,28 @@ def _one_way_checks(
 
 
 @njit(cache=True, nogil=True)
+def _heads_join(
+    x: Array, k: int, hints: Array, delta: Array, q: Array, a1: Array, b1: Array, hit: Mask, lo: Array, hi: Array,
+    continuous: Mask, vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array,
+    circles: Array, radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array,
+    capsule: bool, arm: bool, resolution: float,
+) -> bool:
+    """Whether one free motion joins pair k's heads (rows 2k and 2k + 1 of `x`). An arm's is tested first
+    where the pair's last join was blocked (`hints[k]`, a fraction of it; −1.0 for none), which it
+    updates: the heads move a step at a time, and so, mostly, does what lies between them."""
+    if arm:
+        at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y, lengths,
+                                 half_widths, capsule, x[2 * k], x[2 * k + 1], resolution, lo, hi, continuous, delta,
+                                 q, hints[k])
+        if at >= 0.0:
+            hints[k] = at
+        return at < 0.0
+    return motion_free_kernel(x[2 * k], x[2 * k + 1], a1, b1, hit, lo, hi, continuous, vertices, normals, extents,
+                              box_lo, box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule, arm,
+                              resolution)
+
+
+@njit(cache=True, nogil=True)
 def _advance(
     heads: Array, queries: NDArray[np.int64], most: int, tries: int, repair_checks: int, one_way: bool,
     join_first: bool, moves: Array, moved: Mask,
@@ -247,17 +269,9 @@ def _advance(
     if join_first:
         met = False
         for k in range(pairs):
-            if arm:
-                at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
-                                         lengths, half_widths, capsule, x[2 * k], x[2 * k + 1], resolution, lo, hi,
-                                         continuous, delta, q, -1.0)
-                joined[k] = at < 0.0
-                if at >= 0.0:
-                    hints[k] = at
-            else:
-                joined[k] = motion_free_kernel(x[2 * k], x[2 * k + 1], a1, b1, hit, lo, hi, continuous, vertices,
-                                               normals, extents, box_lo, box_hi, circles, radius, base_x, base_y,
-                                               lengths, half_widths, capsule, arm, resolution)
+            joined[k] = _heads_join(x, k, hints, delta, q, a1, b1, hit, lo, hi, continuous, vertices, normals, extents,
+                                    box_lo, box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule, arm,
+                                    resolution)
             met = met or joined[k]
         checks[0] += pairs
         if met:
@@ -359,17 +373,10 @@ def _advance(
                 continue
             if not one_way:  # one way, a query's join is one check a step however its step went
                 made += 1
-            if arm:  # a repaired pair's join is checked from its new heads
-                at = chain_motion_hit_at(vertices, normals, extents, box_lo, box_hi, circles, base_x, base_y,
-                                         lengths, half_widths, capsule, x[2 * k], x[2 * k + 1], resolution, lo, hi,
-                                         continuous, delta, q, hints[k])
-                joined[k] = at < 0.0
-                if at >= 0.0:
-                    hints[k] = at
-            else:
-                joined[k] = motion_free_kernel(x[2 * k], x[2 * k + 1], a1, b1, hit, lo, hi, continuous, vertices,
-                                               normals, extents, box_lo, box_hi, circles, radius, base_x, base_y,
-                                               lengths, half_widths, capsule, arm, resolution)
+            # a repaired pair's join is checked from its new heads
+            joined[k] = _heads_join(x, k, hints, delta, q, a1, b1, hit, lo, hi, continuous, vertices, normals, extents,
+                                    box_lo, box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule, arm,
+                                    resolution)
             met = met or joined[k]
         checks[0] += made
         repair_made += made
