@@ -151,11 +151,7 @@ def rollout_many(
     # The direct motions (start to goal) are checked first; by the advance's first call where there is
     # one (`join_first`), which saves a plan a call through the checker's Python (some 8 µs on arm6).
     unchecked = ahead is not None
-    direct = np.zeros(q, dtype=bool) if unchecked else motions_are_free(starts, goals)
     remaining = q
-    for i in np.flatnonzero(direct).tolist():
-        results[i] = Rollout(np.stack([starts[i], goals[i]]), direct=True)
-        remaining -= 1
     branches = 2 if settings.bidirectional else 1
     heads = np.empty((q, branches, dof))  # (q, branches, dof)
     heads[:, 0] = starts
@@ -165,7 +161,7 @@ def rollout_many(
     trees: list[list[list[Array]]] = [[[starts[i : i + 1]], [goals[i : i + 1]]][:branches] for i in range(q)]
     proposals = np.zeros(q, dtype=np.int64)
     repairs = np.zeros(q, dtype=np.int64)
-    active = ~direct
+    active = np.ones(q, dtype=bool)
     draws = RepairDraws(rngs, dof, settings.epsilon)
 
     searching: list[_Rows] = []  # the rows of the branches still searching, while `active` stays as it is
@@ -185,6 +181,8 @@ def rollout_many(
             remaining -= 1
         searching.clear()
 
+    if not unchecked:
+        joined_directly(np.flatnonzero(motions_are_free(starts, goals)))
     flat_heads = heads.reshape(-1, dof)  # a view: row query * branches + branch
     one_way = branches == 1
     tries = settings.repair_tries if settings.repair else 0
