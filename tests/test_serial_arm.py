@@ -21,7 +21,8 @@ from oraclenet.collision.scene import Scene
 from oraclenet.errors import SpecError
 from oraclenet.render.arm3d import png_serial_arm
 from oraclenet.robots import SerialArmModel, collision_checker
-from oraclenet.robots.sphere_stage import CERTAIN, CLEAR, UNKNOWN
+from oraclenet.robots.sphere_motion import motion_stage
+from oraclenet.robots.sphere_stage import CERTAIN, CLEAR, UNKNOWN, exact_tests
 from oraclenet.spec import EnvironmentSpec, SerialArmRobot, load_spec, parse_spec
 from tests.support import assert_motions_match_fcl
 
@@ -453,6 +454,28 @@ def test_compiled_arm_motions_answer_as_fcl_on_every_interpolated_configuration(
     checker = collision_checker(shelf)
     assert isinstance(checker.robot, SerialArmModel) and checker.compiled_motions
     assert 0.1 < assert_motions_match_fcl(checker, seed=8) < 0.95
+
+
+def test_a_motions_fcl_tests_are_those_of_the_configurations_it_left_undecided(shelf: EnvironmentSpec) -> None:
+    # The motion stage lists the FCL tests of each configuration its spheres cannot decide as it goes:
+    # they must be the ones the configuration stage lists for the same configurations, and none of a
+    # motion the spheres already found blocked.
+    checker = collision_checker(shelf)
+    space, robot = checker.space, checker.robot
+    assert isinstance(robot, SerialArmModel)
+    arm_arrays = robot.stage_arrays(checker.scene)
+    rng = np.random.default_rng(12)
+    a = space.sample(rng, 200)
+    b = a + (space.sample(rng, 200) - a) * rng.choice([0.05, 0.3, 1.0], size=(200, 1))
+    for check in (0, 1, 2):
+        verdicts, unknown, owner, placed, config, one, other = motion_stage(
+            a, b, checker.resolution, space.lo, space.hi, space.continuous, arm_arrays, check
+        )
+        certain, placed_alone, config_alone, one_alone, other_alone = exact_tests(unknown, arm_arrays)
+        assert len(unknown) > 20 and not certain.any() and np.all(verdicts[owner] == UNKNOWN)
+        np.testing.assert_array_equal(placed, placed_alone)
+        for listed, alone in ((config, config_alone), (one, one_alone), (other, other_alone)):
+            np.testing.assert_array_equal(listed, alone)
 
 
 def test_compiled_arm_steps_and_segments_check_their_ends_as_fcl_does(shelf: EnvironmentSpec) -> None:

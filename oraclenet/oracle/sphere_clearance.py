@@ -26,7 +26,8 @@ from numpy.typing import NDArray
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.oracle.ompl import OmplResult, best_ompl_plan
 from oraclenet.robots.serial_arm import SerialArmModel
-from oraclenet.robots.sphere_stage import ARM_FIELDS, CLEAR, motion_stage, sphere_stage
+from oraclenet.robots.sphere_motion import motion_stage
+from oraclenet.robots.sphere_stage import ARM_FIELDS, CLEAR, sphere_stage
 from oraclenet.spec import EnvironmentSpec
 
 __all__ = ["SphereClearance", "oracle_path", "sphere_clearance"]
@@ -73,7 +74,7 @@ class SphereClearance:
         space = self.checker.space
         starts = np.ascontiguousarray(a, dtype=np.float64).reshape(1, -1)
         ends = np.ascontiguousarray(b, dtype=np.float64).reshape(1, -1)
-        verdict, _, _ = motion_stage(starts, ends, self.checker.resolution, space.lo, space.hi, space.continuous,
+        verdict, *_ = motion_stage(starts, ends, self.checker.resolution, space.lo, space.hi, space.continuous,
                                      self._arm, 2)
         return bool(verdict[0] == CLEAR)
 

@@ -13,7 +13,8 @@ from numpy.typing import ArrayLike, NDArray
 from oraclenet.collision.scene import BOX_PAD, Scene
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.geometry.transforms import pose_matrix
-from oraclenet.robots.sphere_stage import ARM_FIELDS, CERTAIN, UNKNOWN, exact_tests, motion_stage, sphere_stage
+from oraclenet.robots.sphere_motion import motion_stage
+from oraclenet.robots.sphere_stage import ARM_FIELDS, CERTAIN, UNKNOWN, exact_tests, sphere_stage
 from oraclenet.robots.spheres import SphereModel
 from oraclenet.spec import SerialArmRobot
 
@@ -291,19 +292,19 @@ class SerialArmModel:
         b: NDArray[np.float64], ends: int,
     ) -> NDArray[np.bool_]:
         """Every motion's configurations at the resolution (and `ends` of its ends: `motion_stage`)
-        through the compiled sphere stage in one call; those it cannot decide, of motions it does not
-        find blocked, then go to the exact stage: a few one at a time, stopping at the first that
-        collides (a blocked motion is usually blocked at its first), many in one batch."""
+        through the compiled sphere stage in one call, which also lists the FCL tests of those it
+        cannot decide, of motions it does not find blocked; FCL then makes them, stopping at a motion's
+        first colliding configuration (a blocked motion is usually blocked at its first)."""
         a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1, self.dof)
         b = np.ascontiguousarray(b, dtype=np.float64).reshape(-1, self.dof)
         if self._fixed_part_hits(scene):
             return np.ones(len(a), dtype=bool)
-        verdicts, unknown, owner = motion_stage(
+        verdicts, unknown, owner, placed, config, one, other = motion_stage(
             a, b, resolution, space.lo, space.hi, space.continuous, self.stage_arrays(scene), ends
         )
         out: NDArray[np.bool_] = verdicts == CERTAIN
         if len(unknown):
-            self._exact_stage(scene, unknown, owner, out)
+            self._decide(scene, np.zeros(len(unknown), dtype=bool), placed, config, one, other, owner, out)
         return out
 
     def collides_many(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
@@ -319,37 +320,35 @@ class SerialArmModel:
             out[unknown] = self._exact_stage(scene, qs[unknown])
         return out
 
-    def _exact_stage(
-        self, scene: Scene, qs: NDArray[np.float64], owner: NDArray[np.intp] | None = None,
+    def _exact_stage(self, scene: Scene, qs: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Whether each row of `qs` collides: the compiled stage lists the pair tests only FCL can
+        decide (`exact_tests`), and FCL makes them, stopping at a configuration's first contact."""
+        if len(qs) > _CHUNK:  # the tests' arrays grow with (configurations x shapes x pieces)
+            return np.concatenate([self._exact_stage(scene, qs[i : i + _CHUNK]) for i in range(0, len(qs), _CHUNK)])
+        certain, placed, config, one, other = exact_tests(qs, self.stage_arrays(scene))
+        return self._decide(scene, certain, placed, config, one, other)
+
+    def _decide(
+        self, scene: Scene, certain: NDArray[np.bool_], placed: NDArray[np.float64], config: NDArray[np.intp],
+        one: NDArray[np.intp], other: NDArray[np.intp], owner: NDArray[np.intp] | None = None,
         blocked: NDArray[np.bool_] | None = None,
     ) -> NDArray[np.bool_]:
-        """Whether each row of `qs` collides: the compiled stage lists the pair tests only FCL can
-        decide (`exact_tests`), and FCL makes them, stopping at a configuration's first contact. With
-        `owner` (each row's motion), a motion is marked in `blocked` at its first colliding row, and the
-        rows of a blocked motion are not tested."""
-        if len(qs) > _CHUNK:  # the tests' arrays grow with (configurations x shapes x pieces)
-            parts = [slice(i, i + _CHUNK) for i in range(0, len(qs), _CHUNK)]
-            return np.concatenate([
-                self._exact_stage(scene, qs[part], None if owner is None else owner[part], blocked) for part in parts
-            ])
-        certain, placed, config, one, other = exact_tests(qs, self.stage_arrays(scene))
-        out: NDArray[np.bool_] = certain
-        bounds = np.searchsorted(config, np.arange(len(qs) + 1)).tolist()
-        motions = owner.tolist() if owner is not None and blocked is not None else None
+        """Whether each configuration collides, given whether it certainly does and its FCL tests
+        (grouped by configuration, in order: `tests_of`), which FCL makes. With `owner` (each undecided
+        configuration's motion), a motion is marked in `blocked` at its first colliding configuration,
+        and the rest of a blocked motion's are not tested."""
+        bounds = np.searchsorted(config, np.arange(len(certain) + 1)).tolist()
         first, second = one.tolist(), other.tolist()
-        for k in range(len(qs)):
-            if motions is not None and blocked is not None:
-                if blocked[motions[k]]:
-                    continue
-                if certain[k]:
-                    blocked[motions[k]] = True
-                    continue
+        motions = owner.tolist() if owner is not None and blocked is not None else None
+        for k in range(len(certain)):
+            if motions is not None and blocked is not None and blocked[motions[k]]:
+                continue
             begin, end = bounds[k], bounds[k + 1]
             if begin < end and self._exact(scene, placed[k], first[begin:end], second[begin:end]):
-                out[k] = True
+                certain[k] = True
                 if motions is not None and blocked is not None:
                     blocked[motions[k]] = True
-        return out
+        return certain
 
     def self_collides(self, q: ArrayLike) -> list[tuple[str, str]]:
         """The URDF link pairs that touch each other at `q` (for choosing a spec's allowed_contacts)."""

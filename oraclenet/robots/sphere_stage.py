@@ -10,7 +10,8 @@ another shape's inner ball. Everything else is left to FCL, and `exact_tests` sa
 it must test: those whose world boxes meet and whose spheres touch.
 
 Every kernel takes the arm and its scene as one tuple (`SerialArmModel.stage_arrays`), its fields in
-the order of `ARM_FIELDS` and read by the index constants below.
+the order of `ARM_FIELDS` and read by the index constants below. Motions through it are
+`oraclenet.robots.sphere_motion`'s.
 """
 
 from __future__ import annotations
@@ -22,19 +23,15 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from oraclenet.geometry.chains import bisection_order
-
-__all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "motion_stage", "sphere_stage"]
+__all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "sphere_stage", "tests_of"]
 
 Array = NDArray[np.float64]
-Flags = NDArray[np.bool_]
 Index = NDArray[np.intp]
 Arm = tuple[Any, ...]  # `SerialArmModel.stage_arrays`
 
 CLEAR, CERTAIN, UNKNOWN = 0, 1, 2
 # The spheres are grown by this much, so that rounding never clears a touch the exact test would find.
 _PAD = 1e-9
-_TWO_PI = 2.0 * math.pi
 
 # The arm tuple's fields, in order: each joint's motion a + f b + g c (f, g = sin, cos of a turn; q, 0 of
 # a slide) and which joints turn; the base; each shape's body, pose in it, and box (centre, half-extents);
@@ -258,23 +255,56 @@ def _boxes_meet(a_lo: Array, a_hi: Array, i: int, b_lo: Array, b_hi: Array, j: i
 
 
 @njit(cache=True, nogil=True)
+def tests_of(
+    k: int, here: Array, arm: Arm, centres: Array, wlo: Array, whi: Array, cfg: Index, one: Index, other: Index,
+    found: int,
+) -> int:
+    """Append configuration k's FCL tests to (cfg, one, other) from `found` (which they must have room
+    for: shapes x pieces + self pairs more), given its shapes' world frames `here` and sphere centres
+    `centres` as `_verdict` left them; the new count. A test is made where the two world boxes meet and
+    some of their spheres touch; scene pieces first, shape by shape, then the self pairs."""
+    shape_body, shape_center, shape_half = arm[_SHAPE_BODY], arm[_SHAPE_CENTER], arm[_SHAPE_HALF]
+    sphere_radius, box_lo, box_hi, sphere_start = arm[_SPHERE_RADIUS], arm[_BOX_LO], arm[_BOX_HI], arm[_SPHERE_START]
+    pair_a, pair_b, pair_start, pair_sa, pair_sb = arm[_PAIR_A], arm[_PAIR_B], arm[_PAIR_START], arm[_PAIR_SA], \
+        arm[_PAIR_SB]
+    shapes = shape_body.shape[0]
+    for s in range(shapes):
+        _world_box(here, s, shape_center, shape_half, wlo, whi)
+    for s in range(shapes):
+        if shape_body[s] == 0:
+            continue
+        for j in range(box_lo.shape[0]):
+            if not _boxes_meet(wlo, whi, s, box_lo, box_hi, j):
+                continue
+            for m in range(sphere_start[s], sphere_start[s + 1]):
+                if _box_gap(centres, m, box_lo, box_hi, j) <= (sphere_radius[m] + _PAD) ** 2:
+                    cfg[found], one[found], other[found] = k, s, -1 - j
+                    found += 1
+                    break
+    for t in range(pair_sa.shape[0]):
+        sa, sb = pair_sa[t], pair_sb[t]
+        if not _boxes_meet(wlo, whi, sa, wlo, whi, sb):
+            continue
+        for u in range(pair_start[t], pair_start[t + 1]):
+            if _spheres_touch(centres, sphere_radius, pair_a[u], pair_b[u]):
+                cfg[found], one[found], other[found] = k, sa, sb
+                found += 1
+                break
+    return found
+
+
+@njit(cache=True, nogil=True)
 def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, Index, Index]:
     """What FCL must decide for every configuration of `qs`: (whether it certainly collides, its
     shapes' world frames (n, shapes, 4, 4), and the tests, grouped by configuration in order: rows
     (configuration, shape, other) where other ≥ 0 is another shape and other < 0 is scene piece
-    −1 − other). A test is made where the two world boxes meet and some of their spheres touch; scene
-    pieces first, shape by shape, then the self pairs. A configuration the spheres clear has none."""
-    shape_body, shape_center, shape_half = arm[_SHAPE_BODY], arm[_SHAPE_CENTER], arm[_SHAPE_HALF]
-    sphere_radius, box_lo, box_hi = arm[_SPHERE_RADIUS], arm[_BOX_LO], arm[_BOX_HI]
-    pair_a, pair_b, pair_start, pair_sa, pair_sb = arm[_PAIR_A], arm[_PAIR_B], arm[_PAIR_START], arm[_PAIR_SA], \
-        arm[_PAIR_SB]
-    n, shapes, pieces, pairs = qs.shape[0], shape_body.shape[0], box_lo.shape[0], pair_sa.shape[0]
+    −1 − other: `tests_of`). A configuration the spheres clear has none."""
+    n, shapes = qs.shape[0], arm[_SHAPE_BODY].shape[0]
     frames, motion, _, centres, balls, bounds = _buffers(arm, qs.shape[1])
-    sphere_start = arm[_SPHERE_START]
     certain = np.zeros(n, dtype=np.bool_)
     placed = np.zeros((n, shapes, 4, 4))
     placed[:, :, 3, 3] = 1.0  # `_place` fills the other rows
-    cap = n * (shapes * pieces + pairs)
+    cap = n * (shapes * arm[_BOX_LO].shape[0] + arm[_PAIR_SA].shape[0])
     cfg, one, other = np.empty(cap, dtype=np.intp), np.empty(cap, dtype=np.intp), np.empty(cap, dtype=np.intp)
     wlo, whi = np.empty((shapes, 3)), np.empty((shapes, 3))
     found = 0
@@ -283,103 +313,5 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
         if status != UNKNOWN:
             certain[k] = status == CERTAIN
             continue
-        here = placed[k]
-        for s in range(shapes):
-            _world_box(here, s, shape_center, shape_half, wlo, whi)
-        for s in range(shapes):
-            if shape_body[s] == 0:
-                continue
-            for j in range(pieces):
-                if not _boxes_meet(wlo, whi, s, box_lo, box_hi, j):
-                    continue
-                for m in range(sphere_start[s], sphere_start[s + 1]):
-                    if _box_gap(centres, m, box_lo, box_hi, j) <= (sphere_radius[m] + _PAD) ** 2:
-                        cfg[found], one[found], other[found] = k, s, -1 - j
-                        found += 1
-                        break
-        for t in range(pairs):
-            sa, sb = pair_sa[t], pair_sb[t]
-            if not _boxes_meet(wlo, whi, sa, wlo, whi, sb):
-                continue
-            for u in range(pair_start[t], pair_start[t + 1]):
-                if _spheres_touch(centres, sphere_radius, pair_a[u], pair_b[u]):
-                    cfg[found], one[found], other[found] = k, sa, sb
-                    found += 1
-                    break
+        found = tests_of(k, placed[k], arm, centres, wlo, whi, cfg, one, other, found)
     return certain, placed, cfg[:found].copy(), one[:found].copy(), other[:found].copy()
-
-
-@njit(cache=True, nogil=True)
-def motion_stage(
-    starts: Array, ends: Array, resolution: float, lo: Array, hi: Array, continuous: Flags, arm: Arm, check: int,
-) -> tuple[NDArray[np.int8], Array, Index]:
-    """The verdicts of the straight motions starts[i] → ends[i] over the configurations
-    `ConfigurationSpace.interpolate` puts along them at `resolution`: `CERTAIN` at the first that
-    leaves the bounds or certainly collides, else `UNKNOWN` where some configuration is, else `CLEAR`.
-    Also those configurations (k, dof) and their motion. `check` says which ends are checked too, and
-    first (each as it is, not wrapped, as `CollisionChecker.is_valid` takes it): none (0: both known
-    valid), the end (1: a planner's step), or the end and the start (2: a segment); then the rest in
-    breadth-first bisection order (`oraclenet.geometry.chains.bisection_order`)."""
-    n, dof = starts.shape
-    frames, motion, placed, centres, balls, bounds = _buffers(arm, dof)
-    delta = np.empty((n, dof))
-    steps = np.ones(n, dtype=np.int64)
-    out = np.zeros(n, dtype=np.int8)
-    for m in range(n):
-        for e in range(check):  # an end out of bounds (or NaN) blocks its motion before any arithmetic
-            for d in range(dof):
-                v = ends[m, d] if e == 0 else starts[m, d]
-                if not (lo[d] <= v <= hi[d]):
-                    out[m] = CERTAIN
-        if out[m] == CERTAIN:
-            continue
-        total = 0.0
-        for d in range(dof):
-            dd = ends[m, d] - starts[m, d]
-            if continuous[d]:
-                dd = dd - _TWO_PI * math.ceil((dd - math.pi) / _TWO_PI)
-            delta[m, d] = dd
-            total += dd * dd
-        steps[m] = max(1, math.ceil(math.sqrt(total) / resolution))
-    unknown = np.empty((max(1, int(np.sum(steps - 1)) + check * n), dof))
-    owner = np.empty(unknown.shape[0], dtype=np.intp)
-    found = 0
-    q = np.empty(dof)
-    for m in range(n):
-        if out[m] == CERTAIN:
-            continue
-        first = found
-        order = bisection_order(steps[m])
-        verdict = CLEAR
-        for phase in range(2):  # the ends asked for, then the rest, the middle first
-            for k in range(check if phase == 0 else len(order)):
-                if phase == 0:
-                    for d in range(dof):
-                        q[d] = ends[m, d] if k == 0 else starts[m, d]
-                    status = _verdict(q, arm, frames, motion, placed, centres, balls, bounds)
-                else:
-                    i = order[k]
-                    t = i / steps[m]
-                    inside = True
-                    for d in range(dof):
-                        v = starts[m, d] + t * delta[m, d]
-                        if continuous[d]:
-                            v = lo[d] + (v - lo[d]) % _TWO_PI
-                        inside = inside and lo[d] <= v <= hi[d]
-                        q[d] = v
-                    status = CERTAIN if not inside else _verdict(q, arm, frames, motion, placed, centres, balls,
-                                                                 bounds)
-                if status == CERTAIN:
-                    verdict = CERTAIN
-                    break
-                if status == UNKNOWN:
-                    verdict = UNKNOWN
-                    unknown[found] = q
-                    owner[found] = m
-                    found += 1
-            if verdict == CERTAIN:
-                break
-        if verdict == CERTAIN:
-            found = first  # its configurations need no exact check
-        out[m] = verdict
-    return out, unknown[:found].copy(), owner[:found].copy()
