@@ -11,7 +11,7 @@ import scipy.sparse as sp
 from numba.core import config
 
 from oraclenet.builtins import builtin_spec
-from oraclenet.geometry.cuts import cut_candidates
+from oraclenet.geometry.cuts import cut_candidates, cut_point, piece_checked
 from oraclenet.geometry.draws import SeededUniforms
 from oraclenet.geometry.paths import Shortcuts, never
 from oraclenet.learning.network import Normalisation, NumpyPolicy, StepNetwork
@@ -84,6 +84,9 @@ def compile_kernels() -> float:
         checker.is_valid(q[0])
         checker.motion_is_free(q[0], q[0] + np.float64(1e-3))
         checker.space.path_length(np.concatenate([q, q]))
+        # the shortcuts' cuts as the Python polish (the 7-DOF arm's, and every baseline's) calls them
+        cut_point(q[0], q[0], 0.5, 0.1, checker.space.lo, checker.space.continuous)
+        piece_checked(q[0], q[0], 1, 0.1, checker.space.continuous)
         space, network = checker.space, NetworkSettings(kind="mlp", layers=2, units=4)
         norm = Normalisation(tuple(space.lo.tolist()), tuple(space.hi.tolist()), 1.0, tuple(space.continuous))
         advance = compiled_advance(NumpyPolicy(network, norm, StepNetwork(network, space.dof).state_dict()), checker)
