@@ -73,10 +73,12 @@ def rate(records: Records, counts: Callable[[PlanResult], bool], of: int) -> flo
     return sum(1 for r in records if r is not None and counts(r)) / of
 
 
-def nontrivial(ours: Records, no_repair: Records) -> dict[str, Any]:
+def nontrivial(ours: Records, no_repair: Records, tries: Sequence[Sequence[float]] = ()) -> dict[str, Any]:
     """The figures over the queries that need the network: those where no single free straight motion
     joined start and goal (`stats.direct`). `ours` is the product's run (repair and fallback on),
-    `no_repair` the same queries with both off. `repaired_step_share` is repairs over all proposals."""
+    `no_repair` the same queries with both off. `repaired_step_share` is repairs over all proposals.
+    `tries`: each such query's plan times over several tries, in order (the first is `ours`'s); their
+    fastest, per query, is the planner's own time apart from the host's busy spells (`time_s_fastest`)."""
     keep = [i for i, r in enumerate(ours) if r is not None and not r.stats.direct]
     mine = [ours[i] for i in keep]
     bare = [no_repair[i] for i in keep]
@@ -93,12 +95,14 @@ def nontrivial(ours: Records, no_repair: Records) -> dict[str, Any]:
         "no_repair_success_rate": rate(bare, lambda r: r.success, n),
         "fallback_rate": rate(mine, lambda r: r.stats.fallback, n),
         "repaired_step_share": repairs / proposals if proposals else 0.0,
-        "time_s": {
-            "median": float(np.median(spent)),
-            "p99": float(np.percentile(spent, 99)),
-            "max": float(spent.max()),
-        },
+        "time_s": _tail(spent),
+        **({"time_s_fastest": {"tries": min(len(t) for t in tries), **_tail(np.array([min(t) for t in tries]))}}
+           if tries else {}),
     }
+
+
+def _tail(spent: np.ndarray) -> dict[str, float]:
+    return {"median": float(np.median(spent)), "p99": float(np.percentile(spent, 99)), "max": float(spent.max())}
 
 
 def targets_missed(r: dict[str, Any]) -> list[str]:
@@ -152,7 +156,10 @@ def nontrivial_targets_missed(r: dict[str, Any]) -> list[str]:
     if t["p99"] > p99_limit:
         misses.append(f"p99 {t['p99'] * 1e3:.1f} ms > {p99_limit * 1e3:.0f} ms")
     if t["max"] > 2 * t["p99"]:
-        misses.append(f"max {t['max'] / t['p99']:.1f} × p99")
+        fastest = nt.get("time_s_fastest")
+        apart = f" (each query's fastest of {fastest['tries']}: {fastest['max'] / fastest['p99']:.1f} ×)" if fastest \
+            else ""
+        misses.append(f"max {t['max'] / t['p99']:.1f} × p99{apart}")
     astar = (r.get("length_ratio") or {}).get("astar") or {}
     if astar.get("max", 0.0) > 1.10:
         misses.append(f"a path {astar['max']:.2f} × A*'s")

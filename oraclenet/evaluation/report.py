@@ -103,18 +103,23 @@ def nontrivial_table(rows: list[dict[str, Any]]) -> str:
         nt = r.get("nontrivial") or {}
         if not nt.get("queries"):
             continue
-        t = nt["time_s"]
+        t, fastest = nt["time_s"], nt.get("time_s_fastest")
         body.append([
             r["environment"], f"{r['direct_rate']:.1%}", nt["queries"], f"{nt['success_rate']:.1%}",
             f"{nt['neural_success_rate']:.1%}", f"{nt['no_repair_success_rate']:.1%}", f"{nt['fallback_rate']:.1%}",
-            f"{nt['repaired_step_share']:.1%}", f"{t['median'] * 1e3:.1f} / {t['p99'] * 1e3:.1f} / {t['max'] * 1e3:.1f}",
+            f"{nt['repaired_step_share']:.1%}", _tail_ms(t), _tail_ms(fastest) if fastest else "–",
             ", ".join(nontrivial_targets_missed(r)) or "none",
         ])
     columns = [
         "Environment", "direct (all queries)", "non-trivial queries", "success", "neural (no fallback)", "no repair",
-        "fallback", "repaired share of branch steps", "median / p99 / max (ms)", "targets missed",
+        "fallback", "repaired share of branch steps", "median / p99 / max (ms)",
+        "each query's fastest of its tries: median / p99 / max (ms)", "targets missed",
     ]
     return _markdown(columns, body)
+
+
+def _tail_ms(t: dict[str, float]) -> str:
+    return f"{t['median'] * 1e3:.1f} / {t['p99'] * 1e3:.1f} / {t['max'] * 1e3:.1f}"
 
 def _machines(rows: list[dict[str, Any]]) -> str:
     """Where the rows were measured: rows are merged in from runs on other days, maybe other machines."""
@@ -157,7 +162,10 @@ def write_table(out: Path, table_name: str, rows: list[dict[str, Any]]) -> list[
         nontrivial = (
             "\n## Queries that need the network\n\n"
             "Over the queries no single straight motion solves; `repaired share` is repairs over all branch "
-            "proposals; times are the product's plans (repair and fallback on), failures included.\n\n"
+            "proposals; times are the product's plans (repair and fallback on), failures included. Every query "
+            "here was planned again in passes of its own after the first (`tries` in the JSON; plans are seeded, "
+            "so each try plans as the first did): the first pass's times are the table's, and each query's "
+            "fastest try shows what of the tail was this shared host's load, not the planner.\n\n"
         )
         atomic.write_text(
             out / f"{table_name}.md",

@@ -1,0 +1,24 @@
+"""`run_benchmark`, the Tables' row, over real plans of a shipped model."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from oraclenet.cli import load_environment
+from oraclenet.evaluation import run_benchmark
+
+MODELS = str(Path(__file__).resolve().parents[1] / "models")
+
+
+def test_each_query_that_needs_the_network_is_timed_over_every_try() -> None:
+    env = load_environment("difficult1", MODELS)
+    row, raw = run_benchmark(env, 16, rrtstar_queries=0, astar_queries=0, tries=2)
+    nt = row["nontrivial"]
+    assert nt["queries"] == sum(not r.stats.direct for r in raw["records"]["oraclenet"]) > 0
+    fastest, first = nt["time_s_fastest"], nt["time_s"]
+    assert fastest["tries"] == 2
+    # each query's fastest try is no slower than its first, whatever the host did meanwhile
+    assert fastest["median"] <= first["median"] and fastest["max"] <= first["max"]
+    one_try, _ = run_benchmark(env, 16, rrtstar_queries=0, astar_queries=0, tries=1)
+    assert "time_s_fastest" not in one_try["nontrivial"]
+    assert one_try["nontrivial"]["queries"] == nt["queries"]
