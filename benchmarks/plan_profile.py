@@ -92,7 +92,9 @@ def profile(env_name: str, queries: int) -> dict[str, Any]:
     stepper = planner.policy.stepper
     if planner._advance is not None:  # the compiled advance: network passes, checks and repairs in one call
         planner._advance = prof.wrap("advance", planner._advance)
-    planner.policy.stepper = lambda batch: prof.wrap("network", stepper(batch))  # type: ignore[method-assign]
+    planner.policy.stepper = (  # type: ignore[method-assign]
+        lambda batch, min_step=0.0: prof.wrap("network", stepper(batch, min_step))
+    )
     patches = [
         (rollout_module, "repair_steps", "repair"), (common, "rewire", "rewire"), (common, "shortcut", "rewire"),
         (common, "shortcut_many", "rewire"), (neural, "ompl_plan", "fallback"),

@@ -23,7 +23,7 @@ MODELS = str(Path(__file__).resolve().parents[1] / "models")
 
 
 def _rollouts(planner: OracleNetPlanner, queries: list[Any], repair: bool, advance: Advance | None,
-              bidirectional: bool = True) -> list[Any]:
+              bidirectional: bool = True, min_step: float = 0.0) -> list[Any]:
     checker = planner.checker
     settings = RolloutSettings(max_steps=150, epsilon=planner.epsilon, repair_tries=50, repair=repair,
                                joins_with_steps=True, bidirectional=bidirectional)
@@ -31,7 +31,8 @@ def _rollouts(planner: OracleNetPlanner, queries: list[Any], repair: bool, advan
     for i, (s, g) in enumerate(queries):  # one query at a time: two rows (or one, one way), as a single plan steps
         before = checker.checks
         (r,) = rollout_many(
-            s[None], g[None], step=planner.policy.stepper(2 if bidirectional else 1), are_valid=checker.are_valid,
+            s[None], g[None], step=planner.policy.stepper(2 if bidirectional else 1, min_step),
+            are_valid=checker.are_valid,
             motions_are_free=checker.motions_are_free, wrap=checker.space.wrap, settings=settings,
             rngs=[np.random.default_rng(i)], steps_free=checker.steps_are_free, advance=advance,
         )
@@ -51,13 +52,15 @@ def _direct_queries(checker: Any, count: int, rng: np.random.Generator) -> list[
     return found
 
 
-# difficult3: the point robot; arm4: a planar arm; arm6: one whose base joint wraps around.
-@pytest.mark.parametrize("name", ["difficult3", "arm4", "arm6"])
-def test_the_compiled_advance_changes_no_rollout(name: str) -> None:
+# difficult3: the point robot; arm4: a planar arm; arm6: one whose base joint wraps around; and arm4's
+# steps lengthened to half the trained step where the network's are shorter (`min_step_fraction`).
+@pytest.mark.parametrize(("name", "fraction"), [("difficult3", 0.0), ("arm4", 0.0), ("arm6", 0.0), ("arm4", 0.5)])
+def test_the_compiled_advance_changes_no_rollout(name: str, fraction: float) -> None:
     env = load_environment(name, MODELS)
     planner = env.planner("oraclenet")
     assert isinstance(planner, OracleNetPlanner)
-    advance = compiled_advance(planner.policy, env.checker)
+    min_step = fraction * planner.policy.norm.step
+    advance = compiled_advance(planner.policy, env.checker, min_step)
     assert advance is not None
     runs: list[int] = []
     repaired: list[int] = []
@@ -75,10 +78,12 @@ def test_the_compiled_advance_changes_no_rollout(name: str) -> None:
     for bidirectional in (True, False):
         runs.clear()
         repaired.clear()
-        plain = {repair: _rollouts(planner, queries, repair, None, bidirectional) for repair in (True, False)}
+        plain = {repair: _rollouts(planner, queries, repair, None, bidirectional, min_step) for repair in (True, False)}
         for repair in (True, False):
             # bit for bit: the same proposals, repairs, endings and collision-check counts
-            assert _rollouts(planner, queries, repair, counted, bidirectional) == plain[repair]
+            assert _rollouts(planner, queries, repair, counted, bidirectional, min_step) == plain[repair]
+        if min_step:  # and the lengthened steps made other rollouts than the network's own steps
+            assert _rollouts(planner, queries, True, None, bidirectional) != plain[True]
         assert max(runs) > 1 and sum(runs) > 2 * len(runs)  # it did run several steps a call
         assert sum(repaired) > 0  # and repaired in its own loop
         assert any(r > 0 for _, _, r, *_ in plain[True])  # repairs were exercised
@@ -145,7 +150,7 @@ def test_a_policy_that_steps_its_own_way_is_not_bypassed() -> None:
     real = env.planner("oraclenet").policy
 
     class StandStill(NumpyPolicy):
-        def stepper(self, batch: int) -> PolicyStep:
+        def stepper(self, batch: int, min_step: float = 0.0) -> PolicyStep:
             return lambda x, goal, rows=None: x.copy()
 
     still = StandStill(real.network, real.norm, env.model.weights)

@@ -29,7 +29,7 @@ class _Still(NumpyPolicy):
     def __init__(self, real: NumpyPolicy) -> None:
         self.network, self.norm = real.network, real.norm
 
-    def stepper(self, batch: int) -> PolicyStep:
+    def stepper(self, batch: int, min_step: float = 0.0) -> PolicyStep:
         return lambda x, goal, rows=None: x.copy()
 
 

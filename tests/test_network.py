@@ -141,3 +141,31 @@ def test_an_mlp_steps_a_row_alike_among_few_rows_and_many(goal_offset: bool) -> 
         pred, _ = model(torch.from_numpy(norm.features(xs, goals, goal_offset)).float()[:, None])
     assert np.allclose(batch, xs + pred[:, 0].double().numpy() * norm.step, atol=1e-5)
     assert not np.allclose(few[:2], policy.stepper(2)(xs[:2], goals[:2] + 0.5), atol=1e-3)  # it reads the goal
+
+
+@pytest.mark.parametrize("kind", ["lstm", "mlp"])
+@pytest.mark.parametrize("rows", [2, FEW_ROWS + 4])  # the compiled pass, and a batch's matrix products
+def test_a_step_shorter_than_min_step_is_lengthened_along_its_own_direction(
+    kind: Literal["lstm", "mlp"], rows: int
+) -> None:
+    # A network unsure of its way creeps; the planner lengthens such a step to `min_step`, keeping the
+    # network's direction, never past the head it aims at, and leaves every longer step as it was.
+    torch.manual_seed(3)
+    network = NetworkSettings(kind=kind, layers=2, units=16)
+    policy = NumpyPolicy(network, NORM, StepNetwork(network, 2).state_dict())
+    rng = np.random.default_rng(3)
+    xs = rng.uniform([0, -5], [20, 15], size=(rows, 2))
+    goals = rng.uniform([0, -5], [20, 15], size=(rows, 2))
+    goals[0] = xs[0] + [0.05, 0.0]  # its aim is nearer than min_step
+    raw = policy.stepper(rows)(xs, goals)
+    raw_len = np.linalg.norm(raw - xs, axis=1)
+    min_step = float(np.median(raw_len))  # half the steps are shorter
+    out = policy.stepper(rows, min_step)(xs, goals)
+    out_len = np.linalg.norm(out - xs, axis=1)
+    short = raw_len < min_step
+    assert 0 < short.sum() < rows
+    np.testing.assert_array_equal(out[~short], raw[~short])
+    want = np.minimum(min_step, np.linalg.norm(goals - xs, axis=1))
+    assert np.allclose(out_len[short], np.maximum(want[short], raw_len[short]))
+    cosine = ((out - xs) * (raw - xs)).sum(axis=1) / (out_len * raw_len)
+    assert np.allclose(cosine[short], 1.0)

@@ -27,7 +27,7 @@ class _FakePolicy(NumpyPolicy):
     def __init__(self, real: NumpyPolicy, move: Callable[[Array, np.random.Generator], Array]) -> None:
         self.network, self.norm, self._move = real.network, real.norm, move
 
-    def stepper(self, batch: int) -> PolicyStep:
+    def stepper(self, batch: int, min_step: float = 0.0) -> PolicyStep:
         rng = np.random.default_rng(batch)
         return lambda x, goal, rows=None: self._move(x, rng)
 

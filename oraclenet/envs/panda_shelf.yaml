@@ -54,6 +54,12 @@ planner:
   # The shelf's narrow compartments: RRT-Connect, when it has to take over, sometimes needs more than
   # the default 1 s (with 1 s, 2 of 1,000 benchmark queries went unsolved).
   fallback_time_s: 5.0
+  # Where the network is unsure of its way it creeps: the slowest of Table II's queries took 318 steps,
+  # most of them a tenth to a half of the 0.1 it was trained to take. A step shorter than 0.3 of that
+  # is lengthened to it, along the network's own direction (not past the head it aims at): the slowest
+  # plan of 488 queries that need the network 50.9 -> 34.2 ms, of 700 others 93.6 -> 46.6 ms, with the
+  # median, p99, repaired share and lengths as they were; 0.4 did worse (benchmarks/min_step.md).
+  min_step_fraction: 0.3
 # Oracle-labelled data aggregation after the first training, as the shipped model went through it; each
 # round fine-tunes on every round's labels at 2e-4 (the training's is 3e-3): a round on its own labels
 # alone, or at 1e-3 from a trained model, made it worse (benchmarks/aggregation/2026-12-21/README.md).

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from torch import nn
 
 from oraclenet.geometry.space import wrap_angle
-from oraclenet.learning.perceptron import FEW_ROWS, PerceptronWeights, perceptron_steps
+from oraclenet.learning.perceptron import FEW_ROWS, PerceptronWeights, lengthen, perceptron_steps
 from oraclenet.spec import NetworkSettings
 
 Array = NDArray[np.float64]
@@ -159,10 +159,12 @@ class NumpyPolicy:
             return None
         return (perceptron, *self._perceptron_norm)
 
-    def stepper(self, batch: int) -> PolicyStep:
+    def stepper(self, batch: int, min_step: float = 0.0) -> PolicyStep:
         """A step function for `batch` branches, with its LSTM state starting at zero and carried from
         call to call: row i of its input continues row i of the previous call (or branch `rows[i]`'s
-        state, where the call names its rows; the other branches' state waits).
+        state, where the call names its rows; the other branches' state waits). A step shorter than
+        `min_step` is lengthened to it along its own direction, not past its goal
+        (`oraclenet.learning.perceptron.lengthen`).
 
         An MLP's arithmetic is float32, as training's. Up to `FEW_ROWS` rows (a rollout's branches, or
         a batch of up to 64 queries) take the compiled pass (`oraclenet.learning.perceptron`), whose
@@ -179,16 +181,29 @@ class NumpyPolicy:
         c = [np.zeros((batch, units)) for _ in self.layers]
 
         def step(x: Array, goal: Array, rows: Rows | None = None) -> Array:
-            return self._step(x, goal, h, c, slice(None) if rows is None else rows)
+            return self._step(x, goal, h, c, slice(None) if rows is None else rows, min_step)
 
         return step
 
-    def _step(self, x: Array, goal: Array, h: list[Array], c: list[Array], rows: Rows | slice) -> Array:
+    def _step(
+        self, x: Array, goal: Array, h: list[Array], c: list[Array], rows: Rows | slice, min_step: float = 0.0
+    ) -> Array:
         """The next waypoint for each row of `x` (batch, dof), aiming at the same row of `goal`."""
         p = self._perceptron
         if p is not None and len(x) <= FEW_ROWS:
             lo, half, continuous = self._perceptron_norm
-            return perceptron_steps(p, x, goal, lo, half, continuous, self.network.goal_offset, self.norm.step)
+            return perceptron_steps(p, x, goal, lo, half, continuous, self.network.goal_offset, self.norm.step,
+                                    min_step)
+        stepped = self._network_step(x, goal, h, c, rows)
+        if min_step > 0.0:
+            x, goal = np.ascontiguousarray(x, dtype=np.float64), np.ascontiguousarray(goal, dtype=np.float64)
+            squared = ((stepped - x) ** 2).sum(axis=1)
+            for r in np.flatnonzero(squared < min_step * min_step).tolist():
+                lengthen(x, goal, stepped, r, float(np.sqrt(squared[r])), min_step, self._perceptron_norm[2])
+        return stepped
+
+    def _network_step(self, x: Array, goal: Array, h: list[Array], c: list[Array], rows: Rows | slice) -> Array:
+        p = self._perceptron
         z = self.norm.features(x, goal, self.network.goal_offset)
         if p is not None:  # a batch's many rows, in float32 as the compiled pass
             y = np.maximum(z.astype(np.float32) @ p.w0 + p.b0, np.float32(0.0))

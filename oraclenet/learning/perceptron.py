@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["FEW_ROWS", "PerceptronWeights", "perceptron_kernel", "perceptron_steps"]
+__all__ = ["FEW_ROWS", "PerceptronWeights", "lengthen", "perceptron_kernel", "perceptron_steps"]
 
 Array = NDArray[np.float64]
 Array32 = NDArray[np.float32]
@@ -60,17 +60,40 @@ class PerceptronWeights:
 
 def perceptron_steps(
     weights: PerceptronWeights, x: Array, goal: Array, lo: Array, half: Array, continuous: NDArray[np.bool_],
-    goal_offset: bool, step: float,
+    goal_offset: bool, step: float, min_step: float = 0.0,
 ) -> Array:
     """The next waypoint of each row of `x` (n, dof) aiming at the same row of `goal`: the features of
     `Normalisation.features` (goal − x the shortest way round on `continuous` axes), every layer with
-    its ReLU, the linear head, then x + head × `step`."""
+    its ReLU, the linear head, then x + head × `step`; a step shorter than `min_step` is lengthened to
+    it along its own direction, but not past the distance to its goal (`lengthen`)."""
     w = weights
     out: Array = _steps(
         np.ascontiguousarray(x, dtype=np.float64), np.ascontiguousarray(goal, dtype=np.float64), lo, half,
-        continuous, goal_offset, w.w0, w.b0, w.wh, w.bh, w.head_w, w.head_b, step,
+        continuous, goal_offset, w.w0, w.b0, w.wh, w.bh, w.head_w, w.head_b, step, min_step,
     )
     return out
+
+
+@njit(cache=True, nogil=True)
+def lengthen(
+    x: Array, goal: Array, out: Array, r: int, length: float, min_step: float, continuous: NDArray[np.bool_]
+) -> None:
+    """Row r's step x → out, of `length`, stretched along its direction to `min_step`, or to the
+    distance from x to its goal (the shortest way round on `continuous` axes) where that is shorter;
+    never shortened. A network unsure of its way regresses to the mean of its targets and creeps: on
+    the 7-DOF shelf a rollout crept 300 steps at a tenth of the step it was trained to take."""
+    remaining = 0.0
+    for k in range(x.shape[1]):
+        d = goal[r, k] - x[r, k]
+        if continuous[k]:
+            d = d - 2.0 * math.pi * math.ceil((d - math.pi) / (2.0 * math.pi))
+        remaining += d * d
+    want = min(min_step, math.sqrt(remaining))
+    if length <= 0.0 or want <= length:
+        return
+    scale = want / length
+    for k in range(x.shape[1]):
+        out[r, k] = x[r, k] + (out[r, k] - x[r, k]) * scale
 
 
 @njit(cache=True, nogil=True)
@@ -128,6 +151,7 @@ def _layer(z: Array32, w: Array32, b: Array32, relu: bool) -> Array32:
 def _steps(
     x: Array, goal: Array, lo: Array, half: Array, continuous: NDArray[np.bool_], goal_offset: bool,
     w0: Array32, b0: Array32, wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, step: float,
+    min_step: float,
 ) -> Array:
     n, dof = x.shape
     z = np.empty((n, dof * (3 if goal_offset else 2)), dtype=np.float32)  # computed in float64, then rounded
@@ -146,8 +170,13 @@ def _steps(
     head = _layer(h, head_w, head_b, False)
     out = np.empty((n, dof))
     for r in range(n):
+        length = 0.0
         for k in range(dof):
-            out[r, k] = x[r, k] + np.float64(head[r, k]) * step
+            d = np.float64(head[r, k]) * step
+            out[r, k] = x[r, k] + d
+            length += d * d
+        if length < min_step * min_step:
+            lengthen(x, goal, out, r, math.sqrt(length), min_step, continuous)
     return out
 
 

@@ -50,9 +50,10 @@ Mask = NDArray[np.bool_]
 REPAIR_CHECKS = 128
 
 
-def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker) -> Advance | None:
-    """The compiled advance of `policy`'s rollouts over `checker`, or None where the rollout's own calls
-    are not these kernels (an LSTM, a robot or scene that FCL checks, nothing to hit)."""
+def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker, min_step: float = 0.0) -> Advance | None:
+    """The compiled advance of `policy`'s rollouts over `checker` (its steps lengthened to `min_step`, as
+    `NumpyPolicy.stepper`'s), or None where the rollout's own calls are not these kernels (an LSTM, a
+    robot or scene that FCL checks, nothing to hit)."""
     network = policy.compiled_pass()
     robot_args = robot_kernel_args(checker)
     if network is None or robot_args is None or not checker.compiled_steps:
@@ -60,7 +61,7 @@ def compiled_advance(policy: NumpyPolicy, checker: CollisionChecker) -> Advance 
     weights, n_lo, n_half, n_continuous = network
     space = checker.space
     net = (weights.w0, weights.b0, weights.wh, weights.bh, weights.head_w, weights.head_b, n_lo, n_half,
-           n_continuous, policy.network.goal_offset, float(policy.norm.step))
+           n_continuous, policy.network.goal_offset, float(policy.norm.step), float(min_step))
     bounds = (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), bool(space.wraps))
     fixed: tuple[Any, ...] = (*net, *bounds, *robot_args)  # `_advance`'s arguments after the step's own
 
@@ -142,7 +143,7 @@ def motion_free_kernel(
 @njit(cache=True, nogil=True)
 def _one_way_proposals(
     x: Array, n_lo: Array, n_half: Array, n_continuous: Mask, goal_offset: bool, w0: Array32, b0: Array32,
-    wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, step: float,
+    wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, step: float, min_step: float,
 ) -> Array:
     """`_advance`'s proposals of a one-way step: each pair's first row's network step toward its goal
     (the second row, which stays: it takes no pass)."""
@@ -153,7 +154,7 @@ def _one_way_proposals(
         ahead[k] = x[2 * k]
         goal[k] = x[2 * k + 1]
     stepped = perceptron_kernel(ahead, goal, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh, head_w, head_b,
-                                step)
+                                step, min_step)
     proposals = np.empty_like(x)
     for k in range(pairs):
         proposals[2 * k] = stepped[k]
@@ -233,7 +234,7 @@ def _advance(
     repaired: Mask, joined: Mask, short: Mask, checks: NDArray[np.int64],
     draws: Array, first: NDArray[np.int64], last: NDArray[np.int64],
     w0: Array32, b0: Array32, wh: Array32, bh: Array32, head_w: Array32, head_b: Array32, n_lo: Array, n_half: Array,
-    n_continuous: Mask, goal_offset: bool, step: float,
+    n_continuous: Mask, goal_offset: bool, step: float, min_step: float,
     lo: Array, hi: Array, continuous: Mask, wraps: bool,
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
@@ -279,12 +280,12 @@ def _advance(
     for s in range(most):
         if one_way:
             proposals = _one_way_proposals(x, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh, head_w,
-                                           head_b, step)
+                                           head_b, step, min_step)
         else:
             for i in range(rows):
                 aims[i] = x[i ^ 1]  # each branch aims at the other's head
             proposals = perceptron_kernel(x, aims, n_lo, n_half, n_continuous, goal_offset, w0, b0, wh, bh, head_w,
-                                          head_b, step)
+                                          head_b, step, min_step)
         if wraps:  # ConfigurationSpace.wrap
             for i in range(rows):
                 for d in range(dof):

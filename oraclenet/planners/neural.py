@@ -47,7 +47,8 @@ class OracleNetPlanner:
         self.checker = checker
         self.settings = settings = settings or PlannerSettings()
         self.epsilon = settings.repair_epsilon or policy.norm.step
-        self._advance = compiled_advance(policy, checker)  # None: every step in numpy calls
+        self.min_step = settings.min_step_fraction * policy.norm.step
+        self._advance = compiled_advance(policy, checker, self.min_step)  # None: every step in numpy calls
 
     def plan(self, start: ArrayLike, goal: ArrayLike, options: PlanOptions = PlanOptions()) -> PlanResult:
         result = self.plan_many([(start, goal)], options)[0]
@@ -136,7 +137,7 @@ class OracleNetPlanner:
         checker = self.checker
         return rollout_many(
             starts, goals,
-            step=self.policy.stepper((2 if bidirectional else 1) * len(starts)),
+            step=self.policy.stepper((2 if bidirectional else 1) * len(starts), self.min_step),
             are_valid=checker.are_valid,
             motions_are_free=checker.motions_are_free,
             wrap=checker.space.wrap,

@@ -86,7 +86,10 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
         "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None, "ompl_tries": 1,
         "sphere_clearance": None,
     },
-    "planner": {"shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None, "other_routes_above": 1.1},
+    "planner": {
+        "shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None, "other_routes_above": 1.1,
+        "min_step_fraction": 0.0,
+    },
     "aggregation": {"distil_base": False, "neural_success_floor": None},
 }
 
@@ -132,6 +135,10 @@ class PlannerSettings(Strict):
     # end (no fallback), polishes those paths alike, and keeps the shortest: two branches that meet
     # halfway now and then go round an obstacle on its long side (benchmarks/routes.md).
     other_routes_above: float = Field(default=1.1, ge=1)
+    # A network step shorter than this share of the step it was trained to take is lengthened to it,
+    # along its own direction and not past the head it aims at (0: as the network gives it). Data
+    # aggregation rolls the network out as it is, so that its creeping steps are labelled as stalls.
+    min_step_fraction: float = Field(default=0.0, ge=0, le=1)
 
     def deadline(self) -> float:
         """The default deadline of a plan in this environment, fallback included (seconds)."""
