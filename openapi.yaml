@@ -2532,6 +2532,7 @@ components:
             shortcut_attempts: 40
             shortcut_time_s: 0.02
             other_routes_above: 1.1
+            min_step_fraction: 0.0
         aggregation:
           $ref: '#/components/schemas/AggregationSettings'
           default:
@@ -3546,6 +3547,12 @@ components:
           minimum: 1.0
           title: Other Routes Above
           default: 1.1
+        min_step_fraction:
+          type: number
+          maximum: 1.0
+          minimum: 0.0
+          title: Min Step Fraction
+          default: 0.0
       additionalProperties: false
       type: object
       title: PlannerSettings
