@@ -56,9 +56,10 @@ planner:
   fallback_time_s: 5.0
   # Where the network is unsure of its way it creeps: the slowest of Table II's queries took 318 steps,
   # most of them a tenth to a half of the 0.1 it was trained to take. A step shorter than 0.3 of that
-  # is lengthened to it, along the network's own direction (not past the head it aims at): the slowest
-  # plan of 488 queries that need the network 50.9 -> 34.2 ms, of 700 others 93.6 -> 46.6 ms, with the
-  # median, p99, repaired share and lengths as they were; 0.4 did worse (benchmarks/min_step.md).
+  # is lengthened to it, along the network's own direction (not past the head it aims at). Side by side
+  # on Table II's 488 queries that need the network, and 472 others: the slowest plan 67.0 -> 50.9 ms and
+  # 115.6 -> 44.5 ms (the longest rollout 318 -> 215 and 793 -> 300 steps), with the median, repaired
+  # share, no-repair success and lengths as they were; 0.4 did worse (benchmarks/min_step.md).
   min_step_fraction: 0.3
 # Oracle-labelled data aggregation after the first training, as the shipped model went through it; each
 # round fine-tunes on every round's labels at 2e-4 (the training's is 3e-3): a round on its own labels
