@@ -22,3 +22,13 @@ def test_each_query_that_needs_the_network_is_timed_over_every_try() -> None:
     one_try, _ = run_benchmark(env, 16, rrtstar_queries=0, astar_queries=0, tries=1)
     assert "time_s_fastest" not in one_try["nontrivial"]
     assert one_try["nontrivial"]["queries"] == nt["queries"]
+
+
+def test_the_same_queries_give_the_same_length_ratios_run_after_run() -> None:
+    # A*'s path is shortcut at random after its rewiring: unseeded, its worst ratio to OracleNet's moved
+    # by a few hundredths from one run of the table to the next.
+    env = load_environment("difficult1", MODELS)
+    first, _ = run_benchmark(env, 12, rrtstar_queries=0, astar_queries=12, tries=1)
+    again, _ = run_benchmark(env, 12, rrtstar_queries=0, astar_queries=12, tries=1)
+    assert first["length_ratio"]["astar"]["n"] > 0
+    assert first["length_ratio"]["astar"] == again["length_ratio"]["astar"]

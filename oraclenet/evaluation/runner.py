@@ -82,7 +82,9 @@ def run_benchmark(
     for i, (s, g) in enumerate(pairs):
         records["oraclenet"].append(oraclenet.plan(s, g, PlanOptions(seed=i)))
         records["norepair"].append(oraclenet.plan(s, g, PlanOptions(seed=i, repair=False, fallback=False)))
-        records["astar"].append(astar.plan(s, g) if astar is not None and i < n_astar else None)
+        # seeded as OracleNet's: the shortcuts after its rewiring draw at random, so an unseeded A* path
+        # came out 1-2% longer or shorter from one run to the next (and the worst ratio with it)
+        records["astar"].append(astar.plan(s, g, PlanOptions(seed=i)) if astar is not None and i < n_astar else None)
         records["rrtstar"].append(rrtstar.plan(s, g, PlanOptions(seed=i + 1)) if i < n_rrt else None)
         if progress is not None:
             progress(i + 1, queries)
