@@ -121,6 +121,7 @@ def nontrivial_table(rows: list[dict[str, Any]]) -> str:
 def _tail_ms(t: dict[str, float]) -> str:
     return f"{t['median'] * 1e3:.1f} / {t['p99'] * 1e3:.1f} / {t['max'] * 1e3:.1f}"
 
+
 def _machines(rows: list[dict[str, Any]]) -> str:
     """Where the rows were measured: rows are merged in from runs on other days, maybe other machines."""
     def of(row: dict[str, Any]) -> str:

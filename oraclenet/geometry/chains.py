@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.certificates import BOX_PAD, chain_clearance, link_speeds, rectangle_gap
 from oraclenet.geometry.planar import Footprint
+from oraclenet.geometry.space import shortest_turn
 
 __all__ = [
     "MIDDLE_FIRST", "bisection_order", "chain_hits", "chain_hits_kernel", "chain_motion_hit_at",
@@ -191,7 +192,7 @@ def _motion_hit_at(
     for d in range(dof):
         dd = b[d] - a[d]
         if continuous[d]:
-            dd = dd - _TWO_PI * math.ceil((dd - math.pi) / _TWO_PI)
+            dd = shortest_turn(dd)
         delta[d] = dd
         total += dd * dd
     n = max(1, math.ceil(math.sqrt(total) / resolution))

@@ -24,6 +24,13 @@ def wrap_angle(d: ArrayLike) -> Array:
     return out
 
 
+@njit(cache=True, nogil=True)
+def shortest_turn(d: float) -> float:
+    """`wrap_angle` of one angle, for compiled code: d mapped into (−π, π]."""
+    out: float = d - TWO_PI * np.ceil((d - np.pi) / TWO_PI)
+    return out
+
+
 class ConfigurationSpace:
     """An axis-aligned box in R^d, whose `continuous` axes (if any) wrap around."""
 
@@ -127,7 +134,7 @@ def _path_length(path: Array, continuous: NDArray[np.bool_]) -> float:
         for k in range(path.shape[1]):
             d = path[t, k] - path[t - 1, k]
             if continuous[k]:
-                d = d - TWO_PI * np.ceil((d - np.pi) / TWO_PI)
+                d = shortest_turn(d)
             s += d * d
         total += np.sqrt(s)
     return total

@@ -24,6 +24,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from oraclenet.geometry.space import shortest_turn
+
 __all__ = ["FEW_ROWS", "PerceptronWeights", "lengthen", "perceptron_kernel", "perceptron_steps"]
 
 Array = NDArray[np.float64]
@@ -86,7 +88,7 @@ def lengthen(
     for k in range(x.shape[1]):
         d = goal[r, k] - x[r, k]
         if continuous[k]:
-            d = d - 2.0 * math.pi * math.ceil((d - math.pi) / (2.0 * math.pi))
+            d = shortest_turn(d)
         remaining += d * d
     want = min(min_step, math.sqrt(remaining))
     if length <= 0.0 or want <= length:
@@ -162,7 +164,7 @@ def _steps(
             if goal_offset:
                 d = goal[r, k] - x[r, k]
                 if continuous[k]:
-                    d = d - 2.0 * math.pi * math.ceil((d - math.pi) / (2.0 * math.pi))
+                    d = shortest_turn(d)
                 z[r, 2 * dof + k] = d / half[k]
     h = _layer(z, w0, b0, True)
     for layer in range(wh.shape[0]):

@@ -18,15 +18,15 @@ from numba import njit
 from numpy.typing import NDArray
 
 from oraclenet.geometry.chains import bisection_order
+from oraclenet.geometry.space import TWO_PI, shortest_turn
 from oraclenet.robots.sphere_stage import (
-    _BOX_LO,
-    _PAIR_SA,
     _SHAPE_BODY,
     CERTAIN,
     CLEAR,
     UNKNOWN,
     _buffers,
     _verdict,
+    most_tests,
     tests_of,
 )
 
@@ -40,26 +40,14 @@ Arm = tuple[Any, ...]  # `SerialArmModel.stage_arrays`
 # (k, shapes, 4, 4); and their FCL tests (configuration row, shape, other: `tests_of`)
 MotionStage = tuple[NDArray[np.int8], Array, Index, Array, Index, Index, Index]
 
-_TWO_PI = 2.0 * math.pi
-
 
 @njit(cache=True, nogil=True)
-def _room(rows: Index, need: int) -> Index:
-    """`rows`, or a copy with room for `need` (twice as many, at least)."""
+def _room(rows: Any, need: int) -> Any:
+    """`rows` (of any shape), or a copy with room for `need` rows (twice as many, at least)."""
     if need <= rows.shape[0]:
         return rows
-    grown = np.empty(max(need, 2 * rows.shape[0]), dtype=rows.dtype)
+    grown = np.empty((max(need, 2 * rows.shape[0]),) + rows.shape[1:], dtype=rows.dtype)
     grown[: rows.shape[0]] = rows
-    return grown
-
-
-@njit(cache=True, nogil=True)
-def _room_frames(frames: Array, need: int) -> Array:
-    """`frames` (k, shapes, 4, 4), or a copy with room for `need` (twice as many, at least)."""
-    if need <= frames.shape[0]:
-        return frames
-    grown = np.empty((max(need, 2 * frames.shape[0]), *frames.shape[1:]))
-    grown[: frames.shape[0]] = frames
     return grown
 
 
@@ -78,7 +66,7 @@ def motion_stage(
     n, dof = starts.shape
     frames, motion, placed, centres, balls, bounds = _buffers(arm, dof)
     shapes = arm[_SHAPE_BODY].shape[0]
-    per = shapes * arm[_BOX_LO].shape[0] + arm[_PAIR_SA].shape[0]  # the most tests of one configuration
+    per = most_tests(arm)
     delta = np.empty((n, dof))
     steps = np.ones(n, dtype=np.int64)
     out = np.zeros(n, dtype=np.int8)
@@ -94,7 +82,7 @@ def motion_stage(
         for d in range(dof):
             dd = ends[m, d] - starts[m, d]
             if continuous[d]:
-                dd = dd - _TWO_PI * math.ceil((dd - math.pi) / _TWO_PI)
+                dd = shortest_turn(dd)
             delta[m, d] = dd
             total += dd * dd
         steps[m] = max(1, math.ceil(math.sqrt(total) / resolution))
@@ -125,7 +113,7 @@ def motion_stage(
                     for d in range(dof):
                         v = starts[m, d] + t * delta[m, d]
                         if continuous[d]:
-                            v = lo[d] + (v - lo[d]) % _TWO_PI
+                            v = lo[d] + (v - lo[d]) % TWO_PI
                         inside = inside and lo[d] <= v <= hi[d]
                         q[d] = v
                     status = CERTAIN if not inside else _verdict(q, arm, frames, motion, placed, centres, balls,
@@ -137,7 +125,7 @@ def motion_stage(
                     verdict = UNKNOWN
                     unknown[found] = q
                     owner[found] = m
-                    held = _room_frames(held, found + 1)
+                    held = _room(held, found + 1)
                     held[found] = placed
                     cfg, one, other = _room(cfg, tests + per), _room(one, tests + per), _room(other, tests + per)
                     tests = tests_of(found, placed, arm, centres, wlo, whi, cfg, one, other, tests)

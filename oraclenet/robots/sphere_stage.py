@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "sphere_stage", "tests_of"]
+__all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "most_tests", "sphere_stage", "tests_of"]
 
 Array = NDArray[np.float64]
 Index = NDArray[np.intp]
@@ -255,12 +255,20 @@ def _boxes_meet(a_lo: Array, a_hi: Array, i: int, b_lo: Array, b_hi: Array, j: i
 
 
 @njit(cache=True, nogil=True)
+def most_tests(arm: Arm) -> int:
+    """Room for the FCL tests `tests_of` lists for one configuration, at most: each shape against each scene
+    piece, and each self pair."""
+    most: int = arm[_SHAPE_BODY].shape[0] * arm[_BOX_LO].shape[0] + arm[_PAIR_SA].shape[0]
+    return most
+
+
+@njit(cache=True, nogil=True)
 def tests_of(
     k: int, here: Array, arm: Arm, centres: Array, wlo: Array, whi: Array, cfg: Index, one: Index, other: Index,
     found: int,
 ) -> int:
     """Append configuration k's FCL tests to (cfg, one, other) from `found` (which they must have room
-    for: shapes x pieces + self pairs more), given its shapes' world frames `here` and sphere centres
+    for: `most_tests` more), given its shapes' world frames `here` and sphere centres
     `centres` as `_verdict` left them; the new count. A test is made where the two world boxes meet and
     some of their spheres touch; scene pieces first, shape by shape, then the self pairs."""
     shape_body, shape_center, shape_half = arm[_SHAPE_BODY], arm[_SHAPE_CENTER], arm[_SHAPE_HALF]
@@ -304,7 +312,7 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
     certain = np.zeros(n, dtype=np.bool_)
     placed = np.zeros((n, shapes, 4, 4))
     placed[:, :, 3, 3] = 1.0  # `_place` fills the other rows
-    cap = n * (shapes * arm[_BOX_LO].shape[0] + arm[_PAIR_SA].shape[0])
+    cap = n * most_tests(arm)
     cfg, one, other = np.empty(cap, dtype=np.intp), np.empty(cap, dtype=np.intp), np.empty(cap, dtype=np.intp)
     wlo, whi = np.empty((shapes, 3)), np.empty((shapes, 3))
     found = 0
