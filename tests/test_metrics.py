@@ -128,14 +128,19 @@ def test_nontrivial_figures_leave_out_the_direct_queries() -> None:
     assert "time_s_fastest" not in nt
 
 
-def test_each_querys_fastest_try_is_reported_beside_the_first_pass() -> None:
-    # A busy spell of the shared host lands on one try of a query: its fastest try is the planner's own.
+def test_the_tail_is_timed_on_the_planners_own_pass_with_the_first_and_the_fastest_beside_it() -> None:
+    # The first pass follows each previous query's baselines (cold caches); the second is the planner's
+    # own; a busy spell of the shared host lands on one try of a query, and its fastest try is apart from it.
     ours = [_result(5.0, t, neural_success=True, proposals=10) for t in (0.010, 0.090, 0.020)]
     nt = nontrivial(ours, ours, tries=[[0.010, 0.011, 0.012], [0.090, 0.012, 0.013], [0.020, 0.030, 0.019]])
-    assert nt["time_s"]["max"] == pytest.approx(0.090)
+    assert nt["time_s_pass"] == "own"
+    assert nt["time_s"]["median"] == pytest.approx(0.012) and nt["time_s"]["max"] == pytest.approx(0.030)
+    assert nt["time_s_interleaved"]["max"] == pytest.approx(0.090)
     assert nt["time_s_fastest"]["tries"] == 3
     assert nt["time_s_fastest"]["median"] == pytest.approx(0.012)
     assert nt["time_s_fastest"]["max"] == pytest.approx(0.019)
+    alone = nontrivial(ours, ours, tries=[[0.010], [0.090], [0.020]])
+    assert alone["time_s_pass"] == "interleaved" and alone["time_s"]["max"] == pytest.approx(0.090)
     row = _row(direct_rate=0.0, length_ratio={"astar": None, "rrtstar": None}, nontrivial={
         **nt, "success_rate": 1.0, "neural_success_rate": 1.0, "no_repair_success_rate": 1.0,
         "time_s": {"median": 0.002, "p99": 0.004, "max": 0.009},

@@ -15,12 +15,15 @@ def test_each_query_that_needs_the_network_is_timed_over_every_try() -> None:
     row, raw = run_benchmark(env, 16, rrtstar_queries=0, astar_queries=0, tries=2)
     nt = row["nontrivial"]
     assert nt["queries"] == sum(not r.stats.direct for r in raw["records"]["oraclenet"]) > 0
-    fastest, first = nt["time_s_fastest"], nt["time_s"]
-    assert fastest["tries"] == 2
-    # each query's fastest try is no slower than its first, whatever the host did meanwhile
-    assert fastest["median"] <= first["median"] and fastest["max"] <= first["max"]
+    fastest, own, first = nt["time_s_fastest"], nt["time_s"], nt["time_s_interleaved"]
+    assert fastest["tries"] == 2 and nt["time_s_pass"] == "own"
+    # each query's fastest try is no slower than either pass, whatever the host did meanwhile
+    for t in (own, first):
+        assert fastest["median"] <= t["median"] and fastest["max"] <= t["max"]
+    # the first pass is the records' own: the plans interleaved with the baselines
+    assert first["max"] == max(r.timings["total_s"] for r in raw["records"]["oraclenet"] if not r.stats.direct)
     one_try, _ = run_benchmark(env, 16, rrtstar_queries=0, astar_queries=0, tries=1)
-    assert "time_s_fastest" not in one_try["nontrivial"]
+    assert "time_s_fastest" not in one_try["nontrivial"] and one_try["nontrivial"]["time_s_pass"] == "interleaved"
     assert one_try["nontrivial"]["queries"] == nt["queries"]
 
 

@@ -77,8 +77,11 @@ def nontrivial(ours: Records, no_repair: Records, tries: Sequence[Sequence[float
     """The figures over the queries that need the network: those where no single free straight motion
     joined start and goal (`stats.direct`). `ours` is the product's run (repair and fallback on),
     `no_repair` the same queries with both off. `repaired_step_share` is repairs over all proposals.
-    `tries`: each such query's plan times over several tries, in order (the first is `ours`'s); their
-    fastest, per query, is the planner's own time apart from the host's busy spells (`time_s_fastest`)."""
+
+    `tries`: each such query's plan times over several passes, in order. The first is `ours`'s, which
+    followed the previous query's baseline plans (`time_s_interleaved`); the second, a pass of the
+    planner's own over the queries, gives `time_s`; each query's fastest over all of them is the planner's
+    time apart from the host's busy spells (`time_s_fastest`). With fewer than two, `time_s` is `ours`'s."""
     keep = [i for i, r in enumerate(ours) if r is not None and not r.stats.direct]
     mine = [ours[i] for i in keep]
     bare = [no_repair[i] for i in keep]
@@ -88,6 +91,7 @@ def nontrivial(ours: Records, no_repair: Records, tries: Sequence[Sequence[float
     proposals = sum(r.stats.proposals for r in mine if r is not None)
     repairs = sum(r.stats.repairs for r in mine if r is not None)
     spent = np.array([r.timings["total_s"] for r in mine if r is not None])
+    passes = min((len(t) for t in tries), default=0)
     return {
         "queries": n,
         "success_rate": rate(mine, lambda r: r.success, n),
@@ -95,9 +99,12 @@ def nontrivial(ours: Records, no_repair: Records, tries: Sequence[Sequence[float
         "no_repair_success_rate": rate(bare, lambda r: r.success, n),
         "fallback_rate": rate(mine, lambda r: r.stats.fallback, n),
         "repaired_step_share": repairs / proposals if proposals else 0.0,
-        "time_s": _tail(spent),
-        **({"time_s_fastest": {"tries": min(len(t) for t in tries), **_tail(np.array([min(t) for t in tries]))}}
-           if tries else {}),
+        "time_s": _tail(np.array([t[1] for t in tries])) if passes >= 2 else _tail(spent),
+        "time_s_pass": "own" if passes >= 2 else "interleaved",
+        **({
+            "time_s_interleaved": _tail(spent),
+            "time_s_fastest": {"tries": passes, **_tail(np.array([min(t) for t in tries]))},
+        } if passes >= 2 else {}),
     }
 
 

@@ -103,17 +103,18 @@ def nontrivial_table(rows: list[dict[str, Any]]) -> str:
         nt = r.get("nontrivial") or {}
         if not nt.get("queries"):
             continue
-        t, fastest = nt["time_s"], nt.get("time_s_fastest")
+        t, fastest, first = nt["time_s"], nt.get("time_s_fastest"), nt.get("time_s_interleaved")
         body.append([
             r["environment"], f"{r['direct_rate']:.1%}", nt["queries"], f"{nt['success_rate']:.1%}",
             f"{nt['neural_success_rate']:.1%}", f"{nt['no_repair_success_rate']:.1%}", f"{nt['fallback_rate']:.1%}",
-            f"{nt['repaired_step_share']:.1%}", _tail_ms(t), _tail_ms(fastest) if fastest else "–",
+            f"{nt['repaired_step_share']:.1%}", _tail_ms(t), _tail_ms(first) if first else "–",
+            _tail_ms(fastest) if fastest else "–",
             ", ".join(nontrivial_targets_missed(r)) or "none",
         ])
     columns = [
         "Environment", "direct (all queries)", "non-trivial queries", "success", "neural (no fallback)", "no repair",
         "fallback", "repaired share of branch steps", "median / p99 / max (ms)",
-        "each query's fastest of its tries: median / p99 / max (ms)", "targets missed",
+        "first pass, after each previous query's A* and RRT* plans: median / p99 / max (ms)", "each query's fastest of its tries: median / p99 / max (ms)", "targets missed",
     ]
     return _markdown(columns, body)
 
@@ -163,10 +164,13 @@ def write_table(out: Path, table_name: str, rows: list[dict[str, Any]]) -> list[
         nontrivial = (
             "\n## Queries that need the network\n\n"
             "Over the queries no single straight motion solves; `repaired share` is repairs over all branch "
-            "proposals; times are the product's plans (repair and fallback on), failures included. Every query "
-            "here was planned again in passes of its own after the first (`tries` in the JSON; plans are seeded, "
-            "so each try plans as the first did): the first pass's times are the table's, and each query's "
-            "fastest try shows what of the tail was this shared host's load, not the planner.\n\n"
+            "proposals; times are the product's plans (repair and fallback on), failures included. Plans are "
+            "seeded, so each pass over these queries plans as the first did (`tries` in the JSON). The first pass "
+            "interleaves the baselines: each OracleNet plan there follows the previous query's A* plan and RRT*'s "
+            "(a second's search on the first `rrtstar_queries`), which leave the caches cold for it. The table's "
+            "times are the next pass, OracleNet's own over the same queries, one plan after another as a "
+            "planning service runs them; each query's fastest over all passes shows what of the tail was this "
+            "shared host's load, not the planner. The targets are checked on OracleNet's own pass.\n\n"
         )
         atomic.write_text(
             out / f"{table_name}.md",

@@ -61,8 +61,9 @@ def run_benchmark(
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """Returns the table row and the raw per-query records (for figures). RRT* and A* run on the first
     `rrtstar_queries` and `astar_queries` queries (None: all); an environment whose oracle is not a
-    grid has no A*. OracleNet plans each query that needs the network `tries` times in all, the others
-    in passes of their own after the first (`nontrivial`'s `time_s_fastest`)."""
+    grid has no A*. OracleNet plans each query that needs the network `tries` times in all: first
+    interleaved with the baselines, then in passes of its own (`nontrivial`'s `time_s` is the first of
+    those, `time_s_interleaved` the first pass, `time_s_fastest` each query's fastest)."""
     rng = np.random.default_rng(seed)
     pairs = random_queries(env, queries, rng)
     n_rrt = queries if rrtstar_queries is None else min(queries, rrtstar_queries)
@@ -88,9 +89,12 @@ def run_benchmark(
         records["rrtstar"].append(rrtstar.plan(s, g, PlanOptions(seed=i + 1)) if i < n_rrt else None)
         if progress is not None:
             progress(i + 1, queries)
-    # This host's cores are shared: a spell of other tenants' load lands on some plans and is no
-    # planner's time, so every try after the first is a pass of its own over the queries, away from the
-    # A* and RRT* runs the first pass interleaves. Plans are seeded: each try plans as the first did.
+    # In the first pass each plan follows the previous query's RRT* search (a second of it) and A*'s,
+    # which leave the caches cold: on the 2D maps, a plan's median after RRT*'s search was 2.3-3.6x
+    # that of OracleNet's own pass, and garbage collection no part of it (benchmarks/first_pass.md).
+    # So the tail is timed again in passes of OracleNet's own; and as this host's cores are shared,
+    # each query's fastest try shows what of it was other tenants' load. Plans are seeded: each try
+    # plans as the first did.
     tried = {
         i: [r.timings["total_s"]] for i, r in enumerate(records["oraclenet"]) if r is not None and not r.stats.direct
     }
