@@ -140,7 +140,7 @@ def test_the_tail_is_timed_on_the_planners_own_pass_with_the_first_and_the_faste
     assert nt["time_s_fastest"]["median"] == pytest.approx(0.012)
     assert nt["time_s_fastest"]["max"] == pytest.approx(0.019)
     alone = nontrivial(ours, ours, tries=[[0.010], [0.090], [0.020]])
-    assert alone["time_s_pass"] == "interleaved" and alone["time_s"]["max"] == pytest.approx(0.090)
+    assert alone["time_s_pass"] == "first" and alone["time_s"]["max"] == pytest.approx(0.090)
     row = _row(direct_rate=0.0, length_ratio={"astar": None, "rrtstar": None}, nontrivial={
         **nt, "success_rate": 1.0, "neural_success_rate": 1.0, "no_repair_success_rate": 1.0,
         "time_s": {"median": 0.002, "p99": 0.004, "max": 0.009},

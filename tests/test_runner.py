@@ -23,7 +23,7 @@ def test_each_query_that_needs_the_network_is_timed_over_every_try() -> None:
     # the first pass is the records' own: the plans interleaved with the baselines
     assert first["max"] == max(r.timings["total_s"] for r in raw["records"]["oraclenet"] if not r.stats.direct)
     one_try, _ = run_benchmark(env, 16, rrtstar_queries=0, astar_queries=0, tries=1)
-    assert "time_s_fastest" not in one_try["nontrivial"] and one_try["nontrivial"]["time_s_pass"] == "interleaved"
+    assert "time_s_fastest" not in one_try["nontrivial"] and one_try["nontrivial"]["time_s_pass"] == "first"
     assert one_try["nontrivial"]["queries"] == nt["queries"]
 
 

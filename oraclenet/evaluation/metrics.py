@@ -81,7 +81,8 @@ def nontrivial(ours: Records, no_repair: Records, tries: Sequence[Sequence[float
     `tries`: each such query's plan times over several passes, in order. The first is `ours`'s, which
     followed the previous query's baseline plans (`time_s_interleaved`); the second, a pass of the
     planner's own over the queries, gives `time_s`; each query's fastest over all of them is the planner's
-    time apart from the host's busy spells (`time_s_fastest`). With fewer than two, `time_s` is `ours`'s."""
+    time apart from the host's busy spells (`time_s_fastest`). With fewer than two, `time_s` is `ours`'s
+    (`time_s_pass`: "first", else "own")."""
     keep = [i for i, r in enumerate(ours) if r is not None and not r.stats.direct]
     mine = [ours[i] for i in keep]
     bare = [no_repair[i] for i in keep]
@@ -100,7 +101,7 @@ def nontrivial(ours: Records, no_repair: Records, tries: Sequence[Sequence[float
         "fallback_rate": rate(mine, lambda r: r.stats.fallback, n),
         "repaired_step_share": repairs / proposals if proposals else 0.0,
         "time_s": _tail(np.array([t[1] for t in tries])) if passes >= 2 else _tail(spent),
-        "time_s_pass": "own" if passes >= 2 else "interleaved",
+        "time_s_pass": "own" if passes >= 2 else "first",
         **({
             "time_s_interleaved": _tail(spent),
             "time_s_fastest": {"tries": passes, **_tail(np.array([min(t) for t in tries]))},
