@@ -1,7 +1,8 @@
 """Fixed time: OracleNet against RRT-Connect as users get it (OMPL's RRT-Connect, OMPL's path simplifier,
 then the same rewiring and shortcuts), on the same random valid queries that no straight motion solves,
-side by side in one process on the same collision checker; then the same queries as one batch
-(`plan_many`), and under deadlines.
+in one process on the same collision checker, each planner in passes of its own taking turns (and one
+pass interleaved query by query, beside); then the same queries as one batch (`plan_many`), and under
+deadlines.
 
     python benchmarks/fixed_time.py simple1 difficult1 difficult3 arm3 arm4 arm6 panda_shelf --queries 100
 
@@ -39,9 +40,14 @@ def _times(t_ms: np.ndarray) -> dict[str, float]:
 
 
 def measure(name: str, queries: int, deadline_ms: float | None, repeats: int = 1) -> dict[str, Any]:
-    """`repeats` > 1: every query planned that many times by both planners (in rounds, interleaved), and
-    besides every plan's time, each query's fastest: this machine's cores are shared, and what another
-    tenant's load adds to a plan is not the planner's."""
+    """Each planner plans the queries in `repeats` passes of its own, one plan after another as a service
+    runs them, the two taking turns pass by pass (in either order by turns, so both see the host's busy
+    spells alike); `repeats` > 1 adds each query's fastest, as this machine's cores are shared and what
+    another tenant's load adds to a plan is not the planner's. A pass interleaved query by query comes
+    first, apart (`interleaved`): there each OracleNet plan follows an RRT-Connect plan, whose search of
+    some milliseconds leaves the caches cold for it, which OracleNet's sub-millisecond plans hardly do
+    for RRT-Connect's (in two runs: OracleNet's median there 41-64% up on the maps and 9-41% on the
+    planar arms, RRT-Connect's -9% to +22%, as the host's spells had it)."""
     env = load_environment(name, "models")
     checker = env.checker
     pairs = nontrivial_queries(checker, queries, np.random.default_rng(21))
@@ -52,20 +58,23 @@ def measure(name: str, queries: int, deadline_ms: float | None, repeats: int = 1
         ours_planner.plan(s, g, PlanOptions(seed=i))
         rrt.plan(s, g, PlanOptions(seed=i))
     ours, theirs = [], []
+    for i, (s, g) in enumerate(pairs):  # plans are seeded: every pass plans as this one
+        ours.append(ours_planner.plan(s, g, PlanOptions(seed=i)))
+        theirs.append(rrt.plan(s, g, PlanOptions(seed=i)))
+    interleaved_o = _times(np.array([r.timings["total_s"] * 1e3 for r in ours]))
+    interleaved_t = _times(np.array([r.timings["total_s"] * 1e3 for r in theirs]))
     ours_ms, theirs_ms = np.zeros((repeats, len(pairs))), np.zeros((repeats, len(pairs)))
     for round_ in range(repeats):
-        for i, (s, g) in enumerate(pairs):  # interleaved: both see the same machine load
-            a, b = ours_planner.plan(s, g, PlanOptions(seed=i)), rrt.plan(s, g, PlanOptions(seed=i))
-            ours_ms[round_, i], theirs_ms[round_, i] = a.timings["total_s"] * 1e3, b.timings["total_s"] * 1e3
-            if not round_:
-                ours.append(a)
-                theirs.append(b)
+        turns = ((ours_planner, ours_ms), (rrt, theirs_ms))
+        for planner, spent in turns if round_ % 2 == 0 else turns[::-1]:
+            for i, (s, g) in enumerate(pairs):
+                spent[round_, i] = planner.plan(s, g, PlanOptions(seed=i)).timings["total_s"] * 1e3
     both = [(a, b) for a, b in zip(ours, theirs) if a.success and b.success]
     ratios = np.array([a.length / b.length for a, b in both if b.length > 0])
     t0 = time.perf_counter()
     batch = ours_planner.plan_many(pairs, PlanOptions(), seeds=list(range(len(pairs))))
     batch_s = time.perf_counter() - t0
-    one_by_one_s = sum(r.timings["total_s"] for r in ours)
+    one_by_one_s = float(ours_ms[0].sum()) / 1e3  # its own first pass
     kind = env.spec.robot.kind
     deadline = deadline_ms if deadline_ms is not None else P99_TARGET_MS[kind]
     timed = [ours_planner.plan(s, g, PlanOptions(seed=i, timeout_s=deadline / 1e3)) for i, (s, g) in enumerate(pairs)]
@@ -79,6 +88,8 @@ def measure(name: str, queries: int, deadline_ms: float | None, repeats: int = 1
         "oraclenet_ms": o, "rrtconnect_ms": t,
         "speed_ratio_medians": t["median"] / o["median"],
         "fastest_of_repeats": fastest,
+        "interleaved": {"oraclenet_ms": interleaved_o, "rrtconnect_ms": interleaved_t,
+                        "speed_ratio_medians": interleaved_t["median"] / interleaved_o["median"]},
         "length_ratio_mean": float(ratios.mean()), "length_ratio_max": float(ratios.max()),
         "oraclenet_success": float(np.mean([r.success for r in ours])),
         "oraclenet_neural_success": float(np.mean([r.stats.neural_success for r in ours])),
@@ -110,18 +121,24 @@ def markdown(rows: list[dict[str, Any]], command: str) -> str:
     lines = [
         "# Fixed time: OracleNet against RRT-Connect + simplify + rewire",
         "",
-        f"`{command}` on {machine()}: one process, one plan at a time, the two planners interleaved on the",
-        "same queries (random valid pairs that no straight motion joins) and the same collision checker.",
+        f"`{command}` on {machine()}: one process, one plan at a time, on the same queries (random valid",
+        "pairs that no straight motion joins) and the same collision checker. Each planner plans them in",
+        "passes of its own, one plan after another as a service runs them, the two taking turns pass by pass;",
+        "a pass interleaved query by query, beside, has each OracleNet plan follow an RRT-Connect plan, whose",
+        "search leaves the caches cold for it (in two runs, OracleNet's median there was 41-64% up on the maps",
+        "and 9-41% on the planar arms; RRT-Connect's moved -9% to +22%).",
         "RRT-Connect is the service's `rrtconnect` planner: OMPL's RRT-Connect, OMPL's simplifier, then the",
         "same rewiring and shortcuts as OracleNet. Targets: OracleNet ≥ 10× faster (ratio of medians) with",
         "paths no longer; p99 ≤ 5 ms (2D), ≤ 20 ms (planar arms), ≤ 30 ms (7-DOF); max ≤ 2 × p99.",
         "",
         "| env | OracleNet median / p99 / max (ms) | RRT-Connect median / p99 (ms) | speed ratio | length ratio "
-        "(mean / max) | success (neural) | batch: plans/s (× one by one) | deadline: overrun max (ms), success |",
-        "|---|---|---|---|---|---|---|---|",
+        "(mean / max) | success (neural) | batch: plans/s (× one by one) | deadline: overrun max (ms), success "
+        "| interleaved query by query: OracleNet / RRT-Connect median (ms), speed ratio |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         o, t, tg, b, d = r["oraclenet_ms"], r["rrtconnect_ms"], r["targets"], r["batch"], r["deadline"]
+        mixed = r["interleaved"]
         times = f"{o['median']:.1f} / {o['p99']:.1f} / {o['max']:.1f}"
         ratio = f"{r['speed_ratio_medians']:.1f}×"
         length = f"{r['length_ratio_mean']:.3f}"
@@ -132,7 +149,9 @@ def markdown(rows: list[dict[str, Any]], command: str) -> str:
             f"| {flag(tg['length_le_rrtconnect'], length)} / {r['length_ratio_max']:.2f} "
             f"| {r['oraclenet_success']:.1%} ({r['oraclenet_neural_success']:.1%}) "
             f"| {b['plans_per_s']:.0f} ({b['gain']:.1f}×) "
-            f"| {flag(d['within_5ms'], overrun)} at {d['deadline_ms']:g} ms, {d['success']:.0%} |"
+            f"| {flag(d['within_5ms'], overrun)} at {d['deadline_ms']:g} ms, {d['success']:.0%} "
+            f"| {mixed['oraclenet_ms']['median']:.2f} / {mixed['rrtconnect_ms']['median']:.1f}, "
+            f"{mixed['speed_ratio_medians']:.1f}× |"
         )
     repeats = rows[0]["fastest_of_repeats"]["repeats"] if rows else 1
     if repeats > 1:
@@ -162,7 +181,7 @@ def main() -> int:
     parser.add_argument("--queries", type=int, default=100)
     parser.add_argument("--deadline-ms", type=float, default=None, help="default: the p99 target of the robot kind")
     parser.add_argument("--repeats", type=int, default=1,
-                        help="plans of each query by each planner, in rounds; > 1 adds each query's fastest")
+                        help="passes of each planner over the queries, taking turns; > 1 adds each query's fastest")
     parser.add_argument("--blas-threads", type=int, default=BLAS_THREADS,
                         help="numpy's BLAS threads, as the service's processes set them (0: OpenBLAS's default)")
     args = parser.parse_args()
