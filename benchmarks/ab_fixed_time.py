@@ -1,5 +1,8 @@
 """`fixed_time`'s figures of two checkouts side by side, on the same machine at the same time: each
-checkout's run in its own process, the two taking turns, so that a busy or slow spell hits both.
+checkout's run in its own process, the two taking turns, so that a busy or slow spell hits both. Both
+are timed by this checkout's `fixed_time.measure` (each over its own planners and models), so that a
+change to how it times (c247599: each planner's own passes, not interleaved query by query) does not
+pass for a change of the planners.
 
     git worktree add /tmp/before c4ada2b
     python benchmarks/ab_fixed_time.py /tmp/before . simple1 arm4 --queries 60 --turns 2
@@ -23,14 +26,17 @@ from oraclenet.evaluation import machine
 
 OUT = Path(__file__).resolve().parent
 # Each checkout's kernels loaded first, as `fixed_time`'s main does (a first use's load is not a plan's time).
-_ONE = ("import json, sys; import benchmarks.fixed_time as f; from oraclenet.kernels import compile_kernels; "
-        "compile_kernels(); print(json.dumps(f.measure(sys.argv[1], int(sys.argv[2]), None)))")
+_ONE = ("import importlib.util, json, sys; from oraclenet.kernels import compile_kernels; "
+        "spec = importlib.util.spec_from_file_location('fixed_time', sys.argv[3]); "
+        "f = importlib.util.module_from_spec(spec); spec.loader.exec_module(f); compile_kernels(); "
+        "print(json.dumps(f.measure(sys.argv[1], int(sys.argv[2]), None)))")
+MEASURE = OUT / "fixed_time.py"
 
 
 def _run(tree: Path, env: str, queries: int) -> dict[str, Any]:
     environ = {**os.environ, "PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1"}
-    out = subprocess.run([sys.executable, "-c", _ONE, env, str(queries)], cwd=tree, env=environ, check=True,
-                         capture_output=True, text=True).stdout
+    out = subprocess.run([sys.executable, "-c", _ONE, env, str(queries), str(MEASURE)], cwd=tree, env=environ,
+                         check=True, capture_output=True, text=True).stdout
     row: dict[str, Any] = json.loads(out.strip().splitlines()[-1])
     return row
 
@@ -58,7 +64,8 @@ def main() -> int:
     command = "python benchmarks/ab_fixed_time.py " + " ".join(sys.argv[1:])
     lines = ["# fixed_time, two checkouts side by side", "",
              f"`{command}` on {machine()}: each checkout's `fixed_time.measure` in its own process, the two taking "
-             "turns; RRT-Connect (with the checkout's own rewiring) runs beside OracleNet in each.", "",
+             "turns, both timed by this checkout's `fixed_time.measure`; RRT-Connect (with the checkout's own "
+             "rewiring) runs beside OracleNet in each.", "",
              "| turn | checkout | env | OracleNet median / p99 (ms) | RRT-Connect median (ms) | speed ratio "
              "| batch plans/s |", "|---|---|---|---|---|---|---|"]
     for r in rows:
