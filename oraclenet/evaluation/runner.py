@@ -90,7 +90,7 @@ def run_benchmark(
         if progress is not None:
             progress(i + 1, queries)
     # In the first pass each plan follows the previous query's RRT* search (a second of it) and A*'s,
-    # which leave the caches cold: on the 2D maps, a plan's median after RRT*'s search was 2.3-3.6x
+    # which leave the caches cold: on the 2D maps, a plan's median after RRT*'s search was 2.3-4.3x
     # that of OracleNet's own pass, and garbage collection no part of it (benchmarks/first_pass.md).
     # So the tail is timed again in passes of OracleNet's own; and as this host's cores are shared,
     # each query's fastest try shows what of it was other tenants' load. Plans are seeded: each try
