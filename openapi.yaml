@@ -263,7 +263,6 @@ paths:
                         fallback_time_s: 1.0
                         rrtstar_time_s: 1.0
                         shortcut_attempts: 40
-                        shortcut_time_s: 0.02
                         other_routes_above: 1.1
                       aggregation:
                         rounds: 0
@@ -546,7 +545,6 @@ paths:
                         fallback_time_s: 1.0
                         rrtstar_time_s: 1.0
                         shortcut_attempts: 40
-                        shortcut_time_s: 0.02
                         other_routes_above: 1.1
                       aggregation:
                         rounds: 2
@@ -2530,7 +2528,6 @@ components:
             fallback_time_s: 1.0
             rrtstar_time_s: 1.0
             shortcut_attempts: 40
-            shortcut_time_s: 0.02
             other_routes_above: 1.1
             min_step_fraction: 0.0
         aggregation:
@@ -3530,11 +3527,12 @@ components:
           title: Shortcut Attempts
           default: 40
         shortcut_time_s:
-          type: number
-          maximum: 1.0
-          exclusiveMinimum: 0.0
+          anyOf:
+          - type: number
+            maximum: 1.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
           title: Shortcut Time S
-          default: 0.02
         deadline_s:
           anyOf:
           - type: number

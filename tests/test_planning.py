@@ -144,14 +144,47 @@ def test_oraclenet_unidirectional_and_without_rewire_keep_invariants(tiny_env: E
 
 
 def test_oraclenet_same_seed_same_path(tiny_env: Environment) -> None:
-    # Shortcuts stop at a time budget as well as at a count: one a loaded machine cannot cut short, so
-    # only the seed decides.
-    assert tiny_env.model is not None
-    settings = tiny_env.spec.planner.model_copy(update={"shortcut_time_s": 1.0})
-    planner = OracleNetPlanner(tiny_env.model.policy(), tiny_env.checker, settings)
+    planner = tiny_env.planner("oraclenet")
     a = planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=5))
     b = planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=5))
     assert a.planner == b.planner and np.array_equal(a.path, b.path)
+
+
+class _LoadedClock:
+    """A `time` module whose every reading is 50 ms after the last: to the shortcuts' loops, a machine
+    so loaded that each of their steps takes that long."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def perf_counter(self) -> float:
+        self.now += 0.05
+        return self.now
+
+
+def test_a_seeded_plan_is_the_same_on_a_loaded_machine(monkeypatch: pytest.MonkeyPatch) -> None:
+    # A client that passes a seed expects the same path back whatever else the host is doing; a clock
+    # of the shortcuts' own (the old 20 ms default) cut them short under load and changed the path.
+    from oraclenet.cli import load_environment
+    from oraclenet.geometry import paths
+    from oraclenet.imitation import nontrivial_queries
+    from oraclenet.planners import smoothing
+
+    env = load_environment("arm4", str(Path(__file__).resolve().parents[1] / "models"))
+    assert env.model is not None
+    queries = list(nontrivial_queries(env.checker, 10, np.random.default_rng(4)))
+    as_shipped = env.planner("oraclenet")
+    clocked = OracleNetPlanner(env.model.policy(), env.checker,
+                               env.spec.planner.model_copy(update={"shortcut_time_s": 0.02}))
+    quiet = [[p.plan(s, g, PlanOptions(seed=i)).path for i, (s, g) in enumerate(queries)]
+             for p in (as_shipped, clocked)]
+    monkeypatch.setattr(smoothing, "time", _LoadedClock())
+    monkeypatch.setattr(paths, "time", _LoadedClock())
+    loaded = [[p.plan(s, g, PlanOptions(seed=i)).path for i, (s, g) in enumerate(queries)]
+              for p in (as_shipped, clocked)]
+    assert all(np.array_equal(a, b) for a, b in zip(quiet[0], loaded[0]))
+    # the load is real to the shortcuts: with a clock of their own it changes a path
+    assert not all(np.array_equal(a, b) for a, b in zip(quiet[1], loaded[1]))
 
 
 def test_a_free_straight_line_is_planned_directly(tiny_env: Environment) -> None:
@@ -362,16 +395,14 @@ def test_the_deadline_ends_a_plan_whose_fallback_cannot_succeed(tiny_env: Enviro
 
 def test_plan_many_shortens_each_path_as_plan_does_alone() -> None:
     # A batch checks every query's shortcuts in one call a round; each query still draws its cuts from
-    # its own seeded generator, so with a time budget that does not bind, its path is the one it gets
-    # alone, rewired and shortened.
+    # its own seeded generator, so its path is the one it gets alone, rewired and shortened.
     from oraclenet.cli import load_environment
     from oraclenet.imitation import nontrivial_queries
 
     env = load_environment("difficult3", str(Path(__file__).resolve().parents[1] / "models"))
     model = env.model
     assert model is not None
-    settings = env.spec.planner.model_copy(update={"shortcut_time_s": 1.0})
-    planner = OracleNetPlanner(model.policy(), env.checker, settings)
+    planner = OracleNetPlanner(model.policy(), env.checker, env.spec.planner)
     queries: list[tuple[Any, Any]] = list(nontrivial_queries(env.checker, 16, np.random.default_rng(4)))
     options = PlanOptions(fallback=False, timeout_s=120.0)
     answers = planner.plan_many(queries, options, seeds=list(range(len(queries))))

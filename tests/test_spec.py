@@ -61,6 +61,18 @@ def test_distilling_the_base_paths_is_part_of_a_spec_only_when_asked_for() -> No
         assert record["spec_hash"] == builtin_spec(name).spec_hash(), name
 
 
+def test_a_spec_saved_with_the_old_shortcut_clock_keeps_its_hash() -> None:
+    # The shortcuts' clock went from 20 ms to none; a spec stored with the old default written out in
+    # full (as the service's registry does) must still name its trained model, and only another
+    # setting of the clock, which a client chose, changes the hash.
+    base = tiny_raw()
+    old, other = copy.deepcopy(base), copy.deepcopy(base)
+    old.setdefault("planner", {})["shortcut_time_s"] = 0.02
+    other.setdefault("planner", {})["shortcut_time_s"] = 0.05
+    assert parse_spec(base).planner.shortcut_time_s is None
+    assert parse_spec(old).spec_hash() == parse_spec(base).spec_hash() != parse_spec(other).spec_hash()
+
+
 def test_builtin_obstacles_leave_free_space() -> None:
     for name in builtin_names():
         checker = collision_checker(builtin_spec(name))

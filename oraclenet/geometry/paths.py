@@ -3,6 +3,7 @@ resampling."""
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -40,13 +41,15 @@ def never(margin_s: float = 0.0) -> bool:
 
 @dataclass(frozen=True)
 class Shortcuts:
-    """The budget of `shortcut`: at most `attempts` tries and `patience` failures in a row, which make the
-    result depend on the seed alone; `time_s` is a safety net for a slow check (or a loaded machine),
-    after which it stops wherever it is."""
+    """The budget of `shortcut`: at most `attempts` tries and `patience` failures in a row, which bound
+    the work and make the result depend on the seed alone. `time_s` is a clock of their own, after which
+    they stop wherever they are (a valid path, shorter than it was): none by default, since a clock makes
+    a seeded path depend on the machine's load too. A plan bounds them by its deadline instead
+    (`oraclenet.planners.common.PlanRun.shortcut_budget`)."""
 
     attempts: int = 40
     patience: int = 10
-    time_s: float = 0.02
+    time_s: float = math.inf
 
 
 def rewire(

@@ -115,7 +115,8 @@ class EnvironmentSpec(Strict):
             del payload["aggregation"]  # nor do specs that aggregate no data (the field came later)
         for section, defaults in HASH_NEUTRAL_DEFAULTS.items():
             for key, default in defaults.items():
-                if section in payload and payload[section].get(key, default) == default:
+                neutral = default if isinstance(default, tuple) else (default,)
+                if section in payload and payload[section].get(key, neutral[0]) in neutral:
                     payload[section].pop(key, None)
         blob = json.dumps(payload, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(blob.encode()).hexdigest()[:16]

@@ -79,7 +79,8 @@ class OracleSettings(Strict):
         return self
 
 
-# Settings added after models were shipped: at their defaults they leave a spec's hashes as they were.
+# Settings added after models were shipped: at their defaults they leave a spec's hashes as they were. A
+# tuple lists every value that does (a default that changed: specs saved with the old one hash as before).
 HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     "oracle": {
         "edge_resolution": None, "targets_per_source": None, "shards": 1,
@@ -87,7 +88,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
         "sphere_clearance": None,
     },
     "planner": {
-        "shortcut_attempts": 40, "shortcut_time_s": 0.02, "deadline_s": None, "other_routes_above": 1.1,
+        "shortcut_attempts": 40, "shortcut_time_s": (None, 0.02), "deadline_s": None, "other_routes_above": 1.1,
         "min_step_fraction": 0.0,
     },
     "aggregation": {"distil_base": False, "neural_success_floor": None},
@@ -124,9 +125,12 @@ class PlannerSettings(Strict):
     fallback_time_s: float = Field(default=1.0, gt=0, le=60)
     rrtstar_time_s: float = Field(default=1.0, gt=0, le=600)
     # After rewiring, shortcuts inside segments (`oraclenet.geometry.paths.shortcut`) for every planner
-    # that rewires: at most this many tries, within this time (0 tries: none).
+    # that rewires: at most this many tries (0: none), within the plan's deadline and, if set, within
+    # `shortcut_time_s` of their own. Until 2026-12-24 that clock was 20 ms, and it cut the 7-DOF arm's
+    # shortcuts short on a loaded machine, so that a seeded plan there changed with the load
+    # (benchmarks/determinism.md); the tries bound their work without it.
     shortcut_attempts: int = Field(default=40, ge=0, le=10_000)
-    shortcut_time_s: float = Field(default=0.02, gt=0, le=1)
+    shortcut_time_s: float | None = Field(default=None, gt=0, le=1)
     # A plan's deadline when the request names none (its `timeout_ms`); None: the fallback's budget plus
     # one second (`deadline`).
     deadline_s: float | None = Field(default=None, gt=0, le=60)
@@ -145,6 +149,8 @@ class PlannerSettings(Strict):
         return self.deadline_s if self.deadline_s is not None else self.fallback_time_s + 1.0
 
     def shortcuts(self) -> Shortcuts:
+        if self.shortcut_time_s is None:
+            return Shortcuts(attempts=self.shortcut_attempts)
         return Shortcuts(attempts=self.shortcut_attempts, time_s=self.shortcut_time_s)
 
 
