@@ -19,16 +19,7 @@ from numpy.typing import NDArray
 
 from oraclenet.geometry.chains import bisection_order
 from oraclenet.geometry.space import TWO_PI, shortest_turn
-from oraclenet.robots.sphere_stage import (
-    _SHAPE_BODY,
-    CERTAIN,
-    CLEAR,
-    UNKNOWN,
-    _buffers,
-    _verdict,
-    most_tests,
-    tests_of,
-)
+from oraclenet.robots.sphere_stage import CERTAIN, CLEAR, UNKNOWN, config_verdict, most_tests, tests_of, verdict_buffers
 
 __all__ = ["MotionStage", "motion_stage"]
 
@@ -64,8 +55,8 @@ def motion_stage(
     planner's step), or the end and the start (2: a segment); then the rest in breadth-first bisection
     order (`oraclenet.geometry.chains.bisection_order`)."""
     n, dof = starts.shape
-    frames, motion, placed, centres, balls, bounds = _buffers(arm, dof)
-    shapes = arm[_SHAPE_BODY].shape[0]
+    frames, motion, placed, centres, balls, bounds = verdict_buffers(arm, dof)
+    shapes = placed.shape[0]
     per = most_tests(arm)
     delta = np.empty((n, dof))
     steps = np.ones(n, dtype=np.int64)
@@ -105,7 +96,7 @@ def motion_stage(
                 if phase == 0:
                     for d in range(dof):
                         q[d] = ends[m, d] if k == 0 else starts[m, d]
-                    status = _verdict(q, arm, frames, motion, placed, centres, balls, bounds)
+                    status = config_verdict(q, arm, frames, motion, placed, centres, balls, bounds)
                 else:
                     i = order[k]
                     t = i / steps[m]
@@ -116,7 +107,7 @@ def motion_stage(
                             v = lo[d] + (v - lo[d]) % TWO_PI
                         inside = inside and lo[d] <= v <= hi[d]
                         q[d] = v
-                    status = CERTAIN if not inside else _verdict(q, arm, frames, motion, placed, centres, balls,
+                    status = CERTAIN if not inside else config_verdict(q, arm, frames, motion, placed, centres, balls,
                                                                  bounds)
                 if status == CERTAIN:
                     verdict = CERTAIN

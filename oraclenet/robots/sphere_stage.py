@@ -23,7 +23,10 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "exact_tests", "most_tests", "sphere_stage", "tests_of"]
+__all__ = [
+    "ARM_FIELDS", "CERTAIN", "CLEAR", "UNKNOWN", "config_verdict", "exact_tests", "most_tests", "sphere_stage",
+    "tests_of", "verdict_buffers",
+]
 
 Array = NDArray[np.float64]
 Index = NDArray[np.intp]
@@ -161,7 +164,7 @@ def _inner_certain(arm: Arm, placed: Array, balls: Array) -> bool:
 
 
 @njit(cache=True, nogil=True)
-def _verdict(
+def config_verdict(
     q: Array, arm: Arm, frames: Array, motion: Array, placed: Array, centres: Array, balls: Array, bounds: Array,
 ) -> int:
     """One configuration's verdict, with work buffers the caller allocates once. `placed` is filled
@@ -210,8 +213,8 @@ def _verdict(
 
 
 @njit(cache=True, nogil=True)
-def _buffers(arm: Arm, dof: int) -> tuple[Array, Array, Array, Array, Array, Array]:
-    """Work buffers of `_verdict`: frames, one joint's motion, placed shapes, sphere and ball centres,
+def verdict_buffers(arm: Arm, dof: int) -> tuple[Array, Array, Array, Array, Array, Array]:
+    """Work buffers of `config_verdict`: frames, one joint's motion, placed shapes, sphere and ball centres,
     and the shapes' bounding centres."""
     shapes = arm[_SHAPE_BODY].shape[0]
     frames, placed = np.zeros((dof + 1, 4, 4)), np.zeros((shapes, 4, 4))
@@ -227,10 +230,10 @@ def sphere_stage(qs: Array, arm: Arm) -> NDArray[np.int8]:
     """(n,) `CLEAR`, `CERTAIN` or `UNKNOWN` for every configuration of `qs`. Each joint's motion is
     a[i] + f b[i] + g c[i] (f, g = sin, cos of a turn; q, 0 of a slide); body 0 is the base and its
     shapes are not tested against the scene here."""
-    frames, motion, placed, centres, balls, bounds = _buffers(arm, qs.shape[1])
+    frames, motion, placed, centres, balls, bounds = verdict_buffers(arm, qs.shape[1])
     out = np.zeros(qs.shape[0], dtype=np.int8)
     for k in range(qs.shape[0]):
-        out[k] = _verdict(qs[k], arm, frames, motion, placed, centres, balls, bounds)
+        out[k] = config_verdict(qs[k], arm, frames, motion, placed, centres, balls, bounds)
     return out
 
 
@@ -269,7 +272,7 @@ def tests_of(
 ) -> int:
     """Append configuration k's FCL tests to (cfg, one, other) from `found` (which they must have room
     for: `most_tests` more), given its shapes' world frames `here` and sphere centres
-    `centres` as `_verdict` left them; the new count. A test is made where the two world boxes meet and
+    `centres` as `config_verdict` left them; the new count. A test is made where the two world boxes meet and
     some of their spheres touch; scene pieces first, shape by shape, then the self pairs."""
     shape_body, shape_center, shape_half = arm[_SHAPE_BODY], arm[_SHAPE_CENTER], arm[_SHAPE_HALF]
     sphere_radius, box_lo, box_hi, sphere_start = arm[_SPHERE_RADIUS], arm[_BOX_LO], arm[_BOX_HI], arm[_SPHERE_START]
@@ -308,7 +311,7 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
     (configuration, shape, other) where other ≥ 0 is another shape and other < 0 is scene piece
     −1 − other: `tests_of`). A configuration the spheres clear has none."""
     n, shapes = qs.shape[0], arm[_SHAPE_BODY].shape[0]
-    frames, motion, _, centres, balls, bounds = _buffers(arm, qs.shape[1])
+    frames, motion, _, centres, balls, bounds = verdict_buffers(arm, qs.shape[1])
     certain = np.zeros(n, dtype=np.bool_)
     placed = np.zeros((n, shapes, 4, 4))
     placed[:, :, 3, 3] = 1.0  # `_place` fills the other rows
@@ -317,7 +320,7 @@ def exact_tests(qs: Array, arm: Arm) -> tuple[NDArray[np.bool_], Array, Index, I
     wlo, whi = np.empty((shapes, 3)), np.empty((shapes, 3))
     found = 0
     for k in range(n):
-        status = _verdict(qs[k], arm, frames, motion, placed[k], centres, balls, bounds)
+        status = config_verdict(qs[k], arm, frames, motion, placed[k], centres, balls, bounds)
         if status != UNKNOWN:
             certain[k] = status == CERTAIN
             continue
