@@ -7,6 +7,7 @@ import time
 import uuid
 from pathlib import Path
 
+import pytest
 import redis
 from rq import Queue
 from rq.job import JobStatus
@@ -142,6 +143,21 @@ def test_a_lapsed_entry_of_a_job_that_already_ended_is_not_counted_as_handed_bac
     connection.zadd(StartedJobRegistry(queue=queue).key, {f"{job.id}:run1": time.time() - 1})
     assert tend(connection, queue.name, running={"alive"})["handed_back"] == 0
     assert job.get_status(refresh=True) == JobStatus.FINISHED and queue.get_job_ids() == []
+
+
+def test_the_embedded_redis_starts_in_a_relative_data_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # `make run` starts it in the default data folder, `data`, relative to where it runs: redis-server
+    # moves into its folder before binding the socket, and a relative socket path then led nowhere.
+    from runtime.processes import EmbeddedRedis
+
+    monkeypatch.chdir(tmp_path)
+    server = EmbeddedRedis(Path("data") / "redis")
+    try:
+        server.start(timeout_s=10.0)
+        assert redis.Redis(unix_socket_path=str(server.socket)).ping()
+        assert server.socket.is_absolute() and server.socket.parent == tmp_path / "data" / "redis"
+    finally:
+        server.stop()
 
 
 def test_a_redis_that_dies_while_the_launcher_starts_is_started_again(tmp_path: Path) -> None:
