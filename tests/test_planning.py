@@ -238,6 +238,13 @@ def test_a_spent_time_budget_stops_without_fallback(tiny_env: Environment) -> No
     assert result.message == "timed out"
 
 
+def test_astar_past_its_deadline_sends_no_late_path(tiny_env: Environment) -> None:
+    # A* ignored the deadline: a client that asked for 2 ms got a path after 30 (arm3), as a success.
+    result = tiny_env.planner("astar").plan(HARD_START, HARD_GOAL, PlanOptions(timeout_s=1e-9))
+    assert not result.success and result.stats.timed_out and result.message == "timed out"
+    assert tiny_env.planner("astar").plan(HARD_START, HARD_GOAL, PlanOptions(timeout_s=5.0)).success
+
+
 def test_repair_step_moves_epsilon_by_a_free_motion(tiny_checker: CollisionChecker) -> None:
     rng = np.random.default_rng(0)
     for point in ([2.0, 2.0], [8.5, 5.0], [0.2, 19.8], [12.5, 14.0]):

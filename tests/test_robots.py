@@ -17,6 +17,7 @@ from oraclenet.environment import Environment
 from oraclenet.errors import SpecError
 from oraclenet.learning import checkpoint
 from oraclenet.learning.store import ModelStore
+from oraclenet.planners import PlanOptions
 from oraclenet.robots import PlanarArmModel, PointRobotModel, collision_checker, robot_model
 from oraclenet.spec import EnvironmentSpec, PlanarArmRobot, load_spec, parse_spec
 from tests.support import random_free_points, tiny_raw
@@ -216,6 +217,26 @@ def test_astar_plans_valid_arm_paths(small_arm: Environment) -> None:
         assert result.length == pytest.approx(checker.space.path_length(path))
         assert result.length >= float(checker.space.distance(start, goal)) - 1e-9
     assert solved >= 8
+
+
+def test_astar_on_a_grid_checked_coarsely_returns_no_path_through_an_obstacle() -> None:
+    # A grid whose edges were checked at 0.3 rad, planned at the checker's 0.05: the shortcuts cut at
+    # points of the path's segments they take as checked, so an edge that clipped an obstacle gave a
+    # "successful" path with a waypoint in it (3 of these 60 queries did). Its path is checked again
+    # before they cut.
+    oracle = {**arm_raw()["oracle"], "nodes_per_axis": 20, "edge_resolution": 0.3}
+    env = Environment(parse_spec(arm_raw(oracle=oracle, collision={"resolution": 0.05})))
+    checker, planner = env.checker, env.planner("astar")
+    rng = np.random.default_rng(7)
+    solved = 0
+    for i in range(60):
+        start, goal = random_free_points(checker, 2, rng)
+        result = planner.plan(start, goal, PlanOptions(seed=i))
+        if result.success:
+            solved += 1
+            assert all(checker.is_valid(q) for q in result.path)
+            assert all(checker.segment_is_free(a, b) for a, b in zip(result.path[:-1], result.path[1:]))
+    assert solved >= 50
 
 
 def test_astar_takes_the_short_way_across_the_seam(small_arm: Environment) -> None:
