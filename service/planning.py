@@ -121,10 +121,12 @@ def run_plan_batch(
 
 def _refuse_failure(result: PlanResult, spec: EnvironmentSpec, options: PlanOptionsIn) -> None:
     if not result.success:
-        # TIMED_OUT only when the deadline (the client's, or the environment's default) was what ended
-        # the search; sampling planners that exhaust their own, shorter budget simply found no path.
+        # TIMED_OUT where the deadline (the client's, or the environment's default) was what ended the
+        # plan, as the planner says (`stats.timed_out`); a sampling planner that spent its own, shorter
+        # budget found no path. Reading the elapsed time instead gave either code at random for a plan
+        # that stopped just short of a deadline of a millisecond or two.
         deadline_ms = options.timeout_ms if options.timeout_ms is not None else spec.planner.deadline() * 1e3
-        if result.timings.get("total_s", 0.0) * 1e3 >= 0.95 * deadline_ms:
+        if result.stats.timed_out:
             raise ApiError("TIMED_OUT", f"no path within {deadline_ms:.0f} ms ({result.message})")
         raise ApiError("PLANNING_FAILED", f"{result.planner} found no path: {result.message or 'no solution'}")
 

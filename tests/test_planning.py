@@ -238,6 +238,15 @@ def test_a_spent_time_budget_stops_without_fallback(tiny_env: Environment) -> No
     assert result.message == "timed out"
 
 
+def test_a_rollout_that_fails_with_time_left_and_no_fallback_did_not_time_out(tiny_env: Environment) -> None:
+    # "Too little time left for the fallback" called such a plan timed out even where no fallback was
+    # to run: a client told "timed out" would retry with a longer deadline for nothing.
+    options = PlanOptions(fallback=False, max_steps=1, seed=0, timeout_s=0.015)
+    result = tiny_env.planner("oraclenet").plan(HARD_START, HARD_GOAL, options)
+    assert not result.success and not result.stats.timed_out
+    assert result.message == "the neural rollout did not connect"
+
+
 def test_astar_past_its_deadline_sends_no_late_path(tiny_env: Environment) -> None:
     # A* ignored the deadline: a client that asked for 2 ms got a path after 30 (arm3), as a success.
     result = tiny_env.planner("astar").plan(HARD_START, HARD_GOAL, PlanOptions(timeout_s=1e-9))

@@ -210,19 +210,23 @@ class OracleNetPlanner:
         stats.neural_success = result.path is not None
         path = result.path
         message = ""
-        if path is None and not stats.timed_out and self._deadline(options) - clock.elapsed() < FALLBACK_MIN_S:
+        falls_back = path is None and options.fallback and self.settings.fallback != "none"
+        if falls_back and not stats.timed_out and self._deadline(options) - clock.elapsed() < FALLBACK_MIN_S:
             stats.timed_out = True  # too little time left for the fallback to start: the deadline is what ended it
-        if path is None and options.fallback and self.settings.fallback != "none" and not stats.timed_out:
+        if falls_back and not stats.timed_out:
             space = checker.space
+            budget = self._budget(options, clock)
             fallback = ompl_plan(
                 space.lo, space.hi, s, g,
                 is_valid=checker.is_valid, segment_is_free=checker.segment_is_free, algorithm="rrtconnect",
-                time_s=self._budget(options, clock), seed=seed, continuous=space.continuous,
+                time_s=budget, seed=seed, continuous=space.continuous,
             )
             clock.lap("fallback")
             stats.fallback = True
             run.planner = "rrtconnect"
             path = fallback.path if fallback.exact else None
+            # a fallback cut short by the deadline, not by its own budget, ran out of time
+            stats.timed_out = path is None and budget < self.settings.fallback_time_s
             message = "the neural rollout did not connect; RRT-Connect fallback " + (
                 "succeeded" if path is not None else "failed"
             )

@@ -42,7 +42,9 @@ class OmplPlanner:
         )
         run.clock.lap("search")
         if not result.exact or result.path is None:
-            run.stats.timed_out = True  # a sampling planner cannot tell "no path" from "not found in time"
+            # A sampling planner cannot tell "no path" from "not found in time": timed out where the
+            # deadline, not its own budget, ended the search.
+            run.stats.timed_out = budget < self.time_s
             return run.finish(None, False, result.status)
         if not tidy:
             return run.finish(result.path, False)  # RRT* as OMPL returns it, as the paper compares

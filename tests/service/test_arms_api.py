@@ -133,3 +133,20 @@ def test_a_client_may_ask_for_other_routes(client: TestClient) -> None:
     assert (plain["stats"]["rollouts"], plain["stats"]["route"]) == (1, "bidirectional")
     assert (other["stats"]["rollouts"], other["stats"]["route"]) == (3, core.stats.route)
     assert other["length"] == pytest.approx(core.length) and other["length"] < plain["length"]
+
+
+def test_a_plan_its_deadline_ends_is_timed_out_however_early_it_stopped(client: TestClient) -> None:
+    # The service read the elapsed time against 95% of the deadline, so a rollout that gave up at its
+    # 1 ms deadline with a few µs to spare came back 422 PLANNING_FAILED, at random. The planner says
+    # whether its deadline ended it.
+    start = [0.07851998808859624, 2.149574373579954, 1.5331370730445544, 1.9676658048486848]
+    goal = [6.283185307179586, -1.5472017422404916, -0.11332951689224613, -0.9882398013278815]
+    body = {"environment": "arm4", "start": start, "goal": goal}
+    codes = set()
+    for seed in range(12):
+        r = client.post("/plan", json={**body, "options": {"seed": seed, "timeout_ms": 1}})
+        codes.add(r.status_code if r.status_code == 200 else (r.status_code, _error(r)["code"]))
+    assert codes <= {200, (504, "TIMED_OUT")}, codes
+    # with time to spare, a rollout that cannot connect in one step is a failure, not a timeout
+    r = client.post("/plan", json={**body, "options": {"timeout_ms": 15, "max_steps": 1, "fallback": False}})
+    assert r.status_code == 422 and _error(r)["code"] == "PLANNING_FAILED", r.json()
