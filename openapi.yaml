@@ -335,7 +335,7 @@ paths:
                   value:
                     error:
                       code: PAYLOAD_TOO_LARGE
-                      message: request bodies are limited to 8388608 bytes
+                      message: request bodies are limited to 2000000 bytes
         '422':
           description: '`INVALID_SPEC`: the spec does not describe a usable environment; `VALIDATION_ERROR`: the request does not match its schema; `LIMIT_EXCEEDED`: a number above this server''s caps'
           content:
@@ -793,10 +793,17 @@ paths:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: '`START_STATE_INVALID`: the start is not a configuration of this c-space (size, bounds, NaN); `GOAL_STATE_INVALID`: the goal is not a configuration of this c-space (size, bounds, NaN); `START_STATE_IN_COLLISION`: the start is in collision; `GOAL_STATE_IN_COLLISION`: the goal is in collision; `PLANNING_FAILED`: the planner found no path (e.g. start and goal in different components); `VALIDATION_ERROR`: the request does not match its schema'
+          description: '`PLANNER_UNAVAILABLE`: the planner does not apply to this environment (A* needs a grid oracle); `START_STATE_INVALID`: the start is not a configuration of this c-space (size, bounds, NaN); `GOAL_STATE_INVALID`: the goal is not a configuration of this c-space (size, bounds, NaN); `START_STATE_IN_COLLISION`: the start is in collision; `GOAL_STATE_IN_COLLISION`: the goal is in collision; `PLANNING_FAILED`: the planner found no path (e.g. start and goal in different components); `VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
               examples:
+                PLANNER_UNAVAILABLE:
+                  summary: PLANNER_UNAVAILABLE
+                  value:
+                    error:
+                      code: PLANNER_UNAVAILABLE
+                      message: 'A* plans on a grid oracle''s grid, and environment ''panda_shelf'' has an OMPL oracle: use planner `oraclenet`, `rrtconnect` or `rrtstar`'
+                      field: planner
                 START_STATE_INVALID:
                   summary: START_STATE_INVALID
                   value:
@@ -989,7 +996,7 @@ paths:
                   value:
                     error:
                       code: PAYLOAD_TOO_LARGE
-                      message: request bodies are limited to 8388608 bytes
+                      message: request bodies are limited to 2000000 bytes
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
@@ -1771,14 +1778,21 @@ paths:
                   value:
                     error:
                       code: PAYLOAD_TOO_LARGE
-                      message: request bodies are limited to 8388608 bytes
+                      message: request bodies are limited to 2000000 bytes
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
         '422':
-          description: '`START_STATE_INVALID`: the start is not a configuration of this c-space (size, bounds, NaN); `GOAL_STATE_INVALID`: the goal is not a configuration of this c-space (size, bounds, NaN); `START_STATE_IN_COLLISION`: the start is in collision; `GOAL_STATE_IN_COLLISION`: the goal is in collision; `PLANNING_FAILED`: the planner found no path (e.g. start and goal in different components); `VALIDATION_ERROR`: the request does not match its schema'
+          description: '`PLANNER_UNAVAILABLE`: the planner does not apply to this environment (A* needs a grid oracle); `START_STATE_INVALID`: the start is not a configuration of this c-space (size, bounds, NaN); `GOAL_STATE_INVALID`: the goal is not a configuration of this c-space (size, bounds, NaN); `START_STATE_IN_COLLISION`: the start is in collision; `GOAL_STATE_IN_COLLISION`: the goal is in collision; `PLANNING_FAILED`: the planner found no path (e.g. start and goal in different components); `VALIDATION_ERROR`: the request does not match its schema'
           content:
             application/json:
               examples:
+                PLANNER_UNAVAILABLE:
+                  summary: PLANNER_UNAVAILABLE
+                  value:
+                    error:
+                      code: PLANNER_UNAVAILABLE
+                      message: 'A* plans on a grid oracle''s grid, and environment ''panda_shelf'' has an OMPL oracle: use planner `oraclenet`, `rrtconnect` or `rrtstar`'
+                      field: planner
                 START_STATE_INVALID:
                   summary: START_STATE_INVALID
                   value:
@@ -2035,14 +2049,21 @@ paths:
                   value:
                     error:
                       code: PAYLOAD_TOO_LARGE
-                      message: request bodies are limited to 8388608 bytes
+                      message: request bodies are limited to 2000000 bytes
         '422':
-          description: '`VALIDATION_ERROR`: the request does not match its schema; `LIMIT_EXCEEDED`: a number above this server''s caps'
+          description: '`PLANNER_UNAVAILABLE`: the planner does not apply to this environment (A* needs a grid oracle); `VALIDATION_ERROR`: the request does not match its schema; `LIMIT_EXCEEDED`: a number above this server''s caps'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
               examples:
+                PLANNER_UNAVAILABLE:
+                  summary: PLANNER_UNAVAILABLE
+                  value:
+                    error:
+                      code: PLANNER_UNAVAILABLE
+                      message: 'A* plans on a grid oracle''s grid, and environment ''panda_shelf'' has an OMPL oracle: use planner `oraclenet`, `rrtconnect` or `rrtstar`'
+                      field: planner
                 VALIDATION_ERROR:
                   summary: VALIDATION_ERROR
                   value:
@@ -2596,6 +2617,7 @@ components:
       - TIMED_OUT
       - MODEL_NOT_TRAINED
       - GRID_NOT_BUILT
+      - PLANNER_UNAVAILABLE
       - UNKNOWN_ENVIRONMENT
       - UNKNOWN_JOB
       - ENVIRONMENT_EXISTS

@@ -32,6 +32,7 @@ class ErrorCode(StrEnum):
     TIMED_OUT = "TIMED_OUT"
     MODEL_NOT_TRAINED = "MODEL_NOT_TRAINED"
     GRID_NOT_BUILT = "GRID_NOT_BUILT"
+    PLANNER_UNAVAILABLE = "PLANNER_UNAVAILABLE"
     UNKNOWN_ENVIRONMENT = "UNKNOWN_ENVIRONMENT"
     UNKNOWN_JOB = "UNKNOWN_JOB"
     ENVIRONMENT_EXISTS = "ENVIRONMENT_EXISTS"
@@ -63,6 +64,7 @@ CODES: dict[ErrorCode, tuple[int, str]] = {
     ErrorCode.TIMED_OUT: (504, "no path within the deadline (`timeout_ms`, or the environment's default)"),
     ErrorCode.MODEL_NOT_TRAINED: (409, "the environment has no trained model yet: submit a pipeline"),
     ErrorCode.GRID_NOT_BUILT: (409, "A* needs the environment's grid, which a dataset job builds"),
+    ErrorCode.PLANNER_UNAVAILABLE: (422, "the planner does not apply to this environment (A* needs a grid oracle)"),
     ErrorCode.UNKNOWN_ENVIRONMENT: (404, "no environment of that name"),
     ErrorCode.UNKNOWN_JOB: (404, "no job of that id (or it was deleted)"),
     ErrorCode.ENVIRONMENT_EXISTS: (409, "an environment of that name exists already"),

@@ -35,6 +35,10 @@ ERROR_MESSAGES: dict[ErrorCode, tuple[str, str | None]] = {
     ErrorCode.GRID_NOT_BUILT: (
         "environment 'corridor' has no A* grid yet: it is built by a `dataset` or `pipeline` job", None,
     ),
+    ErrorCode.PLANNER_UNAVAILABLE: (
+        "A* plans on a grid oracle's grid, and environment 'panda_shelf' has an OMPL oracle: use planner "
+        "`oraclenet`, `rrtconnect` or `rrtstar`", "planner",
+    ),
     ErrorCode.UNKNOWN_ENVIRONMENT: ("no environment named 'corridor'", None),
     ErrorCode.UNKNOWN_JOB: ("no job with id '6f1c2a8e-3b7d-4e52-9a10-2c4d5e6f7a8b'", None),
     ErrorCode.ENVIRONMENT_EXISTS: ("an environment named 'corridor' exists already", None),
@@ -52,7 +56,7 @@ ERROR_MESSAGES: dict[ErrorCode, tuple[str, str | None]] = {
     ),
     ErrorCode.QUOTA_EXCEEDED: ("environment 'corridor' has 60 jobs not ended yet; at most 60", None),
     ErrorCode.UNAUTHORIZED: ("this route needs `Authorization: Bearer <ORACLENET_API_KEY>`", None),
-    ErrorCode.PAYLOAD_TOO_LARGE: ("request bodies are limited to 8388608 bytes", None),
+    ErrorCode.PAYLOAD_TOO_LARGE: ("request bodies are limited to 2000000 bytes", None),
     ErrorCode.QUEUE_UNAVAILABLE: ("Redis does not answer (ConnectionError)", None),
     ErrorCode.ARTIFACT_INVALID: ("model 20261216T091322-a937b3-b0243407 of 'corridor' does not load", None),
     ErrorCode.NOT_FOUND: ("Not Found", None),

@@ -22,6 +22,7 @@ def run_plan(
     planner: str,
     options: PlanOptionsIn,
 ) -> PlanResult:
+    _check_planner(spec, planner)
     env = registry.environment(spec)
     untrained = planner == "oraclenet" and env.model is None
     if planner == "astar" or untrained:
@@ -38,9 +39,18 @@ def run_plan(
     return result
 
 
+def _check_planner(spec: EnvironmentSpec, planner: str) -> None:
+    """Refuse a planner the environment can never serve, whatever jobs run: no job builds an A* grid
+    for an environment whose oracle is OMPL (a 7-DOF arm's grid would not fit in memory)."""
+    if planner == "astar" and spec.oracle.kind != "grid":
+        raise ApiError("PLANNER_UNAVAILABLE", f"A* plans on a grid oracle's grid, and environment {spec.name!r} has an "
+                       "OMPL oracle: use planner `oraclenet`, `rrtconnect` or `rrtstar`", "planner")
+
+
 def _untrained(spec: EnvironmentSpec) -> ModelNotTrained:
+    other = "astar" if spec.oracle.kind == "grid" else "rrtconnect"
     return ModelNotTrained(
-        f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner `astar`"
+        f"environment {spec.name!r} has no trained model yet: submit a `pipeline` job, or use planner `{other}`"
     )
 
 
@@ -107,8 +117,12 @@ def run_plan_batch(
     planner: str,
     options: PlanOptionsIn,
 ) -> dict[str, Any]:
-    """`POST /plan/batch`'s body: each query answered with its plan or its own error."""
+    """`POST /plan/batch`'s body: each query answered with its plan or its own error; what concerns
+    every query (the planner, no trained model) fails the batch itself."""
     started = time.perf_counter()
+    _check_planner(spec, planner)
+    if planner == "oraclenet" and registry.environment(spec).model is None:
+        raise _untrained(spec)
     items = []
     for answer in run_plan_many(registry, spec, queries, options, planner):
         if isinstance(answer, PlanResult):

@@ -271,8 +271,8 @@ def _point(text: str | None, which: str) -> list[float] | None:
     responses={
         200: {"content": {PNG: {}}, "description": "a PNG drawing"},
         **errors(
-            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, *QUERY_CODES, E.PLANNING_FAILED,
-            E.VALIDATION_ERROR, E.ARTIFACT_INVALID, E.TIMED_OUT,
+            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PLANNER_UNAVAILABLE, *QUERY_CODES,
+            E.PLANNING_FAILED, E.VALIDATION_ERROR, E.ARTIFACT_INVALID, E.TIMED_OUT,
         ),
     },
     operation_id="renderEnvironment",

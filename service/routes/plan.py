@@ -36,8 +36,8 @@ def _wants_png(accept: str | None) -> bool:
             "description": "the plan as JSON, or drawn as PNG with `Accept: image/png`",
         },
         **errors(
-            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PAYLOAD_TOO_LARGE, *QUERY_CODES,
-            E.PLANNING_FAILED, E.VALIDATION_ERROR, E.ARTIFACT_INVALID, E.TIMED_OUT,
+            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PLANNER_UNAVAILABLE, E.PAYLOAD_TOO_LARGE,
+            *QUERY_CODES, E.PLANNING_FAILED, E.VALIDATION_ERROR, E.ARTIFACT_INVALID, E.TIMED_OUT,
         ),
     },
     operation_id="plan",
@@ -81,8 +81,8 @@ async def plan(
     responses={
         200: {"content": json_content("plan_batch_response")},
         **errors(
-            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PAYLOAD_TOO_LARGE, E.VALIDATION_ERROR,
-            E.LIMIT_EXCEEDED, E.ARTIFACT_INVALID,
+            E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PLANNER_UNAVAILABLE, E.PAYLOAD_TOO_LARGE,
+            E.VALIDATION_ERROR, E.LIMIT_EXCEEDED, E.ARTIFACT_INVALID,
         ),
     },
     operation_id="planBatch",

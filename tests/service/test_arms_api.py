@@ -103,6 +103,18 @@ def test_an_operator_submits_a_urdf_arm_inline(make_settings: Any) -> None:
         assert r.status_code == 200 and r.json()["success"], r.text
         r = c.post("/plan", json={"environment": "my-arm", "start": start, "goal": goal})
         assert r.status_code == 409 and _error(r)["code"] == "MODEL_NOT_TRAINED"
+        assert "`rrtconnect`" in _error(r)["message"]  # the planner it can use meanwhile: no job builds A*'s grid
+        # A* never serves an OMPL oracle's environment, whatever jobs run: not "wait for a grid" (409)
+        for route in ("/plan", "/plan/batch"):
+            query = {"start": start, "goal": goal}
+            asked = {"queries": [query]} if "batch" in route else query
+            body = {"environment": "my-arm", "planner": "astar", **asked}
+            r = c.post(route, json=body)
+            assert r.status_code == 422 and _error(r)["code"] == "PLANNER_UNAVAILABLE"
+            assert _error(r)["field"] == "planner"
+        # what concerns every query of a batch fails the batch itself, as the contract says
+        r = c.post("/plan/batch", json={"environment": "my-arm", "queries": [{"start": start, "goal": goal}]})
+        assert r.status_code == 409 and _error(r)["code"] == "MODEL_NOT_TRAINED"
         bad = {**raw, "name": "bad-arm", "robot": {**raw["robot"], "tip_link": "no_such_link"}}
         r = c.post("/environments", json=bad)
         assert r.status_code == 422 and "no_such_link" in _error(r)["message"]
