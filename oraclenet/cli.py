@@ -284,9 +284,10 @@ def cmd_benchmark(args: argparse.Namespace) -> int:
 def cmd_up(args: argparse.Namespace) -> int:
     from runtime.adoption import LauncherRunning
     from runtime.launcher import up
+    from runtime.settings import Settings
 
     try:
-        return up(args.host, args.port, args.workers)
+        return up(args.host, args.port, args.workers, Settings(data_dir=args.data_dir, models_dir=args.models_dir))
     except LauncherRunning as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
@@ -295,10 +296,8 @@ def cmd_up(args: argparse.Namespace) -> int:
 def cmd_worker(args: argparse.Namespace) -> int:
     from runtime.worker import main as worker_main
 
-    return worker_main(
-        (["--url", args.url] if args.url else []) + (["--queue", args.queue] if args.queue else [])
-        + (["--burst"] if args.burst else [])
-    )
+    argv = (["--url", args.url] if args.url else []) + (["--queue", args.queue] if args.queue else [])
+    return worker_main(argv + (["--burst"] if args.burst else []))
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -186,6 +186,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
     # SIGINT ignored from its shell, and Python then leaves it ignored.
     previous_int = signal.signal(signal.SIGINT, _raise_interrupt)
     env = dict(os.environ)  # the children's environment (they read it through their own Settings)
+    # ... with this launcher's folders, where they came from its caller (`oraclenet --data-dir X up`)
+    env["ORACLENET_DATA_DIR"], env["ORACLENET_MODELS_DIR"] = str(settings.data_dir), str(settings.models_dir)
     # The children import the same service and workers packages as this process, wherever it was started.
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PROJECT_ROOT), env.get("PYTHONPATH")]))
     server: EmbeddedRedis | None = None

@@ -50,22 +50,32 @@ def _until(check: Callable[[], bool], timeout: float, what: str) -> None:
 
 
 @contextmanager
-def _up(tmp_path: Path, workers: int, port: int | None = None) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
+def _up(
+    tmp_path: Path, workers: int, port: int | None = None, folders: tuple[str, str] | None = None
+) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
+    """`oraclenet up` in tmp_path, its folders data/ and models/ there by environment variables, or
+    given as `--data-dir` and `--models-dir` (relative to it) by `folders`."""
     port = port or _free_port()
-    env = {k: v for k, v in os.environ.items() if k not in ("REDIS_URL", "ORACLENET_REDIS_URL")}
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("REDIS_URL", "ORACLENET_REDIS_URL", "ORACLENET_DATA_DIR", "ORACLENET_MODELS_DIR")}
     env.update(
-        ORACLENET_DATA_DIR=str(tmp_path / "data"), ORACLENET_MODELS_DIR=str(tmp_path / "models"),
         ORACLENET_WORKER_TORCH_THREADS="1", OMP_NUM_THREADS="1",
         PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
     )
+    flags: list[str] = []
+    if folders is None:
+        env.update(ORACLENET_DATA_DIR=str(tmp_path / "data"), ORACLENET_MODELS_DIR=str(tmp_path / "models"))
+    else:
+        flags = ["--data-dir", folders[0], "--models-dir", folders[1]]
+    data = tmp_path / (folders[0] if folders else "data")
     exe = shutil.which("oraclenet", path=os.path.dirname(sys.executable)) or "oraclenet"
-    launcher = subprocess.Popen([exe, "up", "--port", str(port), "--workers", str(workers)], cwd=tmp_path, env=env,
-                                start_new_session=True)
+    launcher = subprocess.Popen([exe, *flags, "up", "--port", str(port), "--workers", str(workers)], cwd=tmp_path,
+                                env=env, start_new_session=True)
     base = f"http://127.0.0.1:{port}"
     try:
         _until(lambda: _call("GET", f"{base}/health")[0] == 200, 60, "the API")
         # An API a killed launcher left answers at once: this launcher is up once it notes itself.
-        note = launcher_note(tmp_path / "data")
+        note = launcher_note(data)
         _until(lambda: json.loads(note.read_text())["pid"] == launcher.pid, 60, "the launcher")
         yield base, launcher
     finally:
@@ -76,7 +86,7 @@ def _up(tmp_path: Path, workers: int, port: int | None = None) -> Iterator[tuple
             except subprocess.TimeoutExpired:
                 os.killpg(launcher.pid, signal.SIGKILL)
                 launcher.wait()
-                end_leftovers(tmp_path / "data")
+                end_leftovers(data)
 
 
 def _gone(process: psutil.Process) -> bool:
@@ -104,6 +114,18 @@ def _children(launcher: subprocess.Popen[bytes], marker: str) -> list[psutil.Pro
         except psutil.Error:
             continue  # gone, or a zombie not reaped yet
     return found
+
+
+def test_up_keeps_its_state_in_the_folders_its_flags_name_relative_or_not(tmp_path: Path) -> None:
+    # `make run` is `oraclenet up` in the checkout, on the relative default folder `data`: the embedded
+    # Redis never started there. And `--data-dir` / `--models-dir` reached neither the API nor the
+    # workers, which wrote to ./data whatever the flags said.
+    shutil.copytree(ROOT / "models" / "simple1", tmp_path / "mine" / "models" / "simple1")
+    with _up(tmp_path, workers=0, folders=("mine/data", "mine/models")) as (base, _):
+        status, body = _call("POST", f"{base}/plan", {"environment": "simple1", "start": [5, 5], "goal": [95, 95]})
+        assert status == 200 and body["planner"] == "oraclenet", body  # the model of --models-dir
+        assert (tmp_path / "mine" / "data" / "redis" / "redis.log").exists()
+        assert not (tmp_path / "data").exists()
 
 
 def test_jobs_survive_a_stop_and_a_restart(tmp_path: Path) -> None:
