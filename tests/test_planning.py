@@ -432,6 +432,27 @@ def test_plan_many_shortens_each_path_as_plan_does_alone() -> None:
     assert shortened >= len(queries) // 2  # rewiring and shortcuts did shorten the batch's paths
 
 
+def test_a_query_asking_for_other_routes_gets_the_same_plan_in_a_batch() -> None:
+    # The service batches concurrent requests: the one-way rollouts' step bound was the batch's
+    # largest, so a request's path changed with whoever else asked at the same moment (3 of these 24).
+    from oraclenet.cli import load_environment
+    from oraclenet.imitation import nontrivial_queries
+
+    env = load_environment("difficult3", str(Path(__file__).resolve().parents[1] / "models"))
+    planner = env.planner("oraclenet")
+    assert isinstance(planner, OracleNetPlanner)
+    queries: list[tuple[Any, Any]] = list(nontrivial_queries(env.checker, 24, np.random.default_rng(4)))
+    options = PlanOptions(other_routes=True, fallback=False, timeout_s=120.0)
+    answers = planner.plan_many(queries, options, seeds=list(range(len(queries))))
+    routes = 0
+    for i, ((s, g), answer) in enumerate(zip(queries, answers)):
+        alone = planner.plan(s, g, replace(options, seed=i))
+        assert isinstance(answer, PlanResult) and np.array_equal(answer.path, alone.path)
+        assert (answer.stats.steps, answer.stats.route) == (alone.stats.steps, alone.stats.route)
+        routes += answer.stats.route in ("from_start", "from_goal")
+    assert routes >= 5  # the one-way routes did run, and won
+
+
 @pytest.mark.parametrize("name", ["difficult3", "arm4"])
 def test_checking_joins_with_the_steps_changes_no_rollout(name: str) -> None:
     # Where checks are cheap, a step checks each query's two proposals and their join in one call, and

@@ -171,21 +171,28 @@ class OracleNetPlanner:
                 and space.path_length(path) > above * space.distance(run.start, run.goal)]
         if not todo:
             return
-        before = checker.checks
-        starts = np.array([q for i in todo for q in (runs[i].start, runs[i].goal)])
-        # One way, a branch goes the whole way alone: twice the steps the two took, and a few more.
-        most = min(options.max_steps or self.settings.max_steps,
-                   max(ROUTE_STEPS_OVER + 2 * runs[i].stats.steps for i in todo))
-        rolled = self._roll(starts, starts.reshape(len(todo), 2, -1)[:, ::-1].reshape(starts.shape),
-                            [seeds[i] for i in todo for _ in range(2)], replace(options, max_steps=most),
-                            False, runs[todo[0]].clock)
-        share = (checker.checks - before) // len(todo)
+        # One way, a branch goes the whole way alone: twice the steps the two took, and a few more. Each
+        # query's own bound, so that a query planned in a batch gets the path it gets alone: the queries
+        # of one bound roll out together.
+        bound = {i: min(options.max_steps or self.settings.max_steps, ROUTE_STEPS_OVER + 2 * runs[i].stats.steps)
+                 for i in todo}
+        rolled: dict[int, list[Rollout]] = {}
+        for most in sorted(set(bound.values())):
+            group = [i for i in todo if bound[i] == most]
+            before = checker.checks
+            starts = np.array([q for i in group for q in (runs[i].start, runs[i].goal)])
+            results = self._roll(starts, starts.reshape(len(group), 2, -1)[:, ::-1].reshape(starts.shape),
+                                 [seeds[i] for i in group for _ in range(2)], replace(options, max_steps=most),
+                                 False, runs[group[0]].clock)
+            share = (checker.checks - before) // len(group)
+            for k, i in enumerate(group):
+                rolled[i] = results[2 * k : 2 * k + 2]
+                own[i] += share
         found: list[tuple[int, str, Array]] = []
-        for k, i in enumerate(todo):
+        for i in todo:
             stats = runs[i].stats
             runs[i].clock.lap("routes")
-            own[i] += share
-            for route, result in zip(("from_start", "from_goal"), rolled[2 * k : 2 * k + 2]):
+            for route, result in zip(("from_start", "from_goal"), rolled[i]):
                 stats.rollouts += 1
                 stats.steps, stats.proposals, stats.repairs = (
                     stats.steps + result.steps, stats.proposals + result.proposals, stats.repairs + result.repairs)
