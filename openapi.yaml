@@ -1749,6 +1749,19 @@ paths:
                       message: no environment named 'corridor'
               schema:
                 $ref: '#/components/schemas/ErrorResponse'
+        '406':
+          description: '`NOT_ACCEPTABLE`: the Accept header names no type this route produces'
+          content:
+            application/json:
+              examples:
+                NOT_ACCEPTABLE:
+                  summary: NOT_ACCEPTABLE
+                  value:
+                    error:
+                      code: NOT_ACCEPTABLE
+                      message: this route answers application/json or image/png
+              schema:
+                $ref: '#/components/schemas/ErrorResponse'
         '409':
           description: '`MODEL_NOT_TRAINED`: the environment has no trained model yet: submit a pipeline; `GRID_NOT_BUILT`: A* needs the environment''s grid, which a dataset job builds'
           content:

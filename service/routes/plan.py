@@ -16,12 +16,40 @@ from service.schemas import PlanBatchOut, PlanBatchRequest, PlanOut, PlanRequest
 router = APIRouter(tags=["planning"])
 
 
-def _wants_png(accept: str | None) -> bool:
-    """PNG only when the client prefers it to JSON (e.g. `Accept: image/png`)."""
+JSON = "application/json"
+
+
+def _answer_type(accept: str | None) -> str:
+    """What `POST /plan` answers in: of JSON and PNG, the one `accept` weighs highest (a type weighs
+    what the most specific range that names it says; `q=0` refuses it), the one listed first on a tie,
+    JSON without the header. 406 NOT_ACCEPTABLE, before any planning, where it takes neither."""
     if not accept:
-        return False
-    kinds = [part.split(";")[0].strip().lower() for part in accept.split(",")]
-    return PNG in kinds and ("application/json" not in kinds or kinds.index(PNG) < kinds.index("application/json"))
+        return JSON
+    ranges: list[tuple[str, float, int]] = []  # (range, weight, position)
+    for position, part in enumerate(accept.split(",")):
+        kind, *params = (field.strip() for field in part.split(";"))
+        weight = 1.0
+        for param in params:
+            name, _, value = param.partition("=")
+            if name.strip().lower() == "q":
+                try:
+                    weight = float(value)
+                except ValueError:
+                    weight = 0.0  # a weight that does not parse accepts nothing
+        if kind:
+            ranges.append((kind.lower(), weight, position))
+    best: tuple[tuple[float, int], str] | None = None
+    for offered in (JSON, PNG):
+        names = {offered: 3, offered.split("/")[0] + "/*": 2, "*/*": 1}  # how specific each range is
+        matching = [(names[kind], weight, position) for kind, weight, position in ranges if kind in names]
+        if not matching:
+            continue
+        _, weight, position = max(matching)
+        if weight > 0 and (best is None or (weight, -position) > best[0]):
+            best = ((weight, -position), offered)
+    if best is None:
+        raise ApiError("NOT_ACCEPTABLE", f"this route answers {JSON} or {PNG}; the request's Accept takes neither")
+    return best[1]
 
 
 @router.post(
@@ -37,7 +65,7 @@ def _wants_png(accept: str | None) -> bool:
         },
         **errors(
             E.UNKNOWN_ENVIRONMENT, E.MODEL_NOT_TRAINED, E.GRID_NOT_BUILT, E.PLANNER_UNAVAILABLE, E.PAYLOAD_TOO_LARGE,
-            *QUERY_CODES, E.PLANNING_FAILED, E.VALIDATION_ERROR, E.ARTIFACT_INVALID, E.TIMED_OUT,
+            *QUERY_CODES, E.PLANNING_FAILED, E.VALIDATION_ERROR, E.ARTIFACT_INVALID, E.TIMED_OUT, E.NOT_ACCEPTABLE,
         ),
     },
     operation_id="plan",
@@ -61,6 +89,7 @@ async def plan(
     (`direct` when one straight motion sufficed, `fallback` when RRT-Connect had to finish it).
     `astar`, `rrtstar` and `rrtconnect` plan the same query with the oracle and the sampling planners.
     With `Accept: image/png` the answer is the path drawn over the environment (2D and planar arms)."""
+    answer_type = _answer_type(accept)
     spec = catalog.get(body.environment)
     if batcher is not None and body.planner == "oraclenet":
         result = await batcher.plan(spec, body.start, body.goal, body.options)
@@ -69,7 +98,7 @@ async def plan(
             request, run_plan, registry, spec, body.start, body.goal, body.planner, body.options,
             lane=lane_of(body.planner),
         )
-    if _wants_png(accept):
+    if answer_type == PNG:
         png = await in_planning_thread(request, render_result, registry, spec, result, body.start, body.goal)
         return Response(png, media_type=PNG)
     return JSONResponse(result.to_dict())

@@ -274,6 +274,26 @@ def test_plan_as_png(shared_client: TestClient) -> None:
     assert r.content.startswith(PNG_MAGIC)
 
 
+@pytest.mark.parametrize(("accept", "answer"), [
+    ("image/png;q=0, application/json", "application/json"),  # q=0 refuses the type it names
+    ("application/json;q=0.1, image/png", "image/png"),
+    ("image/png;q=0.5, application/json;q=0.9", "application/json"),
+    ("image/*, application/json;q=0.8", "image/png"),
+    ("*/*", "application/json"),
+    ("text/html,application/xhtml+xml,*/*;q=0.8", "application/json"),  # a browser's
+    ("image/png, application/json", "image/png"),  # a tie: the first listed
+    ("application/xml", 406),
+    ("image/png;q=0", 406),
+])
+def test_plan_answers_in_the_type_accept_weighs_highest(shared_client: TestClient, accept: str, answer: Any) -> None:
+    # Clients that weigh types (q=) got whichever was listed first, and one that takes neither got JSON.
+    r = plan(shared_client, [5, 5], [95, 95], headers={"Accept": accept})
+    if answer == 406:
+        assert r.status_code == 406 and error(r)["code"] == "NOT_ACCEPTABLE"
+    else:
+        assert r.status_code == 200 and r.headers["content-type"].split(";")[0] == answer
+
+
 def test_render(shared_client: TestClient) -> None:
     r = shared_client.get("/environments/simple1/render.png")
     assert r.status_code == 200 and r.headers["content-type"] == "image/png" and r.content.startswith(PNG_MAGIC)
