@@ -143,6 +143,12 @@ def install(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _validation(_: Request, exc: RequestValidationError) -> JSONResponse:
         first = exc.errors()[0] if exc.errors() else {"loc": (), "msg": "invalid request"}
+        if first.get("type") == "json_invalid":
+            # not JSON at all: its location is a character offset into the body, no field of it
+            offset = ".".join(str(p) for p in first.get("loc", ())[1:])
+            context = first.get("ctx")
+            detail = context.get("error", "invalid JSON") if isinstance(context, dict) else "invalid JSON"
+            return error_response("VALIDATION_ERROR", f"the body is not JSON: {detail} at character {offset}", None)
         field = _where(first.get("loc", ())) or None
         parts = [f"{_where(e.get('loc', ())) or 'body'}: {e.get('msg')}" for e in exc.errors()[:5]]
         message = "; ".join(parts)

@@ -222,6 +222,10 @@ def test_method_not_allowed_lists_every_method(client: TestClient) -> None:
 def test_unparseable_body_is_a_validation_error(client: TestClient) -> None:
     r = client.post("/plan", content=b"\xff\xfe", headers={"content-type": "application/json"})
     assert r.status_code == 422 and error(r)["code"] == "VALIDATION_ERROR"
+    # cut short: where the JSON breaks is a character offset, not a field (it was given as `field: "15"`)
+    r = client.post("/plan", content=b'{"environment":', headers={"content-type": "application/json"})
+    assert r.status_code == 422 and error(r)["code"] == "VALIDATION_ERROR" and "field" not in error(r)
+    assert error(r)["message"].startswith("the body is not JSON") and "character 15" in error(r)["message"]
 
 
 # --- planning --------------------------------------------------------------------------------------
