@@ -247,6 +247,17 @@ def test_a_rollout_that_fails_with_time_left_and_no_fallback_did_not_time_out(ti
     assert result.message == "the neural rollout did not connect"
 
 
+def test_a_bound_of_no_steps_is_a_bound_and_seeds_are_one_a_query(tiny_env: Environment) -> None:
+    # max_steps=0 fell back to the environment's bound (`0 or default`); a short list of seeds failed
+    # deep inside with an IndexError.
+    planner = tiny_env.planner("oraclenet")
+    assert isinstance(planner, OracleNetPlanner)
+    result = planner.plan(HARD_START, HARD_GOAL, PlanOptions(max_steps=0, fallback=False, seed=0))
+    assert not result.success and result.stats.steps == 0 and result.stats.proposals == 0
+    with pytest.raises(ValueError, match="2 seeds for 3 queries"):
+        planner.plan_many([(HARD_START, HARD_GOAL)] * 3, PlanOptions(), seeds=[1, 2])
+
+
 def test_astar_past_its_deadline_sends_no_late_path(tiny_env: Environment) -> None:
     # A* ignored the deadline: a client that asked for 2 ms got a path after 30 (arm3), as a success.
     result = tiny_env.planner("astar").plan(HARD_START, HARD_GOAL, PlanOptions(timeout_s=1e-9))

@@ -67,6 +67,8 @@ class OracleNetPlanner:
         that cannot be planned for gets its `QueryError` in its place. `seeds[i]` seeds query i
         (default: `options.seed`), so a query's plan does not depend on its batch."""
         started = time.perf_counter()  # a plan's time includes its validation, as every planner's does
+        if seeds is not None and len(seeds) != len(queries):
+            raise ValueError(f"{len(seeds)} seeds for {len(queries)} queries: one a query, or none")
         if options.timeout_s is None and len(queries) > 1:
             # Without a deadline of its own, a batch gets what its queries would have one after another:
             # in lockstep, every query waits for the batch.
@@ -142,7 +144,7 @@ class OracleNetPlanner:
             motions_are_free=checker.motions_are_free,
             wrap=checker.space.wrap,
             settings=RolloutSettings(
-                max_steps=options.max_steps or self.settings.max_steps,
+                max_steps=self._max_steps(options),
                 epsilon=self.epsilon,
                 repair_tries=self.settings.repair_tries,
                 bidirectional=bidirectional,
@@ -174,7 +176,7 @@ class OracleNetPlanner:
         # One way, a branch goes the whole way alone: twice the steps the two took, and a few more. Each
         # query's own bound, so that a query planned in a batch gets the path it gets alone: the queries
         # of one bound roll out together.
-        bound = {i: min(options.max_steps or self.settings.max_steps, ROUTE_STEPS_OVER + 2 * runs[i].stats.steps)
+        bound = {i: min(self._max_steps(options), ROUTE_STEPS_OVER + 2 * runs[i].stats.steps)
                  for i in todo}
         rolled: dict[int, list[Rollout]] = {}
         for most in sorted(set(bound.values())):
@@ -240,6 +242,10 @@ class OracleNetPlanner:
         elif path is None:
             message = "timed out" if stats.timed_out else "the neural rollout did not connect"
         return path, message
+
+    def _max_steps(self, options: PlanOptions) -> int:
+        """The request's step bound, else the environment's (0 is a bound too: no network step)."""
+        return self.settings.max_steps if options.max_steps is None else options.max_steps
 
     def _deadline(self, options: PlanOptions) -> float:
         return options.timeout_s if options.timeout_s is not None else self.settings.deadline()
