@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import time
-from collections.abc import Collection
+from collections.abc import Collection, Iterator
 
 import redis
 from rq import Queue
@@ -34,6 +34,30 @@ return 1
 """
 
 
+# How long a sweep waits for a worker's cleaning of the registries (milliseconds, as a rule) before it
+# takes the lock as one a killed worker left behind.
+SWEEP_WAIT_S = 2.0
+
+
+@contextlib.contextmanager
+def _sweeping(connection: redis.Redis, queue_name: str) -> Iterator[None]:
+    """rq's maintenance lock of the queue, which a worker holds while it cleans its registries (at its
+    start, among others), held while jobs are handed back: two sweeps at once each handed back one
+    abandoned job, which then ran twice (a launcher restarted while a training ran, 2026-12-24). A lock
+    held past `SWEEP_WAIT_S` is a killed holder's (rq's own lasts 15 minutes) and is taken over."""
+    key = Queue(queue_name, connection=connection, serializer=JSONSerializer).registry_cleaning_key
+    deadline = time.monotonic() + SWEEP_WAIT_S
+    while not connection.set(key, 1, nx=True, ex=60):
+        if time.monotonic() >= deadline:
+            connection.set(key, 1, ex=60)
+            break
+        time.sleep(0.02)
+    try:
+        yield
+    finally:
+        connection.delete(key)
+
+
 def recover(
     connection: redis.Redis, queue_name: str, dead_workers: Collection[str] | None = None,
     running: Collection[str] = (),
@@ -44,6 +68,13 @@ def recover(
     died). None, at start: every started job but those of the `running` workers (a killed launcher's,
     adopted). Where none runs, a dead scheduler's lock goes too, so the new worker's scheduler moves
     due retries at once, and so do jobs a worker took but never started. Returns the jobs handed back."""
+    with _sweeping(connection, queue_name):
+        return _recover(connection, queue_name, dead_workers, running)
+
+
+def _recover(
+    connection: redis.Redis, queue_name: str, dead_workers: Collection[str] | None, running: Collection[str]
+) -> int:
     from rq.registry import StartedJobRegistry
     from rq.scheduler import RQScheduler
 
@@ -115,6 +146,14 @@ def tend(
     registered with rq nor among the `running` workers the caller knows are alive are handed back, and
     so are started jobs whose heartbeat expired, and jobs taken off the queue that no horse started
     within `intermediate_overdue_s`."""
+    with _sweeping(connection, queue_name):
+        return _tend(connection, queue_name, running, overdue_s, intermediate_overdue_s)
+
+
+def _tend(
+    connection: redis.Redis, queue_name: str, running: Collection[str], overdue_s: float,
+    intermediate_overdue_s: float,
+) -> dict[str, int]:
     from rq import Worker
     from rq.registry import ScheduledJobRegistry, StartedJobRegistry
     from rq.scheduler import RQScheduler
@@ -145,6 +184,6 @@ def tend(
             job = Job.fetch(registry.parse_job_id(member), connection=connection, serializer=JSONSerializer)
             if job.worker_name and job.worker_name not in live:
                 orphans.add(job.worker_name)
-    handed = stale + (recover(connection, queue_name, orphans) if orphans else 0)
+    handed = stale + (_recover(connection, queue_name, orphans, ()) if orphans else 0)
     handed += requeue_taken(connection, queue_name, min_age_s=intermediate_overdue_s)
     return {"moved": moved, "handed_back": handed}

@@ -210,3 +210,43 @@ def test_a_new_redis_waits_for_the_one_a_killed_launcher_left_shutting_down(tmp_
         new.stop()
         if left.process.poll() is None:
             left.process.kill()
+
+
+def test_a_sweep_waits_for_a_worker_cleaning_its_registries_so_a_job_is_handed_back_once(
+    connection: redis.Redis,
+) -> None:
+    # A launcher restarted while a training ran: its new worker's cleaning of the registries and the
+    # launcher's sweep both handed the abandoned job back, and it ran twice. The sweep now waits for
+    # the worker's cleaning (rq's maintenance lock), and then finds the job running again.
+    import threading
+
+    from rq.registry import StartedJobRegistry
+
+    from runtime.queue import retry_policy
+    from runtime.settings import Settings
+
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    job = queue.enqueue_call("workers.jobs.benchmark", args=("a",), retry=retry_policy(Settings(job_retries=1)))
+    assert connection.lrem(queue.key, 1, job.id) == 1
+    job.worker_name = "stopped"
+    job.set_status(JobStatus.STARTED)
+    job.save()
+    registry = StartedJobRegistry(queue=queue)
+    connection.zadd(registry.key, {f"{job.id}:run1": time.time() - 1})  # its worker stopped beating
+    assert queue.acquire_maintenance_lock()  # the new worker, cleaning its registries
+    swept: list[dict[str, int]] = []
+    sweep = threading.Thread(target=lambda: swept.append(tend(connection, queue.name, running={"new"})))
+    sweep.start()
+    time.sleep(0.3)
+    assert not swept and queue.get_job_ids() == []  # waiting for the worker's cleaning
+    registry.cleanup()  # the worker's cleaning hands the job back ...
+    assert queue.get_job_ids() == [job.id]
+    assert connection.lpop(queue.key) is not None  # ... and the worker takes it and runs it again
+    job.worker_name = "new"
+    job.set_status(JobStatus.STARTED)
+    job.save()
+    connection.zadd(registry.key, {f"{job.id}:run2": time.time() + 60})
+    queue.release_maintenance_lock()  # type: ignore[no-untyped-call]
+    sweep.join(10)
+    assert swept == [{"moved": 0, "handed_back": 0}]
+    assert queue.get_job_ids() == [] and job.get_status(refresh=True) == JobStatus.STARTED
