@@ -1,4 +1,5 @@
-"""The job queue as the API uses it: connect, enqueue, look up, list, view and cancel jobs.
+"""The job queue as the API uses it: connect, enqueue, look up, list and view jobs (cancel them:
+`runtime.cancellation`).
 
 Jobs are serialised with JSON (never pickle): arguments are names and primitives, results are plain
 JSON summaries, so nothing read back from Redis can execute code.
@@ -6,16 +7,14 @@ JSON summaries, so nothing read back from Redis can execute code.
 
 from __future__ import annotations
 
-import contextlib
 import re
 import time
 import uuid
-from datetime import datetime
+from datetime import UTC, datetime
 from typing import TYPE_CHECKING, Any
 
 import redis
 from rq import Callback, Queue, Retry
-from rq.command import send_stop_job_command
 from rq.exceptions import InvalidJobOperation, NoSuchJobError
 from rq.job import Job, JobStatus, validate_job_id
 from rq.serializers import JSONSerializer
@@ -52,7 +51,8 @@ MAX_JOB_ID = 64
 # environment (`job_index`). GET /jobs pages through it; deleting an environment finds all its jobs in it.
 # Kinds that write an environment's dataset or models: one such request at a time per environment.
 EXCLUSIVE = frozenset({"dataset", "train", "pipeline"})
-_ENDED = {JobStatus.FINISHED, JobStatus.FAILED, JobStatus.CANCELED, JobStatus.STOPPED}
+# The statuses of a job that has ended.
+ENDED = {JobStatus.FINISHED, JobStatus.FAILED, JobStatus.CANCELED, JobStatus.STOPPED}
 
 
 # How long a worker's client keeps trying while Redis is away: 0.05, 0.1, ... 1 s apart, about 10 s in all.
@@ -106,6 +106,8 @@ def enqueue(
     if unknown:
         raise ValueError(f"a {kind} job takes no parameter(s) {', '.join(sorted(unknown))}")
 
+    request = uuid.uuid4().hex  # the jobs of this submission, which a cancel ends together
+
     def one(job_kind: str, args: tuple[Any, ...], kwargs: dict[str, Any], depends_on: list[Any] | None = None) -> Job:
         label = f"{job_kind} {env}" + (f" {args[1]}/{shards}" if job_kind == "dataset_shard" else "")
         if job_kind in ("collect", "finetune"):
@@ -120,7 +122,7 @@ def enqueue(
             retry=retry_policy(settings),
             depends_on=depends_on or None,
             on_failure=Callback("workers.jobs.on_failure") if job_kind in _FEEDERS else None,
-            meta={"kind": job_kind, "env": env, "stage": "queued", "progress": 0.0},
+            meta={"kind": job_kind, "env": env, "stage": "queued", "progress": 0.0, "request": request},
             description=label,
         )
 
@@ -187,7 +189,7 @@ def exclusive(queue: Queue, env: str, kind: str) -> str | None:
     connection = queue.connection
     ids = [text(raw) for raw in connection.zrevrange(job_index(queue, env), 0, 199)]
     for job in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer):  # one round trip
-        if job is not None and job.meta.get("kind") in _WRITERS and job.get_status(refresh=False) not in _ENDED:
+        if job is not None and job.meta.get("kind") in _WRITERS and job.get_status(refresh=False) not in ENDED:
             return str(job.id)
     return None
 
@@ -198,7 +200,7 @@ def pending(queue: Queue, env: str | None = None, newest: int = 1000) -> int:
     key = job_index(queue, env)
     ids = [text(r) for r in connection.zrevrange(key, 0, newest - 1)]
     jobs = [j for j in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer) if j]
-    return sum(1 for j in jobs if j.get_status(refresh=False) not in _ENDED)
+    return sum(1 for j in jobs if j.get_status(refresh=False) not in ENDED)
 
 
 def fetch(connection: redis.Redis, job_id: str) -> Job | None:
@@ -240,72 +242,14 @@ def list_jobs(queue: Queue, limit: int = 50, before: float | None = None) -> tup
     return out, (float(last) if more and last is not None else None)
 
 
-def cancel(connection: redis.Redis, job: Job) -> None:
-    """Cancel a job that has not started (and its waiting dependents); stop a started one (its worker
-    kills the work horse and marks it stopped). A job that has already ended is left as it is."""
-    for _ in range(50):
-        status = job.get_status(refresh=True)
-        if status in _ENDED:
-            return
-        if status == JobStatus.STARTED:
-            try:
-                send_stop_job_command(connection, job.id, serializer=JSONSerializer)
-                end_dependents(connection, job, "the job it waited for was stopped")
-                return
-            except InvalidJobOperation:  # started a moment ago: its worker is not recorded yet
-                time.sleep(0.05)
-                continue
-        try:
-            dependents = job.dependent_ids
-            job.cancel()
-        except InvalidJobOperation:  # canceled meanwhile
-            return
-        for dependent_id in dependents:
-            dependent = fetch(connection, dependent_id)
-            if dependent is not None and dependent.get_status(refresh=True) == JobStatus.DEFERRED:
-                cancel(connection, dependent)
-        return
-
-
-def forget(queue: Queue, job: Job) -> None:
-    """Cancel or stop `job` if it has not ended, then delete its record and its place in the index
-    (its dependents, already ended by the cancel, keep theirs)."""
-    connection = queue.connection
-    if job.get_status(refresh=True) not in _ENDED:
-        cancel(connection, job)
-    env = job.meta.get("env")
-    with connection.pipeline() as p:
-        p.zrem(job_index(queue), job.id)
-        if isinstance(env, str):
-            p.zrem(job_index(queue, env), job.id)
-        p.execute()
-    with contextlib.suppress(NoSuchJobError, InvalidJobOperation):
-        job.delete(remove_from_queue=True)
-
-
-def end_dependents(connection: redis.Redis, job: Job, reason: str) -> None:
-    """Cancel the jobs still waiting on `job`, and the jobs waiting on those, with `reason` as their
-    error: rq runs a dependent only after its dependencies succeed, so without this a pipeline's merge
-    and train jobs would wait forever."""
-    _end_waiting(connection, list(job.dependent_ids), f"{reason}: {job.id}")
-
-
-def _end_waiting(connection: redis.Redis, job_ids: list[str], reason: str) -> None:
-    for dependent_id in job_ids:
-        dependent = fetch(connection, dependent_id)
-        if dependent is None or dependent.get_status(refresh=True) != JobStatus.DEFERRED:
-            continue
-        below = list(dependent.dependent_ids)  # read before the cancel clears anything
-        dependent.meta["error"] = reason
-        dependent.meta["stage"] = "canceled"
-        dependent.save_meta()  # type: ignore[no-untyped-call]
-        with contextlib.suppress(InvalidJobOperation):
-            dependent.cancel()
-        _end_waiting(connection, below, reason)
-
-
 def _iso(moment: datetime | None) -> str | None:
     return moment.isoformat() if moment else None
+
+
+def _stopped_at(meta: dict[str, Any]) -> str | None:
+    """When a stop was asked for (`runtime.cancellation`), for a stopped job rq gives no end."""
+    asked = meta.get("stop_asked_at")
+    return datetime.fromtimestamp(asked, tz=UTC).isoformat() if isinstance(asked, float) else None
 
 
 def job_view(job: Job) -> dict[str, Any]:
@@ -348,14 +292,14 @@ def job_view(job: Job) -> dict[str, Any]:
         "val_loss": meta.get("val_loss"),
         "epoch": meta.get("epoch"),
         "epochs": meta.get("epochs"),
-        "eta_s": meta.get("eta_s"),
+        "eta_s": None if status in ENDED - {JobStatus.FINISHED} else meta.get("eta_s"),  # it will not end
         "message": meta.get("message"),
         "result": result,
         "error": error,
         "traceback": traceback,
         "enqueued_at": _iso(job.enqueued_at),
         "started_at": _iso(job.started_at),
-        "ended_at": _iso(job.ended_at),
+        "ended_at": _iso(job.ended_at) if job.ended_at or status != JobStatus.STOPPED else _stopped_at(meta),
         # Read from the job's own hash (the `dependency_ids` property reads a set that may be gone).
         "depends_on": list(job._dependency_ids),
     }
@@ -379,16 +323,3 @@ def without_paths(text: str) -> str:
     """`text` with every absolute path cut to its last part: a job's cause, shown to any client, names
     no folder of this machine (the full traceback stays in the worker's log and the job's record)."""
     return _PATH.sub(r"\1", text)
-
-
-def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:
-    """Cancel or stop every job of `env` that has not ended (before the environment is deleted, so a
-    training job cannot recreate its model folder). Returns how many."""
-    count = 0
-    ids = [text(r) for r in connection.zrange(job_index(queue, env), 0, -1)]
-    for job in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer):
-        if job is not None and job.get_status(refresh=True) not in _ENDED:
-            cancel(connection, job)
-            count += 1
-    connection.delete(job_index(queue, env))
-    return count

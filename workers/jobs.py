@@ -317,6 +317,6 @@ def on_failure(job: Any, connection: Any, exc_type: Any, exc_value: Any, traceba
     jobs waiting on it (and theirs) are canceled with the cause, instead of waiting forever."""
     if job.should_retry:
         return
-    from runtime.queue import end_dependents
+    from runtime.cancellation import end_dependents
 
     end_dependents(connection, job, f"a job it waited for failed ({exc_type.__name__}: {exc_value})")

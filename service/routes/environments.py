@@ -250,7 +250,8 @@ def _cancel_jobs(request: Request, name: str) -> None:
     connection = request.app.state.redis
     if connection is None:
         return
-    from runtime.queue import cancel_jobs_of, get_queue
+    from runtime.cancellation import cancel_jobs_of
+    from runtime.queue import get_queue
 
     with contextlib.suppress(redis.exceptions.RedisError, OSError):
         cancel_jobs_of(connection, get_queue(connection, request.app.state.settings), name)

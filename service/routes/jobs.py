@@ -163,7 +163,7 @@ def get_job(job_id: str, connection: RedisDep) -> JobOut:
 def cancel_job(job_id: str, connection: RedisDep) -> JobOut:
     """Cancel a job that waits, or stop one that runs; the jobs that depend on it end too, with the
     cause. A job that has already ended answers 409 `JOB_NOT_CANCELLABLE`."""
-    from runtime.queue import cancel
+    from runtime.cancellation import cancel
 
     job = _fetch(connection, job_id)
     view = _out(job)
@@ -184,7 +184,7 @@ def cancel_job(job_id: str, connection: RedisDep) -> JobOut:
 )
 def delete_job(job_id: str, connection: RedisDep, queue: QueueDep) -> Response:
     """Cancel or stop the job if it has not ended, then delete its record: `getJob` answers 404 after."""
-    from runtime.queue import forget
+    from runtime.cancellation import forget
 
     forget(queue, _fetch(connection, job_id))
     return Response(status_code=status.HTTP_204_NO_CONTENT)

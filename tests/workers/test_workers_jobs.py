@@ -13,6 +13,7 @@ from oraclenet.imitation import improves
 from oraclenet.learning import checkpoint
 from oraclenet.learning.store import ModelStore
 from runtime import queue as wq
+from runtime.cancellation import cancel
 from runtime.catalog import Catalog
 from runtime.settings import Settings
 from tests.workers.helpers import Submit, tiny_raw, wait_for, write_env
@@ -151,17 +152,22 @@ def test_cancel_queued_deferred_and_running_jobs(
         view = wq.job_view(running)
     assert 0 < view["progress"] < 1 and view["loss"] is not None and view["eta_s"] is not None
 
-    wq.cancel(connection, queued)
-    wq.cancel(connection, dataset_job)
+    cancel(connection, queued)
+    # The handle a pipeline's submission returns is its last job: cancelling it ends the whole chain
+    # (its dataset and merge jobs ran on, and held the environment against the next submission).
+    cancel(connection, train_job)
     assert wq.job_view(queued)["status"] == "canceled"
     assert wq.job_view(dataset_job)["status"] == "canceled"
-    assert wq.job_view(merge_job)["status"] == "canceled"  # its dependents go with it
+    assert wq.job_view(merge_job)["status"] == "canceled"
     assert wq.job_view(train_job)["status"] == "canceled"
+    assert wq.exclusive(wq.get_queue(connection, settings), "waiting", "dataset") is None
 
     t0 = time.monotonic()
-    wq.cancel(connection, running)
+    cancel(connection, running)
+    stopped = wq.job_view(running)  # the cancel waits for the stop: the answer says what happened
+    assert stopped["status"] == "stopped" and time.monotonic() - t0 < 5, stopped
+    assert stopped["ended_at"] is not None and stopped["eta_s"] is None
     view = wait_for(running, {"stopped", "canceled", "failed", "finished"}, timeout=10, seen=seen)
-    assert view["status"] == "stopped" and time.monotonic() - t0 < 5
     assert "stopped" in (view["error"] or "")
 
     # The worker survives and takes the next job; the canceled ones never ran.
