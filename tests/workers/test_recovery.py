@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 import redis
 from rq import Queue
-from rq.job import JobStatus
+from rq.job import Job, JobStatus
+from rq.registry import StartedJobRegistry
 from rq.serializers import JSONSerializer
 
 from runtime.recovery import recover, requeue_taken, tend
@@ -23,6 +24,22 @@ def _taken(connection: redis.Redis) -> tuple[Queue, str]:
     assert connection.lmove(queue.key, queue.intermediate_queue_key) is not None  # as rq's dequeue does
     assert queue.get_job_ids() == []
     return queue, job.id
+
+
+def _started(connection: redis.Redis, worker: str, beat_due: float) -> tuple[Queue, Job, StartedJobRegistry]:
+    """A fresh queue with one job (one retry left) that `worker` started, its heartbeat due at `beat_due`."""
+    from runtime.queue import retry_policy
+    from runtime.settings import Settings
+
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    job = queue.enqueue_call("workers.jobs.benchmark", args=("a",), retry=retry_policy(Settings(job_retries=1)))
+    assert connection.lrem(queue.key, 1, job.id) == 1
+    job.worker_name = worker
+    job.set_status(JobStatus.STARTED)
+    job.save()
+    registry = StartedJobRegistry(queue=queue)
+    connection.zadd(registry.key, {f"{job.id}:run1": beat_due})
+    return queue, job, registry
 
 
 def test_a_taken_job_that_never_started_goes_back_to_the_queue(connection: redis.Redis) -> None:
@@ -111,19 +128,7 @@ def test_a_started_job_whose_heartbeat_stopped_is_handed_back_though_its_worker_
 ) -> None:
     # A Redis restart can roll a finished job back to "started" under a worker that lives on and runs
     # other work: only the missed heartbeat shows it, and it must not wait for rq's 10-minute maintenance.
-    from rq.registry import StartedJobRegistry
-
-    from runtime.queue import retry_policy
-    from runtime.settings import Settings
-
-    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
-    job = queue.enqueue_call("workers.jobs.benchmark", args=("a",), retry=retry_policy(Settings(job_retries=1)))
-    assert connection.lrem(queue.key, 1, job.id) == 1
-    job.worker_name = "alive"
-    job.set_status(JobStatus.STARTED)
-    job.save()
-    registry = StartedJobRegistry(queue=queue)
-    connection.zadd(registry.key, {f"{job.id}:run1": time.time() + 600})
+    queue, job, registry = _started(connection, "alive", time.time() + 600)
     assert tend(connection, queue.name, running={"alive"})["handed_back"] == 0  # its heartbeat is due later
     connection.zadd(registry.key, {f"{job.id}:run1": time.time() - 1})  # the last beat's grace has run out
     assert tend(connection, queue.name, running={"alive"})["handed_back"] == 1
@@ -220,19 +225,7 @@ def test_a_sweep_waits_for_a_worker_cleaning_its_registries_so_a_job_is_handed_b
     # the worker's cleaning (rq's maintenance lock), and then finds the job running again.
     import threading
 
-    from rq.registry import StartedJobRegistry
-
-    from runtime.queue import retry_policy
-    from runtime.settings import Settings
-
-    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
-    job = queue.enqueue_call("workers.jobs.benchmark", args=("a",), retry=retry_policy(Settings(job_retries=1)))
-    assert connection.lrem(queue.key, 1, job.id) == 1
-    job.worker_name = "stopped"
-    job.set_status(JobStatus.STARTED)
-    job.save()
-    registry = StartedJobRegistry(queue=queue)
-    connection.zadd(registry.key, {f"{job.id}:run1": time.time() - 1})  # its worker stopped beating
+    queue, job, registry = _started(connection, "stopped", time.time() - 1)  # its worker stopped beating
     assert queue.acquire_maintenance_lock()  # the new worker, cleaning its registries
     swept: list[dict[str, int]] = []
     sweep = threading.Thread(target=lambda: swept.append(tend(connection, queue.name, running={"new"})))
