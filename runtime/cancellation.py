@@ -18,15 +18,15 @@ from runtime.queue import ENDED, fetch, job_index, text
 __all__ = ["cancel", "cancel_jobs_of", "end_dependents", "forget"]
 
 
-def cancel(connection: redis.Redis, job: Job, whole_request: bool = True) -> None:
+def cancel(connection: redis.Redis, job: Job) -> None:
     """Cancel a job that has not started (and its waiting dependents); stop a started one (its worker
     kills the work horse and marks it stopped, which this waits a moment for). A job that has already
-    ended is left as it is. `whole_request`: the other jobs its submission made end too (a pipeline's
-    shards, merge and rounds: cancelling the handle a submission returned ends all of it, where its
-    shards and merge ran on and held the environment against the next submission)."""
+    ended is left as it is. The other jobs its submission made end too (a pipeline's shards, merge and
+    rounds: cancelling the handle a submission returned ends all of it, where its shards and merge ran
+    on and held the environment against the next submission)."""
     _cancel_one(connection, job)
     request, env = job.meta.get("request"), job.meta.get("env")
-    if whole_request and isinstance(request, str) and isinstance(env, str):
+    if isinstance(request, str) and isinstance(env, str):
         queue = Queue(job.origin, connection=connection, serializer=JSONSerializer)
         ids = [text(r) for r in connection.zrange(job_index(queue, env), 0, -1)]
         for other in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer):
@@ -109,7 +109,7 @@ def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:
     ids = [text(r) for r in connection.zrange(job_index(queue, env), 0, -1)]
     for job in Job.fetch_many(ids, connection=connection, serializer=JSONSerializer):
         if job is not None and job.get_status(refresh=True) not in ENDED:
-            cancel(connection, job)
+            _cancel_one(connection, job)  # every job of `env` is here: no submission's others to look up
             count += 1
     connection.delete(job_index(queue, env))
     return count

@@ -107,8 +107,8 @@ def motion_stage(
                             v = lo[d] + (v - lo[d]) % TWO_PI
                         inside = inside and lo[d] <= v <= hi[d]
                         q[d] = v
-                    status = CERTAIN if not inside else config_verdict(q, arm, frames, motion, placed, centres, balls,
-                                                                 bounds)
+                    status = CERTAIN if not inside else config_verdict(
+                        q, arm, frames, motion, placed, centres, balls, bounds)
                 if status == CERTAIN:
                     verdict = CERTAIN
                     break
