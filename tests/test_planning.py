@@ -491,3 +491,29 @@ def test_checking_joins_with_the_steps_changes_no_rollout(name: str) -> None:
     assert outcomes[0] == outcomes[1] and outcomes[2] == outcomes[3]
     assert sum(r > 0 for _, r, _ in outcomes[0]) >= 3  # repairs were exercised
     assert any(p is None for _, _, p in outcomes[2]) and any(p is not None for _, _, p in outcomes[2])
+
+
+@pytest.mark.parametrize("name", ["difficult3", "panda_shelf"])
+def test_every_collision_check_of_a_plan_or_a_batch_is_counted_in_some_plans_stats(name: str) -> None:
+    # Benchmarks sum stats.collision_checks: a batch's shared checks (validation, rollout, batched
+    # rewiring and shortcuts, the other routes) were divided with the remainder dropped, and the
+    # validation left out, so the counts fell short of the checks made. difficult3 polishes in compiled
+    # kernels; panda_shelf's FCL checks take the batched Python polish.
+    from oraclenet.cli import load_environment
+    from oraclenet.imitation import nontrivial_queries
+
+    env = load_environment(name, str(Path(__file__).resolve().parents[1] / "models"))
+    planner = env.planner("oraclenet")
+    assert isinstance(planner, OracleNetPlanner)
+    checker = env.checker
+    queries: list[tuple[Any, Any]] = list(nontrivial_queries(checker, 5, np.random.default_rng(7)))
+    options = PlanOptions(fallback=False, other_routes=True, timeout_s=120.0, seed=3)
+    before = checker.checks
+    alone = planner.plan(*queries[0], options)
+    assert alone.stats.collision_checks == checker.checks - before > 0
+    queries.insert(2, (queries[0][0], np.full(checker.space.dof, 1e6)))  # refused: no stats of its own
+    before = checker.checks
+    answers = planner.plan_many(queries, options)
+    assert isinstance(answers[2], QueryError)
+    counted = sum(a.stats.collision_checks for a in answers if isinstance(a, PlanResult))
+    assert counted == checker.checks - before

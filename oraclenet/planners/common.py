@@ -27,7 +27,7 @@ Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
 
 __all__ = [
-    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "polish_paths",
+    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "even_shares", "polish_paths",
     "rewire_paths", "shortcut_paths", "validate_queries", "validate_query",
 ]
 
@@ -287,6 +287,15 @@ class PlanRun:
         return PlanResult(path, True, checker.space.path_length(path), self.planner, stats, self.clock.total(), message)
 
 
+def even_shares(total: int, parts: int) -> list[int]:
+    """`total` collision checks of a batched call shared out among `parts` queries as evenly as whole
+    numbers go (the first ones one more), so that the queries' counts add up to every check made."""
+    if parts <= 0:
+        return []
+    whole, left = divmod(total, parts)
+    return [whole + (i < left) for i in range(parts)]
+
+
 def rewire_paths(checker: CollisionChecker, paths: list[Array], deadlines: list[Deadline]) -> list[Array]:
     """Each path rewired within its deadline: every path's candidates of a round in one batched check
     where the checker batches cheaply; bisection then the exhaustive pass, one motion at a time, where
@@ -325,16 +334,15 @@ def polish_paths(
         return out
     before = checker.checks
     rewired = rewire_paths(checker, paths, [run.clock.past(run.timeout_s) for run in runs])
-    share = (checker.checks - before) // max(1, len(paths))
+    shares = even_shares(checker.checks - before, len(paths))
     budgets = [run.rewired(shortcuts) for run in runs]
     cut = [i for i, budget in enumerate(budgets) if budget is not None]
     before = checker.checks
     shortened = shortcut_paths(checker, [rewired[i] for i in cut], [b for b in budgets if b is not None],
                                [seeds[i] for i in cut])
-    cut_share = (checker.checks - before) // max(1, len(cut))
-    out = [(path, share) for path in rewired]
-    for i, path in zip(cut, shortened):
-        out[i] = (path, share + cut_share)
+    out = list(zip(rewired, shares))
+    for i, path, cut_share in zip(cut, shortened, even_shares(checker.checks - before, len(cut))):
+        out[i] = (path, shares[i] + cut_share)
         runs[i].clock.lap("rewire")
     return out
 

@@ -19,6 +19,7 @@ from oraclenet.planners.common import (
     PlanOptions,
     PlanResult,
     PlanRun,
+    even_shares,
     polish_paths,
     validate_queries,
 )
@@ -74,6 +75,7 @@ class OracleNetPlanner:
             # in lockstep, every query waits for the batch.
             options = replace(options, timeout_s=self.settings.deadline() * len(queries))
         deadline = self._deadline(options)
+        checks0 = self.checker.checks
         runs: list[PlanRun | QueryError] = [
             e if isinstance(e, QueryError) else PlanRun(self.name, self.checker, *e, deadline, checked=True,
                                                         started=started)
@@ -82,19 +84,21 @@ class OracleNetPlanner:
         valid = [r for r in runs if isinstance(r, PlanRun)]
         seeds = list(seeds) if seeds is not None else [options.seed] * len(queries)
         valid_seeds = [seed for seed, r in zip(seeds, runs) if isinstance(r, PlanRun)]
-        checks0 = self.checker.checks
         rollouts = self._rollouts(valid, valid_seeds, options) if valid else []
-        # The rollout's checks are shared out evenly; each query's own fallback and rewiring are its own.
-        share = (self.checker.checks - checks0) // max(1, len(valid))
-        finished = iter(self._finish_many(valid, rollouts, options, valid_seeds, share))
+        # The validation's and the rollout's checks are shared out evenly among the queries planned (a
+        # refused query's result carries no stats); each query's own fallback and rewiring are its own.
+        shares = even_shares(self.checker.checks - checks0, len(valid))
+        finished = iter(self._finish_many(valid, rollouts, options, valid_seeds, shares))
         return [r if isinstance(r, QueryError) else next(finished) for r in runs]
 
     def _finish_many(
-        self, runs: list[PlanRun], rollouts: list[Rollout], options: PlanOptions, seeds: list[int | None], share: int
+        self, runs: list[PlanRun], rollouts: list[Rollout], options: PlanOptions, seeds: list[int | None],
+        shares: list[int],
     ) -> list[PlanResult]:
         """Each query's fallback, then every query's rewiring and shortcuts (`polish_paths`: where the
         checker batches cheaply, one batched check a round for all), then, asked for, its other routes
-        (`_other_routes`), then each result. `share`: each query's part of the rollout's checks."""
+        (`_other_routes`), then each result. `shares`: each query's part of the validation's and the
+        rollout's checks."""
         checker = self.checker
         own: list[int] = []
         found: list[tuple[Array | None, str]] = []
@@ -117,7 +121,7 @@ class OracleNetPlanner:
         if options.other_routes and options.rewire and options.bidirectional:
             self._other_routes(self.settings.other_routes_above, runs, paths, own, options, seeds)
         out = []
-        for run, path, (_, message), checks in zip(runs, paths, found, own):
+        for run, path, (_, message), checks, share in zip(runs, paths, found, own, shares):
             run.checks0 = checker.checks - share - checks
             out.append(run.complete(path, message))
         return out
@@ -186,8 +190,7 @@ class OracleNetPlanner:
             results = self._roll(starts, starts.reshape(len(group), 2, -1)[:, ::-1].reshape(starts.shape),
                                  [seeds[i] for i in group for _ in range(2)], replace(options, max_steps=most),
                                  False, runs[group[0]].clock)
-            share = (checker.checks - before) // len(group)
-            for k, i in enumerate(group):
+            for k, (i, share) in enumerate(zip(group, even_shares(checker.checks - before, len(group)))):
                 rolled[i] = results[2 * k : 2 * k + 2]
                 own[i] += share
         found: list[tuple[int, str, Array]] = []
