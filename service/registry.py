@@ -5,6 +5,7 @@ not thread-safe), all sharing the read-only model weights and A* grid."""
 from __future__ import annotations
 
 import gc
+import hashlib
 import logging
 import threading
 import weakref
@@ -40,10 +41,14 @@ class PlannerRegistry:
 
     def keys(self, spec: EnvironmentSpec) -> tuple[str, str]:
         """(model key, environment key) of a spec, hashed once per spec object (the catalog hands out
-        one object per version of a spec); the object is held so its id is never reused."""
+        one object per version of a spec); the object is held so its id is never reused. The
+        environment key hashes every field: `spec_hash` leaves out settings at a hash-neutral value
+        (a spec saved with the old `shortcut_time_s` 0.02 keeps its hash), and a spec replaced by one
+        that differs only there would have gone on planning with the old settings."""
         known = self._keys.get(id(spec))
         if known is None or known[0] is not spec:
-            known = (spec, f"{spec.name}:{spec.world_hash()}", f"{spec.name}:{spec.spec_hash()}")
+            full = hashlib.sha256(spec.model_dump_json().encode()).hexdigest()[:16]
+            known = (spec, f"{spec.name}:{spec.world_hash()}", f"{spec.name}:{full}")
             self._keys[id(spec)] = known
         return known[1], known[2]
 
@@ -98,7 +103,7 @@ class PlannerRegistry:
         model = self.model(spec)
         envs: dict[str, Environment] = getattr(self._local, "envs", None) or {}
         self._local.envs = envs
-        key = self.keys(spec)[1]  # the full spec: planner settings live in the Environment
+        key = self.keys(spec)[1]  # the whole spec: planner settings live in the Environment
         env = envs.get(key)
         if env is None or env.model is not model:
             env = Environment(spec, model, self.grid(spec) if need_grid else None)

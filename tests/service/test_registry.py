@@ -85,3 +85,16 @@ def test_what_a_planners_first_plan_loads_is_kept_from_the_garbage_collector(mak
     assert gc.get_freeze_count() == after_first
     run_plan(registry, spec, start, goal, "rrtconnect", PlanOptionsIn())  # another planner: its own first plan
     assert gc.get_freeze_count() > after_first
+
+
+def test_a_spec_that_differs_only_in_a_hash_neutral_setting_gets_its_own_environment(make_settings: Any) -> None:
+    # The old 0.02 s shortcut clock and none hash alike (a saved spec keeps its hash), but plan apart:
+    # a spec replaced by the other must not go on planning with the first one's settings.
+    spec = builtin_spec("simple1")
+    clocked = spec.model_copy(update={"planner": spec.planner.model_copy(update={"shortcut_time_s": 0.02})})
+    assert clocked.spec_hash() == spec.spec_hash() and spec.planner.shortcut_time_s is None
+    registry = PlannerRegistry(Catalog(make_settings(models_dir=ROOT / "models")))
+    plain = registry.environment(spec)
+    again = registry.environment(clocked)
+    assert again is not plain and again.spec.planner.shortcut_time_s == 0.02
+    assert registry.environment(spec) is plain
