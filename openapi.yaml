@@ -2563,6 +2563,7 @@ components:
             rrtstar_time_s: 1.0
             shortcut_attempts: 40
             other_routes_above: 1.1
+            other_routes: false
             min_step_fraction: 0.0
         aggregation:
           $ref: '#/components/schemas/AggregationSettings'
@@ -3256,7 +3257,6 @@ components:
             repair: true
             rewire: true
             fallback: true
-            other_routes: false
       additionalProperties: false
       type: object
       required:
@@ -3303,10 +3303,11 @@ components:
           - type: 'null'
           title: Timeout Ms
         other_routes:
-          type: boolean
+          anyOf:
+          - type: boolean
+          - type: 'null'
           title: Other Routes
-          description: 'OracleNet: where the path is long for its ends, also roll the network out one way from start and from goal, and return the shortest path: shorter paths, at more time'
-          default: false
+          description: 'OracleNet: where the path is long for its ends, also roll the network out one way from start and from goal, and return the shortest path: shorter paths, at more time. Omitted or null: the environment''s setting (planner.other_routes)'
       additionalProperties: false
       type: object
       title: PlanOptionsIn
@@ -3383,7 +3384,6 @@ components:
             repair: true
             rewire: true
             fallback: true
-            other_routes: false
       additionalProperties: false
       type: object
       required:
@@ -3580,6 +3580,10 @@ components:
           minimum: 1.0
           title: Other Routes Above
           default: 1.1
+        other_routes:
+          type: boolean
+          title: Other Routes
+          default: false
         min_step_fraction:
           type: number
           maximum: 1.0

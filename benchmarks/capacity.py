@@ -185,7 +185,7 @@ def planned_lengths(
     for i, (s, g) in enumerate(pairs):
         for label, planner in planners.items():
             began = time.perf_counter()
-            results[label].append(planner.plan(s, g, PlanOptions(seed=i, fallback=False)))
+            results[label].append(planner.plan(s, g, PlanOptions(seed=i, fallback=False, other_routes=False)))
             spent[label].append((time.perf_counter() - began) * 1e3)
     out = {}
     for label, done in results.items():

@@ -68,7 +68,8 @@ def compare(env: str, paths: dict[str, Path], sets: list[tuple[int, int]]) -> li
         for i, (s, g) in enumerate(queries):  # taking turns: a busy spell hits both
             for label, planner in planners.items():
                 for repair in (True, False):
-                    plans[label][repair].append(planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=repair)))
+                    plans[label][repair].append(planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=repair,
+                                                                                      other_routes=False)))
         for label in planners:
             figures = nontrivial(plans[label][True], plans[label][False])
             t_ms = np.array([p.timings["total_s"] * 1e3 for p in plans[label][True]])

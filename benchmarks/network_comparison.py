@@ -41,8 +41,10 @@ def main() -> None:
         model = checkpoint.load(path, spec)
         env = Environment(spec, model)
         planner = env.planner("oraclenet")
-        res = [planner.plan(s, g, PlanOptions(seed=i, fallback=False)) for i, (s, g) in enumerate(pairs)]
-        bare = [planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=False)) for i, (s, g) in enumerate(pairs)]
+        res = [planner.plan(s, g, PlanOptions(seed=i, fallback=False, other_routes=False))
+               for i, (s, g) in enumerate(pairs)]
+        bare = [planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=False, other_routes=False))
+                for i, (s, g) in enumerate(pairs)]
         times = np.array([r.timings["total_s"] for r in res])
         ratios = [r.length / a for r, a in zip(res, astar_len) if r.success and a > 0]
         rows.append({

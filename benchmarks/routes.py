@@ -70,7 +70,7 @@ def measure(name: str, queries: int, aboves: list[float]) -> dict[str, Any]:
     plans: dict[str, list[PlanResult]] = {label: [] for label in planners}
     references: list[PlanResult] = []
     for i, (s, g) in enumerate(pairs):
-        first = planners["bidirectional alone"].plan(s, g, PlanOptions(seed=i))
+        first = planners["bidirectional alone"].plan(s, g, replace(options["bidirectional alone"], seed=i))
         if first.stats.direct:
             continue
         plans["bidirectional alone"].append(first)

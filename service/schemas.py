@@ -218,9 +218,10 @@ class PlanOptionsIn(BaseModel):
     max_steps: int | None = Field(default=None, ge=1, le=10_000)
     seed: int | None = Field(default=None, ge=0, le=2**32 - 1)
     timeout_ms: int | None = Field(default=None, ge=1, le=60_000)
-    other_routes: bool = Field(default=False, description=(
+    other_routes: bool | None = Field(default=None, description=(
         "OracleNet: where the path is long for its ends, also roll the network out one way from start and "
-        "from goal, and return the shortest path: shorter paths, at more time"))
+        "from goal, and return the shortest path: shorter paths, at more time. Omitted or null: the "
+        "environment's setting (planner.other_routes)"))
 
 
 class PlanRequest(BaseModel):

@@ -84,10 +84,13 @@ def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() ->
     # Asked for other routes, a plan whose path is long for its ends also rolls out one way from each
     # end and keeps the shortest; one whose path is not long is planned exactly as without them.
     spec = builtin_spec("arm3")
-    env = Environment(spec, checkpoint.load(ModelStore(MODELS).active_path("arm3"), spec))
+    model = checkpoint.load(ModelStore(MODELS).active_path("arm3"), spec)
+    env = Environment(spec, model)
     planner = env.planner("oraclenet")
     assert isinstance(planner, OracleNetPlanner)
     space, above = env.checker.space, spec.planner.other_routes_above
+    assert model is not None and not spec.planner.other_routes
+    by_default = OracleNetPlanner(model.policy(), env.checker, spec.planner.model_copy(update={"other_routes": True}))
     queries = nontrivial_queries(env.checker, 40, np.random.default_rng(5))
     shortened = 0
     for i, (s, g) in enumerate(queries):
@@ -105,4 +108,7 @@ def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() ->
             assert long and routes.length < alone.length
             assert routes.stats.proposals > alone.stats.proposals  # their steps count in the plan's
             shortened += 1
+        # An environment may take them by default (`planner.other_routes`); a request still says no.
+        assert np.array_equal(by_default.plan(s, g, PlanOptions(seed=i)).path, routes.path)
+        assert np.array_equal(by_default.plan(s, g, PlanOptions(seed=i, other_routes=False)).path, alone.path)
     assert shortened >= 3

@@ -73,6 +73,15 @@ def test_a_spec_saved_with_the_old_shortcut_clock_keeps_its_hash() -> None:
     assert parse_spec(old).spec_hash() == parse_spec(base).spec_hash() != parse_spec(other).spec_hash()
 
 
+def test_taking_other_routes_by_default_is_part_of_a_spec_only_when_on() -> None:
+    # The setting came after models were shipped: off, written out or not, a spec hashes as before.
+    base = tiny_raw()
+    off, on = copy.deepcopy(base), copy.deepcopy(base)
+    off.setdefault("planner", {})["other_routes"] = False
+    on.setdefault("planner", {})["other_routes"] = True
+    assert parse_spec(off).spec_hash() == parse_spec(base).spec_hash() != parse_spec(on).spec_hash()
+
+
 def test_builtin_obstacles_leave_free_space() -> None:
     for name in builtin_names():
         checker = collision_checker(builtin_spec(name))

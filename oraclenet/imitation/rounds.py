@@ -168,7 +168,8 @@ def _plans(
 ) -> list[PlanResult | None]:
     """`policy`'s plan of each query, fallback off, query i seeded with i."""
     planner = OracleNetPlanner(policy, checker, spec.planner)
-    return [planner.plan(s, g, PlanOptions(seed=i, fallback=False, repair=repair)) for i, (s, g) in enumerate(queries)]
+    options = PlanOptions(fallback=False, repair=repair, other_routes=False)  # what the network does, alone
+    return [planner.plan(s, g, replace(options, seed=i)) for i, (s, g) in enumerate(queries)]
 
 
 def aggregated(base: Dataset, labelled: Sequence[Dataset]) -> Dataset:

@@ -43,7 +43,8 @@ class PlanOptions:
     timeout_s: float | None = None  # the plan's deadline, fallback and rewiring included
     # Where the path is long for its ends, also roll the network out one way from each end, and return
     # the shortest (OracleNet: `PlannerSettings.other_routes_above`): shorter paths, at more time.
-    other_routes: bool = False
+    # None: the environment's setting (`PlannerSettings.other_routes`).
+    other_routes: bool | None = None
 
 
 @dataclass

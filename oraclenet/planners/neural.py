@@ -118,7 +118,8 @@ class OracleNetPlanner:
         for i, (path, checks) in zip(todo, polished):
             paths[i] = path
             own[i] += checks
-        if options.other_routes and options.rewire and options.bidirectional:
+        routes = self.settings.other_routes if options.other_routes is None else options.other_routes
+        if routes and options.rewire and options.bidirectional:
             self._other_routes(self.settings.other_routes_above, runs, paths, own, options, seeds)
         out = []
         for run, path, (_, message), checks, share in zip(runs, paths, found, own, shares):

@@ -89,7 +89,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     },
     "planner": {
         "shortcut_attempts": 40, "shortcut_time_s": (None, 0.02), "deadline_s": None, "other_routes_above": 1.1,
-        "min_step_fraction": 0.0,
+        "min_step_fraction": 0.0, "other_routes": False,
     },
     "aggregation": {"distil_base": False, "neural_success_floor": None},
 }
@@ -139,6 +139,10 @@ class PlannerSettings(Strict):
     # end (no fallback), polishes those paths alike, and keeps the shortest: two branches that meet
     # halfway now and then go round an obstacle on its long side (benchmarks/routes.md).
     other_routes_above: float = Field(default=1.1, ge=1)
+    # Whether a plan tries the other routes when the request does not say (`PlanOptions.other_routes`
+    # None): on in the maps where they cut the mean excess over A*'s length by half or more
+    # (benchmarks/routes_maps.md); off elsewhere, where they cost time for little.
+    other_routes: bool = False
     # A network step shorter than this share of the step it was trained to take is lengthened to it,
     # along its own direction and not past the head it aims at (0: as the network gives it). Data
     # aggregation rolls the network out as it is, so that its creeping steps are labelled as stalls.
