@@ -8,7 +8,7 @@ Then it waits for every job to end and checks: none lost (every submitted job is
 ended finished, or failed or canceled with its cause; no environment holds two models made from the
 same inputs (so none was trained twice into a new model, and ACTIVE never moved to a duplicate); every
 stored model loads. Writes benchmarks/chaos.{json,md}; tests/workers/test_workers_chaos.py runs a short
-form (no launcher kills) in CI.
+form (40 s, 8 kills) in CI.
 """
 
 from __future__ import annotations

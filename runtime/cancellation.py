@@ -15,7 +15,7 @@ from rq.serializers import JSONSerializer
 
 from runtime.queue import ENDED, fetch, job_index, text
 
-__all__ = ["cancel", "cancel_jobs_of", "end_dependents", "forget"]
+__all__ = ["cancel", "cancel_jobs_of", "end_dependents", "end_waiting", "forget"]
 
 
 def cancel(connection: redis.Redis, job: Job) -> None:
@@ -85,10 +85,11 @@ def end_dependents(connection: redis.Redis, job: Job, reason: str) -> None:
     """Cancel the jobs still waiting on `job`, and the jobs waiting on those, with `reason` as their
     error: rq runs a dependent only after its dependencies succeed, so without this a pipeline's merge
     and train jobs would wait forever."""
-    _end_waiting(connection, list(job.dependent_ids), f"{reason}: {job.id}")
+    end_waiting(connection, list(job.dependent_ids), f"{reason}: {job.id}")
 
 
-def _end_waiting(connection: redis.Redis, job_ids: list[str], reason: str) -> None:
+def end_waiting(connection: redis.Redis, job_ids: list[str], reason: str) -> None:
+    """Cancel those of `job_ids` that still wait, and the jobs waiting on them, with `reason`."""
     for dependent_id in job_ids:
         dependent = fetch(connection, dependent_id)
         if dependent is None or dependent.get_status(refresh=True) != JobStatus.DEFERRED:
@@ -99,7 +100,7 @@ def _end_waiting(connection: redis.Redis, job_ids: list[str], reason: str) -> No
         dependent.save_meta()  # type: ignore[no-untyped-call]
         with contextlib.suppress(InvalidJobOperation):
             dependent.cancel()
-        _end_waiting(connection, below, reason)
+        end_waiting(connection, below, reason)
 
 
 def cancel_jobs_of(connection: redis.Redis, queue: Queue, env: str) -> int:

@@ -292,7 +292,8 @@ def up(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, settings: Se
                     alive = {name for process, name in named_workers() if process.poll() is None}
                     done = tend(client, settings.queue_name, alive)
                     if any(done.values()):
-                        log.warning("moved %(moved)d overdue retries; handed back %(handed_back)d abandoned jobs", done)
+                        log.warning("moved %(moved)d overdue retries; handed back %(handed_back)d abandoned jobs; "
+                                    "enqueued %(ready)d ready dependents; ended %(orphans)d orphans", done)
                 except Exception as e:  # noqa: BLE001 - Redis restarting: next round
                     log.debug("tending the queue failed: %s", e)
             time.sleep(0.2)

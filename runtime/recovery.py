@@ -5,23 +5,31 @@ these at start, when a worker dies, and every few seconds (`tend`).
 A worker takes a job by moving its id from the queue onto rq's intermediate list; its work horse then
 marks it started and takes it off that list. A worker or horse killed in between leaves the job
 "queued" on the intermediate list, where nothing runs it (rq's maintenance fails it after minutes):
-`requeue_taken` puts such jobs back at the head of the queue."""
+`requeue_taken` puts such jobs back at the head of the queue.
+
+A job that ends moves the jobs waiting on it to rq's ready registry, then onto the queue, in two
+steps: a horse or Redis killed in between leaves them "ready_to_enqueue", where nothing runs them
+until rq's maintenance, ten minutes on (a chaos run in CI saw a pipeline's job not end within
+180 s): `enqueue_ready` puts them on the queue. And the jobs waiting on a job that failed are
+canceled with the cause by its failure callback, which a Redis killed at that moment never hears:
+`end_orphans` ends them."""
 
 from __future__ import annotations
 
 import contextlib
 import time
 from collections.abc import Collection, Iterator
+from datetime import UTC, datetime
 
 import redis
 from rq import Queue
 from rq.exceptions import NoSuchJobError
-from rq.job import Job
+from rq.job import Job, JobStatus
 from rq.serializers import JSONSerializer
 
-from runtime.queue import text
+from runtime.queue import fetch, text
 
-__all__ = ["recover", "requeue_taken", "tend"]
+__all__ = ["end_orphans", "enqueue_ready", "recover", "requeue_taken", "tend"]
 
 # Atomic: the id goes back onto the queue only if it is still on the intermediate list and its job still
 # says queued (a horse that marked it started in the meantime keeps it).
@@ -33,6 +41,14 @@ redis.call('HDEL', KEYS[4], ARGV[1])
 return 1
 """
 
+
+# How long a dependent may sit in rq's ready registry before a sweep enqueues it: the job that ended
+# enqueues its dependents milliseconds after it moved them there.
+READY_OVERDUE_S = 2.0
+
+# How long after a job failed, was canceled or stopped the jobs still waiting on it count as forgotten:
+# its failure callback ends them milliseconds after.
+ORPHAN_AFTER_S = 5.0
 
 # How long a sweep waits for a worker's cleaning of the registries (milliseconds, as a rule) before it
 # takes the lock as one a killed worker left behind.
@@ -97,7 +113,8 @@ def _recover(
         registry.cleanup(timestamp=1.0)
     if dead_workers is None and not running:
         connection.delete(RQScheduler.get_locking_key(queue_name))
-        return len(expired) + requeue_taken(connection, queue_name, min_age_s=0.0)
+        handed = requeue_taken(connection, queue_name, min_age_s=0.0) + enqueue_ready(connection, queue_name, 0.0)
+        return len(expired) + handed
     return len(expired)
 
 
@@ -128,6 +145,59 @@ def requeue_taken(connection: redis.Redis, queue_name: str, min_age_s: float = 1
     return moved
 
 
+def enqueue_ready(connection: redis.Redis, queue_name: str, min_age_s: float = READY_OVERDUE_S) -> int:
+    """Put on the queue the dependents that have sat in rq's ready registry for `min_age_s` or more
+    (their dependencies met, their enqueue cut short), by rq's own enqueue of ready jobs, which
+    enqueues each one once however many sweeps and workers race for it. Returns how many."""
+    from rq.registry import ReadyJobRegistry
+
+    queue = Queue(queue_name, connection=connection, serializer=JSONSerializer)
+    registry = ReadyJobRegistry(queue=queue)
+    due = [registry.parse_job_id(text(raw))
+           for raw in connection.zrangebyscore(registry.key, 0, time.time() - min_age_s)]
+    return len(registry.enqueue_jobs(due)) if due else 0
+
+
+def end_orphans(connection: redis.Redis, queue_name: str, min_age_s: float = ORPHAN_AFTER_S) -> int:
+    """Cancel, with the cause, the jobs that wait on a job that ended without success `min_age_s` ago
+    or more (failed, canceled or stopped), or that is gone: rq runs a dependent only once its
+    dependencies succeed, so they would wait forever. Returns how many waiting jobs it found so."""
+    from rq.registry import DeferredJobRegistry
+
+    from runtime.cancellation import end_waiting
+
+    queue = Queue(queue_name, connection=connection, serializer=JSONSerializer)
+    ended = 0
+    for job_id in DeferredJobRegistry(queue=queue).get_job_ids():
+        job = fetch(connection, job_id)
+        if job is None or job.get_status(refresh=False) != JobStatus.DEFERRED:
+            continue
+        for dependency_id in job._dependency_ids:
+            dependency = fetch(connection, dependency_id)
+            if dependency is None:
+                reason = f"the job it waited for is gone: {dependency_id}"
+            elif dependency.get_status(refresh=False) in _UNSUCCESSFUL and _ended_before(dependency, min_age_s):
+                reason = f"a job it waited for ended {dependency.get_status(refresh=False).value}: {dependency_id}"
+            else:
+                continue
+            end_waiting(connection, [job.id], reason)
+            ended += 1
+            break
+    return ended
+
+
+_UNSUCCESSFUL = (JobStatus.FAILED, JobStatus.CANCELED, JobStatus.STOPPED)
+
+
+def _ended_before(job: Job, age_s: float) -> bool:
+    ended = job.ended_at
+    if ended is None:
+        return True
+    if ended.tzinfo is None:  # rq writes UTC
+        ended = ended.replace(tzinfo=UTC)
+    return (datetime.now(UTC) - ended).total_seconds() >= age_s
+
+
 def _still_started(connection: redis.Redis, job_id: str) -> bool:
     try:
         job = Job.fetch(job_id, connection=connection, serializer=JSONSerializer)
@@ -145,7 +215,8 @@ def tend(
     Redis restarted under it) are moved onto the queue, and started jobs whose worker is neither
     registered with rq nor among the `running` workers the caller knows are alive are handed back, and
     so are started jobs whose heartbeat expired, and jobs taken off the queue that no horse started
-    within `intermediate_overdue_s`."""
+    within `intermediate_overdue_s`; dependents left ready but never enqueued (`enqueue_ready`), and
+    waiting jobs whose dependency failed (`end_orphans`)."""
     with _sweeping(connection, queue_name):
         return _tend(connection, queue_name, running, overdue_s, intermediate_overdue_s)
 
@@ -186,4 +257,5 @@ def _tend(
                 orphans.add(job.worker_name)
     handed = stale + (_recover(connection, queue_name, orphans, ()) if orphans else 0)
     handed += requeue_taken(connection, queue_name, min_age_s=intermediate_overdue_s)
-    return {"moved": moved, "handed_back": handed}
+    return {"moved": moved, "handed_back": handed, "ready": enqueue_ready(connection, queue_name),
+            "orphans": end_orphans(connection, queue_name)}

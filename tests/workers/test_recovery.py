@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import time
 import uuid
+from datetime import UTC, datetime
 from pathlib import Path
 
 import pytest
@@ -241,5 +242,72 @@ def test_a_sweep_waits_for_a_worker_cleaning_its_registries_so_a_job_is_handed_b
     connection.zadd(registry.key, {f"{job.id}:run2": time.time() + 60})
     queue.release_maintenance_lock()  # type: ignore[no-untyped-call]
     sweep.join(10)
-    assert swept == [{"moved": 0, "handed_back": 0}]
+    assert swept == [{"moved": 0, "handed_back": 0, "ready": 0, "orphans": 0}]
     assert queue.get_job_ids() == [] and job.get_status(refresh=True) == JobStatus.STARTED
+
+
+def test_a_dependent_left_ready_when_its_enqueue_was_cut_short_goes_on_the_queue(connection: redis.Redis) -> None:
+    # rq moves a finished job's dependents to its ready registry, then onto the queue: a horse or Redis
+    # killed in between left a pipeline's next job "ready_to_enqueue" until rq's 10-minute maintenance
+    # (a CI chaos run: one job of 153 not ended within 180 s).
+    from rq.registry import ReadyJobRegistry
+
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    first = queue.enqueue_call("workers.jobs.benchmark", args=("a",))
+    second = queue.enqueue_call("workers.jobs.benchmark", args=("b",), depends_on=first)
+    assert connection.lrem(queue.key, 1, first.id) == 1
+    first.set_status(JobStatus.FINISHED)
+    assert queue.move_dependents_to_ready(first) == {queue.name: [second.id]}  # the first step, and no second
+    assert second.get_status(refresh=True) == JobStatus.READY_TO_ENQUEUE and queue.get_job_ids() == []
+    assert tend(connection, queue.name)["ready"] == 0  # its own enqueue may be a moment away
+    connection.zadd(ReadyJobRegistry(queue=queue).key, {second.id: time.time() - 5})
+    assert tend(connection, queue.name)["ready"] == 1
+    assert queue.get_job_ids() == [second.id] and second.get_status(refresh=True) == JobStatus.QUEUED
+    assert tend(connection, queue.name)["ready"] == 0  # once
+    assert queue.get_job_ids() == [second.id]
+
+
+def test_at_start_a_dependent_left_ready_goes_on_the_queue_at_once(connection: redis.Redis) -> None:
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    first = queue.enqueue_call("workers.jobs.benchmark", args=("a",))
+    second = queue.enqueue_call("workers.jobs.benchmark", args=("b",), depends_on=first)
+    assert connection.lrem(queue.key, 1, first.id) == 1
+    first.set_status(JobStatus.FINISHED)
+    queue.move_dependents_to_ready(first)
+    assert recover(connection, queue.name) == 1  # no worker runs: none of them is about to enqueue it
+    assert queue.get_job_ids() == [second.id]
+
+
+def test_jobs_waiting_on_a_job_that_failed_unheard_end_with_the_cause(connection: redis.Redis) -> None:
+    # A failed job's callback cancels the jobs waiting on it; with Redis killed as it failed, they would
+    # wait forever, as would jobs whose dependency is gone.
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    first = queue.enqueue_call("workers.jobs.benchmark", args=("a",))
+    second = queue.enqueue_call("workers.jobs.benchmark", args=("b",), depends_on=first)
+    third = queue.enqueue_call("workers.jobs.benchmark", args=("c",), depends_on=second)
+    assert connection.lrem(queue.key, 1, first.id) == 1
+    first.set_status(JobStatus.FAILED)
+    connection.hset(first.key, "ended_at", "2026-01-01T00:00:00.000000Z")
+    lone = queue.enqueue_call("workers.jobs.benchmark", args=("d",), depends_on=second)
+    assert tend(connection, queue.name)["orphans"] == 1
+    for job in (second, third, lone):
+        assert job.get_status(refresh=True) == JobStatus.CANCELED
+        error = job.get_meta(refresh=True)["error"]
+        assert first.id in error and "failed" in error
+    assert tend(connection, queue.name)["orphans"] == 0
+    gone = queue.enqueue_call("workers.jobs.benchmark", args=("e",))
+    waiting = queue.enqueue_call("workers.jobs.benchmark", args=("f",), depends_on=gone)
+    connection.delete(gone.key)
+    assert tend(connection, queue.name)["orphans"] == 1
+    assert waiting.get_status(refresh=True) == JobStatus.CANCELED and "gone" in waiting.get_meta(refresh=True)["error"]
+
+
+def test_jobs_waiting_on_a_job_that_failed_just_now_are_left_to_its_callback(connection: redis.Redis) -> None:
+    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    first = queue.enqueue_call("workers.jobs.benchmark", args=("a",))
+    second = queue.enqueue_call("workers.jobs.benchmark", args=("b",), depends_on=first)
+    first.ended_at = datetime.now(UTC)
+    first.set_status(JobStatus.FAILED)
+    first.save()
+    assert tend(connection, queue.name)["orphans"] == 0
+    assert second.get_status(refresh=True) == JobStatus.DEFERRED

@@ -16,7 +16,8 @@ def test_kills_lose_nothing_and_repeat_nothing() -> None:
     result = chaos(seconds=40, kills=8, envs=2, targets=("horse", "worker", "redis", "launcher"), seed=3, settle_s=180)
     assert result["kill_count"] >= 4, result["kills"]
     assert result["jobs"] > 0
-    assert result["lost"] == [] and result["unfinished"] == [], result
+    # What each job not ended is waiting in (its status and stage) says which recovery missed it.
+    assert result["lost"] == [] and result["unfinished"] == [], (result["stuck"], result["statuses"], result["kills"])
     assert result["failed_without_cause"] == []
     assert result["duplicate_models"] == [] and result["unloadable_models"] == []
     assert result["statuses"]["finished"] > 0
