@@ -73,13 +73,16 @@ def test_a_spec_saved_with_the_old_shortcut_clock_keeps_its_hash() -> None:
     assert parse_spec(old).spec_hash() == parse_spec(base).spec_hash() != parse_spec(other).spec_hash()
 
 
-def test_taking_other_routes_by_default_is_part_of_a_spec_only_when_on() -> None:
-    # The setting came after models were shipped: off, written out or not, a spec hashes as before.
+def test_taking_other_routes_by_default_is_no_part_of_what_a_model_was_trained_from() -> None:
+    # A serving preference: no training rolls the network out with other routes, so turning them on
+    # for the built-in maps keeps their shipped models' records naming their spec (and a pipeline
+    # run again on the same inputs makes no new model). The registry keys plans by the whole spec.
     base = tiny_raw()
     off, on = copy.deepcopy(base), copy.deepcopy(base)
     off.setdefault("planner", {})["other_routes"] = False
     on.setdefault("planner", {})["other_routes"] = True
-    assert parse_spec(off).spec_hash() == parse_spec(base).spec_hash() != parse_spec(on).spec_hash()
+    assert parse_spec(off).spec_hash() == parse_spec(base).spec_hash() == parse_spec(on).spec_hash()
+    assert parse_spec(on).planner.other_routes and not parse_spec(base).planner.other_routes
 
 
 def test_builtin_obstacles_leave_free_space() -> None:

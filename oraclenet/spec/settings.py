@@ -89,7 +89,10 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     },
     "planner": {
         "shortcut_attempts": 40, "shortcut_time_s": (None, 0.02), "deadline_s": None, "other_routes_above": 1.1,
-        "min_step_fraction": 0.0, "other_routes": False,
+        "min_step_fraction": 0.0,
+        # Whichever way: it does not shape a model (the aggregation rounds roll the network out without
+        # other routes), so a model trained before it was turned on still names the spec it came from.
+        "other_routes": (False, True),
     },
     "aggregation": {"distil_base": False, "neural_success_floor": None},
 }
