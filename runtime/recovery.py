@@ -9,8 +9,8 @@ marks it started and takes it off that list. A worker or horse killed in between
 
 A job that ends moves the jobs waiting on it to rq's ready registry, then onto the queue, in two
 steps: a horse or Redis killed in between leaves them "ready_to_enqueue", where nothing runs them
-until rq's maintenance, ten minutes on (a chaos run in CI saw a pipeline's job not end within
-180 s): `enqueue_ready` puts them on the queue. And the jobs waiting on a job that failed are
+until rq's maintenance, ten minutes on (the likely cause of a CI chaos run whose one job of 153
+did not end within 180 s): `enqueue_ready` puts them on the queue. And the jobs waiting on a job that failed are
 canceled with the cause by its failure callback, which a Redis killed at that moment never hears:
 `end_orphans` ends them."""
 

@@ -246,19 +246,26 @@ def test_a_sweep_waits_for_a_worker_cleaning_its_registries_so_a_job_is_handed_b
     assert queue.get_job_ids() == [] and job.get_status(refresh=True) == JobStatus.STARTED
 
 
-def test_a_dependent_left_ready_when_its_enqueue_was_cut_short_goes_on_the_queue(connection: redis.Redis) -> None:
-    # rq moves a finished job's dependents to its ready registry, then onto the queue: a horse or Redis
-    # killed in between left a pipeline's next job "ready_to_enqueue" until rq's 10-minute maintenance
-    # (a CI chaos run: one job of 153 not ended within 180 s).
-    from rq.registry import ReadyJobRegistry
-
+def _left_ready(connection: redis.Redis) -> tuple[Queue, Job]:
+    """A fresh queue whose one job finished and whose dependent rq moved to its ready registry, but
+    never onto the queue (the second of rq's two steps cut short)."""
     queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
     first = queue.enqueue_call("workers.jobs.benchmark", args=("a",))
     second = queue.enqueue_call("workers.jobs.benchmark", args=("b",), depends_on=first)
     assert connection.lrem(queue.key, 1, first.id) == 1
     first.set_status(JobStatus.FINISHED)
-    assert queue.move_dependents_to_ready(first) == {queue.name: [second.id]}  # the first step, and no second
+    assert queue.move_dependents_to_ready(first) == {queue.name: [second.id]}
     assert second.get_status(refresh=True) == JobStatus.READY_TO_ENQUEUE and queue.get_job_ids() == []
+    return queue, second
+
+
+def test_a_dependent_left_ready_when_its_enqueue_was_cut_short_goes_on_the_queue(connection: redis.Redis) -> None:
+    # rq moves a finished job's dependents to its ready registry, then onto the queue: a horse or Redis
+    # killed in between leaves a pipeline's next job "ready_to_enqueue" until rq's 10-minute maintenance
+    # (the likely cause of the CI chaos run that saw one job of 153 not end within 180 s).
+    from rq.registry import ReadyJobRegistry
+
+    queue, second = _left_ready(connection)
     assert tend(connection, queue.name)["ready"] == 0  # its own enqueue may be a moment away
     connection.zadd(ReadyJobRegistry(queue=queue).key, {second.id: time.time() - 5})
     assert tend(connection, queue.name)["ready"] == 1
@@ -268,12 +275,7 @@ def test_a_dependent_left_ready_when_its_enqueue_was_cut_short_goes_on_the_queue
 
 
 def test_at_start_a_dependent_left_ready_goes_on_the_queue_at_once(connection: redis.Redis) -> None:
-    queue = Queue(f"oraclenet-recovery-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
-    first = queue.enqueue_call("workers.jobs.benchmark", args=("a",))
-    second = queue.enqueue_call("workers.jobs.benchmark", args=("b",), depends_on=first)
-    assert connection.lrem(queue.key, 1, first.id) == 1
-    first.set_status(JobStatus.FINISHED)
-    queue.move_dependents_to_ready(first)
+    queue, second = _left_ready(connection)
     assert recover(connection, queue.name) == 1  # no worker runs: none of them is about to enqueue it
     assert queue.get_job_ids() == [second.id]
 
