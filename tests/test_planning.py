@@ -517,3 +517,22 @@ def test_every_collision_check_of_a_plan_or_a_batch_is_counted_in_some_plans_sta
     assert isinstance(answers[2], QueryError)
     counted = sum(a.stats.collision_checks for a in answers if isinstance(a, PlanResult))
     assert counted == checker.checks - before
+
+
+def test_a_continuous_joints_angle_out_of_its_bounds_is_the_same_angle_within_them() -> None:
+    # arm3's base turns freely: -0.1 rad is 2π - 0.1, and a client's -0.1 was refused as out of bounds.
+    from oraclenet.cli import load_environment
+
+    env = load_environment("arm3", str(Path(__file__).resolve().parents[1] / "models"))
+    space = env.checker.space
+    start, goal = random_free_points(env.checker, 2, np.random.default_rng(3))
+    turned = start - np.array([2 * np.pi, 0.0, 0.0])
+    (checked,) = validate_queries(env.checker, [(turned, goal + np.array([4 * np.pi, 0.0, 0.0]))])
+    assert not isinstance(checked, QueryError)
+    assert np.allclose(checked[0], start) and np.allclose(checked[1], goal) and space.contains(checked[0])
+    result = env.planner("oraclenet").plan(turned, goal, PlanOptions(seed=0))
+    assert result.success and np.allclose(result.path[0], start)
+    bent = start + np.array([0.0, 2 * np.pi, 0.0])  # the elbow is no continuous joint: still refused
+    with pytest.raises(QueryError) as refused:
+        validate_query(env.checker, bent, goal)
+    assert refused.value.code == "START_STATE_INVALID" and "axis 1" in str(refused.value)

@@ -152,7 +152,8 @@ def _well_formed(
 
 
 def _shaped(space: ConfigurationSpace, which: str, q: ArrayLike) -> Array | QueryError:
-    """`q` as an array of the c-space's size within its bounds, or the `QueryError` saying why not."""
+    """`q` as an array of the c-space's size within its bounds (a continuous axis wrapped into them), or
+    the `QueryError` saying why not."""
     kind = which.upper()
     try:
         arr = np.asarray(q, dtype=np.float64)
@@ -164,6 +165,8 @@ def _shaped(space: ConfigurationSpace, which: str, q: ArrayLike) -> Array | Quer
         return QueryError(f"{kind}_STATE_INVALID", f"{which} has {arr.size} values; this c-space has {space.dof}")
     if not np.all(np.isfinite(arr)):
         return QueryError(f"{kind}_STATE_INVALID", f"{which} has a value that is not finite")
+    if space.wraps and not space.contains(arr) and space.contains(wrapped := space.wrap(arr)):
+        return wrapped  # the same angle modulo 2π: the path starts at its twin within the bounds
     if not space.contains(arr):
         axis = int(np.flatnonzero((arr < space.lo) | (arr > space.hi))[0])
         bounds = [[float(a), float(b)] for a, b in zip(space.lo, space.hi)]
