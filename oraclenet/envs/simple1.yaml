@@ -8,6 +8,3 @@ obstacles:
   - {type: box, size: [18, 18, 2], pose: {xyz: [75, 75, 0]}}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
-# Where a path is long for its ends, also the network's one-way rollouts, and the shortest path
-# kept: shorter paths on every 2D map, the fixed-time targets still met (benchmarks/routes_maps.md).
-planner: {other_routes: true}

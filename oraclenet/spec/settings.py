@@ -143,8 +143,8 @@ class PlannerSettings(Strict):
     # halfway now and then go round an obstacle on its long side (benchmarks/routes.md).
     other_routes_above: float = Field(default=1.1, ge=1)
     # Whether a plan tries the other routes when the request does not say (`PlanOptions.other_routes`
-    # None): on in the maps where they cut the mean excess over A*'s length by half or more
-    # (benchmarks/routes_maps.md); off elsewhere, where they cost time for little.
+    # None): on in the built-in maps whose bidirectional paths miss the length targets without them
+    # (benchmarks/routes_maps.md); off elsewhere, where they would cost time for little.
     other_routes: bool = False
     # A network step shorter than this share of the step it was trained to take is lengthened to it,
     # along its own direction and not past the head it aims at (0: as the network gives it). Data
