@@ -147,6 +147,31 @@ def test_a_client_may_ask_for_other_routes(client: TestClient) -> None:
     assert other["length"] == pytest.approx(core.length) and other["length"] < plain["length"]
 
 
+def test_an_environment_takes_other_routes_unasked_and_a_request_may_refuse_them(client: TestClient) -> None:
+    # difficult3's spec turns them on (planner.other_routes): a request that says nothing gets them, one
+    # that says false gets the bidirectional path alone.
+    from oraclenet.cli import load_environment
+    from oraclenet.planners import PlanOptions
+
+    assert builtin_spec("difficult3").planner.other_routes and not builtin_spec("arm3").planner.other_routes
+    env = load_environment("difficult3", str(ROOT / "models"))
+    rng = np.random.default_rng(4)
+    for seed in range(200):
+        start, goal = random_free_points(env.checker, 2, rng)
+        if env.checker.segment_is_free(start, goal):
+            continue
+        if env.planner("oraclenet").plan(start, goal, PlanOptions(seed=seed)).stats.rollouts == 3:
+            break
+    else:
+        pytest.fail("no difficult3 query of 200 was long enough for other routes")
+    body = {"environment": "difficult3", "start": start.tolist(), "goal": goal.tolist()}
+    unasked = client.post("/plan", json={**body, "options": {"seed": seed}}).json()
+    refused = client.post("/plan", json={**body, "options": {"seed": seed, "other_routes": False}}).json()
+    assert unasked["stats"]["rollouts"] == 3
+    assert (refused["stats"]["rollouts"], refused["stats"]["route"]) == (1, "bidirectional")
+    assert unasked["length"] <= refused["length"]
+
+
 def test_a_plan_its_deadline_ends_is_timed_out_however_early_it_stopped(client: TestClient) -> None:
     # The service read the elapsed time against 95% of the deadline, so a rollout that gave up at its
     # 1 ms deadline with a few µs to spare came back 422 PLANNING_FAILED, at random. The planner says
