@@ -10,9 +10,9 @@ marks it started and takes it off that list. A worker or horse killed in between
 A job that ends moves the jobs waiting on it to rq's ready registry, then onto the queue, in two
 steps: a horse or Redis killed in between leaves them "ready_to_enqueue", where nothing runs them
 until rq's maintenance, ten minutes on (the likely cause of a CI chaos run whose one job of 153
-did not end within 180 s): `enqueue_ready` puts them on the queue. And the jobs waiting on a job that failed are
-canceled with the cause by its failure callback, which a Redis killed at that moment never hears:
-`end_orphans` ends them."""
+did not end within 180 s): `enqueue_ready` puts them on the queue. And the jobs waiting on a job
+that failed are canceled with the cause by its failure callback, which a Redis killed at that moment
+never hears: `end_orphans` ends them."""
 
 from __future__ import annotations
 
@@ -174,10 +174,11 @@ def end_orphans(connection: redis.Redis, queue_name: str, min_age_s: float = ORP
             continue
         for dependency_id in job._dependency_ids:
             dependency = fetch(connection, dependency_id)
+            status = None if dependency is None else dependency.get_status(refresh=False)
             if dependency is None:
                 reason = f"the job it waited for is gone: {dependency_id}"
-            elif dependency.get_status(refresh=False) in _UNSUCCESSFUL and _ended_before(dependency, min_age_s):
-                reason = f"a job it waited for ended {dependency.get_status(refresh=False).value}: {dependency_id}"
+            elif status in _UNSUCCESSFUL and _ended_before(dependency, min_age_s):
+                reason = f"a job it waited for ended {status.value}: {dependency_id}"
             else:
                 continue
             end_waiting(connection, [job.id], reason)

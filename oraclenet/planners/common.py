@@ -165,9 +165,9 @@ def _shaped(space: ConfigurationSpace, which: str, q: ArrayLike) -> Array | Quer
         return QueryError(f"{kind}_STATE_INVALID", f"{which} has {arr.size} values; this c-space has {space.dof}")
     if not np.all(np.isfinite(arr)):
         return QueryError(f"{kind}_STATE_INVALID", f"{which} has a value that is not finite")
-    if space.wraps and not space.contains(arr) and space.contains(wrapped := space.wrap(arr)):
-        return wrapped  # the same angle modulo 2π: the path starts at its twin within the bounds
     if not space.contains(arr):
+        if space.wraps and space.contains(wrapped := space.wrap(arr)):
+            return wrapped  # the same angle modulo 2π: the path starts at its twin within the bounds
         axis = int(np.flatnonzero((arr < space.lo) | (arr > space.hi))[0])
         bounds = [[float(a), float(b)] for a, b in zip(space.lo, space.hi)]
         return QueryError(

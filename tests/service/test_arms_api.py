@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
@@ -10,6 +10,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from oraclenet.builtins import builtin_spec
+from oraclenet.planners import PlanOptions, PlanResult
 from oraclenet.robots import collision_checker
 from service.app import create_app
 from tests.service.support import ROOT, IsolatedSettings
@@ -122,23 +123,32 @@ def test_an_operator_submits_a_urdf_arm_inline(make_settings: Any) -> None:
         assert r.status_code == 422 and "file" in _error(r)["message"]  # nothing is read from disk
 
 
-def test_a_client_may_ask_for_other_routes(client: TestClient) -> None:
-    # A query whose bidirectional path swings the long way round: asked for other routes, the plan
-    # comes back shorter, from a one-way rollout, and says so; unasked, it is the bidirectional one.
-    from oraclenet.cli import load_environment
-    from oraclenet.planners import PlanOptions
+def _first_query_whose_plan(
+    name: str, stream: int, options: PlanOptions, wanted: Callable[[PlanResult], bool]
+) -> tuple[np.ndarray, np.ndarray, int, PlanResult]:
+    """The first of 200 random queries of `name` that one straight motion does not solve and whose core
+    plan (query i seeded with i, `options` otherwise) is `wanted`: its start, goal, seed and plan."""
+    from dataclasses import replace
 
-    env = load_environment("arm3", str(ROOT / "models"))
-    rng = np.random.default_rng(2)
+    from oraclenet.cli import load_environment
+
+    env = load_environment(name, str(ROOT / "models"))
+    rng = np.random.default_rng(stream)
     for seed in range(200):
         start, goal = random_free_points(env.checker, 2, rng)
         if env.checker.segment_is_free(start, goal):
             continue
-        core = env.planner("oraclenet").plan(start, goal, PlanOptions(seed=seed, other_routes=True))
-        if core.stats.route in ("from_start", "from_goal"):
-            break
-    else:
-        pytest.fail("no arm3 query of 200 took another route")
+        plan = env.planner("oraclenet").plan(start, goal, replace(options, seed=seed))
+        if wanted(plan):
+            return start, goal, seed, plan
+    pytest.fail(f"no {name} query of 200 was planned as wanted")
+
+
+def test_a_client_may_ask_for_other_routes(client: TestClient) -> None:
+    # A query whose bidirectional path swings the long way round: asked for other routes, the plan
+    # comes back shorter, from a one-way rollout, and says so; unasked, it is the bidirectional one.
+    start, goal, seed, core = _first_query_whose_plan(
+        "arm3", 2, PlanOptions(other_routes=True), lambda plan: plan.stats.route in ("from_start", "from_goal"))
     body = {"environment": "arm3", "start": start.tolist(), "goal": goal.tolist()}
     plain = client.post("/plan", json={**body, "options": {"seed": seed}}).json()
     other = client.post("/plan", json={**body, "options": {"seed": seed, "other_routes": True}}).json()
@@ -150,20 +160,9 @@ def test_a_client_may_ask_for_other_routes(client: TestClient) -> None:
 def test_an_environment_takes_other_routes_unasked_and_a_request_may_refuse_them(client: TestClient) -> None:
     # difficult3's spec turns them on (planner.other_routes): a request that says nothing gets them, one
     # that says false gets the bidirectional path alone.
-    from oraclenet.cli import load_environment
-    from oraclenet.planners import PlanOptions
-
     assert builtin_spec("difficult3").planner.other_routes and not builtin_spec("arm3").planner.other_routes
-    env = load_environment("difficult3", str(ROOT / "models"))
-    rng = np.random.default_rng(4)
-    for seed in range(200):
-        start, goal = random_free_points(env.checker, 2, rng)
-        if env.checker.segment_is_free(start, goal):
-            continue
-        if env.planner("oraclenet").plan(start, goal, PlanOptions(seed=seed)).stats.rollouts == 3:
-            break
-    else:
-        pytest.fail("no difficult3 query of 200 was long enough for other routes")
+    start, goal, seed, _ = _first_query_whose_plan("difficult3", 4, PlanOptions(),
+                                                   lambda plan: plan.stats.rollouts == 3)
     body = {"environment": "difficult3", "start": start.tolist(), "goal": goal.tolist()}
     unasked = client.post("/plan", json={**body, "options": {"seed": seed}}).json()
     refused = client.post("/plan", json={**body, "options": {"seed": seed, "other_routes": False}}).json()
