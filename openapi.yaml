@@ -3584,6 +3584,13 @@ components:
           type: boolean
           title: Other Routes
           default: false
+        other_routes_repairs:
+          anyOf:
+          - type: integer
+            maximum: 10000.0
+            minimum: 0.0
+          - type: 'null'
+          title: Other Routes Repairs
         min_step_fraction:
           type: number
           maximum: 1.0

@@ -23,10 +23,10 @@ MODELS = str(Path(__file__).resolve().parents[1] / "models")
 
 
 def _rollouts(planner: OracleNetPlanner, queries: list[Any], repair: bool, advance: Advance | None,
-              bidirectional: bool = True, min_step: float = 0.0) -> list[Any]:
+              bidirectional: bool = True, min_step: float = 0.0, max_repairs: int | None = None) -> list[Any]:
     checker = planner.checker
     settings = RolloutSettings(max_steps=150, epsilon=planner.epsilon, repair_tries=50, repair=repair,
-                               joins_with_steps=True, bidirectional=bidirectional)
+                               joins_with_steps=True, bidirectional=bidirectional, max_repairs=max_repairs)
     out = []
     for i, (s, g) in enumerate(queries):  # one query at a time: two rows (or one, one way), as a single plan steps
         before = checker.checks
@@ -89,6 +89,29 @@ def test_the_compiled_advance_changes_no_rollout(name: str, fraction: float) -> 
         assert any(r > 0 for _, _, r, *_ in plain[True])  # repairs were exercised
         assert any(p is None for *_, p, _ in plain[False])  # and no-repair failures
         assert [d for *_, d, _, _ in plain[True]] == [False] * 25 + [True] * 3  # and direct answers
+
+
+@pytest.mark.parametrize("name", ["arm3", "arm6"])
+def test_a_rollout_past_its_repair_cap_gives_up_and_one_within_it_is_unchanged(name: str) -> None:
+    # A plan's other routes on the arms give up past `other_routes_repairs`: a route within the cap
+    # must be the very route it was uncapped (so capping costs those plans nothing), and one past it
+    # must end unconnected with every refusal up to then counted, compiled advance or not.
+    env = load_environment(name, MODELS)
+    planner = env.planner("oraclenet")
+    assert isinstance(planner, OracleNetPlanner)
+    advance = compiled_advance(planner.policy, env.checker)
+    queries = nontrivial_queries(env.checker, 40, np.random.default_rng(3))
+    uncapped = _rollouts(planner, queries, True, advance, bidirectional=False)
+    cap = 2
+    for ahead in (advance, None):
+        capped = _rollouts(planner, queries, True, ahead, bidirectional=False, max_repairs=cap)
+        for free, held in zip(uncapped, capped):
+            repairs = free[2]
+            if repairs <= cap:
+                assert held[:7] == free[:7]  # steps, proposals, repairs, endings, path and checks
+            else:
+                assert held[5] is None and held[2] == cap + 1 and held[1] < free[1]
+    assert sum(free[2] > cap for free in uncapped) >= 3 and sum(0 < free[2] <= cap for free in uncapped) >= 1
 
 
 def test_no_compiled_advance_where_the_rollout_would_not_call_those_kernels() -> None:

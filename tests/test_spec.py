@@ -75,14 +75,20 @@ def test_a_spec_saved_with_the_old_shortcut_clock_keeps_its_hash() -> None:
 
 def test_taking_other_routes_by_default_is_no_part_of_what_a_model_was_trained_from() -> None:
     # A serving preference: no training rolls the network out with other routes, so turning them on
-    # for the built-in maps keeps their shipped models' records naming their spec (and a pipeline
-    # run again on the same inputs makes no new model). The registry keys plans by the whole spec.
+    # for the built-in maps, or capping their repairs, keeps their shipped models' records naming their
+    # spec (and a pipeline run again on the same inputs makes no new model). The registry keys plans by
+    # the whole spec.
     base = tiny_raw()
-    off, on = copy.deepcopy(base), copy.deepcopy(base)
-    off.setdefault("planner", {})["other_routes"] = False
-    on.setdefault("planner", {})["other_routes"] = True
-    assert parse_spec(off).spec_hash() == parse_spec(base).spec_hash() == parse_spec(on).spec_hash()
-    assert parse_spec(on).planner.other_routes and not parse_spec(base).planner.other_routes
+    variants = []
+    for routes, repairs in ((False, None), (True, None), (True, 0), (True, 4)):
+        raw = copy.deepcopy(base)
+        raw.setdefault("planner", {}).update(other_routes=routes, other_routes_repairs=repairs)
+        variants.append(parse_spec(raw))
+    assert {spec.spec_hash() for spec in variants} == {parse_spec(base).spec_hash()}
+    assert variants[3].planner.other_routes_repairs == 4 and parse_spec(base).planner.other_routes_repairs is None
+    other = copy.deepcopy(base)
+    other.setdefault("planner", {})["max_steps"] = 77  # a planner setting that is hashed still is
+    assert parse_spec(other).spec_hash() != parse_spec(base).spec_hash()
 
 
 def test_builtin_obstacles_leave_free_space() -> None:

@@ -138,9 +138,10 @@ class OracleNetPlanner:
         return results
 
     def _roll(self, starts: Array, goals: Array, seeds: list[int | None], options: PlanOptions, bidirectional: bool,
-              clock: Clock) -> list[Rollout]:
+              clock: Clock, max_repairs: int | None = None) -> list[Rollout]:
         """`rollout_many` of these queries over this planner's pieces, within the deadline of `clock` (the
-        first query's: it starts first, and the batch's deadline runs from it)."""
+        first query's: it starts first, and the batch's deadline runs from it); a query past `max_repairs`
+        repairs gives up (`RolloutSettings.max_repairs`)."""
         checker = self.checker
         return rollout_many(
             starts, goals,
@@ -156,6 +157,7 @@ class OracleNetPlanner:
                 repair=options.repair,
                 repair_batch=checker.repair_batch,
                 joins_with_steps=checker.cheap_batches,
+                max_repairs=max_repairs,
             ),
             rngs=seeded_generators(seeds),
             out_of_time=clock.past(self._deadline(options)),
@@ -170,8 +172,8 @@ class OracleNetPlanner:
         """Where a rolled-out path, polished, is over `above` times the straight distance
         (`other_routes_above`), the network's one-way rollouts from start and from goal (one batch, each
         query's seed), polished alike; each such query keeps the shortest of its paths (in `paths`, its
-        checks in `own`). They repair as the first did, with no fallback, and their steps, proposals and
-        repairs add to the plan's."""
+        checks in `own`). They repair as the first did, with no fallback, a route giving up past
+        `other_routes_repairs` repairs, and their steps, proposals and repairs add to the plan's."""
         space, checker = self.checker.space, self.checker
         todo = [i for i, (run, path) in enumerate(zip(runs, paths))
                 if path is not None and run.stats.route is not None and not run.clock.past(run.timeout_s)()
@@ -190,7 +192,7 @@ class OracleNetPlanner:
             starts = np.array([q for i in group for q in (runs[i].start, runs[i].goal)])
             results = self._roll(starts, starts.reshape(len(group), 2, -1)[:, ::-1].reshape(starts.shape),
                                  [seeds[i] for i in group for _ in range(2)], replace(options, max_steps=most),
-                                 False, runs[group[0]].clock)
+                                 False, runs[group[0]].clock, self.settings.other_routes_repairs)
             for k, (i, share) in enumerate(zip(group, even_shares(checker.checks - before, len(group)))):
                 rolled[i] = results[2 * k : 2 * k + 2]
                 own[i] += share

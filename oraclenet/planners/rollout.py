@@ -70,6 +70,11 @@ class RolloutSettings:
     # check of the new heads, with one call a step fewer. Only worth it where a check costs little
     # beside a call (compiled checks): where a proposal fails, its join was checked for nothing.
     joins_with_steps: bool = False
+    # A query refused more proposals than this gives up, unconnected (None: it repairs while steps and
+    # time last). Its refusals up to then count as repairs. For rollouts that are only extras (a plan's
+    # other routes): one that wanders from repair to repair seldom ends the shortest, and its repairs
+    # are waypoints in obstacles all the same.
+    max_repairs: int | None = None
 
 
 @dataclass(frozen=True)
@@ -201,6 +206,10 @@ def rollout_many(
         run = None
         if ahead is not None:
             most = min(ADVANCE_STEPS, settings.max_steps - n)
+            if settings.max_repairs is not None:
+                # none may pass the cap before the call's last step, after which the cap ends it as the
+                # numpy steps would (a step repairs at most a refusal a branch)
+                most = min(most, int(settings.max_repairs - repairs[rows.pair_query].max()) // branches + 1)
             paired = from_heads
             if one_way:
                 paired = np.empty((2 * len(from_heads), dof))
@@ -243,6 +252,9 @@ def rollout_many(
         for i in meeting.tolist():
             tail = [part[::-1] for part in trees[i][1][::-1]] if branches == 2 else [goals[i : i + 1]]
             finish(i, np.concatenate(trees[i][0] + tail), n)
+        if settings.max_repairs is not None:
+            for i in np.flatnonzero(active & (repairs > settings.max_repairs)).tolist():
+                finish(i, None, n)
         took = time.perf_counter() - began
     if remaining:
         for i in np.flatnonzero(active).tolist():

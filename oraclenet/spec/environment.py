@@ -17,6 +17,7 @@ from oraclenet.spec.obstacles import Obstacle
 from oraclenet.spec.robots import PlanarArmRobot, PointRobot, Robot, SerialArmRobot
 from oraclenet.spec.settings import (
     HASH_NEUTRAL_DEFAULTS,
+    SERVING_ONLY,
     AggregationSettings,
     CollisionSettings,
     NetworkSettings,
@@ -113,6 +114,9 @@ class EnvironmentSpec(Strict):
             del payload["continuous"]  # specs without the field hash as they did before it existed
         if payload.get("aggregation") == _NO_AGGREGATION:
             del payload["aggregation"]  # nor do specs that aggregate no data (the field came later)
+        for section, keys in SERVING_ONLY.items():
+            for key in keys & set(payload.get(section, {})):
+                payload[section].pop(key)
         for section, defaults in HASH_NEUTRAL_DEFAULTS.items():
             for key, default in defaults.items():
                 neutral = default if isinstance(default, tuple) else (default,)

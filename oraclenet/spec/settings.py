@@ -10,8 +10,8 @@ from oraclenet.geometry.paths import Shortcuts
 from oraclenet.spec.base import Positive, Strict
 
 __all__ = [
-    "HASH_NEUTRAL_DEFAULTS", "AggregationSettings", "CollisionSettings", "NetworkSettings", "OracleSettings",
-    "PlannerSettings", "TrainingSettings",
+    "HASH_NEUTRAL_DEFAULTS", "SERVING_ONLY", "AggregationSettings", "CollisionSettings", "NetworkSettings",
+    "OracleSettings", "PlannerSettings", "TrainingSettings",
 ]
 
 
@@ -79,6 +79,12 @@ class OracleSettings(Strict):
         return self
 
 
+# Settings that only shape how a plan is served, never a model (the aggregation rounds roll the network
+# out without other routes): no value of theirs enters a hash, so a model trained before one was set
+# still names the spec it came from.
+SERVING_ONLY: dict[str, frozenset[str]] = {"planner": frozenset({"other_routes", "other_routes_repairs"})}
+
+
 # Settings added after models were shipped: at their defaults they leave a spec's hashes as they were. A
 # tuple lists every value that does (a default that changed: specs saved with the old one hash as before).
 HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
@@ -90,9 +96,6 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     "planner": {
         "shortcut_attempts": 40, "shortcut_time_s": (None, 0.02), "deadline_s": None, "other_routes_above": 1.1,
         "min_step_fraction": 0.0,
-        # Whichever way: it does not shape a model (the aggregation rounds roll the network out without
-        # other routes), so a model trained before it was turned on still names the spec it came from.
-        "other_routes": (False, True),
     },
     "aggregation": {"distil_base": False, "neural_success_floor": None},
 }
@@ -146,6 +149,10 @@ class PlannerSettings(Strict):
     # None): on in the built-in maps whose bidirectional paths miss the length targets without them
     # (benchmarks/routes_maps.md); off elsewhere, where they would cost time for little.
     other_routes: bool = False
+    # A one-way route refused more proposals than this gives up (None: it goes on while its steps last):
+    # on the arms, the routes that wander from repair to repair are seldom the shortest, and their
+    # repairs would lift the repaired share over 3% (benchmarks/routes.md).
+    other_routes_repairs: int | None = Field(default=None, ge=0, le=10_000)
     # A network step shorter than this share of the step it was trained to take is lengthened to it,
     # along its own direction and not past the head it aims at (0: as the network gives it). Data
     # aggregation rolls the network out as it is, so that its creeping steps are labelled as stalls.
