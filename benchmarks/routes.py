@@ -3,7 +3,9 @@
 `PlannerSettings.other_routes_above` times the straight distance), side by side on the same queries, the
 same checker and the same seeds, against rewired A* (Table I and II's reference).
 
-    python benchmarks/routes.py arm3 arm4 arm6 difficult1 --queries 1000 --above 1.1 1.2
+    python benchmarks/routes.py arm3 arm4 arm6 difficult1 --queries 1000 --above 1.1 1.2 --repairs none 4
+
+`--repairs` caps a route's repairs (`PlannerSettings.other_routes_repairs`; `none`: no cap).
 
 The queries are Table I / II's (`random_queries`, seed 0), less those one straight motion solves. The
 settings take turns on each query, so they see the same machine load. Writes benchmarks/routes.{json,md}.
@@ -51,18 +53,21 @@ def _row(label: str, plans: list[PlanResult], astar: list[PlanResult]) -> dict[s
     }
 
 
-def measure(name: str, queries: int, aboves: list[float]) -> dict[str, Any]:
+def measure(name: str, queries: int, aboves: list[float], repairs: list[int | None]) -> dict[str, Any]:
     env = load_environment(name, "models")
     _ = env.grid  # A*'s precomputed map, built before any timing
     pairs = random_queries(env, queries, np.random.default_rng(0))
     base = env.planner("oraclenet")
     assert isinstance(base, OracleNetPlanner)
-    settings: dict[str, float | None] = {"bidirectional alone": None,
-                                         **{f"other routes above {a:g}": a for a in aboves}}
-    planners = {label: OracleNetPlanner(base.policy, env.checker,
-                                        env.spec.planner.model_copy(update={"other_routes_above": above or 1.0}))
-                for label, above in settings.items()}
-    options = {label: PlanOptions(other_routes=above is not None) for label, above in settings.items()}
+    # each setting's planner settings over the environment's own; the first plans without other routes
+    settings: dict[str, dict[str, Any] | None] = {"bidirectional alone": None}
+    for a in aboves:
+        for k in repairs:
+            label = f"other routes above {a:g}" + ("" if k is None else f", at most {k} repairs")
+            settings[label] = {"other_routes_above": a, "other_routes_repairs": k}
+    planners = {label: OracleNetPlanner(base.policy, env.checker, env.spec.planner.model_copy(update=update or {}))
+                for label, update in settings.items()}
+    options = {label: PlanOptions(other_routes=update is not None) for label, update in settings.items()}
     astar = env.planner("astar")
     for i, (s, g) in enumerate(pairs[:20]):  # warm-up: the compiled kernels' first calls
         for label, p in planners.items():
@@ -111,6 +116,8 @@ def main() -> int:
     parser.add_argument("envs", nargs="+")
     parser.add_argument("--queries", type=int, default=1000)
     parser.add_argument("--above", type=float, nargs="+", default=[1.1])
+    parser.add_argument("--repairs", nargs="+", default=["none"],
+                        help="caps on a route's repairs (other_routes_repairs), 'none' for no cap")
     parser.add_argument("--out", default=str(OUT / "routes"))
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -118,7 +125,8 @@ def main() -> int:
     compile_kernels()
     results = []
     for name in args.envs:
-        results.append(measure(name, args.queries, args.above))
+        caps = [None if k == "none" else int(k) for k in args.repairs]
+        results.append(measure(name, args.queries, args.above, caps))
         print(json.dumps(results[-1]), file=sys.stderr)
     command = "python benchmarks/routes.py " + " ".join(sys.argv[1:])
     atomic.write_text(Path(args.out + ".json"), json.dumps({"command": command, "machine": machine(),

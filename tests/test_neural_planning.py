@@ -81,21 +81,21 @@ def test_a_policy_of_zeros_or_noise_does_not(simple1: Environment, fake: Callabl
 
 def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() -> None:
     # arm3's base joint wraps: two branches meeting halfway now and then swing round the long way.
-    # Asked for other routes, a plan whose path is long for its ends also rolls out one way from each
-    # end and keeps the shortest; one whose path is not long is planned exactly as without them.
+    # With other routes, a plan whose path is long for its ends also rolls out one way from each end
+    # and keeps the shortest; one whose path is not long is planned exactly as without them. arm3
+    # takes them unasked (`planner.other_routes`), and a request may still say no.
     spec = builtin_spec("arm3")
     model = checkpoint.load(ModelStore(MODELS).active_path("arm3"), spec)
     env = Environment(spec, model)
     planner = env.planner("oraclenet")
     assert isinstance(planner, OracleNetPlanner)
     space, above = env.checker.space, spec.planner.other_routes_above
-    assert model is not None and not spec.planner.other_routes
-    by_default = OracleNetPlanner(model.policy(), env.checker, spec.planner.model_copy(update={"other_routes": True}))
+    assert model is not None and spec.planner.other_routes
     queries = nontrivial_queries(env.checker, 40, np.random.default_rng(5))
     shortened = 0
     for i, (s, g) in enumerate(queries):
-        alone = planner.plan(s, g, PlanOptions(seed=i))
-        routes = planner.plan(s, g, PlanOptions(seed=i, other_routes=True))
+        alone = planner.plan(s, g, PlanOptions(seed=i, other_routes=False))
+        routes = planner.plan(s, g, PlanOptions(seed=i))
         assert alone.stats.rollouts == 1 and alone.stats.route == "bidirectional"
         assert routes.success and env.checker.path_is_free(routes.path)
         assert np.allclose(routes.path[0], s) and np.allclose(routes.path[-1], g)
@@ -108,7 +108,5 @@ def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() ->
             assert long and routes.length < alone.length
             assert routes.stats.proposals > alone.stats.proposals  # their steps count in the plan's
             shortened += 1
-        # An environment may take them by default (`planner.other_routes`); a request still says no.
-        assert np.array_equal(by_default.plan(s, g, PlanOptions(seed=i)).path, routes.path)
-        assert np.array_equal(by_default.plan(s, g, PlanOptions(seed=i, other_routes=False)).path, alone.path)
+        assert np.array_equal(planner.plan(s, g, PlanOptions(seed=i, other_routes=True)).path, routes.path)
     assert shortened >= 3

@@ -30,5 +30,9 @@ oracle:
   clearance: 0.25
 planner:
   max_steps: 200
+  # Other routes where the path is long, each giving up past 5 repairs, which keep the repaired share
+  # under 3% (benchmarks/routes_arms.md).
+  other_routes: true
+  other_routes_repairs: 5
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation_shipped.md).
 aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}

@@ -42,3 +42,7 @@ oracle:
 aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4, distil_base: true, neural_success_floor: 0.995}
 planner:
   max_steps: 200
+  # Other routes where the path is long, each giving up past 5 repairs, which keep the repaired share
+  # under 3% (benchmarks/routes_arms.md).
+  other_routes: true
+  other_routes_repairs: 5

@@ -145,11 +145,13 @@ def _first_query_whose_plan(
 
 
 def test_a_client_may_ask_for_other_routes(client: TestClient) -> None:
-    # A query whose bidirectional path swings the long way round: asked for other routes, the plan
-    # comes back shorter, from a one-way rollout, and says so; unasked, it is the bidirectional one.
+    # simple1 takes none unasked (its paths meet the length targets without them): a query whose
+    # bidirectional path goes the long way round, asked for other routes, comes back shorter, from a
+    # one-way rollout, and says so; unasked, it is the bidirectional one.
+    assert not builtin_spec("simple1").planner.other_routes
     start, goal, seed, core = _first_query_whose_plan(
-        "arm3", 2, PlanOptions(other_routes=True), lambda plan: plan.stats.route in ("from_start", "from_goal"))
-    body = {"environment": "arm3", "start": start.tolist(), "goal": goal.tolist()}
+        "simple1", 2, PlanOptions(other_routes=True), lambda plan: plan.stats.route in ("from_start", "from_goal"))
+    body = {"environment": "simple1", "start": start.tolist(), "goal": goal.tolist()}
     plain = client.post("/plan", json={**body, "options": {"seed": seed}}).json()
     other = client.post("/plan", json={**body, "options": {"seed": seed, "other_routes": True}}).json()
     assert (plain["stats"]["rollouts"], plain["stats"]["route"]) == (1, "bidirectional")
@@ -157,13 +159,14 @@ def test_a_client_may_ask_for_other_routes(client: TestClient) -> None:
     assert other["length"] == pytest.approx(core.length) and other["length"] < plain["length"]
 
 
-def test_an_environment_takes_other_routes_unasked_and_a_request_may_refuse_them(client: TestClient) -> None:
-    # difficult3's spec turns them on (planner.other_routes): a request that says nothing gets them, one
-    # that says false gets the bidirectional path alone.
-    assert builtin_spec("difficult3").planner.other_routes and not builtin_spec("arm3").planner.other_routes
-    start, goal, seed, _ = _first_query_whose_plan("difficult3", 4, PlanOptions(),
-                                                   lambda plan: plan.stats.rollouts == 3)
-    body = {"environment": "difficult3", "start": start.tolist(), "goal": goal.tolist()}
+@pytest.mark.parametrize("name", ["difficult3", "arm3"])
+def test_an_environment_takes_other_routes_unasked_and_a_request_may_refuse_them(client: TestClient,
+                                                                                name: str) -> None:
+    # difficult3's and arm3's specs turn them on (planner.other_routes): a request that says nothing
+    # gets them, one that says false gets the bidirectional path alone.
+    assert builtin_spec(name).planner.other_routes
+    start, goal, seed, _ = _first_query_whose_plan(name, 4, PlanOptions(), lambda plan: plan.stats.rollouts == 3)
+    body = {"environment": name, "start": start.tolist(), "goal": goal.tolist()}
     unasked = client.post("/plan", json={**body, "options": {"seed": seed}}).json()
     refused = client.post("/plan", json={**body, "options": {"seed": seed, "other_routes": False}}).json()
     assert unasked["stats"]["rollouts"] == 3
