@@ -14,4 +14,6 @@ oracle: {clearance: 2}
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
 # Where a path is long for its ends, also the network's one-way rollouts, and the shortest path
 # kept: on the maps where the bidirectional paths miss issue 9's length targets (benchmarks/routes_maps.md).
-planner: {other_routes: true}
+# Here on every path that is longer than the straight distance (above 1.0): only then does the mean
+# reach A*'s, at a median plan of some 0.6 ms against 0.2 (benchmarks/routes_above.md).
+planner: {other_routes: true, other_routes_above: 1.0}

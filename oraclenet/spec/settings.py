@@ -82,7 +82,11 @@ class OracleSettings(Strict):
 # Settings that only shape how a plan is served, never a model (the aggregation rounds roll the network
 # out without other routes): no value of theirs enters a hash, so a model trained before one was set
 # still names the spec it came from.
-SERVING_ONLY: dict[str, frozenset[str]] = {"planner": frozenset({"other_routes", "other_routes_repairs"})}
+# (`other_routes_above` entered the hash at values other than 1.1 until 2026-12-25: a spec saved with
+# another value hashes anew.)
+SERVING_ONLY: dict[str, frozenset[str]] = {
+    "planner": frozenset({"other_routes", "other_routes_above", "other_routes_repairs"}),
+}
 
 
 # Settings added after models were shipped: at their defaults they leave a spec's hashes as they were. A
@@ -94,7 +98,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
         "sphere_clearance": None,
     },
     "planner": {
-        "shortcut_attempts": 40, "shortcut_time_s": (None, 0.02), "deadline_s": None, "other_routes_above": 1.1,
+        "shortcut_attempts": 40, "shortcut_time_s": (None, 0.02), "deadline_s": None,
         "min_step_fraction": 0.0,
     },
     "aggregation": {"distil_base": False, "neural_success_floor": None},
