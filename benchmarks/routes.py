@@ -126,6 +126,8 @@ def main() -> int:
     results = []
     for name in args.envs:
         caps = [None if k == "none" else int(k) for k in args.repairs]
+        if any(k is not None and k < 0 for k in caps):
+            parser.error("--repairs: a cap is 0 or more, or 'none'")
         results.append(measure(name, args.queries, args.above, caps))
         print(json.dumps(results[-1]), file=sys.stderr)
     command = "python benchmarks/routes.py " + " ".join(sys.argv[1:])

@@ -103,14 +103,14 @@ def test_a_rollout_past_its_repair_cap_gives_up_and_one_within_it_is_unchanged(n
     queries = nontrivial_queries(env.checker, 40, np.random.default_rng(3))
     uncapped = _rollouts(planner, queries, True, advance, bidirectional=False)
     cap = 2
-    for ahead in (advance, None):
-        capped = _rollouts(planner, queries, True, ahead, bidirectional=False, max_repairs=cap)
-        for free, held in zip(uncapped, capped):
-            repairs = free[2]
-            if repairs <= cap:
-                assert held[:7] == free[:7]  # steps, proposals, repairs, endings, path and checks
-            else:
-                assert held[5] is None and held[2] == cap + 1 and held[1] < free[1]
+    capped = _rollouts(planner, queries, True, advance, bidirectional=False, max_repairs=cap)
+    # the compiled advance caps as the numpy steps do: the same steps, repairs, endings and checks
+    assert _rollouts(planner, queries, True, None, bidirectional=False, max_repairs=cap) == capped
+    for free, held in zip(uncapped, capped):
+        if free[2] <= cap:
+            assert held == free  # steps, proposals, repairs, endings, path and checks
+        else:  # it gave up at its refusal past the cap, unless it joined on that very step
+            assert held[2] == cap + 1 and (held[5] is None and held[1] < free[1] or held == free)
     assert sum(free[2] > cap for free in uncapped) >= 3 and sum(0 < free[2] <= cap for free in uncapped) >= 1
 
 

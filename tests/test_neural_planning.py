@@ -91,6 +91,8 @@ def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() ->
     assert isinstance(planner, OracleNetPlanner)
     space, above = env.checker.space, spec.planner.other_routes_above
     assert model is not None and spec.planner.other_routes
+    off_by_default = OracleNetPlanner(model.policy(), env.checker,
+                                      spec.planner.model_copy(update={"other_routes": False}))
     queries = nontrivial_queries(env.checker, 40, np.random.default_rng(5))
     shortened = 0
     for i, (s, g) in enumerate(queries):
@@ -108,5 +110,25 @@ def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() ->
             assert long and routes.length < alone.length
             assert routes.stats.proposals > alone.stats.proposals  # their steps count in the plan's
             shortened += 1
-        assert np.array_equal(planner.plan(s, g, PlanOptions(seed=i, other_routes=True)).path, routes.path)
+        # unasked, the plan is what a request asking for them gets where the environment's default is off
+        assert np.array_equal(off_by_default.plan(s, g, PlanOptions(seed=i, other_routes=True)).path, routes.path)
     assert shortened >= 3
+
+
+def test_a_route_past_its_repair_cap_is_given_up_and_only_costs_length() -> None:
+    # arm3's routes give up past `other_routes_repairs`: capped at none, a plan repairs no more than
+    # uncapped, and where a route that repaired was what shortened the path, it is longer.
+    spec = builtin_spec("arm3")
+    model = checkpoint.load(ModelStore(MODELS).active_path("arm3"), spec)
+    env = Environment(spec, model)
+    assert model is not None and spec.planner.other_routes_repairs is not None
+    planners = {cap: OracleNetPlanner(model.policy(), env.checker, spec.planner.model_copy(
+        update={"other_routes_repairs": cap})) for cap in (0, None)}
+    fewer = longer = 0
+    for i, (s, g) in enumerate(nontrivial_queries(env.checker, 60, np.random.default_rng(8))):
+        capped, free = (planners[cap].plan(s, g, PlanOptions(seed=i, fallback=False)) for cap in (0, None))
+        assert capped.success and free.success and capped.stats.rollouts == free.stats.rollouts
+        assert capped.stats.repairs <= free.stats.repairs and capped.length >= free.length - 1e-9
+        fewer += capped.stats.repairs < free.stats.repairs
+        longer += capped.length > free.length + 1e-9
+    assert fewer >= 3 and longer >= 1

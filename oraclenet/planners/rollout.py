@@ -71,9 +71,9 @@ class RolloutSettings:
     # beside a call (compiled checks): where a proposal fails, its join was checked for nothing.
     joins_with_steps: bool = False
     # A query refused more proposals than this gives up, unconnected (None: it repairs while steps and
-    # time last). Its refusals up to then count as repairs. For rollouts that are only extras (a plan's
-    # other routes): one that wanders from repair to repair seldom ends the shortest, and its repairs
-    # are waypoints in obstacles all the same.
+    # time last), unless it joins on that very step. Its refusals up to then count as repairs. For
+    # rollouts that are only extras (a plan's other routes): one that wanders from repair to repair
+    # seldom ends the shortest, and its repairs are waypoints in obstacles all the same.
     max_repairs: int | None = None
 
 
@@ -209,7 +209,7 @@ def rollout_many(
             if settings.max_repairs is not None:
                 # none may pass the cap before the call's last step, after which the cap ends it as the
                 # numpy steps would (a step repairs at most a refusal a branch)
-                most = min(most, int(settings.max_repairs - repairs[rows.pair_query].max()) // branches + 1)
+                most = max(1, min(most, int(settings.max_repairs - repairs[rows.pair_query].max()) // branches + 1))
             paired = from_heads
             if one_way:
                 paired = np.empty((2 * len(from_heads), dof))

@@ -151,11 +151,13 @@ class PlannerSettings(Strict):
     other_routes_above: float = Field(default=1.1, ge=1)
     # Whether a plan tries the other routes when the request does not say (`PlanOptions.other_routes`
     # None): on in the built-in maps whose bidirectional paths miss the length targets without them
-    # (benchmarks/routes_maps.md); off elsewhere, where they would cost time for little.
+    # (benchmarks/routes_maps.md) and on the planar arms (routes_arms.md); off on simple1 and simple2,
+    # which meet those targets without them, and on panda_shelf, whose routes would repair more.
     other_routes: bool = False
-    # A one-way route refused more proposals than this gives up (None: it goes on while its steps last):
-    # on the arms, the routes that wander from repair to repair are seldom the shortest, and their
-    # repairs would lift the repaired share over 3% (benchmarks/routes.md).
+    # A one-way route refused more proposals than this gives up (None: it goes on while its steps last;
+    # one that connects on the step that passes it keeps its path): on the arms, the routes that wander
+    # from repair to repair are seldom the shortest, and their repairs would lift the repaired share
+    # over 3% (benchmarks/routes_arms.md).
     other_routes_repairs: int | None = Field(default=None, ge=0, le=10_000)
     # A network step shorter than this share of the step it was trained to take is lengthened to it,
     # along its own direction and not past the head it aims at (0: as the network gives it). Data
