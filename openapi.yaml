@@ -43,7 +43,7 @@ paths:
                   value:
                     status: ok
                     version: 0.1.0
-                    uptime_s: 0.0627
+                    uptime_s: 0.0322
   /ready:
     get:
       tags:
@@ -239,6 +239,7 @@ paths:
                         shards: 1
                         ompl_planner: rrtconnect
                         ompl_time_s: 1.0
+                        ompl_tries: 1
                         validation_fraction: 0.2
                         shorten: true
                         resample_step: 2.0
@@ -264,6 +265,8 @@ paths:
                         rrtstar_time_s: 1.0
                         shortcut_attempts: 40
                         other_routes_above: 1.1
+                        other_routes: false
+                        min_step_fraction: 0.0
                       aggregation:
                         rounds: 0
                         queries: 1000
@@ -520,6 +523,7 @@ paths:
                         shards: 2
                         ompl_planner: rrtconnect
                         ompl_time_s: 1.0
+                        ompl_tries: 1
                         validation_fraction: 0.2
                         shorten: true
                         resample_step: 0.1
@@ -546,6 +550,9 @@ paths:
                         rrtstar_time_s: 1.0
                         shortcut_attempts: 40
                         other_routes_above: 1.1
+                        other_routes: true
+                        other_routes_repairs: 5
+                        min_step_fraction: 0.0
                       aggregation:
                         rounds: 2
                         queries: 600
@@ -918,24 +925,24 @@ paths:
                 job_deferred:
                   summary: 'a pipeline''s answer: its last job, waiting for those it depends on'
                   value:
-                    id: eea08236-817e-4723-9f5b-a79f60a4f14a
+                    id: 3efaf505-1ef3-44f0-9f6a-523a5262d284
                     kind: train
                     env: corridor
                     status: deferred
                     stage: queued
                     progress: 0.0
                     depends_on:
-                    - 14ec72b0-ac91-4e4b-8268-08833c55aacd
+                    - b4be0930-d2b9-41d0-9649-ac03fbdff9a4
                 job_queued:
                   summary: 'queued: the pipeline''s first job'
                   value:
-                    id: 39531575-7ab7-4233-a246-6ed2959a9761
+                    id: aafa21a0-242f-4e45-bf9e-b36daf922000
                     kind: dataset_shard
                     env: corridor
                     status: queued
                     stage: queued
                     progress: 0.0
-                    enqueued_at: '2026-12-23T20:09:59.798141+00:00'
+                    enqueued_at: '2026-12-25T00:18:33.841723+00:00'
                     depends_on: []
           links:
             getJob:
@@ -1087,28 +1094,28 @@ paths:
                   summary: the newest two jobs
                   value:
                     jobs:
-                    - id: eea59b7f-cf9a-494c-b83e-70885b15aa0e
+                    - id: 8134146b-78f3-4111-87d7-fe651a3775e7
                       kind: benchmark
                       env: corridor
                       status: failed
                       stage: starting
                       progress: 0.0
                       message: benchmark of corridor
-                      error: 'oraclenet.errors.ArtifactError: the active model 20261223T201027-dd7409-88427548 of ''corridor'' is missing'
-                      enqueued_at: '2026-12-23T20:10:27.419215+00:00'
-                      started_at: '2026-12-23T20:10:27.446563+00:00'
-                      ended_at: '2026-12-23T20:10:27.473901+00:00'
+                      error: 'oraclenet.errors.ArtifactError: the active model 20261225T001845-d1895f-88427548 of ''corridor'' is missing'
+                      enqueued_at: '2026-12-25T00:18:45.730100+00:00'
+                      started_at: '2026-12-25T00:18:45.740721+00:00'
+                      ended_at: '2026-12-25T00:18:45.750803+00:00'
                       depends_on: []
-                    - id: f9ef216d-462c-486c-99a1-ba341e2a7b7c
+                    - id: 9869a81a-9445-44e2-8fd0-5cb8809ea41c
                       kind: benchmark
                       env: corridor
                       status: canceled
                       stage: queued
                       progress: 0.0
                       error: canceled before it ran
-                      enqueued_at: '2026-12-23T20:10:27.370450+00:00'
+                      enqueued_at: '2026-12-25T00:18:45.712702+00:00'
                       depends_on: []
-                    next_before: 1798056627.3715
+                    next_before: 1798157925.713
         '422':
           description: '`VALIDATION_ERROR`: the request does not match its schema'
           content:
@@ -1165,29 +1172,29 @@ paths:
                 job_queued:
                   summary: 'queued: the pipeline''s first job'
                   value:
-                    id: 39531575-7ab7-4233-a246-6ed2959a9761
+                    id: aafa21a0-242f-4e45-bf9e-b36daf922000
                     kind: dataset_shard
                     env: corridor
                     status: queued
                     stage: queued
                     progress: 0.0
-                    enqueued_at: '2026-12-23T20:09:59.798141+00:00'
+                    enqueued_at: '2026-12-25T00:18:33.841723+00:00'
                     depends_on: []
                 job_deferred:
                   summary: 'a pipeline''s answer: its last job, waiting for those it depends on'
                   value:
-                    id: eea08236-817e-4723-9f5b-a79f60a4f14a
+                    id: 3efaf505-1ef3-44f0-9f6a-523a5262d284
                     kind: train
                     env: corridor
                     status: deferred
                     stage: queued
                     progress: 0.0
                     depends_on:
-                    - 14ec72b0-ac91-4e4b-8268-08833c55aacd
+                    - b4be0930-d2b9-41d0-9649-ac03fbdff9a4
                 job_started:
                   summary: 'training: stage, epoch, loss and ETA'
                   value:
-                    id: eea08236-817e-4723-9f5b-a79f60a4f14a
+                    id: 3efaf505-1ef3-44f0-9f6a-523a5262d284
                     kind: train
                     env: corridor
                     status: started
@@ -1197,16 +1204,16 @@ paths:
                     val_loss: 0.0185
                     epoch: 30
                     epochs: 60
-                    eta_s: 10.5536
+                    eta_s: 4.877
                     message: epoch 30
-                    enqueued_at: '2026-12-23T20:10:00.290372+00:00'
-                    started_at: '2026-12-23T20:10:00.301118+00:00'
+                    enqueued_at: '2026-12-25T00:18:34.116565+00:00'
+                    started_at: '2026-12-25T00:18:34.121081+00:00'
                     depends_on:
-                    - 14ec72b0-ac91-4e4b-8268-08833c55aacd
+                    - b4be0930-d2b9-41d0-9649-ac03fbdff9a4
                 job_finished:
                   summary: finished, with its result
                   value:
-                    id: eea08236-817e-4723-9f5b-a79f60a4f14a
+                    id: 3efaf505-1ef3-44f0-9f6a-523a5262d284
                     kind: train
                     env: corridor
                     status: finished
@@ -1217,54 +1224,54 @@ paths:
                     epoch: 60
                     epochs: 60
                     eta_s: 0.0
-                    message: model 20261223T201027-dd7409-88427548
+                    message: model 20261225T001845-d1895f-88427548
                     result:
                       environment: corridor
-                      version: 20261223T201027-dd7409-88427548
+                      version: 20261225T001845-d1895f-88427548
                       best_val_loss: 0.013
                       metrics:
                         best_val_loss: 0.013
                         best_epoch: 60
                         epochs_run: 60
                         stopped: epochs
-                        train_time_s: 23.5438
+                        train_time_s: 9.9218
                         train_sequences: 480
                         val_sequences: 120
                         parameters: 133890
                         threads: 1
                       dataset_generated: false
-                      elapsed_s: 26.8964
-                    enqueued_at: '2026-12-23T20:10:00.290372+00:00'
-                    started_at: '2026-12-23T20:10:00.301708+00:00'
-                    ended_at: '2026-12-23T20:10:27.199641+00:00'
+                      elapsed_s: 11.5229
+                    enqueued_at: '2026-12-25T00:18:34.116565+00:00'
+                    started_at: '2026-12-25T00:18:34.121475+00:00'
+                    ended_at: '2026-12-25T00:18:45.645466+00:00'
                     depends_on:
-                    - 14ec72b0-ac91-4e4b-8268-08833c55aacd
+                    - b4be0930-d2b9-41d0-9649-ac03fbdff9a4
                 job_failed:
                   summary: failed, with its cause
                   value:
-                    id: eea59b7f-cf9a-494c-b83e-70885b15aa0e
+                    id: 8134146b-78f3-4111-87d7-fe651a3775e7
                     kind: benchmark
                     env: corridor
                     status: failed
                     stage: starting
                     progress: 0.0
                     message: benchmark of corridor
-                    error: 'oraclenet.errors.ArtifactError: the active model 20261223T201027-dd7409-88427548 of ''corridor'' is missing'
-                    enqueued_at: '2026-12-23T20:10:27.419215+00:00'
-                    started_at: '2026-12-23T20:10:27.446563+00:00'
-                    ended_at: '2026-12-23T20:10:27.473901+00:00'
+                    error: 'oraclenet.errors.ArtifactError: the active model 20261225T001845-d1895f-88427548 of ''corridor'' is missing'
+                    enqueued_at: '2026-12-25T00:18:45.730100+00:00'
+                    started_at: '2026-12-25T00:18:45.740721+00:00'
+                    ended_at: '2026-12-25T00:18:45.750803+00:00'
                     depends_on: []
                 job_canceled:
                   summary: canceled before it ran
                   value:
-                    id: f9ef216d-462c-486c-99a1-ba341e2a7b7c
+                    id: 9869a81a-9445-44e2-8fd0-5cb8809ea41c
                     kind: benchmark
                     env: corridor
                     status: canceled
                     stage: queued
                     progress: 0.0
                     error: canceled before it ran
-                    enqueued_at: '2026-12-23T20:10:27.370450+00:00'
+                    enqueued_at: '2026-12-25T00:18:45.712702+00:00'
                     depends_on: []
         '404':
           description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
@@ -1389,14 +1396,14 @@ paths:
                 job_canceled:
                   summary: canceled before it ran
                   value:
-                    id: f9ef216d-462c-486c-99a1-ba341e2a7b7c
+                    id: 9869a81a-9445-44e2-8fd0-5cb8809ea41c
                     kind: benchmark
                     env: corridor
                     status: canceled
                     stage: queued
                     progress: 0.0
                     error: canceled before it ran
-                    enqueued_at: '2026-12-23T20:10:27.370450+00:00'
+                    enqueued_at: '2026-12-25T00:18:45.712702+00:00'
                     depends_on: []
         '404':
           description: '`UNKNOWN_JOB`: no job of that id (or it was deleted)'
@@ -1509,17 +1516,15 @@ paths:
                   - 0.8
                   - -0.3
               plan_routes_request:
-                summary: the planar 3-link arm, asked for other routes
+                summary: simple1, which takes no other routes unasked, asked for them
                 value:
-                  environment: arm3
+                  environment: simple1
                   start:
-                  - 0.3
-                  - 1.2
-                  - -0.4
+                  - 48
+                  - 94
                   goal:
-                  - 3.5
-                  - -0.6
-                  - 0.8
+                  - 15
+                  - 67
                   options:
                     other_routes: true
               plan_user_request:
@@ -1574,22 +1579,23 @@ paths:
                     length: 479.1731
                     planner: oraclenet
                     stats:
-                      steps: 103
-                      proposals: 206
+                      steps: 403
+                      proposals: 506
                       repairs: 0
-                      collision_checks: 1716
+                      collision_checks: 2618
                       waypoints_before_rewire: 208
                       neural_success: true
                       fallback: false
                       timed_out: false
                       direct: false
-                      rollouts: 1
+                      rollouts: 3
                       route: bidirectional
                     timings:
-                      validate_s: 0.0002
-                      rollout_s: 0.1169
-                      rewire_s: 0.1157
-                      total_s: 0.233
+                      validate_s: 0.0001
+                      rollout_s: 0.0465
+                      rewire_s: 0.0408
+                      routes_s: 0.0055
+                      total_s: 0.0929
                     message: ''
                 plan_arm_response:
                   summary: its plan
@@ -1599,104 +1605,79 @@ paths:
                       - 1.2
                       - -0.4
                       - 0.2
-                    - - 0.2899
-                      - 1.2896
-                      - 0.2978
-                      - 0.202
-                    - - 0.3039
-                      - 1.2872
-                      - 0.3228
-                      - 0.2002
-                    - - 0.7796
-                      - 1.1932
-                      - 1.0753
-                      - 0.1391
-                    - - 1.8917
-                      - 0.835
-                      - 1.7072
-                      - -0.0049
-                    - - 2.2332
-                      - 0.7138
-                      - 1.8096
-                      - -0.0492
-                    - - 3.4772
-                      - -0.5654
-                      - 0.8762
-                      - -0.2917
+                    - - 1.2748
+                      - 1.3874
+                      - 1.5451
+                      - 0.0016
+                    - - 1.7314
+                      - 1.1325
+                      - 1.6233
+                      - -0.0593
+                    - - 2.2703
+                      - 0.7026
+                      - 1.516
+                      - -0.1315
+                    - - 2.3697
+                      - 0.6085
+                      - 1.4731
+                      - -0.1449
                     - - 3.5
                       - -0.6
                       - 0.8
                       - -0.3
                     success: true
-                    length: 5.4604
+                    length: 5.3635
                     planner: oraclenet
                     stats:
-                      steps: 29
-                      proposals: 58
+                      steps: 146
+                      proposals: 175
                       repairs: 0
-                      collision_checks: 287
+                      collision_checks: 765
                       waypoints_before_rewire: 60
                       neural_success: true
                       fallback: false
                       timed_out: false
                       direct: false
-                      rollouts: 1
-                      route: bidirectional
+                      rollouts: 3
+                      route: from_start
                     timings:
-                      validate_s: 0.0002
-                      rollout_s: 0.0025
-                      rewire_s: 0.0012
-                      total_s: 0.0041
+                      validate_s: 0.0001
+                      rollout_s: 0.0008
+                      rewire_s: 0.001
+                      routes_s: 0.002
+                      total_s: 0.0039
                     message: ''
                 plan_routes_response:
                   summary: 'its plan, from the one-way rollout from the goal: shorter'
                   value:
                     path:
-                    - - 0.3
-                      - 1.2
-                      - -0.4
-                    - - 1.2697
-                      - 1.8441
-                      - 0.529
-                    - - 1.7972
-                      - 1.6445
-                      - 0.6523
-                    - - 2.0426
-                      - 1.5395
-                      - 0.7011
-                    - - 2.0554
-                      - 1.5319
-                      - 0.7023
-                    - - 2.1365
-                      - 1.4354
-                      - 0.7083
-                    - - 2.9479
-                      - 0.3422
-                      - 0.7655
-                    - - 3.5
-                      - -0.6
-                      - 0.8
+                    - - 48.0
+                      - 94.0
+                    - - 15.2541
+                      - 83.4519
+                    - - 15.0
+                      - 67.0
                     success: true
-                    length: 4.9344
+                    length: 50.8568
                     planner: oraclenet
                     stats:
-                      steps: 84
-                      proposals: 105
-                      repairs: 0
-                      collision_checks: 551
-                      waypoints_before_rewire: 44
+                      steps: 48
+                      proposals: 63
+                      repairs: 3
+                      collision_checks: 312
+                      waypoints_before_rewire: 32
                       neural_success: true
                       fallback: false
                       timed_out: false
                       direct: false
                       rollouts: 3
-                      route: from_goal
+                      route: from_start
                     timings:
-                      validate_s: 0.0004
-                      rollout_s: 0.0019
-                      rewire_s: 0.0026
-                      routes_s: 0.0033
-                      total_s: 0.0087
+                      validate_s: 0.0001
+                      rollout_s: 0.0008
+                      rewire_s: 0.0004
+                      routes_s: 0.0006
+                      total_s: 0.0019
                     message: ''
                 plan_user_response:
                   summary: its plan
@@ -1721,7 +1702,7 @@ paths:
                       steps: 18
                       proposals: 36
                       repairs: 3
-                      collision_checks: 204
+                      collision_checks: 194
                       waypoints_before_rewire: 38
                       neural_success: true
                       fallback: false
@@ -1730,10 +1711,10 @@ paths:
                       rollouts: 1
                       route: bidirectional
                     timings:
-                      validate_s: 0.0002
-                      rollout_s: 0.0027
-                      rewire_s: 0.0004
-                      total_s: 0.0034
+                      validate_s: 0.0001
+                      rollout_s: 0.0006
+                      rewire_s: 0.0002
+                      total_s: 0.0008
                     message: ''
             image/png: {}
         '404':
@@ -1921,52 +1902,49 @@ paths:
                           - 5.0
                         - - 95.5539
                           - 17.5875
-                        - - 94.5036
-                          - 22.2404
-                        - - 83.0139
-                          - 28.8552
+                        - - 94.2084
+                          - 23.5483
                         - - 68.3474
                           - 35.8082
                         - - 4.949
                           - 37.0675
                         - - 4.4281
                           - 41.7978
-                        - - 92.3558
-                          - 55.8466
+                        - - 33.6905
+                          - 46.4732
+                        - - 94.2978
+                          - 57.8716
                         - - 95.4865
                           - 59.1111
                         - - 94.5929
                           - 63.2851
                         - - 4.4825
                           - 77.3151
-                        - - 5.3125
-                          - 82.0232
-                        - - 5.8573
-                          - 82.5587
-                        - - 74.6181
-                          - 92.3205
+                        - - 5.5265
+                          - 83.2372
                         - - 95.0
                           - 95.0
                         success: true
-                        length: 478.4361
+                        length: 479.0671
                         planner: oraclenet
                         stats:
-                          steps: 103
-                          proposals: 206
+                          steps: 403
+                          proposals: 506
                           repairs: 0
-                          collision_checks: 1660
+                          collision_checks: 2543
                           waypoints_before_rewire: 208
                           neural_success: true
                           fallback: false
                           timed_out: false
                           direct: false
-                          rollouts: 1
+                          rollouts: 3
                           route: bidirectional
                         timings:
-                          validate_s: 0.0003
-                          rollout_s: 0.0103
-                          rewire_s: 0.0012
-                          total_s: 0.0125
+                          validate_s: 0.0002
+                          rollout_s: 0.0018
+                          rewire_s: 0.0006
+                          routes_s: 0.0032
+                          total_s: 0.0058
                         message: ''
                       status: 200
                     - ok: true
@@ -1982,10 +1960,8 @@ paths:
                           - 56.3194
                         - - 64.6117
                           - 48.5271
-                        - - 27.3931
-                          - 44.8518
-                        - - 4.6342
-                          - 42.0444
+                        - - 4.5223
+                          - 42.5933
                         - - 5.7328
                           - 36.6545
                         - - 77.232
@@ -1995,29 +1971,30 @@ paths:
                         - - 95.0
                           - 5.0
                         success: true
-                        length: 322.0865
+                        length: 322.6972
                         planner: oraclenet
                         stats:
-                          steps: 78
-                          proposals: 156
+                          steps: 378
+                          proposals: 456
                           repairs: 0
-                          collision_checks: 1146
+                          collision_checks: 2048
                           waypoints_before_rewire: 158
                           neural_success: true
                           fallback: false
                           timed_out: false
                           direct: false
-                          rollouts: 1
+                          rollouts: 3
                           route: bidirectional
                         timings:
-                          validate_s: 0.0003
-                          rollout_s: 0.0103
-                          rewire_s: 0.0017
-                          total_s: 0.0126
+                          validate_s: 0.0002
+                          rollout_s: 0.0018
+                          rewire_s: 0.0009
+                          routes_s: 0.0029
+                          total_s: 0.0058
                         message: ''
                       status: 200
                     succeeded: 2
-                    time_s: 0.0771
+                    time_s: 0.0327
         '404':
           description: '`UNKNOWN_ENVIRONMENT`: no environment of that name'
           content:

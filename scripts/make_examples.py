@@ -29,9 +29,7 @@ sys.path.insert(0, str(ROOT))
 # The README's bodies: tests/service/test_contract.py checks they are these.
 PLAN_2D = {"environment": "difficult3", "start": [5, 5], "goal": [95, 95]}
 PLAN_ARM = {"environment": "arm4", "start": [0.3, 1.2, -0.4, 0.2], "goal": [3.5, -0.6, 0.8, -0.3]}
-PLAN_ROUTES = {
-    "environment": "arm3", "start": [0.3, 1.2, -0.4], "goal": [3.5, -0.6, 0.8], "options": {"other_routes": True},
-}
+PLAN_ROUTES = {"environment": "simple1", "start": [48, 94], "goal": [15, 67], "options": {"other_routes": True}}
 BATCH = {
     "environment": "difficult3", "queries": [{"start": [5, 5], "goal": [95, 95]}, {"start": [5, 95], "goal": [95, 5]}],
 }
@@ -82,7 +80,7 @@ def main() -> int:
     )
     import shutil
 
-    for name in ("difficult3", "arm4", "arm3"):
+    for name in ("difficult3", "arm4", "simple1"):
         shutil.copytree(ROOT / "models" / name, work / "models" / name)
 
     from fastapi.testclient import TestClient
@@ -114,7 +112,7 @@ def main() -> int:
     out["plan_2d_response"] = ex("its plan", call("POST", "/plan", 200, json={**PLAN_2D, **plan_options}))
     out["plan_arm_request"] = ex("the planar 4-link arm, in joint space (radians)", PLAN_ARM)
     out["plan_arm_response"] = ex("its plan", call("POST", "/plan", 200, json={**PLAN_ARM, **plan_options}))
-    out["plan_routes_request"] = ex("the planar 3-link arm, asked for other routes", PLAN_ROUTES)
+    out["plan_routes_request"] = ex("simple1, which takes no other routes unasked, asked for them", PLAN_ROUTES)
     out["plan_routes_response"] = ex("its plan, from the one-way rollout from the goal: shorter", call(
         "POST", "/plan", 200, json={**PLAN_ROUTES, "options": {"other_routes": True, "seed": 0}}))
     out["plan_batch_request"] = ex("two queries on difficult3", BATCH)
