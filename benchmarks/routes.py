@@ -7,8 +7,9 @@ same checker and the same seeds, against rewired A* (Table I and II's reference)
 
 `--repairs` caps a route's repairs (`PlannerSettings.other_routes_repairs`; `none`: no cap).
 
-The queries are Table I / II's (`random_queries`, seed 0), less those one straight motion solves. The
-settings take turns on each query, so they see the same machine load. Writes benchmarks/routes.{json,md}.
+The queries are Table I / II's (`random_queries`, seed 0; `--seed` draws others), less those one straight
+motion solves. The settings take turns on each query, so they see the same machine load. Writes
+benchmarks/routes.{json,md}.
 """
 
 from __future__ import annotations
@@ -53,10 +54,12 @@ def _row(label: str, plans: list[PlanResult], astar: list[PlanResult]) -> dict[s
     }
 
 
-def measure(name: str, queries: int, aboves: list[float], repairs: list[int | None]) -> dict[str, Any]:
+def measure(
+    name: str, queries: int, aboves: list[float], repairs: list[int | None], seed: int = 0
+) -> dict[str, Any]:
     env = load_environment(name, "models")
     _ = env.grid  # A*'s precomputed map, built before any timing
-    pairs = random_queries(env, queries, np.random.default_rng(0))
+    pairs = random_queries(env, queries, np.random.default_rng(seed))
     base = env.planner("oraclenet")
     assert isinstance(base, OracleNetPlanner)
     # each setting's planner settings over the environment's own; the first plans without other routes
@@ -83,7 +86,8 @@ def measure(name: str, queries: int, aboves: list[float], repairs: list[int | No
             if label != "bidirectional alone":
                 plans[label].append(p.plan(s, g, replace(options[label], seed=i)))
         references.append(astar.plan(s, g))
-    return {"environment": name, "robot": env.spec.robot.kind, "queries": queries, "nontrivial": len(references),
+    return {"environment": name, "robot": env.spec.robot.kind, "queries": queries, "seed": seed,
+            "nontrivial": len(references),
             "rows": [_row(label, plans[label], references) for label in planners]}
 
 
@@ -118,6 +122,8 @@ def main() -> int:
     parser.add_argument("--above", type=float, nargs="+", default=[1.1])
     parser.add_argument("--repairs", nargs="+", default=["none"],
                         help="caps on a route's repairs (other_routes_repairs), 'none' for no cap")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="the queries' stream: 0 is Table I / II's; another draws queries no setting was chosen on")
     parser.add_argument("--out", default=str(OUT / "routes"))
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -128,7 +134,7 @@ def main() -> int:
         caps = [None if k == "none" else int(k) for k in args.repairs]
         if any(k is not None and k < 0 for k in caps):
             parser.error("--repairs: a cap is 0 or more, or 'none'")
-        results.append(measure(name, args.queries, args.above, caps))
+        results.append(measure(name, args.queries, args.above, caps, args.seed))
         print(json.dumps(results[-1]), file=sys.stderr)
     command = "python benchmarks/routes.py " + " ".join(sys.argv[1:])
     atomic.write_text(Path(args.out + ".json"), json.dumps({"command": command, "machine": machine(),
