@@ -25,6 +25,7 @@ from oraclenet.planners import (
     validate_queries,
     validate_query,
 )
+from oraclenet.planners.neural import ROUTE_CHUNK
 from oraclenet.robots import collision_checker
 from oraclenet.spec import PlannerSettings, parse_spec
 from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, repair, tiny_raw
@@ -443,25 +444,32 @@ def test_plan_many_shortens_each_path_as_plan_does_alone() -> None:
     assert shortened >= len(queries) // 2  # rewiring and shortcuts did shorten the batch's paths
 
 
-def test_a_query_asking_for_other_routes_gets_the_same_plan_in_a_batch() -> None:
+@pytest.mark.parametrize("name", ["difficult3", "arm3"])
+def test_a_query_asking_for_other_routes_gets_the_same_plan_in_a_batch(name: str) -> None:
     # The service batches concurrent requests: the one-way rollouts' step bound was the batch's
-    # largest, so a request's path changed with whoever else asked at the same moment (3 of these 24).
+    # largest, so a request's path changed with whoever else asked at the same moment (3 of 24). Each
+    # route keeps its own bound, and its own repair cap (arm3's); difficult3's 60 queries take more
+    # routes than one call rolls out (`ROUTE_CHUNK`). 60 queries' 120 branches stay within the rows the
+    # network steps as it would each alone (`FEW_ROWS`).
     from oraclenet.cli import load_environment
     from oraclenet.imitation import nontrivial_queries
 
-    env = load_environment("difficult3", str(Path(__file__).resolve().parents[1] / "models"))
+    env = load_environment(name, str(Path(__file__).resolve().parents[1] / "models"))
     planner = env.planner("oraclenet")
     assert isinstance(planner, OracleNetPlanner)
-    queries: list[tuple[Any, Any]] = list(nontrivial_queries(env.checker, 24, np.random.default_rng(4)))
+    queries: list[tuple[Any, Any]] = list(nontrivial_queries(env.checker, 60, np.random.default_rng(4)))
+    assert 2 * len(queries) <= FEW_ROWS
     options = PlanOptions(other_routes=True, fallback=False, timeout_s=120.0)
     answers = planner.plan_many(queries, options, seeds=list(range(len(queries))))
-    routes = 0
+    routes = tried = 0
     for i, ((s, g), answer) in enumerate(zip(queries, answers)):
         alone = planner.plan(s, g, replace(options, seed=i))
         assert isinstance(answer, PlanResult) and np.array_equal(answer.path, alone.path)
         assert (answer.stats.steps, answer.stats.route) == (alone.stats.steps, alone.stats.route)
         routes += answer.stats.route in ("from_start", "from_goal")
+        tried += answer.stats.rollouts == 3
     assert routes >= 5  # the one-way routes did run, and won
+    assert name != "difficult3" or tried > ROUTE_CHUNK
 
 
 @pytest.mark.parametrize("name", ["difficult3", "arm4"])

@@ -13,6 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
 from oraclenet.learning.network import NumpyPolicy
+from oraclenet.learning.perceptron import FEW_ROWS
 from oraclenet.oracle.ompl import ompl_plan
 from oraclenet.planners.common import (
     Clock,
@@ -36,6 +37,10 @@ Array = NDArray[np.float64]
 FALLBACK_MIN_S = 0.02
 # The steps a one-way route may take beyond twice the bidirectional rollout's (`_other_routes`).
 ROUTE_STEPS_OVER = 10
+# The most queries whose other routes roll out in one call: their two routes, each a head and the goal
+# it aims at, make `FEW_ROWS` rows, the most that the compiled advance takes and that the network steps
+# as it would each alone (more take float32 matrix products, whose last bits depend on the batch).
+ROUTE_CHUNK = FEW_ROWS // 4
 
 
 class OracleNetPlanner:
@@ -138,10 +143,10 @@ class OracleNetPlanner:
         return results
 
     def _roll(self, starts: Array, goals: Array, seeds: list[int | None], options: PlanOptions, bidirectional: bool,
-              clock: Clock, max_repairs: int | None = None) -> list[Rollout]:
+              clock: Clock, max_repairs: int | None = None, bounds: list[int] | None = None) -> list[Rollout]:
         """`rollout_many` of these queries over this planner's pieces, within the deadline of `clock` (the
         first query's: it starts first, and the batch's deadline runs from it); a query past `max_repairs`
-        repairs gives up (`RolloutSettings.max_repairs`)."""
+        repairs gives up (`RolloutSettings.max_repairs`), and query i stops at `bounds[i]` steps."""
         checker = self.checker
         return rollout_many(
             starts, goals,
@@ -163,6 +168,7 @@ class OracleNetPlanner:
             out_of_time=clock.past(self._deadline(options)),
             steps_free=checker.steps_are_free,
             advance=self._advance,
+            bounds=bounds,
         )
 
     def _other_routes(
@@ -180,19 +186,21 @@ class OracleNetPlanner:
                 and space.path_length(path) > above * space.distance(run.start, run.goal)]
         if not todo:
             return
-        # One way, a branch goes the whole way alone: twice the steps the two took, and a few more. Each
-        # query's own bound, so that a query planned in a batch gets the path it gets alone: the queries
-        # of one bound roll out together.
+        # One way, a branch goes the whole way alone: twice the steps the two took, and a few more, each
+        # query within its own bound, so that a query planned in a batch gets the path it gets alone. They
+        # roll out in chunks of like bounds (`ROUTE_CHUNK`).
         bound = {i: min(self._max_steps(options), ROUTE_STEPS_OVER + 2 * runs[i].stats.steps)
                  for i in todo}
+        order = sorted(todo, key=bound.__getitem__)
         rolled: dict[int, list[Rollout]] = {}
-        for most in sorted(set(bound.values())):
-            group = [i for i in todo if bound[i] == most]
+        for first in range(0, len(order), ROUTE_CHUNK):
+            group = order[first : first + ROUTE_CHUNK]
             before = checker.checks
             starts = np.array([q for i in group for q in (runs[i].start, runs[i].goal)])
             results = self._roll(starts, starts.reshape(len(group), 2, -1)[:, ::-1].reshape(starts.shape),
-                                 [seeds[i] for i in group for _ in range(2)], replace(options, max_steps=most),
-                                 False, runs[group[0]].clock, self.settings.other_routes_repairs)
+                                 [seeds[i] for i in group for _ in range(2)],
+                                 replace(options, max_steps=bound[group[-1]]), False, runs[group[0]].clock,
+                                 self.settings.other_routes_repairs, [bound[i] for i in group for _ in range(2)])
             for k, (i, share) in enumerate(zip(group, even_shares(checker.checks - before, len(group)))):
                 rolled[i] = results[2 * k : 2 * k + 2]
                 own[i] += share

@@ -70,10 +70,9 @@ class RolloutSettings:
     # check of the new heads, with one call a step fewer. Only worth it where a check costs little
     # beside a call (compiled checks): where a proposal fails, its join was checked for nothing.
     joins_with_steps: bool = False
-    # A query refused more proposals than this gives up, unconnected (None: it repairs while steps and
-    # time last), unless it joins on that very step. Its refusals up to then count as repairs. For
-    # rollouts that are only extras (a plan's other routes): one that wanders from repair to repair
-    # seldom ends the shortest, and its repairs are waypoints in obstacles all the same.
+    # A query refused more proposals than this gives up, unconnected (None: never), unless it joins on
+    # that very step; its refusals count as repairs. For extras (a plan's other routes): one that wanders
+    # from repair to repair seldom ends the shortest, and its repairs are waypoints in obstacles all the same.
     max_repairs: int | None = None
 
 
@@ -135,8 +134,10 @@ def rollout_many(
     observe: Observer | None = None,
     steps_free: StepsCheck | None = None,
     advance: Advance | None = None,
+    bounds: Sequence[int] | None = None,
 ) -> list[Rollout]:
-    """Roll `step` out for every query (start i, goal i, both valid) until its branches meet.
+    """Roll `step` out for every query (start i, goal i, both valid) until its branches meet, within
+    `settings.max_steps`, or query i within `bounds[i]` (at least 1), each as if rolled out alone with it.
 
     `step` must be fresh for this call, with one row per branch: 2 per query (start branch, then goal
     branch), or 1 without `bidirectional`. Query i repairs with `rngs[i]` (`RepairDraws`), so its
@@ -193,6 +194,7 @@ def rollout_many(
     tries = settings.repair_tries if settings.repair else 0
     took = 0.0  # the last step's time: a step that would end past the deadline does not start
     n = 0  # steps run
+    bound = np.full(q, settings.max_steps) if bounds is None else np.clip(bounds, 1, settings.max_steps)
     while n < settings.max_steps and remaining:
         began = time.perf_counter()
         if out_of_time(took):
@@ -205,7 +207,7 @@ def rollout_many(
         from_heads = flat_heads[rows.flat]
         run = None
         if ahead is not None:
-            most = min(ADVANCE_STEPS, settings.max_steps - n)
+            most = min(ADVANCE_STEPS, int(bound[rows.pair_query].min()) - n)
             if settings.max_repairs is not None:
                 # none may pass the cap before the call's last step, after which the cap ends it as the
                 # numpy steps would (a step repairs at most a refusal a branch)
@@ -254,6 +256,9 @@ def rollout_many(
             finish(i, np.concatenate(trees[i][0] + tail), n)
         if settings.max_repairs is not None:
             for i in np.flatnonzero(active & (repairs > settings.max_repairs)).tolist():
+                finish(i, None, n)
+        if bounds is not None:
+            for i in np.flatnonzero(active & (bound <= n)).tolist():
                 finish(i, None, n)
         took = time.perf_counter() - began
     if remaining:
