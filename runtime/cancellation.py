@@ -13,7 +13,7 @@ from rq.exceptions import InvalidJobOperation, NoSuchJobError
 from rq.job import Job, JobStatus
 from rq.serializers import JSONSerializer
 
-from runtime.queue import ENDED, fetch, job_index, text
+from runtime.queue import ENDED, fetch, job_index, note_stop_asked, text
 
 __all__ = ["cancel", "cancel_jobs_of", "end_dependents", "end_waiting", "forget"]
 
@@ -41,8 +41,7 @@ def _cancel_one(connection: redis.Redis, job: Job) -> None:
             return
         if status == JobStatus.STARTED:
             try:
-                job.meta["stop_asked_at"] = time.time()  # rq records no end of a stopped job
-                job.save_meta()  # type: ignore[no-untyped-call]
+                note_stop_asked(job)  # rq records no end of a stopped job
                 send_stop_job_command(connection, job.id, serializer=JSONSerializer)
                 end_dependents(connection, job, "the job it waited for was stopped")
             except InvalidJobOperation:  # started a moment ago: its worker is not recorded yet

@@ -246,10 +246,21 @@ def _iso(moment: datetime | None) -> str | None:
     return moment.isoformat() if moment else None
 
 
-def _stopped_at(meta: dict[str, Any]) -> str | None:
-    """When a stop was asked for (`runtime.cancellation`), for a stopped job rq gives no end."""
-    asked = meta.get("stop_asked_at")
-    return datetime.fromtimestamp(asked, tz=UTC).isoformat() if isinstance(asked, float) else None
+# When a stop was asked for, as a field of the job's own hash beside rq's: rq records no end of a stopped
+# job. Not in its meta, which the work horse's progress reports write whole from their own copy: a report
+# just after the stop was asked for dropped it there, and the stopped job showed no end.
+_STOP_ASKED = "oraclenet_stop_asked_at"
+
+
+def note_stop_asked(job: Job) -> None:
+    """Record now as when a stop of `job` was asked for (its `ended_at` once stopped)."""
+    job.connection.hset(job.key, _STOP_ASKED, repr(time.time()))
+
+
+def _stopped_at(job: Job) -> str | None:
+    """When a stop of `job` was asked for (`note_stop_asked`), for a stopped job rq gives no end."""
+    asked = job.connection.hget(job.key, _STOP_ASKED)
+    return datetime.fromtimestamp(float(asked), tz=UTC).isoformat() if asked is not None else None
 
 
 def job_view(job: Job) -> dict[str, Any]:
@@ -299,7 +310,7 @@ def job_view(job: Job) -> dict[str, Any]:
         "traceback": traceback,
         "enqueued_at": _iso(job.enqueued_at),
         "started_at": _iso(job.started_at),
-        "ended_at": _iso(job.ended_at) if job.ended_at or status != JobStatus.STOPPED else _stopped_at(meta),
+        "ended_at": _iso(job.ended_at) if job.ended_at or status != JobStatus.STOPPED else _stopped_at(job),
         # Read from the job's own hash (the `dependency_ids` property reads a set that may be gone).
         "depends_on": list(job._dependency_ids),
     }

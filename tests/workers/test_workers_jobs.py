@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import time
+import uuid
+from datetime import UTC, datetime
 from typing import Any
 
 import numpy as np
 import pytest
+from rq import Queue
+from rq.job import Job, JobStatus
+from rq.serializers import JSONSerializer
 
 from oraclenet.environment import Environment
 from oraclenet.imitation import improves
@@ -180,6 +185,27 @@ def test_cancel_queued_deferred_and_running_jobs(
         assert view["status"] == "canceled" and view["started_at"] is None, view
     assert not Catalog(settings).dataset_path("waiting").exists()
     assert ModelStore(settings.models_dir).active_version("slow") is None
+
+
+def test_a_stopped_job_shows_its_end_though_its_horse_reported_progress_after_the_stop(connection: Any) -> None:
+    # rq records no end of a stopped job, so its view shows when the stop was asked for. That time sat
+    # in the job's meta, which the work horse writes whole from its own copy with each progress report:
+    # a report just after the ask dropped it, and the stopped job showed no end (a CI run of the test
+    # above).
+    queue = Queue(f"oraclenet-stop-{uuid.uuid4().hex[:8]}", connection=connection, serializer=JSONSerializer)
+    job = queue.enqueue_call("workers.jobs.benchmark", args=("nowhere",))
+    try:
+        horse = Job.fetch(job.id, connection=connection, serializer=JSONSerializer)  # the horse's copy
+        wq.note_stop_asked(job)
+        horse.meta["progress"] = 0.5
+        horse.save_meta()  # type: ignore[no-untyped-call]
+        job.set_status(JobStatus.STOPPED)
+        view = wq.job_view(Job.fetch(job.id, connection=connection, serializer=JSONSerializer))
+        assert view["status"] == "stopped" and view["progress"] == 0.5 and view["ended_at"] is not None
+        assert abs((datetime.now(UTC) - datetime.fromisoformat(view["ended_at"])).total_seconds()) < 60
+    finally:
+        job.delete()
+        queue.delete()
 
 
 def test_a_failed_pipeline_dataset_ends_its_train_job_with_the_cause(submit: Submit, settings: Settings) -> None:
