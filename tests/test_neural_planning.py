@@ -47,6 +47,12 @@ def simple1() -> Environment:
     return Environment(spec, checkpoint.load(ModelStore(MODELS).active_path("simple1"), spec))
 
 
+@pytest.fixture(scope="module")
+def arm3() -> Environment:
+    spec = builtin_spec("arm3")
+    return Environment(spec, checkpoint.load(ModelStore(MODELS).active_path("arm3"), spec))
+
+
 def _success_rates(env: Environment, policy: NumpyPolicy, queries: list[tuple[Array, Array]]) -> tuple[float, float]:
     """(success with repair, success without repair), the fallback off in both."""
     planner = OracleNetPlanner(policy, env.checker, env.spec.planner)
@@ -79,14 +85,12 @@ def test_a_policy_of_zeros_or_noise_does_not(simple1: Environment, fake: Callabl
     assert not _network_plans(_success_rates(simple1, fake(simple1.model.policy()), queries))
 
 
-def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() -> None:
+def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts(arm3: Environment) -> None:
     # arm3's base joint wraps: two branches meeting halfway now and then swing round the long way.
     # With other routes, a plan whose path is long for its ends also rolls out one way from each end
     # and keeps the shortest; one whose path is not long is planned exactly as without them. arm3
     # takes them unasked (`planner.other_routes`), and a request may still say no.
-    spec = builtin_spec("arm3")
-    model = checkpoint.load(ModelStore(MODELS).active_path("arm3"), spec)
-    env = Environment(spec, model)
+    env, spec, model = arm3, arm3.spec, arm3.model
     planner = env.planner("oraclenet")
     assert isinstance(planner, OracleNetPlanner)
     space, above = env.checker.space, spec.planner.other_routes_above
@@ -115,12 +119,10 @@ def test_other_routes_shorten_long_paths_with_the_networks_one_way_rollouts() ->
     assert shortened >= 3
 
 
-def test_a_route_past_its_repair_cap_is_given_up_and_only_costs_length() -> None:
+def test_a_route_past_its_repair_cap_is_given_up_and_only_costs_length(arm3: Environment) -> None:
     # arm3's routes give up past `other_routes_repairs`: capped at none, a plan repairs no more than
     # uncapped, and where a route that repaired was what shortened the path, it is longer.
-    spec = builtin_spec("arm3")
-    model = checkpoint.load(ModelStore(MODELS).active_path("arm3"), spec)
-    env = Environment(spec, model)
+    env, spec, model = arm3, arm3.spec, arm3.model
     assert model is not None and spec.planner.other_routes_repairs is not None
     planners = {cap: OracleNetPlanner(model.policy(), env.checker, spec.planner.model_copy(
         update={"other_routes_repairs": cap})) for cap in (0, None)}

@@ -194,7 +194,7 @@ def rollout_many(
     tries = settings.repair_tries if settings.repair else 0
     took = 0.0  # the last step's time: a step that would end past the deadline does not start
     n = 0  # steps run
-    bound = np.full(q, settings.max_steps) if bounds is None else np.clip(bounds, 1, settings.max_steps)
+    bound = None if bounds is None else np.clip(bounds, 1, settings.max_steps)  # None: max_steps for all
     while n < settings.max_steps and remaining:
         began = time.perf_counter()
         if out_of_time(took):
@@ -207,7 +207,7 @@ def rollout_many(
         from_heads = flat_heads[rows.flat]
         run = None
         if ahead is not None:
-            most = min(ADVANCE_STEPS, int(bound[rows.pair_query].min()) - n)
+            most = min(ADVANCE_STEPS, (settings.max_steps if bound is None else int(bound[rows.pair_query].min())) - n)
             if settings.max_repairs is not None:
                 # none may pass the cap before the call's last step, after which the cap ends it as the
                 # numpy steps would (a step repairs at most a refusal a branch)
@@ -257,7 +257,7 @@ def rollout_many(
         if settings.max_repairs is not None:
             for i in np.flatnonzero(active & (repairs > settings.max_repairs)).tolist():
                 finish(i, None, n)
-        if bounds is not None:
+        if bound is not None:
             for i in np.flatnonzero(active & (bound <= n)).tolist():
                 finish(i, None, n)
         took = time.perf_counter() - began
