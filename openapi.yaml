@@ -2539,6 +2539,7 @@ components:
             fallback_time_s: 1.0
             rrtstar_time_s: 1.0
             shortcut_attempts: 40
+            tighten_sweeps: 8
             other_routes_above: 1.1
             other_routes: false
             min_step_fraction: 0.0
@@ -3545,6 +3546,12 @@ components:
             exclusiveMinimum: 0.0
           - type: 'null'
           title: Shortcut Time S
+        tighten_sweeps:
+          type: integer
+          maximum: 100.0
+          minimum: 0.0
+          title: Tighten Sweeps
+          default: 8
         deadline_s:
           anyOf:
           - type: number

@@ -11,6 +11,7 @@ import scipy.sparse as sp
 from numba.core import config
 
 from oraclenet.builtins import builtin_spec
+from oraclenet.geometry.corners import corner_cut, path_length_kernel
 from oraclenet.geometry.cuts import cut_candidates, cut_point, piece_checked
 from oraclenet.geometry.draws import SeededUniforms
 from oraclenet.geometry.paths import Shortcuts, never
@@ -21,6 +22,7 @@ from oraclenet.oracle.search import astar_many
 from oraclenet.planners.compiled import compiled_advance
 from oraclenet.planners.rollout import RepairDraws
 from oraclenet.planners.smoothing import compiled_polish, compiled_rewire, compiled_shortcut
+from oraclenet.planners.tightening import compiled_tighten
 from oraclenet.robots import collision_checker
 from oraclenet.spec import NetworkSettings
 
@@ -101,5 +103,11 @@ def compile_kernels() -> float:
             shortcut(np.concatenate([q, q, q]), Shortcuts(attempts=1), np.random.default_rng(0))
         polish = compiled_polish(checker)
         if polish is not None:
-            polish(np.concatenate([q, q, q]), never, Shortcuts(attempts=1), SeededUniforms(0))
+            polish(np.concatenate([q, q, q]), never, Shortcuts(attempts=1, sweeps=1), SeededUniforms(0))
+        corners = compiled_tighten(checker)
+        if corners is not None:
+            corners(np.concatenate([q, q, q]), Shortcuts(sweeps=1))
+        # the corner cuts' points and lengths, as the Python sweeps (the 7-DOF arm's) call them
+        corner_cut(q[0], q[0], q[0], 0.5, 0.1, checker.space.lo, checker.space.continuous, q[0].copy(), q[0].copy())
+        path_length_kernel(np.concatenate([q, q]), 2, checker.space.continuous)
     return time.perf_counter() - began

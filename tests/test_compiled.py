@@ -18,6 +18,7 @@ from oraclenet.planners import OracleNetPlanner
 from oraclenet.planners.compiled import compiled_advance
 from oraclenet.planners.rollout import Advance, RepairDraws, RolloutSettings, rollout_many
 from oraclenet.planners.smoothing import compiled_polish, compiled_rewire, compiled_shortcut
+from oraclenet.planners.tightening import compiled_tighten
 
 MODELS = str(Path(__file__).resolve().parents[1] / "models")
 
@@ -269,8 +270,9 @@ def _out_of_time_at(look: int) -> Deadline:
 
 @pytest.mark.parametrize("name", ["simple1", "arm3", "arm6"])
 def test_the_polish_is_the_rewiring_then_the_shortcuts_then_tidy(name: str) -> None:
-    # A plan's path is rewired, cut and tidied in one compiled call: it must give the path (and count
-    # the checks) the three steps give one after the other, with or without shortcuts; a deadline past
+    # A plan's path is rewired, cut, tidied and its corners cut in one compiled call: it must give the
+    # path (and count the checks) the steps give one after the other, with or without shortcuts and
+    # corner cuts; a deadline past
     # before it starts leaves the path as it was, and one that ends it midway leaves a free path.
     from oraclenet.geometry.draws import SeededUniforms
     from oraclenet.geometry.paths import Shortcuts, never, tidy
@@ -279,15 +281,18 @@ def test_the_polish_is_the_rewiring_then_the_shortcuts_then_tidy(name: str) -> N
     env = load_environment(name, MODELS)
     checker, planner = env.checker, env.planner("oraclenet")
     polish, shortcut, rewire = compiled_polish(checker), compiled_shortcut(checker), compiled_rewire(checker)
-    assert polish is not None and shortcut is not None and rewire is not None
+    corners = compiled_tighten(checker)
+    assert polish is not None and shortcut is not None and rewire is not None and corners is not None
     shortened = 0
     for i, (s, g) in enumerate(nontrivial_queries(checker, 30, np.random.default_rng(5))):
         path = planner.plan(s, g, PlanOptions(seed=i, rewire=False)).path
-        for budget in (Shortcuts(), Shortcuts(attempts=3, patience=1), Shortcuts(time_s=0.0), None):
+        for budget in (Shortcuts(), Shortcuts(attempts=3, patience=1), Shortcuts(sweeps=8),
+                       Shortcuts(attempts=0, sweeps=2), Shortcuts(time_s=0.0, sweeps=8), None):
             before = checker.checks
             expected = rewire(path, never)
             if budget is not None:
                 expected = tidy(shortcut(expected, budget, SeededUniforms(i)), checker.space)
+                expected = corners(expected, budget) if budget.sweeps else expected
             middle = checker.checks
             got = polish(path, never, budget, None if budget is None else SeededUniforms(i))
             assert got.shape == expected.shape and np.array_equal(got, expected)
@@ -304,3 +309,30 @@ def test_no_compiled_rewiring_where_fcl_checks() -> None:
     assert compiled_rewire(panda.checker) is None
     assert compiled_shortcut(panda.checker) is None
     assert compiled_polish(panda.checker) is None
+
+
+@pytest.mark.parametrize("name", ["simple1", "difficult3", "arm4", "arm6"])
+def test_the_compiled_corner_cuts_give_the_python_paths(name: str) -> None:
+    # The compiled sweeps must take the very cuts `tighten` takes over the checker's own segment check
+    # (the same points, the same lengths), on the network's rewired and shortcut paths; each path stays
+    # free, and most get shorter.
+    from oraclenet.geometry.corners import tighten
+    from oraclenet.geometry.draws import SeededUniforms
+    from oraclenet.geometry.paths import Shortcuts, never, tidy
+    from oraclenet.planners import PlanOptions
+
+    env = load_environment(name, MODELS)
+    checker, planner = env.checker, env.planner("oraclenet")
+    corners, shortcut, rewire = compiled_tighten(checker), compiled_shortcut(checker), compiled_rewire(checker)
+    assert corners is not None and shortcut is not None and rewire is not None
+    budget = Shortcuts(sweeps=8)
+    shortened = 0
+    for i, (s, g) in enumerate(nontrivial_queries(checker, 30, np.random.default_rng(6))):
+        path = planner.plan(s, g, PlanOptions(seed=i, rewire=False)).path
+        path = tidy(shortcut(rewire(path, never), budget, SeededUniforms(i)), checker.space)
+        expected = tighten(path, checker.segment_is_free, checker.space, budget, checker.motion_grid)
+        got = corners(path, budget)
+        assert got.shape == expected.shape and np.array_equal(got, expected)
+        assert checker.path_is_free(got) and np.array_equal(got[[0, -1]], path[[0, -1]])
+        shortened += checker.space.path_length(got) < checker.space.path_length(path) - 1e-9
+    assert shortened >= 10

@@ -56,8 +56,10 @@ def test_grid_labels_are_the_oracles_paths_from_the_state(
         assert np.allclose(path[0], s) and np.allclose(path[-1], t)
         assert tiny_checker.path_is_free(path)
     # Over the wall and back down: what A* on the same grid finds, rewired as dataset paths are (with no
-    # shortcuts inside segments, which the dataset's paths do not get either); near the continuous optimum.
-    astar = AStarPlanner(graph, tiny_checker, settings=PlannerSettings(shortcut_attempts=0)).plan(HARD_START, HARD_GOAL)
+    # shortcuts or corner cuts inside segments, which the dataset's paths do not get either); near the
+    # continuous optimum.
+    unpolished = PlannerSettings(shortcut_attempts=0, tighten_sweeps=0)
+    astar = AStarPlanner(graph, tiny_checker, settings=unpolished).plan(HARD_START, HARD_GOAL)
     for path in labels[:2]:
         assert path is not None
         length = tiny_checker.space.path_length(path)

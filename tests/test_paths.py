@@ -285,3 +285,41 @@ def test_seeded_draws_are_the_same_numbers_however_they_are_asked_for() -> None:
     assert many.min() >= 0.0 and many.max() < 1.0
     assert abs(many.mean() - 0.5) < 0.005 and abs(many.var() - 1 / 12) < 0.002
     assert abs(np.corrcoef(many[:-1, 0], many[1:, 0])[0, 1]) < 0.02  # no pattern from one draw to the next
+
+
+# A path up over the tiny map's wall and back down, far wider than it needs to go: its taut form hugs
+# the wall's two top corners (HARD_OPTIMUM).
+WIDE_OVER_THE_WALL = np.array([HARD_START, [7.0, 18.0], [13.0, 18.0], HARD_GOAL])
+
+
+def test_corner_cuts_pull_a_wide_path_taut_over_the_corners_it_wraps(tiny_checker: CollisionChecker) -> None:
+    # The sweeps must bring the path down onto the wall's corners, where 40 random shortcuts leave it
+    # well above them; it stays free, its ends stay put, and a sweep budget of none changes nothing.
+    from oraclenet.geometry.corners import tighten
+
+    space, free = tiny_checker.space, tiny_checker.segment_is_free
+    assert tiny_checker.path_is_free(WIDE_OVER_THE_WALL)
+    taut = tighten(WIDE_OVER_THE_WALL, free, space, Shortcuts(sweeps=8), tiny_checker.motion_grid)
+    assert tiny_checker.path_is_free(taut)
+    assert np.array_equal(taut[[0, -1]], WIDE_OVER_THE_WALL[[0, -1]])
+    assert HARD_OPTIMUM - 1e-9 <= space.path_length(taut) <= 1.01 * HARD_OPTIMUM
+    cut = [space.path_length(shortcut(WIDE_OVER_THE_WALL, free, space, Shortcuts(), np.random.default_rng(seed),
+                                      tiny_checker.motion_grid)) for seed in range(5)]
+    assert min(cut) > 1.03 * HARD_OPTIMUM
+    assert np.array_equal(tighten(WIDE_OVER_THE_WALL, free, space, Shortcuts(sweeps=0)), WIDE_OVER_THE_WALL)
+    one = tighten(WIDE_OVER_THE_WALL, free, space, Shortcuts(sweeps=1), tiny_checker.motion_grid)
+    assert space.path_length(taut) < space.path_length(one) < space.path_length(WIDE_OVER_THE_WALL)
+
+
+def test_corner_cuts_drop_waypoints_a_free_motion_skips_and_stop_on_their_clock(
+    empty_checker: CollisionChecker,
+) -> None:
+    # In free space every corner goes; and a clock already spent leaves the path as it came.
+    from oraclenet.geometry.corners import tighten
+
+    space = empty_checker.space
+    zigzag = np.array([[1.0 + i, 1.0 + 3.0 * (i % 2)] for i in range(12)])
+    out = tighten(zigzag, empty_checker.segment_is_free, space, Shortcuts(sweeps=2))
+    assert np.array_equal(out, zigzag[[0, -1]])
+    spent = tighten(zigzag, empty_checker.segment_is_free, space, Shortcuts(sweeps=8, time_s=0.0))
+    assert np.array_equal(spent, zigzag)

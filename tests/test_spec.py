@@ -74,16 +74,18 @@ def test_a_spec_saved_with_the_old_shortcut_clock_keeps_its_hash() -> None:
 
 
 def test_taking_other_routes_by_default_is_no_part_of_what_a_model_was_trained_from() -> None:
-    # A serving preference: no training rolls the network out with other routes, so turning them on
-    # for the built-in maps, capping their repairs or trying them on shorter paths keeps their shipped
-    # models' records naming their spec (and a pipeline run again on the same inputs makes no new
-    # model). The registry keys plans by the whole spec.
+    # A serving preference: no training rolls the network out with other routes or cuts a path's
+    # corners, so turning them on for the built-in maps, capping their repairs, trying them on shorter
+    # paths or turning the corner cuts off keeps their shipped models' records naming their spec (and
+    # a pipeline run again on the same inputs makes no new model). The registry keys plans by the
+    # whole spec.
     base = tiny_raw()
     variants = []
-    for routes, repairs, above in ((False, None, 1.1), (True, None, 1.1), (True, 0, 1.0), (True, 4, 1.3)):
+    for routes, repairs, above, sweeps in ((False, None, 1.1, 8), (True, None, 1.1, 0), (True, 0, 1.0, 3),
+                                           (True, 4, 1.3, 8)):
         raw = copy.deepcopy(base)
         raw.setdefault("planner", {}).update(other_routes=routes, other_routes_repairs=repairs,
-                                             other_routes_above=above)
+                                             other_routes_above=above, tighten_sweeps=sweeps)
         variants.append(parse_spec(raw))
     assert {spec.spec_hash() for spec in variants} == {parse_spec(base).spec_hash()}
     assert variants[3].planner.other_routes_repairs == 4 and parse_spec(base).planner.other_routes_repairs is None

@@ -40,3 +40,6 @@ planner:
   # under 3% (benchmarks/routes_arms.md).
   other_routes: true
   other_routes_repairs: 5
+  # No corner cuts: an arm's motion checks cost some 4 µs each, and its cuts some 100 µs a path, which
+  # would take its speed against RRT-Connect under 10x for a length already at A*'s (benchmarks/corner_cuts.md).
+  tighten_sweeps: 0

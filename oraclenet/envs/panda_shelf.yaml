@@ -61,6 +61,8 @@ planner:
   # 115.6 -> 44.5 ms (the longest rollout 318 -> 215 and 793 -> 300 steps), with the median, repaired
   # share, no-repair success and lengths as they were; 0.4 did worse (benchmarks/min_step.md).
   min_step_fraction: 0.3
+  # No corner cuts: each of their checks is an FCL-checked 7-DOF motion, dozens a path (benchmarks/corner_cuts.md).
+  tighten_sweeps: 0
 # Oracle-labelled data aggregation after the first training, as the shipped model went through it; each
 # round fine-tunes on every round's labels at 2e-4 (the training's is 3e-3): a round on its own labels
 # alone, or at 1e-3 from a trained model, made it worse (benchmarks/aggregation/2026-12-21/README.md).

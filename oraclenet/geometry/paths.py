@@ -41,15 +41,19 @@ def never(margin_s: float = 0.0) -> bool:
 
 @dataclass(frozen=True)
 class Shortcuts:
-    """The budget of `shortcut`: at most `attempts` tries and `patience` failures in a row, which bound
-    the work and make the result depend on the seed alone. `time_s` is a clock of their own, after which
-    they stop wherever they are (a valid path, shorter than it was): none by default, since a clock makes
-    a seeded path depend on the machine's load too. A plan bounds them by its deadline instead
+    """The budget of `shortcut` and of the corner cuts after it: at most `attempts` tries and `patience`
+    failures in a row, and `sweeps` sweeps, which bound the work and make the result depend on the seed
+    alone. `time_s` is a clock of their own, after which they stop wherever they are (a valid path,
+    shorter than it was): none by default, since a clock makes a seeded path depend on the machine's
+    load too. A plan bounds them by its deadline instead
     (`oraclenet.planners.common.PlanRun.shortcut_budget`)."""
 
     attempts: int = 40
     patience: int = 10
     time_s: float = math.inf
+    # corner cuts (`oraclenet.geometry.corners.tighten`): none by default here; a plan takes its
+    # environment's (`PlannerSettings.tighten_sweeps`)
+    sweeps: int = 0
 
 
 def rewire(

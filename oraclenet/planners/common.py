@@ -22,13 +22,14 @@ from oraclenet.geometry.draws import SeededUniforms
 from oraclenet.geometry.paths import Deadline, Shortcuts, never, rewire, rewire_many, shortcut, shortcut_many, tidy
 from oraclenet.geometry.space import ConfigurationSpace
 from oraclenet.planners.smoothing import compiled_polish, compiled_rewire, compiled_shortcut
+from oraclenet.planners.tightening import corners
 
 Array = NDArray[np.float64]
 PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
 
 __all__ = [
-    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "even_shares", "polish_paths",
-    "rewire_paths", "shortcut_paths", "validate_queries", "validate_query",
+    "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "even_shares",
+    "polish_paths", "rewire_paths", "shortcut_paths", "tighten_paths", "validate_queries", "validate_query",
 ]
 
 
@@ -321,7 +322,8 @@ def polish_paths(
     seeds: list[int | None],
 ) -> list[tuple[Array, int]]:
     """Each run's path rewired within its deadline, then shortened inside its segments by `shortcuts`
-    within what is left of it (`PlanRun.shortcut_budget`; None: no shortcuts), drawn from its seed;
+    and its corners cut (their sweeps) within what is left of it (`PlanRun.shortcut_budget`; None: none
+    of either), drawn from its seed;
     with the collision checks each path took (a batch's shared out evenly). Where the robot's checks
     are compiled kernels, a path's three steps run in one compiled call (`compiled_polish`, the same
     paths); elsewhere `rewire_paths`, then `shortcut_paths` of those with time left, each path of a
@@ -355,15 +357,35 @@ def shortcut_paths(
     checker: CollisionChecker, paths: list[Array], budgets: list[Shortcuts], seeds: list[int | None]
 ) -> list[Array]:
     """Each path's partial shortcuts within its budget, drawn from its seed (`seeds[i]`; None: a random
-    one): every path's cuts of a round in one batched check where the checker batches cheaply; one
-    motion at a time where it does not (FCL: nothing to gain). Where the robot's checks are compiled
-    kernels, each path's rounds run in compiled loops instead (`compiled_shortcut`, the same paths short
-    of the time budget). Both draw `SeededUniforms`, so a seed cuts a path the same way in either."""
+    one), then its corner cuts (`corners`) within what is left of the budget's clock: every path's cuts
+    of a round in one batched check where the checker batches cheaply; one motion at a time where it
+    does not (FCL: nothing to gain). Where the robot's checks are compiled kernels, each path's rounds
+    run in compiled loops instead (`compiled_shortcut`, the same paths short of the time budget). Both
+    draw `SeededUniforms`, so a seed cuts a path the same way in either."""
+    began = time.perf_counter()
     compiled = compiled_shortcut(checker)
     if compiled is not None:
-        return [tidy(compiled(p, b, SeededUniforms(s)), checker.space) for p, b, s in zip(paths, budgets, seeds)]
-    if checker.cheap_batches:
-        return shortcut_many(paths, checker.segments_are_free, checker.space, budgets,
-                             [SeededUniforms(s) for s in seeds], checker.motion_grid)
-    return [shortcut(p, checker.segment_is_free, checker.space, b, np.random.default_rng(s), checker.motion_grid)
-            for p, b, s in zip(paths, budgets, seeds)]
+        cut = [tidy(compiled(p, b, SeededUniforms(s)), checker.space) for p, b, s in zip(paths, budgets, seeds)]
+    elif checker.cheap_batches:
+        cut = shortcut_many(paths, checker.segments_are_free, checker.space, budgets,
+                            [SeededUniforms(s) for s in seeds], checker.motion_grid)
+    else:
+        cut = [shortcut(p, checker.segment_is_free, checker.space, b, np.random.default_rng(s), checker.motion_grid)
+               for p, b, s in zip(paths, budgets, seeds)]
+    return [corners(checker, p, replace(b, time_s=max(0.0, b.time_s - (time.perf_counter() - began))))
+            for p, b in zip(cut, budgets)]
+
+
+def tighten_paths(
+    checker: CollisionChecker, runs: list[PlanRun], paths: list[Array | None], shortcuts: Shortcuts | None,
+) -> list[tuple[Array | None, int]]:
+    """Each run's path (None: none) with its corners cut within what is left of its deadline, for a
+    planner that polished its candidates without them and keeps one; with the checks each took."""
+    out: list[tuple[Array | None, int]] = []
+    for run, path in zip(runs, paths):
+        budget, before = run.shortcut_budget(shortcuts), checker.checks
+        if path is not None and budget is not None and budget.sweeps > 0:
+            path = corners(checker, path, budget)
+            run.clock.lap("rewire")
+        out.append((path, checker.checks - before))
+    return out

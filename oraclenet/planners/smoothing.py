@@ -10,9 +10,12 @@ same draws (`oraclenet.geometry.draws`, drawn at once: nothing else draws from t
 round's cuts from the largest saving down and stops at the first free one, which is the cut the
 batched round takes, so the path is the same and most rounds check one cut, not eight.
 
-**Polish.** `compiled_polish` is the two and `tidy` of one path, one after the other in one compiled
-loop (the same path, the same checks): what a plan's path gets, in one call where the three steps
-made a dozen small ones.
+**Corner cuts.** `oraclenet.planners.tightening.compiled_tighten` is `oraclenet.geometry.corners.tighten`'s
+sweeps on one path, in compiled loops.
+
+**Polish.** `compiled_polish` is the three and `tidy` of one path, one after the other in one compiled
+loop (the same path, the same checks): what a plan's path gets, in one call where the steps made a
+dozen small ones.
 
 All call the robot's own check kernels (`oraclenet.planners.compiled.robot_kernel_args`), so a rewired
 or shortened path is the path the checker's calls would give.
@@ -23,7 +26,6 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 from numba import njit
@@ -32,10 +34,18 @@ from numpy.typing import NDArray
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.chains import chain_motion_hit_at
-from oraclenet.geometry.cuts import cut_candidates_kernel, distance_kernel, piece_checked
+from oraclenet.geometry.corners import CORNER_ROOM, path_length_kernel
+from oraclenet.geometry.cuts import cut_candidates_kernel, piece_checked
 from oraclenet.geometry.draws import SeededUniforms, Uniforms
 from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts, tidy
-from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
+from oraclenet.planners.compiled import motion_free_kernel
+from oraclenet.planners.tightening import (
+    built_once,
+    path_kernel_args,
+    segment_free_kernel,
+    tidied_kernel,
+    tighten_kernel,
+)
 
 __all__ = ["POLISH_CHECKS", "REWIRE_CHECKS", "Polish", "compiled_polish", "compiled_rewire", "compiled_shortcut"]
 
@@ -56,29 +66,12 @@ POLISH_CHECKS = 128
 def compiled_rewire(checker: CollisionChecker) -> Rewire | None:
     """`rewire_many` of one path over `checker`'s motion check in compiled loops, or None where that
     check is not a compiled kernel (FCL, nothing to hit). Built once a checker."""
-    made: Rewire | None = _built(checker, "rewire", _compiled_rewire)
+    made: Rewire | None = built_once(checker, "rewire", _compiled_rewire)
     return made
 
 
-def _built(checker: CollisionChecker, name: str, build: Callable[[CollisionChecker], Any]) -> Any:
-    """`build(checker)`, made the first time a checker asks for `name` and kept in its memo."""
-    if name not in checker.memo:
-        checker.memo[name] = build(checker)
-    return checker.memo[name]
-
-
-def _path_args(checker: CollisionChecker) -> tuple[Any, ...] | None:
-    """What the compiled path loops take after their own arguments (the bounds, then the robot's check
-    arguments), or None where the checker's motion check is not a compiled kernel."""
-    robot_args = robot_kernel_args(checker)
-    if robot_args is None or not (checker.sweeps or checker.compiled_motions):
-        return None
-    space = checker.space
-    return (space.lo, space.hi, np.asarray(space.continuous, dtype=np.bool_), *robot_args)
-
-
 def _compiled_rewire(checker: CollisionChecker) -> Rewire | None:
-    fixed = _path_args(checker)
+    fixed = path_kernel_args(checker)
     if fixed is None:
         return None
 
@@ -110,12 +103,12 @@ def compiled_shortcut(checker: CollisionChecker) -> Shortcut | None:
     """`shortcut_many` of one path over `checker`'s segment check in compiled loops (the same path, short
     of the time budget), or None where that check is not a compiled kernel (FCL, nothing to hit). The
     result is not tidied (`oraclenet.geometry.paths.tidy`). Built once a checker."""
-    made: Shortcut | None = _built(checker, "shortcut", _compiled_shortcut)
+    made: Shortcut | None = built_once(checker, "shortcut", _compiled_shortcut)
     return made
 
 
 def _compiled_shortcut(checker: CollisionChecker) -> Shortcut | None:
-    fixed = _path_args(checker)
+    fixed = path_kernel_args(checker)
     if fixed is None:
         return None
     # A compiled function's first call in a process loads it from numba's cache (some milliseconds):
@@ -193,27 +186,6 @@ def _rewire(
 
 
 @njit(cache=True, nogil=True)
-def _segment_free(
-    p: Array, q: Array, a: Array, b: Array, hit: Mask, lo: Array, hi: Array, continuous: Mask,
-    vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
-    radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
-    resolution: float,
-) -> bool:
-    """`CollisionChecker.segment_is_free(p, q)`: both ends within bounds and free, and the motion."""
-    for d in range(len(p)):
-        if not (lo[d] <= p[d] <= hi[d] and lo[d] <= q[d] <= hi[d]):
-            return False
-    if not arm:  # one capsule holds both end discs
-        return not capsule_kernel(vertices, normals, extents, box_lo, box_hi, circles, p[0], p[1], q[0], q[1], radius)
-    for end in (p, q):
-        if not valid_kernel(end, lo, hi, vertices, normals, extents, box_lo, box_hi, circles, radius, base_x, base_y,
-                            lengths, half_widths, capsule, arm):
-            return False
-    return motion_free_kernel(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
-                              circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution)
-
-
-@njit(cache=True, nogil=True)
 def _shortcut(
     path: Array, state: NDArray[np.int64], draws: Array, patience: int, checks: int,
     lo: Array, hi: Array, continuous: Mask,
@@ -259,8 +231,9 @@ def _shortcut(
                 # After the cut itself, every end is known valid (a path's nodes are, and the cut's two
                 # were just checked): the other two segments are their motions alone. Snapped to its
                 # segments' checked steps (`grid`), the cut's own ends are known valid too.
-                if not (_segment_free(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
-                                      circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution)
+                if not (segment_free_kernel(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo,
+                                            box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule, arm,
+                                            resolution)
                         if segment == 0 and grid <= 0.0 else
                         motion_free_kernel(p, q, a, b, hit, lo, hi, continuous, vertices, normals, extents, box_lo,
                                            box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule, arm,
@@ -283,16 +256,16 @@ def _shortcut(
 
 
 def compiled_polish(checker: CollisionChecker) -> Polish | None:
-    """`compiled_rewire`, then `compiled_shortcut` and `tidy`, of one path in one compiled loop (the same
-    path: the same kept nodes, the same cuts), or None where the checker's motion check is not a
-    compiled kernel. A plan's path costs one compiled call, not the dozen small calls the three steps
-    make one by one (some 0.1 ms of a 2D plan of 0.4). Built once a checker."""
-    made: Polish | None = _built(checker, "polish", _compiled_polish)
+    """`compiled_rewire`, then `compiled_shortcut` and `tidy`, then the corner cuts (`compiled_tighten`), of
+    one path in one compiled loop (the same path: the same kept nodes, the same cuts), or None where the
+    checker's motion check is not a compiled kernel. A plan's path costs one compiled call, not the dozen
+    small calls the steps make one by one (some 0.1 ms of a 2D plan of 0.4). Built once a checker."""
+    made: Polish | None = built_once(checker, "polish", _compiled_polish)
     return made
 
 
 def _compiled_polish(checker: CollisionChecker) -> Polish | None:
-    fixed = _path_args(checker)
+    fixed = path_kernel_args(checker)
     if fixed is None:
         return None
     no_draws = np.zeros((0, 4))
@@ -300,49 +273,58 @@ def _compiled_polish(checker: CollisionChecker) -> Polish | None:
     def polish(path: Array, out_of_time: Deadline, budget: Shortcuts | None, rng: Uniforms | None) -> Array:
         n, dof = path.shape
         cut = budget is not None and rng is not None  # None: rewiring alone, as where no time is left
-        attempts = budget.attempts if budget is not None and budget.time_s > 0 and budget.attempts > 0 else 0
+        live = budget is not None and budget.time_s > 0
+        attempts = budget.attempts if live and budget is not None and budget.attempts > 0 else 0
+        sweeps = budget.sweeps if live and budget is not None and budget.sweeps > 0 else 0
         draws = rng.random((attempts, 4)) if attempts and rng is not None else no_draws
         patience = budget.patience if budget is not None else 0
         path = np.ascontiguousarray(path, dtype=np.float64)
         kept = np.zeros(max(n, 1), dtype=np.int64)
-        buffer = np.empty((n + attempts, dof))  # the rewired path, then each cut adds a point at most
-        # phase (0 rewiring, 1 shortcuts, 2 done), kept nodes, next candidate, checks made; then the
-        # shortcuts' state (`_shortcut`): points, tries, misses in a row, next round's cuts, checks made
-        state = np.array([0, 1, n - 1, 0, 0, 0, 0, 1, 0], dtype=np.int64)
+        # the rewired path; then each shortcut adds a point at most, and the corner cuts CORNER_ROOM at most
+        buffer = np.empty((n + attempts + (CORNER_ROOM if sweeps else 0), dof))
+        settled = np.zeros(len(buffer), dtype=np.bool_)  # the corner cuts' (`tighten_kernel`)
+        # phase (0 rewiring, 1 shortcuts, 2 corner cuts, 3 done), kept nodes, next candidate, checks made;
+        # the shortcuts' state (`_shortcut`): points, tries, misses in a row, next round's cuts, checks
+        # made; and the corner cuts' (`tighten_kernel`), their length at their sweep's start apart
+        state = np.array([0, 1, n - 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0], dtype=np.int64)
+        began = np.zeros(1)
         took, cut_until = 0.0, math.inf
         while True:
-            began = time.perf_counter()
-            if out_of_time(2 * took) or (state[0] == 1 and began + 2 * took > cut_until):
+            start = time.perf_counter()
+            if out_of_time(2 * took) or (state[0] in (1, 2) and start + 2 * took > cut_until):
                 break
-            before = int(state[3] + state[8])
-            _polish(path, kept, buffer, state, draws, patience, cut, POLISH_CHECKS, *fixed)
-            checker.checks += int(state[3] + state[8]) - before
-            took = time.perf_counter() - began
-            if state[0] == 2:
+            before = int(state[3] + state[8] + state[13])
+            _polish(path, kept, buffer, settled, state, began, draws, patience, sweeps, cut, POLISH_CHECKS, *fixed)
+            checker.checks += int(state[3] + state[8] + state[13]) - before
+            took = time.perf_counter() - start
+            if state[0] == 3:
                 break
-            if state[0] == 1 and cut_until == math.inf and budget is not None:
-                cut_until = began + budget.time_s  # the shortcuts' own budget, from about when they began
+            if state[0] >= 1 and cut_until == math.inf and budget is not None:
+                cut_until = start + budget.time_s  # the shortcuts' own budget, from about when they began
         if state[0] == 0:  # out of time while rewiring: the rest of the path as it was (still valid)
             last = int(kept[state[1] - 1])
             partly: Array = path[np.concatenate([kept[: state[1]], np.arange(last + 1, n)])]
             return partly
-        out: Array = buffer[: state[4]].copy()
-        return out if state[0] == 2 else tidy(out, checker.space)  # shortcuts cut short: tidied still
+        out: Array = buffer[: state[9] if state[0] == 2 else state[4]].copy()
+        return out if state[0] == 3 else tidy(out, checker.space)  # cut short: tidied still
 
     return polish
 
 
 @njit(cache=True, nogil=True)
 def _polish(
-    path: Array, kept: NDArray[np.int64], buffer: Array, state: NDArray[np.int64], draws: Array, patience: int,
-    cut: bool, checks: int, lo: Array, hi: Array, continuous: Mask,
+    path: Array, kept: NDArray[np.int64], buffer: Array, settled: Mask, state: NDArray[np.int64], began: Array,
+    draws: Array,
+    patience: int, sweeps: int, cut: bool, checks: int, lo: Array, hi: Array, continuous: Mask,
     vertices: Array, normals: Array, extents: Array, box_lo: Array, box_hi: Array, circles: Array,
     radius: float, base_x: float, base_y: float, lengths: Array, half_widths: Array, capsule: bool, arm: bool,
     resolution: float,
 ) -> None:
-    """Go on with `compiled_polish` from `state`, at most `checks` motion checks this call."""
+    """Go on with `compiled_polish` from `state`, at most `checks` motion checks this call (the corner
+    cuts' last waypoint may pass them)."""
     n, dof = path.shape
-    rewiring, cutting = state[1:4], state[4:9]  # `_rewire`'s and `_shortcut`'s own states
+    # `_rewire`'s, `_shortcut`'s and `tighten_kernel`'s own states
+    rewiring, cutting, cornering = state[1:4], state[4:9], state[9:15]
     if state[0] == 0:
         if n > 2:
             before = rewiring[2]
@@ -357,32 +339,32 @@ def _polish(
             buffer[:n] = path
             cutting[0] = n
         if not cut:
-            state[0] = 2
+            state[0] = 3
             return
         state[0] = 1
         if checks <= 0:
             return
     if state[0] == 1:
+        before = cutting[4]
         if cutting[0] >= 3 and draws.shape[0] > 0 and not _shortcut(
             buffer, cutting, draws, patience, checks, lo, hi, continuous, vertices, normals, extents, box_lo, box_hi,
             circles, radius, base_x, base_y, lengths, half_widths, capsule, arm, resolution,
         ):
             return
-        cutting[0] = _tidied(buffer, cutting[0], continuous)
+        checks -= cutting[4] - before
+        cutting[0] = tidied_kernel(buffer, cutting[0], continuous)
+        if sweeps <= 0:
+            state[0] = 3
+            return
+        cornering[0], cornering[5] = cutting[0], cutting[0] + CORNER_ROOM
+        began[0] = path_length_kernel(buffer, cutting[0], continuous)
         state[0] = 2
-
-
-@njit(cache=True, nogil=True)
-def _tidied(path: Array, n: int, continuous: Mask) -> int:
-    """`oraclenet.geometry.paths.tidy` of `path[:n]` in place: its new length."""
-    if n < 2:
-        return n
-    m = 1  # points kept, path[0] first
-    for i in range(1, n - 1):
-        if distance_kernel(path[m - 1], path[i], continuous) > 1e-12:
-            path[m] = path[i]
-            m += 1
-    if m > 1 and distance_kernel(path[m - 1], path[n - 1], continuous) <= 1e-12:
-        m -= 1
-    path[m] = path[n - 1]
-    return m + 1
+        if checks <= 0:
+            return
+    if state[0] == 2:
+        if not tighten_kernel(buffer, settled, cornering, began, sweeps, checks, lo, hi, continuous, vertices, normals,
+                              extents, box_lo, box_hi, circles, radius, base_x, base_y, lengths, half_widths, capsule,
+                              arm, resolution):
+            return
+        cutting[0] = tidied_kernel(buffer, cornering[0], continuous)
+        state[0] = 3

@@ -85,7 +85,7 @@ class OracleSettings(Strict):
 # (`other_routes_above` entered the hash at values other than 1.1 until 2026-12-25: a spec saved with
 # another value hashes anew.)
 SERVING_ONLY: dict[str, frozenset[str]] = {
-    "planner": frozenset({"other_routes", "other_routes_above", "other_routes_repairs"}),
+    "planner": frozenset({"other_routes", "other_routes_above", "other_routes_repairs", "tighten_sweeps"}),
 }
 
 
@@ -141,6 +141,10 @@ class PlannerSettings(Strict):
     # (benchmarks/determinism.md); the tries bound their work without it.
     shortcut_attempts: int = Field(default=40, ge=0, le=10_000)
     shortcut_time_s: float | None = Field(default=None, gt=0, le=1)
+    # Then up to this many sweeps of corner cuts (`oraclenet.geometry.corners.tighten`, 0: none), within
+    # the same clock, for every planner alike: 40 random tries leave paths that wrap obstacles' corners
+    # about 1% longer than they pull taut to (benchmarks/corner_cuts.md).
+    tighten_sweeps: int = Field(default=8, ge=0, le=100)
     # A plan's deadline when the request names none (its `timeout_ms`); None: the fallback's budget plus
     # one second (`deadline`).
     deadline_s: float | None = Field(default=None, gt=0, le=60)
@@ -170,8 +174,8 @@ class PlannerSettings(Strict):
 
     def shortcuts(self) -> Shortcuts:
         if self.shortcut_time_s is None:
-            return Shortcuts(attempts=self.shortcut_attempts)
-        return Shortcuts(attempts=self.shortcut_attempts, time_s=self.shortcut_time_s)
+            return Shortcuts(attempts=self.shortcut_attempts, sweeps=self.tighten_sweeps)
+        return Shortcuts(attempts=self.shortcut_attempts, time_s=self.shortcut_time_s, sweeps=self.tighten_sweeps)
 
 
 class AggregationSettings(Strict):
