@@ -136,27 +136,27 @@ def test_a_route_past_its_repair_cap_is_given_up_and_only_costs_length(arm3: Env
     assert fewer >= 3 and longer >= 1
 
 
-def test_every_planners_path_has_its_corners_cut_and_oraclenet_only_the_kept_one() -> None:
+def test_every_planners_path_has_its_corners_cut() -> None:
     # difficult3's paths wrap the ends of its walls: with the corner cuts (the maps' default) OracleNet's
-    # and A*'s plans come out shorter than with none, and never longer. OracleNet weighs its routes
-    # uncut and cuts the one it keeps: its plan is the plan without them, its corners cut.
+    # and A*'s plans come out shorter than with none, most by more than 0.1%, A*'s never longer
+    # (OracleNet's may keep another route, weighed cut).
     from oraclenet.planners import AStarPlanner
-    from oraclenet.planners.tightening import corners
 
     spec = builtin_spec("difficult3")
     env = Environment(spec, checkpoint.load(ModelStore(MODELS).active_path("difficult3"), spec))
     assert env.model is not None and spec.planner.tighten_sweeps > 0 and spec.planner.other_routes
     uncut = spec.planner.model_copy(update={"tighten_sweeps": 0})
-    ours, astar = env.planner("oraclenet"), env.planner("astar")
-    ours_uncut = OracleNetPlanner(env.model.policy(), env.checker, uncut)
-    astar_uncut = AStarPlanner(env.grid, env.checker, settings=uncut)
-    shorter = {"oraclenet": 0, "astar": 0}
+    planners = {"oraclenet": (env.planner("oraclenet"), OracleNetPlanner(env.model.policy(), env.checker, uncut)),
+                "astar": (env.planner("astar"), AStarPlanner(env.grid, env.checker, settings=uncut))}
+    shorter = {name: 0 for name in planners}
+    lengths: dict[str, list[tuple[float, float]]] = {name: [] for name in planners}
     for i, (s, g) in enumerate(nontrivial_queries(env.checker, 25, np.random.default_rng(8))):
-        for name, cut, plain in (("oraclenet", ours, ours_uncut), ("astar", astar, astar_uncut)):
+        for name, (cut, plain) in planners.items():
             a, b = cut.plan(s, g, PlanOptions(seed=i)), plain.plan(s, g, PlanOptions(seed=i))
             assert a.success and env.checker.path_is_free(a.path)
-            assert a.length <= b.length + 1e-9
+            assert name != "astar" or a.length <= b.length + 1e-9
             shorter[name] += a.length < 0.999 * b.length
-            if name == "oraclenet":
-                assert np.array_equal(a.path, corners(env.checker, b.path, spec.planner.shortcuts()))
-    assert shorter["oraclenet"] >= 10 and shorter["astar"] >= 10
+            lengths[name].append((a.length, b.length))
+    for name in planners:
+        cut_total, plain_total = np.sum(lengths[name], axis=0)
+        assert shorter[name] >= 10 and cut_total < 0.995 * plain_total

@@ -15,4 +15,6 @@ oracle: {clearance: 2}
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
 # Where a path is long for its ends, also the network's one-way rollouts, and the shortest path
 # kept: on the maps where the bidirectional paths miss issue 9's length targets (benchmarks/routes_maps.md).
-planner: {other_routes: true}
+# On every path longer than the straight distance: with the corner cuts, 1.0000 of A*'s against 1.0001
+# at 1.1, where four in five paths tried them already, for some 8% on the median plan (benchmarks/routes_corners.md).
+planner: {other_routes: true, other_routes_above: 1.0}

@@ -29,7 +29,7 @@ PLANNERS = ("oraclenet", "astar", "rrtstar", "rrtconnect")
 
 __all__ = [
     "PLANNERS", "Clock", "PlanOptions", "PlanResult", "PlanRun", "PlanStats", "Planner", "even_shares",
-    "polish_paths", "rewire_paths", "shortcut_paths", "tighten_paths", "validate_queries", "validate_query",
+    "polish_paths", "rewire_paths", "shortcut_paths", "validate_queries", "validate_query",
 ]
 
 
@@ -323,11 +323,10 @@ def polish_paths(
 ) -> list[tuple[Array, int]]:
     """Each run's path rewired within its deadline, then shortened inside its segments by `shortcuts`
     and its corners cut (their sweeps) within what is left of it (`PlanRun.shortcut_budget`; None: none
-    of either), drawn from its seed;
-    with the collision checks each path took (a batch's shared out evenly). Where the robot's checks
-    are compiled kernels, a path's three steps run in one compiled call (`compiled_polish`, the same
-    paths); elsewhere `rewire_paths`, then `shortcut_paths` of those with time left, each path of a
-    round in one batched check where the checker batches cheaply."""
+    of either), drawn from its seed; with the collision checks each path took (a batch's shared out
+    evenly). Where the robot's checks are compiled kernels, a path's steps run in one compiled call
+    (`compiled_polish`, the same paths); elsewhere `rewire_paths`, then `shortcut_paths` of those with
+    time left, each path of a round in one batched check where the checker batches cheaply."""
     polish = compiled_polish(checker)
     if polish is not None:
         out: list[tuple[Array, int]] = []
@@ -374,18 +373,3 @@ def shortcut_paths(
                for p, b, s in zip(paths, budgets, seeds)]
     return [corners(checker, p, replace(b, time_s=max(0.0, b.time_s - (time.perf_counter() - began))))
             for p, b in zip(cut, budgets)]
-
-
-def tighten_paths(
-    checker: CollisionChecker, runs: list[PlanRun], paths: list[Array | None], shortcuts: Shortcuts | None,
-) -> list[tuple[Array | None, int]]:
-    """Each run's path (None: none) with its corners cut within what is left of its deadline, for a
-    planner that polished its candidates without them and keeps one; with the checks each took."""
-    out: list[tuple[Array | None, int]] = []
-    for run, path in zip(runs, paths):
-        budget, before = run.shortcut_budget(shortcuts), checker.checks
-        if path is not None and budget is not None and budget.sweeps > 0:
-            path = corners(checker, path, budget)
-            run.clock.lap("rewire")
-        out.append((path, checker.checks - before))
-    return out

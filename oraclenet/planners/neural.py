@@ -12,7 +12,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.errors import QueryError
-from oraclenet.geometry.paths import Shortcuts
 from oraclenet.learning.network import NumpyPolicy
 from oraclenet.learning.perceptron import FEW_ROWS
 from oraclenet.oracle.ompl import ompl_plan
@@ -23,7 +22,6 @@ from oraclenet.planners.common import (
     PlanRun,
     even_shares,
     polish_paths,
-    tighten_paths,
     validate_queries,
 )
 from oraclenet.planners.compiled import compiled_advance
@@ -120,9 +118,7 @@ class OracleNetPlanner:
             if path is not None and runs[i].rewires(path, options.rewire):
                 todo.append(i)
                 rewiring.append(path)
-        # Candidates are polished without their corner cuts, and only the path kept takes them: a route's
-        # cuts would cost as much as the kept path's and be thrown away with it.
-        polished = polish_paths(checker, [runs[i] for i in todo], rewiring, self._candidates(),
+        polished = polish_paths(checker, [runs[i] for i in todo], rewiring, self.settings.shortcuts(),
                                 [seeds[i] for i in todo])
         for i, (path, checks) in zip(todo, polished):
             paths[i] = path
@@ -130,10 +126,6 @@ class OracleNetPlanner:
         routes = self.settings.other_routes if options.other_routes is None else options.other_routes
         if routes and options.rewire and options.bidirectional:
             self._other_routes(self.settings.other_routes_above, runs, paths, own, options, seeds)
-        tightened = tighten_paths(checker, [runs[i] for i in todo], [paths[i] for i in todo], self.settings.shortcuts())
-        for i, (path, checks) in zip(todo, tightened):
-            paths[i] = path
-            own[i] += checks
         out = []
         for run, path, (_, message), checks, share in zip(runs, paths, found, own, shares):
             run.checks0 = checker.checks - share - checks
@@ -223,7 +215,7 @@ class OracleNetPlanner:
                 if result.path is not None:
                     found.append((i, route, result.path if route == "from_start" else result.path[::-1].copy()))
         polished = polish_paths(checker, [runs[i] for i, _, _ in found], [p for _, _, p in found],
-                                self._candidates(), [seeds[i] for i, _, _ in found])
+                                self.settings.shortcuts(), [seeds[i] for i, _, _ in found])
         for (i, route, _), (path, checks) in zip(found, polished):
             own[i] += checks
             best = paths[i]
@@ -264,10 +256,6 @@ class OracleNetPlanner:
         elif path is None:
             message = "timed out" if stats.timed_out else "the neural rollout did not connect"
         return path, message
-
-    def _candidates(self) -> Shortcuts:
-        """The polish of a path that may not be kept: the environment's shortcuts, no corner cuts."""
-        return replace(self.settings.shortcuts(), sweeps=0)
 
     def _max_steps(self, options: PlanOptions) -> int:
         """The request's step bound, else the environment's (0 is a bound too: no network step)."""

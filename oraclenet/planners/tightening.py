@@ -68,7 +68,7 @@ def _compiled_tighten(checker: CollisionChecker) -> Tighten | None:
         return None
     continuous = fixed[2]
 
-    def tighten(path: Array, budget: Shortcuts) -> Array:
+    def cut_corners(path: Array, budget: Shortcuts) -> Array:
         n, dof = path.shape
         if n < 3 or budget.sweeps <= 0:
             return path.copy()
@@ -92,7 +92,7 @@ def _compiled_tighten(checker: CollisionChecker) -> Tighten | None:
         out: Array = buffer[: tidied_kernel(buffer, int(state[0]), continuous)].copy()
         return out
 
-    return tighten
+    return cut_corners
 
 
 
