@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from oraclenet.geometry.cuts import distance_kernel, piece_free
+from oraclenet.geometry.cuts import distance_kernel, inside_kernel, piece_free
 from oraclenet.geometry.paths import Shortcuts, tidy
 from oraclenet.geometry.space import ConfigurationSpace
 
@@ -57,19 +57,6 @@ def path_length_kernel(path: Array, n: int, continuous: Mask) -> float:
 
 
 @njit(cache=True, nogil=True)
-def _along(a: Array, b: Array, t: float, lo: Array, continuous: Mask, out: Array) -> None:
-    """a + t (b − a), the difference the shortest way round and the point wrapped on continuous axes."""
-    for k in range(len(a)):
-        d = b[k] - a[k]
-        if continuous[k]:
-            d = d - 2.0 * np.pi * np.ceil((d - np.pi) / (2.0 * np.pi))
-        v = a[k] + t * d
-        if continuous[k]:
-            v = lo[k] + (v - lo[k]) % (2.0 * np.pi)
-        out[k] = v
-
-
-@njit(cache=True, nogil=True)
 def corner_cut(
     a: Array, b: Array, c: Array, t: float, grid: float, lo: Array, continuous: Mask, p: Array, q: Array,
 ) -> tuple[int, int]:
@@ -77,21 +64,21 @@ def corner_cut(
     with `grid`, each at its segment's checked step nearest b at or beyond t, and the steps of the
     pieces a → p and q → c that the cut leaves (−1, −1 without `grid`)."""
     if grid <= 0.0:
-        _along(b, a, t, lo, continuous, p)
-        _along(b, c, t, lo, continuous, q)
+        inside_kernel(b, a, t, lo, continuous, p)
+        inside_kernel(b, c, t, lo, continuous, q)
         return -1, -1
     n = max(1, math.ceil(distance_kernel(a, b, continuous) / grid))
     back = min(n, int(t * n))  # steps from b
     if back == 0:
         p[:] = b
     else:
-        _along(a, b, (n - back) / n, lo, continuous, p)
+        inside_kernel(a, b, (n - back) / n, lo, continuous, p)
     m = max(1, math.ceil(distance_kernel(b, c, continuous) / grid))
     ahead = min(m, int(t * m))
     if ahead == 0:
         q[:] = b
     else:
-        _along(b, c, ahead / m, lo, continuous, q)
+        inside_kernel(b, c, ahead / m, lo, continuous, q)
     return n - back, m - ahead
 
 

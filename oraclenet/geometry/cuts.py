@@ -23,7 +23,10 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["cut_candidates", "cut_candidates_kernel", "cut_point", "distance_kernel", "piece_checked", "piece_free"]
+__all__ = [
+    "cut_candidates", "cut_candidates_kernel", "cut_point", "distance_kernel", "inside_kernel", "piece_checked",
+    "piece_free",
+]
 
 Array = NDArray[np.float64]
 Index = NDArray[np.int64]
@@ -184,3 +187,5 @@ def _motions(path: Array, ii: Index, jj: Index, ps: Array, qs: Array) -> tuple[A
 cut_candidates_kernel = _candidates
 # `ConfigurationSpace.distance` of two configurations, for other compiled code.
 distance_kernel = _distance
+# The point of a → b at fraction t, wrapped, into `out` (`_inside`), for other compiled code.
+inside_kernel = _inside
