@@ -11,7 +11,7 @@ import scipy.sparse as sp
 from numba.core import config
 
 from oraclenet.builtins import builtin_spec
-from oraclenet.geometry.corners import corner_cut, path_length_kernel
+from oraclenet.geometry.corners import corner_cut
 from oraclenet.geometry.cuts import cut_candidates, cut_point, piece_checked
 from oraclenet.geometry.draws import SeededUniforms
 from oraclenet.geometry.paths import Shortcuts, never
@@ -107,7 +107,6 @@ def compile_kernels() -> float:
         corners = compiled_tighten(checker)
         if corners is not None:
             corners(np.concatenate([q, q, q]), Shortcuts(sweeps=1))
-        # the corner cuts' points and lengths, as the Python sweeps (the 7-DOF arm's) call them
+        # the corner cuts' points, as the Python sweeps (the 7-DOF arm's) call them
         corner_cut(q[0], q[0], q[0], 0.5, 0.1, checker.space.lo, checker.space.continuous, q[0].copy(), q[0].copy())
-        path_length_kernel(np.concatenate([q, q]), 2, checker.space.continuous)
     return time.perf_counter() - began

@@ -15,7 +15,7 @@ from oraclenet.builtins import builtin_spec
 from oraclenet.environment import Environment
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.learning import ModelStore, Normalisation, NumpyPolicy, PolicyStep, checkpoint
-from oraclenet.planners import OracleNetPlanner, PlanOptions
+from oraclenet.planners import OracleNetPlanner, Planner, PlanOptions
 
 MODELS = Path(__file__).parents[1] / "models"
 Array = NDArray[np.float64]
@@ -146,8 +146,10 @@ def test_every_planners_path_has_its_corners_cut() -> None:
     env = Environment(spec, checkpoint.load(ModelStore(MODELS).active_path("difficult3"), spec))
     assert env.model is not None and spec.planner.tighten_sweeps > 0 and spec.planner.other_routes
     uncut = spec.planner.model_copy(update={"tighten_sweeps": 0})
-    planners = {"oraclenet": (env.planner("oraclenet"), OracleNetPlanner(env.model.policy(), env.checker, uncut)),
-                "astar": (env.planner("astar"), AStarPlanner(env.grid, env.checker, settings=uncut))}
+    planners: dict[str, tuple[Planner, Planner]] = {
+        "oraclenet": (env.planner("oraclenet"), OracleNetPlanner(env.model.policy(), env.checker, uncut)),
+        "astar": (env.planner("astar"), AStarPlanner(env.grid, env.checker, settings=uncut)),
+    }
     shorter = {name: 0 for name in planners}
     lengths: dict[str, list[tuple[float, float]]] = {name: [] for name in planners}
     for i, (s, g) in enumerate(nontrivial_queries(env.checker, 25, np.random.default_rng(8))):

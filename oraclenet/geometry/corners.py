@@ -29,9 +29,9 @@ from numpy.typing import NDArray
 
 from oraclenet.geometry.cuts import distance_kernel, inside_kernel, piece_free
 from oraclenet.geometry.paths import Shortcuts, tidy
-from oraclenet.geometry.space import ConfigurationSpace
+from oraclenet.geometry.space import ConfigurationSpace, path_length_kernel
 
-__all__ = ["CORNER_ROOM", "HALVINGS", "SAVES", "SETTLED", "corner_cut", "path_length_kernel", "tighten"]
+__all__ = ["CORNER_ROOM", "HALVINGS", "SAVES", "SETTLED", "corner_cut", "tighten"]
 
 Array = NDArray[np.float64]
 Mask = NDArray[np.bool_]
@@ -45,15 +45,6 @@ SETTLED = 1e-4
 # Points the cuts add to a path at most: each adds one, and cuts by the corner they settle on would
 # otherwise go on halving its last bit of slack.
 CORNER_ROOM = 64
-
-
-@njit(cache=True, nogil=True)
-def path_length_kernel(path: Array, n: int, continuous: Mask) -> float:
-    """The length of `path[:n]`, its segments summed in order (`distance_kernel`)."""
-    total = 0.0
-    for i in range(1, n):
-        total += distance_kernel(path[i - 1], path[i], continuous)
-    return total
 
 
 @njit(cache=True, nogil=True)
@@ -103,7 +94,7 @@ def tighten(
     p, q = np.empty(space.dof), np.empty(space.dof)
     took = 0.0
     for _ in range(budget.sweeps):
-        began_length = path_length_kernel(points, n, continuous)
+        began_length = path_length_kernel(points[:n], continuous)
         changed, k = False, 1
         while k < n - 1:
             if settled[k]:  # the same corner gives the same verdict
@@ -129,7 +120,7 @@ def tighten(
                 settled[k] = True
                 k += 1
             took = time.perf_counter() - began
-        if not changed or began_length - path_length_kernel(points, n, continuous) <= SETTLED * began_length:
+        if not changed or began_length - path_length_kernel(points[:n], continuous) <= SETTLED * began_length:
             break
     return tidy(points[:n], space)
 

@@ -138,3 +138,8 @@ def _path_length(path: Array, continuous: NDArray[np.bool_]) -> float:
             s += d * d
         total += np.sqrt(s)
     return total
+
+
+# `ConfigurationSpace.path_length` of a path's rows (`path[:n]` for a path in a larger buffer), for
+# other compiled code.
+path_length_kernel = _path_length

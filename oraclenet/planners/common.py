@@ -371,5 +371,6 @@ def shortcut_paths(
     else:
         cut = [shortcut(p, checker.segment_is_free, checker.space, b, np.random.default_rng(s), checker.motion_grid)
                for p, b, s in zip(paths, budgets, seeds)]
+    # a dataclass's `replace` costs some 4 µs: only for a path whose corners are cut
     return [corners(checker, p, replace(b, time_s=max(0.0, b.time_s - (time.perf_counter() - began))))
-            for p, b in zip(cut, budgets)]
+            if b.sweeps > 0 else p for p, b in zip(cut, budgets)]

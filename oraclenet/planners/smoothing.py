@@ -34,10 +34,11 @@ from numpy.typing import NDArray
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel
 from oraclenet.geometry.chains import chain_motion_hit_at
-from oraclenet.geometry.corners import CORNER_ROOM, path_length_kernel
+from oraclenet.geometry.corners import CORNER_ROOM
 from oraclenet.geometry.cuts import cut_candidates_kernel, piece_checked
 from oraclenet.geometry.draws import SeededUniforms, Uniforms
 from oraclenet.geometry.paths import ROUND_CUTS, Deadline, Shortcuts, tidy
+from oraclenet.geometry.space import path_length_kernel
 from oraclenet.planners.compiled import motion_free_kernel
 from oraclenet.planners.tightening import (
     built_once,
@@ -357,7 +358,7 @@ def _polish(
             state[0] = 3
             return
         cornering[0], cornering[5] = cutting[0], cutting[0] + CORNER_ROOM
-        began[0] = path_length_kernel(buffer, cutting[0], continuous)
+        began[0] = path_length_kernel(buffer[: cutting[0]], continuous)
         state[0] = 2
         if checks <= 0:
             return

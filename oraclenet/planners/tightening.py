@@ -20,9 +20,10 @@ from numpy.typing import NDArray
 
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.geometry.capsules import capsule_kernel
-from oraclenet.geometry.corners import CORNER_ROOM, HALVINGS, SAVES, SETTLED, corner_cut, path_length_kernel, tighten
+from oraclenet.geometry.corners import CORNER_ROOM, HALVINGS, SAVES, SETTLED, corner_cut, tighten
 from oraclenet.geometry.cuts import distance_kernel, piece_checked
 from oraclenet.geometry.paths import Shortcuts
+from oraclenet.geometry.space import path_length_kernel
 from oraclenet.planners.compiled import motion_free_kernel, robot_kernel_args, valid_kernel
 
 __all__ = [
@@ -77,7 +78,7 @@ def _compiled_tighten(checker: CollisionChecker) -> Tighten | None:
         buffer[:n] = path
         settled = np.zeros(len(buffer), dtype=np.bool_)
         state = np.array([n, 0, 1, 0, 0, n + CORNER_ROOM], dtype=np.int64)
-        began = np.array([path_length_kernel(buffer, n, continuous)])
+        began = np.array([path_length_kernel(buffer[:n], continuous)])
         took = 0.0
         while True:
             start = time.perf_counter()
@@ -93,8 +94,6 @@ def _compiled_tighten(checker: CollisionChecker) -> Tighten | None:
         return out
 
     return cut_corners
-
-
 
 
 @njit(cache=True, nogil=True)
@@ -160,7 +159,7 @@ def tighten_kernel(
         if state[1] >= sweeps or n < 3:
             return True
         if k >= n - 1:  # the sweep's end: the last one if it changed nothing or saved too little
-            length = path_length_kernel(path, n, continuous)
+            length = path_length_kernel(path[:n], continuous)
             if state[3] == 0 or began[0] - length <= SETTLED * began[0]:
                 return True
             state[1] += 1
