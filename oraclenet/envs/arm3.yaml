@@ -34,8 +34,9 @@ planner:
   # under 3% (benchmarks/routes_arms.md).
   other_routes: true
   other_routes_repairs: 5
-  # No corner cuts: an arm's motion checks cost some 4 µs each, and its cuts some 100 µs a path, which
-  # would take its speed against RRT-Connect under 10x for a length already at A*'s (benchmarks/corner_cuts.md).
-  tighten_sweeps: 0
+  # One sweep of corner cuts: an arm's motion checks cost some 4 µs each, and 8 sweeps took the median plan
+  # up a third; one sweep takes it up some 15% and the paths from 1.0001 of A*'s to 0.9995 (8: 0.9986;
+  # benchmarks/corner_cuts_arm3.md).
+  tighten_sweeps: 1
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation_shipped.md).
 aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}

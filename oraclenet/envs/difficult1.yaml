@@ -32,5 +32,7 @@ oracle: {clearance: 2}
 # Oracle-labelled data aggregation after the first training (benchmarks/aggregation.md).
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
 # Where a path is long for its ends, also the network's one-way rollouts, and the shortest path
-# kept: on the maps where the bidirectional paths miss issue 9's length targets (benchmarks/routes_maps.md).
-planner: {other_routes: true}
+# kept: on the maps where the bidirectional paths miss issue 9's length targets (benchmarks/routes_maps.md),
+# here on every path over 1.04 times its straight distance, some two in five: at 1.1 (the default) the
+# paths came to 1.0010 of A*'s, at 1.04 to 0.9999, for a median plan some 0.1 ms longer (benchmarks/routes_difficult1.md).
+planner: {other_routes: true, other_routes_above: 1.04}
