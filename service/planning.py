@@ -9,8 +9,9 @@ from typing import Any
 from oraclenet.errors import ModelNotTrained, OracleNetError, QueryError
 from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult, validate_query
 from oraclenet.spec import EnvironmentSpec
-from service.errors import STATUS_BY_CODE, ApiError, error_body
+from service.errors import STATUS_BY_CODE, ApiError
 from service.registry import PlannerRegistry
+from service.responses import plan_content
 from service.schemas import PlanOptionsIn
 
 
@@ -117,19 +118,22 @@ def run_plan_batch(
     planner: str,
     options: PlanOptionsIn,
 ) -> dict[str, Any]:
-    """`POST /plan/batch`'s body: each query answered with its plan or its own error; what concerns
-    every query (the planner, no trained model) fails the batch itself."""
+    """`POST /plan/batch`'s body, for `PlanJSONResponse` (a plan's path and stats as the core gave
+    them): each query answered with its plan or its own error; what concerns every query (the
+    planner, no trained model) fails the batch itself."""
     started = time.perf_counter()
     _check_planner(spec, planner)
     if planner == "oraclenet" and registry.environment(spec).model is None:
         raise _untrained(spec)
-    items = []
+    items: list[dict[str, Any]] = []
     for answer in run_plan_many(registry, spec, queries, options, planner):
+        # every `BatchItemOut` field, as the schema would fill it in: the route answers this as built
         if isinstance(answer, PlanResult):
-            items.append({"ok": True, "plan": answer.to_dict(), "status": 200})
+            items.append({"ok": True, "plan": plan_content(answer), "error": None, "status": 200})
         else:
             code = getattr(answer, "code", "PLANNING_FAILED")
-            items.append({"ok": False, **error_body(code, str(answer)), "status": STATUS_BY_CODE.get(code, 500)})
+            error = {"code": code, "message": str(answer), "field": None}
+            items.append({"ok": False, "plan": None, "error": error, "status": STATUS_BY_CODE.get(code, 500)})
     return {"results": items, "succeeded": sum(i["ok"] for i in items), "time_s": time.perf_counter() - started}
 
 

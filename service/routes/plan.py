@@ -3,7 +3,7 @@ from __future__ import annotations
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Header, Request
-from fastapi.responses import JSONResponse, Response
+from fastapi.responses import Response
 
 from service.deps import BatcherDep, CatalogDep, RegistryDep, SettingsDep, in_planning_thread, lane_of
 from service.errors import QUERY_CODES, ApiError
@@ -11,6 +11,7 @@ from service.errors import ErrorCode as E
 from service.examples import examples, json_content
 from service.planning import run_plan, run_plan_batch
 from service.rendering import PNG, render_result
+from service.responses import PlanJSONResponse, plan_content
 from service.schemas import PlanBatchOut, PlanBatchRequest, PlanOut, PlanRequest, errors
 
 router = APIRouter(tags=["planning"])
@@ -101,7 +102,7 @@ async def plan(
     if answer_type == PNG:
         png = await in_planning_thread(request, render_result, registry, spec, result, body.start, body.goal)
         return Response(png, media_type=PNG)
-    return JSONResponse(result.to_dict())
+    return PlanJSONResponse(plan_content(result))
 
 
 @router.post(
@@ -130,5 +131,6 @@ async def plan_batch(
                        "queries")
     spec = catalog.get(body.environment)
     queries = [(q.start, q.goal, q.seed) for q in body.queries]
-    return await in_planning_thread(request, run_plan_batch, registry, spec, queries, body.planner, body.options,
-                                    lane=lane_of(body.planner))
+    # answered as built (`run_plan_batch` follows `PlanBatchOut`), not validated against it again
+    return PlanJSONResponse(await in_planning_thread(request, run_plan_batch, registry, spec, queries, body.planner,
+                                                     body.options, lane=lane_of(body.planner)))

@@ -23,6 +23,7 @@ from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec, parse_spec
 from runtime.settings import Settings
 from service.app import create_app
+from service.schemas import PlanOut
 from tests.service.support import ROOT, error, settings_of
 from tests.support import blas_threads, random_free_points
 
@@ -341,6 +342,8 @@ def test_plan_oraclenet_with_a_shipped_model(make_settings: Any) -> None:
         r = plan(c, start, goal, env=name, planner="oraclenet")
         assert r.status_code == 200, r.text
         assert r.json()["success"] is True
+        # answered as built (`service.responses`): already in the response model's own form
+        assert PlanOut.model_validate(r.json()).model_dump(mode="json") == r.json()
         assert r.json()["path"][0] == pytest.approx(start) and r.json()["path"][-1] == pytest.approx(goal)
 
 

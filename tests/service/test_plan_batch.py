@@ -18,6 +18,7 @@ from oraclenet.imitation import nontrivial_queries
 from oraclenet.robots import collision_checker
 from service.app import create_app
 from service.planning import run_plan_many
+from service.schemas import PlanBatchOut
 from tests.service.support import ROOT, error
 
 ENV = "difficult3"
@@ -44,6 +45,8 @@ def test_each_query_gets_its_own_answer_in_order(batch_client: TestClient) -> No
     r = batch_client.post("/plan/batch", json={"environment": ENV, "queries": queries})
     assert r.status_code == 200, r.text
     body = r.json()
+    # answered as built, not through the response model: it must already be that model's own form
+    assert PlanBatchOut.model_validate(body).model_dump(mode="json") == body
     results = body["results"]
     assert len(results) == len(queries)
     assert results[2] == {"ok": False, "plan": None, "error": results[2]["error"], "status": 422}
