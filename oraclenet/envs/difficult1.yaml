@@ -33,6 +33,8 @@ oracle: {clearance: 2}
 aggregation: {rounds: 3, queries: 1500, max_states: 6000, finetune_minutes: 4}
 # Where a path is long for its ends, also the network's one-way rollouts, and the shortest path
 # kept: on the maps where the bidirectional paths miss issue 9's length targets (benchmarks/routes_maps.md),
-# here on every path over 1.04 times its straight distance, some two in five: at 1.1 (the default) the
-# paths came to 1.0010 of A*'s, at 1.04 to 0.9999, for a median plan some 0.1 ms longer (benchmarks/routes_difficult1.md).
-planner: {other_routes: true, other_routes_above: 1.04}
+# here on every path over 1.05 times its straight distance, about one in three: at 1.1 (the default)
+# the paths came to 1.0010 of A*'s, at 1.05 to 0.99990-0.99998, for a median plan some 0.04 ms longer;
+# 1.04 gave 0.9999 for 0.1 ms, which took the speed ratio to RRT-Connect to the edge of 10x
+# (benchmarks/routes_difficult1.md).
+planner: {other_routes: true, other_routes_above: 1.05}
