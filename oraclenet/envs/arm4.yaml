@@ -37,9 +37,12 @@ aggregation: {rounds: 2, queries: 600, max_states: 1500, finetune_minutes: 4}
 planner:
   max_steps: 200
   # Other routes where the path is long, each giving up past 5 repairs, which keep the repaired share
-  # under 3% (benchmarks/routes_arms.md).
+  # under 3% (benchmarks/routes_arms.md), and only over 1.15 times the straight distance: at 1.1 nearly
+  # half the plans tried them, which put the median plan among them; at 1.15 a third do, the median
+  # plan is a quarter shorter, and the paths over 1.10 x A*'s are as many (benchmarks/routes_arms_above.md).
   other_routes: true
   other_routes_repairs: 5
+  other_routes_above: 1.15
   # No corner cuts: an arm's motion checks cost some 4 µs each, and its cuts some 100 µs a path, which
   # would take its speed against RRT-Connect under 10x for a length already at A*'s (benchmarks/corner_cuts.md).
   tighten_sweeps: 0
