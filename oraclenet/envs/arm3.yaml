@@ -31,9 +31,13 @@ oracle:
 planner:
   max_steps: 200
   # Other routes where the path is long, each giving up past 5 repairs, which keep the repaired share
-  # under 3% (benchmarks/routes_arms.md).
+  # under 3% (benchmarks/routes_arms.md), and only over 1.15 times the straight distance: at 1.1 some
+  # 45% of the plans tried them and the median plan fell either side, from run to run; at 1.15 a third
+  # do, for a median plan some 20% shorter and Table II's length 0.99968 -> 0.99996 of A*'s
+  # (benchmarks/routes_arms_above.md).
   other_routes: true
   other_routes_repairs: 5
+  other_routes_above: 1.15
   # One sweep of corner cuts: an arm's motion checks cost some 4 µs each, and 8 sweeps took the median plan
   # up a third; one sweep takes it up some 15% and the paths from 1.0001 of A*'s to 0.9995 (8: 0.9986;
   # benchmarks/corner_cuts_arm3.md).
