@@ -44,7 +44,10 @@ DATA = Path("data")
 def _spec(env: str, paths: int, shards: int, eval_queries: int, network: dict[str, Any] | None = None,
           minutes: float | None = None, clearance: float | None = None) -> EnvironmentSpec:
     raw = builtin_spec(env).model_dump(mode="json")
-    raw["oracle"].update({"paths": paths, "shards": shards, "clearance": clearance})
+    raw["oracle"].update({"paths": paths, "shards": shards})
+    # a grid oracle keeps its c-space distance (`oracle.clearance`), an OMPL one its covering spheres'
+    # distance in metres (`oracle.sphere_clearance`)
+    raw["oracle"]["clearance" if raw["oracle"]["kind"] == "grid" else "sphere_clearance"] = clearance
     raw["aggregation"]["eval_queries"] = eval_queries
     if network is not None:
         raw["network"].update(network)
@@ -235,8 +238,9 @@ def report(runs: list[dict[str, Any]]) -> str:
         "",
         "Made by `benchmarks/capacity.py` (each run's command is in its JSON in `benchmarks/capacity/`, beside",
         "its final checkpoint). Every run trains from scratch on one core for the same budget; each point is",
-        "what training would have returned at that minute, measured on the same held-apart queries that no",
-        "straight motion solves, fallback off. The figures are `capacity-<env>.png`.",
+        "what training would have returned at that minute (its best validation epoch so far: where points repeat,",
+        "the validation loss had stopped falling), measured on the same held-apart queries that no straight",
+        "motion solves, fallback off. The figures are `capacity-<env>.png`.",
         "",
     ]
     for env in sorted({r["environment"] for r in runs}):
@@ -250,7 +254,7 @@ def report(runs: list[dict[str, Any]]) -> str:
         ]
         for r in mine:
             n, last = r["network"], r["curve"][-1]
-            oracle = f"clearance {r['clearance']:g}" if r.get("clearance") else "optimal"
+            oracle = _oracle_label(env, r.get("clearance"))
             length = r.get("length_vs_astar")
             lengths_cell = f"{length['mean']:.3f} / {length['max']:.3f}" if length else "–"
             lines.append(
@@ -276,6 +280,14 @@ def report(runs: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def _oracle_label(env: str, clearance: float | None) -> str:
+    """A grid oracle's paths are optimal, or keep `clearance` in c-space units; an OMPL oracle's are one
+    simplified RRT-Connect run, or keep their covering spheres `clearance` metres from the scene."""
+    if builtin_spec(env).oracle.kind == "grid":
+        return f"clearance {clearance:g}" if clearance else "optimal"
+    return f"spheres {clearance * 100:g} cm clear" if clearance else "RRT-Connect, simplified"
+
+
 def _clearance_lines(runs: list[dict[str, Any]]) -> list[str]:
     """Each run on oracle paths with a clearance against its twin on optimal paths (same network, paths,
     budget and machine): what keeping the distance buys, and what it costs in length."""
@@ -292,7 +304,8 @@ def _clearance_lines(runs: list[dict[str, Any]]) -> list[str]:
         la, lb = twin.get("length_vs_astar"), r.get("length_vs_astar")
         length = f"; length vs A* {la['mean']:.3f} → {lb['mean']:.3f} (worst {la['max']:.3f} → {lb['max']:.3f})" \
             if la and lb else ""
-        out.append(f"- clearance {r['clearance']:g} ({r['label']}) against optimal paths ({twin['label']}), same"
+        out.append(f"- {_oracle_label(r['environment'], r['clearance'])} ({r['label']}) against"
+                   f" {_oracle_label(r['environment'], None)} ({twin['label']}), same"
                    f" budget: no-repair success {a['no_repair_success_rate']:.1%} → {b['no_repair_success_rate']:.1%},"
                    f" repaired share {a['repaired_step_share']:.1%} → {b['repaired_step_share']:.1%}{length}")
     return [""] + out if out else []
@@ -328,7 +341,8 @@ def main() -> int:
     d.add_argument("--paths", type=int, required=True)
     d.add_argument("--shards", type=int, default=2)
     d.add_argument("--workers", type=int, default=2)
-    d.add_argument("--clearance", type=float, default=None, help="oracle paths that keep this distance")
+    d.add_argument("--clearance", type=float, default=None,
+                   help="oracle paths that keep this distance (grid: c-space units; URDF arm: its spheres, metres)")
     t = sub.add_parser("train")
     t.add_argument("env")
     t.add_argument("label")

@@ -4,6 +4,7 @@
 #   bash benchmarks/capacity_runs.sh a & bash benchmarks/capacity_runs.sh b & wait
 #   bash benchmarks/capacity_runs.sh panda
 #   bash benchmarks/capacity_runs.sh panda20k
+#   bash benchmarks/capacity_runs.sh panda40k
 #   bash benchmarks/capacity_runs.sh clearance
 #   python benchmarks/capacity.py report
 set -euo pipefail
@@ -57,6 +58,16 @@ case "$1" in
       --clearance 2 &
     wait
     cap lengths difficult1 mlp3x256-20k mlp3x256-20k-clear2
+    ;;
+  panda40k)  # the paper's 40,000 paths, an hour of training each: optimal (one simplified RRT-Connect run a
+    # path) against paths whose covering spheres keep 8 cm from the shelf (oracle.sphere_clearance)
+    cap data panda_shelf --paths 40000 --shards 4 --clearance 0.08
+    cap data panda_shelf --paths 40000 --shards 4
+    cap train panda_shelf mlp3x256-40k-clear8-60min --kind mlp --layers 3 --units 256 --paths 40000 \
+      --clearance 0.08 --minutes 60 --marks 2 5 10 20 30 45 60 &
+    cap train panda_shelf mlp3x256-40k-60min --kind mlp --layers 3 --units 256 --paths 40000 \
+      --minutes 60 --marks 2 5 10 20 30 45 60 &
+    wait
     ;;
   shipped)  # the shipped models (first training + aggregation rounds) on the same queries
     for env in difficult3 arm4 panda_shelf; do cap shipped "$env"; done
