@@ -157,9 +157,11 @@ def shipped(env: str, eval_queries: int) -> dict[str, Any]:
         "median_ms": figures["time_s"]["median"] * 1e3, "p99_ms": figures["time_s"]["p99"] * 1e3,
     }
     network = {k: model.network.model_dump()[k] for k in ("kind", "layers", "units")}
+    oracle = model.spec.get("oracle", {})  # the paths it learned from, as its own spec has them
     result = {
         "environment": env, "label": f"shipped (+{len(rounds)} aggregation rounds)", "network": network,
-        "paths": builtin_spec(env).oracle.paths, "budget_minutes": point["train_minutes"],
+        "paths": builtin_spec(env).oracle.paths, "clearance": oracle.get("clearance") or oracle.get("sphere_clearance"),
+        "budget_minutes": point["train_minutes"],
         "eval_queries": eval_queries, "metrics": {"parameters": model.metrics.get("parameters"),
                                                   "epochs_run": point["epoch"]},
         "curve": [point], "machine": machine(), "date": time.strftime("%Y-%m-%d"),
