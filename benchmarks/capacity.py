@@ -42,12 +42,14 @@ DATA = Path("data")
 
 
 def _spec(env: str, paths: int, shards: int, eval_queries: int, network: dict[str, Any] | None = None,
-          minutes: float | None = None, clearance: float | None = None) -> EnvironmentSpec:
+          minutes: float | None = None, clearance: float | None = None, floor: float | None = None) -> EnvironmentSpec:
     raw = builtin_spec(env).model_dump(mode="json")
     raw["oracle"].update({"paths": paths, "shards": shards})
     # a grid oracle keeps its c-space distance (`oracle.clearance`), an OMPL one its covering spheres'
     # distance in metres (`oracle.sphere_clearance`)
     raw["oracle"]["clearance" if raw["oracle"]["kind"] == "grid" else "sphere_clearance"] = clearance
+    if floor is not None:  # halving down to it where a query's ends are not that clear
+        raw["oracle"]["sphere_clearance_floor"] = floor
     raw["aggregation"]["eval_queries"] = eval_queries
     if network is not None:
         raw["network"].update(network)
@@ -56,30 +58,33 @@ def _spec(env: str, paths: int, shards: int, eval_queries: int, network: dict[st
     return parse_spec(raw)
 
 
-def _dataset_file(env: str, paths: int, clearance: float | None = None) -> Path:
-    return DATA / "capacity" / (f"{env}-{paths}.npz" if clearance is None else f"{env}-{paths}-clear{clearance:g}.npz")
+def _dataset_file(env: str, paths: int, clearance: float | None = None, floor: float | None = None) -> Path:
+    name = f"{env}-{paths}" + ("" if clearance is None else f"-clear{clearance:g}") + ("" if floor is None else
+                                                                                     f"-floor{floor:g}")
+    return DATA / "capacity" / f"{name}.npz"
 
 
-def _shard(job: tuple[str, int, int, int, float | None]) -> Dataset:
-    env, paths, shards, shard, clearance = job
+def _shard(job: tuple[str, int, int, int, float | None, float | None]) -> Dataset:
+    env, paths, shards, shard, clearance, floor = job
     torch.set_num_threads(1)
-    spec = _spec(env, paths, shards, 10, clearance=clearance)
+    spec = _spec(env, paths, shards, 10, clearance=clearance, floor=floor)
     checker = collision_checker(spec)
     graph = cached_grid(spec, grid_path(DATA, env), checker) if spec.oracle.kind == "grid" else None
     return generate_shard(spec, shard, checker, graph)
 
 
-def make_data(env: str, paths: int, shards: int, workers: int, clearance: float | None = None) -> dict[str, Any]:
-    spec = _spec(env, paths, shards, 10, clearance=clearance)
+def make_data(env: str, paths: int, shards: int, workers: int, clearance: float | None = None,
+              floor: float | None = None) -> dict[str, Any]:
+    spec = _spec(env, paths, shards, 10, clearance=clearance, floor=floor)
     if spec.oracle.kind == "grid":  # built once, before the shards read it
         cached_grid(spec, grid_path(DATA, env), collision_checker(spec))
     started = time.perf_counter()
     with multiprocessing.get_context("spawn").Pool(workers) as pool:
-        parts = pool.map(_shard, [(env, paths, shards, i, clearance) for i in range(shards)])
+        parts = pool.map(_shard, [(env, paths, shards, i, clearance, floor) for i in range(shards)])
     wall = time.perf_counter() - started
     merged = merge_shards(spec, parts)
     merged.meta["wall_s"] = wall
-    save_dataset(merged, _dataset_file(env, paths, clearance))
+    save_dataset(merged, _dataset_file(env, paths, clearance, floor))
     print(f"{env}: {paths} paths in {shards} shards on {workers} processes, {wall:.0f} s wall", flush=True)
     return merged.meta
 
@@ -87,9 +92,9 @@ def make_data(env: str, paths: int, shards: int, workers: int, clearance: float 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     torch.set_num_threads(1)
     network = {"kind": args.kind, "layers": args.layers, "units": args.units}
-    data = load_dataset(_dataset_file(args.env, args.paths, args.clearance))
+    data = load_dataset(_dataset_file(args.env, args.paths, args.clearance, args.floor))
     spec = _spec(args.env, args.paths, int(data.meta.get("shards", 1)), args.eval_queries, network, args.minutes,
-                 args.clearance)
+                 args.clearance, args.floor)
     snapshots: list[tuple[float, int, dict[str, torch.Tensor]]] = []
     marks = iter(sorted(args.marks))
     next_mark = [next(marks, None)]
@@ -121,7 +126,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     metrics = {k: v for k, v in outcome.metrics.items() if k != "history"}
     result = {
         "environment": args.env, "label": args.label, "network": network, "paths": args.paths,
-        "clearance": args.clearance,
+        "clearance": args.clearance, "clearance_floor": args.floor,
         "budget_minutes": args.minutes, "eval_queries": args.eval_queries, "metrics": metrics,
         "curve": curve, "machine": machine(), "date": time.strftime("%Y-%m-%d"),
         "command": "python benchmarks/capacity.py " + " ".join(sys.argv[1:]),
@@ -161,6 +166,7 @@ def shipped(env: str, eval_queries: int) -> dict[str, Any]:
     result = {
         "environment": env, "label": f"shipped (+{len(rounds)} aggregation rounds)", "network": network,
         "paths": builtin_spec(env).oracle.paths, "clearance": oracle.get("clearance") or oracle.get("sphere_clearance"),
+        "clearance_floor": oracle.get("sphere_clearance_floor"),
         "budget_minutes": point["train_minutes"],
         "eval_queries": eval_queries, "metrics": {"parameters": model.metrics.get("parameters"),
                                                   "epochs_run": point["epoch"]},
@@ -256,7 +262,7 @@ def report(runs: list[dict[str, Any]]) -> str:
         ]
         for r in mine:
             n, last = r["network"], r["curve"][-1]
-            oracle = _oracle_label(env, r.get("clearance"))
+            oracle = _oracle_label(env, r.get("clearance"), r.get("clearance_floor"))
             length = r.get("length_vs_astar")
             lengths_cell = f"{length['mean']:.3f} / {length['max']:.3f}" if length else "–"
             lines.append(
@@ -282,12 +288,15 @@ def report(runs: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def _oracle_label(env: str, clearance: float | None) -> str:
+def _oracle_label(env: str, clearance: float | None, floor: float | None = None) -> str:
     """A grid oracle's paths are optimal, or keep `clearance` in c-space units; an OMPL oracle's are one
-    simplified RRT-Connect run, or keep their covering spheres `clearance` metres from the scene."""
+    simplified RRT-Connect run, or keep their covering spheres `clearance` metres from the scene (down to
+    `floor` where a query's ends are not that clear)."""
     if builtin_spec(env).oracle.kind == "grid":
         return f"clearance {clearance:g}" if clearance else "optimal"
-    return f"spheres {clearance * 100:g} cm clear" if clearance else "RRT-Connect, simplified"
+    if not clearance:
+        return "RRT-Connect, simplified"
+    return f"spheres {clearance * 100:g} cm clear" + (f", down to {floor * 100:g} cm" if floor else "")
 
 
 def _clearance_lines(runs: list[dict[str, Any]]) -> list[str]:
@@ -306,7 +315,8 @@ def _clearance_lines(runs: list[dict[str, Any]]) -> list[str]:
         la, lb = twin.get("length_vs_astar"), r.get("length_vs_astar")
         length = f"; length vs A* {la['mean']:.3f} → {lb['mean']:.3f} (worst {la['max']:.3f} → {lb['max']:.3f})" \
             if la and lb else ""
-        out.append(f"- {_oracle_label(r['environment'], r['clearance'])} ({r['label']}) against"
+        mine = _oracle_label(r["environment"], r["clearance"], r.get("clearance_floor"))
+        out.append(f"- {mine} ({r['label']}) against"
                    f" {_oracle_label(r['environment'], None)} ({twin['label']}), same"
                    f" budget: no-repair success {a['no_repair_success_rate']:.1%} → {b['no_repair_success_rate']:.1%},"
                    f" repaired share {a['repaired_step_share']:.1%} → {b['repaired_step_share']:.1%}{length}")
@@ -345,6 +355,7 @@ def main() -> int:
     d.add_argument("--workers", type=int, default=2)
     d.add_argument("--clearance", type=float, default=None,
                    help="oracle paths that keep this distance (grid: c-space units; URDF arm: its spheres, metres)")
+    d.add_argument("--floor", type=float, default=None, help="URDF arm: halve the clearance down to this")
     t = sub.add_parser("train")
     t.add_argument("env")
     t.add_argument("label")
@@ -356,6 +367,7 @@ def main() -> int:
     t.add_argument("--marks", type=float, nargs="+", default=[1, 2, 4, 6])
     t.add_argument("--eval-queries", type=int, default=200)
     t.add_argument("--clearance", type=float, default=None, help="train on the dataset made with this clearance")
+    t.add_argument("--floor", type=float, default=None, help="... and this floor")
     sh = sub.add_parser("shipped")
     sh.add_argument("env")
     sh.add_argument("--eval-queries", type=int, default=200)
@@ -366,7 +378,7 @@ def main() -> int:
     sub.add_parser("report")
     args = parser.parse_args()
     if args.command == "data":
-        make_data(args.env, args.paths, args.shards, args.workers, args.clearance)
+        make_data(args.env, args.paths, args.shards, args.workers, args.clearance, args.floor)
     elif args.command == "train":
         run(args)
     elif args.command == "shipped":

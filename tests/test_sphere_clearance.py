@@ -9,7 +9,7 @@ import pytest
 
 from oraclenet.builtins import builtin_spec
 from oraclenet.collision import CollisionChecker
-from oraclenet.oracle.sphere_clearance import SphereClearance, oracle_path
+from oraclenet.oracle.sphere_clearance import ClearanceLevels, SphereClearance, oracle_path, sphere_clearance
 from oraclenet.robots import SerialArmModel, collision_checker
 from oraclenet.spec import parse_spec
 
@@ -56,20 +56,31 @@ def test_a_clear_configuration_keeps_the_distance_from_the_shelf_by_fcl(shelf: S
     assert min(_shelf_distance(robot, shelf_pieces, q) for q in near) < DISTANCE
 
 
-def test_the_oracle_keeps_its_distance_where_both_ends_allow(shelf: Shelf) -> None:
-    checker, keep = shelf
+def _clear_paths(
+    checker: CollisionChecker, queries: list[tuple[np.ndarray, np.ndarray]], keep: ClearanceLevels | SphereClearance,
+    other: SphereClearance | None, judge: SphereClearance,
+) -> tuple[int, int]:
+    """How many of the oracle's paths with `keep`, and with `other`, stay `judge`-clear all along."""
     spec = builtin_spec("panda_shelf")
-    rng = np.random.default_rng(8)
     kept = plain = 0
-    for _ in range(12):
-        qs = checker.space.sample(rng, 200)
-        start, goal = [q for q in qs if keep.valid(q)][:2]
+    for start, goal in queries:
         clear_path = oracle_path(spec, checker, keep, np.random.default_rng(1), start, goal).path
-        grazing = oracle_path(spec, checker, None, np.random.default_rng(1), start, goal).path
+        grazing = oracle_path(spec, checker, other, np.random.default_rng(1), start, goal).path
         assert clear_path is not None and grazing is not None
         assert checker.path_is_free(clear_path)
-        kept += all(keep.motion_is_clear(a, b) for a, b in zip(clear_path[:-1], clear_path[1:]))
-        plain += all(keep.motion_is_clear(a, b) for a, b in zip(grazing[:-1], grazing[1:]))
+        kept += all(judge.motion_is_clear(a, b) for a, b in zip(clear_path[:-1], clear_path[1:]))
+        plain += all(judge.motion_is_clear(a, b) for a, b in zip(grazing[:-1], grazing[1:]))
+    return kept, plain
+
+
+def test_the_oracle_keeps_its_distance_where_both_ends_allow(shelf: Shelf) -> None:
+    checker, keep = shelf
+    rng = np.random.default_rng(8)
+    queries = []
+    for _ in range(12):
+        start, goal = [q for q in checker.space.sample(rng, 200) if keep.valid(q)][:2]
+        queries.append((start, goal))
+    kept, plain = _clear_paths(checker, queries, keep, None, keep)
     assert kept == 12 and plain < 12
 
 
@@ -81,3 +92,42 @@ def test_sphere_clearance_needs_the_ompl_oracle_and_a_urdf_arm() -> None:
     raw["oracle"].update(kind="ompl", paths=100, clearance=None)
     with pytest.raises(ValueError, match="sphere_clearance needs a URDF arm"):
         parse_spec(raw)
+
+
+def test_a_floor_halves_the_distance_down_to_it() -> None:
+    spec = builtin_spec("panda_shelf")
+    checker = collision_checker(spec)
+    floored = spec.oracle.model_copy(update={"sphere_clearance": 0.08, "sphere_clearance_floor": 0.01})
+    levels = sphere_clearance(checker, floored)
+    assert levels is not None and [k.distance for k in levels.levels] == pytest.approx([0.08, 0.04, 0.02, 0.01])
+    one = sphere_clearance(checker, floored.model_copy(update={"sphere_clearance_floor": None}))
+    assert one is not None and [k.distance for k in one.levels] == [0.08]
+    assert sphere_clearance(checker, spec.oracle.model_copy(update={"sphere_clearance": None})) is None
+
+
+def test_with_a_floor_the_oracle_keeps_what_distance_tight_ends_allow(shelf: Shelf) -> None:
+    # Ends 2 cm clear but not 4: without a floor such a query is planned with the plain checks, and its
+    # path grazes the shelf; with one it keeps 2 cm wherever it goes.
+    checker, four = shelf
+    levels = ClearanceLevels(checker, DISTANCE, DISTANCE / 2)
+    two = levels.levels[1]
+    rng = np.random.default_rng(3)
+    tight: list[np.ndarray] = []
+    while len(tight) < 16:
+        tight += [q for q in checker.space.sample(rng, 400) if two.valid(q) and not four.clear(q)]
+    queries = list(zip(tight[:8], tight[8:16]))
+    assert all(levels.widest_clearing(start, goal) is two for start, goal in queries)
+    kept, plain = _clear_paths(checker, queries, levels, four, two)
+    assert kept == 8 and plain < 8
+
+
+def test_a_floor_needs_a_sphere_clearance_at_least_as_large() -> None:
+    raw = builtin_spec("panda_shelf").model_dump(mode="json")
+    raw["oracle"].update(sphere_clearance=None, sphere_clearance_floor=0.01)
+    with pytest.raises(ValueError, match="sphere_clearance_floor needs a sphere_clearance"):
+        parse_spec(raw)
+    raw["oracle"].update(sphere_clearance=0.01, sphere_clearance_floor=0.02)
+    with pytest.raises(ValueError, match="sphere_clearance_floor needs a sphere_clearance"):
+        parse_spec(raw)
+    raw["oracle"].update(sphere_clearance=0.08, sphere_clearance_floor=0.01)
+    assert parse_spec(raw).spec_hash() != builtin_spec("panda_shelf").spec_hash()

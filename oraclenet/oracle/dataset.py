@@ -27,7 +27,7 @@ from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec
 
 if TYPE_CHECKING:  # its module imports OMPL, which only an OMPL oracle needs
-    from oraclenet.oracle.sphere_clearance import SphereClearance
+    from oraclenet.oracle.sphere_clearance import ClearanceLevels
 
 Array = NDArray[np.float64]
 FORMAT = "oraclenet-dataset/1"
@@ -87,14 +87,14 @@ def generate_shard(
         graph = make_grid(spec, checker, progress)
         timings["grid_s"] = time.perf_counter() - t0
     clear = None
-    keep: SphereClearance | None = None
+    keep: ClearanceLevels | None = None
     if graph is not None:  # with a clearance, a copy: the cached grid keeps true lengths
         graph, clear = oracle_graph(graph, settings.clearance)
     elif settings.sphere_clearance is not None:
-        from oraclenet.oracle.sphere_clearance import SphereClearance  # OMPL's import, only where it plans
+        from oraclenet.oracle.sphere_clearance import sphere_clearance  # OMPL's import, only where it plans
 
-        keep = SphereClearance(checker, settings.sphere_clearance)
-        clear = keep.shortcut_keeps
+        keep = sphere_clearance(checker, settings)
+        clear = keep.shortcut_keeps if keep is not None else None
     # A grid whose edges were checked more coarsely than the collision resolution may hold paths that
     # clip an obstacle between its checks: once shortened, those are checked again at the resolution,
     # dropped, and drawn anew.
@@ -202,7 +202,7 @@ def _grid_paths(
 
 
 def _ompl_paths(
-    spec: EnvironmentSpec, checker: CollisionChecker, keep: SphereClearance | None, n: int,
+    spec: EnvironmentSpec, checker: CollisionChecker, keep: ClearanceLevels | None, n: int,
     rng: np.random.Generator, progress: ProgressFn,
 ) -> list[Array]:
     from oraclenet.oracle.sphere_clearance import oracle_path

@@ -21,7 +21,7 @@ from oraclenet.oracle.clearance import oracle_graph
 from oraclenet.oracle.dataset import postprocess_paths
 from oraclenet.oracle.grid import GridGraph, entry_node
 from oraclenet.oracle.search import astar_many
-from oraclenet.oracle.sphere_clearance import SphereClearance, oracle_path, sphere_clearance
+from oraclenet.oracle.sphere_clearance import ClearanceLevels, oracle_path, sphere_clearance
 from oraclenet.progress import ProgressFn, ignore
 from oraclenet.spec import EnvironmentSpec
 
@@ -51,7 +51,7 @@ def label_paths(
         graph, clear = oracle_graph(graph, spec.oracle.clearance)  # as the dataset's paths, so the labels
         raw = _grid_labels(graph, checker, pairs)
     else:
-        keep = sphere_clearance(checker, spec.oracle.sphere_clearance)  # as the dataset's paths, too
+        keep = sphere_clearance(checker, spec.oracle)  # as the dataset's paths, too
         clear = keep.shortcut_keeps if keep is not None else None
         raw = _ompl_labels(spec, checker, pairs, keep, rng or np.random.default_rng(0))
     edges = spec.oracle.edge_resolution
@@ -81,7 +81,7 @@ def _grid_labels(graph: GridGraph, checker: CollisionChecker, pairs: Pairs) -> l
 
 
 def _ompl_labels(
-    spec: EnvironmentSpec, checker: CollisionChecker, pairs: Pairs, keep: SphereClearance | None,
+    spec: EnvironmentSpec, checker: CollisionChecker, pairs: Pairs, keep: ClearanceLevels | None,
     rng: np.random.Generator,
 ) -> list[Array | None]:
     out: list[Array | None] = []

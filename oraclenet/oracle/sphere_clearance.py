@@ -11,6 +11,11 @@ plain checks elsewhere or where those find nothing; shortening keeps a shortcut 
 points only where the motion stays clear. So paths keep their distance where there is room, and the
 planners keep the true checks: only the oracle's choice among paths changes.
 
+With a floor (`OracleSettings.sphere_clearance_floor`), the distance halves down to it where a query's
+ends are not that clear (`ClearanceLevels`): on the shelf 43% of queries have an end within 8 cm of it,
+and 12.5% one within 1 cm (`benchmarks/repair_sites.md` finds 90% of the shipped network's repairs at
+heads under 2 cm clear). Without one, all of those are planned with the plain checks and graze.
+
 From scratch at the spec's training, on the shelf, a clearance of 4 cm took no-repair success on the
 held-apart queries from 15.0% to 26.0% and the repaired share from 52.7% to 44.5%
 (`benchmarks/aggregation/2026-12-24/README.md`).
@@ -28,9 +33,9 @@ from oraclenet.oracle.ompl import OmplResult, best_ompl_plan
 from oraclenet.robots.serial_arm import SerialArmModel
 from oraclenet.robots.sphere_motion import motion_stage
 from oraclenet.robots.sphere_stage import ARM_FIELDS, CLEAR, sphere_stage
-from oraclenet.spec import EnvironmentSpec
+from oraclenet.spec import EnvironmentSpec, OracleSettings
 
-__all__ = ["SphereClearance", "oracle_path", "sphere_clearance"]
+__all__ = ["ClearanceLevels", "SphereClearance", "oracle_path", "sphere_clearance"]
 
 Array = NDArray[np.float64]
 _FIELD = {name: i for i, name in enumerate(ARM_FIELDS)}
@@ -86,16 +91,37 @@ class SphereClearance:
         return not (self.clear(a) and self.clear(b)) or self.motion_is_clear(a, b)
 
 
-def sphere_clearance(checker: CollisionChecker, distance: float | None) -> SphereClearance | None:
-    return None if distance is None else SphereClearance(checker, distance)
+class ClearanceLevels:
+    """Sphere clearances from `widest` down to `floor`, halving (only `widest` without a floor)."""
+
+    def __init__(self, checker: CollisionChecker, widest: float, floor: float | None = None) -> None:
+        distances = [widest]
+        while floor is not None and distances[-1] / 2 >= floor * (1 - 1e-9):
+            distances.append(distances[-1] / 2)
+        self.levels = [SphereClearance(checker, d) for d in distances]
+
+    def widest_clearing(self, *qs: Array) -> SphereClearance | None:
+        """The widest level whose grown spheres clear every one of `qs`, None where none does."""
+        return next((keep for keep in self.levels if all(keep.clear(q) for q in qs)), None)
+
+    def shortcut_keeps(self, a: Array, b: Array) -> bool:
+        """A shortcut must stay as clear as the widest level its two ends are (any, where neither is)."""
+        keep = self.widest_clearing(a, b)
+        return keep is None or keep.motion_is_clear(a, b)
+
+
+def sphere_clearance(checker: CollisionChecker, settings: OracleSettings) -> ClearanceLevels | None:
+    """The oracle's clearance levels as `settings` asks, None for plain paths."""
+    distance = settings.sphere_clearance
+    return None if distance is None else ClearanceLevels(checker, distance, settings.sphere_clearance_floor)
 
 
 def oracle_path(
-    spec: EnvironmentSpec, checker: CollisionChecker, keep: SphereClearance | None, rng: np.random.Generator,
-    start: Array, goal: Array,
+    spec: EnvironmentSpec, checker: CollisionChecker, keep: ClearanceLevels | SphereClearance | None,
+    rng: np.random.Generator, start: Array, goal: Array,
 ) -> OmplResult:
-    """The OMPL oracle's path of one query (`best_ompl_plan`, as `spec.oracle` asks): with the clearance
-    checks where `keep` is given and both ends are clear, else (or where those find none) the plain ones."""
+    """The OMPL oracle's path of one query (`best_ompl_plan`, as `spec.oracle` asks): with the checks of the
+    widest of `keep`'s levels that clears both ends, else (or where those find none) the plain ones."""
     settings, space = spec.oracle, checker.space
 
     def plan(valid: Callable[[Array], bool], segment: Callable[[Array, Array], bool]) -> OmplResult:
@@ -103,8 +129,9 @@ def oracle_path(
                               segment_is_free=segment, algorithm=settings.ompl_planner, time_s=settings.ompl_time_s,
                               simplify=True, continuous=space.continuous)
 
-    if keep is not None and keep.clear(start) and keep.clear(goal):
-        result = plan(keep.valid, keep.segment_is_free)
+    level = keep.widest_clearing(start, goal) if isinstance(keep, ClearanceLevels) else keep
+    if level is not None and level.clear(start) and level.clear(goal):
+        result = plan(level.valid, level.segment_is_free)
         if result.path is not None:
             return result
     return plan(checker.is_valid, checker.segment_is_free)

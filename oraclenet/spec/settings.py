@@ -46,7 +46,8 @@ class OracleSettings(Strict):
     instead of grazing them; the network then lands fewer steps inside obstacles, and its paths are a
     little longer (benchmarks/capacity.md measures both). None: optimal paths. `sphere_clearance` (OMPL
     oracle, URDF arm): the same in metres, between the arm's covering spheres and the scene
-    (`oraclenet.oracle.sphere_clearance`).
+    (`oraclenet.oracle.sphere_clearance`). `sphere_clearance_floor`: where a query's ends are not that
+    clear, the distance halves, down to this floor, until they are (None: the plain checks at once).
     """
 
     kind: Literal["grid", "ompl"] = "grid"
@@ -67,6 +68,7 @@ class OracleSettings(Strict):
     seed: int = 0
     clearance: float | None = Field(default=None, gt=0, le=1e6)
     sphere_clearance: float | None = Field(default=None, gt=0, le=1.0)
+    sphere_clearance_floor: float | None = Field(default=None, gt=0, le=1.0)
 
     @model_validator(mode="after")
     def _every_shard_has_paths(self) -> OracleSettings:
@@ -76,6 +78,9 @@ class OracleSettings(Strict):
             raise ValueError("clearance needs the grid oracle (kind: grid)")
         if self.sphere_clearance is not None and self.kind != "ompl":
             raise ValueError("sphere_clearance needs the OMPL oracle (kind: ompl)")
+        floor = self.sphere_clearance_floor
+        if floor is not None and (self.sphere_clearance is None or floor > self.sphere_clearance):
+            raise ValueError("sphere_clearance_floor needs a sphere_clearance at least as large")
         return self
 
 
@@ -95,7 +100,7 @@ HASH_NEUTRAL_DEFAULTS: dict[str, dict[str, object]] = {
     "oracle": {
         "edge_resolution": None, "targets_per_source": None, "shards": 1,
         "ompl_planner": "rrtconnect", "ompl_time_s": 1.0, "clearance": None, "ompl_tries": 1,
-        "sphere_clearance": None,
+        "sphere_clearance": None, "sphere_clearance_floor": None,
     },
     "planner": {
         "shortcut_attempts": 40, "shortcut_time_s": (None, 0.02), "deadline_s": None,
