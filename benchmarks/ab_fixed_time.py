@@ -21,8 +21,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from oraclenet import atomic
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import machine, write_records
 
 OUT = Path(__file__).resolve().parent
 # Each checkout's kernels loaded first, as `fixed_time`'s main does (a first use's load is not a plan's time).
@@ -72,9 +71,7 @@ def main() -> int:
         lines.append(f"| {r['turn']} | {r['tree']} | {r['environment']} | {r['oraclenet_median_ms']:.2f} / "
                      f"{r['oraclenet_p99_ms']:.1f} | {r['rrtconnect_median_ms']:.1f} | {r['speed_ratio']:.2f}× | "
                      f"{r['batch_plans_per_s']:.0f} |")
-    atomic.write_text(OUT / f"{args.name}.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
-                                                           indent=2) + "\n")
-    atomic.write_text(OUT / f"{args.name}.md", "\n".join(lines) + "\n")
+    write_records(OUT / args.name, command, {"rows": rows}, "\n".join(lines) + "\n")
     return 0
 
 

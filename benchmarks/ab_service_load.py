@@ -18,8 +18,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from oraclenet import atomic
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import machine, write_records
 
 OUT = Path(__file__).resolve().parent
 _ONE = ("import json, sys; import benchmarks.service_load as s; a = json.loads(sys.argv[1]); "
@@ -62,9 +61,7 @@ def main() -> int:
         errors = sum(r["errors"].values())
         lines.append(f"| {r['turn']} | {r['tree']} | {r['environment']} | {r['mode']} | {r['api_processes']} "
                      f"| {r['clients']} | {r['plans_per_s']:.0f} | {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | {errors} |")
-    atomic.write_text(OUT / f"{args.name}.json",
-                      json.dumps({"command": command, "machine": machine(), "rows": rows}, indent=2) + "\n")
-    atomic.write_text(OUT / f"{args.name}.md", "\n".join(lines) + "\n")
+    write_records(OUT / args.name, command, {"rows": rows}, "\n".join(lines) + "\n")
     return 0
 
 

@@ -20,15 +20,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
-from oraclenet import atomic
 from oraclenet.cli import load_environment
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import machine, measure_alone, write_records
 from oraclenet.imitation import nontrivial_queries
-from oraclenet.kernels import compile_kernels
 from oraclenet.planners import PlanOptions, PlanResult
-from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 # by name: the package re-exports a function so named
@@ -97,17 +93,13 @@ def main() -> int:
     parser.add_argument("--queries", type=int, default=200)
     parser.add_argument("--turns", type=int, default=4)
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    limit_blas_threads(1)
-    compile_kernels()
+    measure_alone()
     results = []
     for name in args.envs:
         results.append(measure(name, args.queries, args.turns))
         print(json.dumps(results[-1]), file=sys.stderr, flush=True)
     command = "python benchmarks/advance_steps.py " + " ".join(sys.argv[1:])
-    atomic.write_text(OUT / "advance_steps.json", json.dumps({"command": command, "machine": machine(),
-                                                              "results": results}, indent=1))
-    atomic.write_text(OUT / "advance_steps.md", markdown(results, command))
+    write_records(OUT / "advance_steps", command, {"results": results}, markdown(results, command))
     return 0
 
 

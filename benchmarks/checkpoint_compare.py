@@ -18,18 +18,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
 from oraclenet import atomic
 from oraclenet.builtins import builtin_spec
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import machine, measure_alone
 from oraclenet.evaluation.metrics import nontrivial
 from oraclenet.imitation import nontrivial_queries
-from oraclenet.kernels import compile_kernels
 from oraclenet.learning import checkpoint
 from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult
 from oraclenet.robots import collision_checker
-from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 
@@ -88,9 +85,7 @@ def main() -> int:
     parser.add_argument("--sets", nargs="+", default=["21:100", "777:600"], help="SEED:QUERIES of each query set")
     parser.add_argument("--name", required=True, help="the output files' stem, in benchmarks/")
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    limit_blas_threads()  # as the service's processes
-    compile_kernels()
+    measure_alone()  # as the service's processes
     sets = [(int(a), int(b)) for a, b in (s.split(":") for s in args.sets)]
     rows = compare(args.env, {"before": args.before, "after": args.after}, sets)
     command = "python benchmarks/checkpoint_compare.py " + " ".join(sys.argv[1:])

@@ -23,9 +23,8 @@ from typing import Any
 import numpy as np
 import torch
 
-from oraclenet import atomic
 from oraclenet.builtins import builtin_spec
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import machine, write_records
 from oraclenet.imitation.rounds import aggregated, select, selection_queries
 from oraclenet.learning import ModelStore, checkpoint
 from oraclenet.learning.network import NumpyPolicy
@@ -101,9 +100,7 @@ def main() -> int:
         lines.append(f"| {r['environment']} | {r['learning_rate']:g} | {r.get('base_targets', ORACLE)} "
                      f"| {r['base_paths']} + {r['labelled_paths']} | "
                      + " | ".join(cells) + " |")
-    atomic.write_text(OUT / "finetune_drift.md", "\n".join(lines) + "\n")
-    atomic.write_text(OUT / "finetune_drift.json", json.dumps({"command": command, "machine": machine(),
-                                                               "rows": rows}, indent=1))
+    write_records(OUT / "finetune_drift", command, {"rows": rows}, "\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
 

@@ -12,16 +12,14 @@ benchmarks/min_step.{json,md}.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from oraclenet import atomic
 from oraclenet.cli import load_environment
-from oraclenet.evaluation import machine, random_queries
+from oraclenet.evaluation import machine, random_queries, write_records
 from oraclenet.planners import OracleNetPlanner, PlanOptions
 from oraclenet.threads import limit_blas_threads
 
@@ -74,8 +72,6 @@ def main() -> int:
     limit_blas_threads()
     rows = [row for seed in args.seeds for row in measure(args.env, args.queries, seed, args.fractions)]
     command = "python benchmarks/min_step.py " + " ".join(sys.argv[1:])
-    atomic.write_text(OUT / "min_step.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
-                                                        indent=2) + "\n")
     lines = [
         "# Lengthened short steps: the 7-DOF arm's rollouts, side by side", "",
         f"`{command}` on {machine()}: each query planned with every fraction in turn, in one process, one plan at "
@@ -95,8 +91,8 @@ def main() -> int:
             f"{r['repaired_step_share']:.1%} | {r['no_repair_success_rate']:.1%} | {r['neural_success_rate']:.1%} | "
             f"{r['length_mean']:.4f} |"
         )
-    atomic.write_text(OUT / "min_step.md", "\n".join(lines) + "\n")
     print("\n".join(lines))
+    write_records(OUT / "min_step", command, {"rows": rows}, "\n".join(lines) + "\n")
     return 0
 
 

@@ -14,7 +14,6 @@ not slack about a corner: the two paths go round different obstacles.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -23,10 +22,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from oraclenet import atomic
 from oraclenet.cli import load_environment
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import machine, write_records
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.planners import PlanOptions
 
@@ -124,9 +122,7 @@ def main() -> int:
                      f"| {t['mean']:.4f} / {t['max']:.3f}, {t['longer_share']:.0%} "
                      f"| {r['oraclenet_tightened_over_planned']:.4f} | {r['astar_tightened_over_planned']:.4f} "
                      f"| {r['ms_a_path']:.0f} |")
-    atomic.write_text(OUT / "path_tightening.md", "\n".join(lines) + "\n")
-    atomic.write_text(OUT / "path_tightening.json", json.dumps({"command": command, "machine": machine(),
-                                                                "rows": rows}, indent=1))
+    write_records(OUT / "path_tightening", command, {"rows": rows}, "\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
 

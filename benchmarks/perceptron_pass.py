@@ -10,7 +10,6 @@ Writes benchmarks/perceptron_pass.{md,json}.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import timeit
 from pathlib import Path
@@ -18,9 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from oraclenet import atomic
 from oraclenet.cli import load_environment
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import machine, write_records
 from oraclenet.learning.perceptron import FEW_ROWS, perceptron_steps
 from oraclenet.planners import OracleNetPlanner
 from oraclenet.threads import limit_blas_threads
@@ -86,9 +84,7 @@ def main() -> int:
         cells = [f"{r['rows'][str(n)]['compiled']:.1f} / {r['rows'][str(n)]['blas']:.1f}" for n in ROWS]
         lines.append(f"| {r['environment']} | {r['layers']}×{r['units']}, {r['dof']} DOF | " + " | ".join(cells) + " |")
     lines += ["", "Each cell: compiled / BLAS (µs)."]
-    atomic.write_text(OUT / "perceptron_pass.md", "\n".join(lines) + "\n")
-    atomic.write_text(OUT / "perceptron_pass.json", json.dumps({"command": command, "machine": machine(),
-                                                                "rows": rows}, indent=1))
+    write_records(OUT / "perceptron_pass", command, {"rows": rows}, "\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
 

@@ -21,29 +21,23 @@ Writes benchmarks/repair_sites.{json,md}.
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 import time
 from collections import Counter
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 from numpy.typing import NDArray
 
-from oraclenet import atomic
 from oraclenet.builtins import builtin_spec
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import command_line, machine, measure_alone, write_records
 from oraclenet.imitation import nontrivial_queries
-from oraclenet.kernels import compile_kernels
 from oraclenet.learning import ModelStore, checkpoint
 from oraclenet.learning.network import NumpyPolicy, PolicyStep
 from oraclenet.oracle.sphere_clearance import SphereClearance
 from oraclenet.planners.rollout import RolloutSettings, rollout
 from oraclenet.robots import collision_checker
-from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 MARGINS = (0.08, 0.04, 0.02)  # metres, widest first
@@ -239,15 +233,11 @@ def main() -> int:
     parser.add_argument("--models", default="models")
     parser.add_argument("--out", default=str(OUT / "repair_sites"))
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    limit_blas_threads(1)
-    compile_kernels()
+    measure_alone()
     res = measure(args.env, args.queries, args.models, args.seed)
     res["strides"] = strides(args.env, args.queries, args.models, args.seed)
-    command = "python benchmarks/repair_sites.py " + " ".join(sys.argv[1:])
-    atomic.write_text(Path(args.out + ".json"), json.dumps({"command": command, "machine": machine(), **res},
-                                                           indent=1))
-    atomic.write_text(Path(args.out + ".md"), markdown(res, command))
+    command = command_line(__file__)
+    write_records(args.out, command, res, markdown(res, command))
     return 0
 
 

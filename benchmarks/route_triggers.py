@@ -23,15 +23,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
-from oraclenet import atomic
 from oraclenet.cli import load_environment
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import command_line, machine, measure_alone, write_records
 from oraclenet.evaluation.runner import random_queries
-from oraclenet.kernels import compile_kernels
 from oraclenet.planners import OracleNetPlanner, PlanOptions
-from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 THRESHOLDS = (1.05, 1.1, 1.15, 1.2, 1.3)
@@ -99,17 +95,13 @@ def main() -> int:
     parser.add_argument("--queries", type=int, default=1000)
     parser.add_argument("--out", default=str(OUT / "route_triggers"))
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    limit_blas_threads(1)
-    compile_kernels()
+    measure_alone()
     results = []
     for name in args.envs:
         results.append(measure(name, args.queries))
         print(json.dumps(results[-1]), file=sys.stderr)
-    command = "python benchmarks/route_triggers.py " + " ".join(sys.argv[1:])
-    atomic.write_text(Path(args.out + ".json"), json.dumps({"command": command, "machine": machine(),
-                                                            "results": results}, indent=1))
-    atomic.write_text(Path(args.out + ".md"), markdown(results, command))
+    command = command_line(__file__)
+    write_records(args.out, command, {"results": results}, markdown(results, command))
     return 0
 
 

@@ -22,15 +22,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
-from oraclenet import atomic
 from oraclenet.cli import load_environment
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import command_line, machine, measure_alone, write_records
 from oraclenet.evaluation.runner import random_queries
-from oraclenet.kernels import compile_kernels
 from oraclenet.planners import OracleNetPlanner, PlanOptions, PlanResult
-from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 WORST = 1.10  # issue 9: no single path over 1.10 × rewired A*'s
@@ -126,9 +122,7 @@ def main() -> int:
                         help="the queries' stream: 0 is Table I / II's; another draws queries no setting was chosen on")
     parser.add_argument("--out", default=str(OUT / "routes"))
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    limit_blas_threads(1)
-    compile_kernels()
+    measure_alone()
     results = []
     for name in args.envs:
         caps = [None if k == "none" else int(k) for k in args.repairs]
@@ -136,10 +130,8 @@ def main() -> int:
             parser.error("--repairs: a cap is 0 or more, or 'none'")
         results.append(measure(name, args.queries, args.above, caps, args.seed))
         print(json.dumps(results[-1]), file=sys.stderr)
-    command = "python benchmarks/routes.py " + " ".join(sys.argv[1:])
-    atomic.write_text(Path(args.out + ".json"), json.dumps({"command": command, "machine": machine(),
-                                                            "results": results}, indent=1))
-    atomic.write_text(Path(args.out + ".md"), markdown(results, command))
+    command = command_line(__file__)
+    write_records(args.out, command, {"results": results}, markdown(results, command))
     return 0
 
 

@@ -31,10 +31,9 @@ from typing import Any
 import httpx
 import numpy as np
 
-from oraclenet import atomic
 from oraclenet.builtins import builtin_spec
 from oraclenet.environment import Environment
-from oraclenet.evaluation.runner import machine, random_queries
+from oraclenet.evaluation import machine, random_queries, write_records
 from runtime.settings import Settings
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -214,9 +213,7 @@ def main() -> int:
     command = "python benchmarks/service_load.py " + " ".join(sys.argv[1:])
     rows = run(args.envs, args.clients, args.seconds, args.plan_threads, args.batch_clients, args.api_processes)
     out = Path(__file__).resolve().parent
-    atomic.write_text(out / "service_load.json", json.dumps({"command": command, "machine": machine(), "rows": rows},
-                                                           indent=2) + "\n")
-    atomic.write_text(out / "service_load.md", markdown(rows, command))
+    write_records(out / "service_load", command, {"rows": rows}, markdown(rows, command))
     return 0
 
 

@@ -11,7 +11,6 @@ Writes benchmarks/shortcut_budget.{md,json}.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -19,9 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from oraclenet import atomic
 from oraclenet.cli import load_environment
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import machine, write_records
 from oraclenet.geometry.paths import Shortcuts
 from oraclenet.imitation import nontrivial_queries
 from oraclenet.planners import PlanOptions
@@ -80,9 +78,7 @@ def main() -> int:
         cells += [f"{a['mean']:.4f} / {a['max']:.3f}, {a['longer_share']:.0%} ({a['ms_a_path']:.2f} ms a path)"
                   for a in r["again"]]
         lines.append(f"| {r['environment']} | {r['queries']} | " + " | ".join(cells) + " |")
-    atomic.write_text(OUT / "shortcut_budget.md", "\n".join(lines) + "\n")
-    atomic.write_text(OUT / "shortcut_budget.json", json.dumps({"command": command, "machine": machine(),
-                                                                "rows": rows}, indent=1))
+    write_records(OUT / "shortcut_budget", command, {"rows": rows}, "\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
 

@@ -21,18 +21,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 from numpy.typing import NDArray
 
-from oraclenet import atomic
 from oraclenet.cli import load_environment
-from oraclenet.evaluation import machine
+from oraclenet.evaluation import command_line, machine, measure_alone, write_records
 from oraclenet.evaluation.runner import random_queries
 from oraclenet.geometry.paths import Shortcuts, shortcut
 from oraclenet.geometry.space import ConfigurationSpace
-from oraclenet.kernels import compile_kernels
 from oraclenet.planners import PlanOptions
-from oraclenet.threads import limit_blas_threads
 
 OUT = Path(__file__).resolve().parent
 WORST = 1.10  # issue 9: no single path over 1.10 × rewired A*'s
@@ -113,14 +109,10 @@ def main() -> int:
     parser.add_argument("--attempts", type=int, nargs="+", default=[200, 3000])
     parser.add_argument("--out", default=str(OUT / "worst_paths"))
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    limit_blas_threads(1)
-    compile_kernels()
+    measure_alone()
     results = [measure(name, args.queries, sorted(args.attempts)) for name in args.envs]
-    command = "python benchmarks/worst_paths.py " + " ".join(sys.argv[1:])
-    atomic.write_text(Path(args.out + ".json"), json.dumps({"command": command, "machine": machine(),
-                                                            "results": results}, indent=1))
-    atomic.write_text(Path(args.out + ".md"), markdown(results, command, sorted(args.attempts)))
+    command = command_line(__file__)
+    write_records(args.out, command, {"results": results}, markdown(results, command, sorted(args.attempts)))
     return 0
 
 
