@@ -3145,6 +3145,13 @@ components:
             exclusiveMinimum: 0.0
           - type: 'null'
           title: Sphere Clearance
+        sphere_clearance_floor:
+          anyOf:
+          - type: number
+            maximum: 1.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Sphere Clearance Floor
       additionalProperties: false
       type: object
       title: OracleSettings
@@ -3183,7 +3190,9 @@ components:
 
         oracle, URDF arm): the same in metres, between the arm''s covering spheres and the scene
 
-        (`oraclenet.oracle.sphere_clearance`).'
+        (`oraclenet.oracle.sphere_clearance`). `sphere_clearance_floor`: where a query''s ends are not that
+
+        clear, the distance halves, down to this floor, until they are (None: the plain checks at once).'
     PlanBatchOut:
       properties:
         results:
