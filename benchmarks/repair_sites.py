@@ -11,6 +11,9 @@ Then the same queries with shorter strides where the head is tight: each network
 head whose spheres grown by the margin touch the scene is cut to a fraction of its step, along its own
 direction, before it is checked (a planner rule this script applies by wrapping the policy step; the
 product does not). It asks whether the network's direction is right there and only its stride too long.
+And once more with a refused proposal's own direction tried at half and a quarter of its step before
+the random repair ("back off", counted as a repair): whether a repair along the network's way does
+better than a random one.
 
 It tells whether the repairs that keep panda_shelf's repaired share near 10% (issue 9's target: 3%)
 come from tight starts and goals, which the query distribution sets and no network step escapes, or
@@ -41,7 +44,9 @@ from oraclenet.robots import collision_checker
 
 OUT = Path(__file__).resolve().parent
 MARGINS = (0.08, 0.04, 0.02)  # metres, widest first
-STRIDES = ((None, 1.0), (0.02, 0.5), (0.02, 0.25), (0.04, 0.5), (0.04, 0.25))  # (margin m, fraction)
+# (margin m, fraction); "back off": no margin, a refused proposal's own direction at SHORTER's fractions first
+STRIDES: tuple[tuple[float | None, float | str], ...] = (
+    (None, 1.0), (0.02, 0.5), (0.02, 0.25), (0.04, 0.5), (0.04, 0.25), (None, "back off"))
 SHORTER = (0.5, 0.25)  # fractions of a refused proposal's step tried along its own direction
 STEP_BINS = ((0, 0, "first step"), (1, 2, "steps 2-3"), (3, 9, "steps 4-10"), (10, 10**9, "steps 11+"))
 
@@ -105,6 +110,28 @@ def _shortened(network: PolicyStep, keep: SphereClearance | None, fraction: floa
     return step
 
 
+def _backed_off(network: PolicyStep, checker: CollisionChecker, count: Counter[str]) -> PolicyStep:
+    """`network`'s step; where a proposal is refused, its own direction at `SHORTER`'s fractions of its step
+    is tried first, and one that is free is taken, counted in `count` as a repair (the network's waypoint
+    was not free), before the rollout's random repair."""
+    space = checker.space
+
+    def step(x: Array, goal: Array, rows: Any = None) -> Array:
+        p = network(x, goal, rows)
+        for r in range(len(x)):
+            if checker.is_valid(p[r]) and checker.motion_is_free(x[r], p[r]):
+                continue
+            d = space.difference(x[r], p[r])
+            for f in SHORTER:
+                q = space.wrap(x[r] + f * d)
+                if checker.is_valid(q) and checker.motion_is_free(x[r], q):
+                    p[r], count["repairs"] = q, count["repairs"] + 1
+                    break
+        return p
+
+    return step
+
+
 def _setup(env: str, models: str) -> tuple[CollisionChecker, NumpyPolicy, RolloutSettings]:
     spec = builtin_spec(env)
     checker = collision_checker(spec)
@@ -160,13 +187,17 @@ def strides(env: str, queries: int, models: str, seed: int) -> list[dict[str, An
         totals: Counter[str] = Counter()
         started = time.perf_counter()
         for i, (s, g) in enumerate(nontrivial_queries(checker, queries, np.random.default_rng(seed))):
-            result = rollout(s, g, step=_shortened(policy.stepper(2), keep, fraction, space),
-                             are_valid=checker.are_valid, motions_are_free=checker.motions_are_free, wrap=space.wrap,
-                             settings=settings, rng=np.random.default_rng(i), steps_free=checker.steps_are_free)
+            backed: Counter[str] = Counter()
+            step = (_backed_off(policy.stepper(2), checker, backed) if isinstance(fraction, str)
+                    else _shortened(policy.stepper(2), keep, fraction, space))
+            result = rollout(s, g, step=step, are_valid=checker.are_valid, motions_are_free=checker.motions_are_free,
+                             wrap=space.wrap, settings=settings, rng=np.random.default_rng(i),
+                             steps_free=checker.steps_are_free)
+            repairs = result.repairs + backed["repairs"]
             totals["proposals"] += result.proposals
-            totals["repairs"] += result.repairs
+            totals["repairs"] += repairs
             totals["connected"] += result.path is not None
-            totals["no_repair"] += result.path is not None and result.repairs == 0
+            totals["no_repair"] += result.path is not None and repairs == 0
         rows.append({"margin": margin, "fraction": fraction, "seconds": time.perf_counter() - started, **totals})
     return rows
 
@@ -210,7 +241,7 @@ def markdown(res: dict[str, Any], command: str) -> str:
         f"of all repairs; {res['worst_tenth_tight_end']} of those {res['worst_tenth']} queries have an end "
         "under 8 cm.",
         "",
-        "## Shorter strides where the head is tight",
+        "## Shorter strides where the head is tight, and a repair along the network's direction",
         "",
         "The same queries and seeds; one process, the variants one after another (seconds: the whole set,"
         " the wrapper's Python included).",
@@ -219,7 +250,8 @@ def markdown(res: dict[str, Any], command: str) -> str:
         "|---|---|---|---|---|---|---|",
     ]
     for r in res["strides"]:
-        label = "as trained" if r["margin"] is None else f"{r['fraction']} under {r['margin'] * 100:.0f} cm"
+        label = ("as trained" if r["fraction"] == 1.0 else "back off (a repair)" if isinstance(r["fraction"], str)
+                 else f"{r['fraction']} under {r['margin'] * 100:.0f} cm")
         lines.append(f"| {label} | {r['proposals']:,} | {r['repairs']:,} | {r['repairs'] / r['proposals']:.1%} "
                      f"| {r['no_repair'] / q:.1%} | {r['connected']} | {r['seconds']:.1f} |")
     return "\n".join(lines) + "\n"
