@@ -5,6 +5,7 @@
 #   bash benchmarks/capacity_runs.sh panda
 #   bash benchmarks/capacity_runs.sh panda20k
 #   bash benchmarks/capacity_runs.sh panda40k
+#   bash benchmarks/capacity_runs.sh panda40k-b
 #   bash benchmarks/capacity_runs.sh clearance
 #   python benchmarks/capacity.py report
 set -euo pipefail
@@ -67,6 +68,16 @@ case "$1" in
       --clearance 0.08 --minutes 60 --marks 2 5 10 20 30 45 60 &
     cap train panda_shelf mlp3x256-40k-60min --kind mlp --layers 3 --units 256 --paths 40000 \
       --minutes 60 --marks 2 5 10 20 30 45 60 &
+    wait
+    ;;
+  panda40k-b)  # after panda40k, on its 8 cm paths: a wider network (3x512); and paths that keep 8 cm
+    # where a query's ends allow it and halve it down to 1 cm where they do not
+    # (oracle.sphere_clearance_floor), the 3x256 again
+    cap data panda_shelf --paths 40000 --shards 4 --clearance 0.08 --floor 0.01
+    cap train panda_shelf mlp3x512-40k-clear8-60min --kind mlp --layers 3 --units 512 --paths 40000 \
+      --clearance 0.08 --minutes 60 --marks 2 5 10 20 30 45 60 &
+    cap train panda_shelf mlp3x256-40k-clear8-floor1-60min --kind mlp --layers 3 --units 256 --paths 40000 \
+      --clearance 0.08 --floor 0.01 --minutes 60 --marks 2 5 10 20 30 45 60 &
     wait
     ;;
   shipped)  # the shipped models (first training + aggregation rounds) on the same queries
