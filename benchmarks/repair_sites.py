@@ -65,6 +65,17 @@ def step_class(k: int) -> str:
     return next(label for lo, hi, label in STEP_BINS if lo <= k <= hi)
 
 
+def _shorter(checker: CollisionChecker, state: Array, proposal: Array) -> list[Array | None]:
+    """For each of `SHORTER`'s fractions, the configuration that far along `state` -> `proposal`, where it
+    and the motion to it are free (None where not)."""
+    space, d = checker.space, checker.space.difference(state, proposal)
+    out: list[Array | None] = []
+    for f in SHORTER:
+        q = space.wrap(state + f * d)
+        out.append(q if checker.is_valid(q) and checker.motion_is_free(state, q) else None)
+    return out
+
+
 class _Sites:
     """Counts each proposal under its groups as the rollout reports it (`rollout`'s `observe`)."""
 
@@ -83,10 +94,8 @@ class _Sites:
     def observe(self, _q: int, branch: int, state: Array, _t: Array, proposal: Array, taken: bool) -> None:
         checker = self.checker
         if not taken:  # would the network's own direction, at a fraction of its step, have been free?
-            d = checker.space.difference(state, proposal)
-            for f in SHORTER:
-                q = checker.space.wrap(state + f * d)
-                self.shorter[f] += bool(checker.is_valid(q) and checker.motion_is_free(state, q))
+            for f, q in zip(SHORTER, _shorter(checker, state, proposal)):
+                self.shorter[f] += q is not None
             self.landed["proposal in collision"] += not checker.is_valid(proposal)
         for key in (("clearance", clearance_class(state, self.grown)), ("steps", step_class(self.steps[branch])),
                     ("ends", "an end under 8 cm" if self.tight else "both ends 8 cm clear")):
@@ -114,19 +123,14 @@ def _backed_off(network: PolicyStep, checker: CollisionChecker, count: Counter[s
     """`network`'s step; where a proposal is refused, its own direction at `SHORTER`'s fractions of its step
     is tried first, and one that is free is taken, counted in `count` as a repair (the network's waypoint
     was not free), before the rollout's random repair."""
-    space = checker.space
-
     def step(x: Array, goal: Array, rows: Any = None) -> Array:
         p = network(x, goal, rows)
         for r in range(len(x)):
             if checker.is_valid(p[r]) and checker.motion_is_free(x[r], p[r]):
                 continue
-            d = space.difference(x[r], p[r])
-            for f in SHORTER:
-                q = space.wrap(x[r] + f * d)
-                if checker.is_valid(q) and checker.motion_is_free(x[r], q):
-                    p[r], count["repairs"] = q, count["repairs"] + 1
-                    break
+            q = next((q for q in _shorter(checker, x[r], p[r]) if q is not None), None)
+            if q is not None:
+                p[r], count["repairs"] = q, count["repairs"] + 1
         return p
 
     return step
