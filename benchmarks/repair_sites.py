@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from oraclenet.builtins import builtin_spec
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.evaluation import command_line, machine, measure_alone, write_records
-from oraclenet.imitation import nontrivial_queries
+from oraclenet.imitation import learner_rollout, nontrivial_queries
 from oraclenet.learning import ModelStore, checkpoint
 from oraclenet.learning.network import NumpyPolicy, PolicyStep
 from oraclenet.oracle.sphere_clearance import SphereClearance
@@ -140,10 +140,7 @@ def _setup(env: str, models: str) -> tuple[CollisionChecker, NumpyPolicy, Rollou
     spec = builtin_spec(env)
     checker = collision_checker(spec)
     policy = checkpoint.load(ModelStore(models).active_path(env), spec).policy()
-    planner = spec.planner
-    settings = RolloutSettings(planner.max_steps, planner.repair_epsilon or policy.norm.step, planner.repair_tries,
-                               repair_batch=checker.repair_batch, joins_with_steps=checker.cheap_batches)
-    return checker, policy, settings
+    return checker, policy, learner_rollout(spec.planner, checker, policy.norm.step)
 
 
 def measure(env: str, queries: int, models: str, seed: int) -> dict[str, Any]:

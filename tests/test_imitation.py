@@ -11,11 +11,20 @@ from numpy.typing import NDArray
 
 import oraclenet.imitation.rounds as rounds
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.imitation import aggregate, collect_shard, collect_visits, finetune, improves, nontrivial_queries
+from oraclenet.imitation import (
+    aggregate,
+    collect_shard,
+    collect_visits,
+    finetune,
+    improves,
+    learner_rollout,
+    nontrivial_queries,
+)
 from oraclenet.learning import Checkpoint, NumpyPolicy, PolicyStep
 from oraclenet.oracle import Dataset, make_grid
 from oraclenet.oracle.labelling import label_paths
-from oraclenet.planners import AStarPlanner, PlanOptions
+from oraclenet.planners import AStarPlanner, OracleNetPlanner, PlanOptions
+from oraclenet.planners.rollout import RolloutSettings, rollout_many
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec, PlannerSettings, parse_spec
 from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
@@ -90,6 +99,26 @@ def test_ompl_labels_join_state_and_target() -> None:
     (path,) = label_paths(spec, checker, [(HARD_START, HARD_GOAL)], rng=np.random.default_rng(0))
     assert path is not None and np.allclose(path[0], HARD_START) and np.allclose(path[-1], HARD_GOAL)
     assert checker.path_is_free(path)
+
+
+def test_the_learner_is_rolled_out_as_the_planner_rolls_it_out(
+    tiny_model: Checkpoint, tiny_checker: CollisionChecker, tiny_spec: EnvironmentSpec,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # The mistakes collected must be the ones a plan makes: a repair step, a step bound or a check
+    # order of their own would label states that no plan reaches.
+    seen: list[RolloutSettings] = []
+
+    def spy(*args: object, **kwargs: object) -> object:
+        settings = kwargs["settings"]
+        assert isinstance(settings, RolloutSettings)
+        seen.append(settings)
+        return rollout_many(*args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr("oraclenet.planners.neural.rollout_many", spy)
+    planner = OracleNetPlanner(tiny_model.policy(), tiny_checker, tiny_spec.planner)
+    planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=0, fallback=False))
+    assert seen[0] == learner_rollout(tiny_spec.planner, tiny_checker, tiny_model.policy().norm.step)
 
 
 def test_collection_marks_the_learners_mistakes(

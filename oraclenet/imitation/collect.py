@@ -15,7 +15,7 @@ from oraclenet.learning.network import NumpyPolicy
 from oraclenet.planners.rollout import RolloutSettings, rollout
 from oraclenet.spec import PlannerSettings
 
-__all__ = ["Collection", "Visit", "collect_visits", "nontrivial_queries"]
+__all__ = ["Collection", "Visit", "collect_visits", "learner_rollout", "nontrivial_queries"]
 
 Array = NDArray[np.float64]
 
@@ -66,6 +66,15 @@ def nontrivial_queries(checker: CollisionChecker, n: int, rng: np.random.Generat
     return out
 
 
+def learner_rollout(planner: PlannerSettings, checker: CollisionChecker, step: float) -> RolloutSettings:
+    """The rollout the planner runs for a spec's `planner` settings over `checker`, with a network of
+    trained step `step`: bidirectional, with repair (ε the spec's, else the step), no fallback. Whatever
+    studies the learner's rollouts (the mistakes collected here, `benchmarks/repair_sites.py`) rolls
+    out with these, so that it sees the steps a plan takes."""
+    return RolloutSettings(planner.max_steps, planner.repair_epsilon or step, planner.repair_tries,
+                           repair_batch=checker.repair_batch, joins_with_steps=checker.cheap_batches)
+
+
 def collect_visits(
     policy: NumpyPolicy,
     checker: CollisionChecker,
@@ -78,8 +87,7 @@ def collect_visits(
     """Every proposal the policy makes on `queries`, each marked with its mistake, if one shows."""
     out = Collection()
     step = policy.norm.step
-    settings = RolloutSettings(planner.max_steps, planner.repair_epsilon or step, planner.repair_tries,
-                               repair_batch=checker.repair_batch, joins_with_steps=checker.cheap_batches)
+    settings = learner_rollout(planner, checker, step)
 
     def observe(query: int, branch: int, state: Array, target: Array, proposal: Array, taken: bool) -> None:
         moved = float(np.linalg.norm(policy.norm.difference(state, proposal)))
