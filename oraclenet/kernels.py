@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +27,7 @@ from oraclenet.planners.tightening import compiled_tighten
 from oraclenet.robots import collision_checker
 from oraclenet.spec import NetworkSettings
 
-__all__ = ["clear_kernel_caches", "compile_kernels", "kernel_modules"]
+__all__ = ["clear_kernel_caches", "compile_kernels", "kernel_modules", "warm_kernels"]
 
 # One built-in world of each robot kind: their checkers use every compiled collision kernel, with the
 # argument types every other world's checker passes them.
@@ -110,3 +111,12 @@ def compile_kernels() -> float:
         # the corner cuts' points, as the Python sweeps (the 7-DOF arm's) call them
         corner_cut(q[0], q[0], q[0], 0.5, 0.1, checker.space.lo, checker.space.continuous, q[0].copy(), q[0].copy())
     return time.perf_counter() - began
+
+
+@cache
+def warm_kernels() -> float:
+    """`compile_kernels` once in this process (seconds the first call took). numba loads a cached kernel
+    into a process the first time it is called there: a server's first plan of each robot kind would
+    otherwise load them inside its deadline (`benchmarks/first_request.md`: a 30 ms panda_shelf request
+    timed out on the first try)."""
+    return compile_kernels()

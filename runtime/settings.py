@@ -71,6 +71,10 @@ class Settings(BaseSettings):
     telemetry: bool = False
     # `oraclenet up` keeps one warm spare worker (imports done) to replace a worker that dies at once.
     worker_standby: bool = True
+    # Each API process loads the compiled kernels as it starts (`oraclenet.kernels.warm_kernels`, some
+    # 0.5 s from numba's cache), so that its first plan of each robot kind does not load them inside
+    # the plan's deadline (`benchmarks/first_request.md`).
+    warm_kernels: bool = True
 
     @property
     def user_envs_dir(self) -> Path:

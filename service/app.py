@@ -12,6 +12,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from oraclenet import __version__
+from oraclenet.kernels import warm_kernels
 from oraclenet.threads import limit_blas_threads
 from runtime.catalog import Catalog
 from runtime.settings import Settings, get_settings
@@ -121,6 +122,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        if settings.warm_kernels:
+            warm_kernels()  # before the first request: nothing is served yet, so it blocks no one
         settle()  # what importing and assembling the app made lives as long as the process
         yield
         if app.state.redis is not None:
