@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import time
 from collections import Counter
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -35,7 +36,7 @@ from numpy.typing import NDArray
 from oraclenet.builtins import builtin_spec
 from oraclenet.collision.checker import CollisionChecker
 from oraclenet.evaluation import command_line, machine, measure_alone, write_records
-from oraclenet.imitation import learner_rollout, nontrivial_queries
+from oraclenet.imitation import learner_rollout, learner_step, nontrivial_queries
 from oraclenet.learning import ModelStore, checkpoint
 from oraclenet.learning.network import NumpyPolicy, PolicyStep
 from oraclenet.oracle.sphere_clearance import SphereClearance
@@ -136,22 +137,24 @@ def _backed_off(network: PolicyStep, checker: CollisionChecker, count: Counter[s
     return step
 
 
-def _setup(env: str, models: str) -> tuple[CollisionChecker, NumpyPolicy, RolloutSettings]:
+def _setup(env: str, models: str) -> tuple[CollisionChecker, NumpyPolicy, RolloutSettings, Callable[[], PolicyStep]]:
+    """The checker, policy and rollout settings a plan of `env` has, and a factory of its step function."""
     spec = builtin_spec(env)
     checker = collision_checker(spec)
     policy = checkpoint.load(ModelStore(models).active_path(env), spec).policy()
-    return checker, policy, learner_rollout(spec.planner, checker, policy.norm.step)
+    return (checker, policy, learner_rollout(spec.planner, checker, policy.norm.step),
+            lambda: learner_step(policy, spec.planner))
 
 
 def measure(env: str, queries: int, models: str, seed: int) -> dict[str, Any]:
-    checker, policy, settings = _setup(env, models)
+    checker, policy, settings, stepper = _setup(env, models)
     grown = [SphereClearance(checker, m) for m in MARGINS]
     sites = _Sites(checker, grown)
     per_query: list[dict[str, Any]] = []
     for i, (s, g) in enumerate(nontrivial_queries(checker, queries, np.random.default_rng(seed))):
         tight = not (grown[0].clear(s) and grown[0].clear(g))
         sites.begin(tight)
-        result = rollout(s, g, step=policy.stepper(2), are_valid=checker.are_valid,
+        result = rollout(s, g, step=stepper(), are_valid=checker.are_valid,
                          motions_are_free=checker.motions_are_free, wrap=checker.space.wrap, settings=settings,
                          rng=np.random.default_rng(i), observe=sites.observe, steps_free=checker.steps_are_free)
         per_query.append({"tight_end": tight, "connected": result.path is not None, **sites.query})
@@ -180,7 +183,7 @@ def measure(env: str, queries: int, models: str, seed: int) -> dict[str, Any]:
 
 def strides(env: str, queries: int, models: str, seed: int) -> list[dict[str, Any]]:
     """The same queries with each proposal from a tight head cut to `fraction` of its step (see above)."""
-    checker, policy, settings = _setup(env, models)
+    checker, policy, settings, stepper = _setup(env, models)
     space = checker.space
     rows = []
     for margin, fraction in STRIDES:
@@ -189,8 +192,8 @@ def strides(env: str, queries: int, models: str, seed: int) -> list[dict[str, An
         started = time.perf_counter()
         for i, (s, g) in enumerate(nontrivial_queries(checker, queries, np.random.default_rng(seed))):
             backed: Counter[str] = Counter()
-            step = (_backed_off(policy.stepper(2), checker, backed) if isinstance(fraction, str)
-                    else _shortened(policy.stepper(2), keep, fraction, space))
+            step = (_backed_off(stepper(), checker, backed) if isinstance(fraction, str)
+                    else _shortened(stepper(), keep, fraction, space))
             result = rollout(s, g, step=step, are_valid=checker.are_valid, motions_are_free=checker.motions_are_free,
                              wrap=space.wrap, settings=settings, rng=np.random.default_rng(i),
                              steps_free=checker.steps_are_free)

@@ -4,6 +4,8 @@ its figures recorded."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import pytest
 import torch
@@ -24,10 +26,10 @@ from oraclenet.learning import Checkpoint, NumpyPolicy, PolicyStep
 from oraclenet.oracle import Dataset, make_grid
 from oraclenet.oracle.labelling import label_paths
 from oraclenet.planners import AStarPlanner, OracleNetPlanner, PlanOptions
-from oraclenet.planners.rollout import RolloutSettings, rollout_many
+from oraclenet.planners.rollout import rollout, rollout_many
 from oraclenet.robots import collision_checker
 from oraclenet.spec import EnvironmentSpec, PlannerSettings, parse_spec
-from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, tiny_raw
+from tests.support import HARD_GOAL, HARD_OPTIMUM, HARD_START, random_free_points, tiny_raw
 
 Array = NDArray[np.float64]
 
@@ -105,20 +107,36 @@ def test_the_learner_is_rolled_out_as_the_planner_rolls_it_out(
     tiny_model: Checkpoint, tiny_checker: CollisionChecker, tiny_spec: EnvironmentSpec,
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    # The mistakes collected must be the ones a plan makes: a repair step, a step bound or a check
-    # order of their own would label states that no plan reaches.
-    seen: list[RolloutSettings] = []
+    # The mistakes collected must be the ones a plan makes: a repair step, a step bound, a check order
+    # or a stride of their own would label states that no plan reaches. The settings are off their
+    # defaults so that a collection that left one out would roll out otherwise.
+    settings = tiny_spec.planner.model_copy(update={"repair_epsilon": 0.37, "repair_tries": 7,
+                                                    "min_step_fraction": 1.0})
+    seen: dict[str, dict[str, object]] = {}
 
-    def spy(*args: object, **kwargs: object) -> object:
-        settings = kwargs["settings"]
-        assert isinstance(settings, RolloutSettings)
-        seen.append(settings)
-        return rollout_many(*args, **kwargs)  # type: ignore[arg-type]
+    def spy(name: str, real: Callable[..., object]) -> Callable[..., object]:
+        def call(*args: object, **kwargs: object) -> object:
+            seen.setdefault(name, kwargs)
+            return real(*args, **kwargs)
+        return call
 
-    monkeypatch.setattr("oraclenet.planners.neural.rollout_many", spy)
-    planner = OracleNetPlanner(tiny_model.policy(), tiny_checker, tiny_spec.planner)
-    planner.plan(HARD_START, HARD_GOAL, PlanOptions(seed=0, fallback=False))
-    assert seen[0] == learner_rollout(tiny_spec.planner, tiny_checker, tiny_model.policy().norm.step)
+    monkeypatch.setattr("oraclenet.planners.neural.rollout_many", spy("plan", rollout_many))
+    monkeypatch.setattr("oraclenet.imitation.collect.rollout", spy("collect", rollout))
+    policy = tiny_model.policy()
+    OracleNetPlanner(policy, tiny_checker, settings).plan(HARD_START, HARD_GOAL, PlanOptions(seed=0, fallback=False))
+    collect_visits(policy, tiny_checker, settings, [(HARD_START, HARD_GOAL)], stall_fraction=0.1,
+                   rng=np.random.default_rng(0))
+    plan, collect = seen["plan"], seen["collect"]
+    assert plan["settings"] == collect["settings"] == learner_rollout(settings, tiny_checker, policy.norm.step)
+    plan_step, collect_step, raw = plan["step"], collect["step"], policy.stepper(2)
+    assert callable(plan_step) and callable(collect_step)
+    heads = random_free_points(tiny_checker, 40, np.random.default_rng(1))
+    lengthened = 0
+    for x, goal in zip(heads[0::2], heads[1::2]):
+        pair, aims = np.stack([x, goal]), np.stack([goal, x])
+        np.testing.assert_allclose(collect_step(pair, aims), plan_step(pair, aims))
+        lengthened += not np.allclose(collect_step(pair, aims), raw(pair, aims))
+    assert lengthened  # the stride setting was in play
 
 
 def test_collection_marks_the_learners_mistakes(

@@ -11,11 +11,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from oraclenet.collision.checker import CollisionChecker
-from oraclenet.learning.network import NumpyPolicy
+from oraclenet.learning.network import NumpyPolicy, PolicyStep
 from oraclenet.planners.rollout import RolloutSettings, rollout
 from oraclenet.spec import PlannerSettings
 
-__all__ = ["Collection", "Visit", "collect_visits", "learner_rollout", "nontrivial_queries"]
+__all__ = ["Collection", "Visit", "collect_visits", "learner_rollout", "learner_step", "nontrivial_queries"]
 
 Array = NDArray[np.float64]
 
@@ -75,6 +75,13 @@ def learner_rollout(planner: PlannerSettings, checker: CollisionChecker, step: f
                            repair_batch=checker.repair_batch, joins_with_steps=checker.cheap_batches)
 
 
+def learner_step(policy: NumpyPolicy, planner: PlannerSettings) -> PolicyStep:
+    """The step function of one plan's two branches over `policy`, its short steps lengthened as the
+    planner lengthens them (`PlannerSettings.min_step_fraction`): without that, a 7-DOF rollout creeps
+    where a plan strides, and stalls that no plan makes would be labelled."""
+    return policy.stepper(2, planner.min_step_fraction * policy.norm.step)
+
+
 def collect_visits(
     policy: NumpyPolicy,
     checker: CollisionChecker,
@@ -96,8 +103,9 @@ def collect_visits(
 
     for s, g in queries:
         result = rollout(
-            s, g, step=policy.stepper(2), are_valid=checker.are_valid, motions_are_free=checker.motions_are_free,
-            wrap=checker.space.wrap, settings=settings, rng=rng, observe=observe, steps_free=checker.steps_are_free,
+            s, g, step=learner_step(policy, planner), are_valid=checker.are_valid,
+            motions_are_free=checker.motions_are_free, wrap=checker.space.wrap, settings=settings, rng=rng,
+            observe=observe, steps_free=checker.steps_are_free,
         )
         out.queries += 1
         out.connected += result.path is not None
