@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -79,6 +80,12 @@ def one_process(warm: bool, asked: list[tuple[str, list[float], list[float]]], t
     return {"warm": warm, **result}
 
 
+def _planned_median(plan_ms: list[float]) -> float:
+    """The median plan time of the tries that planned (a 504 has no timings: NaN), NaN if none did."""
+    planned = [t for t in plan_ms if not math.isnan(t)]
+    return float(np.median(planned)) if planned else math.nan
+
+
 def summary(tries: list[dict[str, Any]], envs: list[str]) -> list[dict[str, Any]]:
     rows = []
     for warm in (False, True):
@@ -89,7 +96,7 @@ def summary(tries: list[dict[str, Any]], envs: list[str]) -> list[dict[str, Any]
                 hits = [r for t in mine for r in t["requests"] if r["environment"] == env and r["attempt"] == attempt]
                 row[f"{env}:{attempt}"] = {
                     "wall_ms": float(np.median([r["wall_ms"] for r in hits])),
-                    "plan_ms": float(np.median([r["plan_ms"] for r in hits])),  # NaN where one timed out
+                    "plan_ms": _planned_median([r["plan_ms"] for r in hits]),
                     "timed_out": sum(int(r["status"]) == 504 for r in hits),
                     "tries": len(hits),
                 }
@@ -110,9 +117,9 @@ def markdown(rows: list[dict[str, Any]], envs: list[str], processes: int, timeou
         f"`{command}` on {machine()}: {processes} fresh processes per setting, taking turns; medians. Each "
         "process starts the app (its lifespan) and sends each environment's non-trivial query twice "
         f"(`POST /plan`, seed 0, `timeout_ms` {timeout_ms}), in this order: the plan's own time (ms, its "
-        "`timings.total_s`; – where the median try timed out), the request's wall time in square brackets (the "
-        "first of an environment also builds its collision scene and loads its model, which no deadline "
-        "covers), and how many tries ended 504 TIMED_OUT.",
+        "`timings.total_s`, median of the tries that planned; – where none did), the request's wall time in "
+        "square brackets (the first of an environment also builds its collision scene and loads its model, "
+        "which no deadline covers), and how many tries ended 504 TIMED_OUT.",
         "",
         f"| kernels loaded at start-up | start-up (s) | {head} |",
         "|---|---|" + "---|" * len(envs),

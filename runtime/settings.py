@@ -72,8 +72,8 @@ class Settings(BaseSettings):
     # `oraclenet up` keeps one warm spare worker (imports done) to replace a worker that dies at once.
     worker_standby: bool = True
     # Each API process loads the compiled kernels as it starts (`oraclenet.kernels.warm_kernels`, some
-    # 0.5 s from numba's cache), so that its first plan of each robot kind does not load them inside
-    # the plan's deadline (`benchmarks/first_request.md`).
+    # 0.9 s from numba's cache; tens of seconds where the cache is empty), so that its first plan of each
+    # robot kind does not load them inside the plan's deadline (`benchmarks/first_request.md`).
     warm_kernels: bool = True
 
     @property
