@@ -170,7 +170,10 @@ class PlannerSettings(Strict):
     other_routes_repairs: int | None = Field(default=None, ge=0, le=10_000)
     # A network step shorter than this share of the step it was trained to take is lengthened to it,
     # along its own direction and not past the head it aims at (0: as the network gives it). Data
-    # aggregation rolls the network out as it is, so that its creeping steps are labelled as stalls.
+    # aggregation rolls the network out with its steps lengthened too (`oraclenet.imitation.learner_step`),
+    # so that it labels the states a plan reaches; a lengthened step is no stall, so where this is over
+    # `aggregation.stall_fraction` its mistakes are collisions (panda_shelf's rounds of 2026-12-25-c
+    # labelled no stall; with raw steps a round had labelled up to 277 among 9,000 collisions).
     min_step_fraction: float = Field(default=0.0, ge=0, le=1)
 
     def deadline(self) -> float:
